@@ -1,7 +1,7 @@
 """Error hierarchy, source spans and issues (stdlib only).
 
 Every error fdd raises derives from :class:`FddError` and carries the exit
-code the command line maps it to (the table in STYLE.md, :class:`ExitCode`).
+code the command line maps it to (:class:`ExitCode`; README.md shows the table).
 """
 from __future__ import annotations
 

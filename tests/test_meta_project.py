@@ -16,7 +16,7 @@ from fddcli.errors import EXIT_CODE_MEANINGS, ExitCode
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = REPO / "fddcli"
-STYLE = REPO.parent / "shared" / "STYLE.md"
+README = REPO / "README.md"
 
 #: STYLE.md's layers, lowest first; a module may import its own package and lower levels only
 LAYERS: dict[str, float] = {
@@ -138,7 +138,7 @@ def test_lower_layers_never_import_higher_ones():
                 unknown.add(target)
             elif target != own and LAYERS[target] > LAYERS[own]:
                 bad.append(f"{path.relative_to(REPO)}:{line}: '{own}' imports higher layer '{name}'")
-    assert not unknown, f"place {sorted(unknown)} in LAYERS of tests/test_meta_project.py (and STYLE.md)"
+    assert not unknown, f"place {sorted(unknown)} in LAYERS of tests/test_meta_project.py (the layer table)"
     assert not bad, "\n".join(bad)
 
 
@@ -185,12 +185,20 @@ def test_no_eval_exec_assert_or_bare_except_in_the_package():
     assert not bad, "\n".join(bad)
 
 
-def test_every_exit_code_is_in_the_style_table():
-    assert STYLE.is_file(), f"{STYLE} is missing (the shared style guide sits beside the repository)"
+def test_the_readme_exit_code_table_is_the_exit_code_enum():
+    # the table lives in the repository (a clone has nothing beside it), and equals ExitCode exactly
     table = {int(c): meaning.strip() for c, meaning in
-             re.findall(r"^\| (\d+) \|(.*)\|\s*$", STYLE.read_text(), re.M)}
-    assert {int(c) for c in ExitCode} <= set(table), sorted(set(map(int, ExitCode)) - set(table))
+             re.findall(r"^\| (\d+) \|(.*)\|\s*$", README.read_text(), re.M)}
+    assert table == {int(c): m for c, m in EXIT_CODE_MEANINGS.items()}
     assert set(EXIT_CODE_MEANINGS) == set(ExitCode)
+
+
+def test_no_test_reads_outside_the_repository():
+    # CI has the shared folder beside the clone; a user's clone does not
+    offenders = [p.name for p in (REPO / "tests").glob("*.py")
+                 if re.search(r"parents?\[?\d*\]?\s*/\s*['\"]shared['\"]|\.\./shared|"
+                              r"\.parent\s*/\s*['\"]shared['\"]", p.read_text())]
+    assert offenders == []
 
 
 def test_an_unexpected_exception_exits_70(cli, monkeypatch):
