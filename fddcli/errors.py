@@ -82,6 +82,18 @@ class UsageError(FddError, ValueError):
     exit_code = ExitCode.USAGE
 
 
+class OptionError(UsageError):
+    """A bad value of one command-line option (exit 2); ``option`` names it (``--method``).
+
+    The library raises it for a bad argument; a command turns it into its
+    command-line form (the usage line and ``Invalid value for '--method'``).
+    """
+
+    def __init__(self, message: str, option: str):
+        self.option = option
+        super().__init__(message)
+
+
 class SpecError(FddError, ValueError):
     """One or more issues in a spec (exit 3); renders one line per issue."""
 

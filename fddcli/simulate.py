@@ -50,6 +50,12 @@ class Trajectory:
         data = np.vstack([self.t[None, :], self.u, self.y, self.x, self.f]).T
         return names, data
 
+    def to_csv(self) -> str:
+        """The CSV text ``fdd simulate`` writes (header, one row per sample)."""
+        from .io import table_text
+
+        return table_text(*self.columns())
+
 
 @dataclass(frozen=True)
 class Run:

@@ -23,6 +23,7 @@ LAYERS: dict[str, float] = {
     "fddcli": 0, "errors": 0, "io": 0,
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
+    "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
     "spec": 1, "rules": 1,
     "check": 2,
     "compile": 3,
@@ -34,6 +35,8 @@ LAYERS: dict[str, float] = {
     "detect": 6, "estimate": 6,
     "diagnose": 7,
     "report": 8,
+    # the library API: one function per command with typed results; reproduce() sits over report
+    "api": 8.5,
     "cli": 9,
     "__main__": 10,
 }

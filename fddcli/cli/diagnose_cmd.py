@@ -1,13 +1,11 @@
 """``fdd diagnose``: run an FDES/FDEDS diagnoser over a residual CSV."""
 from __future__ import annotations
 
-import json
-import sys
 from typing import Optional
 
 import typer
 
-from ..errors import ExitCode, UsageError
+from ..errors import ExitCode
 
 
 def register(app: typer.Typer) -> None:
@@ -30,20 +28,13 @@ def register(app: typer.Typer) -> None:
         """
         import numpy as np
 
-        from ..diagnose.build import build
-        from ..diagnose.run import run
-        from ..io import read_table, write_table
+        from ..api import diagnose as run_diagnosis
+        from ..io import write_table
         from ..sidecar import write_sidecar
-        from ..spec.document import load_spec
-        from .console import info
+        from .output import emit_json, emit_table
 
-        if kind not in ("fdes", "fdeds"):
-            raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
-        if form not in (None, "rules", "transitions"):
-            raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
-        diag = build(load_spec(rules, ("diagnoser", "fuzzy")))
-        table = read_table(data)
-        res = run(diag, table, kind, form)
+        d = run_diagnosis(rules, data, kind, form)
+        res = d.run
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
         columns = ["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)]
         if output or not as_json:
@@ -51,31 +42,13 @@ def register(app: typer.Typer) -> None:
                         output)
             write_sidecar(output, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=kind, form=res.form,
                           thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
-        opened = np.flatnonzero(res.gate)
-        summary = {
-            "version": 1, "diagnoser": diag.name, "kind": kind, "form": res.form, "samples": int(res.time.size),
-            "detected_at": float(res.time[opened[0]]) if opened.size else None,
-            "faults": [{"name": f.name, "degree": f.degree, "percent": f.percent, "peak": f.peak,
-                        "first_time": f.first_time, "rank": f.rank} for f in res.faults],
-            "places": [{"name": n, "threshold": None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
-                        "final": float(res.places[-1, i]), "peak": float(res.places[:, i].max())}
-                       for i, n in enumerate(res.place_names)],
-        }
         if as_json:
-            sys.stdout.write(json.dumps(summary, indent=2) + "\n")
+            emit_json(d)
         else:
-            from rich.markup import escape
-            from rich.table import Table
-
-            title = (f"{diag.name} [{kind} {res.form}]: {res.time.size} samples, "
-                     + (f"detector fired at t = {summary['detected_at']:g}" if opened.size else "no detection"))
-            t = Table(title=escape(title))
-            for col in ("rank", "fault", "degree", "peak", "first isolated"):
-                t.add_column(col)
-            for f in res.faults:
-                t.add_row(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}")
-            if not res.faults:
-                t.add_row("-", "no fault isolated", "", "", "")
-            info(t)
-        if res.fault_found and not exit_zero:
+            title = (f"{d.diagnoser} [{kind} {res.form}]: {res.time.size} samples, "
+                     + (f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
+            rows = [(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}") for f in res.faults]
+            emit_table(title, ("rank", "fault", "degree", "peak", "first isolated"),
+                       rows or [("-", "no fault isolated", "", "", "")])
+        if d.fault_found and not exit_zero:
             raise typer.Exit(int(ExitCode.FAULT))

@@ -1,13 +1,9 @@
 """``fdd eval``: evaluate a compiled rule base over a CSV."""
 from __future__ import annotations
 
-import json
-import sys
 from typing import Optional
 
 import typer
-
-from .rules_cmd import pick_system
 
 
 def register(app: typer.Typer) -> None:
@@ -27,41 +23,22 @@ def register(app: typer.Typer) -> None:
         """
         import numpy as np
 
-        from ..check import check_fuzzy, load_fuzzy
-        from ..compile.program import compile_system
-        from ..io import read_table, write_table
+        from ..api import evaluate
+        from ..io import write_table
         from ..sidecar import write_sidecar
-        from .console import info, warn
+        from .console import warn
+        from .output import emit_json, emit_table
 
-        checked = check_fuzzy(load_fuzzy(rules))
-        chosen = pick_system(checked, kind, rules)
-        program = compile_system(chosen)
-        table = read_table(data)
-        X = table.select(program.input_names)
-        Y, missing = program.evaluate_counted(X)
-        if missing:
-            warn(f"no rule fired for an output in {missing} of {X.shape[0]} samples "
-                 f"({missing / X.shape[0]:.1%}); such outputs take the midpoint of their range")
-        columns = list(program.input_names) + list(program.output_names)
+        res = evaluate(rules, data, kind)
+        n = res.samples
+        if res.no_rule_fired:
+            warn(f"no rule fired for an output in {res.no_rule_fired} of {n} samples "
+                 f"({res.no_rule_fired / n:.1%}); such outputs take the midpoint of their range")
         if output or not as_json:
-            write_table(columns, np.hstack([X, Y]), output)
-            write_sidecar(output, "evaluation", command="eval", spec=rules, system=chosen.name)
-        summary = {
-            "version": 1, "rules": rules, "kind": chosen.name, "samples": int(X.shape[0]),
-            "inputs": list(program.input_names), "outputs": {
-                name: {"min": float(Y[:, j].min()), "mean": float(Y[:, j].mean()), "max": float(Y[:, j].max())}
-                for j, name in enumerate(program.output_names)},
-            "no_rule_fired": missing,
-        }
+            write_table([*res.inputs, *res.output_names], np.hstack([res.X, res.Y]), output)
+            write_sidecar(output, "evaluation", command="eval", spec=rules, system=res.kind)
         if as_json:
-            sys.stdout.write(json.dumps(summary, indent=2) + "\n")
+            emit_json(res)
         else:
-            from rich.markup import escape
-            from rich.table import Table
-
-            t = Table(title=escape(f"{rules} [{chosen.name}]: {X.shape[0]} samples, {program.ir.n_rules} rules"))
-            for col in ("output", "min", "mean", "max"):
-                t.add_column(col)
-            for name, s in summary["outputs"].items():
-                t.add_row(name, f"{s['min']:.4g}", f"{s['mean']:.4g}", f"{s['max']:.4g}")
-            info(t)
+            emit_table(f"{rules} [{res.kind}]: {n} samples, {res.n_rules} rules", ("output", "min", "mean", "max"),
+                       [(name, f"{s.min:.4g}", f"{s.mean:.4g}", f"{s.max:.4g}") for name, s in res.outputs.items()])

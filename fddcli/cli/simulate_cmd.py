@@ -32,31 +32,18 @@ def simulate_cmd(
     list_: bool = typer.Option(False, "--list", help="List the scenario names, one per line, and exit."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="Write the CSV here instead of stdout."),
 ) -> None:
-    from ..errors import UsageError
-    from ..io import atomic_output, table_text
+    from .. import api
+    from ..io import atomic_output
     from ..sidecar import write_sidecar
-    from ..plants import load_plant
 
-    plant = load_plant(spec)
+    plant = api.load_plant(spec)
     if list_:
         import sys
 
         sys.stdout.write("".join(f"{name}\n" for name in plant.scenarios))
         return
-    methods = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
-    if method is not None and method not in methods:
-        raise UsageError(f"unknown solver '{method}'; expected one of {', '.join(methods)}")
-    for name, v in (("--duration", duration), ("--dt", dt), ("--rtol", rtol), ("--atol", atol),
-                    ("--max-step", max_step)):
-        if v is not None and not v > 0:
-            raise UsageError(f"{name} must be positive, but found '{v}'")
-    if scenario not in plant.scenarios:
-        from ..errors import did_you_mean
-
-        raise UsageError(f"unknown scenario '{scenario}'{did_you_mean(scenario, plant.scenarios)}; "
-                         f"the spec has {', '.join(repr(s) for s in plant.scenarios)}")
-    from ..simulate import simulate
-
+    kw = dict(duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method, rtol=rtol, atol=atol,
+              max_step=max_step)
     bar = None
     if not SETTINGS.quiet:
         from .console import progress
@@ -65,14 +52,11 @@ def simulate_cmd(
     if bar is not None:
         with bar:
             task = bar.add_task(f"simulating {plant.name}/{scenario}", total=1.0)
-            traj = simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method,
-                            rtol=rtol, atol=atol, max_step=max_step,
-                            progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
+            traj = api.simulate(plant, scenario, **kw,
+                                progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
     else:
-        traj = simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method,
-                        rtol=rtol, atol=atol, max_step=max_step)
-    names, data = traj.columns()
-    text = table_text(names, data)
+        traj = api.simulate(plant, scenario, **kw)
+    text = traj.to_csv()
     with atomic_output(output) as fh:
         fh.write(text)
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
@@ -82,18 +66,14 @@ def check_cmd(
     spec: str = typer.Argument(..., help="Plant spec file (kind: plant)."),
     json_: bool = typer.Option(False, "--json", help="Print one JSON document on stdout instead of tables."),
 ) -> None:
-    import json
-    import sys
+    from ..api import describe_plant
+    from .output import emit_json
 
-    from ..plants import load_plant
-    from ..plants.inspect import describe
-
-    plant = load_plant(spec)
-    report = describe(plant)
+    report = describe_plant(spec)
     if json_:
-        sys.stdout.write(json.dumps(report, indent=2, allow_nan=False) + "\n")
+        emit_json(report)
         return
-    for table in _tables(report):
+    for table in _tables(report.to_dict()):
         info(table)
 
 

@@ -1,0 +1,763 @@
+"""fdd as a library: every command's work as a function with a typed result.
+
+Each function accepts paths (or a shipped spec's name) or already-loaded
+objects, raises :class:`~fddcli.errors.FddError` subclasses like the command
+line does, and returns a frozen model whose ``to_dict()`` is exactly what the
+matching command prints with ``--json`` (:mod:`fddcli.api.results`). The
+commands in :mod:`fddcli.cli` parse their options, call one of these and emit
+the result. ``import fddcli`` re-exports them lazily (docs/api.md).
+"""
+from __future__ import annotations
+
+import math
+import os
+from typing import Callable, Sequence
+
+from ..errors import DataError, OptionError, UsageError, did_you_mean
+from ..resources import spec_path
+from .results import (
+    AlphaBeta, AlphaBetaRow, Abstraction, Contribution, CostPoint, Detection, Diagnosis, EstimatedFault,
+    Evaluation, Extraction, FirstAlarm, GammaDelta, GammaDeltaRow, Identification, Inversion, IsolatedFault,
+    IssueDoc, Lasso, MonitorSummary, Observability, OutputRange, PlaceSummary, PlantReport, Root, RuleFileReport,
+    RuleSetSummary, RulesCheck, SelfLoop, Start, TransitionEntry, Trigger, VarianceRow, Verdict, Witness,
+)
+
+__all__ = [
+    "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
+    "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
+    "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "extraction",
+    "reproduce", "read_table",
+]
+
+COMPOSITIONS = ("max-min", "max-product")
+
+
+def _loaded(obj) -> bool:
+    """True for an already-loaded object, False for a path or a shipped spec's name."""
+    return not isinstance(obj, (str, os.PathLike))
+
+
+def _table(data):
+    """A :class:`fddcli.io.Table` from a path, '-', a Table, or (columns, array)."""
+    from ..io import Table, read_table
+
+    if isinstance(data, Table):
+        return data
+    if isinstance(data, tuple) and len(data) == 2:
+        import numpy as np
+
+        cols, arr = data
+        return Table(tuple(cols), np.asarray(arr, dtype=np.float64), "<array>")
+    return read_table(str(data))
+
+
+def read_table(path: str):
+    """Read a CSV with a header row ('-' for stdin) into a :class:`fddcli.io.Table`."""
+    return _table(path)
+
+
+# --- fuzzy rule bases ---------------------------------------------------------------------------------
+
+def pick_system(checked: dict, kind: str | None, file: str):
+    """The checked system ``kind`` names: default the only one, else ``fdes``; UsageError otherwise."""
+    names = ", ".join(f"'{k}'" for k in checked)
+    if kind is None:
+        if len(checked) == 1:
+            return next(iter(checked.values()))
+        if "fdes" in checked:
+            return checked["fdes"]
+        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --kind")
+    if kind not in checked:
+        raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
+    return checked[kind]
+
+
+def load_rules(path, system: str | None = None):
+    """Load, check and compile a rule base (YAML ``kind: fuzzy``, MATLAB .fis or fuzzylite .fll).
+
+    Parameters
+    ----------
+    path : str or Path
+        The rule file, or the name of a shipped spec (``"motor_winding"``).
+    system : str, optional
+        The rule set to compile when the file holds several (default: the only
+        one, else ``fdes``).
+
+    Returns
+    -------
+    fddcli.compile.program.CompiledSystem
+        ``.input_names``, ``.output_names`` and ``.evaluate(X)``: inputs
+        (n, len(input_names)) to outputs (n, len(output_names)).
+    """
+    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.program import compile_system
+
+    if _loaded(path):
+        return path
+    path = spec_path(path)
+    return compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path))
+
+
+def _rule_file_report(path: str) -> RuleFileReport:
+    from ..check import check_fuzzy, load_fuzzy
+    from ..errors import SpecError
+
+    issues, model, checked, error = [], None, {}, None
+    try:
+        loaded = load_fuzzy(path)
+        model = loaded.model
+        checked = check_fuzzy(loaded)
+    except SpecError as exc:
+        issues, error = [IssueDoc.of(i) for i in exc.issues], exc
+    systems, inputs, outputs, rules = [], [], [], 0
+    if model is not None:
+        for name, system in model.systems.items():
+            ins = [v.name for v in system.inputs]
+            outs = [v.name for v in system.outputs]
+            n = len(checked[name].rules) if name in checked else 0
+            systems.append(RuleSetSummary(name=name, inputs=ins, outputs=outs, rules=n))
+            inputs += [v for v in ins if v not in inputs]
+            outputs += [v for v in outs if v not in outputs]
+            rules += n
+    report = RuleFileReport(path=path, valid=error is None, issues=issues, inputs=inputs, outputs=outputs,
+                            rules=rules, systems=systems)
+    object.__setattr__(report, "error", error)  # the SpecError to print (not part of the document)
+    return report
+
+
+def check_rules(paths: Sequence[str]) -> RulesCheck:
+    """Validate rule files (``fdd rules check``); each report's ``.error`` is its SpecError or None."""
+    return RulesCheck(files=[_rule_file_report(str(p)) for p in paths])
+
+
+def evaluate(rules, data, kind: str | None = None) -> Evaluation:
+    """Evaluate a rule base over every row of a table (``fdd eval``).
+
+    When no rule fires for an output it takes the midpoint of the output's
+    range (MATLAB's evalfis); ``no_rule_fired`` counts those samples.
+    """
+    name = str(rules)
+    program = load_rules(rules, kind)
+    table = _table(data)
+    X = table.select(program.input_names)
+    Y, missing = program.evaluate_counted(X)
+    return Evaluation(
+        rules=name, kind=program.name, samples=int(X.shape[0]), inputs=list(program.input_names),
+        outputs={n: OutputRange(min=float(Y[:, j].min()), mean=float(Y[:, j].mean()), max=float(Y[:, j].max()))
+                 for j, n in enumerate(program.output_names)},
+        no_rule_fired=missing, X=X, Y=Y, output_names=tuple(program.output_names), n_rules=program.ir.n_rules)
+
+
+# --- plants -------------------------------------------------------------------------------------------
+
+def load_plant(path_or_name):
+    """Load, check and compile a plant spec: a path or a shipped spec's name (``"quadruple_tank"``)."""
+    from ..plants import load_plant as _load
+
+    if _loaded(path_or_name):
+        return path_or_name
+    return _load(spec_path(path_or_name))
+
+
+def describe_plant(plant) -> PlantReport:
+    """States, inputs, outputs, parameters, equilibrium, linearisation and ranks (``fdd plant check``)."""
+    from ..plants.inspect import describe
+
+    return PlantReport(**describe(load_plant(plant)))
+
+
+SOLVERS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+def simulate(plant, scenario: str | None = None, seed: int = 0, duration: float | None = None, *,
+             dt: float | None = None, noise: bool = True, method: str | None = None, rtol: float | None = None,
+             atol: float | None = None, max_step: float | None = None, progress: Callable | None = None):
+    """Simulate a plant under a scenario (``fdd simulate``).
+
+    Returns
+    -------
+    fddcli.simulate.Trajectory
+        Labelled arrays with time on the last axis; ``.columns()`` and ``.to_csv()``.
+    """
+    from ..simulate import simulate as _simulate
+
+    plant = load_plant(plant)
+    scenario = "nominal" if scenario is None else scenario
+    if method is not None and method not in SOLVERS:
+        raise UsageError(f"unknown solver '{method}'; expected one of {', '.join(SOLVERS)}")
+    for name, v in (("--duration", duration), ("--dt", dt), ("--rtol", rtol), ("--atol", atol),
+                    ("--max-step", max_step)):
+        if v is not None and not v > 0:
+            raise UsageError(f"{name} must be positive, but found '{v}'")
+    if scenario not in plant.scenarios:
+        raise UsageError(f"unknown scenario '{scenario}'{did_you_mean(scenario, plant.scenarios)}; "
+                         f"the spec has {', '.join(repr(s) for s in plant.scenarios)}")
+    kw = {} if progress is None else {"progress": progress}
+    return _simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=noise, method=method, rtol=rtol,
+                     atol=atol, max_step=max_step, **kw)
+
+
+RESIDUAL_METHODS = ("model", "luenberger", "parity", "fdeds")
+
+
+def residuals(plant, data, method: str = "model", *, observer: str | None = None, gain: str = "kalman",
+              poles: Sequence[complex] | None = None, order: int = 2, raw: bool = False,
+              measured: Sequence[str] | None = None, states: bool = False):
+    """Residuals r = y − ŷ of a modelled plant from measured data (``fdd residuals``, sections 2.2.1, 6.2.1).
+
+    ``method`` is 'model' (open loop), 'luenberger' (eqs 5-5/5-7), 'parity'
+    (eqs 2-2/2-3) or 'fdeds' (eq 5-11; ``plant`` is then an FDEDS model).
+
+    Returns
+    -------
+    fddcli.io.Table
+        'time' and one column per residual ('r.<output>', or 'r.parity<i>').
+    """
+    import numpy as np
+
+    from ..detect.observers import GAIN_METHODS, design_gain, run_observer
+    from ..detect.residuals import normalise, open_loop, parity_residuals, signals_from_table
+    from ..io import Table
+
+    if method not in RESIDUAL_METHODS:
+        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "--method")
+    if gain not in GAIN_METHODS:
+        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "--gain")
+    if method == "fdeds":
+        return _fdeds_residuals(plant, data, observer, gain, poles, measured, states)
+    plant = load_plant(plant)
+    if method == "luenberger" and observer is None and gain == "place" and (
+            poles is None or len(poles) != len(plant.states)):
+        raise OptionError(f"--gain place needs --poles with {len(plant.states)} values, one per state", "--poles")
+    table = _table(data)
+    sig = signals_from_table(plant, table)
+    if method == "parity":
+        r = parity_residuals(plant, sig, order, table.file)
+        names = [f"r.parity{i + 1}" for i in range(r.shape[0])]
+    else:
+        if method == "model":
+            y_hat = open_loop(plant, sig)
+        else:
+            if observer is not None:
+                from ..spec.observer import load_observer
+
+                L = np.asarray(load_observer(observer, plant).gain, dtype=np.float64)
+            else:
+                L = design_gain(plant, gain, poles)
+            _, y_hat = run_observer(plant, sig, L)
+        r = sig.y - y_hat
+        if not raw:
+            r = normalise(r, plant)
+        names = [f"r.{m}" for m in plant.measured]
+    return Table(("time", *names), np.vstack([sig.t[None, :], r]).T, table.file)
+
+
+def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
+    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model."""
+    import numpy as np
+
+    from ..detect.fdeds_observer import check_measured, design_fdeds_gain, fdeds_data, run_fdeds_observer
+    from ..io import Table
+
+    model = load_model(spec, kinds=("fdeds",))
+    names = None
+    if measured is not None:
+        try:
+            names = check_measured(model, list(measured))
+        except ValueError as exc:
+            raise OptionError(str(exc), "--measured") from None
+    if observer is None and gain == "place" and (poles is None or len(poles) != model.n_places):
+        raise OptionError(f"--gain place needs --poles with {model.n_places} values, one per place", "--poles")
+    table = _table(data)
+    obs = fdeds_data(model, table, names)
+    meas = [model.places[i] for i in obs.measured]
+    if observer is not None:
+        from types import SimpleNamespace
+
+        from ..spec.observer import load_observer
+
+        target = SimpleNamespace(name=model.name, states=model.places, measured=tuple(meas))
+        L = np.asarray(load_observer(observer, target).gain, dtype=np.float64)
+    else:
+        L = design_fdeds_gain(model, obs.measured, obs.mu[0], gain, poles)
+    q_hat, y_hat = run_fdeds_observer(model, obs, L)
+    r = obs.y - y_hat
+    cols = ["time", *(f"r.{m}" for m in meas)]
+    blocks = [obs.t[:, None], r]
+    if states:
+        cols += [f"q.{p}" for p in model.places]
+        blocks.append(q_hat)
+    out = Table(tuple(cols), np.hstack(blocks), table.file)
+    object.__setattr__(out, "observer", (model, obs, meas, r))
+    return out
+
+
+# --- PCA monitoring -------------------------------------------------------------------------------------
+
+def fit_monitor(data, columns: Sequence[str] | None = None, lags: int = 1, components: int | None = None,
+                variance: float | None = None, confidence: float = 0.99, spe_limit: str = "jackson-mudholkar"):
+    """Fit a PCA monitor on normal operating data (``fdd pca fit``, section 2.4.3).
+
+    Returns
+    -------
+    fddcli.detect.pca.PcaModel
+        Its YAML text is :func:`fddcli.detect.pca.monitor_yaml`; ``spe_limit_method``
+        says 'box' when the Jackson-Mudholkar limit was undefined.
+    """
+    from ..detect.pca import fit_monitor as _fit
+    from ..spec.monitor import SPE_LIMIT_METHODS
+
+    if components is not None and variance is not None:
+        raise OptionError("give either --components or --variance, not both", "--variance")
+    if variance is not None and not 0.0 < variance <= 1.0:
+        raise OptionError(f"expected a fraction in (0, 1], but found '{variance}'", "--variance")
+    if not 0.0 < confidence < 1.0:
+        raise OptionError(f"expected a level in (0, 1), but found '{confidence}'", "--confidence")
+    if spe_limit not in SPE_LIMIT_METHODS:
+        raise OptionError(f"expected 'jackson-mudholkar' or 'box', but found '{spe_limit}'", "--spe-limit")
+    table = _table(data)
+    names = list(columns) if columns is not None else None
+    if names is None:
+        names = [c for c in table.columns if c != "time"]
+        if not names:
+            raise DataError("the file has no column to monitor besides 'time'", table.file, 1)
+    y = table.select(names)
+    known = tuple(c for c in table.columns if c not in names)
+    return _fit(y, names, lags, components, None if components is not None else (variance or 0.8),
+                confidence, spe_limit, table.file, known)
+
+
+def load_monitor(path):
+    """A PCA monitor written by ``fdd pca fit`` (or an already-loaded PcaModel)."""
+    from ..detect.pca import model_from_spec
+    from ..spec.monitor import load_monitor as _load
+
+    if _loaded(path):
+        return path
+    return model_from_spec(_load(spec_path(path)))
+
+
+def monitor_summary(monitor) -> MonitorSummary:
+    """A monitor's settings and variance table like the thesis' Table 3.1 (``fdd pca show``)."""
+    from ..detect.pca import variance_table
+
+    name = str(monitor)
+    model = load_monitor(monitor)
+    rows = variance_table(model.eigenvalues)
+    return MonitorSummary(
+        monitor=name, columns=list(model.columns), lags=model.lags, samples=model.samples,
+        components=model.components, rank=model.rank, confidence=model.confidence, t2_limit=model.t2_limit,
+        spe_limit=model.spe_limit, spe_limit_method=model.spe_limit_method,
+        table=[VarianceRow(pc=int(r[0]), eigenvalue=float(r[1]), variance=float(r[2]), cumulative=float(r[3]))
+               for r in rows])
+
+
+MONITOR_OUTPUT = ("t2", "t2_limit", "spe", "spe_limit", "alarm", "spe_scaled")
+
+
+def _check_monitor_columns(header: tuple[str, ...], model, file: str) -> list[int]:
+    missing = [c for c in model.columns if c not in header]
+    if missing:
+        raise DataError(f"missing column{'s' if len(missing) > 1 else ''} "
+                        f"{', '.join(repr(c) for c in missing)} that the monitor needs", file, 1)
+    known = set(model.columns) | set(model.known_columns) | {"time"}
+    unknown = [c for c in header if c not in known]
+    if unknown:
+        raise DataError(f"unknown column{'s' if len(unknown) > 1 else ''} {', '.join(repr(c) for c in unknown)}: "
+                        f"the monitor was fitted on {', '.join(repr(c) for c in model.columns)}"
+                        + (f" (ignoring {', '.join(repr(c) for c in model.known_columns)})"
+                           if model.known_columns else ""), file, 1)
+    return [header.index(c) for c in model.columns]
+
+
+def _cells(values) -> list[str]:
+    """Shortest round-trip text per value; NaN as an empty cell."""
+    return ["" if v != v else repr(v) for v in values.tolist()]
+
+
+def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk_rows: int = 65536,
+            out=None) -> Detection:
+    """Stream data through a PCA monitor (``fdd detect``, section 2.4.3.2).
+
+    Per-sample Hotelling T², SPE, their limits and an alarm; ``out`` (a text
+    stream), when given, receives that per-sample CSV chunk by chunk.
+    """
+    import numpy as np
+
+    from ..detect.pca import contributions
+    from ..detect.stream import STATISTICS, MonitorStream
+    from ..io import iter_table_chunks
+
+    if statistic not in STATISTICS:
+        raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "--statistic")
+    name = str(monitor)
+    model = load_monitor(monitor)
+    stream = MonitorStream(model, statistic, persist)
+    limits = (repr(float(model.t2_limit)), repr(float(model.spe_limit)))
+    first_time = None
+    file = str(data)
+    idx = time_col = None
+    for chunk in iter_table_chunks(str(data), chunk_rows):
+        file = chunk.file
+        if idx is None:
+            idx = _check_monitor_columns(chunk.columns, model, chunk.file)
+            time_col = chunk.columns.index("time") if "time" in chunk.columns else None
+            if out is not None:
+                out.write(",".join((("time",) if time_col is not None else ()) + MONITOR_OUTPUT) + "\n")
+        had_alarm = stream.first_alarm is not None
+        start = stream.samples
+        res = stream.push(chunk.data[:, idx])
+        if not had_alarm and stream.first_alarm is not None and time_col is not None:
+            first_time = float(chunk.data[stream.first_alarm.sample - start, time_col])
+        if out is not None:
+            n = res.alarm.size
+            cols = [_cells(res.t2), [limits[0]] * n, _cells(res.spe), [limits[1]] * n,
+                    ["1" if a else "0" for a in res.alarm.tolist()], _cells(res.spe_scaled)]
+            if time_col is not None:
+                cols.insert(0, _cells(np.ascontiguousarray(chunk.data[:, time_col])))
+            out.write("\n".join(map(",".join, zip(*cols))) + "\n")
+    evaluated = max(stream.samples - model.lags + 1, 0)
+    rate = stream.alarms / evaluated if evaluated else 0.0
+    first = None
+    if stream.first_alarm is not None:
+        fa = stream.first_alarm
+        contrib = {k: [Contribution(**c) for c in v] for k, v in contributions(fa.row, model).items()}
+        first = FirstAlarm(sample=fa.sample, time=first_time, t2=fa.t2, spe=fa.spe, contributions=contrib)
+    return Detection(data=file, monitor=name, statistic=statistic, persist=persist, samples=stream.samples,
+                     evaluated=evaluated, alarms=stream.alarms, alarm_rate=rate, t2_limit=model.t2_limit,
+                     spe_limit=model.spe_limit, first_alarm=first)
+
+
+# --- fault estimation ------------------------------------------------------------------------------------
+
+def _estimated(res, idx, a, extra: bool) -> EstimatedFault:
+    j = idx[a.name]
+    if extra:
+        return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
+                              rank=a.rank, interval=[float(v) for v in res.interval[j, -1]],
+                              spread=[float(v) for v in res.spread[j, -1]],
+                              segments=[float(v) for v in res.values[j]])
+    return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
+                          rank=a.rank, interval=[float(v) for v in res.interval[j]])
+
+
+def identification_result(plant: str, res) -> Identification:
+    """The typed result of :func:`fddcli.estimate.identify.identify` for ``plant``."""
+    idx = {n: j for j, n in enumerate(res.names)}
+    return Identification(
+        plant=plant, fit=res.fit, signals=list(res.signals), window=[res.window[0], res.window[1]],
+        trigger=None if res.trigger is None else Trigger(**res.trigger),
+        segments=[[float(a), float(b)] for a, b in res.seg_times], converged=res.converged, cost=float(res.cost),
+        substeps=res.substeps,
+        starts=[Start(start=[float(v) for v in s.x0], estimate=[float(v) for v in s.x], cost=s.cost,
+                      converged=s.converged, evaluations=s.nfev) for s in res.starts],
+        faults=[_estimated(res, idx, a, True) for a in res.faults], result=res)
+
+
+def identify(plant, data, faults: Sequence[str] = (), *, window: str | tuple | None = None,
+             trigger: float | None = None, length: float | None = None, segments: int = 1, starts: int = 5,
+             seed: int = 0, bounds: Sequence[str] = (), normalize: bool = False, max_nfev: int = 100,
+             progress: Callable | None = None) -> Identification:
+    """Estimate each fault's size by system identification (``fdd identify``, eqs 2-17, 2-18).
+
+    ``window`` is 'T_IN:T_F' or (t_in, t_f); ``bounds`` 'FAULT=LO:HI' overrides.
+    An unconverged result is returned (``converged`` False), not raised.
+    """
+    from ..estimate.identify import identify as _identify
+    from ..estimate.identify import parse_bounds, parse_window, select_faults
+    from ..estimate.sensitivity import build_model
+    from ..plants.build import build
+    from ..spec.document import load_spec
+
+    if window is not None and trigger is not None:
+        raise UsageError("give either --window or --trigger, not both")
+    if length is not None and trigger is None:
+        raise UsageError("--length needs --trigger")
+    if length is not None and not length > 0:
+        raise UsageError(f"--length must be positive, but found '{length}'")
+    if max_nfev < 1:
+        raise UsageError(f"--max-nfev must be at least 1, but found '{max_nfev}'")
+    loaded = load_spec(spec_path(plant), ("plant",))
+    p = build(loaded.model, loaded.smap)
+    if p.type == "network":
+        raise UsageError(f"'{p.name}' is a static network plant; use 'fdd invert'")
+    names = select_faults(p, list(faults))
+    over = parse_bounds(list(bounds), p)
+    win = parse_window(window) if isinstance(window, str) else window
+    table = _table(data)
+    model = build_model(p, names, loaded.model, p.measured)
+    kw = {} if progress is None else {"progress": progress}
+    res = _identify(p, model, table, window=win, trigger=trigger, length=length, segments=segments, starts=starts,
+                    seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev, **kw)
+    return identification_result(p.name, res)
+
+
+def invert(plant, data, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
+           starts: int = 5, seed: int = 0) -> Inversion:
+    """Estimate a static network plant's leaks with its inverse model (``fdd invert``, eqs 2-19 to 2-21)."""
+    from ..estimate.identify import select_faults
+    from ..estimate.invert import invert as _invert
+
+    if method not in (None, "hybr", "lm"):
+        raise UsageError(f"--method must be 'hybr' or 'lm', but found '{method}'")
+    p = load_plant(plant)
+    names = select_faults(p, list(faults)) if p.type == "network" else ()
+    table = _table(data)
+    res = _invert(p, table, names, list(measure), method, starts=starts, seed=seed)
+    idx = {n: j for j, n in enumerate(res.names)}
+    out = Inversion(
+        plant=p.name, rows=int(res.values.shape[0]), unknowns=res.unknowns, equations=res.equations, rank=res.rank,
+        solver=res.method, measured=list(res.measured), converged=res.converged, cost=float(res.cost),
+        starts=res.starts, unique=res.unique, rank_leak_free=res.rank_leak_free, suggested_measurement=res.suggestion,
+        roots=[Root(row=r.row + 1, leaks={n: float(v) for n, v in zip(res.names, r.values)}, cost=r.cost,
+                    chosen=r.chosen) for r in res.roots],
+        faults=[_estimated(res, idx, a, False) for a in res.faults], result=res)
+    object.__setattr__(out, "table", table)
+    return out
+
+
+# --- discrete-event models ---------------------------------------------------------------------------
+
+def load_model(path, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
+               kinds: tuple[str, ...] | None = None):
+    """A DES/FDES/FDEDS automaton from a .yaml spec, libFAUDES .gen or UMDES .fsm file.
+
+    ``faults``/``unobservable`` override the file's fault and unobservable events.
+    """
+    from ..des.model import load_model as _load
+
+    if _loaded(path):
+        auto = path
+    elif kinds is not None:
+        from ..des.model import lower
+        from ..spec.document import load_spec
+
+        auto = lower(load_spec(spec_path(path), expected=kinds))
+    else:
+        auto = _load(spec_path(path))
+    if faults is not None or unobservable is not None:
+        try:
+            auto = auto.with_overrides(None if faults is None else list(faults),
+                                       None if unobservable is None else list(unobservable))
+        except ValueError as exc:
+            raise OptionError(str(exc), "--faults/--unobservable") from None
+    return auto
+
+
+def evolve(model, events, integrator: str | None = None, dt: float | None = None):
+    """Run a model over an event sequence (``fdd des run``): the state after each event.
+
+    Returns
+    -------
+    fddcli.io.Table
+        'step', ('time',) and one column per place; row 0 is q0.
+    """
+    import numpy as np
+
+    from ..des.run import read_events, simulate as _run
+    from ..io import Table
+
+    if integrator is not None and integrator not in ("euler", "solve_ivp"):
+        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "--integrator")
+    if dt is not None and not dt > 0:
+        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "--dt")
+    auto = load_model(model)
+    mu, time, _ = read_events(str(events), auto)
+    traj = _run(auto, auto.initial[None], mu[None], integrator, dt)[0]
+    cols = ["step"] + list(auto.places)
+    data = np.column_stack([np.arange(len(traj)), traj])
+    if time is not None:
+        cols.insert(1, "time")
+        # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
+        # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
+        data = np.column_stack([data[:, :1], np.concatenate([time[:1], time]), data[:, 1:]])
+    out = Table(tuple(cols), data, str(events))
+    object.__setattr__(out, "model", auto)
+    object.__setattr__(out, "dead", np.flatnonzero(traj[1:].max(axis=1) == 0))
+    return out
+
+
+def abstract(model, rebuild: bool = False) -> Abstraction:
+    """The discrete abstraction of a des spec compared with the thesis' Table 4.3 (``fdd des abstract``)."""
+    from ..des.model import lower
+    from ..des.two_tank import compare_with_thesis
+    from ..spec.document import load_spec
+
+    path = spec_path(model)
+    loaded = load_spec(path, expected=("des", "fdes", "fdeds"))
+    auto = lower(loaded, rebuild=rebuild)
+    abst = auto.extra.get("abstraction")
+    if abst is None:
+        raise UsageError(f"'{path}' has no 'abstraction' section to build")
+    rows = compare_with_thesis(abst)
+    agree = sum(r["agree"] for r in rows)
+    loops = [SelfLoop(place=p, events=[abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]])
+             for k, p in enumerate(abst.places) if abst.stays[:, k].any()]
+    out = Abstraction(model=auto.name, composition=auto.composition, source=abst.origin, key=abst.key,
+                      transitions=[TransitionEntry(from_=r["from"], to=r["to"], fdd=r["fdd"], thesis=r["thesis"],
+                                                   agree=r["agree"]) for r in rows],
+                      agree=agree, differ=len(rows) - agree, self_loops=loops)
+    object.__setattr__(out, "loaded", (loaded, auto, abst))
+    return out
+
+
+def observability(q, composition: str = "max-min", *, places: Sequence[str] | None = None, threshold: float = 0.5,
+                  empty: str = "error") -> Observability:
+    """Fuzzy observability degree per row (eq 4-31) of place memberships and its summary.
+
+    ``q`` is a table (path, '-', Table) whose columns other than 'time' and
+    'step' are places, or an array (rows, places). ``empty='nan'`` lets an
+    all-zero row give NaN instead of a DataError.
+    """
+    import numpy as np
+
+    from ..des.observability import fuzzy_observability
+
+    if empty not in ("error", "nan"):
+        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "--empty")
+    if composition not in COMPOSITIONS:
+        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "--composition")
+    if isinstance(q, np.ndarray):
+        q = ([f"q{i + 1}" for i in range(q.shape[1])], q)
+    table = _table(q)
+    names = list(places) if places else [c for c in table.columns if c not in ("time", "step")]
+    m = table.select(names)
+    bad = np.argwhere((m < 0) | (m > 1))
+    if len(bad):
+        r, c = bad[0]
+        raise DataError(f"membership '{m[r, c]:g}' of place '{names[c]}' is outside [0, 1]", table.file, int(r) + 2)
+    fo = fuzzy_observability(m, composition)
+    nan_rows = np.flatnonzero(np.isnan(fo))
+    if len(nan_rows) and empty == "error":
+        raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
+                        "pass '--empty nan' to write NaN", table.file, int(nan_rows[0]) + 2)
+    ok = ~np.isnan(fo)
+    low = np.flatnonzero(ok & (fo < threshold))
+    out = Observability(composition=composition, rows=int(len(fo)), places=names,
+                        min=float(fo[ok].min()) if ok.any() else None,
+                        mean=float(fo[ok].mean()) if ok.any() else None,
+                        max=float(fo[ok].max()) if ok.any() else None,
+                        threshold=threshold, below_threshold=int(len(low)),
+                        rows_below=[int(r) + 2 for r in low[:1000]],
+                        undefined_rows=[int(r) + 2 for r in nan_rows[:1000]], fo=fo)
+    object.__setattr__(out, "table", table)
+    return out
+
+
+def alpha_beta(model, composition: str | None = None, horizon: int = 10,
+               alphas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000, seed: int = 0,
+               at_initial: bool = False) -> AlphaBeta:
+    """Estimate αβ-observability (Definition 4.7) of a model by sampling (``fdd observability --model``)."""
+    from ..des.observability import alpha_beta as _ab
+    from ..des.run import simulate as _run
+
+    auto = load_model(model)
+    comp = composition or auto.composition
+    res = _ab(lambda q, mu: _run(auto, q, mu), auto.structure, auto.observable, list(alphas), horizon, samples,
+              seed, crisp=auto.kind == "des", composition=comp, at=auto.initial if at_initial else None)
+    return AlphaBeta(model=auto.name, composition=comp, horizon=horizon, samples=samples, seed=seed,
+                     table=[AlphaBetaRow(alpha=a, beta=b, pairs=k)
+                            for a, b, k in zip(res.levels, res.bounds, res.admitted)])
+
+
+def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
+                   horizon: int = 10, gammas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000,
+                   seed: int = 0) -> Verdict | GammaDelta:
+    """Diagnosability: the verifier verdict for a crisp model, the γ → δ table for a fuzzy one (Definition 5.5)."""
+    auto = load_model(model, faults, unobservable)
+    if auto.kind in ("fdes", "fdeds"):
+        return _gamma_delta(auto, horizon, list(gammas), samples, seed)
+    from ..des.diagnosability import diagnosability as verify
+
+    if not auto.fault_classes():
+        raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+    v = verify(auto)
+    w = v.witness
+    witness = None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
+                                                                   for k in ("faulty", "normal", "observation")})
+    return Verdict(verdict=v.verdict, diagnosable=v.diagnosable, witness=witness, reason=v.reason,
+                   faults=v.per_fault, verifier_states=v.verifier_states)
+
+
+def _gamma_delta(auto, horizon, levels, samples, seed) -> GammaDelta:
+    from ..des.observability import alpha_beta as _ab
+    from ..des.run import simulate as _run
+
+    if not auto.fault_places.any():
+        raise UsageError("the fuzzy model marks no fault place; mark places with 'fault: true'")
+    res = _ab(lambda q, mu: _run(auto, q, mu), auto.structure, auto.observable, levels, horizon, samples, seed,
+              crisp=False, composition=auto.composition, places=auto.fault_places)
+    degree = res.degree
+    return GammaDelta(model=auto.name, composition=auto.composition, horizon=horizon, samples=samples, seed=seed,
+                      fault_places=[p for p, f in zip(auto.places, auto.fault_places) if f],
+                      table=[GammaDeltaRow(gamma=a, delta=b, pairs=k)
+                             for a, b, k in zip(res.levels, res.bounds, res.admitted)],
+                      degree=None if math.isnan(degree) else degree)
+
+
+# --- diagnosers ---------------------------------------------------------------------------------------
+
+def load_diagnoser(path):
+    """A built FDES/FDEDS diagnoser from a diagnoser spec or a rule spec with 'fdes'/'fdeds' systems."""
+    from ..diagnose.build import build
+    from ..spec.document import load_spec
+
+    if _loaded(path):
+        return path
+    return build(load_spec(spec_path(path), ("diagnoser", "fuzzy")))
+
+
+def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Diagnosis:
+    """Diagnose faults from residuals with an FDES or FDEDS diagnoser (``fdd diagnose``, chapters 5 and 6).
+
+    ``form`` is 'rules' (recurrent rule base) or 'transitions' (event
+    transition matrices); default: rules when the spec has them.
+    """
+    import numpy as np
+
+    from ..diagnose.run import run
+
+    if kind not in ("fdes", "fdeds"):
+        raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
+    if form not in (None, "rules", "transitions"):
+        raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
+    diag = load_diagnoser(diagnoser)
+    res = run(diag, _table(data), kind, form)
+    opened = np.flatnonzero(res.gate)
+    return Diagnosis(
+        diagnoser=diag.name, kind=kind, form=res.form, samples=int(res.time.size),
+        detected_at=float(res.time[opened[0]]) if opened.size else None,
+        faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
+                              rank=f.rank) for f in res.faults],
+        places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
+                             final=float(res.places[-1, i]), peak=float(res.places[:, i].max()))
+                for i, n in enumerate(res.place_names)],
+        run=res)
+
+
+def extraction(ex, fitness: float, rules_file: str, diagnoser_file: str, **extra) -> Extraction:
+    """The typed summary of a rule extraction (``fdd extract kmeans|ga``)."""
+    return Extraction(
+        method=ex.method, plant=ex.plant, types=len(ex.types), samples=ex.settings["samples"],
+        centres=int(ex.centres.shape[0]), sequence=ex.sequence, super_events=int(ex.sequences.shape[0]),
+        rules=len(ex.rule_types), places=list(ex.places), cost=ex.cost,
+        cost_curve=[CostPoint(centres=k, cost=j) for k, j in ex.costs], fitness=fitness, rules_file=rules_file,
+        diagnoser_file=diagnoser_file, **extra)
+
+
+# --- the thesis experiments ---------------------------------------------------------------------------
+
+def reproduce(names: Sequence[str] | None = None, quick: bool = False, tick: Callable[[str], None] | None = None):
+    """Rerun the thesis experiments (``fdd reproduce``); one report section per experiment.
+
+    Each section's ``verdict`` is (status, line) with status 'reproduced',
+    'differs' or 'not run'.
+    """
+    from ..report.reproduce import EXPERIMENTS, run_all
+
+    known = [e.name for e in EXPERIMENTS]
+    for n in names or []:
+        if n not in known:
+            raise UsageError(f"unknown experiment '{n}'{did_you_mean(n, known)}; see 'fdd reproduce --list'")
+    chosen = [e for e in EXPERIMENTS if not names or e.name in names]
+    return run_all(chosen, quick, tick)
