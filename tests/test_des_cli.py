@@ -307,7 +307,8 @@ transitions:
 
 
 def test_diagnosability_json_follows_its_schema_and_exits_0_for_every_verdict(tmp_path, capsys):
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     spec = tmp_path / "m.yaml"
     spec.write_text(NOT_LIVE)
@@ -333,7 +334,8 @@ def test_diagnosability_json_follows_its_schema_and_exits_0_for_every_verdict(tm
 
 
 def test_observability_and_abstract_json_follow_their_schemas(monkeypatch, capsys):
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     stdin(monkeypatch, "time,G,P\n0,0.6,0.3\n1,0,0\n")
     assert main(["observability", "-", "--json", "--empty", "nan"]) == 0

@@ -124,7 +124,8 @@ def test_ga_fitness_is_worse_or_equal_than_the_known_consequents(tmp_path, capsy
                  "--generations", "6", "-o", str(tmp_path / "g.yaml"), "--json"])
     doc = json.loads(capsys.readouterr().out)
     assert code == 0 and doc["method"] == "ga"
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     assert schema_errors(doc, SCHEMAS["extract ga"]) == []
     hist = doc["history"]

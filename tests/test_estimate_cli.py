@@ -9,7 +9,8 @@ import pytest
 from fddcli.cli.app import main
 from fddcli.io import table_text
 from fddcli.plants import load_plant
-from fddcli.report.schemas import SCHEMAS, schema_errors
+from fddcli.api.model import schema_errors
+from fddcli.api.results import SCHEMAS
 from fddcli.simulate import simulate
 
 TANK = "specs/quadruple_tank.yaml"

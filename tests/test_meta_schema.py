@@ -6,12 +6,15 @@ import json
 import pytest
 
 from fddcli.cli import manpage
-from fddcli.report.schemas import ISSUE, SCHEMAS, schema_errors
+from fddcli.api.model import schema_errors
+from fddcli.api.results import SCHEMAS, IssueDoc
+
+ISSUE = IssueDoc.schema()
 
 GOOD = {"version": 1, "files": [{"path": "specs/a.yaml", "valid": False,
                    "issues": [{"code": "E102", "message": "duplicate key 'x'", "severity": "error",
                                "file": "specs/a.yaml", "line": 3, "col": 1}],
-                   "inputs": ["speed_residual"], "outputs": ["fault"], "rules": 0}]}
+                   "inputs": ["speed_residual"], "outputs": ["fault"], "rules": 0, "systems": []}]}
 
 
 def test_schema_prints_the_registered_schema(cli):

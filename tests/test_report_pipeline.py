@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from fddcli.cli import manpage
-from fddcli.report.schemas import SCHEMAS, schema_errors
+from fddcli.api.model import schema_errors
+from fddcli.api.results import SCHEMAS
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = REPO / "specs"
@@ -89,7 +90,7 @@ def _invocations(tmp: Path) -> dict[str, list]:
 
 def test_every_json_output_validates_against_its_schema(cli, tmp_path):
     commands = _json_commands()
-    assert commands <= set(SCHEMAS), f"--json commands without a schema in fddcli/report/schemas.py: " \
+    assert commands <= set(SCHEMAS), f"--json commands without a result model in fddcli/api/results.py: " \
                                      f"{sorted(commands - set(SCHEMAS))}"
     calls = _invocations(tmp_path)
     assert commands <= set(calls), f"add an invocation for {sorted(commands - set(calls))}"

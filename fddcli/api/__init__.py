@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from ..errors import DataError, OptionError, UsageError, did_you_mean
+from ..io import Table
 from ..resources import spec_path
 from .results import (
     AlphaBeta, AlphaBetaRow, Abstraction, Contribution, CostPoint, Detection, Diagnosis, EstimatedFault,
@@ -39,7 +41,7 @@ def _loaded(obj) -> bool:
 
 def _table(data):
     """A :class:`fddcli.io.Table` from a path, '-', a Table, or (columns, array)."""
-    from ..io import Table, read_table
+    from ..io import read_table
 
     if isinstance(data, Table):
         return data
@@ -49,6 +51,24 @@ def _table(data):
         cols, arr = data
         return Table(tuple(cols), np.asarray(arr, dtype=np.float64), "<array>")
     return read_table(str(data))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ObserverResiduals(Table):
+    """The residual table of the FDEDS observer (eq 5-11), with the model and the observer's data."""
+
+    model: object
+    observer: object  # fddcli.detect.fdeds_observer data: t, dt, mu, y, measured
+    measured: list
+    residuals: object  # (T, measured) r = y - ŷ
+
+
+@dataclass(frozen=True, kw_only=True)
+class Evolution(Table):
+    """The state table of a model run over events, with the model and the steps where every place is 0."""
+
+    model: object
+    dead: object  # indices k (0-based, after q0) of all-zero states
 
 
 def read_table(path: str):
@@ -119,10 +139,8 @@ def _rule_file_report(path: str) -> RuleFileReport:
             inputs += [v for v in ins if v not in inputs]
             outputs += [v for v in outs if v not in outputs]
             rules += n
-    report = RuleFileReport(path=path, valid=error is None, issues=issues, inputs=inputs, outputs=outputs,
-                            rules=rules, systems=systems)
-    object.__setattr__(report, "error", error)  # the SpecError to print (not part of the document)
-    return report
+    return RuleFileReport(path=path, valid=error is None, issues=issues, inputs=inputs, outputs=outputs,
+                          rules=rules, systems=systems, error=error)
 
 
 def check_rules(paths: Sequence[str]) -> RulesCheck:
@@ -217,7 +235,6 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
 
     from ..detect.observers import GAIN_METHODS, design_gain, run_observer
     from ..detect.residuals import normalise, open_loop, parity_residuals, signals_from_table
-    from ..io import Table
 
     if method not in RESIDUAL_METHODS:
         raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "--method")
@@ -257,7 +274,6 @@ def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
     import numpy as np
 
     from ..detect.fdeds_observer import check_measured, design_fdeds_gain, fdeds_data, run_fdeds_observer
-    from ..io import Table
 
     model = load_model(spec, kinds=("fdeds",))
     names = None
@@ -287,9 +303,8 @@ def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
     if states:
         cols += [f"q.{p}" for p in model.places]
         blocks.append(q_hat)
-    out = Table(tuple(cols), np.hstack(blocks), table.file)
-    object.__setattr__(out, "observer", (model, obs, meas, r))
-    return out
+    return ObserverResiduals(tuple(cols), np.hstack(blocks), table.file, model=model, observer=obs, measured=meas,
+                             residuals=r)
 
 
 # --- PCA monitoring -------------------------------------------------------------------------------------
@@ -511,8 +526,7 @@ def invert(plant, data, faults: Sequence[str] = (), *, measure: Sequence[str] = 
         starts=res.starts, unique=res.unique, rank_leak_free=res.rank_leak_free, suggested_measurement=res.suggestion,
         roots=[Root(row=r.row + 1, leaks={n: float(v) for n, v in zip(res.names, r.values)}, cost=r.cost,
                     chosen=r.chosen) for r in res.roots],
-        faults=[_estimated(res, idx, a, False) for a in res.faults], result=res)
-    object.__setattr__(out, "table", table)
+        faults=[_estimated(res, idx, a, False) for a in res.faults], result=res, table=table)
     return out
 
 
@@ -555,7 +569,6 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
     import numpy as np
 
     from ..des.run import read_events, simulate as _run
-    from ..io import Table
 
     if integrator is not None and integrator not in ("euler", "solve_ivp"):
         raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "--integrator")
@@ -571,10 +584,7 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
         # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
         # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
         data = np.column_stack([data[:, :1], np.concatenate([time[:1], time]), data[:, 1:]])
-    out = Table(tuple(cols), data, str(events))
-    object.__setattr__(out, "model", auto)
-    object.__setattr__(out, "dead", np.flatnonzero(traj[1:].max(axis=1) == 0))
-    return out
+    return Evolution(tuple(cols), data, str(events), model=auto, dead=np.flatnonzero(traj[1:].max(axis=1) == 0))
 
 
 def abstract(model, rebuild: bool = False) -> Abstraction:
@@ -596,8 +606,7 @@ def abstract(model, rebuild: bool = False) -> Abstraction:
     out = Abstraction(model=auto.name, composition=auto.composition, source=abst.origin, key=abst.key,
                       transitions=[TransitionEntry(from_=r["from"], to=r["to"], fdd=r["fdd"], thesis=r["thesis"],
                                                    agree=r["agree"]) for r in rows],
-                      agree=agree, differ=len(rows) - agree, self_loops=loops)
-    object.__setattr__(out, "loaded", (loaded, auto, abst))
+                      agree=agree, differ=len(rows) - agree, self_loops=loops, loaded=(loaded, auto, abst))
     return out
 
 
@@ -639,8 +648,7 @@ def observability(q, composition: str = "max-min", *, places: Sequence[str] | No
                         max=float(fo[ok].max()) if ok.any() else None,
                         threshold=threshold, below_threshold=int(len(low)),
                         rows_below=[int(r) + 2 for r in low[:1000]],
-                        undefined_rows=[int(r) + 2 for r in nan_rows[:1000]], fo=fo)
-    object.__setattr__(out, "table", table)
+                        undefined_rows=[int(r) + 2 for r in nan_rows[:1000]], fo=fo, table=table)
     return out
 
 

@@ -156,6 +156,80 @@ def _summary(cls) -> str:
     return " ".join(text.split("\n\n", 1)[0].split())
 
 
+# --- a validator for the subset of JSON Schema the generated schemas use (tests run it on real output) ---
+
+_TYPES: dict[str, tuple[type, ...]] = {
+    "object": (dict,), "array": (list,), "string": (str,), "boolean": (bool,),
+    "integer": (int,), "number": (int, float), "null": (type(None),),
+}
+
+
+def _is(value, name: str) -> bool:
+    if name in ("integer", "number") and isinstance(value, bool):
+        return False
+    return isinstance(value, _TYPES[name])
+
+
+def schema_errors(document, schema: dict, where: str = "$") -> list[str]:
+    """Where ``document`` breaks ``schema``, one message per violation (empty if valid).
+
+    Understands ``type``, ``enum``, ``const``, ``properties``, ``required``,
+    ``additionalProperties``, ``items``, ``minimum``, ``maximum``, ``pattern``,
+    ``anyOf`` and ``oneOf``: what the generated schemas use.
+
+    Parameters
+    ----------
+    document : object
+        A parsed JSON document.
+    schema : dict
+        A JSON Schema.
+    where : str
+        The JSON path of ``document`` used in the messages.
+    """
+    import re
+
+    errs: list[str] = []
+    types = schema.get("type")
+    if types is not None:
+        names = [types] if isinstance(types, str) else list(types)
+        if not any(_is(document, t) for t in names):
+            return [f"{where}: expected {' or '.join(names)}, but found {type(document).__name__}"]
+    if "enum" in schema and document not in schema["enum"]:
+        errs.append(f"{where}: expected one of {schema['enum']}, but found {document!r}")
+    if "const" in schema and document != schema["const"]:
+        errs.append(f"{where}: expected {schema['const']!r}, but found {document!r}")
+    if isinstance(document, (int, float)) and not isinstance(document, bool):
+        if "minimum" in schema and document < schema["minimum"]:
+            errs.append(f"{where}: expected at least {schema['minimum']}, but found {document}")
+        if "maximum" in schema and document > schema["maximum"]:
+            errs.append(f"{where}: expected at most {schema['maximum']}, but found {document}")
+    if isinstance(document, str) and "pattern" in schema and not re.search(schema["pattern"], document):
+        errs.append(f"{where}: {document!r} does not match {schema['pattern']!r}")
+    if isinstance(document, dict):
+        props = schema.get("properties", {})
+        for key in schema.get("required", []):
+            if key not in document:
+                errs.append(f"{where}: missing key '{key}'")
+        extra = schema.get("additionalProperties", True)
+        for key, value in document.items():
+            if key in props:
+                errs.extend(schema_errors(value, props[key], f"{where}.{key}"))
+            elif extra is False:
+                errs.append(f"{where}: unexpected key '{key}'")
+            elif isinstance(extra, dict):
+                errs.extend(schema_errors(value, extra, f"{where}.{key}"))
+    if isinstance(document, list) and "items" in schema:
+        for i, item in enumerate(document):
+            errs.extend(schema_errors(item, schema["items"], f"{where}[{i}]"))
+    if "anyOf" in schema and all(schema_errors(document, s, where) for s in schema["anyOf"]):
+        errs.append(f"{where}: matches none of the alternatives")
+    if "oneOf" in schema:
+        matches = sum(not schema_errors(document, s, where) for s in schema["oneOf"])
+        if matches != 1:
+            errs.append(f"{where}: expected exactly one alternative to match, but {matches} do")
+    return errs
+
+
 def finite(value):
     """NaN and infinities as None (JSON has no NaN); everything else unchanged, recursively."""
     if isinstance(value, float):

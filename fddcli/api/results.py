@@ -62,6 +62,7 @@ class RuleFileReport(Result):
     outputs: list[str] = meta(description="output-variable names")
     rules: int = meta(minimum=0, description="number of rules in all its rule sets")
     systems: list[RuleSetSummary] = meta(description="the rule sets of the file")
+    error: Any = meta(json=False, default=None)  # the SpecError of an invalid file
 
 
 @result
@@ -263,6 +264,7 @@ class Abstraction(Result):
     agree: int = meta(minimum=0)
     differ: int = meta(minimum=0)
     self_loops: list[SelfLoop]
+    loaded: Any = meta(json=False, default=None)  # (loaded spec, automaton, abstraction)
 
 
 @result
@@ -284,6 +286,7 @@ class Observability(Result):
     rows_below: list[int] = meta(description="file rows (header = 1) with FO below the threshold; the first 1000")
     undefined_rows: list[int] = meta(description="file rows whose places are all 0; the first 1000")
     fo: Any = meta(json=False, default=None)
+    table: Any = meta(json=False, default=None)
 
 
 @result
@@ -491,6 +494,7 @@ class Inversion(Result):
     roots: list[Root] = meta(description="the distinct roots of every row that has several")
     faults: list[EstimatedFault]
     result: Any = meta(json=False, default=None)
+    table: Any = meta(json=False, default=None)  # the measurements
 
 
 # --- fdd extract kmeans|ga ------------------------------------------------------------------------------
@@ -559,3 +563,10 @@ def schema(command: str) -> dict:
 def schemas() -> dict[str, dict]:
     """Every command with --json output -> its generated JSON Schema."""
     return {name: schema(name) for name in MODELS}
+
+
+def __getattr__(name: str):
+    # SCHEMAS is generated on first use (fdd --help never builds it)
+    if name == "SCHEMAS":
+        return schemas()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -2,7 +2,6 @@
 ``fdd diagnosability`` and ``fdd diagnoser build`` (thesis chapters 4 and 5)."""
 from __future__ import annotations
 
-import json
 import sys
 from typing import Optional
 
@@ -29,16 +28,13 @@ def _floats(text: str, option: str) -> list[float]:
 
 
 def _model(path: str, faults: Optional[str] = None, unobservable: Optional[str] = None):
-    from ..des.model import load_model
+    from ..api import load_model
+    from .output import options
 
     auto = load_model(path)
     _warn_stale(auto, path)
-    if faults is not None or unobservable is not None:
-        try:
-            auto = auto.with_overrides(_split(faults), _split(unobservable))
-        except ValueError as exc:
-            raise typer.BadParameter(str(exc), param_hint="--faults/--unobservable") from None
-    return auto
+    with options():
+        return load_model(auto, _split(faults), _split(unobservable))
 
 
 def _warn_stale(auto, path: str) -> None:
@@ -62,9 +58,11 @@ def _write_text(text: str, output: Optional[str]) -> None:
         fh.write(text)
 
 
-def _json(doc: dict) -> None:
-    """Print one versioned JSON document (schemas in fddcli/report/schemas.py)."""
-    sys.stdout.write(json.dumps({"version": 1} | doc, indent=2, allow_nan=False) + "\n")
+def _json(doc) -> None:
+    """Print one result model as JSON (its schema: 'fdd schema COMMAND')."""
+    from .output import emit_json
+
+    emit_json(doc)
 
 
 def run(
@@ -83,34 +81,22 @@ def run(
     With a 'time' column in EVENTS the output has one too: row k + 1 carries the time of the
     event row that produced it, and row 0 (the initial state) the time of the first event.
     """
-    import numpy as np
-
-    from ..des.run import read_events, simulate
+    from ..api import evolve
     from ..io import write_table
     from ..sidecar import write_sidecar
+    from .output import options
 
-    if integrator is not None and integrator not in ("euler", "solve_ivp"):
-        raise typer.BadParameter(f"expected 'euler' or 'solve_ivp', but found '{integrator}'",
-                                 param_hint="--integrator")
-    if dt is not None and not dt > 0:
-        raise typer.BadParameter(f"expected a step length > 0, but found '{dt:g}'", param_hint="--dt")
-    auto = _model(model)
-    mu, time, _ = read_events(events, auto)
-    traj = simulate(auto, auto.initial[None], mu[None], integrator, dt)[0]
-    dead = np.flatnonzero(traj[1:].max(axis=1) == 0)
+    with options():
+        table = evolve(model, events, integrator, dt)
+    auto = table.model
+    _warn_stale(auto, model)
+    dead = table.dead
     if len(dead):
         warn(f"every place has membership 0 from step {dead[0] + 1} on (no transition of the model "
              "matches the events there)")
     info(f"composition: {auto.composition}" if auto.kind != "fdeds" else
          f"fdeds: rules '{auto.extra['rules'].system}' from '{auto.extra['rules'].file}'")
-    cols = ["step"] + list(auto.places)
-    data = np.column_stack([np.arange(len(traj)), traj])
-    if time is not None:
-        cols.insert(1, "time")
-        # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
-        # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
-        data = np.column_stack([data[:, :1], np.concatenate([time[:1], time]), data[:, 1:]])
-    write_table(cols, data, output)
+    write_table(list(table.columns), table.data, output)
     write_sidecar(output, "des-run", command="des run", spec=model, composition=auto.composition)
 
 
@@ -134,36 +120,26 @@ def abstract(
     A spec may store the simulated result ('--write'); it is used while its key
     matches the abstraction settings, and simulated again (with a warning) once they change.
     """
+    from ..api import abstract as build_abstraction
     from ..des.formats import to_yaml
-    from ..des.model import lower
-    from ..des.two_tank import compare_with_thesis, store_computed
-    from ..errors import UsageError
-    from ..spec.document import load_spec
+    from ..des.two_tank import store_computed
 
-    loaded = load_spec(model, expected=("des", "fdes", "fdeds"))
-    auto = lower(loaded, rebuild=rebuild or write)
-    abst = auto.extra.get("abstraction")
-    if abst is None:
-        raise UsageError(f"'{model}' has no 'abstraction' section to build")
+    doc = build_abstraction(model, rebuild=rebuild or write)
+    loaded, auto, abst = doc.loaded
     _warn_stale(auto, model)
-    rows = compare_with_thesis(abst)
-    agree = sum(r["agree"] for r in rows)
-    loops = [{"place": p, "events": [abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]]}
-             for k, p in enumerate(abst.places) if abst.stays[:, k].any()]
     if write:
         _write_text(store_computed(loaded.text, loaded.smap, abst), model)
         info(f"stored the abstraction in '{model}' (key {abst.key})")
     if spec_out:
         _write_text(to_yaml(auto), spec_out)
     if as_json:
-        _json({"model": auto.name, "composition": auto.composition, "source": abst.origin, "key": abst.key,
-               "transitions": rows, "agree": agree, "differ": len(rows) - agree, "self_loops": loops})
+        _json(doc)
         return
     sys.stdout.write("from,to,fdd,thesis,agree\n")
-    for r in rows:
-        sys.stdout.write(f"{r['from']},{r['to']},{' '.join(r['fdd'])},{' '.join(r['thesis'])},"
-                         f"{'yes' if r['agree'] else 'no'}\n")
-    info(f"{agree} of {len(rows)} transition entries agree with Table 4.3 ({abst.origin} abstraction)")
+    for r in doc.transitions:
+        sys.stdout.write(f"{r.from_},{r.to},{' '.join(r.fdd)},{' '.join(r.thesis)},"
+                         f"{'yes' if r.agree else 'no'}\n")
+    info(f"{doc.agree} of {len(doc.transitions)} transition entries agree with Table 4.3 ({abst.origin} abstraction)")
 
 
 def dot(
@@ -251,38 +227,22 @@ def observability(
         raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
     import numpy as np
 
-    from ..des.observability import fuzzy_observability
-    from ..errors import DataError
-    from ..io import read_table, write_table
+    from ..api import observability as fo_summary
+    from ..io import write_table
     from ..sidecar import write_sidecar
+    from .output import options
 
-    table = read_table(state)
-    names = _split(places) or [c for c in table.columns if c not in ("time", "step")]
-    q = table.select(names)
-    bad = np.argwhere((q < 0) | (q > 1))
-    if len(bad):
-        r, c = bad[0]
-        raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", table.file, int(r) + 2)
     comp = comp or "max-min"
-    fo = fuzzy_observability(q, comp)
-    nan_rows = np.flatnonzero(np.isnan(fo))
-    if len(nan_rows) and empty == "error":
-        raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
-                        "pass '--empty nan' to write NaN", table.file, int(nan_rows[0]) + 2)
+    with options():
+        doc = fo_summary(state, comp, places=_split(places), threshold=threshold, empty=empty)
+    fo, table = doc.fo, doc.table
     if summary or as_json:
-        ok = ~np.isnan(fo)
-        low = np.flatnonzero(ok & (fo < threshold))
-        doc = {"composition": comp, "rows": int(len(fo)), "places": names,
-               "min": float(fo[ok].min()) if ok.any() else None,
-               "mean": float(fo[ok].mean()) if ok.any() else None,
-               "max": float(fo[ok].max()) if ok.any() else None,
-               "threshold": threshold, "below_threshold": int(len(low)),
-               "rows_below": [int(r) + 2 for r in low[:1000]], "undefined_rows": [int(r) + 2 for r in nan_rows[:1000]]}
         if as_json:
             _json(doc)
         else:
-            sys.stdout.write("".join(f"{k},{v}\n" for k, v in doc.items()
-                                     if k in ("composition", "rows", "min", "mean", "max", "below_threshold")))
+            d = doc.to_dict()
+            sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
+                                                                "below_threshold")))
         if output is None:
             return
     cols, data = ["fo"], fo[:, None]
@@ -294,23 +254,17 @@ def observability(
 
 
 def _alpha_beta(model, comp, horizon, levels, samples, seed, at_initial, as_json):
-    from ..des.observability import alpha_beta
-    from ..des.run import simulate
+    from ..api import alpha_beta
 
     auto = _model(model)
-    comp = comp or auto.composition
-    res = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, auto.observable, levels, horizon,
-                     samples, seed, crisp=auto.kind == "des", composition=comp,
-                     at=auto.initial if at_initial else None)
-    doc = {"model": auto.name, "composition": comp, "horizon": horizon, "samples": samples, "seed": seed,
-           "table": [{"alpha": a, "beta": b, "pairs": k} for a, b, k in zip(res.levels, res.bounds, res.admitted)]}
+    doc = alpha_beta(auto, comp, horizon, levels, samples, seed, at_initial)
     if as_json:
         _json(doc)
         return
     sys.stdout.write("alpha,beta,pairs\n")
-    for row in doc["table"]:
-        sys.stdout.write(f"{row['alpha']:g},{row['beta']:.6g},{row['pairs']}\n")
-    info(f"composition: {comp}; {samples} sampled pairs over {horizon} steps (seed {seed})")
+    for row in doc.table:
+        sys.stdout.write(f"{row.alpha:g},{row.beta:.6g},{row.pairs}\n")
+    info(f"composition: {doc.composition}; {samples} sampled pairs over {horizon} steps (seed {seed})")
 
 
 def diagnosability(
@@ -343,52 +297,28 @@ def diagnosability(
     --json); 2 for a bad command line or a model without fault events; 3 for an
     invalid .yaml spec; 4 for an unreadable .gen/.fsm file.
     """
-    from ..errors import UsageError
+    from ..api import diagnosability as decide
 
     auto = _model(model, faults, unobservable)
-    if auto.kind in ("fdes", "fdeds"):
-        _gamma_delta(auto, horizon, _floats(gammas, "--gammas"), samples, seed, as_json)
-        return
-    from ..des.diagnosability import diagnosability as verify
-
-    if not auto.fault_classes():
-        raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
-    verdict = verify(auto)
-    if as_json:
-        _json(verdict.as_dict())
-        return
-    sys.stdout.write(f"{verdict.verdict}\n")
-    info(verdict.reason)
-    w = verdict.witness
-    if w:
-        for k in ("faulty", "normal", "observation"):
-            info(f"{k:12s} {' '.join(w[k]['prefix'])} ({' '.join(w[k]['cycle'])})*")
-
-
-def _gamma_delta(auto, horizon, levels, samples, seed, as_json):
-    import numpy as np
-
-    from ..des.observability import alpha_beta
-    from ..des.run import simulate
-    from ..errors import UsageError
-
-    if not auto.fault_places.any():
-        raise UsageError("the fuzzy model marks no fault place; mark places with 'fault: true'")
-    res = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, auto.observable, levels, horizon,
-                     samples, seed, crisp=False, composition=auto.composition, places=auto.fault_places)
-    degree = res.degree
-    doc = {"model": auto.name, "composition": auto.composition, "horizon": horizon, "samples": samples,
-           "seed": seed, "fault_places": [p for p, f in zip(auto.places, auto.fault_places) if f],
-           "table": [{"gamma": a, "delta": b, "pairs": k} for a, b, k in zip(res.levels, res.bounds, res.admitted)],
-           "degree": None if np.isnan(degree) else degree}
+    doc = decide(auto, horizon=horizon, gammas=_floats(gammas, "--gammas") if auto.kind in ("fdes", "fdeds") else (),
+                 samples=samples, seed=seed)
     if as_json:
         _json(doc)
         return
-    sys.stdout.write("gamma,delta,pairs\n")
-    for row in doc["table"]:
-        sys.stdout.write(f"{row['gamma']:g},{row['delta']:.6g},{row['pairs']}\n")
-    if doc["degree"] is not None:
-        info(f"fuzzy diagnosability degree 1 - δ(γ=1) = {degree:.4g}")
+    if auto.kind in ("fdes", "fdeds"):
+        sys.stdout.write("gamma,delta,pairs\n")
+        for row in doc.table:
+            sys.stdout.write(f"{row.gamma:g},{row.delta:.6g},{row.pairs}\n")
+        if doc.degree is not None:
+            info(f"fuzzy diagnosability degree 1 - δ(γ=1) = {doc.degree:.4g}")
+        return
+    sys.stdout.write(f"{doc.verdict}\n")
+    info(doc.reason)
+    w = doc.witness
+    if w:
+        for k in ("faulty", "normal", "observation"):
+            lasso = getattr(w, k)
+            info(f"{k:12s} {' '.join(lasso.prefix)} ({' '.join(lasso.cycle)})*")
 
 
 def diagnoser_build(
@@ -408,7 +338,9 @@ def diagnoser_build(
     if fmt not in ("json", "dot"):
         raise typer.BadParameter(f"expected 'json' or 'dot', but found '{fmt}'", param_hint="--format")
     diag = build_diagnoser(_model(model, faults, unobservable), max_states)
-    text = diagnoser_dot(diag) if fmt == "dot" else json.dumps(diag.as_dict(), indent=2) + "\n"
+    from .output import json_text
+
+    text = diagnoser_dot(diag) if fmt == "dot" else json_text(diag.as_dict())
     _write_text(text, output)
     info(f"diagnoser: {len(diag.states)} states, {len(diag.transitions)} transitions")
 

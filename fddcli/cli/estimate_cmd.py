@@ -1,14 +1,13 @@
 """``fdd identify`` and ``fdd invert``: fault estimation with priority and degree."""
 from __future__ import annotations
 
-import json
-import sys
 from typing import List, Optional
 
 import typer
 
 from ..sidecar import write_sidecar
-from .console import info, tracked, warn
+from .console import tracked, warn
+from .output import emit_json, emit_table
 
 
 def register(app: typer.Typer) -> None:
@@ -48,42 +47,21 @@ def identify_cmd(
                                                                       "here."),
     json_: bool = typer.Option(False, "--json", help="Print the result as one JSON document on stdout."),
 ) -> None:
-    from ..errors import NumericalError, UsageError
-    from ..estimate.identify import identify, parse_bounds, parse_window, select_faults
-    from ..estimate.sensitivity import build_model
-    from ..io import read_table
-    from ..plants.build import build
-    from ..spec.document import load_spec
+    from .. import api
+    from ..errors import NumericalError
 
-    if window is not None and trigger is not None:
-        raise UsageError("give either --window or --trigger, not both")
-    if length is not None and trigger is None:
-        raise UsageError("--length needs --trigger")
-    if length is not None and not length > 0:
-        raise UsageError(f"--length must be positive, but found '{length}'")
-    if max_nfev < 1:
-        raise UsageError(f"--max-nfev must be at least 1, but found '{max_nfev}'")
-    loaded = load_spec(spec, ("plant",))
-    plant = build(loaded.model, loaded.smap)
-    if plant.type == "network":
-        raise UsageError(f"'{plant.name}' is a static network plant; use 'fdd invert'")
-    names = select_faults(plant, _split(faults))
-    over = parse_bounds(bounds or [], plant)
-    win = parse_window(window) if window is not None else None
-    table = read_table(data)
-    model = build_model(plant, names, loaded.model, plant.measured)
-    with tracked(f"identifying {len(names)} faults from {starts} starts") as advance:
-        res = identify(plant, model, table, window=win, trigger=trigger, length=length, segments=segments,
-                       starts=starts, seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev,
-                       progress=advance)
-    doc = identify_document(plant.name, res)
+    with tracked(f"identifying {', '.join(_split(faults)) or 'the faults'} from {starts} starts") as advance:
+        doc = api.identify(spec, data, _split(faults), window=window, trigger=trigger, length=length,
+                           segments=segments, starts=starts, seed=seed, bounds=bounds or [], normalize=normalize,
+                           max_nfev=max_nfev, progress=advance)
+    res = doc.result
     if output is not None:
         _segments_csv(res, output)
         write_sidecar(output, "estimation", command="identify", spec=spec, seed=seed, method="identification")
     if json_:
-        sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+        emit_json(doc)
     else:
-        _table(doc, f"{plant.name}: identification over [{res.window[0]:g}, {res.window[1]:g}] s, "
+        _table(doc, f"{doc.plant}: identification over [{res.window[0]:g}, {res.window[1]:g}] s, "
                     f"{sum(s.converged for s in res.starts)} of {len(res.starts)} starts converged, "
                     f"cost {res.cost:.4g}")
     n_ok = sum(s.converged for s in res.starts)
@@ -93,28 +71,6 @@ def identify_cmd(
         raise NumericalError(f"the optimiser did not converge from any of {len(res.starts)} starts "
                              f"({res.message.rstrip('.').lower()}); best cost so far {res.cost:.6g}; the "
                              "estimates printed are unconverged")
-
-
-def identify_document(plant: str, res) -> dict:
-    """The ``fdd identify --json`` document (schema ``identify`` in fddcli.report.schemas)."""
-    idx = {n: j for j, n in enumerate(res.names)}
-    faults = []
-    for a in res.faults:
-        j = idx[a.name]
-        faults.append({"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,
-                       "degree": a.degree, "rank": a.rank,
-                       "interval": [float(v) for v in res.interval[j, -1]],
-                       "spread": [float(v) for v in res.spread[j, -1]],
-                       "segments": [float(v) for v in res.values[j]]})
-    return {
-        "version": 1, "method": "identification", "plant": plant, "fit": res.fit, "signals": list(res.signals),
-        "window": [res.window[0], res.window[1]], "trigger": res.trigger,
-        "segments": [[float(a), float(b)] for a, b in res.seg_times],
-        "converged": res.converged, "cost": float(res.cost), "substeps": res.substeps,
-        "starts": [{"start": [float(v) for v in s.x0], "estimate": [float(v) for v in s.x], "cost": s.cost,
-                    "converged": s.converged, "evaluations": s.nfev} for s in res.starts],
-        "faults": faults,
-    }
 
 
 def _segments_csv(res, output: str) -> None:
@@ -145,31 +101,24 @@ def invert_cmd(
                                                                       "here."),
     json_: bool = typer.Option(False, "--json", help="Print the result as one JSON document on stdout."),
 ) -> None:
-    from ..errors import NumericalError, UsageError
-    from ..estimate.identify import select_faults
-    from ..estimate.invert import invert
-    from ..io import read_table
-    from ..plants import load_plant
+    from .. import api
+    from ..errors import NumericalError
 
-    if method not in (None, "hybr", "lm"):
-        raise UsageError(f"--method must be 'hybr' or 'lm', but found '{method}'")
-    plant = load_plant(spec)
-    names = select_faults(plant, _split(faults)) if plant.type == "network" else ()
-    table = read_table(data)
-    res = invert(plant, table, names, _split(measure), method, starts=starts, seed=seed)
-    doc = invert_document(plant.name, res)
+    doc = api.invert(spec, data, _split(faults), measure=_split(measure), method=method, starts=starts, seed=seed)
+    res = doc.result
     if output is not None:
         import numpy as np
 
         from ..io import write_table
 
+        table = doc.table
         t = table.column("time") if "time" in table.columns else np.arange(res.values.shape[0], dtype=float)
         write_table(["time", *res.names], np.column_stack([t, res.values]), output)
         write_sidecar(output, "estimation", command="invert", spec=spec, seed=seed, method="inverse-model")
     if json_:
-        sys.stdout.write(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+        emit_json(doc)
     else:
-        _table(doc, f"{plant.name}: inverse model, {res.unknowns} unknowns, {res.equations} equations "
+        _table(doc, f"{doc.plant}: inverse model, {res.unknowns} unknowns, {res.equations} equations "
                     f"(rank {res.rank}), {res.method}, {res.values.shape[0]} row(s), {res.starts} start(s)")
     _invert_warnings(res)
     if not res.converged:
@@ -191,33 +140,7 @@ def _invert_warnings(res) -> None:
              f"leaks are not determined and other roots may exist{fix}")
 
 
-def invert_document(plant: str, res) -> dict:
-    """The ``fdd invert --json`` document (schema ``invert`` in fddcli.report.schemas)."""
-    idx = {n: j for j, n in enumerate(res.names)}
-    return {
-        "version": 1, "method": "inverse-model", "plant": plant, "rows": int(res.values.shape[0]),
-        "unknowns": res.unknowns, "equations": res.equations, "rank": res.rank, "solver": res.method,
-        "measured": list(res.measured), "converged": res.converged, "cost": float(res.cost),
-        "starts": res.starts, "unique": res.unique, "rank_leak_free": res.rank_leak_free,
-        "suggested_measurement": res.suggestion,
-        "roots": [{"row": r.row + 1, "leaks": {n: float(v) for n, v in zip(res.names, r.values)}, "cost": r.cost,
-                   "chosen": r.chosen} for r in res.roots],
-        "faults": [{"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,
-                    "degree": a.degree, "rank": a.rank,
-                    "interval": [float(v) for v in res.interval[idx[a.name]]]}
-                   for a in res.faults],
-    }
-
-
-def _table(doc: dict, title: str) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
-    t = Table(title=escape(title))
-    for col in ("rank", "fault", "estimate", "unit", "%", "interval"):
-        t.add_column(col)
-    for f in doc["faults"]:
-        lo, hi = f["interval"]
-        t.add_row(str(f["rank"]), f["name"], f"{f['estimate']:.4g}", f["unit"], f"{f['percent']:.2f}",
-                  f"[{lo:.4g}, {hi:.4g}]")
-    info(t)
+def _table(doc, title: str) -> None:
+    emit_table(title, ("rank", "fault", "estimate", "unit", "%", "interval"),
+               [(str(f.rank), f.name, f"{f.estimate:.4g}", f.unit, f"{f.percent:.2f}",
+                 f"[{f.interval[0]:.4g}, {f.interval[1]:.4g}]") for f in doc.faults])

@@ -1,9 +1,7 @@
 """``fdd extract kmeans|ga``: extract a diagnoser's rule base from a plant's fault model (thesis 5.2.4.3, 6.3.2.1)."""
 from __future__ import annotations
 
-import json
 import os
-import sys
 from typing import List, Optional
 
 import typer
@@ -65,17 +63,14 @@ def _write(ex, output: str, diagnoser: Optional[str]) -> str:
 def _report(ex, fitness: float, output: str, diag: str, as_json: bool, extra: dict | None = None) -> None:
     from .console import info
 
-    doc = {
-        "version": 1, "method": ex.method, "plant": ex.plant, "types": len(ex.types),
-        "samples": ex.settings["samples"], "centres": int(ex.centres.shape[0]), "sequence": ex.sequence,
-        "super_events": int(ex.sequences.shape[0]), "rules": len(ex.rule_types), "places": list(ex.places),
-        "cost": ex.cost, "cost_curve": [{"centres": k, "cost": j} for k, j in ex.costs], "fitness": fitness,
-        "rules_file": output, "diagnoser_file": diag, **(extra or {}),
-    }
+    from ..api import extraction
+    from .output import emit_json
+
+    doc = extraction(ex, fitness, output, diag, **(extra or {}))
     if as_json:
-        sys.stdout.write(json.dumps(doc, indent=2) + "\n")
-    info(f"{ex.method}: {doc['centres']} sub-events, {doc['super_events']} super events of {ex.sequence}, "
-         f"{doc['rules']} rules for {doc['types']} fault types; J = {ex.cost:.6g}, fitness (eq 5-13) = "
+        emit_json(doc)
+    info(f"{ex.method}: {doc.centres} sub-events, {doc.super_events} super events of {ex.sequence}, "
+         f"{doc.rules} rules for {doc.types} fault types; J = {ex.cost:.6g}, fitness (eq 5-13) = "
          f"{fitness:.6g}; wrote {output} and {diag}")
 
 

@@ -1,8 +1,6 @@
 """``fdd pca fit`` and ``fdd pca show``: PCA monitors (thesis section 2.4.3)."""
 from __future__ import annotations
 
-import json
-import sys
 from typing import Optional
 
 import typer
@@ -43,31 +41,14 @@ def fit(
                                          help="Write the monitor here (default: stdout)."),
 ) -> None:
     """Fit a PCA monitor on normal operating data (autoscaling, covariance eigendecomposition, limits)."""
-    from ..detect.pca import fit_monitor, monitor_yaml
-    from ..errors import DataError
-    from ..io import atomic_output, read_table
+    from ..api import fit_monitor
+    from ..detect.pca import monitor_yaml
+    from ..io import atomic_output
     from ..sidecar import write_sidecar
-    from ..spec.monitor import SPE_LIMIT_METHODS
+    from .output import options
 
-    if components is not None and variance is not None:
-        raise typer.BadParameter("give either --components or --variance, not both", param_hint="--variance")
-    if variance is not None and not 0.0 < variance <= 1.0:
-        raise typer.BadParameter(f"expected a fraction in (0, 1], but found '{variance}'", param_hint="--variance")
-    if not 0.0 < confidence < 1.0:
-        raise typer.BadParameter(f"expected a level in (0, 1), but found '{confidence}'", param_hint="--confidence")
-    if spe_limit not in SPE_LIMIT_METHODS:
-        raise typer.BadParameter(f"expected 'jackson-mudholkar' or 'box', but found '{spe_limit}'",
-                                 param_hint="--spe-limit")
-    names = _parse_columns(columns)
-    table = read_table(train)
-    if names is None:
-        names = [c for c in table.columns if c != "time"]
-        if not names:
-            raise DataError("the file has no column to monitor besides 'time'", table.file, 1)
-    y = table.select(names)
-    known = tuple(c for c in table.columns if c not in names)
-    model = fit_monitor(y, names, lags, components, None if components is not None else (variance or 0.8),
-                        confidence, spe_limit, table.file, known)
+    with options():
+        model = fit_monitor(train, _parse_columns(columns), lags, components, variance, confidence, spe_limit)
     if model.spe_limit_method != spe_limit:
         warn("the Jackson-Mudholkar SPE limit is undefined for these residual eigenvalues (h0 <= 0); "
              "using Box's approximation")
@@ -84,34 +65,20 @@ def show(
     as_json: bool = typer.Option(False, "--json", help="Print the table as one JSON document on stdout."),
 ) -> None:
     """Print a monitor's variance table (PC, eigenvalue, variance %, cumulative %) like the thesis' Table 3.1."""
-    from rich.table import Table
+    from ..api import monitor_summary
+    from .output import emit_json, emit_table
 
-    from ..detect.pca import model_from_spec, variance_table
-    from ..spec.monitor import load_monitor
-
-    model = model_from_spec(load_monitor(monitor))
-    rows = variance_table(model.eigenvalues)
+    doc = monitor_summary(monitor)
     if as_json:
-        doc = {
-            "kind": "pca-show", "version": 1, "monitor": monitor, "columns": list(model.columns),
-            "lags": model.lags, "samples": model.samples, "components": model.components, "rank": model.rank,
-            "confidence": model.confidence, "t2_limit": model.t2_limit, "spe_limit": model.spe_limit,
-            "spe_limit_method": model.spe_limit_method,
-            "table": [{"pc": int(r[0]), "eigenvalue": float(r[1]), "variance": float(r[2]),
-                       "cumulative": float(r[3])} for r in rows],
-        }
-        sys.stdout.write(json.dumps(doc) + "\n")
+        emit_json(doc, indent=None)
         return
-    shape = "static" if model.lags == 1 else f"lag {model.lags}"
-    t = Table(title=f"{monitor}: {len(model.columns)} columns, {shape}, {model.samples} rows")
-    for name in ("PC", "eigenvalue", "variance %", "cumulative %"):
-        t.add_column(name, justify="right")
-    for r in rows:
-        mark = " *" if int(r[0]) <= model.components else ""
-        t.add_row(f"{int(r[0])}{mark}", f"{r[1]:.5g}", f"{r[2]:.4g}", f"{r[3]:.4f}")
-    info(t)
-    info(f"T² limit {model.t2_limit:.6g}, SPE limit {model.spe_limit:.6g} ({model.spe_limit_method}) "
-         f"at confidence {model.confidence:g}; * retained")
+    shape = "static" if doc.lags == 1 else f"lag {doc.lags}"
+    emit_table(f"{monitor}: {len(doc.columns)} columns, {shape}, {doc.samples} rows",
+               ("PC", "eigenvalue", "variance %", "cumulative %"),
+               [(f"{r.pc}{' *' if r.pc <= doc.components else ''}", f"{r.eigenvalue:.5g}", f"{r.variance:.4g}",
+                 f"{r.cumulative:.4f}") for r in doc.table], escape=False, justify="right")
+    info(f"T² limit {doc.t2_limit:.6g}, SPE limit {doc.spe_limit:.6g} ({doc.spe_limit_method}) "
+         f"at confidence {doc.confidence:g}; * retained")
 
 
 def register(app: typer.Typer) -> None:

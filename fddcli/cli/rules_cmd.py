@@ -1,55 +1,14 @@
 """``fdd rules``: check, show and convert fuzzy rule bases (YAML, .fis, .fll)."""
 from __future__ import annotations
 
-import json
 import sys
 from typing import List, Optional
 
 import typer
 
-from ..errors import SpecError, UsageError, did_you_mean
+from ..api import pick_system
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
-
-
-def pick_system(checked: dict, kind: str | None, file: str):
-    """The checked system ``--kind`` names: default the only one, else ``fdes``; exit 2 otherwise."""
-    names = ", ".join(f"'{k}'" for k in checked)
-    if kind is None:
-        if len(checked) == 1:
-            return next(iter(checked.values()))
-        if "fdes" in checked:
-            return checked["fdes"]
-        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --kind")
-    if kind not in checked:
-        raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
-    return checked[kind]
-
-
-def _file_report(path: str) -> tuple[dict, SpecError | None]:
-    from ..check import check_fuzzy, load_fuzzy
-
-    report = {"path": path, "valid": False, "issues": [], "inputs": [], "outputs": [], "rules": 0, "systems": []}
-    model = None
-    try:
-        loaded = load_fuzzy(path)
-        model = loaded.model
-        checked = check_fuzzy(loaded)
-    except SpecError as exc:
-        report["issues"] = [i.as_dict() for i in exc.issues]
-        checked, error = {}, exc
-    else:
-        report["valid"], error = True, None
-    if model is not None:
-        for name, system in model.systems.items():
-            ins = [v.name for v in system.inputs]
-            outs = [v.name for v in system.outputs]
-            n = len(checked[name].rules) if name in checked else 0
-            report["systems"].append({"name": name, "inputs": ins, "outputs": outs, "rules": n})
-            report["inputs"] += [v for v in ins if v not in report["inputs"]]
-            report["outputs"] += [v for v in outs if v not in report["outputs"]]
-            report["rules"] += n
-    return report, error
 
 
 def register(app: typer.Typer) -> None:
@@ -67,26 +26,19 @@ def register(app: typer.Typer) -> None:
         Each issue is printed on stderr as FILE:LINE:COL: error[CODE]: message,
         followed by a summary table (unless --quiet).
         """
-        from rich.table import Table
+        from ..api import check_rules
+        from .output import emit_json, emit_table
 
-        from .console import info
-
-        reports = []
-        for path in files:
-            report, error = _file_report(path)
-            reports.append(report)
-            if error is not None:
-                sys.stderr.write(error.render() + "\n")
-        table = Table(title="fdd rules check")
-        for col in ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"):
-            table.add_column(col)
-        for r in reports:
-            table.add_row(r["path"], "yes" if r["valid"] else "no", str(len(r["systems"])), str(len(r["inputs"])),
-                          str(len(r["outputs"])), str(r["rules"]), str(len(r["issues"])))
-        info(table)
+        doc = check_rules(files)
+        for r in doc.files:
+            if r.error is not None:
+                sys.stderr.write(r.error.render() + "\n")
+        emit_table("fdd rules check", ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"),
+                   [(r.path, "yes" if r.valid else "no", str(len(r.systems)), str(len(r.inputs)), str(len(r.outputs)),
+                     str(r.rules), str(len(r.issues))) for r in doc.files], escape=False)
         if as_json:
-            sys.stdout.write(json.dumps({"version": 1, "files": reports}, indent=2) + "\n")
-        if not all(r["valid"] for r in reports):
+            emit_json(doc)
+        if not doc.valid:
             raise typer.Exit(3)
 
     @rules_app.command("show")

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import sys
 from typing import Optional
 
 import typer
@@ -11,17 +10,20 @@ from ..errors import UsageError, did_you_mean
 
 
 def render(words: list[str]) -> str:
-    """The schema of the command named by ``words`` (all schemas when empty) as JSON text."""
-    from ..report.schemas import SCHEMAS
+    """The schema of the command named by ``words`` (all schemas when empty) as JSON text.
+
+    The schemas are generated from the result models in :mod:`fddcli.api.results`.
+    """
+    from ..api.results import MODELS, schema, schemas
 
     if not words:
-        return json.dumps(SCHEMAS, indent=2) + "\n"
+        return json.dumps(schemas(), indent=2) + "\n"
     name = " ".join(words)
-    if name not in SCHEMAS:
-        known = "', '".join(SCHEMAS)
-        raise UsageError(f"no JSON schema for command '{name}'{did_you_mean(name, SCHEMAS)}; "
+    if name not in MODELS:
+        known = "', '".join(MODELS)
+        raise UsageError(f"no JSON schema for command '{name}'{did_you_mean(name, MODELS)}; "
                          f"commands with --json output: '{known}'")
-    return json.dumps(SCHEMAS[name], indent=2) + "\n"
+    return json.dumps(schema(name), indent=2) + "\n"
 
 
 def register(app: typer.Typer) -> None:
@@ -37,5 +39,7 @@ def register(app: typer.Typer) -> None:
         command prints on standard output with --json. Without COMMAND, prints one
         object mapping every command that has --json output to its schema.
         """
+        import sys
+
         words = [w for part in (command or []) for w in part.split()]
         sys.stdout.write(render(words))
