@@ -478,47 +478,21 @@ def identify(plant, data, faults: Sequence[str] = (), *, window: str | tuple | N
     ``window`` is 'T_IN:T_F' or (t_in, t_f); ``bounds`` 'FAULT=LO:HI' overrides.
     An unconverged result is returned (``converged`` False), not raised.
     """
-    from ..estimate.identify import identify as _identify
-    from ..estimate.identify import parse_bounds, parse_window, select_faults
-    from ..estimate.sensitivity import build_model
-    from ..plants.build import build
-    from ..spec.document import load_spec
+    from ..estimate.pipeline import identify_spec
 
-    if window is not None and trigger is not None:
-        raise UsageError("give either --window or --trigger, not both")
-    if length is not None and trigger is None:
-        raise UsageError("--length needs --trigger")
-    if length is not None and not length > 0:
-        raise UsageError(f"--length must be positive, but found '{length}'")
-    if max_nfev < 1:
-        raise UsageError(f"--max-nfev must be at least 1, but found '{max_nfev}'")
-    loaded = load_spec(spec_path(plant), ("plant",))
-    p = build(loaded.model, loaded.smap)
-    if p.type == "network":
-        raise UsageError(f"'{p.name}' is a static network plant; use 'fdd invert'")
-    names = select_faults(p, list(faults))
-    over = parse_bounds(list(bounds), p)
-    win = parse_window(window) if isinstance(window, str) else window
-    table = _table(data)
-    model = build_model(p, names, loaded.model, p.measured)
-    kw = {} if progress is None else {"progress": progress}
-    res = _identify(p, model, table, window=win, trigger=trigger, length=length, segments=segments, starts=starts,
-                    seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev, **kw)
+    p, res = identify_spec(spec_path(plant), lambda: _table(data), faults, window=window, trigger=trigger, length=length,
+                           segments=segments, starts=starts, seed=seed, bounds=bounds, normalize=normalize,
+                           max_nfev=max_nfev, progress=progress)
     return identification_result(p.name, res)
 
 
 def invert(plant, data, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
            starts: int = 5, seed: int = 0) -> Inversion:
     """Estimate a static network plant's leaks with its inverse model (``fdd invert``, eqs 2-19 to 2-21)."""
-    from ..estimate.identify import select_faults
-    from ..estimate.invert import invert as _invert
+    from ..estimate.pipeline import invert_plant
 
-    if method not in (None, "hybr", "lm"):
-        raise UsageError(f"--method must be 'hybr' or 'lm', but found '{method}'")
-    p = load_plant(plant)
-    names = select_faults(p, list(faults)) if p.type == "network" else ()
-    table = _table(data)
-    res = _invert(p, table, names, list(measure), method, starts=starts, seed=seed)
+    p, table, res = invert_plant(lambda: load_plant(plant), lambda: _table(data), faults, measure=measure,
+                                 method=method, starts=starts, seed=seed)
     idx = {n: j for j, n in enumerate(res.names)}
     out = Inversion(
         plant=p.name, rows=int(res.values.shape[0]), unknowns=res.unknowns, equations=res.equations, rank=res.rank,

@@ -135,26 +135,21 @@ def reproduce(
     """
     import sys
 
-    from ..errors import did_you_mean
-    from ..report.reproduce import EXPERIMENTS, run_all
+    from .. import api
+    from ..report.reproduce import EXPERIMENTS
 
     if list_:
         sys.stdout.write("".join(f"{e.name}\n" for e in EXPERIMENTS))
         return
-    names = [e.name for e in EXPERIMENTS]
-    for n in only or []:
-        if n not in names:
-            raise UsageError(f"unknown experiment '{n}'{did_you_mean(n, names)}; see 'fdd reproduce --list'")
-    chosen = [e for e in EXPERIMENTS if not only or e.name in only]
     from .console import SETTINGS, progress
 
     bar = None if SETTINGS.quiet else progress()
     if bar is not None:
         with bar:
-            task = bar.add_task("reproducing", total=len(chosen))
-            results = run_all(chosen, quick, lambda name: bar.update(task, advance=1, description=name))
+            task = bar.add_task("reproducing", total=len(only) if only else len(EXPERIMENTS))
+            results = api.reproduce(only, quick, lambda name: bar.update(task, advance=1, description=name))
     else:
-        results = run_all(chosen, quick)
+        results = api.reproduce(only, quick)
     _write_reproduction(results, Path(output), markdown)
     counts = {s: sum(r.verdict[0] == s for r in results) for s in ("reproduced", "differs", "not run")}
     info(f"wrote {Path(output) / 'index.html'}: {counts['reproduced']} reproduced, {counts['differs']} differ, "

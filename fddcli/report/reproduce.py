@@ -295,38 +295,26 @@ def _helicopter(quick: bool) -> Outcome:
 
 # --- fault estimation through fdd identify / fdd invert (sections 3.2, 3.5, 3.6) ------------------------
 
-def _fdd_json(args: list[str]) -> dict:
-    """Run ``fdd ARGS --json`` in a child process (the commands' JSON is their stable interface)."""
-    import json
-    import subprocess
-    import sys
-
-    from ..errors import DataError
-
-    proc = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args, "--json"], capture_output=True, text=True)
-    if proc.returncode not in (0, 1):
-        raise DataError(f"'fdd {' '.join(args[:1])}' failed: {proc.stderr.strip()}")
-    return json.loads(proc.stdout)
-
-
 def _estimate(spec: str, scenario: str, command: list[str], duration: float | None = None):
-    """Simulate ``scenario``, estimate with ``command``; (created percent, estimated percent) by fault."""
-    import tempfile
+    """Simulate ``scenario``, estimate as ``fdd COMMAND`` would; (created percent, estimated percent) by fault.
 
-    from ..io import write_table
+    ``command`` is ``["invert"]`` or ``["identify", "--window", W, "--starts", N]``.
+    """
+    from ..estimate.pipeline import identify_spec, invert_plant
 
     plant, data = _simulate(spec, scenario, duration)
-    with tempfile.TemporaryDirectory() as tmp:
-        csv = str(Path(tmp) / f"{scenario}.csv")
-        write_table(data.columns, data.data, csv)
-        doc = _fdd_json([command[0], _spec(spec), csv, *command[1:]])
-    est = {f["name"]: float(f["percent"]) for f in doc["faults"]}
+    if command[0] == "invert":
+        _, _, res = invert_plant(plant, data)
+    else:
+        opts = dict(zip(command[1::2], command[2::2]))
+        _, res = identify_spec(_spec(spec), data, window=opts.get("--window"), starts=int(opts.get("--starts", 5)))
+    est = {f.name: float(f.percent) for f in res.faults}
     created = {}
     for name in est:
         value = float(data.column(f"fault.{name}")[-1])
         nominal = plant.faults[name].nominal if name in plant.faults else None
         created[name] = 100 * value / nominal if nominal else value
-    return created, est, doc
+    return created, est, res
 
 
 def _rank(values: dict) -> list[str]:
