@@ -1,23 +1,26 @@
 """fdd: fault detection and diagnosis for nonlinear dynamical systems.
 
-The library API (docs/api.md) is re-exported here from :mod:`fddcli.api` on
-first use, so ``import fddcli`` (and ``fdd --help``) stays instant::
+The library API (docs/api.md) lives in :mod:`fddcli.api`; ``import fddcli.api
+as fdd`` gives every function. The names that are not also subpackages are
+re-exported here on first use, so ``import fddcli`` (and ``fdd --help``) stays
+instant; ``simulate`` and ``diagnose`` are not, since ``fddcli.simulate`` and
+``fddcli.diagnose`` are the modules that do the work (importing a submodule
+rebinds its name on the package)::
 
-    import fddcli
-    rules = fddcli.load_rules("motor_winding")
-    diagnosis = fddcli.diagnose("motor_diagnoser", "data/motor_residuals.csv")
+    import fddcli.api as fdd
+    rules = fdd.load_rules("motor_winding")
+    diagnosis = fdd.diagnose("motor_winding", "data/motor_residuals.csv")
 """
 
 __version__ = "0.1.0"
 #: fixed date stamped into generated man pages, so regeneration is byte-stable
 RELEASE_DATE = "2026-12-13"
 
-#: the public functions, defined in fddcli.api
+#: the public functions of fddcli.api re-exported here (all but simulate and diagnose: see above)
 API = (
-    "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
+    "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
-    "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "reproduce",
-    "read_table",
+    "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "reproduce", "read_table",
 )
 
 __all__ = ["__version__", *API]

@@ -39,6 +39,11 @@ def _loaded(obj) -> bool:
     return not isinstance(obj, (str, os.PathLike))
 
 
+def _name(obj, default: str) -> str:
+    """How a document names an input: the path as given, else ``default`` for a loaded object."""
+    return os.fspath(obj) if isinstance(obj, (str, os.PathLike)) else default
+
+
 def _table(data):
     """A :class:`fddcli.io.Table` from a path, '-', a Table, or (columns, array)."""
     from ..io import read_table
@@ -154,7 +159,7 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     When no rule fires for an output it takes the midpoint of the output's
     range (MATLAB's evalfis); ``no_rule_fired`` counts those samples.
     """
-    name = str(rules)
+    name = _name(rules, "<rules>")
     program = load_rules(rules, kind)
     table = _table(data)
     X = table.select(program.input_names)
@@ -356,7 +361,7 @@ def monitor_summary(monitor) -> MonitorSummary:
     """A monitor's settings and variance table like the thesis' Table 3.1 (``fdd pca show``)."""
     from ..detect.pca import variance_table
 
-    name = str(monitor)
+    name = _name(monitor, "<monitor>")
     model = load_monitor(monitor)
     rows = variance_table(model.eigenvalues)
     return MonitorSummary(
@@ -394,8 +399,9 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
             out=None) -> Detection:
     """Stream data through a PCA monitor (``fdd detect``, section 2.4.3.2).
 
-    Per-sample Hotelling T², SPE, their limits and an alarm; ``out`` (a text
-    stream), when given, receives that per-sample CSV chunk by chunk.
+    ``data`` is a path or '-' (read ``chunk_rows`` rows at a time), a Table or
+    (columns, array). Per-sample Hotelling T², SPE, their limits and an alarm;
+    ``out`` (a text stream), when given, receives that per-sample CSV chunk by chunk.
     """
     import numpy as np
 
@@ -405,14 +411,15 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
 
     if statistic not in STATISTICS:
         raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "--statistic")
-    name = str(monitor)
+    name = _name(monitor, "<monitor>")
     model = load_monitor(monitor)
     stream = MonitorStream(model, statistic, persist)
     limits = (repr(float(model.t2_limit)), repr(float(model.spe_limit)))
     first_time = None
-    file = str(data)
+    file = _name(data, "<table>")
     idx = time_col = None
-    for chunk in iter_table_chunks(str(data), chunk_rows):
+    tables = [_table(data)] if not isinstance(data, (str, os.PathLike)) else iter_table_chunks(str(data), chunk_rows)
+    for chunk in tables:
         file = chunk.file
         if idx is None:
             idx = _check_monitor_columns(chunk.columns, model, chunk.file)
@@ -534,6 +541,9 @@ def load_model(path, faults: Sequence[str] | None = None, unobservable: Sequence
 
 def evolve(model, events, integrator: str | None = None, dt: float | None = None):
     """Run a model over an event sequence (``fdd des run``): the state after each event.
+
+    ``events`` is a CSV path (or '-'): an 'event' column of names, or one
+    membership column per event (and optionally 'time').
 
     Returns
     -------

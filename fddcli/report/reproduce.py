@@ -17,11 +17,12 @@ from typing import Callable
 import numpy as np
 
 from ..errors import FddError
+from ..resources import specs_dir
 from . import plots
 from .document import Figure, Section, Table
 from .sections import fmt
 
-SPECS = Path(__file__).resolve().parents[2] / "specs"
+SPECS = specs_dir()
 TITLE = "fdd: the thesis experiments reproduced"
 INTRO = [
     "Every experiment of the thesis that fdd can rerun, from the specs shipped in specs/. For each: the "
