@@ -18,9 +18,10 @@ from pathlib import Path
 
 from .. import RELEASE_DATE, __version__
 from ..errors import EXIT_CODE_MEANINGS, ExitCode
+from ..resources import man_dir
 
 #: the repository's man/ directory (the package is installed editable from the source tree)
-MAN_DIR = Path(__file__).resolve().parents[2] / "man"
+MAN_DIR = man_dir()
 MANUAL = "fdd manual"
 _WS = re.compile(r"\s+")
 _PARAGRAPHS = re.compile(r"\n[ \t]*\n")
