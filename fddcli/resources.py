@@ -18,10 +18,12 @@ _CHECKOUT = _PACKAGE.parent
 
 
 def _folder(checkout: str, packaged: str) -> Path:
-    """The shipped folder: the checkout's (``specs``) or the installed package data's (``_specs``)."""
-    inside = _PACKAGE / packaged
+    """The shipped folder: the installed package data's (``_specs``) or the checkout's (``specs``)."""
+    from importlib.resources import files
+
+    inside = files("fddcli") / packaged
     if inside.is_dir():
-        return inside
+        return Path(str(inside))  # a wheel installs real files, so the resource is a path
     return _CHECKOUT / checkout
 
 

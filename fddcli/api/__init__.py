@@ -129,7 +129,7 @@ def _rule_file_report(path: str) -> RuleFileReport:
 
     issues, model, checked, error = [], None, {}, None
     try:
-        loaded = load_fuzzy(path)
+        loaded = load_fuzzy(spec_path(path))
         model = loaded.model
         checked = check_fuzzy(loaded)
     except SpecError as exc:

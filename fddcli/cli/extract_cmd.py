@@ -11,8 +11,8 @@ from ..errors import UsageError
 
 def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
             cut, sweep, stride):
+    from ..api import load_plant
     from ..diagnose.extract import extract_kmeans, parse_scenarios, training_set
-    from ..plants import load_plant
     from .console import info, tracked
 
     if centres != "auto" and not (centres.isdigit() and int(centres) >= 1):

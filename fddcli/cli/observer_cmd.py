@@ -34,13 +34,14 @@ def train(
 
     from ..io import atomic_output, read_table
     from ..spec.document import load_spec
+    from ..resources import spec_path
     from ..spec.observer import observer_yaml
 
     if init not in ("zero", "kalman"):
         raise typer.BadParameter(f"expected 'zero' or 'kalman', but found '{init}'", param_hint="--init")
     if not learning_rate > 0:
         raise typer.BadParameter(f"expected a positive step, but found '{learning_rate}'", param_hint="--learning-rate")
-    loaded = load_spec(spec, expected=("plant", "fdeds"))
+    loaded = load_spec(spec_path(spec), expected=("plant", "fdeds"))
 
     def report(k: int, loss: float) -> None:
         info(f"epoch {k}: loss {loss:.6g}")

@@ -7,6 +7,7 @@ from typing import List, Optional
 import typer
 
 from ..api import pick_system
+from ..resources import spec_path
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
 
@@ -54,7 +55,7 @@ def register(app: typer.Typer) -> None:
         from ..rules.format import format_number, format_readable
         from .console import info
 
-        chosen = pick_system(check_fuzzy(load_fuzzy(file)), kind, file)
+        chosen = pick_system(check_fuzzy(load_fuzzy(spec_path(file))), kind, file)
         table = Table(title=f"{file} [{chosen.name}]: {len(chosen.rules)} rules")
         for col in ("#", "if", "then", "weight"):
             table.add_column(col)
@@ -93,7 +94,7 @@ def register(app: typer.Typer) -> None:
 
         if to not in FORMATS:
             raise typer.BadParameter(f"expected one of {', '.join(FORMATS)}, but found '{to}'", param_hint="--to")
-        loaded = load_fuzzy(file)
+        loaded = load_fuzzy(spec_path(file))
         checked = check_fuzzy(loaded)
         if to == "yaml":
             if kind is not None:
