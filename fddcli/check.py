@@ -102,19 +102,21 @@ def _order(issue: Issue) -> tuple:
     return (s.file, s.line, s.col) if s is not None else ("", 0, 0)
 
 
-def load_fuzzy(path: str, display: str | None = None) -> Loaded:
+def load_fuzzy(path: str, display: str | None = None, fmt: str | None = None) -> Loaded:
     """Load a rule base from YAML (``kind: fuzzy``), MATLAB ``.fis`` or fuzzylite ``.fll``.
 
-    The format is taken from the extension (``.fis``, ``.fll``; anything
-    else is YAML).  Issues are reported at positions in the file read.
+    The format is ``fmt`` ('fis', 'fll' or 'yaml') when given, else taken
+    from the extension (``.fis``, ``.fll``; anything else is YAML).  Issues
+    are reported at positions in the file read.
     """
     name = display or str(path)
     lower = str(path).lower()
-    if lower.endswith((".fis", ".fll")):
+    fmt = fmt or ("fis" if lower.endswith(".fis") else "fll" if lower.endswith(".fll") else "yaml")
+    if fmt in ("fis", "fll"):
         from .rules.fis import read_fis
         from .rules.fll import read_fll
 
         text = read_text(path, name)
-        tree, smap = (read_fis if lower.endswith(".fis") else read_fll)(text, name)
+        tree, smap = (read_fis if fmt == "fis" else read_fll)(text, name)
         return load_tree(tree, smap, ("fuzzy",), text)
     return load_spec(path, ("fuzzy",), name)

@@ -35,6 +35,29 @@ EXIT_CODE_MEANINGS: dict[ExitCode, str] = {
 }
 
 
+#: what each group of error codes covers (fdd-spec(5) DIAGNOSTICS; SARIF rule help)
+CODE_GROUPS: dict[str, str] = {
+    "E1": "YAML and the spec loader: unreadable or invalid YAML, duplicate keys, format version, kind",
+    "E2": "the schema of the spec kind: unknown or missing keys, wrong types, values the kind rejects",
+    "E3": "rule notation: MATLAB rule lists, super events, readable if-then rules",
+    "E4": "names and semantics of fuzzy systems: unknown variables and terms, rule arity",
+    "E5": "discrete-event models: places, events, transition matrices, initial states",
+    "E6": "plants, expressions, fault models and scenarios",
+    "E7": "PCA monitors and detection, observer gain files",
+    "E8": "diagnosers and fault estimation",
+    "E9": "model files of other tools (.gen, .fsm) and data files",
+    "F": "a fault isolated by a diagnoser",
+}
+
+
+def code_help(code: str) -> str:
+    """What an error code's group covers (the longest matching prefix of :data:`CODE_GROUPS`)."""
+    for n in range(len(code), 0, -1):
+        if code[:n] in CODE_GROUPS:
+            return CODE_GROUPS[code[:n]]
+    return "fdd issue"
+
+
 @dataclass(frozen=True)
 class Span:
     """A 1-based position in a source file."""

@@ -33,6 +33,7 @@ LAYERS: dict[str, float] = {
     "simulate": 5,
     "detect": 6, "estimate": 6,
     "diagnose": 7,
+    "validate": 7.5,  # fdd check: every file kind checked as the command that reads it would
     "report": 8,
     "cli": 9,
     "__main__": 10,

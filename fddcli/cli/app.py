@@ -26,6 +26,7 @@ app = typer.Typer(
 
 #: command modules under fddcli.cli; each defines ``register(app)``
 COMMAND_MODULES: list[str] = [
+    "check_cmd",
     "des_cmd",
     "simulate_cmd",
     "schema_cmd",

@@ -20,6 +20,9 @@ def register(app: typer.Typer) -> None:
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
+        fail_on: str = typer.Option("any", "--fail-on", help="Which isolated faults make the run exit 1: 'any', 'none' or fault place names separated by commas (a CI replay gate)."),
+        max_degree: Optional[float] = typer.Option(None, "--max-degree", help="Let an isolated fault through while its degree stays at or below this value in [0, 1]."),
+        output_format: Optional[str] = typer.Option(None, "--output-format", help="Print the isolated faults for CI on stdout instead of the CSV: 'github' (workflow-command annotations) or 'junit' (a JUnit XML report, one test case per fault place)."),
     ) -> None:
         """Diagnose faults from residuals with an FDES or FDEDS diagnoser (thesis chapters 5 and 6).
 
@@ -31,6 +34,7 @@ def register(app: typer.Typer) -> None:
         import numpy as np
 
         from ..diagnose.build import build
+        from ..diagnose.gate import failing, parse_gate
         from ..diagnose.run import run
         from ..io import read_table, write_table
         from ..sidecar import write_sidecar
@@ -41,12 +45,15 @@ def register(app: typer.Typer) -> None:
             raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
         if form not in (None, "rules", "transitions"):
             raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
+        if output_format not in (None, "github", "junit"):
+            raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
         diag = build(load_spec(rules, ("diagnoser", "fuzzy")))
+        gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
         table = read_table(data)
         res = run(diag, table, kind, form)
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
         columns = ["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)]
-        if output or not as_json:
+        if output or not (as_json or output_format):
             write_table(columns, np.column_stack([res.time, res.places, res.alarms[:, with_thr].astype(float)]),
                         output)
             write_sidecar(output, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=kind, form=res.form,
@@ -61,8 +68,15 @@ def register(app: typer.Typer) -> None:
                         "final": float(res.places[-1, i]), "peak": float(res.places[:, i].max())}
                        for i, n in enumerate(res.place_names)],
         }
+        failed = failing(res.faults, gate)
         if as_json:
             sys.stdout.write(json.dumps(summary, indent=2) + "\n")
+        elif output_format:
+            from ..report.ci import diagnosis_annotations, diagnosis_cases, github, junit
+
+            anns = diagnosis_annotations(res, failed, diag.name, kind, data)
+            sys.stdout.write(github(anns.values()) if output_format == "github" else
+                             junit(f"fdd diagnose {data}", diagnosis_cases(res, anns, diag.name)))
         else:
             from rich.markup import escape
             from rich.table import Table
@@ -77,5 +91,6 @@ def register(app: typer.Typer) -> None:
             if not res.faults:
                 t.add_row("-", "no fault isolated", "", "", "")
             info(t)
-        if res.fault_found and not exit_zero:
+        if failed and not exit_zero:
             raise typer.Exit(int(ExitCode.FAULT))
+

@@ -8,6 +8,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import SpecError, UsageError, did_you_mean
+from .check_cmd import emit_issues, output_format_option
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
 
@@ -61,22 +62,34 @@ def register(app: typer.Typer) -> None:
     def check(
         files: List[str] = typer.Argument(..., help="Rule files to validate: YAML specs (kind: fuzzy), .fis or .fll."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON report of every file on stdout."),
+        output_format: str = output_format_option(),
+        output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the json, junit or sarif report "
+                                                                          "here instead of stdout (atomically)."),
     ) -> None:
         """Validate rule files; exit 0 when every file is valid, 3 otherwise.
 
         Each issue is printed on stderr as FILE:LINE:COL: error[CODE]: message,
-        followed by a summary table (unless --quiet).
+        followed by a summary table (unless --quiet); --output-format github,
+        junit or sarif prints a CI report on stdout instead.
         """
         from rich.table import Table
 
         from .console import info
 
-        reports = []
+        reports, found = [], []
         for path in files:
             report, error = _file_report(path)
             reports.append(report)
-            if error is not None:
-                sys.stderr.write(error.render() + "\n")
+            found.append((path, error.issues if error is not None else []))
+        if output_format != "text" or as_json and output:
+            emit_issues("json" if output_format == "text" else output_format, "fdd rules check", found,
+                        {"version": 1, "files": reports}, output)
+            if not all(r["valid"] for r in reports):
+                raise typer.Exit(3)
+            return
+        for _, issues in found:
+            for issue in issues:
+                sys.stderr.write(issue.render() + "\n")
         table = Table(title="fdd rules check")
         for col in ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"):
             table.add_column(col)
