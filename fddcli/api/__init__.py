@@ -699,6 +699,14 @@ def load_diagnoser(path):
     return build(load_spec(spec_path(path), ("diagnoser", "fuzzy")))
 
 
+def diagnose_options(kind: str, form: str | None) -> None:
+    """Check a diagnoser kind ('fdes', 'fdeds') and FDES form (None, 'rules', 'transitions'); UsageError if not."""
+    if kind not in ("fdes", "fdeds"):
+        raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
+    if form not in (None, "rules", "transitions"):
+        raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
+
+
 def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Diagnosis:
     """Diagnose faults from residuals with an FDES or FDEDS diagnoser (``fdd diagnose``, chapters 5 and 6).
 
@@ -709,10 +717,7 @@ def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Di
 
     from ..diagnose.run import run
 
-    if kind not in ("fdes", "fdeds"):
-        raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
-    if form not in (None, "rules", "transitions"):
-        raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
+    diagnose_options(kind, form)
     diag = load_diagnoser(diagnoser)
     res = run(diag, _table(data), kind, form)
     opened = np.flatnonzero(res.gate)

@@ -5,7 +5,7 @@ from typing import Optional
 
 import typer
 
-from ..errors import ExitCode
+from ..errors import ExitCode, UsageError
 
 
 def register(app: typer.Typer) -> None:
@@ -18,6 +18,9 @@ def register(app: typer.Typer) -> None:
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
+        fail_on: str = typer.Option("any", "--fail-on", help="Which isolated faults make the run exit 1: 'any', 'none' or fault place names separated by commas (a CI replay gate)."),
+        max_degree: Optional[float] = typer.Option(None, "--max-degree", help="Let an isolated fault through while its degree stays at or below this value in [0, 1]."),
+        output_format: Optional[str] = typer.Option(None, "--output-format", help="Print the isolated faults for CI on stdout instead of the CSV: 'github' (workflow-command annotations) or 'junit' (a JUnit XML report, one test case per fault place)."),
     ) -> None:
         """Diagnose faults from residuals with an FDES or FDEDS diagnoser (thesis chapters 5 and 6).
 
@@ -29,26 +32,42 @@ def register(app: typer.Typer) -> None:
         import numpy as np
 
         from ..api import diagnose as run_diagnosis
+        from ..api import diagnose_options, load_diagnoser
+        from ..diagnose.gate import failing, parse_gate
         from ..io import write_table
         from ..sidecar import write_sidecar
         from .output import emit_json, emit_table
 
-        d = run_diagnosis(rules, data, kind, form)
+        diagnose_options(kind, form)
+        if output_format not in (None, "github", "junit"):
+            raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
+        diag = load_diagnoser(rules)
+        gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
+        d = run_diagnosis(diag, data, kind, form)
         res = d.run
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
         columns = ["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)]
-        if output or not as_json:
+        if output or not (as_json or output_format):
             write_table(columns, np.column_stack([res.time, res.places, res.alarms[:, with_thr].astype(float)]),
                         output)
             write_sidecar(output, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=kind, form=res.form,
                           thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
+        failed = failing(res.faults, gate)
         if as_json:
             emit_json(d)
+        elif output_format:
+            import sys
+
+            from ..report.ci import diagnosis_annotations, diagnosis_cases, github, junit
+
+            anns = diagnosis_annotations(res, failed, diag.name, kind, data)
+            sys.stdout.write(github(anns.values()) if output_format == "github" else
+                             junit(f"fdd diagnose {data}", diagnosis_cases(res, anns, diag.name)))
         else:
             title = (f"{d.diagnoser} [{kind} {res.form}]: {res.time.size} samples, "
                      + (f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
             rows = [(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}") for f in res.faults]
             emit_table(title, ("rank", "fault", "degree", "peak", "first isolated"),
                        rows or [("-", "no fault isolated", "", "", "")])
-        if d.fault_found and not exit_zero:
+        if failed and not exit_zero:
             raise typer.Exit(int(ExitCode.FAULT))

@@ -8,6 +8,7 @@ import typer
 
 from ..api import pick_system
 from ..resources import spec_path
+from .check_cmd import emit_issues, output_format_option
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
 
@@ -21,19 +22,30 @@ def register(app: typer.Typer) -> None:
     def check(
         files: List[str] = typer.Argument(..., help="Rule files to validate: YAML specs (kind: fuzzy), .fis or .fll."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON report of every file on stdout."),
+        output_format: str = output_format_option(),
+        output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the json, junit or sarif report "
+                                                                          "here instead of stdout (atomically)."),
     ) -> None:
         """Validate rule files; exit 0 when every file is valid, 3 otherwise.
 
         Each issue is printed on stderr as FILE:LINE:COL: error[CODE]: message,
-        followed by a summary table (unless --quiet).
+        followed by a summary table (unless --quiet); --output-format github,
+        junit or sarif prints a CI report on stdout instead.
         """
         from ..api import check_rules
         from .output import emit_json, emit_table
 
         doc = check_rules(files)
-        for r in doc.files:
-            if r.error is not None:
-                sys.stderr.write(r.error.render() + "\n")
+        found = [(r.path, r.error.issues if r.error is not None else []) for r in doc.files]
+        if output_format != "text" or as_json and output:
+            emit_issues("json" if output_format == "text" else output_format, "fdd rules check", found,
+                        doc.to_dict(), output)
+            if not doc.valid:
+                raise typer.Exit(3)
+            return
+        for _, issues in found:
+            for issue in issues:
+                sys.stderr.write(issue.render() + "\n")
         emit_table("fdd rules check", ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"),
                    [(r.path, "yes" if r.valid else "no", str(len(r.systems)), str(len(r.inputs)), str(len(r.outputs)),
                      str(r.rules), str(len(r.issues))) for r in doc.files], escape=False)
