@@ -136,3 +136,28 @@ def test_rank_faults_by_degree_then_peak():
                       keep=[True, True, True])
     assert [(f.name, f.rank) for f in out] == [("b", 1), ("c", 2), ("a", 3)]
     assert out[0].percent == 90.0 and out[1].as_dict()["first_time"] is None
+
+
+def test_one_fdes_kernel_serves_des_run_and_the_transition_form():
+    # q' = max_e q o T(mu_e, F_e) with the composition's t-norm (Example 4.5): the transition form and
+    # 'fdd des run' give the same states; a fractional F under max-product weighs q * mu * F
+    from fddcli.des.evolve import evolve
+
+    F = np.zeros((2, 2, 2))
+    F[0, 0, 1], F[1, 0, 0], F[1, 1, 1] = 0.5, 1.0, 0.3
+    mu = np.array([[0.8, 0.0], [0.4, 0.9], [0.0, 0.6]])
+    for comp in ("max-min", "max-product"):
+        q = run_transition_matrices(mu, np.ones(3, bool), [1.0, 0.0], F, comp)
+        np.testing.assert_array_equal(q, evolve(F, np.array([1.0, 0.0]), mu, comp)[1:])
+    first = run_transition_matrices(mu[:1], np.ones(1, bool), [1.0, 0.0], F, "max-product")
+    assert first.tolist() == [[0.0, 0.8 * 0.5]]  # 0.4, where q o min(mu, F) gave 0.5
+    assert run_transition_matrices(mu[:1], np.ones(1, bool), [1.0, 0.0], F, "max-min").tolist() == [[0.0, 0.5]]
+
+
+def test_example_4_5_on_the_transition_form():
+    # f(alpha) = [[0, 1], [0, 0]], f(beta) = [[1, 0], [0, 0]], f(sigma) = [[0, 0], [0, 1]] weighted
+    # 0.3, 0.6, 0.1; from q0 = [0.9, 0.1] the thesis gets [0.6, 0.3] (max-min, as it computes)
+    F = np.zeros((3, 2, 2))
+    F[0, 0, 1] = F[1, 0, 0] = F[2, 1, 1] = 1.0
+    q = run_transition_matrices(np.array([[0.3, 0.6, 0.1]]), np.ones(1, bool), [0.9, 0.1], F)
+    assert q.tolist() == [[0.6, 0.3]]

@@ -115,7 +115,7 @@ def lower_rules(bindings: list[Binding], n_data: int, n_places: int) -> RuleProg
 
 
 def _kernel(name: str):
-    """The compiled loop ``run_rules`` or ``run_transitions`` (imports numba on first use)."""
+    """The compiled loop ``run_rules`` (imports numba on first use)."""
     from . import loops
 
     return getattr(loops, name)
@@ -161,7 +161,14 @@ def run_rule_program(program: RuleProgram, data, gate, dt, q0, dynamic: bool, ga
 
 
 def run_transition_matrices(events, gate, q0, matrices, composition: str = "max-min") -> np.ndarray:
-    """Run the transition-matrix FDES diagnoser (section 6.2.4): q' = max_e q o min(mu_e, F_e).
+    """Run the transition-matrix FDES diagnoser (section 6.2.4): q' = max_e q ∘ T(mu_e, F_e).
+
+    The one FDES kernel, :func:`fddcli.des.evolve.evolve` (Example 4.5), that
+    ``fdd des run`` uses too: T is the composition's t-norm (min for max-min,
+    the product for max-product), so under max-product a fractional F_e[i, j]
+    weighs q_i * mu_e * F_e[i, j] (see docs/diagnose.md). A sample with the
+    gate closed applies the identity (an extra event of membership 1 whose
+    matrix is I), which holds the state under either composition.
 
     Parameters
     ----------
@@ -176,13 +183,20 @@ def run_transition_matrices(events, gate, q0, matrices, composition: str = "max-
     Returns
     -------
     (T, P) or (B, T, P) float64
+        The state after each sample.
     """
+    from ..des.evolve import evolve
+
     events = np.asarray(events, np.float64)
     single = events.ndim == 2
-    hist = _kernel("run_transitions")(
-        np.ascontiguousarray(_batched(events, 2)), np.ascontiguousarray(_batched(np.asarray(gate, np.bool_), 1)),
-        np.asarray(q0, np.float64), np.ascontiguousarray(matrices, np.float64),
-        0 if composition == "max-min" else 1)
+    mu = _batched(events, 2)
+    open_ = _batched(np.asarray(gate, np.bool_), 1)
+    B, T, E = mu.shape
+    P = np.shape(q0)[0]
+    structure = np.concatenate([np.asarray(matrices, np.float64), np.eye(P)[None]])
+    held = np.concatenate([np.where(open_[..., None], mu, 0.0), (~open_)[..., None].astype(np.float64)], axis=2)
+    q = np.broadcast_to(np.asarray(q0, np.float64), (B, P))
+    hist = evolve(structure, q, held, composition)[:, 1:]
     return hist[0] if single else hist
 
 
