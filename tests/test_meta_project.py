@@ -21,6 +21,7 @@ README = REPO / "README.md"
 #: STYLE.md's layers, lowest first; a module may import its own package and lower levels only
 LAYERS: dict[str, float] = {
     "fddcli": 0, "errors": 0, "io": 0,
+    "source": 0,  # SourceMap: value paths -> spans, shared by spec/ and the .fis/.fll readers in rules/
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)

@@ -40,7 +40,7 @@ class NetworkInfo:
 def build_network(spec, smap, issues: IssueList) -> Plant:
     """Check the ``network`` section and the leak faults; build the plant."""
     from ..faults import Fault
-    from .build import _check_scenarios
+    from .checks import check_scenarios
 
     net = spec.network
     if net is None:
@@ -77,7 +77,7 @@ def build_network(spec, smap, issues: IssueList) -> Plant:
     outputs = (tuple(f"P_{n}" for n in nodes) + tuple(x for p in pipes for x in (f"qin_{p}", f"qout_{p}"))
                + tuple(f"Qs_{nodes[i]}" for i in supplies))
     states = tuple(f"Pm_{p}" for p in pipes)
-    _check_scenarios(spec, smap, issues, inputs, outputs, states, ())
+    check_scenarios(spec, smap, issues, inputs, outputs, states, ())
     issues.raise_if_any()
     friction = [p.friction if p.friction is not None else net.friction for p in net.pipes.values()]
     a = weymouth_constant(net.coefficient, net.base_temperature, net.base_pressure,

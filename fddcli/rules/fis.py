@@ -38,7 +38,7 @@ import re
 from typing import Sequence
 
 from ..errors import Issue, Span, SpecError
-from ..spec.loader import SourceMap
+from ..source import SourceMap
 from .ast import Rule
 from .format import format_number, format_rules
 
