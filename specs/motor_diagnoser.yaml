@@ -65,9 +65,9 @@ places:
   - {name: zero_motor, initial: 1, description: 'place 1: zero motor failure'}
   - {name: zero_bearing, initial: 1, description: 'place 2: zero bearing failure'}
   - {name: zero_winding, initial: 1, description: 'place 3: zero winding failure'}
-  - {name: motor, initial: 0, threshold: 0.55, description: 'place 4: motor failure'}
-  - {name: bearing, initial: 0, threshold: 0.55, description: 'place 5: bearing failure'}
-  - {name: winding, initial: 0, threshold: 0.55, description: 'place 6: winding failure'}
+  - {name: motor, initial: 0, threshold: 0.55, description: 'place 4: motor failure', faults: [Tdamp, xM, Rs, xLS]}
+  - {name: bearing, initial: 0, threshold: 0.55, description: 'place 5: bearing failure', faults: [Tdamp]}
+  - {name: winding, initial: 0, threshold: 0.55, description: 'place 6: winding failure', faults: [xM, Rs, xLS]}
 fdes:
   rules:
     - {file: motor_winding.yaml, system: fdes, inputs: {speed_residual: speed_residual_w}}

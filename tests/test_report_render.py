@@ -100,12 +100,12 @@ def test_report_of_every_kind_is_one_well_formed_page_without_warnings(cli, outp
         warnings.simplefilter("error")
         result = cli("report", *inputs, "--threshold", "0.05", "-o", page)
     assert (result.code, result.out) == (0, "")
-    assert " ".join(result.err.split()) == f"wrote {page} (11 sections, figures embedded)"
+    assert " ".join(result.err.split()) == f"wrote {page} (12 sections, figures embedded)"  # the verdict first, then one per input
     text = page.read_text()
     root = _well_formed(text)
     ns = ""
     titles = [h.text for h in root.iter(f"{ns}h2")]
-    assert titles == [f"simulation: {outputs['sim']}", f"residuals: {outputs['res']}", f"diagnosis: {outputs['diag']}",
+    assert titles == ["verdict", f"simulation: {outputs['sim']}", f"residuals: {outputs['res']}", f"diagnosis: {outputs['diag']}",
                       f"diagnosis summary: {outputs['diag_json']}", f"PCA monitor: {outputs['mon']}",
                       f"PCA monitoring: {outputs['det']}", f"PCA detection summary: {outputs['det_json']}",
                       f"PCA monitor: {outputs['show']}", f"discrete-event state evolution: {outputs['states']}",
@@ -174,7 +174,8 @@ def test_every_plot_renders():
 def test_sidecar_names_the_kind_when_the_columns_do_not(cli, tmp_path):
     data = tmp_path / "custom.csv"
     data.write_text("time,a,b\n0,1,2\n1,2,3\n")
-    assert cli("report", data, "-o", tmp_path / "r.html").code == 4
+    assert cli("report", data, "-o", tmp_path / "r.html").code == 0
+    assert "time series: " in (tmp_path / "r.html").read_text()  # any CSV: a generic section
     write_sidecar(data, "evaluation", command="eval", spec=SPECS / "motor_winding.yaml")
     result = cli("report", data, "-o", tmp_path / "r.html")
     assert result.code == 0
@@ -183,15 +184,19 @@ def test_sidecar_names_the_kind_when_the_columns_do_not(cli, tmp_path):
 
 
 def test_unknown_kind_is_one_line_and_exit_4(cli, tmp_path):
-    data = tmp_path / "x.csv"
-    data.write_text("a,b\n1,2\n")
+    # any CSV gets a report (a generic time-series section); a JSON document fdd did not write does not
+    data = tmp_path / "x.json"
+    data.write_text('{"a": 1}')
     out = tmp_path / "r.html"
     result = cli("report", data, "-o", out)
     assert (result.code, result.out) == (4, "")
-    assert result.err == (f"{data}:1: error: unknown kind of input: no sidecar, and the columns 'a', 'b' are not "
-                          "those of an output of fdd simulate, residuals, detect, diagnose, des run, observability, "
-                          "pca fit/show, eval, identify or invert\n")
+    assert result.err == (f"{data}: error: unknown kind of JSON document; expected an output of fdd simulate, "
+                          "residuals, detect, diagnose, des run, observability, pca fit/show, eval, identify or "
+                          "invert (--json)\n")
     assert not out.exists()
+    csv = tmp_path / "x.csv"
+    csv.write_text("a,b\n1,2\n")
+    assert cli("report", csv, "-o", out).code == 0
 
 
 def test_empty_csv_is_exit_4(cli, tmp_path):

@@ -23,6 +23,10 @@ figure{margin:1rem 0}figure img,figure svg{max-width:100%;height:auto}figcaption
 .reproduced{background:#d8f0d8}.differs{background:#f8e0c0}.not-run{background:#e4e4e4}
 .side{display:flex;gap:1.5rem;flex-wrap:wrap}.side>div{flex:1 1 28rem}
 code,pre{background:#f6f6f6}pre{padding:0.5rem;overflow-x:auto}
+td{overflow-wrap:break-word}table{max-width:100%}
+section.lead{background:#f4f7fb;border:1px solid #c8d4e4;border-radius:6px;padding:0.2rem 1rem 0.6rem}
+section.lead h2{margin-top:0.6rem}p.headline{font-size:1.1rem;font-weight:600}
+p.warning{background:#fff1d6;border-left:4px solid #e0a030;padding:0.3rem 0.6rem}
 """
 
 
@@ -33,6 +37,13 @@ class Table:
     header: list[str]
     rows: list[list[str]]
     title: str = ""
+
+
+@dataclass
+class Caveat:
+    """A warning a reader must see (shown highlighted, in the verdict section)."""
+
+    text: str
 
 
 @dataclass
@@ -58,6 +69,7 @@ class Section:
     verdict: tuple[str, str] | None = None  # (status, one line): status in reproduced / differs / not-run
     columns: tuple[list, list] | None = None
     anchor: str = ""
+    lead: bool = False  # the verdict: rendered first, before the table of contents, its first block the headline
 
 
 @dataclass
@@ -126,6 +138,8 @@ def _html_block(block, figs, fmt: str) -> str:
             img = (f'<img alt="{html.escape(block.caption)}" '
                    f'src="data:image/png;base64,{base64.b64encode(data).decode("ascii")}"/>')
         return f"<figure>{img}<figcaption>{html.escape(block.caption)}</figcaption></figure>"
+    if isinstance(block, Caveat):
+        return f'<p class="warning">warning: {html.escape(block.text)}</p>'
     return f"<p>{html.escape(str(block))}</p>"
 
 
@@ -135,12 +149,20 @@ def to_html(report: Report, fmt: str = "png") -> str:
     parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8"/>',
              f"<title>{html.escape(report.title)}</title><style>{STYLE}</style></head><body>",
              f"<h1>{html.escape(report.title)}</h1>"]
+    lead = [s for s in report.sections if s.lead]
+    rest = [s for s in report.sections if not s.lead]
+    for s in lead:
+        parts.append(f'<section id="{s.anchor or slug(s.title)}" class="lead"><h2>{html.escape(s.title)}</h2>')
+        head, *blocks = s.blocks or [""]
+        parts.append(f'<p class="headline">{html.escape(str(head))}</p>')
+        parts += [_html_block(b, figs, fmt) for b in blocks]
+        parts.append("</section>")
     parts += [f"<p>{html.escape(p)}</p>" for p in report.intro]
-    if len(report.sections) > 1:
+    if len(rest) > 1:
         parts.append("<ul>" + "".join(
             f'<li><a href="#{s.anchor or slug(s.title)}">{html.escape(s.title)}</a>'
-            + (f" — {html.escape(s.verdict[0])}" if s.verdict else "") + "</li>" for s in report.sections) + "</ul>")
-    for s in report.sections:
+            + (f" — {html.escape(s.verdict[0])}" if s.verdict else "") + "</li>" for s in rest) + "</ul>")
+    for s in rest:
         parts.append(f'<section id="{s.anchor or slug(s.title)}"><h2>{html.escape(s.title)}</h2>')
         if s.verdict:
             status, line = s.verdict
@@ -177,6 +199,8 @@ def _md_block(block, figs, image_dir: str | None) -> str:
             return f"*Figure: {block.caption}* (in the HTML page)"
         name, _ = figs[id(block)]
         return f"![{block.caption}]({image_dir}/{name})\n\n*{block.caption}*"
+    if isinstance(block, Caveat):
+        return f"> **warning:** {block.text}"
     return str(block)
 
 
@@ -187,9 +211,15 @@ def to_markdown(report: Report, image_dir: str | None, fmt: str = "png") -> tupl
     """
     figs = encode_figures(report, fmt) if image_dir is not None else {}
     out = [f"# {report.title}", ""]
+    for s in [s for s in report.sections if s.lead]:
+        out += [f"## {s.title}", ""]
+        head, *blocks = s.blocks or [""]
+        out += [f"**{head}**", ""]
+        for b in blocks:
+            out += [_md_block(b, figs, image_dir), ""]
     for p in report.intro:
         out += [p, ""]
-    for s in report.sections:
+    for s in [s for s in report.sections if not s.lead]:
         out += [f"## {s.title}", ""]
         if s.verdict:
             out += [f"**{s.verdict[0]}**: {s.verdict[1]}", ""]

@@ -2,14 +2,14 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import DataError
 from ..sidecar import read_sidecar
 
-#: kinds a CSV can hold, recognised from its header when there is no sidecar
-TABLE_KINDS = ("simulation", "residuals", "detect", "diagnosis", "des-run", "observability", "evaluation")
+#: kinds a CSV can hold, recognised from its header when there is no sidecar; "table" is any other CSV
+TABLE_KINDS = ("simulation", "residuals", "detect", "diagnosis", "des-run", "observability", "evaluation", "table")
 
 
 @dataclass
@@ -21,6 +21,7 @@ class Input:
     table: object = None  # fddcli.io.Table for CSV kinds
     document: dict | None = None  # JSON kinds and the monitor's YAML tree
     sidecar: dict | None = None
+    units: dict[str, str] = field(default_factory=dict)  # column -> unit, from the plant spec the sidecar names
 
 
 def kind_of_columns(columns: tuple[str, ...]) -> str | None:
@@ -84,14 +85,35 @@ def load(path: str) -> Input:
     if kind == "monitor" or (kind is None and suffix in (".yaml", ".yml")):
         return _monitor(path, meta)
     table = read_table(path, allow_empty_cells=True)
-    kind = kind or kind_of_columns(table.columns)
-    if kind is None:
-        cols = ", ".join(repr(c) for c in table.columns[:8]) + (", ..." if len(table.columns) > 8 else "")
-        raise DataError(f"unknown kind of input: no sidecar, and the columns {cols} are not those of "
-                        f"{_expected()}", table.file, 1)
+    # a CSV fdd did not write (no sidecar, unknown columns) is reported as a generic time series
+    kind = kind or kind_of_columns(table.columns) or "table"
     if kind not in TABLE_KINDS:
         raise DataError(f"the sidecar says kind '{kind}', which is not a table, but the file is a CSV", path)
-    return Input(table.file, kind, table=table, sidecar=meta)
+    return Input(table.file, kind, table=table, sidecar=meta, units=plant_units(meta, table.columns))
+
+
+def plant_units(meta: dict | None, columns: tuple[str, ...]) -> dict[str, str]:
+    """Units of a table's columns from the plant spec its sidecar names (``r.<output>`` and
+    ``fault.<name>`` take the unit of the output or fault); empty when there is no readable plant."""
+    spec = (meta or {}).get("spec")
+    if not spec or not Path(spec).is_file():
+        return {}
+    from ..errors import FddError
+    from ..plants import load_plant
+
+    try:
+        plant = load_plant(spec)
+    except FddError:
+        return {}  # the sidecar names a spec of another kind (a diagnoser) or one that changed since
+    units = dict(plant.units)
+    units.update({n: f.unit for n, f in plant.faults.items() if f.unit})
+    out = {}
+    for c in columns:
+        base = c.split(".", 1)[1] if c.startswith(("r.", "fault.")) else c
+        if units.get(base):
+            out[c] = units[base]
+    out["time"] = "s"
+    return out
 
 
 def _read_json(path: str) -> dict:

@@ -39,62 +39,166 @@ def _onset(ax, onset: float | None) -> None:
         ax.axvline(onset, color="k", ls="--", lw=1, label="fault onset")
 
 
-def signals(t: np.ndarray, values: np.ndarray, names: list[str], onset: float | None = None,
-            title: str = "signals"):
-    """Signals over time, one panel each, with the fault onset marked.
+def label(name: str, unit: str | None) -> str:
+    """An axis label: the signal and its unit, ``h1 [cm]``."""
+    return f"{name} [{unit}]" if unit else name
+
+
+def dominant_period(x: np.ndarray, dt: float = 1.0) -> float | None:
+    """The period of a fast oscillation in ``x`` (an AC current or voltage), or None when there is none.
+
+    After removing the slow trend (a moving mean over 1/50 of the record),
+    the signal oscillates when what is left crosses zero at least 40 times and
+    one spectral peak (five bins wide, at 20 cycles per record or more) holds
+    more than a third of its power: a
+    sinusoid, even with a start-up transient, concentrates its power at the
+    supply frequency, while noise spreads it over every bin.
+    """
+    x = np.asarray(x, dtype=np.float64)
+    x = x[np.isfinite(x)]
+    if x.size < 400 or np.ptp(x) == 0:
+        return None
+    w = max(3, x.size // 50)
+    trend = np.convolve(x, np.ones(w) / w, mode="same")
+    fast = (x - trend)[w:-w]
+    if int(np.count_nonzero(np.diff(np.signbit(fast)))) < 40:
+        return None
+    power = np.abs(np.fft.rfft(fast)) ** 2
+    power[0] = 0.0
+    total = power.sum()
+    if total == 0:
+        return None
+    band = np.convolve(power, np.ones(5), mode="same")
+    k = int(np.argmax(band))
+    if band[k] < total / 3 or k < 20:  # fewer than 20 cycles in the record is a trend, not an oscillation
+        return None
+    return fast.size * dt / k
+
+
+def oscillates(x: np.ndarray) -> bool:
+    """True for a fast oscillating signal that a full-record plot would fill solid (:func:`dominant_period`)."""
+    return dominant_period(x) is not None
+
+
+def _envelope(ax, t: np.ndarray, x: np.ndarray, bins: int = 300) -> None:
+    """Draw ``x`` as its min-max envelope and RMS per time bin (for oscillating signals)."""
+    n = t.size
+    edges = np.linspace(0, n, min(bins, n) + 1).astype(int)
+    tc, lo, hi, rms = [], [], [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        if b <= a:
+            continue
+        seg = x[a:b]
+        seg = seg[np.isfinite(seg)]
+        if not seg.size:
+            continue
+        tc.append(0.5 * (t[a] + t[b - 1]))
+        lo.append(seg.min())
+        hi.append(seg.max())
+        rms.append(np.sqrt(np.mean(seg ** 2)))
+    ax.fill_between(tc, lo, hi, color="tab:blue", alpha=0.25, lw=0, label="envelope (min-max)")
+    ax.plot(tc, rms, color="tab:blue", lw=1, label="RMS")
+
+
+def _outside_legend(fig, axes) -> None:
+    """One legend for the figure, above the panels (never on the data)."""
+    handles, labels = {}, []
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    if labels:
+        fig.legend([handles[lab] for lab in labels], labels, loc="outside upper right", ncols=min(4, len(labels)),
+                   fontsize="small", frameon=False)
+
+
+def zoom_window(t: np.ndarray, onset: float | None) -> tuple[float, float] | None:
+    """The fault window: from 10 % of its length before the onset to the end of the record."""
+    if onset is None or t.size < 2 or not t[0] < onset < t[-1]:
+        return None
+    return onset - 0.1 * (t[-1] - onset), float(t[-1])
+
+
+def time_series(t: np.ndarray, values: np.ndarray, names: list[str], units: dict[str, str] | None = None,
+                onset: float | None = None, threshold: float | None = None, title: str = "signals",
+                zoom: bool = True):
+    """Signals (or residuals) over time, one row each, with the fault window zoomed beside the full record.
 
     Parameters
     ----------
     t : ndarray, shape (T,)
     values : ndarray, shape (T, n)
     names : list of str, length n
+    units : dict, optional
+        Unit per name (and ``time``), written on the axes as ``name [unit]``.
     onset : float, optional
-        Time of the first fault, drawn as a dashed line.
+        Time of the first fault: a dashed line, and the zoom panel's window
+        (onset − 10 % of the fault window … end).
+    threshold : float, optional
+        Residual threshold ±X with the alarm spans |r| > X shaded.
+    zoom : bool
+        Draw the zoom panel when the onset lies inside the record.
+
+    Fast oscillating signals (:func:`oscillates`) are drawn as their envelope
+    and RMS in the full record, and as the raw trace in the zoom panel.
     """
+    units = units or {}
     n = len(names)
-    fig, axes = _figure(n, height=1.3)
+    window = zoom_window(t, onset) if zoom else None
+    dt = float(np.median(np.diff(t))) if t.size > 1 else 1.0
+    periods = [p for p in (dominant_period(values[:, k], dt) for k in range(n)) if p is not None]
+    if window and periods:
+        # raw oscillations stay readable only over a few periods: 5 before the onset to 15 after it
+        window = (max(window[0], onset - 5 * max(periods)), min(window[1], onset + 15 * max(periods)))
+    cols = 2 if window else 1
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10.0 if cols == 2 else 7.5, 0.9 + 1.35 * n), layout="constrained")
+    axes = fig.subplots(n, cols, sharex="col", squeeze=False,
+                        gridspec_kw={"width_ratios": [2, 1]} if cols == 2 else None)
     for k in range(n):
-        ax = axes[k, 0]
-        ax.plot(t, values[:, k], lw=1)
-        ax.set_ylabel(names[k], rotation=0, ha="right", va="center")
-        _onset(ax, onset)
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time")
-    if onset is not None:
-        axes[0, 0].legend(loc="upper right", fontsize="small")
+        x = values[:, k]
+        full = axes[k, 0]
+        if dominant_period(x, dt) is not None:
+            _envelope(full, t, x)
+        else:
+            full.plot(t, x, lw=1, label="signal" if threshold is None else "residual")
+        panels = [full]
+        if window:
+            zax = axes[k, 1]
+            sel = (t >= window[0]) & (t <= window[1])
+            zax.plot(t[sel], x[sel], lw=0.8, color="tab:blue")
+            zax.set_xlim(*window)
+            panels.append(zax)
+        for ax in panels:
+            if threshold is not None:
+                ax.axhline(threshold, color="tab:red", lw=0.8, ls=":")
+                ax.axhline(-threshold, color="tab:red", lw=0.8, ls=":", label="threshold")
+                _spans(ax, t, np.abs(np.nan_to_num(x)) > threshold, label="alarm")
+            _onset(ax, onset)
+            ax.grid(alpha=0.3)
+        full.set_ylabel(label(names[k], units.get(names[k])), fontsize="small")
+    time_label = label("time", units.get("time"))
+    axes[-1, 0].set_xlabel(time_label)
+    if window:
+        axes[0, 1].set_title(f"fault window {window[0]:.4g} … {window[1]:.4g}", fontsize="small")
+        axes[-1, 1].set_xlabel(time_label)
+    _outside_legend(fig, axes)
     fig.suptitle(title)
     return fig
+
+
+def signals(t: np.ndarray, values: np.ndarray, names: list[str], onset: float | None = None,
+            title: str = "signals", units: dict[str, str] | None = None):
+    """Signals over time, one panel each, with the fault onset marked (see :func:`time_series`)."""
+    return time_series(t, values, names, units, onset, None, title)
 
 
 def residuals(t: np.ndarray, r: np.ndarray, names: list[str], threshold: float | None = None,
-              onset: float | None = None, title: str = "residuals"):
-    """Residuals with the threshold ±``threshold`` and the alarm spans |r| > threshold (Figures 3.4–3.37).
-
-    Parameters
-    ----------
-    t : ndarray, shape (T,)
-    r : ndarray, shape (T, n)
-    names : list of str, length n
-    threshold : float, optional
-    onset : float, optional
-    """
-    n = len(names)
-    fig, axes = _figure(n, height=1.3)
-    for k in range(n):
-        ax = axes[k, 0]
-        ax.plot(t, r[:, k], lw=1)
-        if threshold is not None:
-            ax.axhline(threshold, color="tab:red", lw=0.8, ls=":")
-            ax.axhline(-threshold, color="tab:red", lw=0.8, ls=":", label="threshold")
-            _spans(ax, t, np.abs(np.nan_to_num(r[:, k])) > threshold, label="alarm")
-        _onset(ax, onset)
-        ax.set_ylabel(names[k], rotation=0, ha="right", va="center")
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time")
-    if threshold is not None or onset is not None:
-        axes[0, 0].legend(loc="upper right", fontsize="small")
-    fig.suptitle(title)
-    return fig
+              onset: float | None = None, title: str = "residuals", units: dict[str, str] | None = None):
+    """Residuals with the threshold ±``threshold`` and the alarm spans |r| > threshold (Figures 3.4–3.37)."""
+    return time_series(t, r, names, units, onset, threshold, title)
 
 
 def pca_statistics(t: np.ndarray, t2: np.ndarray, t2_limit: float, spe: np.ndarray, spe_limit: float,
@@ -118,8 +222,8 @@ def pca_statistics(t: np.ndarray, t2: np.ndarray, t2_limit: float, spe: np.ndarr
         _onset(ax, onset)
         ax.set_ylabel(name)
         ax.grid(alpha=0.3, which="both")
-        ax.legend(loc="upper left", fontsize="small")
-    axes[1, 0].set_xlabel("time")
+    axes[1, 0].set_xlabel("time [s]")
+    _outside_legend(fig, axes)
     fig.suptitle(title)
     return fig
 
@@ -200,9 +304,10 @@ def places(t: np.ndarray, q: np.ndarray, names: list[str], thresholds: list[floa
             _spans(ax, t, alarms[:, k], label="alarm")
         _onset(ax, onset)
         ax.set_ylim(-0.05, 1.05)
-        ax.set_ylabel(names[k], rotation=0, ha="right", va="center")
+        ax.set_ylabel(f"{names[k]} [degree]", fontsize="small")
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time")
+    axes[-1, 0].set_xlabel("time [s]")
+    _outside_legend(fig, axes)
     fig.suptitle(title)
     return fig
 
@@ -282,8 +387,8 @@ def fault_bars(names: list[str], created: np.ndarray, estimated: np.ndarray, tit
     ax.bar(x - 0.2, created, width=0.4, label="created")
     ax.bar(x + 0.2, estimated, width=0.4, label="estimated")
     ax.set_xticks(x, names, rotation=30 if len(names) > 4 else 0, ha="right" if len(names) > 4 else "center")
-    ax.legend(fontsize="small")
     ax.grid(alpha=0.3, axis="y")
+    _outside_legend(fig, axes)
     ax.set_title(title)
     return fig
 

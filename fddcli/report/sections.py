@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import plots
-from .document import Figure, Section, Table
+from .document import Caveat, Figure, Section, Table
 from .inputs import Input
 
 
@@ -63,24 +63,41 @@ def _about(inp: Input) -> str:
     return "; ".join(bits) + "."
 
 
+def _listing(names: list[str], units: dict[str, str]) -> str:
+    return ", ".join(plots.label(n, units.get(n)) for n in names)
+
+
+def _caption(what: str, inp: Input, names: list[str], onset: float | None, t: np.ndarray) -> str:
+    """A figure caption (and alt text) naming every signal with its unit, the onset and the zoom."""
+    text = f"{what} of '{inp.file}': {_listing(names, inp.units)} over {plots.label('time', inp.units.get('time'))}"
+    if onset is not None:
+        text += f"; dashed line: fault onset at t = {fmt(onset)}"
+        if plots.zoom_window(t, onset):
+            text += "; right: the fault window enlarged"
+    osc = [n for n in names if plots.oscillates(inp.table.column(n))]
+    if osc:
+        text += f"; {', '.join(osc)} oscillate fast and are drawn as envelope and RMS (raw trace in the zoom)"
+    return text
+
+
 def simulation(inp: Input, options: dict) -> Section:
     t, tab = _time(inp), inp.table
     faults = [c for c in tab.columns if c.startswith("fault.")]
     shown = [c for c in tab.columns if c != "time" and c not in faults]
     onset = fault_onset(t, tab.select(faults))
     sec = Section(f"simulation: {inp.file}", [_about(inp)])
-    rows = [[c, fmt(float(np.min(tab.column(c)))), fmt(float(np.max(tab.column(c)))),
+    rows = [[c, inp.units.get(c, ""), fmt(float(np.min(tab.column(c)))), fmt(float(np.max(tab.column(c)))),
              fmt(float(tab.column(c)[-1]))] for c in faults]
     sec.blocks.append(f"{t.size} samples from t = {fmt(float(t[0]))} to {fmt(float(t[-1]))}; "
                       + (f"first fault at t = {fmt(onset)}." if onset is not None else "no fault is active."))
     if rows:
-        sec.blocks.append(Table(["fault", "min", "max", "final"], rows, "true fault values"))
+        sec.blocks.append(Table(["fault", "unit", "min", "max", "final"], rows, "true fault values"))
     for k, names in _chunks(shown):
-        sec.blocks.append(Figure(f"{_stem(inp)}-signals-{k + 1}", f"signals of '{inp.file}' with the fault onset",
-                                 plots.signals(t, tab.select(names), names, onset, "signals")))
+        sec.blocks.append(Figure(f"{_stem(inp)}-signals-{k + 1}", _caption("signals", inp, names, onset, t),
+                                 plots.signals(t, tab.select(names), names, onset, "signals", inp.units)))
     if faults:
-        sec.blocks.append(Figure(f"{_stem(inp)}-faults", "true fault values (fault.<name>)",
-                                 plots.signals(t, tab.select(faults), faults, onset, "faults")))
+        sec.blocks.append(Figure(f"{_stem(inp)}-faults", _caption("true fault values", inp, faults, onset, t),
+                                 plots.signals(t, tab.select(faults), faults, onset, "faults", inp.units)))
     return sec
 
 
@@ -88,22 +105,44 @@ def residuals(inp: Input, options: dict) -> Section:
     t, tab = _time(inp), inp.table
     names = [c for c in tab.columns if c != "time"]
     thr = options.get("threshold")
+    onset = options.get("onset")
     r = tab.select(names)
     sec = Section(f"residuals: {inp.file}", [_about(inp)])
     rows = []
     for j, n in enumerate(names):
         col = np.nan_to_num(r[:, j])
-        row = [n, fmt(float(np.abs(col).max())), fmt(float(np.sqrt(np.mean(col ** 2))))]
+        row = [n, inp.units.get(n, ""), fmt(float(np.abs(col).max())), fmt(float(np.sqrt(np.mean(col ** 2))))]
         if thr is not None:
             over = np.flatnonzero(np.abs(col) > thr)
             row.append(fmt(float(t[over[0]])) if over.size else "never")
         rows.append(row)
-    header = ["residual", "max |r|", "RMS"] + (["first |r| > threshold"] if thr is not None else [])
+    header = ["residual", "unit", "max |r|", "RMS"] + (["first |r| > threshold"] if thr is not None else [])
     sec.blocks.append(Table(header, rows))
     for k, chunk in _chunks(names):
-        sec.blocks.append(Figure(f"{_stem(inp)}-residuals-{k + 1}",
-                                 "residuals" + (f" with threshold ±{fmt(thr)} and alarm spans" if thr else ""),
-                                 plots.residuals(t, tab.select(chunk), chunk, thr)))
+        what = "residuals" + (f" with threshold ±{fmt(thr)} and alarm spans" if thr else "")
+        sec.blocks.append(Figure(f"{_stem(inp)}-residuals-{k + 1}", _caption(what, inp, chunk, onset, t),
+                                 plots.residuals(t, tab.select(chunk), chunk, thr, onset, units=inp.units)))
+    return sec
+
+
+def table(inp: Input, options: dict) -> Section:
+    """Any CSV fdd did not write: a generic time-series section, saying what fdd could not know."""
+    t, tab = _time(inp), inp.table
+    names = [c for c in tab.columns if c not in ("time", "step")]
+    sec = Section(f"time series: {inp.file}", [
+        f"'{inp.file}' has no fdd sidecar and its columns are not those of an fdd output, so it is shown as a "
+        "generic time series: fdd could not know the signals' units, a fault onset, thresholds or which "
+        "columns are residuals. Give the simulation or the spec's outputs in the same report for those."])
+    data = tab.select(names)
+    rows = [[c, fmt(float(np.nanmin(data[:, j]))), fmt(float(np.nanmean(data[:, j]))),
+             fmt(float(np.nanmax(data[:, j]))), str(int(np.isnan(data[:, j]).sum()))]
+            for j, c in enumerate(names)]
+    axis = "time" if "time" in tab.columns else ("step" if "step" in tab.columns else "row")
+    sec.blocks.append(Table(["column", "min", "mean", "max", "empty"], rows,
+                            f"{t.size} rows over {axis} {fmt(float(t[0]))} … {fmt(float(t[-1]))}"))
+    for k, chunk in _chunks(names):
+        sec.blocks.append(Figure(f"{_stem(inp)}-columns-{k + 1}", _caption("columns", inp, chunk, None, t),
+                                 plots.signals(t, tab.select(chunk), chunk, None, "columns", inp.units)))
     return sec
 
 
@@ -136,15 +175,23 @@ def detect_summary(inp: Input, options: dict) -> Section:
                               fmt(d.get("spe_limit")),
                               "none" if not fa else (f"t = {fmt(fa['time'])}" if fa.get("time") is not None
                                                      else f"sample {fa['sample']}")]]))
+    onset = options.get("onset")
+    false_alarm = bool(fa) and onset is not None and fa.get("time") is not None and fa["time"] < onset
+    if false_alarm:
+        sec.blocks.append(f"The first alarm (t = {fmt(fa['time'])}) comes before the known fault onset at "
+                          f"t = {fmt(onset)}: it is a false alarm, and the contributions below describe that "
+                          "alarm, not the fault.")
     if fa:
         for key, label in (("spe", "SPE"), ("t2", "T²")):
             items = fa["contributions"][key]
             names = [c["variable"] for c in items]
             sec.blocks.append(Table(["variable", "contribution", "RBC"],
                                     [[c["variable"], fmt(c["contribution"]), fmt(c["rbc"])] for c in items],
-                                    f"contributions to {label} at the first alarm"))
+                                    f"contributions to {label} at the first alarm"
+                                    + (" (a false alarm)" if false_alarm else "")))
             sec.blocks.append(Figure(f"{_stem(inp)}-contributions-{key}",
-                                     f"reconstruction-based contributions to {label} at the first alarm",
+                                     f"reconstruction-based contributions to {label} at the first alarm"
+                                     + (", a false alarm before the fault onset" if false_alarm else ""),
                                      plots.contributions(names, np.array([c["rbc"] for c in items]), label)))
     return sec
 
@@ -225,9 +272,10 @@ def diagnosis_summary(inp: Input, options: dict) -> Section:
             for f in d.get("faults", [])]
     sec.blocks.append(Table(["rank", "fault", "degree", "peak", "first isolated"],
                             rows or [["-", "no fault isolated", "", "", ""]], "isolated faults"))
-    sec.blocks.append(Table(["place", "threshold", "final", "peak"],
-                            [[p["name"], fmt(p.get("threshold")), fmt(p["final"], 3), fmt(p["peak"], 3)]
-                             for p in d.get("places", [])], "places"))
+    if not options.get("diagnosis_tables"):  # a diagnosis CSV in the same report has the places table
+        sec.blocks.append(Table(["place", "threshold", "final", "peak"],
+                                [[p["name"], fmt(p.get("threshold")), fmt(p["final"], 3), fmt(p["peak"], 3)]
+                                 for p in d.get("places", [])], "places"))
     return sec
 
 
@@ -307,17 +355,65 @@ BUILDERS = {
     "simulation": simulation, "residuals": residuals, "detect": detect, "detect-summary": detect_summary,
     "monitor": monitor, "pca-show": pca_show, "diagnosis": diagnosis, "diagnosis-summary": diagnosis_summary,
     "des-run": des_run, "observability": observability, "evaluation": evaluation, "estimation": estimation,
+    "table": table,
 }
 
 
+def verdict_section(v) -> Section:
+    """The report's first section: the answer (faults, when, how sure, against the truth) and its warnings."""
+    sec = Section("verdict", [v.headline], anchor="verdict", lead=True)
+    if v.findings:
+        judged = any(f.truth is not None for f in v.findings)
+        header = ["fault", "fdd", "evidence"] + (["against the simulation", "simulated"] if judged else [])
+        rows = []
+        for f in v.findings:
+            row = [f.fault, f.what, f.detail]
+            if judged:
+                row += [{"matches": "matches the simulated fault", "missed": "missed",
+                         "false": "false: not simulated"}.get(f.truth or "", "not compared"), f.truth_detail]
+            rows.append(row)
+        sec.blocks.append(Table(header, rows))
+    for w in v.warnings:
+        sec.blocks.append(Caveat(w))
+    sec.blocks += v.notes
+    return sec
+
+
+def _place_faults(inputs: list[Input]) -> dict[str, list[str]]:
+    """Diagnoser place -> the plant faults it stands for, from the diagnoser spec a diagnosis sidecar names."""
+    from pathlib import Path
+
+    from ..errors import FddError
+
+    out: dict[str, list[str]] = {}
+    for inp in inputs:
+        spec = (inp.sidecar or {}).get("spec") if inp.kind == "diagnosis" else None
+        if not spec or not Path(spec).is_file():
+            continue
+        from ..spec.document import load_spec
+
+        try:
+            loaded = load_spec(spec, ("diagnoser",))
+        except FddError:
+            continue  # a rule spec run as a diagnoser declares no places
+        out.update({p.name: list(p.faults) for p in loaded.model.places if p.faults})
+    return out
+
+
 def build_report(inputs: list[Input], options: dict, title: str = "fdd report"):
-    """A :class:`~fddcli.report.document.Report` with one section per input, in order."""
+    """A :class:`~fddcli.report.document.Report`: the verdict first, then one section per input, in order."""
     from .document import Report
+    from .verdict import assess
 
     opts = dict(options)
     opts["summaries"] = [i.document for i in inputs if i.kind == "diagnosis-summary"]
+    opts["diagnosis_tables"] = any(i.kind == "diagnosis" for i in inputs)
     opts["created"] = {c[len("fault."):]: float(i.table.column(c)[-1]) for i in inputs if i.kind == "simulation"
                        for c in i.table.columns if c.startswith("fault.")}
+    onsets = [fault_onset(_time(i), i.table.select([c for c in i.table.columns if c.startswith("fault.")]))
+              for i in inputs if i.kind == "simulation"]
+    opts["onset"] = min((o for o in onsets if o is not None), default=None)
+    sections = [verdict_section(assess(inputs, _place_faults(inputs)))]
+    sections += [BUILDERS[i.kind](i, opts) for i in inputs]
     return Report(title, [f"{len(inputs)} input{'s' if len(inputs) != 1 else ''}: "
-                          + ", ".join(f"'{i.file}' ({i.kind})" for i in inputs)],
-                  [BUILDERS[i.kind](i, opts) for i in inputs])
+                          + ", ".join(f"'{i.file}' ({i.kind})" for i in inputs)], sections)

@@ -77,6 +77,8 @@ class Place(SpecModel):
     initial: float = 0.0
     threshold: float | None = None
     description: str | None = None
+    #: the plant faults this place stands for, so a report can compare a diagnosis with a simulation
+    faults: list[str] = []
 
 
 class RuleBase(SpecModel):
