@@ -1,56 +1,16 @@
 """``fdd rules``: check, show and convert fuzzy rule bases (YAML, .fis, .fll)."""
 from __future__ import annotations
 
-import json
 import sys
 from typing import List, Optional
 
 import typer
 
-from ..errors import SpecError, UsageError, did_you_mean
+from ..api import pick_system
+from ..resources import spec_path
 from .check_cmd import emit_issues, output_format_option
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
-
-
-def pick_system(checked: dict, kind: str | None, file: str):
-    """The checked system ``--kind`` names: default the only one, else ``fdes``; exit 2 otherwise."""
-    names = ", ".join(f"'{k}'" for k in checked)
-    if kind is None:
-        if len(checked) == 1:
-            return next(iter(checked.values()))
-        if "fdes" in checked:
-            return checked["fdes"]
-        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --kind")
-    if kind not in checked:
-        raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
-    return checked[kind]
-
-
-def _file_report(path: str) -> tuple[dict, SpecError | None]:
-    from ..check import check_fuzzy, load_fuzzy
-
-    report = {"path": path, "valid": False, "issues": [], "inputs": [], "outputs": [], "rules": 0, "systems": []}
-    model = None
-    try:
-        loaded = load_fuzzy(path)
-        model = loaded.model
-        checked = check_fuzzy(loaded)
-    except SpecError as exc:
-        report["issues"] = [i.as_dict() for i in exc.issues]
-        checked, error = {}, exc
-    else:
-        report["valid"], error = True, None
-    if model is not None:
-        for name, system in model.systems.items():
-            ins = [v.name for v in system.inputs]
-            outs = [v.name for v in system.outputs]
-            n = len(checked[name].rules) if name in checked else 0
-            report["systems"].append({"name": name, "inputs": ins, "outputs": outs, "rules": n})
-            report["inputs"] += [v for v in ins if v not in report["inputs"]]
-            report["outputs"] += [v for v in outs if v not in report["outputs"]]
-            report["rules"] += n
-    return report, error
 
 
 def register(app: typer.Typer) -> None:
@@ -72,34 +32,26 @@ def register(app: typer.Typer) -> None:
         followed by a summary table (unless --quiet); --output-format github,
         junit or sarif prints a CI report on stdout instead.
         """
-        from rich.table import Table
+        from ..api import check_rules
+        from .output import emit_json, emit_table
 
-        from .console import info
-
-        reports, found = [], []
-        for path in files:
-            report, error = _file_report(path)
-            reports.append(report)
-            found.append((path, error.issues if error is not None else []))
+        doc = check_rules(files)
+        found = [(r.path, r.error.issues if r.error is not None else []) for r in doc.files]
         if output_format != "text" or as_json and output:
             emit_issues("json" if output_format == "text" else output_format, "fdd rules check", found,
-                        {"version": 1, "files": reports}, output)
-            if not all(r["valid"] for r in reports):
+                        doc.to_dict(), output)
+            if not doc.valid:
                 raise typer.Exit(3)
             return
         for _, issues in found:
             for issue in issues:
                 sys.stderr.write(issue.render() + "\n")
-        table = Table(title="fdd rules check")
-        for col in ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"):
-            table.add_column(col)
-        for r in reports:
-            table.add_row(r["path"], "yes" if r["valid"] else "no", str(len(r["systems"])), str(len(r["inputs"])),
-                          str(len(r["outputs"])), str(r["rules"]), str(len(r["issues"])))
-        info(table)
+        emit_table("fdd rules check", ("file", "valid", "systems", "inputs", "outputs", "rules", "issues"),
+                   [(r.path, "yes" if r.valid else "no", str(len(r.systems)), str(len(r.inputs)), str(len(r.outputs)),
+                     str(r.rules), str(len(r.issues))) for r in doc.files], escape=False)
         if as_json:
-            sys.stdout.write(json.dumps({"version": 1, "files": reports}, indent=2) + "\n")
-        if not all(r["valid"] for r in reports):
+            emit_json(doc)
+        if not doc.valid:
             raise typer.Exit(3)
 
     @rules_app.command("show")
@@ -115,7 +67,7 @@ def register(app: typer.Typer) -> None:
         from ..rules.format import format_number, format_readable
         from .console import info
 
-        chosen = pick_system(check_fuzzy(load_fuzzy(file)), kind, file)
+        chosen = pick_system(check_fuzzy(load_fuzzy(spec_path(file))), kind, file)
         table = Table(title=f"{file} [{chosen.name}]: {len(chosen.rules)} rules")
         for col in ("#", "if", "then", "weight"):
             table.add_column(col)
@@ -154,7 +106,7 @@ def register(app: typer.Typer) -> None:
 
         if to not in FORMATS:
             raise typer.BadParameter(f"expected one of {', '.join(FORMATS)}, but found '{to}'", param_hint="--to")
-        loaded = load_fuzzy(file)
+        loaded = load_fuzzy(spec_path(file))
         checked = check_fuzzy(loaded)
         if to == "yaml":
             if kind is not None:
