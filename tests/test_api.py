@@ -59,8 +59,6 @@ def _cases(tmp: Path):
         ("rules check", ["rules", "check", winding], lambda: fdd.check_rules([winding])),
         ("eval", ["eval", "--rules", winding, "--kind", "fdes", res], lambda: fdd.evaluate(winding, res, "fdes")),
         ("diagnose", ["diagnose", "--rules", winding, res, "--exit-zero"], lambda: fdd.diagnose(winding, res)),
-        ("diagnose transitions", ["diagnose", "--rules", str(SPECS / "motor_diagnoser.yaml"), "--form",
-                                  "transitions", str(tmp / "r.csv"), "--exit-zero"], None),
         ("observability", ["observability", str(states), "--empty", "nan"],
          lambda: fdd.observability(str(states), empty="nan")),
         ("observability --model", ["observability", "--model", actuator, "--samples", "20"],
@@ -83,8 +81,6 @@ def _cases(tmp: Path):
 
 def test_every_api_result_is_the_json_its_command_prints(cli, tmp_path):
     for name, argv, call in _cases(tmp_path):
-        if call is None:
-            continue
         result = cli(*argv, "--json")
         assert result.code in (0, 1), (name, result.err)
         doc = call()
