@@ -121,3 +121,75 @@ def fault_matrix(profiles: dict[int, Profile], n_faults: int, t) -> np.ndarray:
     for i, prof in profiles.items():
         out[i] = prof.value(t)
     return out
+
+
+@dataclass(frozen=True)
+class FaultInjection:
+    """Where each fault of a plant acts, built once from its fault models (section 1.2).
+
+    Every function that applies faults, the closed-loop right-hand side, the
+    recorded inputs and outputs and the discrete-time update, reads these
+    index lists, always in the order of the plant's faults ``k``:
+
+    * ``params`` (row, k): component faults write f_k into the parameter vector p;
+    * ``actuators`` (input, k, ū): u ← u + f_k (ū − u) (eq 1-5 on the input);
+    * ``stuck`` (input, k): u ← u + f_k (u(t_f) − u), the input held at the fault start;
+    * ``sensors`` (output, k, ȳ): y ← y + f_k (ȳ − y) (eq 1-5);
+    * ``additive`` k with ``F`` (n_states, len) and ``E``: ẋ += F f, y += E f (eq 1-9).
+    """
+
+    n: int
+    params: tuple[tuple[int, int], ...]
+    actuators: tuple[tuple[int, int, float], ...]
+    stuck: tuple[tuple[int, int], ...]
+    sensors: tuple[tuple[int, int, float], ...]
+    additive: tuple[int, ...]
+    F: np.ndarray | None  # (n_states, len(additive)): the additive faults' state directions
+    E: tuple[tuple[int, np.ndarray], ...]  # (k, E_k) of the additive faults with an output direction
+
+    @classmethod
+    def of(cls, faults) -> "FaultInjection":
+        """From the plant's ``faults`` (name -> :class:`Fault`, in declaration order)."""
+        fl = list(faults.values()) if hasattr(faults, "values") else list(faults)
+        add = tuple(k for k, f in enumerate(fl) if f.kind == "additive")
+        return cls(
+            n=len(fl),
+            params=tuple((f.param_index, k) for k, f in enumerate(fl) if f.param_index is not None),
+            actuators=tuple((f.input_index, k, f.offset) for k, f in enumerate(fl) if f.kind == "actuator"),
+            stuck=tuple((f.input_index, k) for k, f in enumerate(fl) if f.kind == "stuck"),
+            sensors=tuple((f.output_index, k, f.offset) for k, f in enumerate(fl) if f.kind == "sensor"),
+            additive=add,
+            F=np.array([fl[k].F for k in add]).T if add else None,
+            E=tuple((k, fl[k].E) for k in add if fl[k].E is not None and fl[k].E.any()),
+        )
+
+    def parameters(self, params: np.ndarray, F: np.ndarray) -> np.ndarray:
+        """Parameter vectors over time (n_params, T) for fault values F (n_faults, T)."""
+        P = np.repeat(params[:, None], F.shape[1], axis=1)
+        for row, k in self.params:
+            P[row] = F[k]
+        return P
+
+    def sense(self, y: np.ndarray, F: np.ndarray, output: int) -> np.ndarray:
+        """The signal the sensor of ``output`` reports: y through its sensor faults."""
+        for oi, k, off in self.sensors:
+            if oi == output:
+                y = y + F[k] * (off - y)
+        return y
+
+    def actuate(self, U: np.ndarray, F: np.ndarray, held: dict[int, float]) -> np.ndarray:
+        """Inputs U (m, T) through the actuator faults, then the stuck ones (held values), in place."""
+        for ii, k, off in self.actuators:
+            U[ii] = U[ii] + F[k] * (off - U[ii])
+        for ii, k in self.stuck:
+            if ii in held:
+                U[ii] = U[ii] + F[k] * (held[ii] - U[ii])
+        return U
+
+    def outputs(self, Y: np.ndarray, F: np.ndarray) -> np.ndarray:
+        """Outputs Y (q, T) with the additive output faults (y = Cx + Du + Ef), then the sensors, in place."""
+        for k, E in self.E:
+            Y += E[:, None] * F[k]
+        for oi, k, off in self.sensors:
+            Y[oi] = Y[oi] + F[k] * (off - Y[oi])
+        return Y

@@ -4,9 +4,13 @@ The run is integrated segment by segment between *breakpoints* (fault
 starts/ends, intermittent switches, input steps), so abrupt changes are never
 smeared by the step-size control. Inside a segment every fault value is affine
 in t, f(t) = a + b·t, and the closed-loop right-hand side is one small closure:
-nominal inputs → PI loops (measurement through sensor faults) → actuator,
-stuck faults → ``plant.rhs`` with the component faults written into p →
-additive state faults. Noise is drawn after the solve from one seeded
+nominal inputs (one :class:`Const`, :class:`Steps`, :class:`Sine` or
+:class:`Samples` signal each) → the PI loops (:class:`~fddcli.plants.core.PIBlock`,
+measurement through sensor faults) → actuator, stuck faults → ``plant.rhs``
+with the component faults written into p → additive state faults. Where each
+fault acts is one :class:`~fddcli.faults.FaultInjection`, built from the
+plant's faults and read by the right-hand side, the recorded inputs and
+outputs and the discrete-time update alike. Noise is drawn after the solve from one seeded
 generator, in a fixed order, so the same seed gives the same bytes.
 """
 from __future__ import annotations
@@ -17,8 +21,8 @@ from typing import Callable, Mapping
 import numpy as np
 
 from .errors import NumericalError, UsageError, did_you_mean
-from .faults import Profile, fault_matrix, intermittent_switches
-from .plants.core import Plant
+from .faults import FaultInjection, Profile, fault_matrix, intermittent_switches
+from .plants.core import PIBlock, Plant
 
 
 @dataclass(frozen=True)
@@ -58,12 +62,75 @@ class Trajectory:
 
 
 @dataclass(frozen=True)
+class Const:
+    """An input held at ``value``."""
+
+    value: float
+    piecewise_constant = True
+
+    def at(self, t: np.ndarray):
+        return self.value
+
+    def breakpoints(self) -> tuple:
+        return ()
+
+
+@dataclass(frozen=True)
+class Steps:
+    """An input stepping to ``values[k]`` at ``times[k]``; ``before`` until the first step."""
+
+    times: np.ndarray
+    values: np.ndarray
+    before: float
+    piecewise_constant = True
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        k = np.searchsorted(self.times, t, side="right") - 1
+        return np.where(k >= 0, self.values[np.maximum(k, 0)], self.before)
+
+    def breakpoints(self) -> list[float]:
+        return [float(v) for v in self.times]
+
+
+@dataclass(frozen=True)
+class Sine:
+    """offset + amplitude · sin(2π · frequency · t + phase)."""
+
+    amplitude: float
+    frequency: float
+    phase: float
+    offset: float
+    piecewise_constant = False
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase)
+
+    def breakpoints(self) -> tuple:
+        return ()
+
+
+@dataclass(frozen=True)
+class Samples:
+    """Input samples ``values`` at times ``t``, linearly interpolated."""
+
+    t: np.ndarray
+    values: np.ndarray
+    piecewise_constant = False
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        return np.interp(t, self.t, self.values)
+
+    def breakpoints(self) -> tuple:
+        return ()
+
+
+@dataclass(frozen=True)
 class Run:
     """A scenario resolved to arrays: what :func:`simulate` integrates."""
 
     t_eval: np.ndarray
     profiles: dict[int, Profile]
-    inputs: tuple  # per input: ("const", v) | ("steps", times, values) | ("sine", A, f, phase, offset) | ("data", t, v)
+    inputs: tuple  # one Const, Steps, Sine or Samples per input
     setpoints: dict[int, float]
     noise_u: np.ndarray
     noise_y: np.ndarray
@@ -137,19 +204,19 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
     u_nom = [sc.nominal_inputs.get(name, float(plant.u0[i])) for i, name in enumerate(plant.inputs)]
     for i, name in enumerate(plant.inputs):
         if inputs is not None:
-            sig.append(("data", t_eval, np.asarray(inputs[i], dtype=float)))
+            sig.append(Samples(t_eval, np.asarray(inputs[i], dtype=float)))
             continue
         s = sc.inputs.get(name)
         if s is None:
-            sig.append(("const", float(u_nom[i])))
+            sig.append(Const(float(u_nom[i])))
         elif isinstance(s, (int, float)):
-            sig.append(("const", float(s)))
+            sig.append(Const(float(s)))
         elif s.steps is not None:
             times = np.array([p[0] for p in s.steps], dtype=float)
             vals = np.array([p[1] for p in s.steps], dtype=float)
-            sig.append(("steps", times, vals, float(u_nom[i])))
+            sig.append(Steps(times, vals, float(u_nom[i])))
         else:
-            sig.append(("sine", s.sine.amplitude, s.sine.frequency, s.sine.phase, s.sine.offset))
+            sig.append(Sine(s.sine.amplitude, s.sine.frequency, s.sine.phase, s.sine.offset))
     setpoints = {}
     if sc.controllers is None:
         run_loops = plant.loops
@@ -201,16 +268,7 @@ def _input_matrix(run: Run, t: np.ndarray) -> np.ndarray:
     """Nominal input signals at times t, shape (m, len(t))."""
     out = np.empty((len(run.inputs), t.size))
     for i, s in enumerate(run.inputs):
-        kind = s[0]
-        if kind == "const":
-            out[i] = s[1]
-        elif kind == "steps":
-            k = np.searchsorted(s[1], t, side="right") - 1
-            out[i] = np.where(k >= 0, s[2][np.maximum(k, 0)], s[3])
-        elif kind == "sine":
-            out[i] = s[4] + s[1] * np.sin(2 * np.pi * s[2] * t + s[3])
-        else:
-            out[i] = np.interp(t, s[1], s[2])
+        out[i] = s.at(t)
     if run.disturbance is not None:
         out += np.array([np.interp(t, run.t_eval, d) for d in run.disturbance])
     return out
@@ -221,8 +279,7 @@ def _breakpoints(run: Run, t0: float, t1: float) -> np.ndarray:
     for prof in run.profiles.values():
         pts.update(prof.breakpoints())
     for s in run.inputs:
-        if s[0] == "steps":
-            pts.update(float(v) for v in s[1])
+        pts.update(s.breakpoints())
     return np.array(sorted(p for p in pts if t0 <= p <= t1))
 
 
@@ -282,9 +339,8 @@ def _setpoint(plant: Plant, run: Run, lp, x_init) -> float:
 def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progress):
     from scipy.integrate import solve_ivp
 
-    n = len(plant.states)
     nf = len(plant.faults)
-    faults = list(plant.faults.values())
+    inj = FaultInjection.of(plant.faults)
     solver = plant.solver
     method = method or solver.method
     opts = {"rtol": rtol or solver.rtol, "atol": atol or solver.atol}
@@ -294,21 +350,12 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     t_eval = run.t_eval
     t0, t1 = float(t_eval[0]), float(t_eval[-1])
     bps = _breakpoints(run, t0, t1)
+    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, x_init) for lp in loops))
     # controller integrators start at the nominal input (bumpless at the initial state)
-    refs = [_setpoint(plant, run, lp, x_init) for lp in loops]
     z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
     Z = np.empty((z.size, t_eval.size))
-    params0 = plant.params.copy()
-    p_faults = [(f.param_index, k) for k, f in enumerate(faults) if f.param_index is not None]
-    act = [(f.input_index, k, f.offset) for k, f in enumerate(faults) if f.kind == "actuator"]
-    stuck = [(f.input_index, k) for k, f in enumerate(faults) if f.kind == "stuck"]
-    sens = [(f.output_index, k, f.offset) for k, f in enumerate(faults) if f.kind == "sensor"]
-    add_idx = [k for k, f in enumerate(faults) if f.kind == "additive"]
-    Fm = np.array([faults[k].F for k in add_idx]).T if add_idx else None
     held: dict[int, float] = {}
-    u_const_kinds = all(s[0] in ("const", "steps") for s in run.inputs) and run.disturbance is None
-    rhs, output = plant.rhs, plant.output
-    xmin, xmax = plant.x_min, plant.x_max
+    u_const = all(s.piecewise_constant for s in run.inputs) and run.disturbance is None
     for seg in range(len(bps) - 1):
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:
@@ -317,15 +364,12 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         fb = np.zeros(nf)
         for k, prof in run.profiles.items():
             fa[k], fb[k] = prof.affine(lo, hi)
-        active = bool(np.any(fa) or np.any(fb))
-        u_seg = _input_matrix(run, np.array([0.5 * (lo + hi)]))[:, 0] if u_const_kinds else None
-        for ii, k in stuck:
+        u_seg = _input_matrix(run, np.array([0.5 * (lo + hi)]))[:, 0] if u_const else None
+        for ii, k in inj.stuck:
             if k in run.profiles and run.profiles[k].start <= lo and ii not in held:
-                held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), loops, refs,
-                                                 np.zeros((nf, 1)), {}, n)[ii, 0])
-        p_seg = params0.copy()
-        fn = _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active, p_seg,
-                          p_faults, act, stuck, held, sens, Fm, add_idx, xmin, xmax)
+                held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), block,
+                                                 np.zeros((nf, 1)), {}, inj)[ii, 0])
+        fn = _segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
         last = seg == len(bps) - 2
         mask = (t_eval >= lo) & ((t_eval < hi) | (last & (t_eval <= hi)))
         ts = t_eval[mask]
@@ -347,20 +391,26 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     return Z, held
 
 
-def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active, p, p_faults, act, stuck,
-                 held, sens, Fm, add_idx, xmin, xmax):
-    """The closed-loop right-hand side of one segment (see the module docstring)."""
-    loop_list = [(lp.input, lp.measurement, lp.K, lp.Ti, lp.Tt, lp.lo, lp.hi, float(r))
-                 for lp, r in zip(loops, refs)]
-    has_loops = bool(loops)
+def _segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_seg, fa, fb):
+    """The closed-loop right-hand side of one segment, fault values f(t) = fa + fb·t (see the module docstring)."""
+    n = len(plant.states)
+    rhs, output = plant.rhs, plant.output
+    xmin, xmax = plant.x_min, plant.x_max
+    p = plant.params.copy()
+    active = bool(np.any(fa) or np.any(fb))
+    rows = block.rows()
+    has_loops = bool(rows)
     limits = xmin is not None and plant.type != "ode"  # ode plants compile their limits into rhs
-    pf_rows = np.array([i for i, _ in p_faults], dtype=int)
-    pf_cols = np.array([k for _, k in p_faults], dtype=int)
-    act_on = active and bool(act or stuck)
+    pf_rows = np.array([i for i, _ in inj.params], dtype=int)
+    pf_cols = np.array([k for _, k in inj.params], dtype=int)
+    act = inj.actuators
+    act_on = active and bool(inj.actuators or inj.stuck)
+    sens = inj.sensors
     sens_on = active and bool(sens) and has_loops
+    Fm = inj.F
     add_on = active and Fm is not None
-    add_cols = np.array(add_idx, dtype=int)
-    stuck_held = [(ii, k, held[ii]) for ii, k in stuck if ii in held]
+    add_cols = np.array(inj.additive, dtype=int)
+    stuck_held = [(ii, k, held[ii]) for ii, k in inj.stuck if ii in held]
     if not active:
         f_const = None
     else:
@@ -379,6 +429,7 @@ def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active,
     else:
         def out3(t, x, u):
             return output(t, x, u, p)
+    step = PIBlock.step
 
     def fn(t, z):
         x = z[:n] if has_loops else z
@@ -394,14 +445,7 @@ def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active,
             if sens_on:
                 for oi, k, off in sens:
                     y[oi] = y[oi] + f[k] * (off - y[oi])
-            integ = z[n:].tolist()
-            dI = []
-            for j, (ii, yi, Kj, Tij, Ttj, loj, hij, rj) in enumerate(loop_list):
-                e = rj - y[yi]
-                v = Kj * e + integ[j]
-                us = min(max(v, loj), hij)
-                u[ii] = us
-                dI.append(Kj / Tij * e + (us - v) / Ttj)
+            dI = step(rows, y, z[n:].tolist(), u)
         if act_on:
             for ii, k, off in act:
                 u[ii] = u[ii] + f[k] * (off - u[ii])
@@ -418,60 +462,34 @@ def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active,
     return fn
 
 
-def _applied_inputs(plant, run, Z, t, loops, refs, F, held, n):
+def _applied_inputs(plant, run, Z, t, block: PIBlock, F, held, inj: FaultInjection):
     """Inputs applied to the plant at times t, shape (m, T), from states Z (n + loops, T)."""
-    faults = list(plant.faults.values())
+    n = len(plant.states)
     U = _input_matrix(run, t)
-    P = _param_matrix(plant, F)
-    x = Z[:n]
-    if loops:
-        Y = plant.output(t, x, U, P)
-        for j, lp in enumerate(loops):
-            ym = _sensor(Y[lp.measurement], faults, F, lp.measurement)
-            v = lp.K * (refs[j] - ym) + Z[n + j]
-            U[lp.input] = np.clip(v, lp.lo, lp.hi)
-    for k, f in enumerate(faults):
-        if f.kind == "actuator":
-            U[f.input_index] = U[f.input_index] + F[k] * (f.offset - U[f.input_index])
-    for k, f in enumerate(faults):
-        if f.kind == "stuck" and f.input_index in held:
-            U[f.input_index] = U[f.input_index] + F[k] * (held[f.input_index] - U[f.input_index])
-    return U
-
-
-def _sensor(y, faults, F, oi):
-    for k, f in enumerate(faults):
-        if f.kind == "sensor" and f.output_index == oi:
-            y = y + F[k] * (f.offset - y)
-    return y
-
-
-def _param_matrix(plant: Plant, F: np.ndarray) -> np.ndarray:
-    """Parameter vectors over time, shape (n_params, T)."""
-    P = np.repeat(plant.params[:, None], F.shape[1], axis=1)
-    for k, f in enumerate(plant.faults.values()):
-        if f.param_index is not None:
-            P[f.param_index] = F[k]
-    return P
+    if len(block):
+        Y = plant.output(t, Z[:n], U, inj.parameters(plant.params, F))
+        measurement = [lp.measurement for lp in block.loops]
+        block.control(U, lambda j: inj.sense(Y[measurement[j]], F, measurement[j]), Z[n:])
+    return inj.actuate(U, F, held)
 
 
 def _discrete(plant, run, x_init):
     """x[k+1] = A(f_k) x[k] + B(f_k) u_f[k] (eqs 1-1, 1-4, 1-9, 1-10); a loop over samples."""
     t = run.t_eval
     nf = len(plant.faults)
+    inj = FaultInjection.of(plant.faults)
     F = fault_matrix(run.profiles, nf, t)
     U = _input_matrix(run, t)
-    faults = list(plant.faults.values())
     held = {}
-    for k, f in enumerate(faults):
-        if f.kind == "stuck" and k in run.profiles:
+    for ii, k in inj.stuck:
+        if k in run.profiles:
             i0 = int(np.searchsorted(t, run.profiles[k].start))
-            held[f.input_index] = float(U[f.input_index, min(i0, t.size - 1)])
-    Ua = _applied_inputs(plant, run, np.zeros((len(plant.states), t.size)), t, (), [], F, held, len(plant.states))
-    P = _param_matrix(plant, F)
+            held[ii] = float(U[ii, min(i0, t.size - 1)])
+    Ua = _applied_inputs(plant, run, np.zeros((len(plant.states), t.size)), t, PIBlock((), ()), F, held, inj)
+    P = inj.parameters(plant.params, F)
     X = np.empty((len(plant.states), t.size))
     x = x_init.copy()
-    adds = [(k, f.F) for k, f in enumerate(faults) if f.kind == "additive"]
+    adds = [(k, inj.F[:, c]) for c, k in enumerate(inj.additive)]
     for j in range(t.size):
         X[:, j] = x
         x = plant.rhs(t[j], x, Ua[:, j], P[:, j])
@@ -483,23 +501,17 @@ def _discrete(plant, run, x_init):
 def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
     t = run.t_eval
     n = len(plant.states)
-    faults = list(plant.faults.values())
-    F = fault_matrix(run.profiles, len(faults), t)
-    refs = [_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops]
-    U = _applied_inputs(plant, run, Z, t, loops, refs, F, held, n)
+    inj = FaultInjection.of(plant.faults)
+    F = fault_matrix(run.profiles, inj.n, t)
+    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops))
+    U = _applied_inputs(plant, run, Z, t, block, F, held, inj)
     X = Z[:n]
     if plant.x_min is not None:
         X = np.minimum(np.maximum(X, plant.x_min[:, None]), plant.x_max[:, None])
-    P = _param_matrix(plant, F)
-    Y = _batched_output(plant, t, X, U, P)
+    P = inj.parameters(plant.params, F)
     # additive output faults belong to y = Cx + Du + Ef (eq 1-9); multiplicative sensor
     # faults (eq 1-5) then act on the whole signal the sensor sees
-    for k, f in enumerate(faults):
-        if f.kind == "additive" and f.E is not None and f.E.any():
-            Y += f.E[:, None] * F[k]
-    for k, f in enumerate(faults):
-        if f.kind == "sensor":
-            Y[f.output_index] = Y[f.output_index] + F[k] * (f.offset - Y[f.output_index])
+    Y = inj.outputs(_batched_output(plant, t, X, U, P), F)
     Ym = Y[plant.measured_index]
     if noise:
         U = U + run.noise_u[:, None] * _normal(rng, run.noise_u, t.size)

@@ -28,6 +28,47 @@ class Loop:
 
 
 @dataclass(frozen=True)
+class PIBlock:
+    """The plant's PI loops as one block between the measured outputs y and the inputs u.
+
+    Its state is the loops' integrators I (one per loop, appended to the plant
+    state by the simulator); ``refs`` are the setpoints r. For every loop j,
+    v = K e + I, u[input] = sat(v) and dI/dt = K/Ti e + (sat(v) − v)/Tt with
+    e = r − y[measurement] (back-calculation anti-windup, Åström & Hägglund).
+    """
+
+    loops: tuple[Loop, ...]
+    refs: tuple[float, ...]
+
+    def __len__(self) -> int:
+        return len(self.loops)
+
+    def rows(self) -> list[tuple]:
+        """Per loop (input, measurement, K, Ti, Tt, lo, hi, r): the scalars the right-hand side reads."""
+        return [(lp.input, lp.measurement, lp.K, lp.Ti, lp.Tt, lp.lo, lp.hi, float(r))
+                for lp, r in zip(self.loops, self.refs)]
+
+    @staticmethod
+    def step(rows, y: list, integ: list, u) -> list:
+        """One evaluation at a time instant: writes the loop inputs into ``u``; returns dI/dt."""
+        dI = []
+        for j, (ii, yi, Kj, Tij, Ttj, loj, hij, rj) in enumerate(rows):
+            e = rj - y[yi]
+            v = Kj * e + integ[j]
+            us = min(max(v, loj), hij)
+            u[ii] = us
+            dI.append(Kj / Tij * e + (us - v) / Ttj)
+        return dI
+
+    def control(self, U: np.ndarray, measured, integ: np.ndarray) -> np.ndarray:
+        """The loop inputs over time, in place: U (m, T), ``measured(j)`` the sensed y of loop j, I (loops, T)."""
+        for j, lp in enumerate(self.loops):
+            v = lp.K * (self.refs[j] - measured(j)) + integ[j]
+            U[lp.input] = np.clip(v, lp.lo, lp.hi)
+        return U
+
+
+@dataclass(frozen=True)
 class Plant:
     """A plant ready to simulate.
 
