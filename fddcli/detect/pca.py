@@ -361,39 +361,25 @@ def model_from_spec(spec) -> PcaModel:
 
 def monitor_yaml(model: PcaModel) -> str:
     """The monitor file text (``kind: monitor``); numbers round-trip exactly."""
-    import json
+    from ..spec.emit import document, exact, flow, header, quoted
 
-    from .. import __version__
-
-    def num(v: float) -> str:
-        return repr(float(v))
-
-    def vec(values) -> str:
-        return "[" + ", ".join(num(v) for v in values) + "]"
-
-    def names(values) -> str:
-        return "[" + ", ".join(json.dumps(v) for v in values) + "]"
-
-    lines = [
-        "fdd: 1",
-        "kind: monitor",
-        f"fdd_version: {json.dumps(__version__)}",
-        f"columns: {names(model.columns)}",
-        f"known_columns: {names(model.known_columns)}",
+    lines = header("monitor", version=True) + [
+        f"columns: {flow(model.columns, quoted)}",
+        f"known_columns: {flow(model.known_columns, quoted)}",
         f"lags: {model.lags}",
         f"samples: {model.samples}",
         f"components: {model.components}",
         f"rank: {model.rank}",
-        f"confidence: {num(model.confidence)}",
+        f"confidence: {exact(model.confidence)}",
         f"spe_limit_method: {model.spe_limit_method}",
-        f"t2_limit: {num(model.t2_limit)}",
-        f"spe_limit: {num(model.spe_limit)}",
+        f"t2_limit: {exact(model.t2_limit)}",
+        f"spe_limit: {exact(model.spe_limit)}",
         "# data-matrix columns: " + ", ".join(model.variables),
-        f"mean: {vec(model.mean)}",
-        f"scale: {vec(model.scale)}",
-        f"eigenvalues: {vec(model.eigenvalues)}",
+        f"mean: {flow(model.mean, exact)}",
+        f"scale: {flow(model.scale, exact)}",
+        f"eigenvalues: {flow(model.eigenvalues, exact)}",
         "# one eigenvector per principal component, largest eigenvalue first",
         "loadings:",
     ]
-    lines += [f"  - {vec(model.loadings[:, j])}" for j in range(model.width)]
-    return "\n".join(lines) + "\n"
+    lines += [f"  - {flow(model.loadings[:, j], exact)}" for j in range(model.width)]
+    return document(lines)

@@ -19,12 +19,12 @@ super-event generator that ``fdd diagnose`` runs it with.
 from __future__ import annotations
 
 import itertools
-import json
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import UsageError, did_you_mean
+from ..spec.emit import document, fixed, header, quoted
 
 
 @dataclass(frozen=True)
@@ -296,8 +296,7 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
 
 def _num(v: float) -> str:
     """8 significant digits, never an exponent (which YAML would read as a string)."""
-    text = np.format_float_positional(float(v), precision=8, unique=False, fractional=False, trim="-")
-    return "0" if text in ("-0", "0.") else text
+    return fixed(v, 8)
 
 
 def _terms(levels: tuple[float, ...]) -> tuple[list[tuple[str, list[float]]], tuple[float, float]]:
@@ -328,13 +327,13 @@ def rule_lines(ex: Extraction) -> list[str]:
 
 def rules_text(ex: Extraction) -> str:
     """The ``kind: fuzzy`` rule spec (system ``fdes``) of an extraction, deterministic bytes."""
-    out = ["fdd: 1", "kind: fuzzy", f"name: {ex.plant}_rules",
-           "description: >-",
-           f"  Rules extracted by fdd extract {ex.method} from the fault model of '{ex.plant}' (thesis 5.2.4.3,",
-           "  6.3.2): one rule per fault type seen in training, IF its super events THEN the fault sizes it",
-           "  injected. Inputs are super-event memberships (see the diagnoser spec that feeds them).",
-           "source: " + json.dumps(", ".join(f"{k} {v}" for k, v in ex.settings.items())),
-           "systems:", "  fdes:", "    notation: appendix_a", "    inputs:"]
+    out = header("fuzzy", name=f"{ex.plant}_rules") + [
+        "description: >-",
+        f"  Rules extracted by fdd extract {ex.method} from the fault model of '{ex.plant}' (thesis 5.2.4.3,",
+        "  6.3.2): one rule per fault type seen in training, IF its super events THEN the fault sizes it",
+        "  injected. Inputs are super-event memberships (see the diagnoser spec that feeds them).",
+        "source: " + quoted(", ".join(f"{k} {v}" for k, v in ex.settings.items())),
+        "systems:", "  fdes:", "    notation: appendix_a", "    inputs:"]
     for z in range(ex.sequences.shape[0]):
         out.append(f"      - {{name: s{z + 1}, range: [0, 1], terms: [{{name: on, mf: trimf, params: [0, 1, 1]}}]}}")
     out.append("    outputs:")
@@ -349,18 +348,18 @@ def rules_text(ex: Extraction) -> str:
     for ti, line in zip(ex.rule_types, rule_lines(ex)):
         out.append(f"      # {ex.types[ti].name}")
         out.append(f"      - \"{line}\"")
-    return "\n".join(out) + "\n"
+    return document(out)
 
 
 def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     """The ``kind: diagnoser`` spec running the extracted rules on ``fdd residuals`` output."""
-    out = ["fdd: 1", "kind: diagnoser", f"name: {ex.plant}_diagnoser",
-           "description: >-",
-           f"  FDES diagnoser of '{ex.plant}' (thesis 6.3.2.2): residuals -> sub-event memberships (distances to",
-           "  the k-means centres) -> super events (the last N sub-events) -> the extracted rules -> fault",
-           f"  degrees. Written by fdd extract {ex.method}.",
-           "source: " + json.dumps(", ".join(f"{k} {v}" for k, v in ex.settings.items())),
-           "sources:"]
+    out = header("diagnoser", name=f"{ex.plant}_diagnoser") + [
+        "description: >-",
+        f"  FDES diagnoser of '{ex.plant}' (thesis 6.3.2.2): residuals -> sub-event memberships (distances to",
+        "  the k-means centres) -> super events (the last N sub-events) -> the extracted rules -> fault",
+        f"  degrees. Written by fdd extract {ex.method}.",
+        "source: " + quoted(", ".join(f"{k} {v}" for k, v in ex.settings.items())),
+        "sources:"]
     for name, nom in zip(ex.sources, ex.nominal):
         out.append(f"  - {{name: {name.replace('.', '_')}, column: {name}, nominal: {_num(nom)}}}")
     out += ["detector:", "  combine: any", "  latch: true", "  residuals:"]
@@ -377,7 +376,7 @@ def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     for z, seq in enumerate(ex.sequences):
         out.append(f"    s{z + 1}: [" + ", ".join(str(int(v) + 1) for v in seq) + "]")
     out += ["fdes:", "  rules:", f"    - {{file: {rules_file}, system: fdes}}"]
-    return "\n".join(out) + "\n"
+    return document(out)
 
 
 __all__ = ["Extraction", "FaultType", "TrainingSet", "consequents", "degree", "diagnoser_text", "extract_kmeans",

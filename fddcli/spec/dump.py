@@ -10,34 +10,23 @@ notation cannot express (``very``, ``somewhat``) keeps readable rules.
 """
 from __future__ import annotations
 
-import json
-import re
 from typing import Any
 
 from ..errors import SpecError
-from ..rules.format import format_number, format_rules
+from ..rules.format import format_rules
 from ..rules.parse import parse_rules
 from ..rules.resolve import resolve_rules, var_infos
 from .base import validate
+from .emit import flow, quoted, short, word
 from .fuzzy import FuzzySpec, System, Variable
 from .loader import SourceMap
 
-_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
-_RESERVED = {"true", "false", "null", "yes", "no", "on", "off", "y", "n", "nan", "inf"}
-
-
-def _str(s: str) -> str:
-    if _PLAIN.match(s) and s.lower() not in _RESERVED:
-        return s
-    return json.dumps(s, ensure_ascii=False)
-
-
-def _num(v: float) -> str:
-    return format_number(v)
+_str = word
+_num = short
 
 
 def _nums(vs) -> str:
-    return "[" + ", ".join(_num(v) for v in vs) + "]"
+    return flow(vs, short)
 
 
 def system_rules_text(system: System) -> tuple[str, list[str]]:
@@ -85,7 +74,7 @@ def _system(name: str, system: System) -> list[str]:
         for var in variables:
             lines += _variable(var, p + "  ")
     lines.append(f"{p}rules:")
-    lines += [f"{p}  - {json.dumps(r)}" for r in rules]
+    lines += [f"{p}  - {quoted(r)}" for r in rules]
     if system.missing_rules:
         lines.append(f"{p}missing_rules: [{', '.join(str(n) for n in system.missing_rules)}]")
     if system.notes is not None:

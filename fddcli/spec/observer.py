@@ -57,27 +57,20 @@ def observer_yaml(plant, gain, method: str, losses=(), learning_rate=None, conve
     ``plant`` needs ``name``, ``states`` and ``measured``: a plant, or for an
     FDEDS the model's name, its places and the measured places.
     """
-    import json
+    from .emit import document, exact, flow, header, quoted
 
-    from .. import __version__
-
-    def vec(values) -> str:
-        return "[" + ", ".join(repr(float(v)) for v in values) + "]"
-
-    lines = ["fdd: 1", "kind: observer", f"fdd_version: {json.dumps(__version__)}",
-             f"plant: {json.dumps(plant.name)}", f"method: {method}",
-             "states: [" + ", ".join(json.dumps(s) for s in plant.states) + "]",
-             "measured: [" + ", ".join(json.dumps(s) for s in plant.measured) + "]",
-             "# one row per state, one column per measured output"]
-    lines.append("gain:")
-    lines += [f"  - {vec(row)}" for row in gain]
+    lines = header("observer", version=True) + [
+        f"plant: {quoted(plant.name)}", f"method: {method}",
+        f"states: {flow(plant.states, quoted)}", f"measured: {flow(plant.measured, quoted)}",
+        "# one row per state, one column per measured output", "gain:"]
+    lines += [f"  - {flow(row, exact)}" for row in gain]
     if losses:
-        lines.append(f"losses: {vec(losses)}")
+        lines.append(f"losses: {flow(losses, exact)}")
     if learning_rate is not None:
-        lines.append(f"learning_rate: {float(learning_rate)!r}")
+        lines.append(f"learning_rate: {exact(learning_rate)}")
     if converged is not None:
         lines.append(f"converged: {'true' if converged else 'false'}")
-    return "\n".join(lines) + "\n"
+    return document(lines)
 
 
 def load_observer(path: str, plant):
