@@ -155,24 +155,68 @@ def build(loaded) -> Diagnoser:
     return _from_diagnoser(loaded)
 
 
-def _from_diagnoser(loaded) -> Diagnoser:
-    from .engine import Binding, lower_rules
+@dataclass
+class _Names:
+    """What a diagnoser spec declares, with the signal index every rule input reads (sources, events,
+    super events, places, in that order) and the issues found so far."""
 
-    spec, smap, file = loaded.model, loaded.smap, loaded.file
-    issues = IssueList()
-    base = Path(file).parent if file not in ("-", "<stdin>") else Path(".")
+    spec: object
+    smap: object
+    issues: IssueList
+    base: Path
+    src_names: list[str]
+    ev_src: list[str]
+    event_names: list[str]
+    super_names: list[str]
+    place_names: list[str]
+    signal: dict[str, int]
+    place_index: dict[str, int]
 
-    def dup_check(names, path, what):
+    def dup_check(self, names, path, what) -> None:
         seen = set()
         for i, n in enumerate(names):
             if n in seen:
-                issues.add("E809", f"{what} '{n}' is declared twice", smap.span(path + (i, "name")))
+                self.issues.add("E809", f"{what} '{n}' is declared twice", self.smap.span(path + (i, "name")))
             seen.add(n)
 
-    src_names = [s.name for s in spec.sources]
-    dup_check(src_names, ("sources",), "source")
-    place_names = [p.name for p in spec.places]
-    dup_check(place_names, ("places",), "place")
+
+def _from_diagnoser(loaded) -> Diagnoser:
+    """A ``kind: diagnoser`` spec: every check first (issues collected, E801-E811), then the build."""
+    spec, smap, file = loaded.model, loaded.smap, loaded.file
+    names, super_form = _declared(spec, smap, Path(file).parent if file not in ("-", "<stdin>") else Path("."))
+    detector = _detector(names)
+    forms = {}
+    for kind in KINDS:
+        sec = getattr(spec, kind)
+        if sec is not None:
+            forms.update(_forms(names, kind, sec))
+    if spec.fdes is None and spec.fdeds is None:
+        names.issues.add("E811", "the diagnoser declares neither 'fdes' nor 'fdeds'; add at least one", smap.span(()))
+    names.issues.raise_if_any()
+    src, ev = spec.sources, spec.events
+    return Diagnoser(
+        name=spec.name or Path(file).stem, file=file, time_column=spec.time, sample_time=spec.sample_time,
+        source_names=tuple(names.src_names), source_columns=tuple(s.column or s.name for s in src),
+        source_combine=tuple((tuple(s.columns), s.combine) if s.columns else None for s in src),
+        nominal=np.asarray([s.nominal for s in src]), magnitude=np.asarray([s.magnitude for s in src]),
+        labels=tuple(tuple((t.mf, list(t.params)) for t in s.labels) for s in src),
+        event_sources=tuple(names.src_names.index(n) for n in names.ev_src), event_names=tuple(names.event_names),
+        tnorm=ev.tnorm if ev else "product", detector=detector, place_names=tuple(names.place_names),
+        q0=np.asarray([p.initial for p in spec.places]),
+        thresholds=np.asarray([np.nan if p.threshold is None else p.threshold for p in spec.places]),
+        super_events=super_form, super_names=tuple(names.super_names), forms=forms)
+
+
+def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
+    """Sources, places, events (the product alphabet of the labelled sources) and super events, checked."""
+    from .events import alphabet_names
+
+    issues = IssueList()
+    names = _Names(spec, smap, issues, base, [s.name for s in spec.sources], [], [], [],
+                   [p.name for p in spec.places], {}, {})
+    src_names, place_names = names.src_names, names.place_names
+    names.dup_check(src_names, ("sources",), "source")
+    names.dup_check(place_names, ("places",), "place")
     for i, s in enumerate(spec.sources):
         if s.column and s.columns:
             issues.add("E803", f"source '{s.name}': give 'column' or 'columns', not both",
@@ -185,8 +229,6 @@ def _from_diagnoser(loaded) -> Diagnoser:
             if v is not None and not (0.0 <= v <= 1.0):
                 issues.add("E803", f"place '{p.name}': {key} must be in [0, 1], but found '{v:g}'",
                            smap.span(("places", i, key)))
-
-    # events: product alphabet over the labelled sources
     ev = spec.events
     labelled = [s.name for s in spec.sources if s.labels]
     ev_src = list(ev.sources) if ev and ev.sources else labelled
@@ -198,8 +240,6 @@ def _from_diagnoser(loaded) -> Diagnoser:
             issues.add("E801", f"events use source '{n}', which declares no labels",
                        smap.span(("events", "sources", k)))
     ev_src = [n for n in ev_src if n in src_names and spec.sources[src_names.index(n)].labels]
-    from .events import alphabet_names
-
     label_names = [[t.name for t in spec.sources[src_names.index(n)].labels] for n in ev_src]
     n_events = int(np.prod([len(x) for x in label_names])) if ev_src else 0
     if ev and ev.names is not None:
@@ -212,7 +252,7 @@ def _from_diagnoser(loaded) -> Diagnoser:
             event_names = list(ev.names)
     else:
         event_names = alphabet_names(label_names) if ev_src else []
-    dup_check(event_names, ("events", "names"), "event")
+    names.dup_check(event_names, ("events", "names"), "event")
     super_form, super_names = _super_events(spec, src_names, issues, smap)
     groups = (set(src_names), set(event_names), set(place_names), set(super_names))
     for n in sorted(set().union(*groups)):
@@ -224,158 +264,167 @@ def _from_diagnoser(loaded) -> Diagnoser:
     signal.update({n: S + i for i, n in enumerate(event_names)})
     signal.update({n: S + E + i for i, n in enumerate(super_names)})
     signal.update({n: S + E + Z + i for i, n in enumerate(place_names)})
-    place_index = {n: i for i, n in enumerate(place_names)}
+    names.ev_src, names.event_names, names.super_names = ev_src, event_names, super_names
+    names.signal, names.place_index = signal, {n: i for i, n in enumerate(place_names)}
+    return names, super_form
 
-    # detector
-    detector = None
-    if spec.detector is not None:
-        idx, tau, pers, hyst = [], [], [], []
-        for name, d in spec.detector.residuals.items():
-            path = ("detector", "residuals", name)
-            if name not in src_names:
-                issues.add("E808", f"detector names unknown source '{name}'{did_you_mean(name, src_names)}",
-                           smap.key_span(path))
-                continue
-            if not (d.threshold > 0 and d.hysteresis <= d.threshold):
-                issues.add("E803", f"detector '{name}': expected 0 < hysteresis <= threshold and threshold > 0, "
-                                   f"but found threshold '{d.threshold:g}' and hysteresis '{d.hysteresis:g}'",
-                           smap.span(path + ("threshold",)))
-            idx.append(src_names.index(name))
-            tau.append(d.threshold)
-            pers.append(d.persistence)
-            hyst.append(d.hysteresis)
-        detector = dict(index=np.asarray(idx, np.int64), threshold=np.asarray(tau), persistence=np.asarray(pers),
-                        hysteresis=np.asarray(hyst), combine=spec.detector.combine, latch=spec.detector.latch)
 
-    def bind(rb, path, kind_checked):
-        """A Binding for rule base ``rb`` or None (issues recorded)."""
-        checked = _checked_rule_file(base / rb.file, str(base / rb.file), rb.system, smap.span(path + ("system",)),
-                                     issues)
-        if checked is None:
-            return None
-        sysm = checked.system
-        in_names = [v.name for v in sysm.inputs]
-        out_names = [v.name for v in sysm.outputs]
-        ok = True
-        for key, names, p in (("inputs", in_names, path + ("inputs",)), ("outputs", out_names, path + ("outputs",))):
-            for var in getattr(rb, key):
-                if var not in names:
-                    issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no {key[:-1]} variable "
-                                       f"'{var}'{did_you_mean(var, names)}", smap.key_span(p + (var,)))
-                    ok = False
-        ins = []
-        for v in in_names:
-            target = rb.inputs.get(v, v)
-            if target not in signal:
-                where = smap.span(path + ("inputs", v)) if v in rb.inputs else smap.span(path + ("file",))
-                issues.add("E801", f"rule base input '{v}' reads '{target}', which is no source, event or place "
-                                   f"of the diagnoser{did_you_mean(target, signal)}", where)
-                ok = False
-            else:
-                ins.append(signal[target])
-        outs = []
-        for v in out_names:
-            default = v if v in place_index else _place_of(v)
-            target = rb.outputs.get(v, default)
-            if target not in place_index:
-                where = smap.span(path + ("outputs", v)) if v in rb.outputs else smap.span(path + ("file",))
-                issues.add("E802", f"rule base output '{v}' writes '{target}', which is not a place of the "
-                                   f"diagnoser{did_you_mean(target, place_index)}", where)
-                ok = False
-            else:
-                outs.append(place_index[target])
-        if not ok:
-            return None
-        kind_checked.append(len(checked.rules))
-        return Binding(sysm, checked.rules, tuple(ins), tuple(outs))
-
-    def table_binding(tb, path, counts):
-        ok = True
-        if tb.place not in place_index:
-            issues.add("E802", f"event table writes '{tb.place}', which is not a place of the diagnoser"
-                               f"{did_you_mean(tb.place, place_index)}", smap.span(path + ("place",)))
-            ok = False
-        tnames = [t.name for t in tb.terms]
-        for e, term in tb.rules.items():
-            if e not in event_names:
-                issues.add("E805", f"event table names unknown event '{e}'{did_you_mean(e, event_names)}",
-                           smap.key_span(path + ("rules", e)))
-                ok = False
-            if term not in tnames:
-                issues.add("E805", f"event table: unknown term '{term}' for place '{tb.place}'"
-                                   f"{did_you_mean(term, tnames)}; expected one of "
-                                   f"{', '.join(repr(t) for t in tnames)}", smap.span(path + ("rules", e)))
-                ok = False
-        if not ok:
-            return None
-        used = list(tb.rules)
-        system, rules = _table_system(tb, used)
-        counts.append(len(rules))
-        return Binding(system, rules, tuple(signal[e] for e in used), (place_index[tb.place],))
-
-    forms = {}
-    P = len(place_names)
-    for kind in KINDS:
-        sec = getattr(spec, kind)
-        if sec is None:
+def _detector(names: _Names) -> dict | None:
+    """The residual detector (section 6.2.1): thresholds, persistence and hysteresis per source (E808, E803)."""
+    spec, smap, issues, src_names = names.spec, names.smap, names.issues, names.src_names
+    if spec.detector is None:
+        return None
+    idx, tau, pers, hyst = [], [], [], []
+    for name, d in spec.detector.residuals.items():
+        path = ("detector", "residuals", name)
+        if name not in src_names:
+            issues.add("E808", f"detector names unknown source '{name}'{did_you_mean(name, src_names)}",
+                       smap.key_span(path))
             continue
-        counts: list[int] = []
-        bindings = [bind(rb, (kind, "rules", i), counts) for i, rb in enumerate(sec.rules)]
-        bindings += [table_binding(tb, (kind, "tables", i), counts) for i, tb in enumerate(sec.tables)]
-        gain = np.ones(P)
-        if kind == "fdeds":
-            if isinstance(sec.gain, dict):
-                for name, g in sec.gain.items():
-                    if name not in place_index:
-                        issues.add("E802", f"gain names unknown place '{name}'{did_you_mean(name, place_index)}",
-                                   smap.key_span((kind, "gain", name)))
-                    else:
-                        gain[place_index[name]] = g
-            else:
-                gain[:] = sec.gain
-        if bindings and all(b is not None for b in bindings):
-            try:
-                program = lower_rules(bindings, S + E + Z, P)
-            except ValueError as exc:
-                issues.add("E810", str(exc), smap.span((kind, "rules")))
-            else:
-                forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", gain, sum(counts))
-        tr = getattr(sec, "transitions", None)
-        if tr is not None:
-            mats = np.zeros((E, P, P))
-            for name, m in tr.events.items():
-                path = (kind, "transitions", "events", name)
-                if name not in event_names:
-                    issues.add("E806", f"transition matrix for unknown event '{name}'{did_you_mean(name, event_names)}",
-                               smap.key_span(path))
-                    continue
-                a = np.asarray(m, dtype=float) if all(len(r) == len(m[0]) for r in m) else None
-                if a is None or a.shape != (P, P):
-                    shape = f"{len(m)}x{len(m[0]) if m else 0}" if a is not None else "ragged rows"
-                    issues.add("E806", f"transition matrix of event '{name}' must be {P}x{P} (one row and column "
-                                       f"per place), but found {shape}", smap.span(path))
-                    continue
-                if not np.all((a >= 0) & (a <= 1)):
-                    issues.add("E806", f"transition matrix of event '{name}' must hold degrees in [0, 1]",
-                               smap.span(path))
-                    continue
-                mats[event_names.index(name)] = a
-            forms[(kind, "transitions")] = TransitionForm(mats, tr.composition)
-    if spec.fdes is None and spec.fdeds is None:
-        issues.add("E811", "the diagnoser declares neither 'fdes' nor 'fdeds'; add at least one", smap.span(()))
-    issues.raise_if_any()
-    src = spec.sources
-    return Diagnoser(
-        name=spec.name or Path(file).stem, file=file, time_column=spec.time, sample_time=spec.sample_time,
-        source_names=tuple(src_names), source_columns=tuple(s.column or s.name for s in src),
-        source_combine=tuple((tuple(s.columns), s.combine) if s.columns else None for s in src),
-        nominal=np.asarray([s.nominal for s in src]), magnitude=np.asarray([s.magnitude for s in src]),
-        labels=tuple(tuple((t.mf, list(t.params)) for t in s.labels) for s in src),
-        event_sources=tuple(src_names.index(n) for n in ev_src), event_names=tuple(event_names),
-        tnorm=ev.tnorm if ev else "product", detector=detector, place_names=tuple(place_names),
-        q0=np.asarray([p.initial for p in spec.places]),
-        thresholds=np.asarray([np.nan if p.threshold is None else p.threshold for p in spec.places]),
-        super_events=super_form, super_names=tuple(super_names), forms=forms)
+        if not (d.threshold > 0 and d.hysteresis <= d.threshold):
+            issues.add("E803", f"detector '{name}': expected 0 < hysteresis <= threshold and threshold > 0, "
+                               f"but found threshold '{d.threshold:g}' and hysteresis '{d.hysteresis:g}'",
+                       smap.span(path + ("threshold",)))
+        idx.append(src_names.index(name))
+        tau.append(d.threshold)
+        pers.append(d.persistence)
+        hyst.append(d.hysteresis)
+    return dict(index=np.asarray(idx, np.int64), threshold=np.asarray(tau), persistence=np.asarray(pers),
+                hysteresis=np.asarray(hyst), combine=spec.detector.combine, latch=spec.detector.latch)
+
+
+def _bind(names: _Names, rb, path, counts: list[int]):
+    """The Binding of a rule-base file wired to the diagnoser's signals and places, or None (E801, E802)."""
+    from .engine import Binding
+
+    smap, issues, signal, place_index = names.smap, names.issues, names.signal, names.place_index
+    checked = _checked_rule_file(names.base / rb.file, str(names.base / rb.file), rb.system,
+                                 smap.span(path + ("system",)), issues)
+    if checked is None:
+        return None
+    sysm = checked.system
+    in_names = [v.name for v in sysm.inputs]
+    out_names = [v.name for v in sysm.outputs]
+    ok = True
+    for key, declared, p in (("inputs", in_names, path + ("inputs",)), ("outputs", out_names, path + ("outputs",))):
+        for var in getattr(rb, key):
+            if var not in declared:
+                issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no {key[:-1]} variable "
+                                   f"'{var}'{did_you_mean(var, declared)}", smap.key_span(p + (var,)))
+                ok = False
+    ins = []
+    for v in in_names:
+        target = rb.inputs.get(v, v)
+        if target not in signal:
+            where = smap.span(path + ("inputs", v)) if v in rb.inputs else smap.span(path + ("file",))
+            issues.add("E801", f"rule base input '{v}' reads '{target}', which is no source, event or place "
+                               f"of the diagnoser{did_you_mean(target, signal)}", where)
+            ok = False
+        else:
+            ins.append(signal[target])
+    outs = []
+    for v in out_names:
+        default = v if v in place_index else _place_of(v)
+        target = rb.outputs.get(v, default)
+        if target not in place_index:
+            where = smap.span(path + ("outputs", v)) if v in rb.outputs else smap.span(path + ("file",))
+            issues.add("E802", f"rule base output '{v}' writes '{target}', which is not a place of the "
+                               f"diagnoser{did_you_mean(target, place_index)}", where)
+            ok = False
+        else:
+            outs.append(place_index[target])
+    if not ok:
+        return None
+    counts.append(len(checked.rules))
+    return Binding(sysm, checked.rules, tuple(ins), tuple(outs))
+
+
+def _table_binding(names: _Names, tb, path, counts: list[int]):
+    """The Binding of an inline event table ``IF event THEN place is term``, or None (E802, E805)."""
+    from .engine import Binding
+
+    smap, issues, place_index, event_names = names.smap, names.issues, names.place_index, names.event_names
+    ok = True
+    if tb.place not in place_index:
+        issues.add("E802", f"event table writes '{tb.place}', which is not a place of the diagnoser"
+                           f"{did_you_mean(tb.place, place_index)}", smap.span(path + ("place",)))
+        ok = False
+    tnames = [t.name for t in tb.terms]
+    for e, term in tb.rules.items():
+        if e not in event_names:
+            issues.add("E805", f"event table names unknown event '{e}'{did_you_mean(e, event_names)}",
+                       smap.key_span(path + ("rules", e)))
+            ok = False
+        if term not in tnames:
+            issues.add("E805", f"event table: unknown term '{term}' for place '{tb.place}'"
+                               f"{did_you_mean(term, tnames)}; expected one of "
+                               f"{', '.join(repr(t) for t in tnames)}", smap.span(path + ("rules", e)))
+            ok = False
+    if not ok:
+        return None
+    used = list(tb.rules)
+    system, rules = _table_system(tb, used)
+    counts.append(len(rules))
+    return Binding(system, rules, tuple(names.signal[e] for e in used), (place_index[tb.place],))
+
+
+def _forms(names: _Names, kind: str, sec) -> dict:
+    """The rule form (eqs 4-8, 4-9) and the transition form (eq 4-1) of one section, 'fdes' or 'fdeds'."""
+    from .engine import lower_rules
+
+    smap, issues, place_index = names.smap, names.issues, names.place_index
+    P = len(names.place_names)
+    forms = {}
+    counts: list[int] = []
+    bindings = [_bind(names, rb, (kind, "rules", i), counts) for i, rb in enumerate(sec.rules)]
+    bindings += [_table_binding(names, tb, (kind, "tables", i), counts) for i, tb in enumerate(sec.tables)]
+    gain = np.ones(P)
+    if kind == "fdeds":
+        if isinstance(sec.gain, dict):
+            for name, g in sec.gain.items():
+                if name not in place_index:
+                    issues.add("E802", f"gain names unknown place '{name}'{did_you_mean(name, place_index)}",
+                               smap.key_span((kind, "gain", name)))
+                else:
+                    gain[place_index[name]] = g
+        else:
+            gain[:] = sec.gain
+    if bindings and all(b is not None for b in bindings):
+        try:
+            program = lower_rules(bindings, len(names.src_names) + len(names.event_names) + len(names.super_names),
+                                  P)
+        except ValueError as exc:
+            issues.add("E810", str(exc), smap.span((kind, "rules")))
+        else:
+            forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", gain, sum(counts))
+    tr = getattr(sec, "transitions", None)
+    if tr is not None:
+        forms[(kind, "transitions")] = TransitionForm(_transition_matrices(names, kind, tr), tr.composition)
+    return forms
+
+
+def _transition_matrices(names: _Names, kind: str, tr) -> np.ndarray:
+    """F_e (E, P, P) from the spec's per-event matrices (E806: unknown event, shape, degrees outside [0, 1])."""
+    smap, issues, event_names = names.smap, names.issues, names.event_names
+    P = len(names.place_names)
+    mats = np.zeros((len(event_names), P, P))
+    for name, m in tr.events.items():
+        path = (kind, "transitions", "events", name)
+        if name not in event_names:
+            issues.add("E806", f"transition matrix for unknown event '{name}'{did_you_mean(name, event_names)}",
+                       smap.key_span(path))
+            continue
+        a = np.asarray(m, dtype=float) if all(len(r) == len(m[0]) for r in m) else None
+        if a is None or a.shape != (P, P):
+            shape = f"{len(m)}x{len(m[0]) if m else 0}" if a is not None else "ragged rows"
+            issues.add("E806", f"transition matrix of event '{name}' must be {P}x{P} (one row and column "
+                               f"per place), but found {shape}", smap.span(path))
+            continue
+        if not np.all((a >= 0) & (a <= 1)):
+            issues.add("E806", f"transition matrix of event '{name}' must hold degrees in [0, 1]", smap.span(path))
+            continue
+        mats[event_names.index(name)] = a
+    return mats
 
 
 def _super_events(spec, src_names: list[str], issues: IssueList, smap):
