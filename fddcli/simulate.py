@@ -332,9 +332,14 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         extra = not (ts.size and ts[-1] == hi)
         if extra:
             ts = np.append(ts, hi)
+        if hi - lo <= 1e-9 * max(1.0, abs(hi)):
+            # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
+            # step, and the state cannot move in it
+            Z[:, mask] = z[:, None]
+            continue
         sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
         if sol.status < 0 or sol.t.size != ts.size:
-            reached = sol.t[-1] if sol.t.size else lo
+            reached = sol.t[-1] if len(sol.t) else lo  # a failed first step leaves a list
             raise NumericalError(f"the solver '{method}' failed at t = {reached:.6g}: {sol.message}")
         if not np.all(np.isfinite(sol.y)):
             bad = sol.t[np.argmax(~np.all(np.isfinite(sol.y), axis=0))]

@@ -97,6 +97,35 @@ def pick_system(checked: dict, kind: str | None, file: str):
     return checked[kind]
 
 
+#: loaded specs by (what, real path, mtime, size, option) while a fleet runs (None: no reuse)
+_LOADED: dict[tuple, object] | None = None
+
+
+def keep_loaded(on: bool) -> None:
+    """Reuse loaded rule bases, diagnosers and monitors (``on``), or forget them and stop reusing.
+
+    A fleet turns this on for the assets of one job, so each worker loads and
+    compiles a spec once; single commands never reuse (a spec a diagnoser
+    includes may change between two runs without its own file changing).
+    """
+    global _LOADED
+    _LOADED = {} if on else None
+
+
+def _memo(what: str, path: str, option, build):
+    """``build()``, or while :func:`keep_loaded` is on, the object built before from the same file version."""
+    if _LOADED is None:
+        return build()
+    try:
+        st = os.stat(path)
+    except OSError:
+        return build()  # the loader reports the missing file in its own words
+    key = (what, os.path.realpath(path), st.st_mtime_ns, st.st_size, option)
+    if key not in _LOADED:
+        _LOADED[key] = build()
+    return _LOADED[key]
+
+
 def load_rules(path, system: str | None = None):
     """Load, check and compile a rule base (YAML ``kind: fuzzy``, MATLAB .fis or fuzzylite .fll).
 
@@ -120,7 +149,8 @@ def load_rules(path, system: str | None = None):
     if _loaded(path):
         return path
     path = spec_path(path)
-    return compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path))
+    return _memo("rules", path, system,
+                 lambda: compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path)))
 
 
 def _rule_file_report(path: str) -> RuleFileReport:
@@ -354,7 +384,8 @@ def load_monitor(path):
 
     if _loaded(path):
         return path
-    return model_from_spec(_load(spec_path(path)))
+    path = spec_path(path)
+    return _memo("monitor", path, None, lambda: model_from_spec(_load(path)))
 
 
 def monitor_summary(monitor) -> MonitorSummary:
@@ -696,7 +727,8 @@ def load_diagnoser(path):
 
     if _loaded(path):
         return path
-    return build(load_spec(spec_path(path), ("diagnoser", "fuzzy")))
+    path = spec_path(path)
+    return _memo("diagnoser", path, None, lambda: build(load_spec(path, ("diagnoser", "fuzzy"))))
 
 
 def diagnose_options(kind: str, form: str | None) -> None:

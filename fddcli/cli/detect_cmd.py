@@ -1,15 +1,17 @@
 """``fdd detect --monitor``: stream data through a PCA monitor (section 2.4.3.2)."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
 from .console import info
+from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 
 def detect(
-    data: str = typer.Argument(..., metavar="DATA.csv|-", help="Data to monitor: CSV with a header row, or '-'."),
+    ctx: typer.Context,
+    data: List[str] = typer.Argument(..., metavar="DATA.csv|-...", help="Data to monitor: CSV with a header row, or '-'; several files, a folder or a glob run a fleet (one asset each)."),
     monitor: str = typer.Option(..., "--monitor", "-m", metavar="MONITOR.yaml",
                                 help="The monitor written by 'fdd pca fit'."),
     statistic: str = typer.Option("either", "--statistic", metavar="STAT",
@@ -21,6 +23,8 @@ def detect(
                                          help="Write the per-sample CSV here (default: stdout, unless --json)."),
     as_json: bool = typer.Option(False, "--json",
                                  help="Print a JSON summary on stdout: alarm rate, first alarm, contributions."),
+    workers: Optional[int] = workers_option(),
+    scheduler: Optional[str] = scheduler_option(),
     chunk_rows: int = typer.Option(65536, "--chunk-rows", min=1, metavar="N",
                                    help="Rows read and evaluated at a time (bounds the memory)."),
 ) -> None:
@@ -32,6 +36,9 @@ def detect(
     from ..sidecar import write_sidecar
     from .output import emit_json, options
 
+    if fleet_mode(data):
+        return run_fleet("detect", ctx, data, output, exit_zero, workers, scheduler)
+    data = data[0]
     write_csv = output is not None or not as_json
     with contextlib.ExitStack() as stack, options():
         fh = stack.enter_context(atomic_output(output)) if write_csv else None

@@ -1,26 +1,30 @@
 """``fdd diagnose``: run an FDES/FDEDS diagnoser over a residual CSV."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
 from ..errors import ExitCode, UsageError
+from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 
 def register(app: typer.Typer) -> None:
     @app.command("diagnose")
     def diagnose(
-        data: str = typer.Argument(..., help="Residual CSV with a header row ('-' reads stdin), e.g. the output of 'fdd residuals'."),
+        ctx: typer.Context,
+        data: List[str] = typer.Argument(..., help="Residual CSV with a header row ('-' reads stdin), e.g. the output of 'fdd residuals'; several files, a folder or a glob run a fleet (one asset each)."),
         rules: str = typer.Option(..., "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser."),
         kind: str = typer.Option("fdes", "--kind", help="Diagnoser kind: 'fdes' (rules give the fault degree) or 'fdeds' (rules give its change, integrated over the sample time)."),
         form: Optional[str] = typer.Option(None, "--form", help="FDES form: 'rules' (recurrent rule base) or 'transitions' (event transition matrices); default: rules when the spec has them."),
-        output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
+        output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically); for a fleet a folder DIR/ that gets DIR/<asset>.csv."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
         fail_on: str = typer.Option("any", "--fail-on", help="Which isolated faults make the run exit 1: 'any', 'none' or fault place names separated by commas (a CI replay gate)."),
         max_degree: Optional[float] = typer.Option(None, "--max-degree", help="Let an isolated fault through while its degree stays at or below this value in [0, 1]."),
         output_format: Optional[str] = typer.Option(None, "--output-format", help="Print the isolated faults for CI on stdout instead of the CSV: 'github' (workflow-command annotations) or 'junit' (a JUnit XML report, one test case per fault place)."),
+        workers: Optional[int] = workers_option(),
+        scheduler: Optional[str] = scheduler_option(),
     ) -> None:
         """Diagnose faults from residuals with an FDES or FDEDS diagnoser (thesis chapters 5 and 6).
 
@@ -39,6 +43,9 @@ def register(app: typer.Typer) -> None:
         from .output import emit_json, emit_table
 
         diagnose_options(kind, form)
+        if fleet_mode(data):
+            return run_fleet("diagnose", ctx, data, output, exit_zero, workers, scheduler)
+        data = data[0]
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
         diag = load_diagnoser(rules)

@@ -1,7 +1,9 @@
 """``fdd eval``: evaluate a compiled rule base over a CSV."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
+
+from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 import typer
 
@@ -9,11 +11,14 @@ import typer
 def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_(
-        data: str = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables."),
+        ctx: typer.Context,
+        data: List[str] = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables; several files, a folder or a glob run a fleet."),
         rules: str = typer.Option(..., "--rules", "-r", help="Rule spec: YAML (kind: fuzzy), MATLAB .fis or fuzzylite .fll."),
         kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to evaluate when the spec holds several (default: fdes)."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON summary on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
+        workers: Optional[int] = workers_option(),
+        scheduler: Optional[str] = scheduler_option(),
     ) -> None:
         """Evaluate a compiled fuzzy rule base over every row of a CSV.
 
@@ -29,7 +34,9 @@ def register(app: typer.Typer) -> None:
         from .console import warn
         from .output import emit_json, emit_table
 
-        res = evaluate(rules, data, kind)
+        if fleet_mode(data):
+            return run_fleet("eval", ctx, data, output, True, workers, scheduler)
+        res = evaluate(rules, data[0], kind)
         n = res.samples
         if res.no_rule_fired:
             warn(f"no rule fired for an output in {res.no_rule_fired} of {n} samples "

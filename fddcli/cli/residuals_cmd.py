@@ -1,11 +1,12 @@
 """``fdd residuals``: residuals r = y − ŷ of a modelled plant from measured data (sections 2.2.1, 6.2.1)."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
 from .console import info
+from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 METHODS = ("model", "luenberger", "parity", "fdeds")
 
@@ -21,11 +22,13 @@ def _poles(text: str | None):
 
 
 def residuals(
+    ctx: typer.Context,
     spec: str = typer.Argument(..., metavar="SPEC.yaml",
                                help="Plant spec (kind: plant); with --method fdeds an FDEDS model (kind: fdeds)."),
-    data: str = typer.Argument(..., metavar="DATA.csv|-",
+    data: List[str] = typer.Argument(..., metavar="DATA.csv|-...",
                                help="Measured data: 'time', the plant's inputs and measured outputs, or for "
-                                    "--method fdeds the observable events and measured places ('-' for stdin)."),
+                                    "--method fdeds the observable events and measured places ('-' for stdin); "
+                                    "several files, a folder or a glob run a fleet (one asset each)."),
     method: str = typer.Option("model", "--method", metavar="METHOD",
                                help="'model' (open-loop simulation with the measured inputs), 'luenberger' "
                                     "(observer, eqs 5-5/5-7), 'parity' (parity space, eqs 2-2/2-3) or 'fdeds' "
@@ -46,7 +49,10 @@ def residuals(
     order: int = typer.Option(2, "--order", min=1, metavar="S", help="Window order s of the parity relations."),
     raw: bool = typer.Option(False, "--raw", help="Write y − ŷ in output units (no normalisation into [−1, 1])."),
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT.csv",
-                                         help="Write the residual CSV here (default: stdout)."),
+                                         help="Write the residual CSV here (default: stdout); for a fleet a folder "
+                                              "DIR/ that gets DIR/<asset>.csv."),
+    workers: Optional[int] = workers_option(),
+    scheduler: Optional[str] = scheduler_option(),
 ) -> None:
     """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value."""
     import numpy as np
@@ -59,6 +65,10 @@ def residuals(
     if method not in METHODS:
         raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'",
                                  param_hint="--method")
+    if fleet_mode(data):
+        return run_fleet("residuals", ctx, data, output, True, workers, scheduler,
+                         head=(spec,))
+    data = data[0]
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
     with options():

@@ -1,0 +1,175 @@
+"""Fleet runs (issue 16): many assets in one command, local workers, and a real dask.distributed cluster."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from fddcli.cli.fleet import Asset, expand, fleet_mode
+from fddcli.errors import UsageError
+
+REPO = Path(__file__).resolve().parents[1]
+RULES = str(REPO / "specs/motor_winding.yaml")
+
+
+def _asset(path: Path, scale: float) -> Path:
+    """data/motor_residuals.csv with its residual columns scaled (0: a healthy motor)."""
+    lines = (REPO / "data/motor_residuals.csv").read_text().splitlines()
+    out = [lines[0]]
+    for line in lines[1:]:
+        t, speed, current, *rest = line.split(",")
+        out.append(",".join([t, f"{float(speed) * scale:.4f}", f"{float(current) * scale:.4f}", *rest]))
+    path.write_text("\n".join(out) + "\n")
+    return path
+
+
+@pytest.fixture
+def fleet(tmp_path) -> Path:
+    d = tmp_path / "assets"
+    d.mkdir()
+    _asset(d / "motor_a.csv", 1.0)
+    _asset(d / "motor_b.csv", 0.0)
+    _asset(d / "motor_c.csv", 0.8)
+    return d
+
+
+def _single(cli, path: Path, out: Path | None = None) -> dict:
+    args = ["-q", "diagnose", "--rules", RULES, path, "--json", "--exit-zero"]
+    result = cli(*args, *(["-o", out] if out else []))
+    assert result.code == 0, result.err
+    return json.loads(result.out)
+
+
+def test_inputs_expand_to_assets(fleet, tmp_path):
+    names = [a.name for a in expand([str(fleet)])]
+    assert names == ["motor_a", "motor_b", "motor_c"]
+    assert [a.name for a in expand([str(fleet / "motor_[ab].csv")])] == ["motor_a", "motor_b"]
+    assert expand([str(fleet / "motor_a.csv"), str(fleet / "motor_c.csv")])[1] == \
+        Asset("motor_c", str(fleet / "motor_c.csv"))
+    # a partitioned dataset: asset=NAME/ folders
+    part = tmp_path / "dataset"
+    for name in ("pump1", "pump2"):
+        (part / f"asset={name}").mkdir(parents=True)
+        shutil.copy(fleet / "motor_a.csv", part / f"asset={name}" / "part-0.csv")
+    assert [a.name for a in expand([str(part)])] == ["pump1", "pump2"]
+    with pytest.raises(UsageError, match="two inputs make the asset 'motor_a'"):
+        expand([str(fleet / "motor_a.csv"), str(fleet)])
+    with pytest.raises(UsageError, match="matches no file"):
+        expand([str(fleet / "nothing*.csv")])
+    assert fleet_mode([str(fleet)]) and fleet_mode(["a.csv", "b.csv"]) and not fleet_mode([str(fleet / "motor_a.csv")])
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_fleet_equals_the_per_file_runs(cli, fleet, tmp_path, workers):
+    out = tmp_path / "out"
+    result = cli("-q", "diagnose", "--rules", RULES, fleet, "-o", f"{out}/", "--json", "--workers", workers)
+    assert result.code == 1, result.err  # motor_a and motor_c have the winding fault
+    doc = json.loads(result.out)
+    assert [a["asset"] for a in doc["assets"]] == ["motor_a", "motor_b", "motor_c"]
+    for a in doc["assets"]:
+        single_out = tmp_path / f"single_{a['asset']}.csv"
+        single = _single(cli, fleet / f"{a['asset']}.csv", single_out)
+        assert a["faults"] == [{k: f[k] for k in ("name", "degree", "first_time", "rank")} for f in single["faults"]]
+        assert a["rows"] == single["samples"]
+        # each asset's output is the same file a single run writes
+        assert Path(a["output"]).read_bytes() == single_out.read_bytes()
+    statuses = {a["asset"]: a["status"] for a in doc["assets"]}
+    assert statuses == {"motor_a": "fault", "motor_b": "ok", "motor_c": "fault"}
+    assert doc["totals"] == {"assets": 3, "ok": 1, "faulty": 2, "errors": 0, "rows": 3 * doc["assets"][0]["rows"],
+                             "faults": 2}
+    assert doc["assets"][0]["faults"][0]["name"] == "winding"
+
+
+def test_a_bad_file_is_reported_by_name_and_the_others_complete(cli, fleet, tmp_path):
+    (fleet / "motor_bad.csv").write_text("time,speed_residual,current_residual\n0,zz,1\n")
+    result = cli("-q", "diagnose", "--rules", RULES, fleet, "--json", "--workers", "1")
+    assert result.code == 4
+    doc = json.loads(result.out)
+    bad = [a for a in doc["assets"] if a["asset"] == "motor_bad"][0]
+    assert bad["status"] == "error" and bad["exit_code"] == 4
+    assert bad["error"] == f"{fleet / 'motor_bad.csv'}:2: error: non-numeric value 'zz' in column 'speed_residual'"
+    assert doc["totals"]["errors"] == 1 and doc["totals"]["faulty"] == 2
+    assert f"asset 'motor_bad': {bad['error']}" in result.err
+
+
+def test_eval_fleet_writes_one_output_per_asset(cli, fleet, tmp_path):
+    out = tmp_path / "eval"
+    result = cli("-q", "eval", "--rules", RULES, str(fleet / "motor_*.csv"), "-o", f"{out}/", "--json")
+    assert result.code == 0, result.err
+    doc = json.loads(result.out)
+    assert sorted(p.name for p in out.glob("*.csv")) == ["motor_a.csv", "motor_b.csv", "motor_c.csv"]
+    single = tmp_path / "one.csv"
+    assert cli("-q", "eval", "--rules", RULES, fleet / "motor_b.csv", "-o", single).code == 0
+    assert (out / "motor_b.csv").read_bytes() == single.read_bytes()
+    assert all(a["status"] == "ok" and a["faults"] == [] for a in doc["assets"])
+
+
+def test_fleet_output_must_be_a_folder(cli, fleet, tmp_path):
+    f = tmp_path / "file.csv"
+    f.write_text("x\n")
+    result = cli("-q", "diagnose", "--rules", RULES, fleet, "-o", f)
+    assert result.code == 2
+    assert "a fleet writes one file per asset: -o takes a folder (DIR/)" in result.err
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for(port: int, seconds: float = 60.0) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.3)
+    raise TimeoutError(f"nothing listens on 127.0.0.1:{port}")
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    """A real dask scheduler and two workers on 127.0.0.1, started and stopped by process id."""
+    pytest.importorskip("distributed")
+    port = _free_port()
+    env = {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+           "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    procs = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=tmp_path)]
+    try:
+        _wait_for(port)
+        address = f"tcp://127.0.0.1:{port}"
+        for _ in range(2):
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1", "--no-dashboard",
+                 "--host", "127.0.0.1", "--local-directory", str(tmp_path / "dask")],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=tmp_path))
+        from distributed import Client
+
+        with Client(address, timeout=60) as client:
+            client.wait_for_workers(2, timeout=120)
+        yield address
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def test_a_dask_cluster_gives_the_local_result(cli, fleet, tmp_path, cluster):
+    local = cli("-q", "diagnose", "--rules", RULES, fleet, "--json", "--workers", "1")
+    remote = cli("-q", "diagnose", "--rules", RULES, fleet, "--json", "--scheduler", cluster)
+    assert remote.code == local.code == 1, remote.err
+    assert json.loads(remote.out) == json.loads(local.out)
