@@ -283,7 +283,7 @@ def run_fleet(command: str, ctx, inputs: list[str], output: Optional[str], exit_
               head: tuple[str, ...] = ()) -> None:
     """Run ``command`` over every asset of ``inputs`` and report the fleet; exit 4, 1 or 0."""
     from .console import tracked
-    from .output import emit_table
+    from .output import emit_json, emit_table
 
     assets = expand(inputs)
     if any(a.path == "-" for a in assets):
@@ -305,7 +305,7 @@ def run_fleet(command: str, ctx, inputs: list[str], output: Optional[str], exit_
             results = _run_local(job, assets, workers or os.cpu_count() or 1, tick)
     summary = fleet_summary(command, results)
     if ctx.params.get("as_json"):
-        sys.stdout.write(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+        emit_json(summary)
     else:
         emit_table(f"fdd {command}: {len(results)} assets, {summary['totals']['faulty']} with a fault, "
                    f"{summary['totals']['errors']} bad",
