@@ -103,19 +103,23 @@ def spec_error(code: str, message: str, span: Span | None = None) -> SpecError:
 class DataError(FddError, ValueError):
     """Invalid data (exit 4), rendered ``FILE:ROW: error: message``.
 
-    ``row`` is the 1-based line number in the file (the header is row 1).
+    ``row`` is the 1-based line number in the file (the header is row 1);
+    ``col``, when given, the 1-based column (``FILE:ROW:COL: error: message``).
     """
 
     exit_code = ExitCode.DATA
 
-    def __init__(self, message: str, file: str | None = None, row: int | None = None):
-        self.message, self.file, self.row = message, file, row
+    def __init__(self, message: str, file: str | None = None, row: int | None = None,
+                 col: int | None = None):
+        self.message, self.file, self.row, self.col = message, file, row, col
         super().__init__(message)
 
     def render(self) -> str:
         where = ""
         if self.file is not None:
-            where = f"{self.file}:{self.row}: " if self.row is not None else f"{self.file}: "
+            where = f"{self.file}: "
+            if self.row is not None:
+                where = f"{self.file}:{self.row}:{self.col}: " if self.col is not None else f"{self.file}:{self.row}: "
         return f"{where}error: {self.message}"
 
 

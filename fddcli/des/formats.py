@@ -1,26 +1,19 @@
 """Automata in other tools' formats: Graphviz DOT, libFAUDES ``.gen``, UMDES ``.fsm``, fdd YAML.
 
-libFAUDES token form::
-
-    <Generator> "name" <Alphabet> "a" "f" +o+ </Alphabet> <States> 1 2 </States>
-    <TransRel> 1 "a" 2 </TransRel> <InitStates> 1 </InitStates> <MarkedStates> </MarkedStates>
-    </Generator>
-
-(``+o+`` after an event marks it unobservable, ``+C+`` controllable); the XML
-form (``<Generator><Alphabet><Event name=..>`` ...) is read as well.  UMDES
-``.fsm``: the number of states, then one block per state ``name marked
+libFAUDES ``.gen`` (token and XML form) is read and written by :mod:`.gen`
+(re-exported here).  UMDES ``.fsm``: the number of states, then one block per state ``name marked
 n_transitions`` followed by ``event target c|uc o|uo`` lines; the first state
 is the initial one.  Neither format marks fault events: use ``--faults``.
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import DataError
-from .model import Automaton, from_edges
+from .automaton import Automaton, from_edges
+from .gen import read_gen, to_gen  # noqa: F401  (re-exported: formats is the one place to find a format)
 
 
 def _quote(s: str) -> str:
@@ -47,7 +40,7 @@ def to_dot(auto: Automaton) -> str:
         lines.append(f"  __start -> {_quote(auto.places[k])}{lab};")
     src, ev, dst = auto.edges()
     for s, e, d in zip(src, ev, dst):
-        deg = auto.structure[e, s, d]
+        deg = auto.degree(e, s, d)
         label = auto.events[e] + ("" if deg == 1 else f"/{_fmt(deg)}")
         style = [f"label={_quote(label)}"]
         if not auto.observable[e]:
@@ -74,154 +67,10 @@ def diagnoser_dot(diag) -> str:
     return "\n".join(lines) + "\n"
 
 
-_TOKEN = re.compile(r'\s*(?:"((?:[^"\\]|\\.)*)"|(<[^>]*>)|(\+[A-Za-z]*\+)|([^\s"<]+))', re.S)
-
-
-def _tokens(text: str, name: str):
-    text = re.sub(r"%[^\n]*", "", text)  # libFAUDES comments run from '%' to the end of the line
-    pos, out = 0, []
-    while pos < len(text):
-        m = _TOKEN.match(text, pos)
-        if not m or m.end() == pos:
-            if text[pos:].strip():
-                raise DataError(f"cannot read token at '{text[pos:pos + 20].strip()}'", name)
-            break
-        pos = m.end()
-        if m.group(1) is not None:
-            out.append(("str", m.group(1).replace('\\"', '"')))
-        elif m.group(2):
-            out.append(("tag", m.group(2)))
-        elif m.group(3):
-            out.append(("opt", m.group(3)))
-        elif m.group(4):
-            out.append(("word", m.group(4)))
-    return out
-
-
-def read_gen(path: str) -> Automaton:
-    """Read a libFAUDES generator file (token or XML form)."""
-    name = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DataError("no such file", name) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError(f"cannot read the file: {exc}", name) from None
-    if re.search(r"<Generator[^>]*\s\w+=", text) or "<StateSet" in text or "<TransitionRelation" in text:
-        return _read_gen_xml(text, name)
-    toks = _tokens(text, name)
-    sections: dict[str, list] = {}
-    gen_name = Path(path).stem
-    cur = None
-    for kind, val in toks:
-        if kind == "tag":
-            tag = val.strip("<>/ ").split()[0]
-            if val.startswith("</"):
-                cur = None
-            elif tag == "Generator":
-                cur = "Generator"
-            else:
-                cur = tag
-                sections[cur] = []
-        elif cur == "Generator" and kind == "str":
-            gen_name = val
-        elif cur is not None and cur != "Generator":
-            sections[cur].append((kind, val))
-    if "TransRel" not in sections:
-        raise DataError("no <TransRel> section; expected a libFAUDES generator", name)
-    events, unobs = [], set()
-    for kind, val in sections.get("Alphabet", []):
-        if kind == "opt":
-            if events and "o" in val.strip("+"):
-                unobs.add(events[-1])
-        else:
-            events.append(val)
-    states = []
-    for kind, val in sections.get("States", []):
-        if kind in ("str", "word") and not val.startswith("+"):
-            states.append(val)
-    tr = [v for k, v in sections["TransRel"] if k != "opt"]
-    if len(tr) % 3:
-        raise DataError(f"<TransRel> needs triples 'from event to', but found {len(tr)} tokens", name)
-    edges = [(tr[i], tr[i + 1], tr[i + 2]) for i in range(0, len(tr), 3)]
-    for a, e, b in edges:
-        for s in (a, b):
-            if s not in states:
-                states.append(s)
-        if e not in events:
-            events.append(e)
-    init = [v for k, v in sections.get("InitStates", []) if k != "opt"]
-    marked = [v for k, v in sections.get("MarkedStates", []) if k != "opt"]
-    if not init:
-        raise DataError("no initial state in <InitStates>", name)
-    return from_edges(states, events, edges, init, [e not in unobs for e in events], name=gen_name,
-                      marked=marked)
-
-
-def _read_gen_xml(text: str, name: str) -> Automaton:
-    import xml.etree.ElementTree as ET
-
-    if "<!DOCTYPE" in text or "<!ENTITY" in text:
-        raise DataError("XML with a DOCTYPE or entities is not read", name)
-    try:
-        root = ET.fromstring(text)
-    except ET.ParseError as exc:
-        raise DataError(f"invalid XML: {exc}", name) from None
-    events, unobs = [], set()
-    for ev in root.iter("Event"):
-        if ev.get("name") is None:
-            continue
-        events.append(ev.get("name"))
-        if ev.find("Unobservable") is not None or ev.get("observable") == "false":
-            unobs.add(ev.get("name"))
-    ids, states, init, marked = {}, [], [], []
-    for st in root.iter("State"):
-        sid = st.get("id") or st.get("name")
-        nm = st.get("name") or sid
-        ids[sid] = nm
-        states.append(nm)
-        if st.find("Initial") is not None:
-            init.append(nm)
-        if st.find("Marked") is not None:
-            marked.append(nm)
-    edges = []
-    for t in root.iter("Transition"):
-        a, e, b = t.get("x1"), t.get("event"), t.get("x2")
-        if None in (a, e, b):
-            raise DataError("a <Transition> needs x1, event and x2 attributes", name)
-        edges.append((ids.get(a, a), e, ids.get(b, b)))
-        for s in (ids.get(a, a), ids.get(b, b)):
-            if s not in states:
-                states.append(s)
-        if e not in events:
-            events.append(e)
-    if not init:
-        raise DataError("no initial state (<Initial/>)", name)
-    return from_edges(states, events, edges, init, [e not in unobs for e in events],
-                      name=root.get("name", Path(name).stem), marked=marked)
-
-
 def _crisp_check(auto: Automaton, what: str) -> None:
-    vals = np.unique(auto.structure)
-    if not set(vals.tolist()) <= {0.0, 1.0}:
+    if not auto.is_crisp():
         raise DataError(f"{what} holds crisp automata only, but the model has fuzzy transition degrees",
                         auto.name)
-
-
-def to_gen(auto: Automaton) -> str:
-    """libFAUDES token-form text of a crisp automaton (``+o+`` marks unobservable events)."""
-    _crisp_check(auto, "a libFAUDES .gen file")
-    out = ["<Generator>", _quote(auto.name), "", "<Alphabet>"]
-    out.append(" ".join(_quote(e) + ("" if auto.observable[k] else " +o+") for k, e in enumerate(auto.events)))
-    out += ["</Alphabet>", "", "<States>", " ".join(_quote(p) for p in auto.places), "</States>", "",
-            "<TransRel>"]
-    src, ev, dst = auto.edges()
-    for s, e, d in zip(src, ev, dst):
-        out.append(f"{_quote(auto.places[s])} {_quote(auto.events[e])} {_quote(auto.places[d])}")
-    out += ["</TransRel>", "", "<InitStates>",
-            " ".join(_quote(auto.places[k]) for k in np.flatnonzero(auto.initial > 0)), "</InitStates>", "",
-            "<MarkedStates>", " ".join(_quote(p) for p in auto.marked), "</MarkedStates>", "", "</Generator>"]
-    return "\n".join(out) + "\n"
 
 
 def read_fsm(path: str) -> Automaton:
@@ -295,8 +144,7 @@ def to_fsm(auto: Automaton) -> str:
 
 def to_yaml(auto: Automaton) -> str:
     """An fdd ``des``/``fdes`` spec (edge-list form) of an automaton."""
-    kind = "des" if set(np.unique(auto.structure).tolist()) <= {0.0, 1.0} and \
-        set(np.unique(auto.initial).tolist()) <= {0.0, 1.0} else "fdes"
+    kind = "des" if auto.is_crisp() else "fdes"
 
     def q(s: str) -> str:
         return '"' + s.replace('"', '\\"') + '"'
@@ -318,7 +166,7 @@ def to_yaml(auto: Automaton) -> str:
     out.append("transitions:")
     src, ev, dst = auto.edges()
     for s, e, d in zip(src, ev, dst):
-        deg = auto.structure[e, s, d]
+        deg = auto.degree(e, s, d)
         extra = "" if deg == 1 else f", degree: {_fmt(deg)}"
         out.append(f"  - {{from: {q(auto.places[s])}, to: {q(auto.places[d])}, event: {q(auto.events[e])}{extra}}}")
     return "\n".join(out) + "\n"

@@ -8,119 +8,14 @@ DES).  Nothing after :func:`lower` looks a name up.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import IssueList, Span, did_you_mean
+from .automaton import Automaton, from_edges  # noqa: F401  (from_edges: re-exported for callers)
 
 NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
 COMPOSITIONS = ("max-min", "max-product")
-
-
-@dataclass(frozen=True)
-class Automaton:
-    """A crisp or fuzzy discrete-event model over ``n`` places and ``m`` events.
-
-    Attributes
-    ----------
-    places, events : tuple of str
-        Names, in the order of the array axes.
-    structure : ndarray, shape (m, n, n)
-        ``structure[e, i, j]`` in [0, 1]: transition degree from place i to j under event e.
-    initial : ndarray, shape (n,)
-        Initial state vector q0 (memberships of the places).
-    observable : ndarray of bool, shape (m,)
-    fault_class : tuple of (str or None), length m
-        Fault class of each event (None for a normal event).
-    fault_places : ndarray of bool, shape (n,)
-    composition : str
-        'max-min' or 'max-product' (eq 4-1 and Example 4.5).
-    kind : str
-        'des', 'fdes' or 'fdeds'.
-    """
-
-    places: tuple[str, ...]
-    events: tuple[str, ...]
-    structure: np.ndarray
-    initial: np.ndarray
-    observable: np.ndarray
-    fault_class: tuple
-    fault_places: np.ndarray
-    composition: str = "max-min"
-    kind: str = "des"
-    name: str = "model"
-    marked: tuple[str, ...] = ()
-    extra: dict = field(default_factory=dict, compare=False)
-
-    @property
-    def n_places(self) -> int:
-        return len(self.places)
-
-    @property
-    def n_events(self) -> int:
-        return len(self.events)
-
-    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Crisp edge list ``(src, event, dst)`` of every transition with a non-zero degree."""
-        e, i, j = np.nonzero(self.structure > 0)
-        return i.astype(np.int64), e.astype(np.int64), j.astype(np.int64)
-
-    def fault_classes(self) -> list[str]:
-        """Fault class names in order of first appearance."""
-        out: list[str] = []
-        for c in self.fault_class:
-            if c is not None and c not in out:
-                out.append(c)
-        return out
-
-    def with_overrides(self, faults: list[str] | None = None,
-                       unobservable: list[str] | None = None) -> Automaton:
-        """A copy whose fault events and/or unobservable events are replaced.
-
-        Raises ``ValueError`` naming an event the model does not declare.
-        """
-        for names in (faults or [], unobservable or []):
-            for n in names:
-                if n not in self.events:
-                    raise ValueError(f"unknown event '{n}'{did_you_mean(n, self.events)}; "
-                                     f"the model declares {', '.join(repr(e) for e in self.events)}")
-        fc = self.fault_class
-        obs = self.observable
-        if faults is not None:
-            fc = tuple(e if e in faults else None for e in self.events)
-        if unobservable is not None:
-            obs = np.array([e not in unobservable for e in self.events])
-        return Automaton(self.places, self.events, self.structure, self.initial, obs, fc,
-                         self.fault_places, self.composition, self.kind, self.name, self.marked, self.extra)
-
-
-def from_edges(places, events, edges, initial, observable=None, faults=None, name="model",
-               marked=(), kind="des") -> Automaton:
-    """Build a crisp :class:`Automaton` from an edge list of names.
-
-    Parameters
-    ----------
-    places, events : sequence of str
-    edges : iterable of (from, event, to)
-    initial : sequence of str
-        Initial places (membership 1).
-    observable : sequence of bool, optional (default: all observable)
-    faults : sequence of (str or None), optional (default: no fault events)
-    """
-    places, events = tuple(places), tuple(events)
-    pi = {p: k for k, p in enumerate(places)}
-    ei = {e: k for k, e in enumerate(events)}
-    s = np.zeros((len(events), len(places), len(places)))
-    for a, e, b in edges:
-        s[ei[e], pi[a], pi[b]] = 1.0
-    q0 = np.zeros(len(places))
-    for p in initial:
-        q0[pi[p]] = 1.0
-    obs = np.ones(len(events), bool) if observable is None else np.asarray(observable, bool)
-    fc = tuple([None] * len(events)) if faults is None else tuple(faults)
-    return Automaton(places, events, s, q0, obs, fc, np.zeros(len(places), bool), "max-min", kind, name,
-                     tuple(marked))
 
 
 def _entries(k: int) -> str:
