@@ -11,8 +11,9 @@ F — provided the language is live and has no cycle of unobservable events
 is reported as its own verdict.
 
 The verifier has at most 2·|X|² states and O(|X|²·|Σ|) transitions for a
-deterministic plant; it is explored breadth first with numpy and its strongly
-connected components come from scipy.
+deterministic plant; :mod:`.verifier` searches it on the fly (compiled
+depth-first search over bit-packed state sets) and stops at the first
+confusing cycle.
 """
 from __future__ import annotations
 
@@ -37,6 +38,7 @@ class Verdict:
     witness: dict | None = None
     per_fault: dict = field(default_factory=dict)
     verifier_states: int = 0
+    memory_bytes: int = 0       # the largest search's bitsets and stack (not in as_dict: JSON unchanged)
 
     @property
     def diagnosable(self) -> bool | None:
@@ -60,15 +62,6 @@ class _Plant:
         np.add.at(self.indptr, key[order] + 1, 1)
         self.indptr = np.cumsum(self.indptr)
         self.initial = np.flatnonzero(auto.initial > 0)
-
-    def expand(self, states: np.ndarray, events: np.ndarray):
-        """All edges from ``states[k]`` under ``events[k]``: (k, dst) arrays."""
-        keys = states * self.m + events
-        lo, hi = self.indptr[keys], self.indptr[keys + 1]
-        counts = hi - lo
-        k = np.repeat(np.arange(len(keys)), counts)
-        offs = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
-        return k, self.dst[lo[k] + offs]
 
 
 def _reachable(plant: _Plant) -> np.ndarray:
@@ -135,118 +128,36 @@ def check_assumptions(auto: Automaton) -> str | None:
     return None
 
 
-def _verifier(plant: _Plant, auto: Automaton, in_class: np.ndarray):
-    """Explore the verifier of one fault class; return its states and labelled edges.
-
-    A verifier state is (x_normal, x_faulty, label) encoded as (x_n * n + x_f) * 2 + label.
-    Each edge records the event and which copy moved (0 normal, 1 faulty, 2 both).
-    """
-    n, m = plant.n, plant.m
-    obs = auto.observable
-    uo_normal = np.flatnonzero(~obs & ~in_class)
-    uo_all = np.flatnonzero(~obs)
-    ob_normal = np.flatnonzero(obs & ~in_class)
-    init = plant.initial
-    a, b = np.meshgrid(init, init, indexing="ij")
-    start = np.unique((a.ravel() * n + b.ravel()) * 2)
-    index = {}
-    ids = [start]
-    for k, s in enumerate(start):
-        index[int(s)] = k
-    seen = np.zeros(2 * n * n, bool)
-    seen[start] = True
-    order = [start]
-    frontier = start
-    es, ed, ee, ew = [], [], [], []
-    while len(frontier):
-        xn = frontier // 2 // n
-        xf = frontier // 2 % n
-        lab = frontier % 2
-        srcs, dsts, evs, who = [], [], [], []
-        for e in uo_normal:
-            k, d = plant.expand(xn, np.full(len(xn), e))
-            srcs.append(frontier[k]); dsts.append((d * n + xf[k]) * 2 + lab[k])
-            evs.append(np.full(len(k), e)); who.append(np.zeros(len(k), np.int8))
-        for e in uo_all:
-            k, d = plant.expand(xf, np.full(len(xf), e))
-            nl = lab[k] | int(in_class[e])
-            srcs.append(frontier[k]); dsts.append((xn[k] * n + d) * 2 + nl)
-            evs.append(np.full(len(k), e)); who.append(np.ones(len(k), np.int8))
-        for e in ob_normal:
-            k, d = plant.expand(xn, np.full(len(xn), e))
-            k2, d2 = plant.expand(xf[k], np.full(len(k), e))
-            kk = k[k2]
-            srcs.append(frontier[kk]); dsts.append((d[k2] * n + d2) * 2 + lab[kk])
-            evs.append(np.full(len(kk), e)); who.append(np.full(len(kk), 2, np.int8))
-        s = np.concatenate(srcs) if srcs else np.zeros(0, np.int64)
-        d = np.concatenate(dsts) if dsts else np.zeros(0, np.int64)
-        es.append(s); ed.append(d); ee.append(np.concatenate(evs) if evs else np.zeros(0, np.int64))
-        ew.append(np.concatenate(who) if who else np.zeros(0, np.int8))
-        new = np.unique(d[~seen[d]])
-        seen[new] = True
-        order.append(new)
-        frontier = new
-    states = np.concatenate(order)
-    lookup = np.full(2 * n * n, -1, np.int64)
-    lookup[states] = np.arange(len(states))
-    src = lookup[np.concatenate(es)]
-    dst = lookup[np.concatenate(ed)]
-    return states, src, dst, np.concatenate(ee), np.concatenate(ew), len(start)
-
-
-def _path_to(target: int, src, dst, n_states: int, n_start: int) -> list[int]:
-    """Edge indices of a shortest path from a start state (the first ``n_start``) to ``target``."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import breadth_first_order
-
-    root = n_states
-    rows = np.concatenate([src, np.full(n_start, root)])
-    cols = np.concatenate([dst, np.arange(n_start)])
-    edge_id = np.concatenate([np.arange(len(src)), np.full(n_start, -1)])
-    g = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(root + 1, root + 1))
-    _, pred = breadth_first_order(g, root, directed=True, return_predecessors=True)
-    lookup = {(int(r), int(c)): int(i) for r, c, i in zip(rows, cols, edge_id)}
-    path = []
-    v = target
-    while pred[v] != root:
-        u = int(pred[v])
-        path.append(lookup[(u, v)])
-        v = u
-    return path[::-1]
-
-
-def _traces(edge_ids, ev, who, events, observable):
+def _traces(steps, events):
     normal, faulty, observed = [], [], []
-    for k in edge_ids:
-        name = events[ev[k]]
-        if who[k] in (0, 2):
+    for e, who in steps:
+        name = events[e]
+        if who in (0, 2):
             normal.append(name)
-        if who[k] in (1, 2):
+        if who in (1, 2):
             faulty.append(name)
-        if who[k] == 2 and observable[ev[k]]:
+        if who == 2:
             observed.append(name)
     return normal, faulty, observed
 
 
-def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, dict | None, int]:
-    """Verifier test for one fault class: (diagnosable, witness, verifier state count)."""
+def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, dict | None, int, int]:
+    """Verifier test for one fault class: (diagnosable, witness, verifier states reached, bytes used)."""
+    from .verifier import BLOCKED, OBS_NORMAL, UO_FAULT, UO_NORMAL, search_class
+
     in_class = np.array([c == fault for c in auto.fault_class])
-    states, src, dst, ev, who, n_start = _verifier(plant, auto, in_class)
-    faulty = (states % 2) == 1
-    cyc = _cycle_in(faulty, src, dst, len(states))
-    if cyc is None:
-        return True, None, len(states)
-    pos = {(int(s), int(d)): k for k, (s, d) in enumerate(zip(src, dst))
-           if faulty[s] and faulty[d]}
-    prefix = _path_to(cyc[0], src, dst, len(states), n_start)
-    loop = [pos[(cyc[i], cyc[(i + 1) % len(cyc)])] for i in range(len(cyc))]
-    pn, pf, po = _traces(prefix, ev, who, auto.events, auto.observable)
-    cn, cf, co = _traces(loop, ev, who, auto.events, auto.observable)
+    obs = np.asarray(auto.observable, bool)
+    kind = np.where(in_class, np.where(obs, BLOCKED, UO_FAULT), np.where(obs, OBS_NORMAL, UO_NORMAL))
+    res = search_class(plant.n, plant.m, plant.src, plant.ev, plant.dst, plant.initial, kind)
+    if not res.found:
+        return True, None, res.states, res.memory_bytes
+    pn, pf, po = _traces(res.prefix, auto.events)
+    cn, cf, co = _traces(res.cycle, auto.events)
     witness = {"fault": fault,
                "faulty": {"prefix": pf, "cycle": cf},
                "normal": {"prefix": pn, "cycle": cn},
                "observation": {"prefix": po, "cycle": co}}
-    return False, witness, len(states)
+    return False, witness, res.states, res.memory_bytes
 
 
 def diagnosability(auto: Automaton) -> Verdict:
@@ -266,16 +177,17 @@ def diagnosability(auto: Automaton) -> Verdict:
     if reason is not None:
         return Verdict("assumption-violated", reason)
     plant = _Plant(auto)
-    per, witness, total = {}, None, 0
+    per, witness, total, memory = {}, None, 0, 0
     for c in classes:
-        ok, w, size = diagnose_class(auto, plant, c)
+        ok, w, size, used = diagnose_class(auto, plant, c)
         total += size
+        memory = max(memory, used)
         per[c] = "diagnosable" if ok else "not-diagnosable"
         if not ok and witness is None:
             witness = w
     if witness is None:
         return Verdict("diagnosable", "no cycle of the verifier confuses a faulty and a normal trace",
-                       None, per, total)
+                       None, per, total, memory)
     return Verdict("not-diagnosable",
                    f"an arbitrarily long trace after fault '{witness['fault']}' has the same observation "
-                   "as a normal trace", witness, per, total)
+                   "as a normal trace", witness, per, total, memory)
