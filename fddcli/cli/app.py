@@ -68,6 +68,18 @@ for _name in COMMAND_MODULES:
     importlib.import_module(f"fddcli.cli.{_name}").register(app)
 
 
+_CLICK = None
+
+
+def _click_command():
+    """The click command tree, built once: typer rebuilds it on every ``app()`` call, which
+    costs more than most commands themselves when tests run fdd in-process hundreds of times."""
+    global _CLICK
+    if _CLICK is None:
+        _CLICK = typer.main.get_command(app)
+    return _CLICK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -78,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     SETTINGS.debug = "--debug" in args
     try:
-        app(args=args, prog_name="fdd", standalone_mode=True)
+        _click_command()(args=args, prog_name="fdd", standalone_mode=True)
         return 0
     except SystemExit as exc:
         code = exc.code
