@@ -5,13 +5,24 @@
   reference, with fuzzy (all 16 events active) and crisp (one-hot) sequences;
 * FO (eq 4-31) over 1,000,000 rows x 10 places, closed form vs the literal W(q) composition;
 * diagnosability of a 1,000-state automaton by the verifier vs the Sampath diagnoser on the
-  same family (whose size doubles with every two more plant states).
+  same family (whose size doubles with every two more plant states);
+* diagnosability of random live automata (tests/des_factory.py: 6 events, with and without an
+  observable fault signature) by fdd vs libFAUDES' IsEventDiagnosable (the `faudes` package) on
+  the same automata, written to a .gen file by libFAUDES itself; fdd both in-process and as a whole
+  `fdd diagnosability FILE --faults f` process; then fdd alone up to 10,000 states (the issue's
+  goal: under 10 s), with verifier states reached and memory.
 
-Run: python bench/bench_des.py
+Run: python bench/bench_des.py [--faudes-sizes 50,100,150] [--scale-sizes 1000,3000,10000] [--only-diagnosability]
 """
 from __future__ import annotations
 
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -95,7 +106,79 @@ def family(n: int):
                       [e if e == "f" else None for e in events])
 
 
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "tests"))   # tests/des_factory.py draws the random automata
+
+
+def _random(n: int, signature: bool):
+    from des_factory import EVENTS, UNOBSERVABLE, random_live
+
+    edges = random_live(n, 1, signature)
+    return edges, from_edges([str(i) for i in range(n)], EVENTS, edges, ["0"],
+                             [e not in UNOBSERVABLE for e in EVENTS], [e if e == "f" else None for e in EVENTS])
+
+
+def bench_faudes(sizes) -> None:
+    """fdd vs libFAUDES IsEventDiagnosable on the same random live automata, side by side."""
+    try:
+        import faudes  # noqa: F401
+    except ImportError:
+        print("libFAUDES baseline skipped: the 'faudes' package is not installed (pip install -e '.[test]')")
+        return
+    from des_factory import faudes_diagnosable, faudes_system
+
+    print("CPU seconds; ratio = libFAUDES / fdd in-process (the process adds Python, numpy, scipy and numba start-up)")
+    print(f"{'states':>7} {'signature':>9} {'verdict':>16} {'libFAUDES s':>12} {'fdd s':>9} {'fdd process s':>14} "
+          f"{'ratio':>8}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in sizes:
+            for signature in (False, True):
+                edges, auto = _random(n, signature)
+                g = faudes_system(edges)
+                path = Path(tmp) / f"r{n}.gen"
+                g.Write(str(path))
+                t = time.process_time()
+                ref = faudes_diagnosable(g)
+                t_ref = time.process_time() - t
+                v, t_fdd = best_of(3, diagnosability, auto)
+                import resource
+
+                c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                run = subprocess.run([sys.executable, "-m", "fddcli", "diagnosability", str(path), "--faults", "f"],
+                                     capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(REPO)})
+                c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t_proc = (c1.ru_utime + c1.ru_stime) - (c0.ru_utime + c0.ru_stime)
+                same = run.stdout.strip() == ("diagnosable" if ref else "not-diagnosable") == v.verdict
+                print(f"{n:7d} {str(signature):>9} {v.verdict:>16} {t_ref:12.3f} {t_fdd:9.4f} {t_proc:14.2f} "
+                      f"{t_ref / max(t_fdd, 1e-6):7.0f}x{'' if same else '  VERDICTS DIFFER'}")
+
+
+def bench_scale(sizes) -> None:
+    """fdd alone on large random live automata: CPU time, verifier states reached, memory."""
+    diagnosability(_random(20, True)[1])   # load the compiled search outside the timing
+    for n in sizes:
+        for signature in (False, True):
+            _, auto = _random(n, signature)
+            v, t = best_of(1, diagnosability, auto)
+            print(f"fdd diagnosability {n:6d} states, signature {str(signature):5}: {v.verdict:16} "
+                  f"{t:7.2f} s CPU, {v.verifier_states:11,} verifier states reached, "
+                  f"{v.memory_bytes / 2**20:7.1f} MiB (bitsets + stack)")
+
+
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--faudes-sizes", default="50,100,150",
+                    help="states of the automata checked by both tools (libFAUDES takes ~30 s at 200)")
+    ap.add_argument("--scale-sizes", default="1000,3000,10000", help="states of the automata fdd checks alone")
+    ap.add_argument("--only-diagnosability", action="store_true", help="skip the FDES/FO kernel benchmarks")
+    args = ap.parse_args()
+    if not args.only_diagnosability:
+        kernels()
+    bench_faudes([int(x) for x in args.faudes_sizes.split(",") if x])
+    bench_scale([int(x) for x in args.scale_sizes.split(",") if x])
+
+
+def kernels() -> None:
     rng = np.random.default_rng(0)
     s = (rng.random((16, 6, 6)) < 0.3) * rng.random((16, 6, 6))
     # a crisp sequence on s soon hits an event with no transition from the current places and the

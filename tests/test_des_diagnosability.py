@@ -178,3 +178,35 @@ def test_dot_export_marks_unobservable_and_fault_edges():
 def test_override_with_unknown_event_names_it():
     with pytest.raises(ValueError, match="unknown event 'g'"):
         auto(SAME_OBSERVATION).with_overrides(faults=["g"])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10_000), st.integers(3, 40), st.booleans())
+def test_symmetric_search_decides_as_the_plain_verifier(seed, n, signature):
+    # the deciding search stores each label-0 pair once; it must find a confusing cycle exactly when
+    # the plain verifier search does, and reach no more states
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from des_factory import EVENTS, UNOBSERVABLE, random_live
+
+    from fddcli.des.verifier import OBS_NORMAL, UO_FAULT, UO_NORMAL, _search
+
+    a = from_edges([str(i) for i in range(n)], EVENTS, random_live(n, seed, signature), ["0"],
+                   [e not in UNOBSERVABLE for e in EVENTS])
+    src, ev, dst = a.edges()
+    kind = np.where(a.observable, OBS_NORMAL, UO_NORMAL)
+    kind[EVENTS.index("f")] = UO_FAULT
+    m = len(EVENTS)
+    order = np.lexsort((ev, src))
+    sp = np.cumsum(np.bincount(src[order] * m + ev[order] + 1, minlength=n * m + 1))
+    out = []
+    for sym in (True, False):
+        marks = np.zeros((2 * n * n + 31) // 32, np.uint64)
+        res = _search(n, m, sp, dst[order], ev[order], kind, np.array([0]), marks, 4, sym)
+        out.append((res[0], res[6]))
+    (f_sym, s_sym), (f_plain, s_plain) = out
+    assert f_sym == f_plain
+    if not f_plain:
+        assert s_sym <= s_plain

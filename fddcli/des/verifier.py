@@ -22,6 +22,14 @@ State sets are bit-packed: a verifier state is the integer code
 on the search stack (2n²·2 bits: 50 MB for n = 10,000).
 The stack itself holds one code and one successor cursor per level and grows
 on demand; its peak is reported with the bitsets as the memory used.
+
+The label-0 part is symmetric — (x, y, 0) is reachable iff (y, x, 0) is, and
+both have the same label-0 successors up to the swap — so the deciding search
+stores each label-0 pair once, as (min, max), and lets it take the fault
+edges of either copy: on random plants, where label-0 pairs are most of the
+verifier, that roughly halves the states.  Only when it finds a confusing
+cycle does the plain verifier run, stopping at its first cycle, for a witness
+whose two traces need no un-swapping.
 """
 from __future__ import annotations
 
@@ -46,8 +54,22 @@ class Search:
 
 
 @numba.njit(cache=True, nogil=True)
-def _succ(c, i, j, n, m, sp, edst, eev, kind):
-    """The first successor of verifier state c at or after slot (i, j): (code, i, j) or -1."""
+def _canon(a, b, lab, n, sym):
+    """The code of (a, b, lab); with ``sym`` a label-0 pair is stored as (min, max)."""
+    if sym and lab == 0 and a > b:
+        return (b * n + a) * 2
+    return (a * n + b) * 2 + lab
+
+
+@numba.njit(cache=True, nogil=True)
+def _succ(c, i, j, n, m, sp, edst, eev, kind, sym):
+    """The first successor of verifier state c at or after slot (i, j): (code, i, j) or -1.
+
+    Slots 0..dn-1 are the edges of x_N (normal copy alone, or both copies), dn..dn+df-1 the
+    edges of x_F (faulty copy alone).  With ``sym`` (label-0 pairs stored once, as (min, max)),
+    a label-0 state (x, y) also stands for (y, x), whose faulty copy x may execute the fault:
+    slots dn+df..dn+df+dn-1 are those fault edges of x.
+    """
     xn = c // 2 // n
     xf = (c // 2) % n
     lab = c & 1
@@ -60,12 +82,12 @@ def _succ(c, i, j, n, m, sp, edst, eev, kind):
         e = eev[g]
         k = kind[e]
         if k == UO_NORMAL and j == 0:
-            return (edst[g] * n + xf) * 2 + lab, i, 1
+            return _canon(edst[g], xf, lab, n, sym), i, 1
         if k == OBS_NORMAL:
             r0 = sp[xf * m + e]
             r1 = sp[xf * m + e + 1]
             if r0 + j < r1:
-                return (edst[g] * n + edst[r0 + j]) * 2 + lab, i, j + 1
+                return _canon(edst[g], edst[r0 + j], lab, n, sym), i, j + 1
         i += 1
         j = 0
     while i < dn + df:
@@ -73,14 +95,21 @@ def _succ(c, i, j, n, m, sp, edst, eev, kind):
         e = eev[g]
         k = kind[e]
         if k == UO_NORMAL:
-            return (xn * n + edst[g]) * 2 + lab, i + 1, 0
+            return _canon(xn, edst[g], lab, n, sym), i + 1, 0
         if k == UO_FAULT:
             return (xn * n + edst[g]) * 2 + 1, i + 1, 0
         i += 1
+    if sym and lab == 0 and xn != xf:
+        while i < dn + df + dn:
+            g = lo_n + (i - dn - df)
+            if kind[eev[g]] == UO_FAULT:
+                return (xf * n + edst[g]) * 2 + 1, i + 1, 0
+            i += 1
     return -1, i, 0
 
+
 @numba.njit(cache=True, nogil=True)
-def _search(n, m, sp, edst, eev, kind, starts, marks, cap):
+def _search(n, m, sp, edst, eev, kind, starts, marks, cap, sym):
     """Iterative DFS; returns (found, stack codes, cursors i, j, depth, back target, states).
 
     ``marks`` holds two bits per verifier code, side by side so one memory word answers both:
@@ -103,7 +132,7 @@ def _search(n, m, sp, edst, eev, kind, starts, marks, cap):
         cj[0] = 0
         while top >= 0:
             c = code[top]
-            nxt, i, j = _succ(c, ci[top], cj[top], n, m, sp, edst, eev, kind)
+            nxt, i, j = _succ(c, ci[top], cj[top], n, m, sp, edst, eev, kind, sym)
             if nxt < 0:
                 marks[c >> 5] &= ~(stack_bit << np.uint64(2 * (c & 31)))
                 top -= 1
@@ -184,14 +213,21 @@ def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarra
     sp = np.cumsum(sp)
     a, b = np.meshgrid(initial, initial, indexing="ij")
     starts = np.unique((a.ravel() * n + b.ravel()) * 2).astype(np.int64)
+    edst, eev, kind = dst.astype(np.int64), ev.astype(np.int64), kind.astype(np.int64)
+    # first with the label-0 pairs stored once: the verdict (and, when diagnosable, all the work)
     marks = np.zeros((2 * n * n + 31) // 32, np.uint64)
-    found, code, ci, cj, top, back, states = _search(
-        n, m, sp, dst.astype(np.int64), ev.astype(np.int64), kind.astype(np.int64), starts, marks, 1024)
+    canon = np.unique(np.minimum(a.ravel(), b.ravel()) * n + np.maximum(a.ravel(), b.ravel())) * 2
+    found, code, ci, cj, top, back, states = _search(n, m, sp, edst, eev, kind, canon.astype(np.int64), marks,
+                                                     1024, True)
     memory = bitset_bytes(n) + len(code) * (8 + 4 + 4)
     if not found:
         return Search(False, int(states), int(memory))
+    # then the plain verifier, whose stack is the witness lasso (it stops at the first cycle too)
+    marks[:] = 0
+    found, code, ci, cj, top, back, states = _search(n, m, sp, edst, eev, kind, starts, marks, 1024, False)
+    memory = max(memory, bitset_bytes(n) + len(code) * (8 + 4 + 4))
     codes = code[: top + 1]
-    e, w = _steps(codes, ci[: top + 1], cj[: top + 1], n, m, sp, ev.astype(np.int64), kind.astype(np.int64))
+    e, w = _steps(codes, ci[: top + 1], cj[: top + 1], n, m, sp, eev, kind)
     p = int(np.flatnonzero(codes == back)[0])
     path = list(zip(e.tolist(), w.tolist()))
     return Search(True, int(states), int(memory), path[:p], path[p:])
