@@ -120,9 +120,7 @@ def _random(n: int, signature: bool):
 
 def bench_faudes(sizes) -> None:
     """fdd vs libFAUDES IsEventDiagnosable on the same random live automata, side by side."""
-    try:
-        import faudes  # noqa: F401
-    except ImportError:
+    if not _has_faudes():
         print("libFAUDES baseline skipped: the 'faudes' package is not installed (pip install -e '.[test]')")
         return
     from des_factory import faudes_diagnosable, faudes_system
@@ -163,6 +161,30 @@ def bench_scale(sizes) -> None:
             print(f"fdd diagnosability {n:6d} states, signature {str(signature):5}: {v.verdict:16} "
                   f"{t:7.2f} s CPU, {v.verifier_states:11,} verifier states reached, "
                   f"{v.memory_bytes / 2**20:7.1f} MiB (bitsets + stack)")
+    if sizes and _has_faudes():
+        # the whole process on the largest plant, as libFAUDES writes it
+        import resource
+
+        from des_factory import faudes_system
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "big.gen"
+            faudes_system(_random(max(sizes), True)[0]).Write(str(path))
+            c0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+            run = subprocess.run([sys.executable, "-m", "fddcli", "diagnosability", str(path), "--faults", "f"],
+                                 capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(REPO)})
+            wall, c1 = time.perf_counter() - t0, resource.getrusage(resource.RUSAGE_CHILDREN)
+            print(f"fdd diagnosability FILE --faults f, {max(sizes)} states written by libFAUDES: "
+                  f"{run.stdout.strip()}, {(c1.ru_utime + c1.ru_stime) - (c0.ru_utime + c0.ru_stime):.2f} s CPU, "
+                  f"{wall:.2f} s wall, peak RSS {c1.ru_maxrss / 1024:.0f} MiB")
+
+
+def _has_faudes() -> bool:
+    try:
+        import faudes  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def main() -> None:

@@ -359,6 +359,8 @@ def diagnosability(
         return
     sys.stdout.write(f"{verdict.verdict}\n")
     info(verdict.reason)
+    if verdict.diagnosable is not None:
+        info(f"verifier: {verdict.verifier_states:,} states reached, {verdict.memory_bytes / 2**20:.1f} MiB")
     w = verdict.witness
     if w:
         for k in ("faulty", "normal", "observation"):

@@ -38,6 +38,9 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+#: the most memory the two bits per verifier code may take (n ≈ 46,000 plant states)
+MAX_BITSET_BYTES = 2**30
+
 #: event kinds for the search, per fault class
 UO_NORMAL, UO_FAULT, OBS_NORMAL, BLOCKED = 0, 1, 2, 3
 
@@ -205,7 +208,16 @@ def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarra
         The plant's edges.
     initial : int64 array
         Initial plant states.
+
+    Raises ``DataError`` when the state marks of the 2n² verifier codes would exceed
+    ``MAX_BITSET_BYTES``.
     """
+    if bitset_bytes(n) > MAX_BITSET_BYTES:
+        from ..errors import DataError
+
+        raise DataError(f"the automaton has {n:,} states: its verifier has {2 * n * n:,} possible states, whose "
+                        f"marks would take {bitset_bytes(n) / 2**30:.1f} GiB (at most "
+                        f"{MAX_BITSET_BYTES / 2**30:.0f} GiB); split the model or abstract it first")
     order = np.lexsort((ev, src))
     src, ev, dst = src[order], ev[order], dst[order]
     sp = np.zeros(n * m + 1, np.int64)
