@@ -36,6 +36,7 @@ reader does not understand becomes a new state.
 """
 from __future__ import annotations
 
+import bisect
 import re
 from pathlib import Path
 
@@ -96,7 +97,6 @@ def tokenize(text: str, name: str) -> list[_Tok]:
     """The libFAUDES tokens of ``text`` with 1-based line and column."""
     out: list[_Tok] = []
     starts = [0] + [m.end() for m in re.finditer(r"\n", text)]
-    import bisect
 
     def where(pos: int) -> tuple[int, int]:
         ln = bisect.bisect_right(starts, pos)
@@ -516,11 +516,12 @@ class _Reader:
             self.error("no <TransRel> section; expected a libFAUDES generator", head)
         if not self.init:
             self.error("no initial state: <InitStates> (or <Initial/> in the XML form) names none", head)
-        order = list(self.label)
+        order = list(self.label)           # places in declaration order; libFAUDES indices -> positions
         pos = {v: k for k, v in enumerate(order)}
+        keys = np.array(order, np.int64)
+        sorter = np.argsort(keys)
         e = np.array(self.edges, np.int64).reshape(-1, 3)
-        to_pos = np.vectorize(pos.__getitem__, otypes=[np.int64]) if len(e) else (lambda x: x)
-        src, dst = (to_pos(e[:, 0]), to_pos(e[:, 2])) if len(e) else (e[:, 0], e[:, 2])
+        src, dst = (sorter[np.searchsorted(keys, e[:, c], sorter=sorter)] for c in (0, 2))
         extra_info = {"gen_flags": dict(self.flags)} if self.flags else {}
         return from_index_edges([self.label[v] for v in order], self.events, src, e[:, 1], dst,
                                 sorted({pos[v] for v in self.init}),
