@@ -24,8 +24,19 @@ import numpy as np
 from ..errors import DataError, UsageError, did_you_mean
 from ..plants.core import Plant
 from ..priority import FaultAssessment, rank_faults
-from .sensitivity import (SensitivityModel, choose_substeps, integrate, integrate_states, segment_index,
-                          state_sensitivities)
+from .sensitivity import (SensitivityModel, choose_substeps, input_noise_gain, integrate, integrate_states,
+                          segment_index, state_sensitivities)
+from .uncertainty import Adequacy, NoiseLevel
+
+#: the trigger threshold, in noise levels (RMS of the fault-free residual over the baseline)
+DEFAULT_TRIGGER = 5.0
+#: consecutive samples above the threshold that open the window
+DEFAULT_PERSISTENCE = 3
+#: the default baseline: this fraction of the record's first samples, at least MIN_BASELINE of them
+BASELINE_FRACTION = 0.2
+MIN_BASELINE = 10
+#: how the intervals are computed (named in the JSON)
+INTERVAL_METHOD = "newey-west"
 
 
 @dataclass(frozen=True)
@@ -39,6 +50,7 @@ class Start:
     status: int
     message: str
     nfev: int
+    initial: np.ndarray | None = None   # the window's initial state it ended at (when estimated)
 
 
 @dataclass(frozen=True)
@@ -64,6 +76,11 @@ class Identification:
     substeps: int
     message: str = ""
     trigger: dict | None = field(default=None)
+    noise: NoiseLevel | None = None          # the baseline's noise level (None: no fault-free baseline)
+    adequacy: Adequacy | None = None         # does the fault model explain the data
+    uncertainty: dict = field(default_factory=dict)   # interval method, level, lags, inflation per fault
+    onset: dict | None = None                # --fit-onset: time, interval, method
+    initial_state: tuple[float, ...] | None = None    # the estimated initial state of the window
 
 
 def parse_window(text: str) -> tuple[float, float]:
@@ -145,13 +162,15 @@ def _data(plant: Plant, table):
         raise DataError("column 'time' must increase from row to row", table.file, row)
     return t, U, Y, tuple(signals), fit
 
+def _outputs(model: SensitivityModel, t, U, X, values, seg, S=None, off: int = 0):
+    """The measured outputs (r, T) along a state trajectory, and with S their Jacobian (T, r, columns of S).
 
-def _outputs(model: SensitivityModel, t, U, X, values, seg, S=None):
-    """The measured outputs (r, T) along a state trajectory, and with S their Jacobian (T, r, q·K)."""
+    ``off`` is the column of S where the fault columns start (n when the first
+    n columns are the initial-state sensitivities)."""
     q, K = values.shape
     r = model.out_rows.size
     Y = np.empty((r, t.size))
-    J = np.zeros((t.size, r, q * K)) if S is not None else None
+    J = np.zeros((t.size, r, S.shape[2])) if S is not None else None
     funs = {}
     for i in range(t.size):
         k = int(seg[min(i, seg.size - 1)]) if i else int(seg[0])
@@ -161,7 +180,7 @@ def _outputs(model: SensitivityModel, t, U, X, values, seg, S=None):
         Y[:, i] = g + model.E @ values[:, k]
         if S is not None:
             J[i] = gx @ S[i]
-            J[i, :, k * q:(k + 1) * q] += gf + model.E
+            J[i, :, off + k * q:off + (k + 1) * q] += gf + model.E
     return Y, J
 
 
@@ -173,18 +192,66 @@ def _predict(model: SensitivityModel, fit, t, U, x0, values, seg, sub, sens):
     return _outputs(model, t, U, X, values, seg, S)
 
 
-def nominal_residual(model: SensitivityModel, fit, t, U, Y, x0, scale, substeps) -> np.ndarray:
-    """|measured − fault-free simulation| / scale, the largest over the signals, per sample (T,)."""
+def nominal_residual(model: SensitivityModel, fit, t, U, Y, x0, substeps) -> np.ndarray:
+    """measured − fault-free simulation, per signal and sample (r, T)."""
     q = len(model.faults)
     seg = segment_index(t.size, 1)
     Yh, _ = _predict(model, fit, t, U, x0, np.zeros((q, 1)), seg, substeps, False)
-    return np.max(np.abs(Y - Yh) / scale[:, None], axis=0)
+    return Y - Yh
+
+
+def parse_baseline(text: str) -> tuple[float, float]:
+    """``T0:T1`` → (t0, t1) for ``--baseline``; UsageError on anything else."""
+    try:
+        return parse_window(text)
+    except UsageError:
+        raise UsageError(f"--baseline expects 'T0:T1' (two numbers, T0 < T1), but found '{text}'") from None
+
+
+def baseline_samples(t: np.ndarray, baseline: tuple[float, float] | None,
+                     before: float | None = None) -> np.ndarray | None:
+    """The fault-free baseline's samples (T,) bool: ``baseline``, else the first
+    :data:`BASELINE_FRACTION` of the record (ending before ``before``, a given
+    window's start); None when that leaves fewer than :data:`MIN_BASELINE` samples."""
+    if baseline is not None:
+        sel = (t >= baseline[0]) & (t <= baseline[1])
+        return sel
+    n = max(MIN_BASELINE, int(np.ceil(BASELINE_FRACTION * t.size)))
+    sel = np.zeros(t.size, dtype=bool)
+    sel[:n] = True
+    if before is not None:
+        sel &= t < before
+    return sel if sel.sum() >= MIN_BASELINE else None
+
+
+def input_noise(U: np.ndarray) -> np.ndarray:
+    """White-noise level of each measured input (m,) from second differences: 1.4826 · median|Δ²u| / √6.
+
+    Δ² of white noise of variance σ² has variance 6σ²; a true input that is
+    smooth at the sample rate contributes ~u''·Δt² and the median ignores the
+    few samples of a step. Zero for noise-free (or piecewise-linear) inputs.
+    """
+    if U.shape[1] < 3:
+        return np.zeros(U.shape[0])
+    d2 = U[:, 2:] - 2.0 * U[:, 1:-1] + U[:, :-2]
+    return 1.4826 * np.median(np.abs(d2), axis=1) / np.sqrt(6.0)
+
+
+def first_run(above: np.ndarray, persistence: int) -> int | None:
+    """Index of the first sample that starts ``persistence`` consecutive True values of ``above`` (T,)."""
+    if above.size < persistence:
+        return None
+    runs = np.convolve(above.astype(np.int64), np.ones(persistence, dtype=np.int64), mode="valid")
+    hit = np.flatnonzero(runs == persistence)
+    return int(hit[0]) if hit.size else None
 
 
 def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[float, float] | None = None,
              trigger: float | None = None, length: float | None = None, segments: int = 1, starts: int = 5,
              seed: int = 0, bounds: dict[str, tuple[float, float]] | None = None, normalize: bool = False,
-             max_nfev: int = 100, jacobian: str = "sensitivity", progress=None) -> Identification:
+             max_nfev: int = 100, jacobian: str = "sensitivity", progress=None,
+             baseline: tuple[float, float] | None = None, persistence: int = DEFAULT_PERSISTENCE,
+             fit_onset: bool = False) -> Identification:
     """Estimate the fault vector of ``model.faults`` from a measurement table (eq 2-18).
 
     Parameters
@@ -192,18 +259,34 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     plant, model : the plant and its sensitivity model (:func:`~fddcli.estimate.sensitivity.build_model`).
     table : an :class:`fddcli.io.Table` with ``time``, every input, and every
         state (or every measured output).
-    window : (t_in, t_f); or ``trigger``: t_in is the first sample where the
-        fault-free simulation's residual exceeds this threshold, and the window
-        runs for ``length`` (default: to the end of the data).
+    window : (t_in, t_f). Without it the window opens at the trigger: the
+        first of ``persistence`` consecutive samples where the residual against
+        the fault-free simulation, divided per signal by its noise level over
+        the fault-free ``baseline`` (default: the first part of the record),
+        exceeds ``trigger`` (default :data:`DEFAULT_TRIGGER`); it runs for
+        ``length`` (default: to the end of the data). DataError when the trigger
+        fires within the baseline or the first samples (the record is not
+        fault-free there, or the threshold is below the noise).
     segments : K, the number of piecewise-constant segments of f_c.
+    fit_onset : estimate the onset time t₀ with the sizes (the abrupt model
+        f_c(t) = f_c·1[t ≥ t₀]): by the profile of the cost over the sample
+        times of the window, with a likelihood-ratio interval. With a trigger
+        the window then starts at the baseline's end.
     starts, seed : multi-start count and the seed of the uniform starting points.
     bounds : per-fault (lo, hi) overriding the spec's.
     progress : optional callback ``progress(starts_done, starts)`` after each start.
     normalize : divide each signal's residual by its RMS over the window.
     max_nfev : evaluation budget of each start.
     jacobian : ``"sensitivity"`` (exact) or ``"2-point"`` (forward differences; benchmarks).
+
+    When every state is measured the window's initial state is estimated with
+    the faults (from the measured one): fixing it at a noisy sample biases
+    the sizes. Intervals are Newey–West (:func:`~fddcli.estimate.uncertainty.hac_covariance`);
+    ``adequacy`` tests the residual (:func:`~fddcli.estimate.uncertainty.adequacy`).
     """
     from scipy.optimize import least_squares
+
+    from .uncertainty import adequacy, baseline_noise, hac_covariance
 
     names = model.faults
     q = len(names)
@@ -213,6 +296,12 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
         raise UsageError(f"--segments must be at least 1, but found '{segments}'")
     if starts < 1:
         raise UsageError(f"--starts must be at least 1, but found '{starts}'")
+    if persistence < 1:
+        raise UsageError(f"--persistence must be at least 1, but found '{persistence}'")
+    if fit_onset and segments > 1:
+        raise UsageError("--fit-onset fits one abrupt fault; it cannot be combined with --segments")
+    if trigger is not None and not trigger > 0:
+        raise UsageError(f"--trigger must be positive, but found '{trigger:g}'")
     t_all, U_all, Y_all, signals, fit = _data(plant, table)
     lo = np.empty(q)
     hi = np.empty(q)
@@ -225,28 +314,49 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     # data that start later (a running plant) start it from their first measured state
     x_start = Y_all[:, 0].copy() if fit == "states" and t_all[0] > 0 else plant.x0
     rtol, atol = plant.solver.rtol, plant.solver.atol
+    if baseline is not None and (baseline[0] < t_all[0] or baseline[1] > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1]))):
+        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] lies outside the data, which covers "
+                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
+    base_sel = baseline_samples(t_all, baseline, window[0] if window is not None else None)
+    if base_sel is not None and base_sel.sum() < 3:
+        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] holds {int(base_sel.sum())} samples; "
+                        "the noise level needs at least 3", table.file)
+    seg1 = segment_index(t_all.size, 1)
+    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, rtol, atol,
+                              plant.solver.max_step)
+    R = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sub_all)
+    floor = atol + rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
+    noise = None
+    if base_sel is not None:
+        bt = t_all[base_sel]
+        noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])))
     trig = None
-    sig_scale = np.ones(len(signals))
-    if normalize:
-        sig_scale = np.sqrt(np.mean(Y_all ** 2, axis=1))
-        sig_scale[sig_scale == 0] = 1.0
     if window is None:
-        if trigger is None:
-            raise UsageError("give the estimation window with --window T_IN:T_F or a residual threshold "
-                             "with --trigger")
-        seg1 = segment_index(t_all.size, 1)
-        sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, rtol, atol,
-                                  plant.solver.max_step)
-        res = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sig_scale, sub_all)
-        over = np.flatnonzero(res > trigger)
-        if over.size == 0:
-            k = int(np.argmax(res))
-            raise DataError(f"the residual never exceeds the trigger threshold '{trigger:g}' (largest: "
-                            f"{res[k]:.4g} at t = {t_all[k]:g}); there is no window to estimate over", table.file)
-        t_in = float(t_all[over[0]])
+        if noise is None:
+            raise UsageError("the trigger needs a fault-free baseline of at least "
+                             f"{MIN_BASELINE} samples; give it with --baseline T0:T1, or give --window")
+        thr = DEFAULT_TRIGGER if trigger is None else float(trigger)
+        z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)
+        k = first_run(z > thr, persistence)
+        if k is None:
+            i = int(np.argmax(z))
+            raise DataError(f"the residual never exceeds the trigger threshold '{thr:g}' (noise levels) for "
+                            f"{persistence} samples running (largest: {z[i]:.4g} at t = {t_all[i]:g}); there is "
+                            "no window to estimate over", table.file)
+        b_end = int(np.flatnonzero(base_sel)[-1])
+        if k <= b_end or k < persistence:
+            where = (f"within the fault-free baseline [{noise.baseline[0]:g}, {noise.baseline[1]:g}]" if k <= b_end
+                     else "in the first samples of the record")
+            raise DataError(f"the trigger fires {where}, at t = {t_all[k]:g} (residual {z[k]:.4g} noise levels, "
+                            f"threshold '{thr:g}', {persistence} samples running): the baseline is not fault-free "
+                            "or the threshold is within the noise; give --baseline over a fault-free part, a "
+                            "larger --trigger, or --window", table.file)
+        t_in = float(t_all[k])
         t_f = float(t_all[-1]) if length is None else t_in + length
-        trig = {"threshold": float(trigger), "time": t_in}
-        window = (t_in, min(t_f, float(t_all[-1])))
+        trig = {"threshold": thr, "time": t_in, "detected": float(t_all[k + persistence - 1]),
+                "persistence": persistence, "residual": float(z[k]), "baseline": list(noise.baseline)}
+        start = float(t_all[b_end + 1]) if fit_onset else t_in
+        window = (start, min(t_f, float(t_all[-1])))
     t_in, t_f = window
     if t_in < t_all[0] or t_f > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1])):
         raise DataError(f"the window [{t_in:g}, {t_f:g}] lies outside the data, which covers "
@@ -256,98 +366,218 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
         raise DataError(f"the window [{t_in:g}, {t_f:g}] holds {int(sel.sum())} samples, too few for "
                         f"{q * segments} unknowns", table.file)
     t, U, Y = t_all[sel], U_all[:, sel], Y_all[:, sel]
+    n = len(plant.states)
+    est_x0 = fit == "states"
     if fit == "states":
-        x0 = Y[:, 0].copy()
+        x0m = Y[:, 0].copy()
     else:
-        seg1 = segment_index(t_all.size, 1)
         Xn, _ = integrate(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, 1, sensitivities=False)
-        x0 = Xn[:, np.flatnonzero(sel)[0]]
+        x0m = Xn[:, np.flatnonzero(sel)[0]]
+    sig_scale = np.ones(len(signals))
     if normalize:
         sig_scale = np.sqrt(np.mean(Y ** 2, axis=1))
         sig_scale[sig_scale == 0] = 1.0
-    K = segments
-    seg = segment_index(t.size, K)
+    K = 2 if fit_onset else segments
+    free = [1] if fit_onset else list(range(K))
+    nf = q * len(free)
+    off = n if est_x0 else 0
     mid = np.clip(0.5 * (lo + np.where(np.isfinite(hi), hi, lo + scale_fault)), lo, hi)
-    sub = choose_substeps(model, t, U, x0, np.repeat(mid[:, None], K, axis=1), seg, rtol, atol,
+    seg_eq = segment_index(t.size, K)
+    sub = choose_substeps(model, t, U, x0m, np.repeat(mid[:, None], K, axis=1), seg_eq, rtol, atol,
                           plant.solver.max_step)
     w = 1.0 / sig_scale
     exact = jacobian == "sensitivity"
-    cache: dict = {}
+    cols = np.concatenate([np.arange(off), off + np.concatenate([np.arange(k * q, (k + 1) * q) for k in free])])
 
-    def simulate_at(theta, record=exact):
-        """The residual at theta, keeping the stage states for a Jacobian at the same point (one entry)."""
-        key = theta.tobytes()
-        if cache.get("key") != key or (record and cache["points"] is None):
-            vals = theta.reshape(K, q).T
-            with np.errstate(invalid="ignore", over="ignore"):  # trial points may blow the model up
-                X, points = integrate_states(model, t, U, x0, vals, seg, sub, record=record)
-                Yh = X if fit == "states" else _outputs(model, t, U, X, vals, seg)[0]
-            r = ((Yh - Y) * w[:, None]).T.ravel()  # sample-major: (T·r,)
-            finite = bool(np.all(np.isfinite(r)))
-            if not finite:  # the model blew up at this trial point: a huge, flat cost
-                r = np.where(np.isfinite(r), r, 1e150)
-            cache.clear()
-            cache.update(key=key, vals=vals, X=X, points=points, r=r, finite=finite, jac=None)
-        return cache
+    def problem(seg):
+        """fun, jac and evaluate of the weighted residual for the segment index ``seg`` (T − 1,)."""
+        cache: dict = {}
 
-    def fun(theta):
-        return simulate_at(theta)["r"]
+        def unpack(theta):
+            vals = np.zeros((q, K))
+            vals[:, free] = theta[off:].reshape(len(free), q).T
+            return (theta[:n] if est_x0 else x0m), vals
 
-    def jac(theta):
-        """The exact Jacobian from the forward sensitivities at the stage states fun kept."""
-        c = simulate_at(theta, True)
-        if c["jac"] is None:
-            with np.errstate(invalid="ignore", over="ignore"):
-                S = state_sensitivities(model, t, U, c["vals"], seg, sub, c["points"])
-                J = S if fit == "states" else _outputs(model, t, U, c["X"], c["vals"], seg, S)[1]
-            J = (J * w[None, :, None]).reshape(-1, q * K)
-            c["jac"] = J if c["finite"] else np.nan_to_num(J, nan=0.0, posinf=0.0, neginf=0.0)
-        return c["jac"]
+        def simulate_at(theta, record=exact):
+            """The residual at theta, keeping the stage states for a Jacobian at the same point (one entry)."""
+            key = theta.tobytes()
+            if cache.get("key") != key or (record and cache["points"] is None):
+                x0, vals = unpack(theta)
+                with np.errstate(invalid="ignore", over="ignore"):  # trial points may blow the model up
+                    X, points = integrate_states(model, t, U, x0, vals, seg, sub, record=record)
+                    Yh = X if fit == "states" else _outputs(model, t, U, X, vals, seg)[0]
+                r = ((Yh - Y) * w[:, None]).T.ravel()  # sample-major: (T·r,)
+                finite = bool(np.all(np.isfinite(r)))
+                if not finite:  # the model blew up at this trial point: a huge, flat cost
+                    r = np.where(np.isfinite(r), r, 1e150)
+                cache.clear()
+                cache.update(key=key, vals=vals, X=X, points=points, r=r, finite=finite, jac=None)
+            return cache
 
-    def evaluate(theta):
-        """Residual and exact Jacobian at theta (after a 2-point run too: the intervals use it)."""
-        J = jac(theta)
-        return cache["r"], J
+        def fun(theta):
+            return simulate_at(theta)["r"]
 
-    lo_t, hi_t = np.tile(lo, K), np.tile(hi, K)
+        def jac(theta):
+            """The exact Jacobian from the forward sensitivities at the stage states fun kept."""
+            c = simulate_at(theta, True)
+            if c["jac"] is None:
+                with np.errstate(invalid="ignore", over="ignore"):
+                    S = state_sensitivities(model, t, U, c["vals"], seg, sub, c["points"], initial=est_x0)
+                    J = S if fit == "states" else _outputs(model, t, U, c["X"], c["vals"], seg, S, off)[1]
+                J = (J * w[None, :, None])[:, :, cols].reshape(-1, cols.size)
+                c["jac"] = J if c["finite"] else np.nan_to_num(J, nan=0.0, posinf=0.0, neginf=0.0)
+            return c["jac"]
+
+        def evaluate(theta):
+            """Residual, exact Jacobian (after a 2-point run too: the intervals use it) and the run at theta."""
+            J = jac(theta)
+            return cache["r"], J, cache
+
+        return fun, jac, evaluate
+
+    x_noise = noise.sigma if (noise is not None and fit == "states") else np.maximum(np.abs(x0m), 1.0) * 1e-3
+    lo_t = np.concatenate([np.full(off, -np.inf), np.tile(lo, len(free))])
+    hi_t = np.concatenate([np.full(off, np.inf), np.tile(hi, len(free))])
+    x_scale = np.concatenate([np.maximum(x_noise, 1e-12)[:off], np.tile(scale_fault, len(free))])
+    finite_hi = np.where(np.isfinite(hi), hi, lo + scale_fault)
+
+    def solve(seg, theta0, nfev=max_nfev):
+        fun, jac, _ = problem(seg)
+        return least_squares(fun, theta0, jac=jac if exact else "2-point", bounds=(lo_t, hi_t), method="trf",
+                             x_scale=x_scale, max_nfev=nfev, xtol=1e-10, ftol=1e-10, gtol=1e-10)
+
+    onset = None
+    seg = seg_eq
+    if fit_onset:
+        seg, onset = _profile_onset(solve, t, x0m[:off], mid, len(free), lambda s: problem(s)[2], cols.size,
+                                    off, q, trig)
     rng = np.random.default_rng(seed)
-    finite_hi = np.where(np.isfinite(hi_t), hi_t, lo_t + np.tile(scale_fault, K))
     runs: list[Start] = []
     for i in range(starts):
-        x0s = lo_t + rng.uniform(size=q * K) * (finite_hi - lo_t)
-        sol = least_squares(fun, x0s, jac=jac if exact else "2-point",
-                            bounds=(lo_t, hi_t), method="trf", x_scale=np.tile(scale_fault, K),
-                            max_nfev=max_nfev, xtol=1e-10, ftol=1e-10, gtol=1e-10)
-        runs.append(Start(x0s, sol.x.copy(), float(sol.cost), bool(sol.status > 0), int(sol.status),
-                          str(sol.message), int(sol.nfev)))
+        f0 = np.tile(lo, len(free)) + rng.uniform(size=nf) * (np.tile(finite_hi, len(free)) - np.tile(lo, len(free)))
+        theta0 = np.concatenate([x0m[:off], f0])
+        sol = solve(seg, theta0)
+        runs.append(Start(f0, sol.x[off:].copy(), float(sol.cost), bool(sol.status > 0), int(sol.status),
+                          str(sol.message), int(sol.nfev), sol.x[:off].copy() if est_x0 else None))
         if progress:
             progress(i + 1, starts)
     ok = [s for s in runs if s.converged]
     best = min(ok or runs, key=lambda s: s.cost)
-    values = best.x.reshape(K, q).T
-    r, Jb = evaluate(best.x)
-    interval = _intervals(r, Jb, best.x, lo_t, hi_t).reshape(K, q, 2).transpose(1, 0, 2)
-    pool = np.array([s.x for s in ok]) if ok else best.x[None, :]
-    spread = np.stack([pool.min(axis=0), pool.max(axis=0)], axis=-1).reshape(K, q, 2).transpose(1, 0, 2)
-    bounds_t = np.flatnonzero(np.diff(seg)) + 1
-    edges = np.concatenate([[0], bounds_t, [t.size - 1]])
-    seg_times = np.array([[t[edges[k]], t[edges[k + 1]]] for k in range(K)])
+    x0_best = best.initial if est_x0 else None
+    theta_best = np.concatenate([x0_best if est_x0 else np.empty(0), best.x])
+    _, _, evaluate = problem(seg)
+    r, Jb, run = evaluate(theta_best)
+    Tn, s = t.size, len(signals)
+    J3 = Jb.reshape(Tn, s, cols.size)
+    cov, iid, lags = hac_covariance(r.reshape(Tn, s), J3)
+    sigma_u = input_noise(U)
+    method = INTERVAL_METHOD
+    if exact and fit == "states" and model.input_blocks is not None and np.any(sigma_u > 0):
+        # the measured inputs replayed into the model carry noise the residual cannot show (errors in
+        # variables): propagate it through the linearised model to the estimate
+        H = input_noise_gain(model, t, U, run["vals"], seg, sub, run["points"],
+                             np.transpose(J3 * w[None, :, None], (0, 2, 1)))
+        Hs = H * np.tile(sigma_u, Tn)[None, :]
+        A = np.linalg.pinv(Jb.T @ Jb)
+        cov = cov + A @ (Hs @ Hs.T) @ A
+        method = INTERVAL_METHOD + "+input-noise"
+    sd = np.sqrt(np.maximum(np.diag(cov), 0.0))[off:]
+    sd_iid = np.sqrt(np.maximum(np.diag(iid), 0.0))[off:]
+    Kf = len(free)
+    interval = np.stack([np.clip(best.x - 1.96 * sd, lo_t[off:], hi_t[off:]),
+                         np.clip(best.x + 1.96 * sd, lo_t[off:], hi_t[off:])], axis=-1)
+    interval = interval.reshape(Kf, q, 2).transpose(1, 0, 2)
+    values = best.x.reshape(Kf, q).T
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inflation = np.where(sd_iid > 0, sd / np.where(sd_iid > 0, sd_iid, 1.0), 1.0).reshape(Kf, q)[-1]
+    pool = np.array([s_.x for s_ in ok]) if ok else best.x[None, :]
+    spread = np.stack([pool.min(axis=0), pool.max(axis=0)], axis=-1).reshape(Kf, q, 2).transpose(1, 0, 2)
+    if fit_onset:
+        i0 = onset["index"]
+        seg_times = np.array([[t[i0], t[-1]]])
+    else:
+        bounds_t = np.flatnonzero(np.diff(seg)) + 1
+        edges = np.concatenate([[0], bounds_t, [t.size - 1]])
+        seg_times = np.array([[t[edges[k]], t[edges[k + 1]]] for k in range(K)])
+    E_fit = (r.reshape(Tn, s) / w[None, :]).T
+    adq = adequacy(E_fit, noise, cols.size)
     last = values[:, -1]
     degrees = last / scale_fault
-    ranked = rank_faults(list(names), degrees, degrees, [t_in] * q, "identification",
+    t_fault = onset["time"] if onset else t_in
+    ranked = rank_faults(list(names), degrees, degrees, [t_fault] * q, "identification",
                          intervals=[tuple(interval[j, -1] / scale_fault[j]) for j in range(q)])
-    idx = {n: j for j, n in enumerate(names)}
+    idx = {nm: j for j, nm in enumerate(names)}
     faults = [replace(a, estimate=float(last[idx[a.name]]), unit=plant.faults[a.name].unit) for a in ranked]
-    message = best.message
+    uncertainty = {"method": method, "level": 0.95, "lags": lags,
+                   "input_noise": {u: float(v) for u, v in zip(plant.inputs, sigma_u)},
+                   "inflation": {nm: float(inflation[j]) for j, nm in enumerate(names)}}
+    if onset is not None:
+        onset = {k: v for k, v in onset.items() if k != "index"}
     return Identification(faults, tuple(names), values, interval, spread, seg_times, (float(t[0]), float(t[-1])),
-                          best.cost, bool(ok), runs, fit, tuple(signals), sub, message, trig)
+                          best.cost, bool(ok), runs, fit, tuple(signals), sub, best.message, trig,
+                          noise=noise, adequacy=adq, uncertainty=uncertainty, onset=onset,
+                          initial_state=None if x0_best is None else tuple(float(v) for v in x0_best))
 
 
-def _intervals(r, J, x, lo, hi) -> np.ndarray:
-    """95 % intervals x ± 1.96 σ from cov = s² (JᵀJ)⁺, s² = |r|²/(m − n), clipped to the bounds; (n, 2)."""
-    m, n = J.shape
-    dof = max(m - n, 1)
-    s2 = float(r @ r) / dof
-    cov = s2 * np.linalg.pinv(J.T @ J)
-    sd = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    return np.stack([np.clip(x - 1.96 * sd, lo, hi), np.clip(x + 1.96 * sd, lo, hi)], axis=-1)
+def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
+    """The onset index i₀ minimising the cost (profile over the window's sample times) and its interval.
+
+    Abrupt model: the fault vector is 0 before t[i₀] and constant after. The
+    cost C(i₀) = ½|r|² is minimised over the sizes (warm-started) at a coarse
+    grid of onsets (about 16), then at every sample around the best; the 95 %
+    interval holds the onsets with 2 (C − C_min)/ŝ² ≤ χ²₁(0.95) = 3.84 (the
+    likelihood ratio), ŝ² = 2 C_min/(m − p) inflated by the Newey–West/iid
+    variance ratio of the sizes (the residual's autocorrelation).
+    """
+    from .uncertainty import hac_covariance
+
+    T = t.size
+    last = T - 3 if trig is None else int(min(T - 3, np.searchsorted(t, trig["time"], side="right") - 1))
+    last = max(last, 0)
+    costs: dict[int, tuple[float, np.ndarray]] = {}
+    theta_first = np.concatenate([x0m, np.tile(mid, kf) * 0.5])
+
+    def seg_of(i0):
+        return (np.arange(T - 1) >= i0).astype(int)
+
+    def cost(i0):
+        if i0 not in costs:
+            near = min(costs, key=lambda i: abs(i - i0), default=None)  # warm start from the nearest onset
+            sol = solve(seg_of(i0), theta_first if near is None else costs[near][1], 50)
+            costs[i0] = (float(sol.cost), sol.x.copy())
+        return costs[i0][0]
+
+    step = max(1, (last + 1) // 16)
+    grid = list(range(0, last + 1, step))
+    if grid[-1] != last:
+        grid.append(last)
+    for i0 in grid:
+        cost(i0)
+    best = min(grid, key=cost)
+    for i0 in range(max(0, best - step), min(last, best + step) + 1):
+        cost(i0)
+    best = min(costs, key=lambda i: costs[i][0])
+    r, J, _ = evaluate_for(seg_of(best))(costs[best][1])
+    m = r.size
+    cmin = costs[best][0]
+    s2 = 2 * cmin / max(m - p, 1)
+    s_n = J.shape[0] // T
+    cov, iid, _ = hac_covariance(r.reshape(T, s_n), J.reshape(T, s_n, p))
+    d, di = np.diag(cov)[off:], np.diag(iid)[off:]
+    infl = float(np.max(np.where(di > 0, d / np.where(di > 0, di, 1.0), 1.0))) if d.size else 1.0
+    crit = 3.841458820694124 * s2 * max(infl, 1.0) / 2.0  # C − C_min ≤ χ²₁(0.95) ŝ²/2
+
+    def inside(i0):
+        return cost(i0) - cmin <= crit
+
+    a = best
+    while a > 0 and inside(a - 1):
+        a -= 1
+    b = best
+    while b < last and inside(b + 1):
+        b += 1
+    lo_t = float(t[a - 1]) if a > 0 else float(t[0])  # the onset lies after the last excluded sample
+    return seg_of(best), {"time": float(t[best]), "interval": [lo_t, float(t[b])], "index": best,
+                          "method": "profile-likelihood", "evaluated": len(costs),
+                          "at_window_start": best == 0}
+

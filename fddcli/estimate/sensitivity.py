@@ -48,7 +48,9 @@ class SensitivityModel:
     ``fun(t, x, u) -> (g (r,), gx (r, n), gf (r, q))`` for the rows
     ``out_rows`` of the plant's outputs. ``param_rows`` (q,) is the row of p
     of each fault (−1 for additive faults) and ``F`` (n, q), ``E`` (r, q) the
-    additive fault directions.
+    additive fault directions. ``input_blocks(p)`` gives
+    ``fun(t (M,), X (n, M), U (m, M)) -> fu (M, n, m)``, ∂f/∂u (how noise in the
+    measured inputs propagates, :func:`input_noise_gain`).
     """
 
     plant: Plant
@@ -61,6 +63,7 @@ class SensitivityModel:
     rhs: Callable
     out_blocks: Callable
     symbolic: bool
+    input_blocks: Callable | None = None
 
     def params(self, values: np.ndarray) -> np.ndarray:
         """The plant's parameter vector with the fault values ``values`` (q,) written in."""
@@ -100,12 +103,13 @@ def build_model(plant: Plant, faults: Sequence[str], spec=None, outputs: Sequenc
     E = np.column_stack([f.E[out_rows] if (f.kind == "additive" and f.E is not None) else np.zeros(out_rows.size)
                          for f in fl]) if fl else np.zeros((out_rows.size, 0))
     if spec is not None and getattr(spec, "type", None) == "ode":
-        blocks, rhs, out_blocks = _symbolic(plant, spec, faults, rows, outputs)
+        blocks, rhs, out_blocks, input_blocks = _symbolic(plant, spec, faults, rows, outputs)
         symbolic = True
     else:
-        blocks, rhs, out_blocks = _differences(plant, rows, out_rows)
+        blocks, rhs, out_blocks, input_blocks = _differences(plant, rows, out_rows)
         symbolic = False
-    return SensitivityModel(plant, tuple(faults), rows, F, E, out_rows, blocks, rhs, out_blocks, symbolic)
+    return SensitivityModel(plant, tuple(faults), rows, F, E, out_rows, blocks, rhs, out_blocks, symbolic,
+                            input_blocks)
 
 
 def _symbolic(plant: Plant, spec, faults, rows, outputs):
@@ -118,7 +122,7 @@ def _symbolic(plant: Plant, spec, faults, rows, outputs):
     symbols.update({s: E.Symbol("x", i) for i, s in enumerate(states)})
     symbols.update({u: E.Symbol("u", i) for i, u in enumerate(inputs)})
     symbols.update({p: E.Symbol("p", i) for i, p in enumerate(params)})
-    variables = list(states) + [params[r] for r in rows if r >= 0]
+    variables = list(states) + [params[r] for r in rows if r >= 0] + list(inputs)
     defs: list[tuple[str, object]] = []
     known: dict[str, dict[str, str | None]] = {v: {} for v in variables}
     for name, text in spec.definitions.items():
@@ -172,7 +176,20 @@ def _symbolic(plant: Plant, spec, faults, rows, outputs):
             return v[:r], v[r:r + r * n].reshape(r, n), v[r + r * n:].reshape(r, q)
         return at
 
-    return blocks, rhs, out_blocks
+    m = len(inputs)
+    fu = E.compile_vector([diff(t, v, known[v]) for t in eqs for v in inputs] or [E.Num(0.0, 0)], symbols, args,
+                          defs, shape_from="x", name=f"{plant.name}_usens", static="p")
+
+    def input_blocks(p):
+        def at(t, X, U):
+            M = X.shape[1]
+            if m == 0:
+                return np.zeros((M, n, 0))
+            v = np.broadcast_to(np.asarray(fu(t, X, U, p), dtype=float), (n * m, M))
+            return np.moveaxis(v.reshape(n, m, M), -1, 0)
+        return at
+
+    return blocks, rhs, out_blocks, input_blocks
 
 
 def _differences(plant: Plant, rows, out_rows):
@@ -210,7 +227,23 @@ def _differences(plant: Plant, rows, out_rows):
     def out_blocks(p):
         return lambda t, x, u: jac(plant.output, t, x, u, p, out_rows)
 
-    return blocks, rhs, out_blocks
+    def input_blocks(p):
+        def at(t, X, U):
+            M, m = X.shape[1], U.shape[0]
+            out = np.empty((M, n, m))
+            for i in range(M):
+                hu = 1e-6 * np.maximum(1.0, np.abs(U[:, i]))
+                Up = U[:, i][:, None] + np.diag(hu)
+                Um = U[:, i][:, None] - np.diag(hu)
+                Xr = np.repeat(X[:, i][:, None], m, axis=1)
+                Pr = np.repeat(p[:, None], m, axis=1)
+                fp = np.asarray(plant.rhs(float(t[i]), Xr, Up, Pr))
+                fm = np.asarray(plant.rhs(float(t[i]), Xr, Um, Pr))
+                out[i] = (fp - fm) / (2 * hu)
+            return out
+        return at
+
+    return blocks, rhs, out_blocks, input_blocks
 
 
 def segment_index(T: int, segments: int) -> np.ndarray:
@@ -284,8 +317,12 @@ def integrate_states(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: 
 
 
 def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, values: np.ndarray,
-                        seg: np.ndarray, substeps: int, points: list) -> np.ndarray:
+                        seg: np.ndarray, substeps: int, points: list, initial: bool = False) -> np.ndarray:
     """S = ∂x/∂values at the samples, (T, n, q·K), from the stage states of :func:`integrate_states`.
+
+    With ``initial`` the first n columns are ∂x/∂x(t[0]) (S(t[0]) = I, the
+    same recurrence without Γ), so S is (T, n, n + q·K): the initial state
+    estimated with the faults.
 
     RK4 on the augmented system (x, S) evaluates f_x and f_f at exactly the
     state's stage points, and its S-update is linear in S:
@@ -333,15 +370,83 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
     G3 = A[2] @ (0.5 * h * G2) + B[2]
     G4 = A[3] @ (h * G3) + B[3]
     Gam = (h / 6.0) * (G1 + 2.0 * (G2 + G3) + G4)
-    S_all = np.zeros((T, n, q * K))
-    S = np.zeros((n, q * K))
+    off = n if initial else 0
+    S_all = np.zeros((T, n, off + q * K))
+    S = np.zeros((n, off + q * K))
+    if initial:
+        S[:, :n] = eye
+        S_all[0] = S
     for s in range(steps):
         k = int(step_seg[s])
         S = Phi[s] @ S
-        S[:, k * q:(k + 1) * q] += Gam[s]
+        S[:, off + k * q:off + (k + 1) * q] += Gam[s]
         if (s + 1) % substeps == 0:
             S_all[(s + 1) // substeps] = S
     return S_all
+
+
+def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, values: np.ndarray, seg: np.ndarray,
+                     substeps: int, points: list, readout: np.ndarray) -> np.ndarray:
+    """H = Σₜ Mₜ ∂x(tₜ)/∂u, the gain from white noise on the measured input samples to a readout (p, T·m).
+
+    The same linearised RK4 recurrence as :func:`state_sensitivities`, with
+    ∂f/∂u at the stage points and the stage inputs' linear interpolation
+    weights between samples: Z ← Φ Z + Γ₀ Eᵢ + Γ₁ Eᵢ₊₁ with Z(t[0]) = 0 (the
+    initial state is estimated). ``readout`` (T, p, n) maps the state at each
+    sample to the estimate's score (Jₜᵀ W for a states fit), so the input
+    noise's share of the estimate's covariance is A H diag(σᵤ²) Hᵀ A.
+    Column i·m + k of H is input k at sample i.
+    """
+    q, K = values.shape
+    T = t.size
+    m = U.shape[0]
+    steps = (T - 1) * substeps
+    i_s, j_s = np.divmod(np.arange(steps), substeps)
+    hs = (t[1:] - t[:-1])[i_s] / substeps
+    frac = np.array([0.0, 0.5, 0.5, 1.0])[:, None]
+    stage_t = t[i_s] + (j_s + frac) * hs
+    wgt = (j_s + frac) / substeps                                                   # (4, steps)
+    stage_u = U[:, i_s][None] + (U[:, i_s + 1] - U[:, i_s])[None] * wgt[:, None, :]
+    n = points[0].size
+    stage_x = np.array(points).reshape(steps, 4, n).transpose(1, 2, 0)
+    A = np.empty((4, steps, n, n))
+    Bu = np.empty((4, steps, n, m))
+    step_seg = np.repeat(seg[:T - 1], substeps)
+    for k in np.unique(step_seg):
+        idx = np.flatnonzero(step_seg == k)
+        p = model.params(values[:, k])
+        tt = stage_t[:, idx].ravel()
+        XX = stage_x[:, :, idx].transpose(1, 0, 2).reshape(n, -1)
+        UU = stage_u[:, :, idx].transpose(1, 0, 2).reshape(m, -1)
+        A[:, idx] = model.blocks(p)(tt, XX, UU)[1].reshape(4, idx.size, n, n)
+        Bu[:, idx] = model.input_blocks(p)(tt, XX, UU).reshape(4, idx.size, n, m)
+    h = hs[:, None, None]
+
+    def gamma(c):
+        """Γ of the step for stage-input weights c (4, steps)."""
+        G1 = Bu[0] * c[0][:, None, None]
+        G2 = A[1] @ (0.5 * h * G1) + Bu[1] * c[1][:, None, None]
+        G3 = A[2] @ (0.5 * h * G2) + Bu[2] * c[2][:, None, None]
+        G4 = A[3] @ (h * G3) + Bu[3] * c[3][:, None, None]
+        return (h / 6.0) * (G1 + 2.0 * (G2 + G3) + G4)
+
+    eye = np.eye(n)
+    P1 = A[0]
+    P2 = A[1] @ (eye + 0.5 * h * P1)
+    P3 = A[2] @ (eye + 0.5 * h * P2)
+    P4 = A[3] @ (eye + h * P3)
+    Phi = eye + (h / 6.0) * (P1 + 2.0 * (P2 + P3) + P4)
+    G0, G1 = gamma(1.0 - wgt), gamma(wgt)      # the weights of u[i] and u[i + 1]
+    Z = np.zeros((n, T * m))
+    H = np.zeros((readout.shape[1], T * m))
+    for s in range(steps):
+        i = int(i_s[s])
+        Z = Phi[s] @ Z
+        Z[:, i * m:(i + 1) * m] += G0[s]
+        Z[:, (i + 1) * m:(i + 2) * m] += G1[s]
+        if (s + 1) % substeps == 0:
+            H += readout[i + 1] @ Z
+    return H
 
 
 def _rk4(fun, fadd, t, h, x, ua, um, ub, points=None):
