@@ -64,10 +64,16 @@ def test_identify_from_stdin_with_trigger(tank_csv, monkeypatch, capsys):
     import sys
 
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(open(tank_csv, "rb").read())))
-    code = main(["identify", TANK, "-", "--faults", "a_leak1", "--trigger", "0.7", "--length", "40",
-                 "--starts", "1", "--json"])
+    code = main(["identify", TANK, "-", "--faults", "a_leak1", "--length", "40", "--starts", "1", "--json"])
     doc = json.loads(capsys.readouterr().out)
-    assert code == 0 and 350 < doc["trigger"]["time"] < 362
+    # the default trigger: 5 noise levels of the baseline (the first 20 % of the record), 3 samples running
+    trig = doc["trigger"]
+    assert code == 0 and 350 < trig["time"] < 362 and trig["threshold"] == 5.0 and trig["persistence"] == 3
+    assert trig["baseline"] == [0.0, 82.0] and trig["detected"] == trig["time"] + 2
+    assert doc["window"] == [trig["time"], trig["time"] + 40]
+    assert doc["uncertainty"]["method"] == "newey-west+input-noise"
+    assert doc["faults"][0]["interval_method"] == "newey-west+input-noise"
+    assert schema_errors(doc, SCHEMAS["identify"]) == []
 
 
 def test_invert_json_contract(pipe_csv, capsys):
@@ -158,10 +164,23 @@ def test_unknown_fault(tank_csv, capsys):
                    "'a_leak2', 'a_leak3', 'a_leak4'")
 
 
-def test_no_window(tank_csv, capsys):
-    code, err = _run(["identify", TANK, tank_csv], capsys)
-    assert code == 2
-    assert err == "error: give the estimation window with --window T_IN:T_F or a residual threshold with --trigger"
+def test_trigger_within_the_baseline_exits_4(tank_csv, capsys):
+    # the example: a threshold of 0.05 noise levels fires on the noise at t = 0
+    code, err = _run(["identify", TANK, tank_csv, "--trigger", "0.05"], capsys)
+    assert code == 4
+    assert err.startswith(f"{tank_csv}: error: the trigger fires within the fault-free baseline [0, 82], at t = 0 "
+                          "(residual ")
+    assert err.endswith("noise levels, threshold '0.05', 3 samples running): the baseline is not fault-free or "
+                        "the threshold is within the noise; give --baseline over a fault-free part, a larger "
+                        "--trigger, or --window")
+    # a baseline that ends after the fault: the trigger fires inside it
+    code, err = _run(["identify", TANK, tank_csv, "--baseline", "0:380"], capsys)
+    assert code == 4 and "within the fault-free baseline [0, 380], at t = " in err
+
+
+def test_length_goes_with_the_trigger(tank_csv, capsys):
+    code, err = _run(["identify", TANK, tank_csv, "--window", "360:400", "--length", "10"], capsys)
+    assert code == 2 and err == "error: --length goes with the trigger, not with --window"
 
 
 def test_unconverged_optimiser_exits_5_with_flagged_estimates(tank_csv, capsys):

@@ -114,9 +114,8 @@ def test_scenario_two_double_leak(tank, tank_runs):
 
 def test_trigger_opens_the_window_after_the_fault(tank, tank_runs):
     plant, spec = tank
-    res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1"], trigger=0.5,
-                   length=40, starts=1)
-    assert 350 < res.trigger["time"] < 362
+    res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1"], length=40, starts=1)
+    assert 350 < res.trigger["time"] < 362 and res.trigger["threshold"] == 5.0
     assert res.window == (res.trigger["time"], res.trigger["time"] + 40)
     assert res.faults[0].percent == pytest.approx(30.0, abs=3.0)
 
@@ -197,7 +196,8 @@ def test_motor_tables_3_3_to_3_5(motor, scenario, created, first):
 
 
 def test_motor_trigger_opens_the_window_at_the_winding_fault(motor, tmp_path, capsys):
-    """The winding fault at 2.4 s: --trigger on the state residual opens the window at the next sample."""
+    """The winding fault at 2.4 s: the default trigger opens the window at the next sample (noise-free data:
+    the noise level is the solver's tolerance, and the exact fit is adequate with nothing to test)."""
     from fddcli.cli.app import main
     from fddcli.io import table_text
 
@@ -206,12 +206,77 @@ def test_motor_trigger_opens_the_window_at_the_winding_fault(motor, tmp_path, ca
     path = tmp_path / "motor.csv"
     path.write_text(table_text(tab.columns, tab.data[late]))
     code = main(["identify", "specs/induction_motor.yaml", str(path), "--faults", ",".join(MOTOR_FAULTS),
-                 "--trigger", "0.5", "--length", "0.02", "--starts", "1", "--json"])
+                 "--length", "0.02", "--starts", "1", "--json"])
     doc = json.loads(capsys.readouterr().out)
-    assert code == 0 and doc["converged"]
+    assert code == 0 and doc["converged"] and doc["adequate"] is True and doc["adequacy"]["exact"] is True
     assert doc["trigger"]["time"] == pytest.approx(2.4 + 1 / 600)
     assert doc["window"] == pytest.approx([2.4 + 1 / 600, 2.4 + 1 / 600 + 0.02], abs=1e-9)
     got = {f["name"]: f["estimate"] for f in doc["faults"]}
     for name in ("xM", "Rs", "xLS"):
         assert got[name] == pytest.approx(10.0, rel=0.1)
     assert got["Tdamp"] < 0.5
+
+
+TRUTH = {"leak_tank1": {"a_leak1": 0.3 * 0.071}, "leak_tanks23": {"a_leak2": 0.6 * 0.057, "a_leak3": 0.2 * 0.071}}
+
+
+@pytest.mark.parametrize("scenario", list(TRUTH))
+def test_coverage_over_20_noise_seeds(tank, scenario):
+    """20 noise seeds, the default trigger, a 450 s record sampled every 2 s: each true leak inside its 95 % interval in >= 18
+    of 20 runs and the estimate within 10 % in >= 18 (issue 20). Measured: 20, 20 and 20 of 20 covered,
+    20 of 20 within 10 %, intervals +-2.8 % wide; 19 of 20 fits adequate in each scenario."""
+    plant, spec = tank
+    model = build_model(plant, list(plant.faults), spec)
+    t = np.arange(0.0, 451.0, 2.0)   # short and coarse: the suite's time
+    covered = {n: 0 for n in TRUTH[scenario]}
+    close = dict(covered)
+    adequate = 0
+    for seed in range(20):
+        res = identify(plant, model, _table(simulate(plant, scenario, t, seed=seed)), starts=1)
+        assert res.uncertainty["method"] == "newey-west+input-noise" and 350 < res.window[0] < 365
+        adequate += res.adequacy.adequate
+        for name, true in TRUTH[scenario].items():
+            j = res.names.index(name)
+            lo, hi = res.interval[j, -1]
+            covered[name] += bool(lo <= true <= hi)
+            close[name] += bool(abs(res.values[j, -1] - true) <= 0.1 * true)
+    assert all(v >= 18 for v in covered.values()), covered
+    assert all(v >= 18 for v in close.values()), close
+    assert adequate >= 18
+
+
+def test_input_noise_interval_matches_the_spread_over_seeds(tank):
+    """With noise on the measured inputs only (the residual then hides most of the error), the interval's
+    sigma, propagated through the linearised model, is within [0.7, 1.5] x the estimates' spread over 12
+    seeds (measured: 1.4e-4 against 1.4e-4)."""
+    plant, spec = tank
+    model = build_model(plant, ["a_leak1"], spec)
+    t = np.arange(0.0, 501.0)
+    names, data = simulate(plant, "leak_tank1", t, seed=0, noise=False).columns()
+    iu = [list(names).index(u) for u in plant.inputs]
+    est, sd = [], []
+    for seed in range(12):
+        d = data.copy()
+        d[:, iu] += 0.1 * np.random.default_rng(seed).standard_normal((t.size, 2))
+        res = identify(plant, model, Table(tuple(names), d, "<sim>"), window=(360, 500), starts=1)
+        assert res.uncertainty["input_noise"]["v1"] == pytest.approx(0.1, rel=0.3)
+        est.append(res.values[0, -1])
+        sd.append((res.interval[0, -1, 1] - res.interval[0, -1, 0]) / (2 * 1.96))
+    spread = float(np.std(est, ddof=1))
+    assert 0.7 * spread < np.mean(sd) < 1.5 * spread
+
+
+def test_fit_onset_finds_the_abrupt_leak(tank):
+    """--fit-onset over [250, 480] of Scenario I (leak from 350 s): onset within 5 s, its interval holds 350,
+    the size within 5 %; a constant leak over the same window is flagged inadequate."""
+    plant, spec = tank
+    model = build_model(plant, ["a_leak1"], spec)
+    tab = _table(simulate(plant, "leak_tank1", np.arange(0.0, 481.0), seed=2))
+    res = identify(plant, model, tab, window=(250, 480), fit_onset=True, starts=1)
+    assert abs(res.onset["time"] - 350) <= 5 and res.onset["method"] == "profile-likelihood"
+    lo, hi = res.onset["interval"]
+    assert lo <= 350 <= hi and hi - lo < 30
+    assert res.values[0, -1] == pytest.approx(0.0213, rel=0.05)
+    assert res.adequacy.adequate
+    flat = identify(plant, model, tab, window=(250, 480), starts=1)
+    assert not flat.adequacy.adequate and flat.adequacy.cost_ratio > 2

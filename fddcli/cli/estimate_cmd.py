@@ -31,10 +31,18 @@ def identify_cmd(
     faults: Optional[str] = typer.Option(None, "--faults", help="Comma-separated faults to estimate "
                                                                 "(default: every fault of the spec)."),
     window: Optional[str] = typer.Option(None, "--window", help="Estimation window T_IN:T_F in seconds."),
-    trigger: Optional[float] = typer.Option(None, "--trigger", help="Open the window at the first sample where "
-                                            "the residual against a fault-free simulation exceeds this threshold."),
-    length: Optional[float] = typer.Option(None, "--length", help="Window length in seconds after a --trigger "
+    trigger: Optional[float] = typer.Option(None, "--trigger", help="Without --window, open the window where "
+                                            "the residual against a fault-free simulation, in noise levels of the "
+                                            "baseline, exceeds this threshold for --persistence samples "
+                                            "(default: 5)."),
+    baseline: Optional[str] = typer.Option(None, "--baseline", help="Fault-free part T0:T1 of the record that "
+                                           "gives the noise level (default: its first 20 %)."),
+    persistence: int = typer.Option(3, "--persistence", help="Consecutive samples above --trigger that open "
+                                                             "the window."),
+    length: Optional[float] = typer.Option(None, "--length", help="Window length in seconds after the trigger "
                                                                   "(default: to the end of the data)."),
+    fit_onset: bool = typer.Option(False, "--fit-onset", help="Estimate the fault's onset time inside the window "
+                                                              "with its size (abrupt fault), with an interval."),
     segments: int = typer.Option(1, "--segments", help="Piecewise-constant segments of the fault vector over "
                                                        "the window (more than 1 follows incipient faults)."),
     starts: int = typer.Option(5, "--starts", help="Number of random starting points of the optimiser."),
@@ -49,7 +57,7 @@ def identify_cmd(
     json_: bool = typer.Option(False, "--json", help="Print the result as one JSON document on stdout."),
 ) -> None:
     from ..errors import NumericalError, UsageError
-    from ..estimate.identify import identify, parse_bounds, parse_window, select_faults
+    from ..estimate.identify import identify, parse_baseline, parse_bounds, parse_window, select_faults
     from ..estimate.sensitivity import build_model
     from ..io import read_table
     from ..plants.build import build
@@ -57,8 +65,8 @@ def identify_cmd(
 
     if window is not None and trigger is not None:
         raise UsageError("give either --window or --trigger, not both")
-    if length is not None and trigger is None:
-        raise UsageError("--length needs --trigger")
+    if length is not None and window is not None:
+        raise UsageError("--length goes with the trigger, not with --window")
     if length is not None and not length > 0:
         raise UsageError(f"--length must be positive, but found '{length}'")
     if max_nfev < 1:
@@ -70,12 +78,13 @@ def identify_cmd(
     names = select_faults(plant, _split(faults))
     over = parse_bounds(bounds or [], plant)
     win = parse_window(window) if window is not None else None
+    base = parse_baseline(baseline) if baseline is not None else None
     table = read_table(data)
     model = build_model(plant, names, loaded.model, plant.measured)
     with tracked(f"identifying {len(names)} faults from {starts} starts") as advance:
         res = identify(plant, model, table, window=win, trigger=trigger, length=length, segments=segments,
                        starts=starts, seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev,
-                       progress=advance)
+                       progress=advance, baseline=base, persistence=persistence, fit_onset=fit_onset)
     doc = identify_document(plant.name, res)
     if output is not None:
         _segments_csv(res, output)
@@ -86,6 +95,12 @@ def identify_cmd(
         _table(doc, f"{plant.name}: identification over [{res.window[0]:g}, {res.window[1]:g}] s, "
                     f"{sum(s.converged for s in res.starts)} of {len(res.starts)} starts converged, "
                     f"cost {res.cost:.4g}")
+    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the estimates and their "
+             "intervals assume it does (try --fit-onset, --segments, other --faults or another window)")
+    if res.onset is not None and res.onset["at_window_start"]:
+        warn(f"the fitted onset is the window's first sample ({res.onset['time']:g}): the fault may have started "
+             "before the window")
     n_ok = sum(s.converged for s in res.starts)
     if n_ok and n_ok < len(res.starts):
         warn(f"{len(res.starts) - n_ok} of {len(res.starts)} starts did not converge")
@@ -104,6 +119,7 @@ def identify_document(plant: str, res) -> dict:
         faults.append({"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,
                        "degree": a.degree, "rank": a.rank,
                        "interval": [float(v) for v in res.interval[j, -1]],
+                       "interval_method": res.uncertainty.get("method"),
                        "spread": [float(v) for v in res.spread[j, -1]],
                        "segments": [float(v) for v in res.values[j]]})
     return {
@@ -111,6 +127,11 @@ def identify_document(plant: str, res) -> dict:
         "window": [res.window[0], res.window[1]], "trigger": res.trigger,
         "segments": [[float(a), float(b)] for a, b in res.seg_times],
         "converged": res.converged, "cost": float(res.cost), "substeps": res.substeps,
+        "adequate": res.adequacy.adequate if res.adequacy is not None else None,
+        "adequacy": res.adequacy.to_dict() if res.adequacy is not None else None,
+        "noise": res.noise.to_dict(res.signals) if res.noise is not None else None,
+        "uncertainty": res.uncertainty, "onset": res.onset,
+        "initial_state": (dict(zip(res.signals, res.initial_state)) if res.initial_state is not None else None),
         "starts": [{"start": [float(v) for v in s.x0], "estimate": [float(v) for v in s.x], "cost": s.cost,
                     "converged": s.converged, "evaluations": s.nfev} for s in res.starts],
         "faults": faults,
@@ -172,6 +193,9 @@ def invert_cmd(
         _table(doc, f"{plant.name}: inverse model, {res.unknowns} unknowns, {res.equations} equations "
                     f"(rank {res.rank}), {res.method}, {res.values.shape[0]} row(s), {res.starts} start(s)")
     _invert_warnings(res)
+    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the measurements need "
+             "leaks elsewhere or other faults than the candidates")
     if not res.converged:
         raise NumericalError(f"Newton's method did not converge ({res.message}); largest cost {res.cost:.6g}; "
                              "the estimates printed are unconverged")
@@ -200,6 +224,8 @@ def invert_document(plant: str, res) -> dict:
         "measured": list(res.measured), "converged": res.converged, "cost": float(res.cost),
         "starts": res.starts, "unique": res.unique, "rank_leak_free": res.rank_leak_free,
         "suggested_measurement": res.suggestion,
+        "adequate": res.adequacy.adequate if res.adequacy is not None else None,
+        "adequacy": res.adequacy.to_dict() if res.adequacy is not None else None,
         "roots": [{"row": r.row + 1, "leaks": {n: float(v) for n, v in zip(res.names, r.values)}, "cost": r.cost,
                    "chosen": r.chosen} for r in res.roots],
         "faults": [{"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,

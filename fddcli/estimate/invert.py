@@ -33,6 +33,7 @@ import numpy as np
 from ..errors import DataError, NumericalError, UsageError
 from ..plants.core import Plant
 from ..priority import FaultAssessment, rank_faults
+from .uncertainty import Adequacy
 
 
 @dataclass(frozen=True)
@@ -72,6 +73,7 @@ class Inversion:
     roots: tuple = ()         # the distinct roots (:class:`Root`) of every row that has several
     rank_leak_free: int = 0   # the Jacobian's rank at the leak-free start (below unknowns: degenerate)
     suggestion: str | None = None  # a measurement that would make the roots unique / the start regular
+    adequacy: Adequacy | None = None  # do the leaks explain the measurements (the residual equations' cost)
 
 
 def measurement_columns(plant: Plant) -> tuple[str, ...]:
@@ -395,6 +397,7 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
     rank_free, rank = _structural_rank(sys_, pressures[0], lambda: two()[1])
     if rank < st.n_unknowns:
         raise DataError(_unsolvable(plant, st, rank, cols, names, two()), table.file)
+    unexplained_ref = 0.0
     for row, (P, qm, d) in enumerate(measured):
         found = []  # (z, cost, success, message) of every start
         for j in range(starts):
@@ -402,6 +405,9 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
             d0 = d.copy()
             d0[st.unknown_d] = df[st.unknown_d]
             guess = sys_.pack(Pf, qf, d0, trial[j])
+            if j == 0:  # the leak-free start: the misfit a leak-free network leaves
+                r0 = sys_.residual(guess, P, qm, d)
+                unexplained_ref = max(unexplained_ref, 0.5 * float(r0 @ r0))
             sol = root(sys_.residual, guess, args=(P, qm, d), jac=sys_.jacobian, method=how, options=options)
             z, success, msg = sol.x, bool(sol.success), sol.message
             if np.any(z[sl] < -1e-6) or not np.all(np.isfinite(z)):
@@ -449,7 +455,24 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
                           None)
     return Inversion(faults, names, values, interval, worst, bool(ok_rows.all()), ok_rows, st.n_unknowns,
                      st.n_equations, int(rank), how, tuple(cols), message, starts, not roots, tuple(roots),
-                     int(rank_free), suggestion)
+                     int(rank_free), suggestion, _adequacy(worst, unexplained_ref, st.n_equations))
+
+
+#: the share of the leak-free misfit (cost) an adequate leak estimate may leave unexplained
+UNEXPLAINED_LIMIT = 1e-6
+
+
+def _adequacy(cost: float, leak_free: float, equations: int):
+    """Do the candidate leaks explain the measurements? The residual equations' cost at the reported
+    roots (the largest over the rows) against the cost at the leak-free start: adequate when at most
+    :data:`UNEXPLAINED_LIMIT` of it is left (or the cost is at round-off, 1e-12 per equation). No
+    whiteness test: the rows are operating points, not a time series."""
+    from .uncertainty import Adequacy
+
+    ratio = cost / leak_free if leak_free > 0 else 0.0
+    ok = cost <= 1e-12 * equations or ratio <= UNEXPLAINED_LIMIT
+    return Adequacy(bool(ok), float(ratio), None, 0, None, cost <= 1e-12 * equations, limit=UNEXPLAINED_LIMIT,
+                    ratio_of="the leak-free misfit (cost of the residual equations)")
 
 
 def _candidates(plant: Plant, cols) -> list[str]:

@@ -70,9 +70,11 @@ class Adequacy:
     lags: int
     p_value: float | None
     exact: bool                  # the residual is below the solver's tolerance everywhere
+    limit: float = COST_RATIO_LIMIT  # the largest cost_ratio of an adequate fit
+    ratio_of: str = "the baseline noise variance"  # what cost_ratio is relative to
 
     def to_dict(self) -> dict:
-        return {"adequate": self.adequate, "cost_ratio": self.cost_ratio, "cost_ratio_limit": COST_RATIO_LIMIT,
+        return {"adequate": self.adequate, "cost_ratio": self.cost_ratio, "cost_ratio_limit": self.limit,
                 "ljung_box": self.ljung_box, "lags": self.lags, "p_value": self.p_value,
                 "alpha": WHITENESS_ALPHA, "exact": self.exact}
 
@@ -80,8 +82,7 @@ class Adequacy:
         """The numbers behind an inadequate verdict, for the CLI's warning."""
         parts = []
         if self.cost_ratio is not None:
-            parts.append(f"residual mean square {self.cost_ratio:.3g} × the baseline noise variance "
-                         f"(limit {COST_RATIO_LIMIT:g})")
+            parts.append(f"residual mean square {self.cost_ratio:.3g} × {self.ratio_of} (limit {self.limit:g})")
         if self.p_value is not None:
             parts.append(f"Ljung–Box Q = {self.ljung_box:.4g} over {self.lags} lags, p = {self.p_value:.3g} "
                          f"(whiteness rejected below {WHITENESS_ALPHA:g})")

@@ -336,8 +336,19 @@ ESTIMATED_FAULT: dict = {
                    "description": "[lo, hi] over the converged starts (identify)"},
         "segments": {"type": "array", "items": {"type": "number"},
                      "description": "estimate per piecewise-constant segment (identify)"},
+        "interval_method": {"type": ["string", "null"],
+                            "description": "how the interval was computed (identify): newey-west[+input-noise]"},
     },
 }
+
+#: the fit-adequacy verdict of ``fdd identify`` / ``fdd invert`` (fddcli.estimate.uncertainty.Adequacy)
+_ADEQUACY: dict = {
+    "anyOf": [{"type": "null"}, {
+        "type": "object", "required": ["adequate", "cost_ratio", "ljung_box", "lags", "p_value", "exact"],
+        "properties": {"adequate": {"type": "boolean"}, "cost_ratio": {"type": ["number", "null"]},
+                       "cost_ratio_limit": {"type": "number"}, "ljung_box": {"type": ["number", "null"]},
+                       "lags": {"type": "integer", "minimum": 0}, "p_value": {"type": ["number", "null"]},
+                       "alpha": {"type": "number"}, "exact": {"type": "boolean"}}}]}
 
 SCHEMAS["identify"] = {
     "$schema": DIALECT,
@@ -366,6 +377,18 @@ SCHEMAS["identify"] = {
                            "cost": {"type": "number"}, "converged": {"type": "boolean"},
                            "evaluations": {"type": "integer", "minimum": 0}}}},
         "faults": {"type": "array", "items": ESTIMATED_FAULT},
+        "adequate": {"type": ["boolean", "null"], "description": "the fault model explains the data"},
+        "adequacy": _ADEQUACY,
+        "noise": {"type": ["object", "null"], "description": "noise level per signal over the fault-free baseline"},
+        "uncertainty": {"type": "object", "required": ["method", "level"],
+                        "properties": {"method": {"type": "string"}, "level": {"type": "number"},
+                                       "lags": {"type": "integer", "minimum": 0}}},
+        "onset": {"anyOf": [{"type": "null"}, {"type": "object", "required": ["time", "interval", "method"],
+                                               "properties": {"time": {"type": "number"},
+                                                              "interval": {"type": "array",
+                                                                           "items": {"type": "number"}},
+                                                              "method": {"const": "profile-likelihood"}}}]},
+        "initial_state": {"type": ["object", "null"], "additionalProperties": {"type": "number"}},
     },
 }
 
@@ -406,6 +429,8 @@ SCHEMAS["invert"] = {
                                            "chosen": {"type": "boolean",
                                                       "description": "the least-norm root, reported in faults"}}}},
         "faults": {"type": "array", "items": ESTIMATED_FAULT},
+        "adequate": {"type": ["boolean", "null"], "description": "the residual equations are satisfied"},
+        "adequacy": _ADEQUACY,
     },
 }
 
