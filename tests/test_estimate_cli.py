@@ -192,3 +192,40 @@ def test_unconverged_optimiser_exits_5_with_flagged_estimates(tank_csv, capsys):
     assert cap.err.strip().startswith("error: the optimiser did not converge from any of 2 starts (the maximum "
                                       "number of function evaluations is exceeded); best cost so far ")
     assert cap.err.strip().endswith("; the estimates printed are unconverged")
+
+
+def test_invert_adequacy_flags_missing_leaks(pipe_csv, capsys):
+    """Table 3.7 II (leaks 2, 3, 4) solved with the right candidates: the residual equations hold (adequate);
+    with only leak5, leak6 as candidates (a redundant system) 36 % of the leak-free misfit is left."""
+    code = main(["invert", PIPE, pipe_csv, "--measure", "P_*,Q_*,Ps_*,Qs_*,qin_p3", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["adequate"] is True and doc["adequacy"]["cost_ratio"] < 1e-20
+    assert schema_errors(doc, SCHEMAS["invert"]) == []
+    code = main(["invert", PIPE, pipe_csv, "--measure", "P_*,Q_*,Ps_*,Qs_*,qin_p3", "--faults", "leak5,leak6",
+                 "--json"])
+    cap = capsys.readouterr()
+    doc = json.loads(cap.out)
+    assert code == 0 and doc["converged"] is True and doc["adequate"] is False
+    assert doc["adequacy"]["cost_ratio"] == pytest.approx(0.36, abs=0.01)
+    assert cap.err == ("warning: the fault model does not explain the data: cost of the residual equations / "
+                       "their cost without leaks = 0.36 (limit 1e-06); the measurements need leaks elsewhere or "
+                       "other faults than the candidates\n")
+
+
+def test_identify_warns_when_the_model_does_not_explain_the_data(tank_csv, capsys):
+    """A constant leak over [300, 410] (the leak starts at 350): inadequate, with the numbers; --fit-onset
+    over the same window explains it."""
+    code = main(["identify", TANK, tank_csv, "--faults", "a_leak1", "--window", "300:410", "--starts", "1",
+                 "--json"])
+    cap = capsys.readouterr()
+    doc = json.loads(cap.out)
+    assert code == 0 and doc["converged"] is True and doc["adequate"] is False
+    assert cap.err.startswith("warning: the fault model does not explain the data: residual mean square / "
+                              "baseline noise variance = ")
+    assert "Ljung–Box Q = " in cap.err
+    code = main(["identify", TANK, tank_csv, "--faults", "a_leak1", "--window", "300:410", "--starts", "1",
+                 "--fit-onset", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["adequate"] is True
+    assert 345 <= doc["onset"]["time"] <= 355 and doc["onset"]["interval"][0] <= doc["onset"]["time"]
+    assert 27 <= doc["faults"][0]["percent"] <= 33

@@ -237,6 +237,51 @@ def input_noise(U: np.ndarray) -> np.ndarray:
     return 1.4826 * np.median(np.abs(d2), axis=1) / np.sqrt(6.0)
 
 
+def innovations(r: np.ndarray, steps, sigma_u: np.ndarray, sigma_w: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """The fit residual r (T, s) whitened by a Kalman filter of the noise the model predicts; (s, T).
+
+    Noise model (a states fit): the residual is z + v, v white measurement
+    noise of σ_w per state (second differences of the data), z the response of
+    the linearised model to white noise of σᵤ on the measured inputs, in
+    state-space form over each sample interval with the input noise as a
+    state: ξ = (z, δu), ξᵢ₊₁ = [[Φ̄ᵢ, Γ̄₀ᵢ], [0, 0]] ξᵢ + [[Γ̄₁ᵢ], [I]] δuᵢ₊₁
+    (``steps`` from :func:`~fddcli.estimate.sensitivity.input_noise_gain`),
+    z₀ = 0 (the initial state is estimated). The innovations, each
+    normalised by the Cholesky factor of its covariance, are white with unit
+    variance when the fault model is right, whatever the plant's time
+    constants — which an AR model fitted to a short baseline is not.
+    ``w`` (s,) are the residual's signal weights.
+    """
+    Pb, Gb0, Gb1 = steps
+    T, s = r.shape
+    n, m = Pb.shape[1], Gb0.shape[2]
+    k = n + m
+    Hm = np.zeros((s, k))
+    Hm[:, :n] = np.diag(w)
+    Rv = np.diag((np.maximum(sigma_w, 1e-12) * w) ** 2)
+    Qu = np.diag(np.maximum(sigma_u, 0.0) ** 2)
+    x = np.zeros(k)
+    P = np.zeros((k, k))
+    P[n:, n:] = Qu
+    out = np.empty((s, T))
+    for i in range(T):
+        S = Hm @ P @ Hm.T + Rv
+        L = np.linalg.cholesky(S)
+        e = r[i] - Hm @ x
+        out[:, i] = np.linalg.solve(L, e)
+        K = np.linalg.solve(S, Hm @ P).T
+        x = x + K @ e
+        P = P - K @ Hm @ P
+        if i < T - 1:
+            F = np.zeros((k, k))
+            F[:n, :n] = Pb[i]
+            F[:n, n:] = Gb0[i]
+            B = np.vstack([Gb1[i], np.eye(m)])
+            x = F @ x
+            P = F @ P @ F.T + B @ Qu @ B.T
+    return out
+
+
 def first_run(above: np.ndarray, persistence: int) -> int | None:
     """Index of the first sample that starts ``persistence`` consecutive True values of ``above`` (T,)."""
     if above.size < persistence:
@@ -448,9 +493,16 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
 
     onset = None
     seg = seg_eq
+    trig_bound = None
+    if fit_onset and trig is None and noise is not None:
+        # the fault had started by the first time the residual crosses the default trigger in the window
+        z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)[sel]
+        k = first_run(z > (DEFAULT_TRIGGER if trigger is None else float(trigger)), persistence)
+        if k is not None:
+            trig_bound = {"time": float(t[k])}
     if fit_onset:
         seg, onset = _profile_onset(solve, t, x0m[:off], mid, len(free), lambda s: problem(s)[2], cols.size,
-                                    off, q, trig)
+                                    off, q, trig or trig_bound)
     rng = np.random.default_rng(seed)
     runs: list[Start] = []
     for i in range(starts):
@@ -472,15 +524,20 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     cov, iid, lags = hac_covariance(r.reshape(Tn, s), J3)
     sigma_u = input_noise(U)
     method = INTERVAL_METHOD
+    whitened = None
     if exact and fit == "states" and model.input_blocks is not None and np.any(sigma_u > 0):
         # the measured inputs replayed into the model carry noise the residual cannot show (errors in
         # variables): propagate it through the linearised model to the estimate
-        H = input_noise_gain(model, t, U, run["vals"], seg, sub, run["points"],
-                             np.transpose(J3 * w[None, :, None], (0, 2, 1)))
+        H, steps = input_noise_gain(model, t, U, run["vals"], seg, sub, run["points"],
+                                    np.transpose(J3 * w[None, :, None], (0, 2, 1)), keep=True)
         Hs = H * np.tile(sigma_u, Tn)[None, :]
         A = np.linalg.pinv(Jb.T @ Jb)
         cov = cov + A @ (Hs @ Hs.T) @ A
         method = INTERVAL_METHOD + "+input-noise"
+        try:
+            whitened = innovations(r.reshape(Tn, s), steps, sigma_u, np.maximum(input_noise(Y), floor), w)
+        except np.linalg.LinAlgError:  # a singular innovation covariance: fall back to the baseline's AR model
+            whitened = None
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))[off:]
     sd_iid = np.sqrt(np.maximum(np.diag(iid), 0.0))[off:]
     Kf = len(free)
@@ -500,7 +557,7 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
         edges = np.concatenate([[0], bounds_t, [t.size - 1]])
         seg_times = np.array([[t[edges[k]], t[edges[k + 1]]] for k in range(K)])
     E_fit = (r.reshape(Tn, s) / w[None, :]).T
-    adq = adequacy(E_fit, noise, cols.size)
+    adq = adequacy(E_fit, noise, cols.size, whitened)
     last = values[:, -1]
     degrees = last / scale_fault
     t_fault = onset["time"] if onset else t_in
@@ -524,10 +581,12 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
 
     Abrupt model: the fault vector is 0 before t[i₀] and constant after. The
     cost C(i₀) = ½|r|² is minimised over the sizes (warm-started) at a coarse
-    grid of onsets (about 16), then at every sample around the best; the 95 %
-    interval holds the onsets with 2 (C − C_min)/ŝ² ≤ χ²₁(0.95) = 3.84 (the
-    likelihood ratio), ŝ² = 2 C_min/(m − p) inflated by the Newey–West/iid
-    variance ratio of the sizes (the residual's autocorrelation).
+    grid of 9 onsets, then at half the spacing around the best, down to one
+    sample; the 95 % interval holds the onsets with 2 (C − C_min)/ŝ² ≤
+    χ²₁(0.95) = 3.84 (the likelihood ratio), ŝ² = 2 C_min/(m − p) inflated by
+    the Newey–West/iid variance ratio of the sizes, its edges found by
+    bisection (the profile taken as unimodal). The search ends at the
+    trigger's first sample when there is one: the fault had started by then.
     """
     from .uncertainty import hac_covariance
 
@@ -547,15 +606,19 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
             costs[i0] = (float(sol.cost), sol.x.copy())
         return costs[i0][0]
 
-    step = max(1, (last + 1) // 16)
+    step = max(1, (last + 1) // 8)
     grid = list(range(0, last + 1, step))
     if grid[-1] != last:
         grid.append(last)
     for i0 in grid:
         cost(i0)
-    best = min(grid, key=cost)
-    for i0 in range(max(0, best - step), min(last, best + step) + 1):
-        cost(i0)
+    best = min(costs, key=lambda i: costs[i][0])
+    while step > 1:  # coarse to fine around the best onset so far
+        step = max(1, step // 2)
+        for i0 in (best - step, best + step):
+            if 0 <= i0 <= last:
+                cost(i0)
+        best = min(costs, key=lambda i: costs[i][0])
     best = min(costs, key=lambda i: costs[i][0])
     r, J, _ = evaluate_for(seg_of(best))(costs[best][1])
     m = r.size
@@ -570,12 +633,20 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
     def inside(i0):
         return cost(i0) - cmin <= crit
 
-    a = best
-    while a > 0 and inside(a - 1):
-        a -= 1
-    b = best
-    while b < last and inside(b + 1):
-        b += 1
+    def edge(inner, outer):
+        """The last onset inside the interval between ``inner`` (inside) and ``outer`` (bisection)."""
+        if inside(outer):
+            return outer
+        while abs(outer - inner) > 1:
+            mid_i = (inner + outer) // 2
+            if inside(mid_i):
+                inner = mid_i
+            else:
+                outer = mid_i
+        return inner
+
+    a = edge(best, 0) if best > 0 else 0
+    b = edge(best, last) if best < last else last
     lo_t = float(t[a - 1]) if a > 0 else float(t[0])  # the onset lies after the last excluded sample
     return seg_of(best), {"time": float(t[best]), "interval": [lo_t, float(t[b])], "index": best,
                           "method": "profile-likelihood", "evaluated": len(costs),

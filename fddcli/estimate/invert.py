@@ -472,7 +472,7 @@ def _adequacy(cost: float, leak_free: float, equations: int):
     ratio = cost / leak_free if leak_free > 0 else 0.0
     ok = cost <= 1e-12 * equations or ratio <= UNEXPLAINED_LIMIT
     return Adequacy(bool(ok), float(ratio), None, 0, None, cost <= 1e-12 * equations, limit=UNEXPLAINED_LIMIT,
-                    ratio_of="the leak-free misfit (cost of the residual equations)")
+                    ratio_of="cost of the residual equations / their cost without leaks")
 
 
 def _candidates(plant: Plant, cols) -> list[str]:

@@ -386,7 +386,7 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
 
 
 def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, values: np.ndarray, seg: np.ndarray,
-                     substeps: int, points: list, readout: np.ndarray) -> np.ndarray:
+                     substeps: int, points: list, readout: np.ndarray, keep: bool = False):
     """H = Σₜ Mₜ ∂x(tₜ)/∂u, the gain from white noise on the measured input samples to a readout (p, T·m).
 
     The same linearised RK4 recurrence as :func:`state_sensitivities`, with
@@ -395,7 +395,10 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     initial state is estimated). ``readout`` (T, p, n) maps the state at each
     sample to the estimate's score (Jₜᵀ W for a states fit), so the input
     noise's share of the estimate's covariance is A H diag(σᵤ²) Hᵀ A.
-    Column i·m + k of H is input k at sample i.
+    Column i·m + k of H is input k at sample i. With ``keep`` it returns
+    (H, (Φ̄, Γ̄₀, Γ̄₁)): the recurrence over each sample interval,
+    z(tᵢ₊₁) = Φ̄ᵢ z(tᵢ) + Γ̄₀ᵢ δu(tᵢ) + Γ̄₁ᵢ δu(tᵢ₊₁), arrays (T − 1, n, n), (T − 1, n, m) ×2
+    (the noise model's state-space form, for :func:`fddcli.estimate.identify.innovations`).
     """
     q, K = values.shape
     T = t.size
@@ -439,14 +442,22 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     G0, G1 = gamma(1.0 - wgt), gamma(wgt)      # the weights of u[i] and u[i + 1]
     Z = np.zeros((n, T * m))
     H = np.zeros((readout.shape[1], T * m))
+    if keep:
+        Pb = np.repeat(eye[None], T - 1, axis=0)
+        Gb0 = np.zeros((T - 1, n, m))
+        Gb1 = np.zeros((T - 1, n, m))
     for s in range(steps):
         i = int(i_s[s])
         Z = Phi[s] @ Z
         Z[:, i * m:(i + 1) * m] += G0[s]
         Z[:, (i + 1) * m:(i + 2) * m] += G1[s]
+        if keep:
+            Pb[i] = Phi[s] @ Pb[i]
+            Gb0[i] = Phi[s] @ Gb0[i] + G0[s]
+            Gb1[i] = Phi[s] @ Gb1[i] + G1[s]
         if (s + 1) % substeps == 0:
             H += readout[i + 1] @ Z
-    return H
+    return (H, (Pb, Gb0, Gb1)) if keep else H
 
 
 def _rk4(fun, fadd, t, h, x, ua, um, ub, points=None):

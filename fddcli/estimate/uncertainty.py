@@ -71,7 +71,7 @@ class Adequacy:
     p_value: float | None
     exact: bool                  # the residual is below the solver's tolerance everywhere
     limit: float = COST_RATIO_LIMIT  # the largest cost_ratio of an adequate fit
-    ratio_of: str = "the baseline noise variance"  # what cost_ratio is relative to
+    ratio_of: str = "residual mean square / baseline noise variance"  # what cost_ratio is
 
     def to_dict(self) -> dict:
         return {"adequate": self.adequate, "cost_ratio": self.cost_ratio, "cost_ratio_limit": self.limit,
@@ -82,7 +82,7 @@ class Adequacy:
         """The numbers behind an inadequate verdict, for the CLI's warning."""
         parts = []
         if self.cost_ratio is not None:
-            parts.append(f"residual mean square {self.cost_ratio:.3g} × {self.ratio_of} (limit {self.limit:g})")
+            parts.append(f"{self.ratio_of} = {self.cost_ratio:.3g} (limit {self.limit:g})")
         if self.p_value is not None:
             parts.append(f"Ljung–Box Q = {self.ljung_box:.4g} over {self.lags} lags, p = {self.p_value:.3g} "
                          f"(whiteness rejected below {WHITENESS_ALPHA:g})")
@@ -196,13 +196,15 @@ def ljung_box(e: np.ndarray, lags: int) -> tuple[float, int]:
     return Q, rows * lags
 
 
-def adequacy(E: np.ndarray, noise: NoiseLevel | None, n_params: int) -> Adequacy:
+def adequacy(E: np.ndarray, noise: NoiseLevel | None, n_params: int, whitened: np.ndarray | None = None) -> Adequacy:
     """Does the fault model explain the data? E (r, T) is the unweighted fit residual (model − data).
 
     Adequate when (a) the residual, prewhitened with the baseline's AR(p)
     model (:func:`whiten`, which leaves white noise if the residual is just the
     baseline's noise), passes the Ljung–Box test at level
-    :data:`WHITENESS_ALPHA` over min(10, T/5) lags, and (b) its mean square is
+    :data:`WHITENESS_ALPHA` over min(10, T/5) lags (``whitened`` (r, T'), when
+    given, replaces the AR prewhitening: the residual whitened with the noise
+    covariance the model predicts), and (b) its mean square is
     at most :data:`COST_RATIO_LIMIT` × the baseline noise variance. A residual
     below the solver's tolerance everywhere is an exact fit (noise-free data):
     adequate, with nothing to test (RMS ≤ :data:`EXACT_FACTOR` × the floor: the
@@ -219,6 +221,8 @@ def adequacy(E: np.ndarray, noise: NoiseLevel | None, n_params: int) -> Adequacy
         W = whiten(E, noise.ar)
     else:
         W = E
+    if whitened is not None:
+        W = whitened
     lags = int(max(1, min(10, W.shape[1] // 5)))
     Q, dof = ljung_box(W, lags)
     p = float(chi2.sf(Q, max(dof, 1)))
