@@ -222,9 +222,9 @@ TRUTH = {"leak_tank1": {"a_leak1": 0.3 * 0.071}, "leak_tanks23": {"a_leak2": 0.6
 
 @pytest.mark.parametrize("scenario", list(TRUTH))
 def test_coverage_over_20_noise_seeds(tank, scenario):
-    """20 noise seeds, the default trigger, a 450 s record sampled every 2 s: each true leak inside its 95 % interval in >= 18
-    of 20 runs and the estimate within 10 % in >= 18 (issue 20). Measured: 20, 20 and 20 of 20 covered,
-    20 of 20 within 10 %, intervals +-2.8 % wide; 19 of 20 fits adequate in each scenario."""
+    """20 noise seeds, the default trigger, a 450 s record sampled every 2 s: each true leak inside its
+    95 % interval in >= 18 of 20 runs and the estimate within 10 % in >= 18 (issue 20). Measured: 20, 20
+    and 20 of 20 covered, 20 of 20 within 10 %, intervals +-2.8 % wide; 19 of 20 fits adequate in each scenario."""
     plant, spec = tank
     model = build_model(plant, list(plant.faults), spec)
     t = np.arange(0.0, 451.0, 2.0)   # short and coarse: the suite's time

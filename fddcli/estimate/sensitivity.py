@@ -316,6 +316,63 @@ def integrate_states(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: 
     return X, points
 
 
+@dataclass(frozen=True)
+class _Stages:
+    """The RK4 stage times, inputs and states of every step, as :func:`integrate_states` took them."""
+
+    steps: int
+    i_s: np.ndarray        # (steps,) sample interval of each step
+    h: np.ndarray          # (steps,) step length
+    w: np.ndarray          # (4, steps) stage input weight of the interval's end sample
+    t: np.ndarray          # (4, steps) stage times
+    u: np.ndarray          # (4, m, steps) stage inputs
+    x: np.ndarray          # (4, n, steps) stage states
+    step_seg: np.ndarray   # (steps,) segment of each step
+
+    def groups(self):
+        """Per segment k: (k, step indices, stage times (4·M,), states (n, 4·M), inputs (m, 4·M))."""
+        n, m = self.x.shape[1], self.u.shape[1]
+        for k in np.unique(self.step_seg):
+            idx = np.flatnonzero(self.step_seg == k)
+            yield (int(k), idx, self.t[:, idx].ravel(), self.x[:, :, idx].transpose(1, 0, 2).reshape(n, -1),
+                   self.u[:, :, idx].transpose(1, 0, 2).reshape(m, -1))
+
+
+def _stages(t: np.ndarray, U: np.ndarray, seg: np.ndarray, substeps: int, points: list) -> _Stages:
+    """The stage points of :func:`integrate_states`' loop, batched over the steps."""
+    T = t.size
+    steps = (T - 1) * substeps
+    i_s, j_s = np.divmod(np.arange(steps), substeps)
+    hs = (t[1:] - t[:-1])[i_s] / substeps
+    frac = np.array([0.0, 0.5, 0.5, 1.0])[:, None]
+    w = (j_s + frac) / substeps
+    stage_u = U[:, i_s][None] + (U[:, i_s + 1] - U[:, i_s])[None] * w[:, None, :]  # (4, m, steps)
+    n = points[0].size
+    stage_x = np.array(points).reshape(steps, 4, n).transpose(1, 2, 0)            # (4, n, steps)
+    return _Stages(steps, i_s, hs, w, t[i_s] + (j_s + frac) * hs, stage_u, stage_x,
+                   np.repeat(seg[:T - 1], substeps))
+
+
+def _transition(A: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Φ = I + h/6 (P1 + 2 P2 + 2 P3 + P4) of every RK4 step from the stage Jacobians A (4, steps, n, n)."""
+    eye = np.eye(A.shape[-1])
+    P1 = A[0]
+    P2 = A[1] @ (eye + 0.5 * h * P1)
+    P3 = A[2] @ (eye + 0.5 * h * P2)
+    P4 = A[3] @ (eye + h * P3)
+    return eye + (h / 6.0) * (P1 + 2.0 * (P2 + P3) + P4)
+
+
+def _forcing(A: np.ndarray, B: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Γ = h/6 (G1 + 2 G2 + 2 G3 + G4) of every RK4 step; G is the stage recursion on the forcing
+    terms B (4, steps, n, c)."""
+    G1 = B[0]
+    G2 = A[1] @ (0.5 * h * G1) + B[1]
+    G3 = A[2] @ (0.5 * h * G2) + B[2]
+    G4 = A[3] @ (h * G3) + B[3]
+    return (h / 6.0) * (G1 + 2.0 * (G2 + G3) + G4)
+
+
 def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, values: np.ndarray,
                         seg: np.ndarray, substeps: int, points: list, initial: bool = False) -> np.ndarray:
     """S = ∂x/∂values at the samples, (T, n, q·K), from the stage states of :func:`integrate_states`.
@@ -335,48 +392,28 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
     """
     q, K = values.shape
     T = t.size
-    m = U.shape[0]
-    steps = (T - 1) * substeps
+    n = points[0].size
     F = model.F
     has_F = bool(F.size and np.any(F))
-    # the stage times and inputs of every step, as integrate_states' loop takes them: (4, steps)
-    i_s, j_s = np.divmod(np.arange(steps), substeps)
-    hs = (t[1:] - t[:-1])[i_s] / substeps
-    frac = np.array([0.0, 0.5, 0.5, 1.0])[:, None]
-    stage_t = t[i_s] + (j_s + frac) * hs
-    w = (j_s + frac) / substeps
-    stage_u = U[:, i_s][None] + (U[:, i_s + 1] - U[:, i_s])[None] * w[:, None, :]  # (4, m, steps)
-    n = points[0].size
-    stage_x = np.array(points).reshape(steps, 4, n).transpose(1, 2, 0)            # (4, n, steps)
-    A = np.empty((4, steps, n, n))
-    B = np.empty((4, steps, n, q))
-    step_seg = np.repeat(seg[:T - 1], substeps)
-    for k in np.unique(step_seg):
-        idx = np.flatnonzero(step_seg == k)
-        blocks = model.blocks(model.params(values[:, k]))
-        _, fx, ff = blocks(stage_t[:, idx].ravel(), stage_x[:, :, idx].transpose(1, 0, 2).reshape(n, -1),
-                           stage_u[:, :, idx].transpose(1, 0, 2).reshape(m, -1))
+    st = _stages(t, U, seg, substeps, points)
+    A = np.empty((4, st.steps, n, n))
+    B = np.empty((4, st.steps, n, q))
+    for k, idx, tt, XX, UU in st.groups():
+        _, fx, ff = model.blocks(model.params(values[:, k]))(tt, XX, UU)
         A[:, idx] = fx.reshape(4, idx.size, n, n)
         B[:, idx] = ff.reshape(4, idx.size, n, q) + (F if has_F else 0.0)
-    h = hs[:, None, None]
+    h = st.h[:, None, None]
     eye = np.eye(n)
-    P1 = A[0]
-    P2 = A[1] @ (eye + 0.5 * h * P1)
-    P3 = A[2] @ (eye + 0.5 * h * P2)
-    P4 = A[3] @ (eye + h * P3)
-    Phi = eye + (h / 6.0) * (P1 + 2.0 * (P2 + P3) + P4)
-    G1 = B[0]
-    G2 = A[1] @ (0.5 * h * G1) + B[1]
-    G3 = A[2] @ (0.5 * h * G2) + B[2]
-    G4 = A[3] @ (h * G3) + B[3]
-    Gam = (h / 6.0) * (G1 + 2.0 * (G2 + G3) + G4)
+    Phi = _transition(A, h)
+    Gam = _forcing(A, B, h)
     off = n if initial else 0
     S_all = np.zeros((T, n, off + q * K))
     S = np.zeros((n, off + q * K))
     if initial:
         S[:, :n] = eye
         S_all[0] = S
-    for s in range(steps):
+    step_seg = st.step_seg
+    for s in range(st.steps):
         k = int(step_seg[s])
         S = Phi[s] @ S
         S[:, off + k * q:off + (k + 1) * q] += Gam[s]
@@ -397,49 +434,28 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     noise's share of the estimate's covariance is A H diag(σᵤ²) Hᵀ A.
     Column i·m + k of H is input k at sample i. With ``keep`` it returns
     (H, (Φ̄, Γ̄₀, Γ̄₁)): the recurrence over each sample interval,
-    z(tᵢ₊₁) = Φ̄ᵢ z(tᵢ) + Γ̄₀ᵢ δu(tᵢ) + Γ̄₁ᵢ δu(tᵢ₊₁), arrays (T − 1, n, n), (T − 1, n, m) ×2
+    z(tᵢ₊₁) = Φ̄ᵢ z(tᵢ) + Γ̄₀ᵢ δu(tᵢ) + Γ̄₁ᵢ δu(tᵢ₊₁), arrays (T − 1, n, n) and
+    (T − 1, n, m) twice
     (the noise model's state-space form, for :func:`fddcli.estimate.identify.innovations`).
     """
-    q, K = values.shape
     T = t.size
     m = U.shape[0]
-    steps = (T - 1) * substeps
-    i_s, j_s = np.divmod(np.arange(steps), substeps)
-    hs = (t[1:] - t[:-1])[i_s] / substeps
-    frac = np.array([0.0, 0.5, 0.5, 1.0])[:, None]
-    stage_t = t[i_s] + (j_s + frac) * hs
-    wgt = (j_s + frac) / substeps                                                   # (4, steps)
-    stage_u = U[:, i_s][None] + (U[:, i_s + 1] - U[:, i_s])[None] * wgt[:, None, :]
     n = points[0].size
-    stage_x = np.array(points).reshape(steps, 4, n).transpose(1, 2, 0)
+    st = _stages(t, U, seg, substeps, points)
+    steps, i_s, wgt = st.steps, st.i_s, st.w
     A = np.empty((4, steps, n, n))
     Bu = np.empty((4, steps, n, m))
-    step_seg = np.repeat(seg[:T - 1], substeps)
-    for k in np.unique(step_seg):
-        idx = np.flatnonzero(step_seg == k)
+    for k, idx, tt, XX, UU in st.groups():
         p = model.params(values[:, k])
-        tt = stage_t[:, idx].ravel()
-        XX = stage_x[:, :, idx].transpose(1, 0, 2).reshape(n, -1)
-        UU = stage_u[:, :, idx].transpose(1, 0, 2).reshape(m, -1)
         A[:, idx] = model.blocks(p)(tt, XX, UU)[1].reshape(4, idx.size, n, n)
         Bu[:, idx] = model.input_blocks(p)(tt, XX, UU).reshape(4, idx.size, n, m)
-    h = hs[:, None, None]
-
-    def gamma(c):
-        """Γ of the step for stage-input weights c (4, steps)."""
-        G1 = Bu[0] * c[0][:, None, None]
-        G2 = A[1] @ (0.5 * h * G1) + Bu[1] * c[1][:, None, None]
-        G3 = A[2] @ (0.5 * h * G2) + Bu[2] * c[2][:, None, None]
-        G4 = A[3] @ (h * G3) + Bu[3] * c[3][:, None, None]
-        return (h / 6.0) * (G1 + 2.0 * (G2 + G3) + G4)
-
+    h = st.h[:, None, None]
     eye = np.eye(n)
-    P1 = A[0]
-    P2 = A[1] @ (eye + 0.5 * h * P1)
-    P3 = A[2] @ (eye + 0.5 * h * P2)
-    P4 = A[3] @ (eye + h * P3)
-    Phi = eye + (h / 6.0) * (P1 + 2.0 * (P2 + P3) + P4)
-    G0, G1 = gamma(1.0 - wgt), gamma(wgt)      # the weights of u[i] and u[i + 1]
+    Phi = _transition(A, h)
+    # the stage inputs interpolate u[i] and u[i + 1] with weights 1 − w and w
+    # the stage inputs interpolate u[i] and u[i + 1] with weights 1 − w and w
+    G0 = _forcing(A, Bu * (1.0 - wgt)[:, :, None, None], h)
+    G1 = _forcing(A, Bu * wgt[:, :, None, None], h)
     Z = np.zeros((n, T * m))
     H = np.zeros((readout.shape[1], T * m))
     if keep:

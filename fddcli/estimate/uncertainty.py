@@ -5,7 +5,8 @@ inputs replayed into the model carry their own noise, which the plant's
 dynamics filter into a slowly varying error in the simulated states, so
 neighbouring samples are correlated and the textbook interval
 x ± 1.96 σ from s² (JᵀJ)⁻¹ is too narrow (it assumes every sample is an
-independent observation). This module gives
+independent observation; and the part due to the inputs' noise is partly
+absorbed by the fit, invisible in the residual). This module gives
 
 * :func:`baseline_noise` — the noise level of each fitted signal from the
   residual of the fault-free simulation over a fault-free part of the record
@@ -16,11 +17,15 @@ independent observation). This module gives
   covariance of the per-sample scores Jᵢᵀ rᵢ, bandwidth by Andrews' AR(1)
   plug-in rule;
 * :func:`ljung_box` and :func:`adequacy` — whether the fitted fault model
-  explains the data: the residual, prewhitened with the baseline's AR(p)
-  noise model, passes the Ljung–Box portmanteau test, and its mean square is
-  not much above the baseline noise level.
+  explains the data: the residual, whitened (by the Kalman innovations of
+  the noise the model predicts, :func:`fddcli.estimate.identify.innovations`,
+  or else the baseline's AR(1) model), passes the Ljung–Box portmanteau test,
+  and its mean square is not much above the baseline noise level.
 
-Pure numpy (scipy.stats only for the χ² tail), shapes in each docstring.
+The part of the error that the residual cannot show — the measured inputs'
+noise propagated through the model — is added by
+:func:`fddcli.estimate.sensitivity.input_noise_gain`. Pure numpy (scipy for
+the χ² tail and Toeplitz solve), shapes in each docstring.
 """
 from __future__ import annotations
 
@@ -108,7 +113,7 @@ def ar_model(e: np.ndarray, order: int) -> np.ndarray:
 
 
 def whiten(E: np.ndarray, ar: np.ndarray) -> np.ndarray:
-    """The AR prediction errors eₜ − Σₖ aₖ eₜ₋ₖ of each row of E (r, T) with coefficients ar (r, p); (r, T − p)."""
+    """AR prediction errors eₜ − Σₖ aₖ eₜ₋ₖ of each row of E (r, T), coefficients ar (r, p); (r, T − p)."""
     p = ar.shape[1]
     W = E[:, p:].copy()
     for k in range(1, p + 1):
@@ -159,7 +164,8 @@ def hac_covariance(r: np.ndarray, J: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
     Returns
     -------
-    cov : (p, p) (JᵀJ)⁻¹ Ω (JᵀJ)⁻¹ · T s/(T s − p), Ω = Σ_|l|≤L (1 − |l|/(L+1)) Σᵢ gᵢ gᵢ₋ₗᵀ
+    cov : (p, p) (JᵀJ)⁻¹ Ω (JᵀJ)⁻¹ · T s/(T s − p),
+        Ω = Σ_|l|≤L (1 − |l|/(L+1)) Σᵢ gᵢ gᵢ₋ₗᵀ
         with the scores gᵢ = Jᵢᵀ rᵢ (p,).
     iid : (p, p) the textbook s² (JᵀJ)⁻¹ (independent samples), for comparison.
     L : the bandwidth (lags) used.
