@@ -113,7 +113,7 @@ def ar_model(e: np.ndarray, order: int) -> np.ndarray:
 
 
 def whiten(E: np.ndarray, ar: np.ndarray) -> np.ndarray:
-    """AR prediction errors eₜ − Σₖ aₖ eₜ₋ₖ of each row of E (r, T), coefficients ar (r, p); (r, T − p)."""
+    """AR prediction errors eₜ − Σₖ aₖ eₜ₋ₖ of each row of E (r, T) with ar (r, p); (r, T − p)."""
     p = ar.shape[1]
     W = E[:, p:].copy()
     for k in range(1, p + 1):
