@@ -30,10 +30,18 @@ def identify_cmd(
     faults: Optional[str] = typer.Option(None, "--faults", help="Comma-separated faults to estimate "
                                                                 "(default: every fault of the spec)."),
     window: Optional[str] = typer.Option(None, "--window", help="Estimation window T_IN:T_F in seconds."),
-    trigger: Optional[float] = typer.Option(None, "--trigger", help="Open the window at the first sample where "
-                                            "the residual against a fault-free simulation exceeds this threshold."),
-    length: Optional[float] = typer.Option(None, "--length", help="Window length in seconds after a --trigger "
+    trigger: Optional[float] = typer.Option(None, "--trigger", help="Without --window, open the window where "
+                                            "the residual against a fault-free simulation, in noise levels of the "
+                                            "baseline, exceeds this threshold for --persistence samples "
+                                            "(default: 5)."),
+    baseline: Optional[str] = typer.Option(None, "--baseline", help="Fault-free part T0:T1 of the record that "
+                                           "gives the noise level (default: its first 20 %)."),
+    persistence: int = typer.Option(3, "--persistence", help="Consecutive samples above --trigger that open "
+                                                             "the window."),
+    length: Optional[float] = typer.Option(None, "--length", help="Window length in seconds after the trigger "
                                                                   "(default: to the end of the data)."),
+    fit_onset: bool = typer.Option(False, "--fit-onset", help="Estimate the fault's onset time inside the window "
+                                                              "with its size (abrupt fault), with an interval."),
     segments: int = typer.Option(1, "--segments", help="Piecewise-constant segments of the fault vector over "
                                                        "the window (more than 1 follows incipient faults)."),
     starts: int = typer.Option(5, "--starts", help="Number of random starting points of the optimiser."),
@@ -53,7 +61,8 @@ def identify_cmd(
     with tracked(f"identifying {', '.join(_split(faults)) or 'the faults'} from {starts} starts") as advance:
         doc = api.identify(spec, data, _split(faults), window=window, trigger=trigger, length=length,
                            segments=segments, starts=starts, seed=seed, bounds=bounds or [], normalize=normalize,
-                           max_nfev=max_nfev, progress=advance)
+                           max_nfev=max_nfev, progress=advance, baseline=baseline, persistence=persistence,
+                           fit_onset=fit_onset)
     res = doc.result
     if output is not None:
         _segments_csv(res, output)
@@ -64,6 +73,12 @@ def identify_cmd(
         _table(doc, f"{doc.plant}: identification over [{res.window[0]:g}, {res.window[1]:g}] s, "
                     f"{sum(s.converged for s in res.starts)} of {len(res.starts)} starts converged, "
                     f"cost {res.cost:.4g}")
+    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the estimates and their "
+             "intervals assume it does (try --fit-onset, --segments, other --faults or another window)")
+    if res.onset is not None and res.onset["at_window_start"]:
+        warn(f"the fitted onset is the window's first sample ({res.onset['time']:g}): the fault may have started "
+             "before the window")
     n_ok = sum(s.converged for s in res.starts)
     if n_ok and n_ok < len(res.starts):
         warn(f"{len(res.starts) - n_ok} of {len(res.starts)} starts did not converge")
@@ -121,6 +136,9 @@ def invert_cmd(
         _table(doc, f"{doc.plant}: inverse model, {res.unknowns} unknowns, {res.equations} equations "
                     f"(rank {res.rank}), {res.method}, {res.values.shape[0]} row(s), {res.starts} start(s)")
     _invert_warnings(res)
+    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the measurements need "
+             "leaks elsewhere or other faults than the candidates")
     if not res.converged:
         raise NumericalError(f"Newton's method did not converge ({res.message}); largest cost {res.cost:.6g}; "
                              "the estimates printed are unconverged")
