@@ -14,9 +14,9 @@ from .errors import Issue, SpecError
 from .rules.ast import Rule
 from .rules.parse import SpanOf, parse_rules
 from .rules.resolve import resolve_rules, var_infos
-from .spec.document import Loaded, load_spec, load_tree
+from .spec.document import Loaded, load_spec
 from .spec.fuzzy import FuzzySpec, System
-from .spec.loader import SourceMap, read_text
+from .spec.loader import SourceMap
 
 
 @dataclass(frozen=True)
@@ -92,9 +92,81 @@ def check_fuzzy(loaded: Loaded) -> dict[str, CheckedSystem]:
         issues += found
         if checked is not None:
             out[name] = checked
+    issues += check_rule_sources(spec, loaded.smap)
     if issues:
         raise SpecError(sorted(issues, key=_order))
     return out
+
+
+def source_issues(src, path: tuple, smap: SourceMap) -> list[Issue]:
+    """Issues of one source binding (a diagnoser's or a rule spec's ``sources`` entry; E803)."""
+    import math
+
+    out = []
+    if src.column and src.columns:
+        out.append(Issue("E803", f"source '{src.name}': give 'column' or 'columns', not both",
+                         smap.key_span(path + ("columns",))))
+    if not (math.isfinite(src.nominal) and src.nominal > 0):
+        out.append(Issue("E803", f"source '{src.name}': nominal value must be a positive number, but found "
+                                 f"'{src.nominal:g}'", smap.span(path + ("nominal",))))
+    return out
+
+
+def place_of(output: str) -> str:
+    """The place an output variable writes by default: its name without ``_next`` / ``_change``."""
+    for suffix in ("_next", "_change"):
+        if output.endswith(suffix):
+            return output[: -len(suffix)]
+    return output
+
+
+def place_issues(place, path: tuple, smap: SourceMap) -> list[Issue]:
+    """Issues of one place (initial degree and threshold in [0, 1]; E803)."""
+    return [Issue("E803", f"place '{place.name}': {key} must be in [0, 1], but found '{v:g}'", smap.span(path + (key,)))
+            for key, v in (("initial", place.initial), ("threshold", place.threshold))
+            if v is not None and not (0.0 <= v <= 1.0)]
+
+
+def check_rule_sources(spec: FuzzySpec, smap: SourceMap) -> list[Issue]:
+    """Issues of a rule spec's ``sources`` and ``places`` (E803, E430).
+
+    Each source binds an input variable of the systems it names, at most once
+    per system; each place is one a system writes (an output without its
+    ``_next``/``_change`` suffix).
+    """
+    from .errors import did_you_mean
+
+    issues: list[Issue] = []
+    places = {place_of(v.name) for s in spec.systems.values() for v in s.outputs}
+    for i, p in enumerate(spec.places):
+        issues += place_issues(p, ("places", i), smap)
+        if p.name not in places:
+            issues.append(Issue("E430", f"place '{p.name}' is written by no system{did_you_mean(p.name, places)}; "
+                                        f"expected one of {', '.join(repr(n) for n in sorted(places))}",
+                                smap.span(("places", i, "name"))))
+    seen: dict[tuple[str, str], int] = {}
+    for i, src in enumerate(spec.sources):
+        path = ("sources", i)
+        issues += source_issues(src, path, smap)
+        for k, sysname in enumerate(src.systems or ()):
+            if sysname not in spec.systems:
+                issues.append(Issue("E430", f"source '{src.name}' names unknown system '{sysname}'"
+                                            f"{did_you_mean(sysname, spec.systems)}; expected one of "
+                                            f"{', '.join(repr(n) for n in spec.systems)}",
+                                    smap.span(path + ("systems", k))))
+        systems = [n for n in (src.systems or spec.systems) if n in spec.systems]
+        inputs = {v.name for n in systems for v in spec.systems[n].inputs}
+        if src.name not in inputs:
+            issues.append(Issue("E430", f"source '{src.name}' binds no input variable of "
+                                        f"{', '.join(repr(n) for n in systems)}{did_you_mean(src.name, inputs)}",
+                                smap.span(path + ("name",))))
+        for n in systems:
+            if (n, src.name) in seen:
+                issues.append(Issue("E430", f"input '{src.name}' of system '{n}' is bound twice (first in source "
+                                            f"{seen[(n, src.name)] + 1}); give each binding its 'systems'",
+                                    smap.span(path + ("name",))))
+            seen.setdefault((n, src.name), i)
+    return issues
 
 
 def _order(issue: Issue) -> tuple:
@@ -105,16 +177,9 @@ def _order(issue: Issue) -> tuple:
 def load_fuzzy(path: str, display: str | None = None) -> Loaded:
     """Load a rule base from YAML (``kind: fuzzy``), MATLAB ``.fis`` or fuzzylite ``.fll``.
 
-    The format is taken from the extension (``.fis``, ``.fll``; anything
-    else is YAML).  Issues are reported at positions in the file read.
+    The format is taken from the extension (or the content: ``[System]``,
+    ``Engine:``); see :func:`fddcli.spec.document.load_spec`.  Issues are
+    reported at positions in the file read.
     """
     name = display or str(path)
-    lower = str(path).lower()
-    if lower.endswith((".fis", ".fll")):
-        from .rules.fis import read_fis
-        from .rules.fll import read_fll
-
-        text = read_text(path, name)
-        tree, smap = (read_fis if lower.endswith(".fis") else read_fll)(text, name)
-        return load_tree(tree, smap, ("fuzzy",), text)
     return load_spec(path, ("fuzzy",), name)

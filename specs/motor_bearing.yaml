@@ -324,3 +324,36 @@ systems:
       - "71[5 3 3 3, 4 4 (1) : 1"
       - "72[5 3 4 4, 3 3 (1) : 1"
       - "73[5 3 5 5, 3 3 (1) : 1"
+# How 'fdd diagnose --rules specs/motor_bearing.yaml' runs this rule base on the output of
+# 'fdd residuals specs/induction_motor.yaml' (the syntax of a diagnoser's sources and places):
+# the residual columns each input reads and the calibration of specs/motor_diagnoser.yaml
+# (docs/diagnose.md, 'End to end'; the thesis gives no scales). A column named after an input
+# is read as is instead; '--bind INPUT=COLUMN[:SCALE]' overrides a binding.
+sources:
+  - name: speed_residual
+    column: r.speed
+    nominal: 0.0095
+    magnitude: true
+    description: "|r.speed| scaled so that 0.95 % is 'big' (motor_diagnoser.yaml's speed_residual)"
+  - name: current_residual
+    columns: [r.ia, r.ib, r.ic]
+    combine: rms
+    nominal: 0.6
+    magnitude: true
+    systems: [fdes]
+    description: >-
+      RMS of the three phase-current residuals scaled so that 60 % is 'big': table 3 has no rule for
+      a medium or big current (motor_diagnoser.yaml's current_residual_b)
+  - name: current_residual
+    columns: [r.ia, r.ib, r.ic]
+    combine: rms
+    nominal: 0.17
+    magnitude: true
+    systems: [fdeds]
+    description: RMS of the three phase-current residuals, scaled so that 17 % of nominal is 'big'
+places:
+  - name: bearing
+    threshold: 0.55
+    description: >-
+      alarm threshold of motor_diagnoser.yaml; with no detector the place starts at once, and the
+      healthy run settles at 0.50, the winding fault (Scenario II) at 0.34, the bearing fault at 0.61

@@ -282,3 +282,35 @@ systems:
       - "52[2 3 3 1, 3 3 (1) : 1"
       - "53[2 3 3 2, 3 2 (1) : 1"
       - "54[2 3 3 3, 3 3 (1) : 1"
+# How 'fdd diagnose --rules specs/motor_winding.yaml' runs this rule base on the output of
+# 'fdd residuals specs/induction_motor.yaml' (the syntax of a diagnoser's sources and places):
+# the residual columns each input reads and the calibration of specs/motor_diagnoser.yaml
+# (docs/diagnose.md, 'End to end'; the thesis gives no scales). A column named after an input
+# is read as is instead; '--bind INPUT=COLUMN[:SCALE]' overrides a binding.
+sources:
+  - name: speed_residual
+    column: r.speed
+    nominal: 0.2
+    magnitude: true
+    systems: [fdes]
+    description: >-
+      |r.speed| scaled so that 20 % is 'big': table 1 isolates the winding only while the speed
+      residual is 'zero' (motor_diagnoser.yaml's speed_residual_w)
+  - name: speed_residual
+    column: r.speed
+    nominal: 0.0095
+    magnitude: true
+    systems: [fdeds]
+    description: "|r.speed| scaled so that 0.95 % is 'big' (motor_diagnoser.yaml's speed_residual)"
+  - name: current_residual
+    columns: [r.ia, r.ib, r.ic]
+    combine: rms
+    nominal: 0.17
+    magnitude: true
+    description: RMS of the three phase-current residuals, scaled so that 17 % of nominal is 'big'
+places:
+  - name: winding
+    threshold: 0.55
+    description: >-
+      alarm threshold of motor_diagnoser.yaml; with no detector the place starts at once, and the
+      healthy run settles at 0.18, the bearing fault (Scenario I) at 0.47, the winding fault at 0.58

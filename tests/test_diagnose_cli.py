@@ -124,13 +124,26 @@ def test_motor_diagnoser_healthy_data_no_fault_exit_0(tmp_path, capsys):
     assert out[-1] == "0.0599,1,1,1,0,0,0,0,0,0"
 
 
-def test_missing_residual_column_exit_4(tmp_path, capsys):
+def test_missing_residual_column_exit_4_names_columns_once_and_suggests_binding(tmp_path, capsys):
+    # speed_residual is read as is (a column of its name); current_residual's binding wants the phases
     data = tmp_path / "r.csv"
     data.write_text("time,speed_residual\n0,0\n")
     assert main(["diagnose", "--rules", str(SPECS / "motor_bearing.yaml"), str(data)]) == 4
     assert capsys.readouterr().err == (
-        f"{data}:1: error: missing residual column 'current_residual' that the diagnoser 'motor_bearing' "
-        "reads; the file has 'time', 'speed_residual'\n")
+        f"{data}:1: error: missing residual columns 'r.ia', 'r.ib', 'r.ic' that the rule base 'motor_bearing' "
+        "reads; the file has 'time', 'speed_residual'; bind the inputs to columns in the spec's 'sources' "
+        "section or with --bind current_residual=COLUMN[:SCALE], or run the diagnoser that maps them "
+        f"('fdd diagnose --rules {SPECS / 'motor_diagnoser.yaml'}')\n")
+
+
+def test_missing_column_of_a_diagnoser_spec_has_no_binding_hint(tmp_path, capsys):
+    spec = _motor_diagnoser(tmp_path)
+    data = tmp_path / "r.csv"
+    data.write_text("time,r.speed\n0,0\n")
+    assert main(["diagnose", "--rules", str(spec), str(data)]) == 4
+    assert capsys.readouterr().err == (
+        f"{data}:1: error: missing residual columns 'r.ia', 'r.ib', 'r.ic' that the diagnoser 'motor_diagnoser' "
+        "reads; the file has 'time', 'r.speed'\n")
 
 
 #: the winding FDES rule base as motor_diagnoser.yaml binds it (its own speed scaling)

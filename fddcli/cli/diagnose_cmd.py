@@ -17,6 +17,10 @@ def register(app: typer.Typer) -> None:
         rules: str = typer.Option(..., "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser."),
         kind: str = typer.Option("fdes", "--kind", help="Diagnoser kind: 'fdes' (rules give the fault degree) or 'fdeds' (rules give its change, integrated over the sample time)."),
         form: Optional[str] = typer.Option(None, "--form", help="FDES form: 'rules' (recurrent rule base) or 'transitions' (event transition matrices); default: rules when the spec has them."),
+        bind: Optional[list[str]] = typer.Option(None, "--bind", metavar="INPUT=COLUMN[:SCALE]",
+                                                 help="Read rule input (or diagnoser source) INPUT from COLUMN "
+                                                      "(several: 'c1,c2,c3', combined by RMS) divided by SCALE; "
+                                                      "overrides the spec's 'sources'. Repeatable."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
@@ -41,7 +45,7 @@ def register(app: typer.Typer) -> None:
             raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
         if form not in (None, "rules", "transitions"):
             raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
-        diag = build(load_spec(rules, ("diagnoser", "fuzzy")))
+        diag = build(load_spec(rules, ("diagnoser", "fuzzy")), bind)
         table = read_table(data)
         res = run(diag, table, kind, form)
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..check import place_of
 from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 
 #: kind -> section of the diagnoser spec
@@ -70,10 +71,7 @@ class Diagnoser:
     time_column: str
     sample_time: float | None
     source_names: tuple[str, ...]
-    source_columns: tuple[str | tuple[str, ...], ...]  # a column, or candidates tried in order
-    source_combine: tuple[tuple[tuple[str, ...], str] | None, ...]  # (columns, how) of combined sources
-    nominal: np.ndarray
-    magnitude: np.ndarray
+    source_reads: tuple[tuple[object, ...], ...]  # per source: binding.ColumnBinding candidates, tried in order
     labels: tuple[tuple[tuple[str, list[float]], ...], ...]
     event_sources: tuple[int, ...]
     event_names: tuple[str, ...]
@@ -85,6 +83,15 @@ class Diagnoser:
     super_events: SuperEventForm | None = None
     super_names: tuple[str, ...] = ()
     forms: dict = field(default_factory=dict)  # (kind, form) -> RuleForm | TransitionForm
+    origin: str = "diagnoser"  # "diagnoser" or "rules" (a kind: fuzzy spec run as a diagnoser)
+
+    def missing_hint(self, sources: list[str]) -> str:
+        """What a missing-column error for ``sources`` suggests (bind the inputs, or a diagnoser that maps them)."""
+        if self.origin != "rules":
+            return ""
+        from .binding import rule_hint
+
+        return rule_hint(self.file, [s.split("@")[0] for s in sources])
 
     def form(self, kind: str, form: str | None = None):
         """The runnable form for ``kind`` (``form``: "rules" or "transitions", default rules first)."""
@@ -118,14 +125,6 @@ def _checked_rule_file(path: Path, display: str, system: str, span: Span, issues
     return checked[system]
 
 
-def _place_of(output: str) -> str:
-    """The place an output variable writes by default: its name without ``_next`` / ``_change``."""
-    for suffix in ("_next", "_change"):
-        if output.endswith(suffix):
-            return output[: -len(suffix)]
-    return output
-
-
 def _table_system(table, events_used: list[str]):
     """The Mamdani system and rules of an event table (``IF event THEN place is term``)."""
     from ..rules.ast import Proposition, Ref, Rule
@@ -142,20 +141,27 @@ def _table_system(table, events_used: list[str]):
     return system, rules
 
 
-def build(loaded) -> Diagnoser:
+def build(loaded, binds: list[str] | None = None) -> Diagnoser:
     """Build a :class:`Diagnoser` from a loaded ``kind: diagnoser`` or ``kind: fuzzy`` spec.
+
+    ``binds`` are ``INPUT=COLUMN[:SCALE]`` overrides of source bindings
+    (:func:`fddcli.diagnose.binding.apply_binds`).
 
     Raises
     ------
     SpecError
         With every naming or range issue of the file (E801-E814).
+    UsageError
+        For a malformed ``--bind`` or one naming no source.
     """
     if loaded.kind == "fuzzy":
-        return _from_fuzzy(loaded)
-    return _from_diagnoser(loaded)
+        return _from_fuzzy(loaded, binds)
+    return _from_diagnoser(loaded, binds)
 
 
-def _from_diagnoser(loaded) -> Diagnoser:
+def _from_diagnoser(loaded, binds: list[str] | None = None) -> Diagnoser:
+    from ..check import place_issues, source_issues
+    from .binding import apply_binds, from_source
     from .engine import Binding, lower_rules
 
     spec, smap, file = loaded.model, loaded.smap, loaded.file
@@ -174,17 +180,9 @@ def _from_diagnoser(loaded) -> Diagnoser:
     place_names = [p.name for p in spec.places]
     dup_check(place_names, ("places",), "place")
     for i, s in enumerate(spec.sources):
-        if s.column and s.columns:
-            issues.add("E803", f"source '{s.name}': give 'column' or 'columns', not both",
-                       smap.key_span(("sources", i, "columns")))
-        if not (math.isfinite(s.nominal) and s.nominal > 0):
-            issues.add("E803", f"source '{s.name}': nominal value must be a positive number, but found "
-                               f"'{s.nominal:g}'", smap.span(("sources", i, "nominal")))
+        issues.extend(source_issues(s, ("sources", i), smap))
     for i, p in enumerate(spec.places):
-        for key, v in (("initial", p.initial), ("threshold", p.threshold)):
-            if v is not None and not (0.0 <= v <= 1.0):
-                issues.add("E803", f"place '{p.name}': {key} must be in [0, 1], but found '{v:g}'",
-                           smap.span(("places", i, key)))
+        issues.extend(place_issues(p, ("places", i), smap))
 
     # events: product alphabet over the labelled sources
     ev = spec.events
@@ -275,7 +273,7 @@ def _from_diagnoser(loaded) -> Diagnoser:
                 ins.append(signal[target])
         outs = []
         for v in out_names:
-            default = v if v in place_index else _place_of(v)
+            default = v if v in place_index else place_of(v)
             target = rb.outputs.get(v, default)
             if target not in place_index:
                 where = smap.span(path + ("outputs", v)) if v in rb.outputs else smap.span(path + ("file",))
@@ -365,11 +363,11 @@ def _from_diagnoser(loaded) -> Diagnoser:
         issues.add("E811", "the diagnoser declares neither 'fdes' nor 'fdeds'; add at least one", smap.span(()))
     issues.raise_if_any()
     src = spec.sources
+    declared = [from_source(s) for s in src]
+    bound = apply_binds(tuple(src_names), declared, binds)
     return Diagnoser(
         name=spec.name or Path(file).stem, file=file, time_column=spec.time, sample_time=spec.sample_time,
-        source_names=tuple(src_names), source_columns=tuple(s.column or s.name for s in src),
-        source_combine=tuple((tuple(s.columns), s.combine) if s.columns else None for s in src),
-        nominal=np.asarray([s.nominal for s in src]), magnitude=np.asarray([s.magnitude for s in src]),
+        source_names=tuple(src_names), source_reads=tuple((bound.get(k, b),) for k, b in enumerate(declared)),
         labels=tuple(tuple((t.mf, list(t.params)) for t in s.labels) for s in src),
         event_sources=tuple(src_names.index(n) for n in ev_src), event_names=tuple(event_names),
         tnorm=ev.tnorm if ev else "product", detector=detector, place_names=tuple(place_names),
@@ -415,49 +413,95 @@ def _super_events(spec, src_names: list[str], issues: IssueList, smap):
     return form, list(se.events)
 
 
-def _from_fuzzy(loaded) -> Diagnoser:
-    """A one-rule-base diagnoser around each system of a ``kind: fuzzy`` spec."""
+def _from_fuzzy(loaded, binds: list[str] | None = None) -> Diagnoser:
+    """A one-rule-base diagnoser around each system of a ``kind: fuzzy`` spec.
+
+    Each input that is not a place is a source: it reads its binding from
+    the spec's ``sources`` (for that system), else the column of its name as
+    is, else ``r.<name>`` as is; ``binds`` replace all of that.  When
+    'fdes' and 'fdeds' bind an input differently, each reads its own source.
+    """
     from ..check import check_fuzzy
+    from .binding import ColumnBinding, apply_binds, from_source
     from .engine import Binding, lower_rules
 
     checked = check_fuzzy(loaded)
-    forms = {}
+    spec = loaded.model
     plan = None
-    for kind in KINDS:
-        cs = checked.get(kind)
-        if cs is None:
-            continue
-        sysm = cs.system
-        out_names = [v.name for v in sysm.outputs]
-        places = [_place_of(n) for n in out_names]
-        in_names = [v.name for v in sysm.inputs]
-        sources = [n for n in in_names if n not in places]
-        this = (tuple(sources), tuple(places))
+    kinds = [k for k in KINDS if k in checked]
+    if not kinds:
+        names = ", ".join(repr(k) for k in checked)
+        raise SpecError(Issue("E811", f"rule spec '{loaded.file}' has no system 'fdes' or 'fdeds' to run as a "
+                                      f"diagnoser; it has {names}", loaded.smap.span(("systems",))))
+    for kind in kinds:
+        sysm = checked[kind].system
+        places = [place_of(v.name) for v in sysm.outputs]
+        this = (tuple(v.name for v in sysm.inputs if v.name not in places), tuple(places))
         if plan is None:
             plan = this
         elif plan != this:
             raise SpecError(Issue("E812", f"systems 'fdes' and 'fdeds' of '{loaded.file}' must read the same "
                                           "residuals and write the same places to be run as one diagnoser",
                                   loaded.smap.span(("systems",))))
-        S, P = len(sources), len(places)
-        sig = tuple(sources.index(n) if n in sources else S + places.index(n) for n in in_names)
-        program = lower_rules([Binding(sysm, cs.rules, sig, tuple(range(P)))], S, P)
+    inputs, places = plan
+    first = checked[kinds[0]].system
+    lo = {v.name: v.range[0] for v in first.inputs}
+
+    def declared(kind: str, name: str):
+        return next((from_source(s) for s in spec.sources if s.name == name and
+                     (s.systems is None or kind in s.systems)), None)
+
+    # the --bind overrides, checked once against the inputs; an input on a range
+    # starting at 0 or above reads the magnitude (the motor rule bases' 'labels are magnitudes')
+    over = {}
+    for kind in kinds:
+        over[kind] = apply_binds(inputs, [declared(kind, n) for n in inputs], binds, lambda n: lo[n] >= 0)
+    src_names: list[str] = []
+    src_reads: list[tuple] = []
+    per_kind: dict[str, list[int]] = {}
+    for kind in kinds:
+        idx = []
+        for k, name in enumerate(inputs):
+            d = declared(kind, name)
+            if k in over[kind]:
+                reads = (over[kind][k],)
+            else:
+                reads = (d, ColumnBinding((name,))) if d is not None else \
+                    (ColumnBinding((name,)), ColumnBinding((f"r.{name}",)))
+            key = [j for j, (n, r) in enumerate(zip(src_names, src_reads)) if n.split("@")[0] == name and r == reads]
+            if key:
+                idx.append(key[0])
+            else:
+                taken = any(n.split("@")[0] == name for n in src_names)
+                src_names.append(f"{name}@{kind}" if taken else name)
+                src_reads.append(reads)
+                idx.append(len(src_names) - 1)
+        per_kind[kind] = idx
+    S, P = len(src_names), len(places)
+    forms = {}
+    for kind in kinds:
+        cs = checked[kind]
+        sig = tuple(per_kind[kind][inputs.index(v.name)] if v.name in inputs else S + places.index(v.name)
+                    for v in cs.system.inputs)
+        program = lower_rules([Binding(cs.system, cs.rules, sig, tuple(range(P)))], S, P)
         forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", np.ones(P), len(cs.rules))
-    if plan is None:
-        names = ", ".join(repr(k) for k in checked)
-        raise SpecError(Issue("E811", f"rule spec '{loaded.file}' has no system 'fdes' or 'fdeds' to run as a "
-                                      f"diagnoser; it has {names}", loaded.smap.span(("systems",))))
-    sources, places = plan
-    S = len(sources)
     return Diagnoser(
-        name=loaded.model.name or Path(loaded.file).stem, file=loaded.file, time_column="time", sample_time=None,
-        source_names=sources, source_columns=tuple((n, f"r.{n}") for n in sources),
-        source_combine=tuple(None for _ in sources), nominal=np.ones(S),
-        magnitude=np.zeros(S, bool), labels=tuple(() for _ in sources), event_sources=(), event_names=(),
-        tnorm="product", detector=None, place_names=places,
-        q0=np.asarray([1.0 if p.startswith("zero_") else 0.0 for p in places]),
-        thresholds=np.asarray([np.nan if p.startswith("zero_") else DEFAULT_FAULT_THRESHOLD for p in places]),
-        forms=forms)
+        name=spec.name or Path(loaded.file).stem, file=loaded.file, time_column="time", sample_time=None,
+        source_names=tuple(src_names), source_reads=tuple(src_reads), labels=tuple(() for _ in src_names),
+        event_sources=(), event_names=(), tnorm="product", detector=None, place_names=places,
+        q0=np.asarray([_place_setting(spec, p, "initial", 1.0 if p.startswith("zero_") else 0.0) for p in places]),
+        thresholds=np.asarray([_place_setting(spec, p, "threshold", np.nan if p.startswith("zero_")
+                                              else DEFAULT_FAULT_THRESHOLD) for p in places], float),
+        forms=forms, origin="rules")
+
+
+def _place_setting(spec, place: str, key: str, default: float) -> float:
+    """A place's ``initial``/``threshold`` from a rule spec's ``places`` when given there, else the default."""
+    p = next((p for p in spec.places if p.name == place), None)
+    if p is None or key not in p.model_fields_set:
+        return default
+    v = getattr(p, key)
+    return np.nan if v is None else float(v)
 
 
 __all__ = ["Diagnoser", "RuleForm", "SuperEventForm", "TransitionForm", "build"]

@@ -18,7 +18,7 @@ from .build import Diagnoser, RuleForm
 from .cluster import sub_event_memberships, super_event_memberships
 from .detector import gate, residual_alarms
 from .engine import run_rule_program, run_transition_matrices
-from .events import fuzzify, normalise, product_alphabet
+from .events import fuzzify, product_alphabet
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,40 +41,15 @@ class Result:
 
 
 def source_values(diag: Diagnoser, table) -> np.ndarray:
-    """Raw source values (T, S) from a table; exit 4 naming every missing column."""
-    cols, missing = [], []
-    for col, comb in zip(diag.source_columns, diag.source_combine):
-        cands = comb[0] if comb else (col if isinstance(col, tuple) else (col,))
-        if comb:
-            missing += [c for c in cands if c not in table.columns]
-            cols.append([table.columns.index(c) for c in cands if c in table.columns])
-        else:
-            found = next((c for c in cands if c in table.columns), None)
-            if found is None:
-                missing.append(cands[0])
-            cols.append([table.columns.index(found)] if found else [])
-    if missing:
-        raise DataError(f"missing residual column{'s' if len(missing) > 1 else ''} "
-                        f"{', '.join(repr(m) for m in missing)} that the diagnoser '{diag.name}' reads; "
-                        f"the file has {', '.join(repr(c) for c in table.columns)}", table.file, 1)
-    out = np.empty((table.data.shape[0], len(cols)))
-    for k, (idx, comb) in enumerate(zip(cols, diag.source_combine)):
-        block = table.data[:, idx]
-        how = comb[1] if comb else None
-        if how == "rms":
-            out[:, k] = np.sqrt(np.mean(block * block, axis=1))
-        elif how == "mean":
-            out[:, k] = block.mean(axis=1)
-        elif how == "max_abs":
-            out[:, k] = np.abs(block).max(axis=1)
-        else:
-            out[:, k] = block[:, 0]
-    return out
+    """Normalised source values (T, S) from a table; exit 4 naming every missing column."""
+    from .binding import read_sources
+
+    owner = f"the {'rule base' if diag.origin == 'rules' else 'diagnoser'} '{diag.name}'"
+    return read_sources(diag.source_names, diag.source_reads, table, owner, diag.missing_hint)
 
 
-def signals(diag: Diagnoser, raw: np.ndarray, file: str = "") -> tuple[np.ndarray, np.ndarray]:
-    """Data signals (T, S + E + Z) and normalised sources (T, S) from raw source values (T, S)."""
-    r = normalise(raw, diag.nominal, diag.magnitude)
+def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
+    """Data signals (T, S + E + Z) from the normalised sources (T, S)."""
     if diag.event_names:
         mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
         events = product_alphabet(mus, diag.tnorm)
@@ -89,7 +64,7 @@ def signals(diag: Diagnoser, raw: np.ndarray, file: str = "") -> tuple[np.ndarra
                             f"only {r.shape[0]} row{'s' if r.shape[0] != 1 else ''}", file, r.shape[0] + 1)
         sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
         blocks.append(super_event_memberships(sub, se.sequences, se.cut))
-    return np.concatenate(blocks, axis=1), r
+    return np.concatenate(blocks, axis=1)
 
 
 def sample_times(diag: Diagnoser, time: np.ndarray | None, n: int, file: str) -> tuple[np.ndarray, np.ndarray]:
@@ -115,16 +90,16 @@ def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> 
     Result
     """
     form_name, f = diag.form(kind, form)
-    raw = source_values(diag, table)
+    r = source_values(diag, table)
     time = table.column(diag.time_column) if diag.time_column in table.columns else None
-    t, dt = sample_times(diag, time, raw.shape[0], table.file)
-    data, r = signals(diag, raw, table.file)
+    t, dt = sample_times(diag, time, r.shape[0], table.file)
+    data = signals(diag, r, table.file)
     if diag.detector is not None:
         d = diag.detector
         g = gate(residual_alarms(r[:, d["index"]], d["threshold"], d["persistence"], d["hysteresis"]),
                  d["combine"], d["latch"])
     else:
-        g = np.ones(raw.shape[0], bool)
+        g = np.ones(r.shape[0], bool)
     S, E = len(diag.source_names), len(diag.event_names)
     if diag.super_events is not None:
         # no super event matched: no event occurred, the places hold (6.3.2.2)

@@ -25,25 +25,20 @@ from typing import Literal
 from pydantic import Field
 
 from .base import SpecModel
-from .fuzzy import Term
+from .fuzzy import InputSource, Place, Term
 
 
-class Source(SpecModel):
+class Source(InputSource):
     """An event source: a residual column (or heuristic observation) and its labels.
 
     ``columns`` with ``combine`` builds one source from several columns, e.g.
-    the stator-current residual as the RMS of the three phase residuals.
+    the stator-current residual as the RMS of the three phase residuals
+    (the binding fields are those of :class:`~fddcli.spec.fuzzy.InputSource`,
+    shared with a rule spec's ``sources``).
     """
 
-    name: str
-    column: str | None = None
-    columns: list[str] | None = Field(None, min_length=1)
-    combine: Literal["rms", "mean", "max_abs"] = "rms"
-    nominal: float = 1.0
-    magnitude: bool = False
     heuristic: bool = False
     labels: list[Term] = []
-    description: str | None = None
 
 
 class Events(SpecModel):
@@ -68,15 +63,6 @@ class Detector(SpecModel):
     combine: Literal["any", "all"] = "any"
     latch: bool = True
     residuals: dict[str, ResidualDetector] = Field(min_length=1)
-
-
-class Place(SpecModel):
-    """A diagnoser place (Table 6.4) with its initial degree and alarm threshold."""
-
-    name: str
-    initial: float = 0.0
-    threshold: float | None = None
-    description: str | None = None
 
 
 class RuleBase(SpecModel):

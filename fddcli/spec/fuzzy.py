@@ -167,8 +167,49 @@ class System(SpecModel):
         return self
 
 
+class InputSource(SpecModel):
+    """Where a rule input (or a diagnoser's event source) reads its value from a residual table.
+
+    ``column`` reads one column; ``columns`` with ``combine`` builds the value
+    from several (e.g. the stator-current residual as the RMS of the three
+    phase residuals).  The value is divided by ``nominal`` and clipped to
+    [-1, 1] (section 6.2.1: residuals 'normalized with respect to the nominal
+    motor variables'); ``magnitude`` takes its absolute value.
+    """
+
+    name: str
+    column: str | None = None
+    columns: list[str] | None = Field(None, min_length=1)
+    combine: Literal["rms", "mean", "max_abs"] = "rms"
+    nominal: float = 1.0
+    magnitude: bool = False
+    description: str | None = None
+
+
+class RuleSource(InputSource):
+    """A rule-spec binding: an input variable (``name``) of the ``systems`` listed (default: all)."""
+
+    systems: list[str] | None = Field(None, min_length=1)
+
+
+class Place(SpecModel):
+    """A diagnoser place (Table 6.4) with its initial degree and alarm threshold."""
+
+    name: str
+    initial: float = 0.0
+    threshold: float | None = None
+    description: str | None = None
+
+
 class FuzzySpec(SpecModel):
-    """A ``kind: fuzzy`` spec: named rule sets (``--kind`` picks one)."""
+    """A ``kind: fuzzy`` spec: named rule sets (``--system`` picks one).
+
+    ``sources`` and ``places`` (optional) say how the rule base runs as a
+    diagnoser (``fdd diagnose --rules``), in the syntax of a diagnoser spec:
+    which residual columns each input variable reads, with what nominal value
+    (so that it runs directly on the output of ``fdd residuals``), and each
+    place's initial degree and alarm threshold.
+    """
 
     fdd: Literal[1]
     kind: Literal["fuzzy"]
@@ -176,3 +217,5 @@ class FuzzySpec(SpecModel):
     description: str | None = None
     source: str | None = None
     systems: dict[str, System] = Field(min_length=1)
+    sources: list[RuleSource] = []
+    places: list[Place] = []
