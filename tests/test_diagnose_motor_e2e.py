@@ -118,3 +118,57 @@ def test_shell_pipeline(residuals, tmp_path):
     run = subprocess.run(["bash", "-o", "pipefail", "-c", cmd], capture_output=True, text=True, timeout=120)
     assert run.returncode == 1, run.stderr
     assert "winding" in [f["name"] for f in json.loads(run.stdout)["faults"]]
+
+
+# --- the rule specs on their own: their 'sources' bind the inputs to what 'fdd residuals' writes ---
+
+def _rules(capsys, spec: str, path: Path, *args) -> tuple[int, dict]:
+    capsys.readouterr()
+    code = main(["diagnose", "--rules", str(SPECS / spec), str(path), "--json", *args])
+    out = json.loads(capsys.readouterr().out)
+    return code, {"isolated": [f["name"] for f in out["faults"]],
+                  "final": {p["name"]: p["final"] for p in out["places"]}}
+
+
+def test_winding_rule_spec_on_residuals_isolates_winding_in_scenario_2_only(residuals, capsys):
+    # motor_winding.yaml binds speed_residual = |r.speed| / 0.2 and current_residual = |rms(r.ia..r.ic)| / 0.17,
+    # winding threshold 0.55: Scenario II ends at 0.58, Scenario I (bearing) at 0.47
+    code, out = _rules(capsys, "motor_winding.yaml", residuals["diag_winding"])
+    assert code == 1 and out["isolated"] == ["winding"]
+    assert out["final"]["winding"] == pytest.approx(0.58, abs=0.01)
+    code, out = _rules(capsys, "motor_winding.yaml", residuals["diag_bearing"])
+    assert code == 0 and out["isolated"] == []
+    assert out["final"]["winding"] == pytest.approx(0.47, abs=0.01)
+
+
+def test_bearing_rule_spec_on_residuals_isolates_bearing_in_scenario_1_only(residuals, capsys):
+    # the same numbers as motor_diagnoser.yaml's rule form (bearing 0.61 in I, 0.34 in II)
+    code, out = _rules(capsys, "motor_bearing.yaml", residuals["diag_bearing"])
+    assert code == 1 and out["isolated"] == ["bearing"]
+    assert out["final"]["bearing"] == pytest.approx(0.61, abs=0.01)
+    code, out = _rules(capsys, "motor_bearing.yaml", residuals["diag_winding"])
+    assert code == 0 and out["final"]["bearing"] == pytest.approx(0.34, abs=0.01)
+
+
+def test_bind_overrides_the_spec_binding(residuals, capsys):
+    # the FDEDS speed scale (0.95 %) for the FDES winding base: the speed residual is no longer 'zero'
+    # for it and the winding place ends at 0.46 (the degree motor_diagnoser.yaml had before its
+    # per-base scaling), not 0.58
+    code, out = _rules(capsys, "motor_winding.yaml", residuals["diag_winding"], "--bind", "speed_residual=r.speed:0.0095")
+    assert out["final"]["winding"] == pytest.approx(0.46, abs=0.01)
+    # the same binding as the spec's, spelled on the command line, changes nothing
+    code, out = _rules(capsys, "motor_winding.yaml", residuals["diag_winding"],
+                       "--bind", "speed_residual=r.speed:0.2", "--bind", "current_residual=r.ia,r.ib,r.ic:0.17")
+    assert code == 1 and out["final"]["winding"] == pytest.approx(0.58, abs=0.01)
+
+
+@pytest.mark.skipif(shutil.which("fdd") is None, reason="the fdd entry point is not installed")
+def test_shell_pipeline_rule_spec_alone(tmp_path):
+    # the mission's command line, verbatim (a shell pipe): the rule spec alone reports the winding fault
+    cmd = ("fdd simulate specs/induction_motor.yaml --scenario diag_winding | fdd residuals specs/induction_motor.yaml - "
+           "| fdd diagnose --rules specs/motor_winding.yaml -")
+    run = subprocess.run(["bash", "-o", "pipefail", "-c", cmd], capture_output=True, text=True, timeout=120,
+                         cwd=SPECS.parent)
+    assert run.returncode == 1, run.stderr
+    assert run.stdout.splitlines()[0] == "time,winding,zero_winding,alarm.winding"
+    assert "│ 1    │ winding │ 0.583  │" in run.stderr
