@@ -31,8 +31,8 @@ def test_eval_writes_inputs_then_outputs_and_matches_the_compiled_program(cli, r
     assert "winding_next" in res.err and "winding_next" not in res.out.splitlines()[1]
 
 
-def test_eval_reads_stdin_picks_kind_and_prints_json(cli, winding):
-    res = cli("eval", "--rules", winding, "--kind", "fdeds", "--json", "-",
+def test_eval_reads_stdin_picks_system_and_prints_json(cli, winding):
+    res = cli("eval", "--rules", winding, "--system", "fdeds", "--json", "-",
               stdin=f"{HEADER},extra\n0,0,1,0,7\n0,0.9,1,0,7\n")
     assert res.code == 0
     doc = json.loads(res.out)
@@ -88,10 +88,21 @@ def test_bad_spec_is_exit_3_with_position(cli, tmp_path):
                       "validation, not 0, but found a mapping\n"
 
 
-def test_unknown_kind_is_a_usage_error(cli, winding):
-    res = cli("eval", "--rules", winding, "--kind", "fdez", "-", stdin=f"{HEADER}\n0,0,1,0\n")
+def test_unknown_system_is_a_usage_error(cli, winding):
+    res = cli("eval", "--rules", winding, "--system", "fdez", "-", stdin=f"{HEADER}\n0,0,1,0\n")
     assert res.code == 2
     assert res.err.startswith(f"error: no rule set 'fdez' in '{winding}' (did you mean 'fdes'?)")
+
+
+def test_kind_is_a_hidden_deprecated_alias_of_system(cli, winding):
+    new = cli("eval", "--rules", winding, "--system", "fdeds", "-", stdin=f"{HEADER}\n0,0.9,1,0\n")
+    old = cli("-q", "eval", "--rules", winding, "--kind", "fdeds", "-", stdin=f"{HEADER}\n0,0.9,1,0\n")
+    assert old.code == 0 and old.out == new.out
+    assert old.err == "warning: --kind is deprecated for choosing a rule set; use --system\n"
+    res = cli("eval", "--help")
+    assert "--system" in res.out and "--kind" not in res.out
+    both = cli("eval", "--rules", winding, "--system", "fdes", "--kind", "fdeds", "-", stdin=f"{HEADER}\n0,0,1,0\n")
+    assert both.code == 2
 
 
 def test_missing_data_file_is_a_data_error(cli, winding, tmp_path):

@@ -93,7 +93,7 @@ def test_bind_names_unknown_input(capsys):
 def test_bind_on_a_rule_base_without_sources_reads_the_magnitude_on_a_nonnegative_range(tmp_path, capsys):
     # winding.fis has no 'sources'; its inputs are on [0, 1], so --bind takes |value| / scale
     fis = tmp_path / "winding.fis"
-    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--kind", "fdes", "--to", "fis",
+    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--system", "fdes", "--to", "fis",
                  "-o", str(fis)]) == 0
     raw = _residual_csv(tmp_path / "raw.csv", -0.004, (0.17, -0.17, 0.17))
     capsys.readouterr()
@@ -113,7 +113,7 @@ def test_bind_on_a_rule_base_without_sources_reads_the_magnitude_on_a_nonnegativ
 
 def test_fis_rule_base_runs_as_diagnoser_like_its_yaml(tmp_path, capsys):
     fis = tmp_path / "winding.fis"
-    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--kind", "fdes", "--to", "fis",
+    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--system", "fdes", "--to", "fis",
                  "-o", str(fis)]) == 0
     outs = []
     for rules in (fis, SPECS / "motor_winding.yaml"):
@@ -127,7 +127,7 @@ def test_fis_rule_base_runs_as_diagnoser_like_its_yaml(tmp_path, capsys):
 
 def test_fis_rule_base_in_a_diagnoser_spec(tmp_path, capsys):
     fis = tmp_path / "motor_winding.fis"
-    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--kind", "fdes", "--to", "fis",
+    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--system", "fdes", "--to", "fis",
                  "-o", str(fis)]) == 0
     for f in ("motor_bearing.yaml", "motor_winding.yaml"):  # the FDEDS section still reads the YAML
         shutil.copy(SPECS / f, tmp_path)
@@ -157,7 +157,7 @@ def test_fis_rule_base_in_a_diagnoser_spec(tmp_path, capsys):
 def test_foreign_file_where_another_kind_is_wanted(tmp_path, capsys, argv, message):
     fis, fll, gen = tmp_path / "w.fis", tmp_path / "w.fll", tmp_path / "m.gen"
     for target, fmt in ((fis, "fis"), (fll, "fll")):
-        assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--kind", "fdes", "--to", fmt,
+        assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--system", "fdes", "--to", fmt,
                      "-o", str(target)]) == 0
     gen.write_text('<Generator>\n"m"\n<Alphabet> "a" </Alphabet>\n<States> "s" </States>\n'
                    '<TransRel> </TransRel>\n<InitStates> "s" </InitStates>\n<MarkedStates> </MarkedStates>\n'
@@ -176,7 +176,7 @@ def test_foreign_file_where_another_kind_is_wanted(tmp_path, capsys, argv, messa
 
 def test_fis_content_with_a_yaml_suffix_is_recognised(tmp_path, capsys):
     fis = tmp_path / "w.fis"
-    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--kind", "fdes", "--to", "fis",
+    assert main(["rules", "convert", str(SPECS / "motor_winding.yaml"), "--system", "fdes", "--to", "fis",
                  "-o", str(fis)]) == 0
     odd = tmp_path / "w.yaml"
     odd.write_text(fis.read_text())

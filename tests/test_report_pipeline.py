@@ -73,7 +73,7 @@ def _invocations(tmp: Path) -> dict[str, list]:
         "detect": ["detect", "-m", mon, leak, "--exit-zero"],
         "pca show": ["pca", "show", mon],
         "diagnose": ["diagnose", "--rules", SPECS / "motor_winding.yaml", res, "--exit-zero"],
-        "eval": ["eval", "--rules", SPECS / "motor_winding.yaml", "--kind", "fdes", res],
+        "eval": ["eval", "--rules", SPECS / "motor_winding.yaml", "--system", "fdes", res],
         "des abstract": ["des", "abstract", SPECS / "two_tank_des.yaml"],
         "observability": ["observability", states],
         "diagnosability": ["diagnosability", crisp],

@@ -47,7 +47,11 @@ def test_check_valid_files(cli, tmp_path):
     fis = write(tmp_path, "tipper.fis", TIPPER_FIS)
     res = cli("rules", "check", fis, write(tmp_path, "two.yaml", TWO))
     assert res.code == 0 and res.out == ""
-    assert "fdd rules check" in res.err and res.err.count("│ yes ") == 2
+    # off a terminal the table is plain text: a title, a header, one line per file
+    lines = res.err.splitlines()
+    assert lines[0] == "fdd rules check" and lines[1].split() == ["file", "valid", "systems", "inputs", "outputs",
+                                                                   "rules", "issues"]
+    assert [ln.split()[1:] for ln in lines[2:]] == [["yes", "1", "2", "1", "3", "0"], ["yes", "2", "1", "2", "3", "0"]]
 
 
 def test_check_json_reports_every_file_and_exits_3(cli, tmp_path):
@@ -81,19 +85,31 @@ def test_show_prints_readable_rules_on_stdout(cli, tmp_path):
     assert res.out == ("if service is poor or food is rancid then tip is cheap\n"
                        "if service is good then tip is average\n"
                        "if service is excellent or food is delicious then tip is generous\n")
-    assert "tip is generous" in res.err and "weight" in res.err
+    assert res.err == ""  # the rules are the output: nothing on stderr
+
+
+def test_show_draws_a_table_on_stdout_on_a_terminal(cli, tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True, raising=False)
+    monkeypatch.setenv("COLUMNS", "80")
+    res = cli("rules", "show", write(tmp_path, "tipper.fis", TIPPER_FIS))
+    assert res.code == 0 and res.err == ""
+    lines = res.out.splitlines()
+    assert "tip is generous" in res.out and any("weight" in line for line in lines[:4])
+    assert max(len(line) for line in lines) <= 80
 
 
 def test_show_needs_kind_when_there_are_several_systems(cli, tmp_path):
     spec = write(tmp_path, "two.yaml", TWO)
     res = cli("rules", "show", spec)
     assert res.code == 2 and res.out == ""
-    assert res.err == f"error: '{spec}' holds several rule sets ('first', 'second'); choose one with --kind\n"
-    res = cli("rules", "show", spec, "--kind", "secnd")
+    assert res.err == f"error: '{spec}' holds several rule sets ('first', 'second'); choose one with --system\n"
+    res = cli("rules", "show", spec, "--system", "secnd")
     assert res.code == 2
     assert res.err == (f"error: no rule set 'secnd' in '{spec}' (did you mean 'second'?); expected one of "
                        "'first', 'second'\n")
-    assert cli("rules", "show", spec, "--kind", "second").out == "if a is lo then c is lo\n"
+    assert cli("rules", "show", spec, "--system", "second").out == "if a is lo then c is lo\n"
 
 
 def test_convert_fis_to_yaml_and_back(cli, tmp_path):
@@ -120,7 +136,7 @@ def test_convert_to_rule_lines_and_fll(cli, tmp_path):
 def test_convert_error_writes_no_output_file(cli, tmp_path):
     spec = write(tmp_path, "two.yaml", TWO)
     out = tmp_path / "out.fis"
-    res = cli("rules", "convert", spec, "--kind", "first", "--to", "fis", "-o", out)
+    res = cli("rules", "convert", spec, "--system", "first", "--to", "fis", "-o", out)
     assert res.code == 3 and res.out == ""
     assert res.err == (f"{spec}:15:12: error[E312]: this rule uses the hedge 'very', which native notation "
                        "cannot express (it has only NOT, as a negative index); use readable notation\n")

@@ -10,12 +10,30 @@ import sys
 from typing import Optional
 
 import typer
+from typer.core import TyperGroup
 
 from ..errors import ExitCode, FddError
 from .console import SETTINGS
 
+#: commands in the order of the pipeline they form (``fdd --help`` lists them so)
+PIPELINE: list[str] = [
+    "plant", "simulate", "residuals", "observer", "pca", "detect", "rules", "eval", "diagnose", "diagnoser",
+    "extract", "identify", "invert", "des", "observability", "diagnosability", "report", "plot", "reproduce",
+    "schema",
+]
+
+
+class PipelineGroup(TyperGroup):
+    """The root command group: subcommands listed in :data:`PIPELINE` order, not alphabetically."""
+
+    def list_commands(self, ctx):
+        rank = {n: i for i, n in enumerate(PIPELINE)}
+        return sorted(self.commands, key=lambda n: (rank.get(n, len(rank)), n))
+
+
 app = typer.Typer(
     name="fdd",
+    cls=PipelineGroup,
     help="Fault detection and diagnosis for nonlinear dynamical systems.",
     no_args_is_help=True,
     add_completion=True,
@@ -68,6 +86,41 @@ for _name in COMMAND_MODULES:
     importlib.import_module(f"fddcli.cli.{_name}").register(app)
 
 
+#: the root's options, which may also follow the subcommand (``fdd eval ... -q``)
+_GLOBAL_FLAGS = ("-q", "--quiet", "--debug")
+_GLOBAL_VALUED = ("--color",)
+
+
+def hoist_global_options(args: list[str]) -> list[str]:
+    """Move global options given after the subcommand in front of it.
+
+    ``fdd eval --rules r.yaml x.csv -q`` becomes ``fdd -q eval --rules r.yaml
+    x.csv``; ``--color X`` / ``--color=X`` move with their value.  Nothing
+    after ``--`` moves.  No subcommand defines these names.
+    """
+    k = 0
+    while k < len(args) and args[k].startswith("-") and args[k] != "--":  # root options before the command
+        k += 2 if args[k] in _GLOBAL_VALUED else 1
+    if k >= len(args):
+        return list(args)
+    head, rest, moved = list(args[:k]), [], []
+    i = k
+    while i < len(args):
+        a = args[i]
+        if a == "--":
+            rest += args[i:]
+            break
+        if a in _GLOBAL_FLAGS or a.startswith("--color="):
+            moved.append(a)
+        elif a in _GLOBAL_VALUED and i + 1 < len(args):
+            moved += [a, args[i + 1]]
+            i += 1
+        else:
+            rest.append(a)
+        i += 1
+    return head + moved + rest
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -75,10 +128,14 @@ def main(argv: list[str] | None = None) -> int:
     itself (exit 2) and a command's ``typer.Exit(code)`` arrives as
     ``SystemExit``; fdd's own errors and bugs propagate to here.
     """
-    args = sys.argv[1:] if argv is None else argv
+    args = hoist_global_options(sys.argv[1:] if argv is None else argv)
     SETTINGS.debug = "--debug" in args
     try:
-        app(args=args, prog_name="fdd", standalone_mode=True)
+        from .manpage import attach_examples
+
+        command = typer.main.get_command(app)
+        attach_examples(command)
+        command.main(args=args, prog_name="fdd", standalone_mode=True)
         return 0
     except SystemExit as exc:
         code = exc.code

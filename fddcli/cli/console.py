@@ -33,10 +33,60 @@ def console():
     return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
+def plain_table(table) -> str:
+    """A rich table as plain text: its title, then space-aligned columns, no box, no truncation.
+
+    What a table becomes off a terminal (CI logs, files, pipes): lines that
+    ``grep`` and ``cut`` read, as wide as their content needs.
+    """
+    from rich.console import Console
+    from rich.text import Text
+
+    con = Console(width=10_000, no_color=True, highlight=False)
+
+    def text(cell) -> str:
+        if isinstance(cell, Text):
+            return cell.plain
+        return con.render_str(cell).plain if isinstance(cell, str) else str(cell)
+
+    columns = [list(c.cells) for c in table.columns]
+    cells = [[text(c.header) for c in table.columns]]
+    cells += [[text(col[r]) if r < len(col) else "" for col in columns] for r in range(table.row_count)]
+    widths = [max(len(row[k]) for row in cells) for k in range(len(columns))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip() for row in cells]
+    if table.title:
+        lines.insert(0, text(table.title))
+    return "".join(line + "\n" for line in lines)
+
+
+def _is_table(renderable) -> bool:
+    from rich.table import Table
+
+    return isinstance(renderable, Table)
+
+
+def show(renderable, stderr: bool = True) -> None:
+    """Print a table or message (on stderr, or stdout when it is the command's output).
+
+    On a terminal a table is drawn by rich, fitted to the terminal's width
+    (80 columns when it is unknown); elsewhere (CI logs, pipes, files) it is
+    plain text, unless ``--color always``.
+    """
+    from rich.console import Console
+
+    out = console() if stderr else Console(highlight=False, soft_wrap=True,
+                                           no_color=SETTINGS.color == "never" or bool(os.environ.get("NO_COLOR")),
+                                           force_terminal=True if SETTINGS.color == "always" else None)
+    if _is_table(renderable) and not out.is_terminal:
+        (sys.stderr if stderr else sys.stdout).write(plain_table(renderable))
+        return
+    out.print(renderable)
+
+
 def info(renderable) -> None:
-    """Print a table or message on stderr unless ``--quiet``."""
+    """Print a table or message on stderr unless ``--quiet`` (see :func:`show`)."""
     if not SETTINGS.quiet:
-        console().print(renderable)
+        show(renderable)
 
 
 def warn(message: str) -> None:

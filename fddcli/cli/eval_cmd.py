@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .rules_cmd import pick_system
+from .rules_cmd import KIND_ALIAS, SYSTEM_OPTION, pick_system, system_name
 
 
 def register(app: typer.Typer) -> None:
@@ -15,7 +15,8 @@ def register(app: typer.Typer) -> None:
     def eval_(
         data: str = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables."),
         rules: str = typer.Option(..., "--rules", "-r", help="Rule spec: YAML (kind: fuzzy), MATLAB .fis or fuzzylite .fll."),
-        kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to evaluate when the spec holds several (default: fdes)."),
+        system: Optional[str] = SYSTEM_OPTION,
+        kind: Optional[str] = KIND_ALIAS,
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON summary on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
     ) -> None:
@@ -34,7 +35,7 @@ def register(app: typer.Typer) -> None:
         from .console import info, warn
 
         checked = check_fuzzy(load_fuzzy(rules))
-        chosen = pick_system(checked, kind, rules)
+        chosen = pick_system(checked, system_name(system, kind), rules)
         program = compile_system(chosen)
         table = read_table(data)
         X = table.select(program.input_names)

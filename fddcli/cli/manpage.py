@@ -263,6 +263,41 @@ def _usage(node: Node) -> str:
     return " ".join(words)
 
 
+#: one or more real command lines per command, each taken verbatim from README.md or docs/
+#: (a test checks that); the man page's EXAMPLES section and ``--help``'s epilog both come from here
+EXAMPLES: dict[str, list[str]] = {}
+
+
+def examples(path: tuple[str, ...]) -> list[str]:
+    """The example command lines of the command ``fdd PATH...`` (a group: its own, else its subcommands')."""
+    key = " ".join(path)
+    if key in EXAMPLES:
+        return EXAMPLES[key]
+    return [line for k, lines in EXAMPLES.items() if k.startswith(key + " ") for line in lines][:3]
+
+
+def attach_examples(root) -> None:
+    """Give every command of the click tree under ``root`` an ``Examples:`` epilog for ``--help``."""
+
+    def walk(command, path):
+        lines = examples(path)
+        if lines and not command.epilog:
+            # '\b' keeps click from rewrapping the lines
+            command.epilog = "\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)
+        for name, sub in getattr(command, "commands", {}).items():
+            walk(sub, path + (name,))
+
+    walk(root, ())
+
+
+def _examples_section(node: Node) -> str:
+    lines = examples(node.path)
+    if not lines:
+        return ""
+    body = "\n".join(roff_escape(line) for line in lines)
+    return f".SH EXAMPLES\n.PP\n.RS 4\n.nf\n{body}\n.fi\n.RE"
+
+
 def _header(node: Node) -> str:
     title = roff_escape(node.page.upper())
     return (f'.TH "{title}" "1" "{RELEASE_DATE}" "fdd {__version__}" "{MANUAL}"\n'
@@ -289,7 +324,7 @@ def _options_section(node: Node) -> str:
         out.append(f".TP\n{_option_tag(p, node.ctx)}\n{roff_escape(text)}")
     if node.path:
         out.append(".PP\nThe global options described in " + _page_ref("fdd", 1)
-                   + " go before the command name.")
+                   + " go before or after the command name.")
     return "\n".join(out)
 
 
@@ -355,6 +390,7 @@ def _root_page(root: Node, nodes: list[Node]) -> str:
         ".SH DESCRIPTION\n" + "\n".join(_paragraphs(_help_text(root.command))) + "\n" + _OVERVIEW,
         _options_section(root),
         _subcommands(root, nodes),
+        _examples_section(root),
         _exit_codes(list(ExitCode)),
         _ENVIRONMENT,
         _FILES,
@@ -378,6 +414,7 @@ def _command_page(node: Node, nodes: list[Node]) -> str:
         ".SH DESCRIPTION\n" + "\n".join(_paragraphs(_help_text(node.command) or summary(node.command))),
         _options_section(node),
         _subcommands(node, nodes) if node.is_group else "",
+        _examples_section(node),
         _exit_codes(codes),
         _see_also(refs),
     ]

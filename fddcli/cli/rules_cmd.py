@@ -12,15 +12,34 @@ from ..errors import SpecError, UsageError, did_you_mean
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
 
 
+#: the rule-set selector, one name in every command that picks a system of a rule spec
+SYSTEM_OPTION = typer.Option(None, "--system", metavar="NAME",
+                             help="Rule set to use when the file holds several (default: the only one, else fdes).")
+#: the old name of --system, hidden; it still works and warns
+KIND_ALIAS = typer.Option(None, "--kind", hidden=True, help="Deprecated name of --system.")
+
+
+def system_name(system: str | None, kind: str | None) -> str | None:
+    """The rule set chosen by ``--system`` or, with a deprecation warning, by ``--kind``."""
+    if kind is None:
+        return system
+    from .console import warn
+
+    if system is not None and system != kind:
+        raise UsageError(f"--kind is the old name of --system; give one, not '--system {system}' and '--kind {kind}'")
+    warn("--kind is deprecated for choosing a rule set; use --system")
+    return kind
+
+
 def pick_system(checked: dict, kind: str | None, file: str):
-    """The checked system ``--kind`` names: default the only one, else ``fdes``; exit 2 otherwise."""
+    """The checked system ``--system`` names: default the only one, else ``fdes``; exit 2 otherwise."""
     names = ", ".join(f"'{k}'" for k in checked)
     if kind is None:
         if len(checked) == 1:
             return next(iter(checked.values()))
         if "fdes" in checked:
             return checked["fdes"]
-        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --kind")
+        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --system")
     if kind not in checked:
         raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
     return checked[kind]
@@ -92,29 +111,32 @@ def register(app: typer.Typer) -> None:
     @rules_app.command("show")
     def show(
         file: str = typer.Argument(..., help="Rule file: YAML spec (kind: fuzzy), .fis or .fll."),
-        kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to show when the file holds several "
-                                                                "(default: the only one, else fdes)."),
+        system: Optional[str] = SYSTEM_OPTION,
+        kind: Optional[str] = KIND_ALIAS,
     ) -> None:
-        """Print a rule set as readable rules on stdout and as a table on stderr."""
+        """Print a rule set on stdout: a table on a terminal, one readable rule per line elsewhere.
+
+        Off a terminal (a pipe, a file, a CI log) each line is one rule in
+        fuzzylite's readable notation ('if A is x and B is y then C is z').
+        """
+        from rich.markup import escape
         from rich.table import Table
 
         from ..check import check_fuzzy, load_fuzzy
         from ..rules.format import format_number, format_readable
-        from .console import info
+        from .console import show as show_table
 
-        chosen = pick_system(check_fuzzy(load_fuzzy(file)), kind, file)
-        table = Table(title=f"{file} [{chosen.name}]: {len(chosen.rules)} rules")
+        chosen = pick_system(check_fuzzy(load_fuzzy(file)), system_name(system, kind), file)
+        if not sys.stdout.isatty():
+            sys.stdout.write("".join(format_readable(rule) + "\n" for rule in chosen.rules))
+            return
+        table = Table(title=escape(f"{file} [{chosen.name}]: {len(chosen.rules)} rules"))
         for col in ("#", "if", "then", "weight"):
             table.add_column(col)
-        lines = []
         for k, rule in enumerate(chosen.rules, start=1):
-            text = format_readable(rule)
-            lines.append(text)
-            cond, _, rest = text[3:].partition(" then ")
-            then = rest.split(" with ")[0]
-            table.add_row(str(rule.number or k), cond, then, format_number(rule.weight))
-        info(table)
-        sys.stdout.write("".join(line + "\n" for line in lines))
+            cond, _, rest = format_readable(rule)[3:].partition(" then ")
+            table.add_row(str(rule.number or k), cond, rest.split(" with ")[0], format_number(rule.weight))
+        show_table(table, stderr=False)
 
     @rules_app.command("convert")
     def convert(
@@ -123,8 +145,10 @@ def register(app: typer.Typer) -> None:
         to: str = typer.Option(..., "--to", help="Output format: yaml, native, appendix_a, readable, fis or fll."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write here instead of stdout "
                                                                           "(atomically; nothing is written on error)."),
-        kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to convert when the file holds several "
-                                                                "(default: the only one, else fdes; yaml: all)."),
+        system: Optional[str] = typer.Option(None, "--system", metavar="NAME",
+                                             help="Rule set to convert when the file holds several "
+                                                  "(default: the only one, else fdes; yaml: all)."),
+        kind: Optional[str] = KIND_ALIAS,
     ) -> None:
         """Convert a rule base between YAML, MATLAB rule lists, readable rules, .fis and .fll.
 
@@ -139,6 +163,7 @@ def register(app: typer.Typer) -> None:
         from ..rules.format import format_rules
         from ..spec.dump import dump_fuzzy
 
+        kind = system_name(system, kind)
         if to not in FORMATS:
             raise typer.BadParameter(f"expected one of {', '.join(FORMATS)}, but found '{to}'", param_hint="--to")
         loaded = load_fuzzy(file)
