@@ -95,7 +95,9 @@ def test_show_draws_a_table_on_stdout_on_a_terminal(cli, tmp_path, monkeypatch):
     monkeypatch.setenv("COLUMNS", "80")
     res = cli("rules", "show", write(tmp_path, "tipper.fis", TIPPER_FIS))
     assert res.code == 0 and res.err == ""
-    lines = res.out.splitlines()
+    import re
+
+    lines = re.sub(r"\x1b\[[0-9;]*m", "", res.out).splitlines()
     assert "tip is generous" in res.out and any("weight" in line for line in lines[:4])
     assert max(len(line) for line in lines) <= 80
 
