@@ -80,7 +80,8 @@ def show(renderable, stderr: bool = True) -> None:
     if _is_table(renderable) and not out.is_terminal:
         (sys.stderr if stderr else sys.stdout).write(plain_table(renderable))
         return
-    out.print(renderable)
+    # a table (and its title) wraps to the width; a message line is kept whole
+    out.print(renderable, soft_wrap=not _is_table(renderable))
 
 
 def info(renderable) -> None:
