@@ -58,7 +58,8 @@ def register(app: typer.Typer) -> None:
         opened = np.flatnonzero(res.gate)
         summary = {
             "version": 1, "diagnoser": diag.name, "kind": kind, "form": res.form, "samples": int(res.time.size),
-            "detected_at": float(res.time[opened[0]]) if opened.size else None,
+            # without a detector the places run from the first sample: nothing was detected
+            "detected_at": float(res.time[opened[0]]) if opened.size and diag.detector is not None else None,
             "faults": [{"name": f.name, "degree": f.degree, "percent": f.percent, "peak": f.peak,
                         "first_time": f.first_time, "rank": f.rank} for f in res.faults],
             "places": [{"name": n, "threshold": None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
@@ -72,7 +73,8 @@ def register(app: typer.Typer) -> None:
             from rich.table import Table
 
             title = (f"{diag.name} [{kind} {res.form}]: {res.time.size} samples, "
-                     + (f"detector fired at t = {summary['detected_at']:g}" if opened.size else "no detection"))
+                     + ("no detector" if diag.detector is None else
+                        f"detector fired at t = {summary['detected_at']:g}" if opened.size else "no detection"))
             t = Table(title=escape(title))
             for col in ("rank", "fault", "degree", "peak", "first isolated"):
                 t.add_column(col)
