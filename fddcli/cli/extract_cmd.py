@@ -62,6 +62,36 @@ def _write(ex, output: str, diagnoser: Optional[str]) -> str:
     return diag
 
 
+def _isolation(ex, data, diag: str, strict: bool) -> list[dict]:
+    """Run the written diagnoser on its training runs; warn (or, with --strict, fail) when it isolates none."""
+    from ..diagnose.extract import training_isolation
+    from ..errors import NumericalError
+    from .console import warn
+
+    found = training_isolation(ex, data, diag)
+    if found and not any(f.hit for f in found):
+        msg = (f"the extracted rules isolate none of their {len(found)} training fault"
+               f"{'s' if len(found) > 1 else ''} ({', '.join(repr(f.type) for f in found)}): '{diag}' run on "
+               "its own training residuals finds no injected fault; try another --base scenario (one whose "
+               "inputs make the fault show in the residuals), more --centres or a lower --threshold")
+        if strict:
+            raise NumericalError(msg)
+        warn(msg)
+    return [{"type": f.type, "injected": list(f.injected), "isolated": list(f.isolated), "hit": f.hit} for f in found]
+
+
+def _checked(ex, data, output: str, diag: str, strict: bool) -> list[dict]:
+    """:func:`_isolation`, removing the written files when --strict fails."""
+    try:
+        return _isolation(ex, data, diag, strict)
+    except Exception:
+        if strict:
+            for path in (output, diag):
+                if os.path.exists(path):
+                    os.remove(path)
+        raise
+
+
 def _report(ex, fitness: float, output: str, diag: str, as_json: bool, extra: dict | None = None) -> None:
     from .console import info
 
@@ -102,6 +132,8 @@ def register(app: typer.Typer) -> None:
     diag_opt = typer.Option(None, "--diagnoser", help="Write the diagnoser spec (super-event generator + rules) here; default RULES_diagnoser.yaml beside -o.")
     stride_opt = typer.Option(1, "--stride", min=1, help="Take every STRIDE-th window of the training runs as a super event (1: all of them).")
     json_opt = typer.Option(False, "--json", help="Print a JSON summary (counts, cost curve, fitness) on stdout.")
+    strict_opt = typer.Option(False, "--strict", help="Fail (exit 5, nothing kept) when the written diagnoser "
+                                                      "isolates none of its training faults (else a warning).")
 
     @extract_app.command("kmeans")
     def kmeans_cmd(spec: str = spec_arg, scenarios: Optional[List[str]] = scen_opt, faults: Optional[str] = faults_opt,
@@ -110,7 +142,7 @@ def register(app: typer.Typer) -> None:
                    seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                    sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                    diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt,
-                   stride: int = stride_opt) -> None:
+                   stride: int = stride_opt, strict: bool = strict_opt) -> None:
         """Extract rules by k-means clustering of residuals (thesis 5.2.4.3.2, 6.3.2.1).
 
         Simulates the fault model and the healthy model over the fault types,
@@ -123,7 +155,9 @@ def register(app: typer.Typer) -> None:
         plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
                                   detect, sub_cut, cut, sweep, stride)
         diag = _write(ex, output, diagnoser)
-        _report(ex, fitness(fitness_data(ex, data), ex.consequents), output, diag, as_json)
+        isolation = _checked(ex, data, output, diag, strict)
+        _report(ex, fitness(fitness_data(ex, data), ex.consequents), output, diag, as_json,
+                {"training_isolation": isolation})
 
     @extract_app.command("ga")
     def ga_cmd(spec: str = spec_arg, scenarios: Optional[List[str]] = scen_opt, faults: Optional[str] = faults_opt,
@@ -132,6 +166,7 @@ def register(app: typer.Typer) -> None:
                seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt, stride: int = stride_opt,
+               strict: bool = strict_opt,
                population: int = typer.Option(30, "--population", min=2, help="Chromosomes per generation."),
                generations: int = typer.Option(40, "--generations", min=1, help="Number of generations."),
                elite: int = typer.Option(2, "--elite", min=0, help="Best chromosomes kept unchanged each generation."),
@@ -158,6 +193,7 @@ def register(app: typer.Typer) -> None:
                           crossover, mutation, seed, progress=advance)
         ga = with_consequents(ex, res.consequents, "ga", {"population": population, "generations": generations})
         diag = _write(ga, output, diagnoser)
+        isolation = _checked(ga, data, output, diag, strict)
         known = fitness(fd, ex.consequents)
         _report(ga, res.fitness, output, diag, as_json,
-                {"history": list(res.history), "kmeans_fitness": known})
+                {"history": list(res.history), "kmeans_fitness": known, "training_isolation": isolation})

@@ -380,5 +380,43 @@ def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     return "\n".join(out) + "\n"
 
 
-__all__ = ["Extraction", "FaultType", "TrainingSet", "consequents", "degree", "diagnoser_text", "extract_kmeans",
-           "parse_scenarios", "rule_lines", "rules_text", "super_events", "training_set", "windows"]
+@dataclass(frozen=True)
+class Isolation:
+    """What the written diagnoser isolates on one training run: the faults it injected and those found."""
+
+    type: str
+    injected: tuple[str, ...]
+    isolated: tuple[str, ...]
+
+    @property
+    def hit(self) -> bool:
+        return bool(set(self.injected) & set(self.isolated))
+
+
+def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -> list[Isolation]:
+    """Run the written diagnoser over every faulty training run (the residuals it was extracted from).
+
+    Rules that isolate none of their own training faults are no diagnoser
+    (e.g. a fault that leaves the residuals at zero under the base scenario's
+    inputs gives one all-zero super event); ``fdd extract`` warns about it.
+    """
+    from ..io import Table
+    from ..spec.document import load_spec
+    from .build import build
+    from .run import run
+
+    diag = build(load_spec(diagnoser_file, ("diagnoser",)))
+    out = []
+    for i, ft in enumerate(data.types):
+        injected = tuple(p for k, p in enumerate(ex.places) if ex.sizes[i, k] > 0)
+        if not injected:
+            continue
+        r = data.residuals[i]
+        t = np.arange(r.shape[0]) * data.dt
+        res = run(diag, Table(("time", *ex.sources), np.column_stack([t, r]), f"<training run '{ft.name}'>"))
+        out.append(Isolation(ft.name, injected, tuple(f.name for f in res.faults)))
+    return out
+
+
+__all__ = ["Extraction", "FaultType", "Isolation", "TrainingSet", "consequents", "degree", "diagnoser_text",
+           "extract_kmeans", "parse_scenarios", "training_isolation", "rule_lines", "rules_text", "super_events", "training_set", "windows"]

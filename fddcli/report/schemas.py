@@ -434,6 +434,12 @@ _EXTRACT: dict = {
         "diagnoser_file": {"type": "string"},
         "history": {"type": "array", "items": {"type": "number"}, "description": "ga: best fitness per generation"},
         "kmeans_fitness": {"type": "number", "description": "ga: eq 5-13 of the known (k-means) consequents"},
+        "training_isolation": {
+            "type": "array", "description": "the written diagnoser run on each faulty training run",
+            "items": {"type": "object", "required": ["type", "injected", "isolated", "hit"], "properties": {
+                "type": {"type": "string"}, "injected": {"type": "array", "items": {"type": "string"}},
+                "isolated": {"type": "array", "items": {"type": "string"}},
+                "hit": {"type": "boolean", "description": "an injected fault is among the isolated"}}}},
     },
 }
 SCHEMAS["extract kmeans"] = {"$schema": DIALECT, "title": "fdd extract kmeans --json", **_EXTRACT}
