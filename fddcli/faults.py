@@ -27,6 +27,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: how every fdd output names a fault's column: ``fault.<name>`` (simulate's CSV, the estimate JSON)
+FAULT_PREFIX = "fault."
+
+
+def fault_column(name: str) -> str:
+    """The column of fault ``name`` in fdd's outputs (``fault.a_leak1``)."""
+    return FAULT_PREFIX + name
+
 
 @dataclass(frozen=True)
 class Fault:

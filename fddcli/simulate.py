@@ -46,7 +46,9 @@ class Trajectory:
 
     def columns(self) -> tuple[list[str], np.ndarray]:
         """CSV columns: time, inputs, measured outputs, states, fault.<name>; data (T, k)."""
-        names = ["time", *self.inputs, *self.outputs, *self.states, *(f"fault.{f}" for f in self.faults)]
+        from .faults import fault_column
+
+        names = ["time", *self.inputs, *self.outputs, *self.states, *(fault_column(f) for f in self.faults)]
         data = np.vstack([self.t[None, :], self.u, self.y, self.x, self.f]).T
         return names, data
 

@@ -185,7 +185,10 @@ def dot(
 def convert(
     model: str = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file."),
     output: str = typer.Option(..., "--output", "-o", metavar="OUT",
-                               help="Target file; its suffix picks the format: .gen, .fsm, .yaml or .dot."),
+                               help="Target file ('-' for stdout, then give --to)."),
+    to: Optional[str] = typer.Option(None, "--to", metavar="FORMAT",
+                                     help="Output format: gen, fsm, yaml or dot (default: from the suffix of -o), "
+                                          "as in 'fdd rules convert --to'."),
     faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
     unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
                                                help="Unobservable events (override the file)."),
@@ -193,13 +196,12 @@ def convert(
     """Convert an automaton between fdd YAML, libFAUDES .gen, UMDES .fsm and DOT."""
     from ..des.formats import to_dot, to_fsm, to_gen, to_yaml
 
-    writers = {".gen": to_gen, ".fsm": to_fsm, ".yaml": to_yaml, ".yml": to_yaml, ".dot": to_dot}
-    suffix = "." + output.rsplit(".", 1)[-1].lower() if "." in output else ""
-    if suffix not in writers:
-        raise typer.BadParameter(f"expected an output ending in .gen, .fsm, .yaml or .dot, but found '{output}'",
-                                 param_hint="--output")
+    from .rules_cmd import output_format
+
+    writers = {"gen": to_gen, "fsm": to_fsm, "yaml": to_yaml, "dot": to_dot}
+    fmt = output_format(to, None if output == "-" else output, tuple(writers), {"yml": "yaml"})
     auto = _model(model, faults, unobservable)
-    _write_text(writers[suffix](auto), output)
+    _write_text(writers[fmt](auto), None if output == "-" else output)
 
 
 def observability(

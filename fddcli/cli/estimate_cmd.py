@@ -97,11 +97,14 @@ def identify_cmd(
 
 def identify_document(plant: str, res) -> dict:
     """The ``fdd identify --json`` document (schema ``identify`` in fddcli.report.schemas)."""
+    from ..faults import fault_column
+
     idx = {n: j for j, n in enumerate(res.names)}
     faults = []
     for a in res.faults:
         j = idx[a.name]
-        faults.append({"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,
+        faults.append({"name": a.name, "column": fault_column(a.name), "estimate": a.estimate, "unit": a.unit,
+                       "percent": a.percent,
                        "degree": a.degree, "rank": a.rank,
                        "interval": [float(v) for v in res.interval[j, -1]],
                        "spread": [float(v) for v in res.spread[j, -1]],
@@ -193,6 +196,8 @@ def _invert_warnings(res) -> None:
 
 def invert_document(plant: str, res) -> dict:
     """The ``fdd invert --json`` document (schema ``invert`` in fddcli.report.schemas)."""
+    from ..faults import fault_column
+
     idx = {n: j for j, n in enumerate(res.names)}
     return {
         "version": 1, "method": "inverse-model", "plant": plant, "rows": int(res.values.shape[0]),
@@ -202,7 +207,8 @@ def invert_document(plant: str, res) -> dict:
         "suggested_measurement": res.suggestion,
         "roots": [{"row": r.row + 1, "leaks": {n: float(v) for n, v in zip(res.names, r.values)}, "cost": r.cost,
                    "chosen": r.chosen} for r in res.roots],
-        "faults": [{"name": a.name, "estimate": a.estimate, "unit": a.unit, "percent": a.percent,
+        "faults": [{"name": a.name, "column": fault_column(a.name), "estimate": a.estimate, "unit": a.unit,
+                    "percent": a.percent,
                     "degree": a.degree, "rank": a.rank,
                     "interval": [float(v) for v in res.interval[idx[a.name]]]}
                    for a in res.faults],

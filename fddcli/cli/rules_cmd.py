@@ -31,6 +31,24 @@ def system_name(system: str | None, kind: str | None) -> str | None:
     return kind
 
 
+def output_format(to: str | None, output: str | None, formats: tuple[str, ...],
+                  aliases: dict[str, str] | None = None) -> str:
+    """The format ``--to`` names, else the one the suffix of ``-o`` names (``rules convert``, ``des convert``)."""
+    aliases = aliases or {}
+    choices = ", ".join(formats)
+    if to is not None:
+        fmt = aliases.get(to, to)
+        if fmt not in formats:
+            raise typer.BadParameter(f"expected one of {choices}, but found '{to}'", param_hint="--to")
+        return fmt
+    suffix = output.rsplit(".", 1)[-1].lower() if output and "." in output.rsplit("/", 1)[-1] else ""
+    fmt = aliases.get(suffix, suffix)
+    if fmt not in formats:
+        where = f"'{output}' has no suffix naming one" if output else "the output is stdout"
+        raise UsageError(f"give the output format with --to ({choices}); {where}")
+    return fmt
+
+
 def pick_system(checked: dict, kind: str | None, file: str):
     """The checked system ``--system`` names: default the only one, else ``fdes``; exit 2 otherwise."""
     names = ", ".join(f"'{k}'" for k in checked)
@@ -142,7 +160,9 @@ def register(app: typer.Typer) -> None:
     def convert(
         file: str = typer.Argument(..., help="Rule file to read: .yaml/.yml spec, MATLAB .fis or fuzzylite .fll "
                                              "(by extension)."),
-        to: str = typer.Option(..., "--to", help="Output format: yaml, native, appendix_a, readable, fis or fll."),
+        to: Optional[str] = typer.Option(None, "--to", metavar="FORMAT",
+                                         help="Output format: yaml, native, appendix_a, readable, fis or fll "
+                                              "(default: from the suffix of -o: .yaml, .fis, .fll)."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write here instead of stdout "
                                                                           "(atomically; nothing is written on error)."),
         system: Optional[str] = typer.Option(None, "--system", metavar="NAME",
@@ -164,8 +184,7 @@ def register(app: typer.Typer) -> None:
         from ..spec.dump import dump_fuzzy
 
         kind = system_name(system, kind)
-        if to not in FORMATS:
-            raise typer.BadParameter(f"expected one of {', '.join(FORMATS)}, but found '{to}'", param_hint="--to")
+        to = output_format(to, output, FORMATS, {"yml": "yaml"})
         loaded = load_fuzzy(file)
         checked = check_fuzzy(loaded)
         if to == "yaml":

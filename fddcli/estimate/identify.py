@@ -101,9 +101,16 @@ def parse_bounds(items: Sequence[str], plant: Plant) -> dict[str, tuple[float, f
 
 
 def select_faults(plant: Plant, names: Sequence[str] | None) -> tuple[str, ...]:
-    """The faults to estimate (default: all of the plant's); UsageError for unknown names."""
+    """The faults to estimate (default: all of the plant's); UsageError for unknown names.
+
+    A name may also be given as its output column, ``fault.<name>`` (what
+    ``fdd simulate`` writes).
+    """
+    from ..faults import FAULT_PREFIX
+
     if not names:
         return tuple(plant.faults)
+    names = [n[len(FAULT_PREFIX):] if n.startswith(FAULT_PREFIX) and n not in plant.faults else n for n in names]
     for n in names:
         if n not in plant.faults:
             raise UsageError(f"unknown fault '{n}'{did_you_mean(n, plant.faults)}; the spec declares "

@@ -324,6 +324,7 @@ ESTIMATED_FAULT: dict = {
     "required": ["name", "estimate", "percent", "rank", "interval"],
     "properties": {
         "name": {"type": "string", "description": "fault name declared in the spec"},
+        "column": {"type": "string", "description": "the fault's column in 'fdd simulate' output: fault.<name>"},
         "estimate": {"type": "number", "description": "estimated value in the fault's unit"},
         "unit": {"type": "string"},
         "percent": {"type": "number", "description": "estimate in % of the fault's nominal scale"},
