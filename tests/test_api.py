@@ -57,7 +57,7 @@ def _cases(tmp: Path):
     places = str(SPECS / "examples" / "motor_places.yaml")
     return [
         ("rules check", ["rules", "check", winding], lambda: fdd.check_rules([winding])),
-        ("eval", ["eval", "--rules", winding, "--kind", "fdes", res], lambda: fdd.evaluate(winding, res, "fdes")),
+        ("eval", ["eval", "--rules", winding, "--system", "fdes", res], lambda: fdd.evaluate(winding, res, "fdes")),
         ("diagnose", ["diagnose", "--rules", winding, res, "--exit-zero"], lambda: fdd.diagnose(winding, res)),
         ("diagnose transitions", ["diagnose", "--rules", str(SPECS / "motor_diagnoser.yaml"), "--form",
                                   "transitions", str(tmp / "r.csv"), "--exit-zero"], None),

@@ -86,10 +86,10 @@ def test_check_accepts_every_shipped_spec_by_its_content(cli):
 
 def test_check_recognises_fis_fll_gen_and_fsm_by_content(cli, tmp_path):
     fis = tmp_path / "winding.fis"
-    assert cli("rules", "convert", REPO / "specs/motor_winding.yaml", "--to", "fis", "--kind", "fdes",
+    assert cli("rules", "convert", REPO / "specs/motor_winding.yaml", "--to", "fis", "--system", "fdes",
                "-o", fis).code == 0
     fll = tmp_path / "winding.fll"
-    assert cli("rules", "convert", REPO / "specs/motor_winding.yaml", "--to", "fll", "--kind", "fdes",
+    assert cli("rules", "convert", REPO / "specs/motor_winding.yaml", "--to", "fll", "--system", "fdes",
                "-o", fll).code == 0
     from fddcli.des.formats import to_fsm, to_gen
     from fddcli.des.model import load_model
@@ -240,7 +240,7 @@ def test_gate_github_annotations_one_per_fault(cli):
     assert result.code == 1
     data = REPO / "data/motor_residuals.csv"
     assert result.out == (f"::error file={data},title=fault winding::fault 'winding' isolated by diagnoser "
-                          "'motor_winding' (fdes): degree 0.736, peak 0.746, first at t = 2.5, rank 1\n")
+                          "'motor_winding' (fdes): degree 0.736, peak 0.746, first at t = 2.56, rank 1\n")
     let_through = _diagnose(cli, "--output-format", "github", "--fail-on", "none")
     assert let_through.code == 0 and let_through.out.startswith("::warning file=")
 

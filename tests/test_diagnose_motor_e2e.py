@@ -171,4 +171,5 @@ def test_shell_pipeline_rule_spec_alone(tmp_path):
                          cwd=SPECS.parent)
     assert run.returncode == 1, run.stderr
     assert run.stdout.splitlines()[0] == "time,winding,zero_winding,alarm.winding"
-    assert run.stderr.splitlines()[2].split() == ["1", "winding", "0.583", "0.819", "2.35167"]
+    rows = [line.split() for line in run.stderr.splitlines() if line.startswith("1 ")]
+    assert rows == [["1", "winding", "0.583", "0.819", "2.35167"]]

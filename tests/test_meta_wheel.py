@@ -82,7 +82,7 @@ def test_fdd_runs_shipped_specs_by_name_from_an_empty_folder(installed):
     lines = sim.stdout.splitlines()
     assert lines[0].startswith("time,v1,v2,y1,y2,") and len(lines) == 22
     (empty / "data.csv").write_text("speed_residual,current_residual,zero_winding,winding\n0.03,1,1,0\n")
-    ev = _run([fdd, "-q", "eval", "--rules", "motor_winding", "--kind", "fdes", "data.csv"], empty, env)
+    ev = _run([fdd, "-q", "eval", "--rules", "motor_winding", "--system", "fdes", "data.csv"], empty, env)
     assert ev.returncode == 0, ev.stderr
     header, row = ev.stdout.splitlines()
     assert header == "speed_residual,current_residual,zero_winding,winding,winding_next,zero_winding_next"

@@ -17,7 +17,7 @@ from .console import SETTINGS
 
 #: commands in the order of the pipeline they form (``fdd --help`` lists them so)
 PIPELINE: list[str] = [
-    "plant", "simulate", "residuals", "observer", "pca", "detect", "rules", "eval", "diagnose", "diagnoser",
+    "check", "plant", "simulate", "residuals", "observer", "pca", "detect", "rules", "eval", "diagnose", "diagnoser",
     "extract", "identify", "invert", "des", "observability", "diagnosability", "report", "plot", "reproduce",
     "schema",
 ]

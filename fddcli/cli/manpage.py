@@ -269,6 +269,7 @@ def _usage(node: Node) -> str:
 EXAMPLES: dict[str, list[str]] = {
     "": ["fdd simulate specs/quadruple_tank.yaml --list",
          "fdd eval --rules specs/motor_winding.yaml data/motor_residuals.csv | tail -1"],
+    "check": ["fdd check specs/motor_winding.yaml specs/two_tank_des.yaml"],
     "plant check": ["fdd plant check specs/two_tank.yaml | head -1"],
     "simulate": ["fdd simulate specs/quadruple_tank.yaml --list",
                  "fdd -q simulate specs/quadruple_tank.yaml --scenario leak_tank1 --seed 1 -o run.csv"],
