@@ -92,7 +92,7 @@ def pick_system(checked: dict, kind: str | None, file: str):
             return next(iter(checked.values()))
         if "fdes" in checked:
             return checked["fdes"]
-        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --kind")
+        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --system")
     if kind not in checked:
         raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
     return checked[kind]
@@ -485,15 +485,18 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
 # --- fault estimation ------------------------------------------------------------------------------------
 
 def _estimated(res, idx, a, extra: bool) -> EstimatedFault:
+    from ..faults import fault_column
+
     j = idx[a.name]
     if extra:
-        return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
+        return EstimatedFault(name=a.name, column=fault_column(a.name), estimate=a.estimate, unit=a.unit,
+                              percent=a.percent, degree=a.degree,
                               rank=a.rank, interval=[float(v) for v in res.interval[j, -1]],
                               spread=[float(v) for v in res.spread[j, -1]],
                               segments=[float(v) for v in res.values[j]],
                               interval_method=res.uncertainty["method"])
-    return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
-                          rank=a.rank, interval=[float(v) for v in res.interval[j]])
+    return EstimatedFault(name=a.name, column=fault_column(a.name), estimate=a.estimate, unit=a.unit,
+                          percent=a.percent, degree=a.degree, rank=a.rank, interval=[float(v) for v in res.interval[j]])
 
 
 def identification_result(plant: str, res) -> Identification:
@@ -735,15 +738,21 @@ def _gamma_delta(auto, horizon, levels, samples, seed) -> GammaDelta:
 
 # --- diagnosers ---------------------------------------------------------------------------------------
 
-def load_diagnoser(path):
-    """A built FDES/FDEDS diagnoser from a diagnoser spec or a rule spec with 'fdes'/'fdeds' systems."""
+def load_diagnoser(path, binds: Sequence[str] | None = None):
+    """A built FDES/FDEDS diagnoser from a diagnoser spec or a rule spec (YAML, .fis, .fll) with 'fdes'/'fdeds' systems.
+
+    ``binds`` are ``INPUT=COLUMN[:SCALE]`` overrides of the source bindings
+    (``fdd diagnose --bind``).
+    """
     from ..diagnose.build import build
     from ..spec.document import load_spec
 
     if _loaded(path):
         return path
     path = spec_path(path)
-    return _memo("diagnoser", path, None, lambda: build(load_spec(path, ("diagnoser", "fuzzy"))))
+    bound = tuple(binds) if binds else None
+    return _memo("diagnoser", path, bound, lambda: build(load_spec(path, ("diagnoser", "fuzzy")),
+                                                         list(bound) if bound else None))
 
 
 def diagnose_options(kind: str, form: str | None) -> None:
@@ -770,7 +779,8 @@ def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Di
     opened = np.flatnonzero(res.gate)
     return Diagnosis(
         diagnoser=diag.name, kind=kind, form=res.form, samples=int(res.time.size),
-        detected_at=float(res.time[opened[0]]) if opened.size else None,
+        # without a detector the places run from the first sample: nothing was detected
+        detected_at=float(res.time[opened[0]]) if opened.size and diag.detector is not None else None,
         faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
                               rank=f.rank) for f in res.faults],
         places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),

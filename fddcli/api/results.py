@@ -406,6 +406,7 @@ class EstimatedFault(Result):
     """One estimated fault, sorted by rank."""
 
     name: str = meta(description="fault name declared in the spec")
+    column: str = meta(description="the fault's column in 'fdd simulate' output: fault.<name>")
     estimate: float = meta(description="estimated value in the fault's unit")
     unit: str
     percent: float = meta(description="estimate in % of the fault's nominal scale")
@@ -571,6 +572,16 @@ class CostPoint(Result):
 
 
 @result
+class TrainingIsolation(Result):
+    """What the written diagnoser isolates on one faulty training run."""
+
+    type: str
+    injected: list[str]
+    isolated: list[str]
+    hit: bool = meta(description="an injected fault is among the isolated")
+
+
+@result
 class Extraction(Result):
     """Summary of a rule extraction: counts, the k-means cost curve, the fitness and the files written."""
 
@@ -591,6 +602,8 @@ class Extraction(Result):
     diagnoser_file: str
     history: list[float] = meta(required=False, description="ga: best fitness per generation")
     kmeans_fitness: float = meta(required=False, description="ga: eq 5-13 of the known (k-means) consequents")
+    training_isolation: list[TrainingIsolation] = meta(
+        required=False, description="the written diagnoser run on each faulty training run")
 
 
 #: command (as typed after fdd) -> the models of its --json document (several: exactly one matches)

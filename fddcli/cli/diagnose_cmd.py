@@ -17,6 +17,10 @@ def register(app: typer.Typer) -> None:
         rules: str = typer.Option(..., "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser."),
         kind: str = typer.Option("fdes", "--kind", help="Diagnoser kind: 'fdes' (rules give the fault degree) or 'fdeds' (rules give its change, integrated over the sample time)."),
         form: Optional[str] = typer.Option(None, "--form", help="FDES form: 'rules' (recurrent rule base) or 'transitions' (event transition matrices); default: rules when the spec has them."),
+        bind: Optional[list[str]] = typer.Option(None, "--bind", metavar="INPUT=COLUMN[:SCALE]",
+                                                 help="Read rule input (or diagnoser source) INPUT from COLUMN "
+                                                      "(several: 'c1,c2,c3', combined by RMS) divided by SCALE; "
+                                                      "overrides the spec's 'sources'. Repeatable."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically); for a fleet a folder DIR/ that gets DIR/<asset>.csv."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
@@ -48,7 +52,7 @@ def register(app: typer.Typer) -> None:
         data = data[0]
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
-        diag = load_diagnoser(rules)
+        diag = load_diagnoser(rules, bind)
         gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
         d = run_diagnosis(diag, data, kind, form)
         res = d.run
@@ -72,7 +76,8 @@ def register(app: typer.Typer) -> None:
                              junit(f"fdd diagnose {data}", diagnosis_cases(res, anns, diag.name)))
         else:
             title = (f"{d.diagnoser} [{kind} {res.form}]: {res.time.size} samples, "
-                     + (f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
+                     + ("no detector" if diag.detector is None else
+                        f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
             rows = [(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}") for f in res.faults]
             emit_table(title, ("rank", "fault", "degree", "peak", "first isolated"),
                        rows or [("-", "no fault isolated", "", "", "")])

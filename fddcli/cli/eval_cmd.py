@@ -7,6 +7,8 @@ from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 import typer
 
+from .rules_cmd import KIND_ALIAS, SYSTEM_OPTION, system_name
+
 
 def register(app: typer.Typer) -> None:
     @app.command("eval")
@@ -14,7 +16,8 @@ def register(app: typer.Typer) -> None:
         ctx: typer.Context,
         data: List[str] = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables; several files, a folder or a glob run a fleet."),
         rules: str = typer.Option(..., "--rules", "-r", help="Rule spec: YAML (kind: fuzzy), MATLAB .fis or fuzzylite .fll."),
-        kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to evaluate when the spec holds several (default: fdes)."),
+        system: Optional[str] = SYSTEM_OPTION,
+        kind: Optional[str] = KIND_ALIAS,
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON summary on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         workers: Optional[int] = workers_option(),
@@ -36,7 +39,7 @@ def register(app: typer.Typer) -> None:
 
         if fleet_mode(data):
             return run_fleet("eval", ctx, data, output, True, workers, scheduler)
-        res = evaluate(rules, data[0], kind)
+        res = evaluate(rules, data[0], system_name(system, kind))
         n = res.samples
         if res.no_rule_fired:
             warn(f"no rule fired for an output in {res.no_rule_fired} of {n} samples "
