@@ -6,12 +6,10 @@ moved) one without the other.
 """
 from __future__ import annotations
 
-import pytest
-
 from test_meta_project import PACKAGE, REPO, _imports, _modules
 
-#: circles being removed on another branch (the des formats rewrite moves what model.py and formats.py share)
-KNOWN: set[frozenset[str]] = {frozenset({"fddcli.des.formats", "fddcli.des.model"})}
+#: circles allowed while they are being removed elsewhere (none: des model <-> formats went with the formats rewrite)
+KNOWN: set[frozenset[str]] = set()
 
 
 def _name(path) -> str:
@@ -96,9 +94,3 @@ def test_no_package_imports_one_that_imports_it_back():
 def test_the_circle_finder_finds_circles():
     assert _circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [frozenset("abc")]
     assert _circles({"a": {"b"}, "b": set()}) == []
-
-
-@pytest.mark.xfail(reason="des/model.py <-> des/formats.py: removed by the des formats rewrite (faudes branch)",
-                   strict=False)
-def test_the_des_formats_circle_is_gone():
-    assert not set(_circles(_graph(lambda m: m))) & KNOWN
