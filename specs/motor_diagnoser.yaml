@@ -6,7 +6,8 @@ description: >-
   (6.2.1), the six places of Table 6.4 and both diagnoser kinds. FDES: the Appendix B FDES winding and
   bearing rule bases run recurrently (places fed back as rule inputs) plus the motor-failure column of
   Table 6.2 as an event table; or the event transition matrices of section 6.2.4 (--form transitions).
-  FDEDS: the Appendix B FDEDS rule bases and Table 6.3, integrated with the sample time.
+  FDEDS: the Appendix B FDEDS rule bases and all three columns of Table 6.3 as event tables that hold
+  in the healthy places 1-3 (6.2.3), integrated with the sample time.
 source: thesis sections 6.2.1-6.2.4, Tables 6.1-6.4, Appendix B; see docs/diagnose.md
 sources:
   - name: speed_residual
@@ -51,6 +52,22 @@ sources:
       the current residual as the bearing rule bases read them (Appendix B tables 3 and 4 have no rule
       for a medium or big current): the same RMS scaled so that 60 % is 'big', so the combined fault's
       34 % stays 'small'; calibrated on Scenarios I-III, see docs/diagnose.md
+  - name: speed_residual_d
+    column: r.speed
+    nominal: 0.0095
+    magnitude: true
+    description: >-
+      the speed residual as the Appendix B FDEDS rule bases (tables 2 and 4) read it, a scale of their
+      own like the FDES bases' (0.95 % is 'big'); a grid over 0.0095-0.05 found nothing better than the
+      events' scale, see docs/diagnose.md
+  - name: current_residual_d
+    columns: [r.ia, r.ib, r.ic]
+    combine: rms
+    nominal: 0.17
+    magnitude: true
+    description: >-
+      the RMS phase-current residual as the Appendix B FDEDS rule bases read it (17 % is 'big'); a grid
+      over 0.17-0.6 found nothing better than the events' scale, see docs/diagnose.md
 events:
   tnorm: product
   sources: [speed_residual, current_residual]
@@ -111,13 +128,78 @@ fdes:
       t: [[0.2, 0.2, 0.2, 0.8, 0.8, 0.8], [0.2, 0.2, 0.2, 0.8, 0.8, 0.8], [0.2, 0.2, 0.2, 0.8, 0.8, 0.8], [0.2, 0.2, 0.2, 0.8, 0.8, 0.8], [0.2, 0.2, 0.2, 0.8, 0.8, 0.8], [0.2, 0.2, 0.2, 0.8, 0.8, 0.8]]
       u: [[0.2, 0, 0, 0.8, 1, 1], [0.2, 0, 0, 0.8, 1, 1], [0.2, 0, 0, 0.8, 1, 1], [0.2, 0, 0, 0.8, 1, 1], [0.2, 0, 0, 0.8, 1, 1], [0.2, 0, 0, 0.8, 1, 1]]
 fdeds:
-  gain: 4
+  gain: 0.45
   rules:
-    - {file: motor_winding.yaml, system: fdeds}
-    - {file: motor_bearing.yaml, system: fdeds}
+    - {file: motor_winding.yaml, system: fdeds, inputs: {speed_residual: speed_residual_d, current_residual: current_residual_d}}
+    - {file: motor_bearing.yaml, system: fdeds, inputs: {speed_residual: speed_residual_d, current_residual: current_residual_d}}
   tables:
+    - place: bearing
+      range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
+      terms:
+        - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
+        - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
+        - {name: SCF, mf: trimf, params: [0.2, 0.4, 0.6]}
+        - {name: MCF, mf: trimf, params: [0.4, 0.6, 0.8]}
+        - {name: BCF, mf: trimf, params: [0.6, 0.8, 1]}
+        - {name: VBCF, mf: trimf, params: [0.8, 1, 1.2]}
+        - {name: NVSCF, mf: trimf, params: [-0.4, -0.2, 0]}
+        - {name: NSCF, mf: trimf, params: [-0.6, -0.4, -0.2]}
+        - {name: NMCF, mf: trimf, params: [-0.8, -0.6, -0.4]}
+        - {name: NBCF, mf: trimf, params: [-1, -0.8, -0.6]}
+        - {name: NVBCF, mf: trimf, params: [-1.2, -1, -0.8]}
+      rules: {e: ZCF, f: VSCF, g: SCF, h: MCF, i: ZCF, j: SCF, k: MCF, l: MCF, m: ZCF, n: SCF, o: BCF, p: VBCF, r: ZCF, s: SCF, t: BCF, u: VBCF}
+    - place: zero_bearing
+      range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
+      terms:
+        - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
+        - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
+        - {name: SCF, mf: trimf, params: [0.2, 0.4, 0.6]}
+        - {name: MCF, mf: trimf, params: [0.4, 0.6, 0.8]}
+        - {name: BCF, mf: trimf, params: [0.6, 0.8, 1]}
+        - {name: VBCF, mf: trimf, params: [0.8, 1, 1.2]}
+        - {name: NVSCF, mf: trimf, params: [-0.4, -0.2, 0]}
+        - {name: NSCF, mf: trimf, params: [-0.6, -0.4, -0.2]}
+        - {name: NMCF, mf: trimf, params: [-0.8, -0.6, -0.4]}
+        - {name: NBCF, mf: trimf, params: [-1, -0.8, -0.6]}
+        - {name: NVBCF, mf: trimf, params: [-1.2, -1, -0.8]}
+      rules: {e: ZCF, f: NVSCF, g: NSCF, h: NMCF, i: ZCF, j: NSCF, k: NMCF, l: NMCF, m: ZCF, n: NSCF, o: NBCF, p: NVBCF, r: ZCF, s: NSCF, t: NBCF, u: NVBCF}
+    - place: winding
+      range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
+      terms:
+        - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
+        - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
+        - {name: SCF, mf: trimf, params: [0.2, 0.4, 0.6]}
+        - {name: MCF, mf: trimf, params: [0.4, 0.6, 0.8]}
+        - {name: BCF, mf: trimf, params: [0.6, 0.8, 1]}
+        - {name: VBCF, mf: trimf, params: [0.8, 1, 1.2]}
+        - {name: NVSCF, mf: trimf, params: [-0.4, -0.2, 0]}
+        - {name: NSCF, mf: trimf, params: [-0.6, -0.4, -0.2]}
+        - {name: NMCF, mf: trimf, params: [-0.8, -0.6, -0.4]}
+        - {name: NBCF, mf: trimf, params: [-1, -0.8, -0.6]}
+        - {name: NVBCF, mf: trimf, params: [-1.2, -1, -0.8]}
+      rules: {e: ZCF, f: ZCF, g: ZCF, h: ZCF, i: VSCF, j: VSCF, k: SCF, l: SCF, m: SCF, n: MCF, o: MCF, p: MCF, r: BCF, s: BCF, t: BCF, u: VBCF}
+    - place: zero_winding
+      range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
+      terms:
+        - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
+        - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
+        - {name: SCF, mf: trimf, params: [0.2, 0.4, 0.6]}
+        - {name: MCF, mf: trimf, params: [0.4, 0.6, 0.8]}
+        - {name: BCF, mf: trimf, params: [0.6, 0.8, 1]}
+        - {name: VBCF, mf: trimf, params: [0.8, 1, 1.2]}
+        - {name: NVSCF, mf: trimf, params: [-0.4, -0.2, 0]}
+        - {name: NSCF, mf: trimf, params: [-0.6, -0.4, -0.2]}
+        - {name: NMCF, mf: trimf, params: [-0.8, -0.6, -0.4]}
+        - {name: NBCF, mf: trimf, params: [-1, -0.8, -0.6]}
+        - {name: NVBCF, mf: trimf, params: [-1.2, -1, -0.8]}
+      rules: {e: ZCF, f: ZCF, g: ZCF, h: ZCF, i: NVSCF, j: NVSCF, k: NSCF, l: NSCF, m: NSCF, n: NMCF, o: NMCF, p: NMCF, r: NBCF, s: NBCF, t: NBCF, u: NVBCF}
     - place: motor
       range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
       terms:
         - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
         - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
@@ -133,6 +215,7 @@ fdeds:
       rules: {e: ZCF, f: ZCF, g: SCF, h: SCF, i: ZCF, j: SCF, k: MCF, l: MCF, m: SCF, n: MCF, o: BCF, p: BCF, r: BCF, s: BCF, t: BCF, u: BCF}
     - place: zero_motor
       range: [-1, 1]
+      when: [zero_motor, zero_bearing, zero_winding]
       terms:
         - {name: ZCF, mf: trimf, params: [-0.2, 0, 0.2]}
         - {name: VSCF, mf: trimf, params: [0, 0.2, 0.4]}
@@ -158,4 +241,14 @@ notes: >-
   winding base reads the speed residual and the FDES bearing base the current residual through sources
   of their own (speed_residual_w, current_residual_b): the winding base needs the speed 'zero' where the
   bearing base needs it 'big', and the bearing base has no rule for a medium or big current, so one
-  scale per residual cannot serve both (docs/diagnose.md, 'End to end').
+  scale per residual cannot serve both (docs/diagnose.md, 'End to end'). FDEDS: Table 6.3 is carried in
+  full (bearing, winding and motor columns), each column an event table 'IF event AND (zero_motor OR
+  zero_bearing OR zero_winding) THEN change is <label>' (6.2.3: these are the rules 'if the diagnosers
+  are in state 1 or 2 or 3'); each zero-fault place takes the negated change (ZCF <-> ZCF, VSCF <->
+  NVSCF, ...), a construction of fdd. The FDES section keeps only Table 6.2's motor column: with its
+  bearing column too, Scenario II raises a false bearing alarm (peak 0.56 > 0.55; docs/diagnose.md).
+  The FDEDS changes of the tables and of the Appendix B bases add. The FDEDS Appendix B bases read
+  sources of their own (speed_residual_d, current_residual_d); the grid of docs/diagnose.md found the
+  events' scales best for them. Appendix B's zero-fault place labels: add 'reverse_labels:
+  [zero_winding]' / '[zero_bearing]' to a rule-base entry for the second reading (docs/motor_rules.md);
+  both readings isolate the three scenarios.

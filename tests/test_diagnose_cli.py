@@ -104,14 +104,23 @@ def test_motor_fdes_rule_form_step_values(tmp_path, capsys):
     assert last[1] == pytest.approx([0.82, 0.82], abs=0.01)
 
 
-def test_motor_fdeds_thesis_tables_do_not_raise_fault_places_from_healthy(tmp_path, capsys):
-    # what fdd gets with the printed FDEDS tables: from the healthy places (zero place 1, fault place 0)
-    # no rule raises the bearing or winding place; only the Table 6.3 motor place rises
+@pytest.mark.parametrize("speed, current, changes", [
+    # event h (big speed, zero current): Table 6.3 bearing MCF (centroid 0.6), winding ZCF, motor SCF
+    (-0.0095, 0.0, {"bearing": 0.6, "zero_bearing": -0.6, "winding": 0.0, "motor": 0.4}),
+    # event r (zero speed, big current): winding BCF (0.8), bearing ZCF, motor BCF; Appendix B table 2
+    # rule 25 ('1 3 3 1, 2 1') lowers the zero-winding place by a further 0.6733 ('negative big')
+    (0.0, 0.17, {"bearing": 0.0, "winding": 0.8, "zero_winding": -0.8 - 0.6733, "motor": 0.8}),
+])
+def test_motor_fdeds_table_6_3_raises_the_fault_places_from_healthy(tmp_path, capsys, speed, current, changes):
+    # section 6.2.3: in the healthy places the FDEDS rules are Table 6.3's; the printed Appendix B bases
+    # add nothing else here (table 4 fires only on equal place labels). q += gain * dq * dt over the
+    # 481 gated steps (0.0119 to 0.0599 s) of 1e-4 s, gain 0.45
     spec = _motor_diagnoser(tmp_path)
-    out = _motor_run(tmp_path, capsys, spec, -0.0095, 0.17, "--kind", "fdeds")
+    out = _motor_run(tmp_path, capsys, spec, speed, current, "--kind", "fdeds")
     final = {p["name"]: p["final"] for p in out["places"]}
-    assert final["bearing"] == 0.0 and final["winding"] == 0.0
-    assert 0.05 < final["motor"] < 0.5
+    for place, dq in changes.items():
+        start = 1.0 if place.startswith("zero_") else 0.0
+        assert final[place] == pytest.approx(start + 0.45 * dq * 481e-4, abs=1e-4), place
 
 
 def test_motor_diagnoser_healthy_data_no_fault_exit_0(tmp_path, capsys):

@@ -7,7 +7,10 @@ specs/motor_diagnoser.yaml (docs/diagnose.md):
 * FDES rule form: I isolates bearing, not winding; II winding, not bearing;
   III bearing, winding and motor (the winding bases read the speed residual
   with their own scale, the bearing bases the current residual);
-* FDES transition form: II and III as above; I isolates nothing.
+* FDES transition form: II and III as above; I isolates nothing;
+* FDEDS: Table 6.3 in full (gated by the healthy places, 6.2.3) plus the
+  Appendix B FDEDS bases isolate I bearing, II winding, III both, under
+  both readings of the zero-fault place labels.
 """
 from __future__ import annotations
 
@@ -107,6 +110,45 @@ def test_rule_form_scenario_3_both_raises_bearing_winding_and_motor(residuals, c
     assert out["peak"]["bearing"] == pytest.approx(0.92, abs=0.01)
     assert out["peak"]["winding"] == pytest.approx(0.70, abs=0.01)
     assert out["peak"]["motor"] == pytest.approx(0.80, abs=0.01)
+
+
+# docs/diagnose.md, FDEDS: peaks (bearing, winding, motor) and isolated places, gain 0.45
+FDEDS = {
+    "printed": {"diag_bearing": ((0.67, 0.20, 0.53), {"bearing"}),
+                "diag_winding": ((0.43, 0.88, 0.78), {"winding", "motor"}),
+                "diag_both": ((1.0, 1.0, 0.94), {"bearing", "winding", "motor"})},
+    "reversed": {"diag_bearing": ((0.78, 0.20, 0.53), {"bearing"}),
+                 "diag_winding": ((0.44, 0.85, 0.78), {"winding", "motor"}),
+                 "diag_both": ((1.0, 1.0, 0.94), {"bearing", "winding", "motor"})},
+}
+
+
+def _reversed_spec(tmp_path: Path) -> Path:
+    """The motor diagnoser with the zero-fault place labels of the FDEDS bases read in reverse."""
+    for f in ("motor_winding.yaml", "motor_bearing.yaml"):
+        shutil.copy(SPECS / f, tmp_path / f)
+    text = (SPECS / "motor_diagnoser.yaml").read_text()
+    for system, place in (("motor_winding.yaml, system: fdeds", "zero_winding"),
+                          ("motor_bearing.yaml, system: fdeds", "zero_bearing")):
+        assert text.count(system + ", inputs") == 1
+        text = text.replace(system + ", inputs", f"{system}, reverse_labels: [{place}], inputs")
+    out = tmp_path / "motor_diagnoser.yaml"
+    out.write_text(text)
+    return out
+
+
+@pytest.mark.parametrize("reading", ["printed", "reversed"])
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_fdeds_isolates_each_scenario(residuals, capsys, tmp_path, reading, scenario):
+    spec = SPECS / "motor_diagnoser.yaml" if reading == "printed" else _reversed_spec(tmp_path)
+    capsys.readouterr()
+    code = main(["diagnose", "--rules", str(spec), str(residuals[scenario]), "--json", "--kind", "fdeds"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 1
+    peaks, isolated = FDEDS[reading][scenario]
+    peak = {p["name"]: p["peak"] for p in out["places"]}
+    assert (peak["bearing"], peak["winding"], peak["motor"]) == pytest.approx(peaks, abs=0.01)
+    assert {f["name"] for f in out["faults"]} == isolated
 
 
 @pytest.mark.skipif(shutil.which("fdd") is None, reason="the fdd entry point is not installed")

@@ -127,19 +127,54 @@ def _place_of(output: str) -> str:
 
 
 def _table_system(table, events_used: list[str]):
-    """The Mamdani system and rules of an event table (``IF event THEN place is term``)."""
+    """The Mamdani system and rules of an event table (``IF event THEN place is term``).
+
+    With ``table.when`` (places q_a, q_b, ...) each row becomes one rule per
+    place, ``IF event AND q_a THEN ...``; under max aggregation their union
+    fires with ``min(mu_event, max(q_a, q_b, ...))``, the rule "IF event occurs
+    and state is q_i" of section 6.2.3.  The inputs are the events, then the
+    ``when`` places.
+    """
     from ..rules.ast import Proposition, Ref, Rule
     from ..spec.fuzzy import System, Term, Variable
 
     occurs = [Term(name="occurs", mf="trimf", params=[0.0, 1.0, 1.0])]
     inputs = [Variable(name=f"ev_{e}", range=(0.0, 1.0), terms=occurs) for e in events_used]
+    inputs += [Variable(name=f"in_{p}", range=(0.0, 1.0), terms=occurs) for p in table.when]
     out = Variable(name="out", range=table.range, terms=table.terms)
     system = System(inputs=inputs, outputs=[out], rules=[], resolution=table.resolution)
     tnames = [t.name for t in table.terms]
-    rules = tuple(Rule((Proposition(Ref(f"ev_{e}", i + 1), Ref("occurs", 1)),),
-                       (Proposition(Ref("out", 1), Ref(term, tnames.index(term) + 1)),))
-                  for i, (e, term) in enumerate(table.rules.items()))
-    return system, rules
+    n_ev = len(events_used)
+    rules = []
+    for i, (e, term) in enumerate(table.rules.items()):
+        event = Proposition(Ref(f"ev_{e}", i + 1), Ref("occurs", 1))
+        then = (Proposition(Ref("out", 1), Ref(term, tnames.index(term) + 1)),)
+        if not table.when:
+            rules.append(Rule((event,), then))
+        for k, p in enumerate(table.when):
+            rules.append(Rule((event, Proposition(Ref(f"in_{p}", n_ev + k + 1), Ref("occurs", 1))), then))
+    return system, tuple(rules)
+
+
+def _reverse_labels(system, rules, names: list[str]):
+    """Rules with the term indices of variables ``names`` read in reverse order (k of n -> n + 1 - k)."""
+    from ..rules.ast import Ref
+
+    flip = {}
+    for group, vars_ in ((0, system.inputs), (1, system.outputs)):
+        for i, v in enumerate(vars_):
+            if v.name in names:
+                flip[(group, i + 1)] = [t.name for t in v.terms]
+
+    def turned(p, group):
+        terms = flip.get((group, p.variable.index))
+        if terms is None or p.term.index is None:
+            return p
+        k = len(terms) + 1 - p.term.index
+        return p.__class__(p.variable, Ref(terms[k - 1], k), p.hedges, p.span)
+
+    return tuple(r.with_(antecedent=tuple(turned(p, 0) for p in r.antecedent),
+                         consequent=tuple(turned(p, 1) for p in r.consequent)) for r in rules)
 
 
 def build(loaded) -> Diagnoser:
@@ -257,6 +292,12 @@ def _from_diagnoser(loaded) -> Diagnoser:
         in_names = [v.name for v in sysm.inputs]
         out_names = [v.name for v in sysm.outputs]
         ok = True
+        for k, var in enumerate(rb.reverse_labels):
+            if var not in in_names + out_names:
+                issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no variable '{var}' to reverse the "
+                                   f"labels of{did_you_mean(var, in_names + out_names)}",
+                           smap.span(path + ("reverse_labels", k)))
+                ok = False
         for key, names, p in (("inputs", in_names, path + ("inputs",)), ("outputs", out_names, path + ("outputs",))):
             for var in getattr(rb, key):
                 if var not in names:
@@ -287,7 +328,8 @@ def _from_diagnoser(loaded) -> Diagnoser:
         if not ok:
             return None
         kind_checked.append(len(checked.rules))
-        return Binding(sysm, checked.rules, tuple(ins), tuple(outs))
+        rules = _reverse_labels(sysm, checked.rules, rb.reverse_labels) if rb.reverse_labels else checked.rules
+        return Binding(sysm, rules, tuple(ins), tuple(outs))
 
     def table_binding(tb, path, counts):
         ok = True
@@ -295,6 +337,11 @@ def _from_diagnoser(loaded) -> Diagnoser:
             issues.add("E802", f"event table writes '{tb.place}', which is not a place of the diagnoser"
                                f"{did_you_mean(tb.place, place_index)}", smap.span(path + ("place",)))
             ok = False
+        for k, p in enumerate(tb.when):
+            if p not in place_index:
+                issues.add("E802", f"event table holds in '{p}', which is not a place of the diagnoser"
+                                   f"{did_you_mean(p, place_index)}", smap.span(path + ("when", k)))
+                ok = False
         tnames = [t.name for t in tb.terms]
         for e, term in tb.rules.items():
             if e not in event_names:
@@ -310,8 +357,9 @@ def _from_diagnoser(loaded) -> Diagnoser:
             return None
         used = list(tb.rules)
         system, rules = _table_system(tb, used)
-        counts.append(len(rules))
-        return Binding(system, rules, tuple(signal[e] for e in used), (place_index[tb.place],))
+        counts.append(len(tb.rules))
+        return Binding(system, rules, tuple(signal[e] for e in used) + tuple(signal[p] for p in tb.when),
+                       (place_index[tb.place],))
 
     forms = {}
     P = len(place_names)
@@ -335,7 +383,7 @@ def _from_diagnoser(loaded) -> Diagnoser:
                 gain[:] = sec.gain
         if bindings and all(b is not None for b in bindings):
             try:
-                program = lower_rules(bindings, S + E + Z, P)
+                program = lower_rules(bindings, S + E + Z, P, share=kind == "fdes")
             except ValueError as exc:
                 issues.add("E810", str(exc), smap.span((kind, "rules")))
             else:
@@ -441,7 +489,7 @@ def _from_fuzzy(loaded) -> Diagnoser:
                                   loaded.smap.span(("systems",))))
         S, P = len(sources), len(places)
         sig = tuple(sources.index(n) if n in sources else S + places.index(n) for n in in_names)
-        program = lower_rules([Binding(sysm, cs.rules, sig, tuple(range(P)))], S, P)
+        program = lower_rules([Binding(sysm, cs.rules, sig, tuple(range(P)))], S, P, share=kind == "fdes")
         forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", np.ones(P), len(cs.rules))
     if plan is None:
         names = ", ".join(repr(k) for k in checked)

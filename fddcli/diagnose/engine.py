@@ -66,8 +66,17 @@ class RuleProgram:
 _METHODS = ("type", "and_method", "or_method", "implication", "aggregation", "defuzzification", "resolution")
 
 
-def merge(bindings: list[Binding]):
+def merge(bindings: list[Binding], share: bool = True):
     """Merge bound rule bases into one system and one rule list.
+
+    With ``share`` (FDES), outputs of several rule bases that write the same
+    place become one output variable carrying all their terms, so every rule
+    concluding on the next value of that place is aggregated before the one
+    defuzzification, as in a single Mamdani rule base (section 6.2.3: Tables
+    6.2 and 6.3 are "some rules" of the same 127-rule diagnosers whose other
+    rules are Appendix B's).  Without it (FDEDS) every output stays its own
+    variable: the place changes of several rule bases add (eq 4-9,
+    ``dq = sum_b dq_b``).
 
     Returns
     -------
@@ -77,7 +86,8 @@ def merge(bindings: list[Binding]):
     ------
     ValueError
         When the rule bases differ in type, inference methods or resolution
-        (one compiled kernel evaluates them all).
+        (one compiled kernel evaluates them all), or when outputs that write
+        one place have different ranges.
     """
     from ..rules.ast import Ref
     from ..spec.fuzzy import System, Variable
@@ -88,17 +98,36 @@ def merge(bindings: list[Binding]):
             if getattr(b.system, m) != getattr(first, m):
                 raise ValueError(f"the rule bases of one diagnoser must share '{m}', but found "
                                  f"'{getattr(first, m)}' and '{getattr(b.system, m)}'")
-    inputs, outputs, rules, sig, places = [], [], [], [], []
+    inputs, rules, sig = [], [], []
+    out_of_place: dict[int, int] = {}  # place -> merged output index
+    out_terms: list[list] = []
+    out_meta: list[tuple] = []  # (name, range)
     for k, b in enumerate(bindings):
-        in0, out0 = len(inputs), len(outputs)
+        in0 = len(inputs)
         inputs += [Variable(name=f"b{k}_{v.name}", range=v.range, terms=v.terms) for v in b.system.inputs]
-        outputs += [Variable(name=f"b{k}_{v.name}", range=v.range, terms=v.terms) for v in b.system.outputs]
         sig += list(b.inputs)
-        places += list(b.outputs)
+        where = []  # per output of b: (merged output index, term offset)
+        for v, place in zip(b.system.outputs, b.outputs):
+            o = out_of_place.get(place) if share else None
+            if o is None:
+                o = len(out_terms)
+                out_of_place[place if share else o] = o
+                out_terms.append([])
+                out_meta.append((f"b{k}_{v.name}", v.range))
+            elif tuple(out_meta[o][1]) != tuple(v.range):
+                raise ValueError(f"outputs writing one place must share a range, but found "
+                                 f"{list(out_meta[o][1])} and {list(v.range)}")
+            where.append((o, len(out_terms[o])))
+            out_terms[o] += list(v.terms)
         for r in b.rules:
             ant = tuple(p.__class__(Ref(None, p.variable.index + in0), p.term, p.hedges) for p in r.antecedent)
-            con = tuple(p.__class__(Ref(None, p.variable.index + out0), p.term, p.hedges) for p in r.consequent)
+            con = tuple(p.__class__(Ref(None, where[p.variable.index - 1][0] + 1),
+                                    Ref(p.term.name, p.term.index + where[p.variable.index - 1][1]), p.hedges)
+                        for p in r.consequent)
             rules.append(r.with_(antecedent=ant, consequent=con))
+    outputs = [Variable(name=n, range=rg, terms=_unique_terms(ts)) for (n, rg), ts in zip(out_meta, out_terms)]
+    places = [place for b in bindings for place in b.outputs] if not share else \
+        sorted(out_of_place, key=out_of_place.get)
     merged = System(type=first.type, and_method=first.and_method, or_method=first.or_method,
                     implication=first.implication, aggregation=first.aggregation,
                     defuzzification=first.defuzzification, resolution=first.resolution,
@@ -106,11 +135,16 @@ def merge(bindings: list[Binding]):
     return merged, tuple(rules), np.asarray(sig, np.int64), np.asarray(places, np.int64)
 
 
-def lower_rules(bindings: list[Binding], n_data: int, n_places: int) -> RuleProgram:
-    """Merge and lower a diagnoser's rule bases (see :func:`merge`)."""
+def _unique_terms(terms: list) -> list:
+    """Terms renamed ``t<k>_<name>`` so that terms of merged outputs never clash by name."""
+    return [t.model_copy(update={"name": f"t{k}_{t.name}"}) for k, t in enumerate(terms)]
+
+
+def lower_rules(bindings: list[Binding], n_data: int, n_places: int, share: bool = True) -> RuleProgram:
+    """Merge and lower a diagnoser's rule bases (see :func:`merge`; ``share``: FDES, False: FDEDS)."""
     from ..compile.lower import lower
 
-    system, rules, sig, places = merge(bindings)
+    system, rules, sig, places = merge(bindings, share)
     return RuleProgram(lower(system, rules), n_data, n_places, sig, places)
 
 

@@ -84,19 +84,31 @@ class RuleBase(SpecModel):
 
     ``inputs`` maps an input variable to a source, event or place name and
     ``outputs`` an output variable to a place; unmapped variables connect to
-    the name they carry.
+    the name they carry.  ``reverse_labels`` names variables whose rule-table
+    label indices are read in the reverse order (label k of n as label
+    n + 1 - k): the second reading of Appendix B's zero-fault place columns,
+    whose printed labels make tables 3 and 4 pair only equal place labels
+    while the FDES outputs are complementary (docs/motor_rules.md).
     """
 
     file: str
     system: str
     inputs: dict[str, str] = {}
     outputs: dict[str, str] = {}
+    reverse_labels: list[str] = []
 
 
 class EventTable(SpecModel):
-    """``IF event THEN place is term`` rules (Tables 6.2, 6.3), one output place."""
+    """``IF event THEN place is term`` rules (Tables 6.2, 6.3), one output place.
+
+    ``when`` lists places the rules hold in: ``IF event AND (q_a OR q_b ...)
+    THEN place is term`` (section 6.2.3: Tables 6.2 and 6.3 are the rules
+    "if the diagnosers are in state 1 or 2 or 3"); empty, the rules hold in
+    every state.
+    """
 
     place: str
+    when: list[str] = []
     range: tuple[float, float] = (0.0, 1.0)
     terms: list[Term] = Field(min_length=1)
     rules: dict[str, str] = Field(min_length=1)
