@@ -230,6 +230,36 @@ def test_two_tank_abstraction_matches_most_of_table_4_3(capsys):
 TWO_TANK = "specs/two_tank_des.yaml"
 
 
+def test_qualitative_two_tank_abstraction_agrees_with_32_of_36_table_4_3_entries(capsys):
+    # the sign abstraction (e1: h1 =, h2 -; e2: h1 -, h2 +; e3: h1 +, h2 -; e4: both +) with neighbouring
+    # and diagonal moves; docs/des.md explains the four entries that differ
+    assert main(["des", "abstract", TWO_TANK, "--method", "qualitative", "--json"]) == 0
+    from fddcli.report.schemas import SCHEMAS, schema_errors
+
+    doc = json.loads(capsys.readouterr().out)
+    assert schema_errors(doc, SCHEMAS["des abstract"]) == [] and doc["source"] == "qualitative"
+    assert (doc["agree"], doc["differ"]) == (32, 4)
+    assert [(r["from"], r["to"], r["fdd"], r["thesis"]) for r in doc["transitions"] if not r["agree"]] == [
+        ("b", "a", ["e1", "e3"], ["e1", "e2", "e3", "e4"]),
+        ("b", "d", ["e3"], ["e2"]),
+        ("b", "e", ["e3", "e4"], ["e3"]),
+        ("c", "b", ["e1", "e3"], ["e1", "e2", "e3", "e4"]),
+    ]
+    triples = lambda key: {(r["from"], r["to"], e) for r in doc["transitions"] for e in r[key]}  # noqa: E731
+    fdd, thesis = triples("fdd"), triples("thesis")
+    # 57 event-labelled transitions in Table 4.3: 52 reproduced, 5 missing, 2 extra
+    assert (len(thesis), len(fdd & thesis), len(thesis - fdd), len(fdd - thesis)) == (57, 52, 5, 2)
+    assert doc["self_loops"] == [{"place": p, "events": ["e1"]} for p in ("a", "d", "g")]
+
+
+def test_qualitative_abstraction_refuses_write_and_the_method_is_checked(capsys):
+    assert main(["des", "abstract", TWO_TANK, "--method", "qualitative", "--write"]) == 2
+    assert capsys.readouterr().err.strip() == ("error: '--write' concerns the simulated abstraction; drop it or "
+                                               "use '--method simulated'")
+    assert main(["des", "abstract", TWO_TANK, "--method", "sign"]) == 2
+    assert "expected 'simulated' or 'qualitative', but found 'sign'" in capsys.readouterr().err
+
+
 def test_shipped_two_tank_abstraction_equals_a_fresh_simulation():
     from fddcli.des.model import load_model
 
@@ -436,3 +466,19 @@ def test_des_run_dt_must_be_positive(monkeypatch, capsys):
     got = capsys.readouterr()
     assert got.out == "" and got.err.splitlines()[-1] == ("Error: Invalid value for --dt: expected a step length "
                                                           "> 0, but found '0'")
+
+
+def test_qualitative_signs_are_those_of_eq_4_22_where_tank_1_is_the_higher():
+    # tank 1: sign(dh1/dt) is the qualitative sign everywhere in [0, 9) (F = 5 exceeds the largest outflow
+    # 0.3 * sqrt(2 * 9.8 * 9) = 3.98); tank 2 under e2/e4: wherever h1 > h2 > 0 (it drains otherwise)
+    from fddcli.des.two_tank import DEFAULTS, level_signs, rhs
+
+    grid = np.linspace(0.05, 8.95, 30)
+    for u in ((0, 0), (0, 1), (1, 0), (1, 1)):
+        s1, s2 = level_signs(u)
+        for h1 in grid:
+            for h2 in grid:
+                d = rhs(np.array([h1, h2]), u, DEFAULTS)
+                assert np.sign(round(d[0], 12)) == s1
+                if h1 > h2 or not u[1]:
+                    assert np.sign(d[1]) == s2

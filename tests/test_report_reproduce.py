@@ -39,7 +39,8 @@ def test_quick_reproduction_lists_every_experiment_with_a_verdict(cli, tmp_path)
     assert verdicts[0] == "not run: long experiment, skipped by --quick; run 'fdd reproduce --only motor-pca'"
     assert verdicts[1] == ("reproduced: every state vector and FO value equals the thesis' (Example 4.5: "
                            "q = [0.6, 0.3], FO = 0.5)")
-    assert verdicts[2].startswith("differs: 18 of 36 Table 4.3 entries agree")
+    assert verdicts[2].startswith("differs: the sign abstraction agrees with 32 of 36 Table 4.3 entries (5 of the "
+                                  "thesis' 57 transitions missing, 2 extra), the simulated eq 4-22 with 18 of 36")
     assert sorted(p.name for p in out.iterdir()) == ["examples-4", "index.html", "motor-pca", "two-tank"]
     assert (out / "two-tank" / "two-tank-levels.png").stat().st_size > 10000
     text = md.read_text()

@@ -128,24 +128,40 @@ def abstract(
                                help="Simulate and store the result in MODEL.yaml itself (its 'abstraction.computed' "
                                     "block, rewritten atomically; nothing else in the file changes), so later "
                                     "loads skip the simulation."),
+    method: str = typer.Option("simulated", "--method", metavar="METHOD",
+                               help="'simulated': integrate eq 4-22 from a grid in every cell (the physical "
+                                    "check, the default); 'qualitative': the sign abstraction (each level rises, "
+                                    "falls or stays under each event; neighbouring and diagonal moves)."),
 ) -> None:
     """Build a discrete abstraction from the continuous model and compare it with Table 4.3.
 
     A spec may store the simulated result ('--write'); it is used while its key
     matches the abstraction settings, and simulated again (with a warning) once they change.
+    '--method qualitative' builds the sign abstraction instead (nothing is simulated or stored).
     """
     from ..des.formats import to_yaml
     from ..des.model import lower
-    from ..des.two_tank import compare_with_thesis, store_computed
+    from ..des.two_tank import compare_with_thesis, qualitative, store_computed
     from ..errors import UsageError
     from ..spec.document import load_spec
 
+    if method not in ("simulated", "qualitative"):
+        raise typer.BadParameter(f"expected 'simulated' or 'qualitative', but found '{method}'", param_hint="--method")
+    if method == "qualitative" and (write or rebuild):
+        raise UsageError(f"'--{'write' if write else 'rebuild'}' concerns the simulated abstraction; "
+                         "drop it or use '--method simulated'")
     loaded = load_spec(model, expected=("des", "fdes", "fdeds"))
     auto = lower(loaded, rebuild=rebuild or write)
     abst = auto.extra.get("abstraction")
     if abst is None:
         raise UsageError(f"'{model}' has no 'abstraction' section to build")
-    _warn_stale(auto, model)
+    if method == "qualitative":
+        from dataclasses import replace
+
+        abst = qualitative(loaded.model.abstraction, abst.places, abst.events)
+        auto = replace(auto, structure=abst.structure)
+    else:
+        _warn_stale(auto, model)
     rows = compare_with_thesis(abst)
     agree = sum(r["agree"] for r in rows)
     loops = [{"place": p, "events": [abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]]}

@@ -61,7 +61,7 @@ class Abstraction:
     leaves_domain: np.ndarray      # (m, n) bool: some trajectory left the partitioned range
     places: tuple
     events: tuple
-    origin: str = "simulated"      # 'simulated' or 'stored' (read from abstraction.computed)
+    origin: str = "simulated"      # 'simulated', 'stored' (read from abstraction.computed) or 'qualitative'
     stale: bool = False            # the spec stored a result for other settings (ignored)
     key: str = ""                  # settings_key of the settings this result belongs to
 
@@ -289,6 +289,59 @@ def simulate(spec, places, events) -> Abstraction:
                 if spec.self_loops and stays[ei, c]:
                     structure[ei, c, c] = 1.0
     return Abstraction(structure, stays, leaves, tuple(places), tuple(events))
+
+
+def level_signs(u: tuple[float, float]) -> tuple[int, int]:
+    """The qualitative sign of each level's change under valve setting ``u`` (eq 4-22, Table 4.2).
+
+    A level rises while its tank is filled (tank 1 through V1, tank 2 through
+    V2 from tank 1), falls while it only drains (tank 1 through V2, tank 2
+    through its outlet, always open) and stays while its tank is closed both
+    ways: e1 keeps h1 and lowers h2, e2 lowers h1 and raises h2, e3 raises h1
+    and lowers h2, e4 raises both.  This is the abstraction Table 4.3 reads as;
+    it ignores that tank 2 drains when h2 > h1 under e2/e4 (the simulated
+    abstraction does not).
+    """
+    u1, u2 = bool(u[0]), bool(u[1])
+    s1 = 1 if u1 else (-1 if u2 else 0)
+    s2 = 1 if u2 else -1
+    return s1, s2
+
+
+def qualitative(spec, places, events) -> Abstraction:
+    """The sign abstraction of eq 4-22: from each cell, the neighbouring and diagonal moves its signs allow.
+
+    Under an event with level signs (s1, s2) (:func:`level_signs`) a cell
+    (i, j) of bands moves to (i + s1, j), (i, j + s2) and (i + s1, j + s2) for
+    the non-zero signs, inside the partition.  A cell with no such move stays
+    (a self-loop with ``self_loops``) when its levels are held at the bottom
+    of the range, and leaves the partition when a level would rise above it.
+    """
+    b1, b2 = spec.bands
+    n1, n2 = len(b1) - 1, len(b2) - 1
+    m, n = len(events), n1 * n2
+    structure = np.zeros((m, n, n))
+    stays = np.zeros((m, n), bool)
+    leaves = np.zeros((m, n), bool)
+    for ei, ev in enumerate(events):
+        s1, s2 = level_signs(tuple(spec.inputs[ev]))
+        for i in range(n1):
+            for j in range(n2):
+                c = i * n2 + j
+                moved = False
+                for d1, d2 in {(s1, 0), (0, s2), (s1, s2)} - {(0, 0)}:
+                    i2, j2 = i + d1, j + d2
+                    if 0 <= i2 < n1 and 0 <= j2 < n2:
+                        structure[ei, c, i2 * n2 + j2] = 1.0
+                        moved = True
+                    elif i2 >= n1 or j2 >= n2:
+                        leaves[ei, c] = True
+                if not moved and not leaves[ei, c]:
+                    stays[ei, c] = True
+                    if spec.self_loops:
+                        structure[ei, c, c] = 1.0
+    return Abstraction(structure, stays, leaves, tuple(places), tuple(events), "qualitative", False,
+                       settings_key(spec, places, events))
 
 
 def compare_with_thesis(abst: Abstraction) -> list[dict]:

@@ -103,28 +103,44 @@ def _vec(q) -> str:
 
 def _two_tank(quick: bool) -> Outcome:
     from ..des.model import load_model
-    from ..des.two_tank import compare_with_thesis
+    from ..des.two_tank import compare_with_thesis, qualitative
+    from ..spec.document import load_spec
 
     auto = load_model(_spec("two_tank_des.yaml"))
-    rows = compare_with_thesis(auto.extra["abstraction"])
-    agree = sum(r["agree"] for r in rows)
+    simulated = auto.extra["abstraction"]
+    spec = load_spec(_spec("two_tank_des.yaml"), ("des",)).model.abstraction
+    counts, rows_of = {}, {}
+    for method, abst in (("qualitative", qualitative(spec, simulated.places, simulated.events)),
+                         ("simulated", simulated)):
+        rows = compare_with_thesis(abst)
+        rows_of[method] = rows
+        fdd = {(r["from"], r["to"], e) for r in rows for e in r["fdd"]}
+        thesis = {(r["from"], r["to"], e) for r in rows for e in r["thesis"]}
+        counts[method] = (sum(r["agree"] for r in rows), len(rows), len(fdd & thesis), len(thesis - fdd),
+                          len(fdd - thesis), len(thesis))
     runs = []
     for label, scenario in (("crisp event sequence (Figure 4.5)", "crisp_events"),
                             ("fuzzy event sequence (Figure 4.6)", "fuzzy_events")):
         plant, tab = _simulate("two_tank.yaml", scenario, noise=False)
         runs.append((label, tab.column("time"), tab.select(["h1", "h2"])))
-    differ = [r for r in rows if not r["agree"]]
-    blocks = [Table(["", "entries"], [["transition entries compared", str(len(rows))],
-                                      ["agree with Table 4.3", str(agree)], ["differ", str(len(differ))]]),
-              Table(["from", "to", "fdd events", "thesis events"],
-                    [[r["from"], r["to"], " ".join(r["fdd"]) or "-", " ".join(r["thesis"]) or "-"] for r in differ],
-                    "entries that differ (docs/des.md explains each)"),
-              Figure("two-tank-levels", "tank levels under the crisp and the fuzzy event sequence "
-                                        "(fdd simulate specs/two_tank.yaml -s crisp_events / fuzzy_events)",
-                     plots.level_trajectories(runs, ["h1", "h2"], [3.0, 6.0], "two-tank levels"))]
+    blocks = [Table(["abstraction", "entries agree", "thesis transitions reproduced", "missing", "extra"],
+                    [[m, f"{c[0]} of {c[1]}", f"{c[2]} of {c[5]}", str(c[3]), str(c[4])] for m, c in counts.items()],
+                    "fdd des abstract specs/two_tank_des.yaml --method qualitative|simulated against Table 4.3 "
+                    "(an entry = a from/to pair; a transition = one event of an entry)")]
+    for method, rows in rows_of.items():
+        differ = [r for r in rows if not r["agree"]]
+        blocks.append(Table(["from", "to", "fdd events", "thesis events"],
+                            [[r["from"], r["to"], " ".join(r["fdd"]) or "-", " ".join(r["thesis"]) or "-"]
+                             for r in differ], f"{method} abstraction: entries that differ (docs/des.md explains each)"))
+    blocks.append(Figure("two-tank-levels", "tank levels under the crisp and the fuzzy event sequence "
+                                            "(fdd simulate specs/two_tank.yaml -s crisp_events / fuzzy_events)",
+                         plots.level_trajectories(runs, ["h1", "h2"], [3.0, 6.0], "two-tank levels")))
+    q, s = counts["qualitative"], counts["simulated"]
     return Outcome(blocks, "differs",
-                   f"{agree} of {len(rows)} Table 4.3 entries agree (corner moves need both levels to cross a band "
-                   "edge at once); Figures 4.5/4.6 are lost, the level plots are shown without comparison")
+                   f"the sign abstraction agrees with {q[0]} of {q[1]} Table 4.3 entries ({q[3]} of the thesis' "
+                   f"{q[5]} transitions missing, {q[4]} extra), the simulated eq 4-22 with {s[0]} of {s[1]} (corner "
+                   "moves need both levels to cross a band edge at once); Figures 4.5/4.6 are lost, the level plots "
+                   "are shown without comparison")
 
 
 # --- motor PCA (section 3.4, Tables 3.1 and 3.2, Scenarios I-V) ---------------------------------------
@@ -245,8 +261,9 @@ def _motor_diagnosis(quick: bool) -> Outcome:
     n = len(DIAG_SCENARIOS)
     status = "reproduced" if good["fdes"] == good["fdeds"] == n else "differs"
     return Outcome(blocks, status, f"the FDES isolates exactly the created faults in {good['fdes']} of {n} "
-                                   f"scenarios, the FDEDS in {good['fdeds']} of {n} (docs/diagnose.md: from the "
-                                   "healthy places no printed FDEDS rule raises a fault place)")
+                                   f"scenarios, the FDEDS in {good['fdeds']} of {n} (docs/diagnose.md: the FDEDS "
+                                   "carries Table 6.3 in full, gated by the healthy places as 6.2.3 says; residual "
+                                   "scales, thresholds and gain are fdd's calibration)")
 
 
 HELI_SCENARIOS = [("1", "abrupt_rotor", ["param3", "param4"]),

@@ -199,8 +199,9 @@ SCHEMAS: dict[str, dict] = {
             "version": {"const": 1},
             "model": {"type": "string"},
             "composition": {"enum": ["max-min", "max-product"]},
-            "source": {"enum": ["stored", "simulated"],
-                       "description": "read from the spec's abstraction.computed block, or simulated now"},
+            "source": {"enum": ["stored", "simulated", "qualitative"],
+                       "description": "read from the spec's abstraction.computed block, simulated now, or the sign "
+                                      "abstraction (--method qualitative)"},
             "key": {"type": "string", "pattern": "^[0-9a-f]{16}$",
                     "description": "fingerprint of the abstraction settings"},
             "transitions": {"type": "array", "items": {
