@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 
@@ -93,3 +94,29 @@ def test_plant_check_at_a_square_root_zero_stays_valid_json(cli, tmp_path):
     assert res.code == 0
     doc = json.loads(res.out)
     assert doc["linearization"]["A"] == [[None]] and doc["controllability_rank"] is None
+
+
+@pytest.mark.parametrize("example, rank, degree", [("5_1", 1, 1), ("5_2", 2, 2)])
+def test_examples_5_1_and_5_2_observability_and_fault_relative_degree(cli, repo, example, rank, degree):
+    # Example 5.1: not observable (x2 unseen), fc = y' - y - u (relative degree 1); Example 5.2: observable,
+    # fc needs y'' (relative degree 2; the thesis calls it not diagnosable, docs/reproduction.md)
+    from scipy.signal import ss2tf
+
+    doc = json.loads(cli("plant", "check", repo / "specs" / "examples" / f"example_{example}.yaml", "--json").out)
+    assert (doc["observability_rank"], doc["order"]) == (rank, 2)
+    fault = doc["faults"][0]
+    assert (fault["name"], fault["relative_degree"], fault["diagnosable"]) == ("fc", degree, True)
+    # oracle: the relative degree of the transfer function fc -> y (scipy), E = the fault's column
+    A, C = np.array(doc["linearization"]["A"]), np.array(doc["linearization"]["C"])
+    num, den = ss2tf(A, np.array([[0.0], [1.0]]) if example == "5_2" else np.array([[1.0], [0.0]]), C, [[0.0]])
+    num = np.trim_zeros(np.round(num[0], 12), "f")
+    assert len(den) - len(num) == degree
+
+
+def test_undetectable_tail_incidence_fault_is_not_diagnosable(cli, repo):
+    doc = json.loads(cli("plant", "check", repo / "specs" / "helicopter.yaml", "--json").out)
+    verdicts = {f["name"]: (f["relative_degree"], f["diagnosable"]) for f in doc["faults"]}
+    assert verdicts["act1"] == (6, True) and verdicts["act3"] == (7, True)
+    assert verdicts["tail_incidence"] == (None, False)  # its input column is zero (docs/plants.md)
+    # the parameter faults scale states and inputs, which are zero at the hover point: no direction there
+    assert verdicts["param1"] == (None, None) and verdicts["stuck1"] == (None, None)

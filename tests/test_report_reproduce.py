@@ -17,6 +17,7 @@ NAMED = {
     "motor-diagnosis": "Induction motor: FDES/FDEDS diagnosis",
     "helicopter-fdes": "Helicopter: FDES",
     "examples-4": "Examples 4.1-4.5",
+    "examples-5": "Examples 5.1 and 5.2",
     "two-tank": "Two-tank system",
 }
 
@@ -62,3 +63,29 @@ def test_committed_reproduction_page_has_every_experiment_and_a_verdict_each():
     for s in sections:
         verdict = s.split("\n")[2]
         assert verdict.startswith(("**reproduced**: ", "**differs**: ", "**not run**: ")), verdict
+
+
+def test_reproduce_json_lists_every_item_with_a_verdict(cli, tmp_path):
+    from fddcli.report.schemas import SCHEMAS, schema_errors
+
+    result = cli("reproduce", "--quick", "-o", tmp_path / "r", "--only", "examples-4", "--only", "examples-5",
+                 "--only", "motor-diagnosis", "--json")
+    assert result.code == 0, result.err
+    import json
+
+    doc = json.loads(result.out)
+    assert schema_errors(doc, SCHEMAS["reproduce"]) == []
+    exps = {e["name"]: e for e in doc["experiments"]}
+    assert [e["name"] for e in doc["experiments"]] == ["motor-diagnosis", "examples-4", "examples-5"]
+    # Example 4.2 prints no state: it is not an item; the other four are reproduced
+    assert [(i["name"][:3], i["verdict"]) for i in exps["examples-4"]["items"]] == [
+        ("4.1", "reproduced"), ("4.4", "reproduced"), ("4.5", "reproduced"), ("4.5", "reproduced")]
+    assert [(i["name"], i["verdict"]) for i in exps["examples-5"]["items"]] == [
+        ("Example 5.1 observable", "reproduced"), ("Example 5.1 diagnosable", "reproduced"),
+        ("Example 5.2 observable", "reproduced"), ("Example 5.2 diagnosable", "differs")]
+    # a long experiment skipped by --quick still lists its items, as not run, with the thesis' values
+    skipped = exps["motor-diagnosis"]
+    assert skipped["status"] == "not-run" and len(skipped["items"]) == 6
+    assert skipped["items"][0] == {"name": "Scenario I fdes: isolated faults", "thesis": "bearing", "fdd": None,
+                                   "verdict": "not-run"}
+    assert doc["items"] == {"reproduced": 7, "within-tolerance": 0, "differs": 1, "not-run": 6}

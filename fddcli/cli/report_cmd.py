@@ -126,6 +126,10 @@ def reproduce(
                                help="Shorter simulations and fewer restarts (seconds instead of minutes); "
                                     "the numbers then differ from the full run."),
     list_: bool = typer.Option(False, "--list", help="List the experiment names, one per line, and exit."),
+    as_json: bool = typer.Option(False, "--json",
+                                 help="Also print every experiment with its compared items (name, thesis value, "
+                                      "fdd value, verdict: reproduced, within-tolerance, differs, not-run) as one "
+                                      "JSON document on stdout (schema: 'fdd schema reproduce')."),
 ) -> None:
     """Rerun the thesis experiments from the shipped specs and compare fdd's numbers with the thesis'.
 
@@ -156,6 +160,12 @@ def reproduce(
     else:
         results = run_all(chosen, quick)
     _write_reproduction(results, Path(output), markdown)
+    if as_json:
+        import json
+
+        from ..report.reproduce import json_document
+
+        sys.stdout.write(json.dumps(json_document(results), indent=2, allow_nan=False) + "\n")
     counts = {s: sum(r.verdict[0] == s for r in results) for s in ("reproduced", "differs", "not run")}
     info(f"wrote {Path(output) / 'index.html'}: {counts['reproduced']} reproduced, {counts['differs']} differ, "
          f"{counts['not run']} not run")

@@ -110,7 +110,7 @@ def _tables(report: dict):
     yield head
     for key, cols in (("states", ("name", "initial", "unit")), ("inputs", ("name", "nominal", "unit")),
                       ("outputs", ("name", "measured", "unit", "nominal")), ("parameters", ("name", "value")),
-                      ("faults", ("name", "kind", "unit", "nominal")),
+                      ("faults", ("name", "kind", "unit", "nominal", "relative_degree", "diagnosable")),
                       ("pipes", ("name", "from", "to", "length", "a"))):
         rows = report.get(key) or []
         if not rows:

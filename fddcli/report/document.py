@@ -58,6 +58,7 @@ class Section:
     verdict: tuple[str, str] | None = None  # (status, one line): status in reproduced / differs / not-run
     columns: tuple[list, list] | None = None
     anchor: str = ""
+    items: list = field(default_factory=list)  # fdd reproduce: its Items (name, thesis, fdd, verdict)
 
 
 @dataclass

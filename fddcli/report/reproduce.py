@@ -32,13 +32,35 @@ INTRO = [
 ]
 
 
+#: the verdicts of one compared item (``fdd reproduce --json``)
+VERDICTS = ("reproduced", "within-tolerance", "differs", "not-run")
+
+
+@dataclass(frozen=True)
+class Item:
+    """One compared number or statement: its name, the thesis' value, fdd's value and the verdict.
+
+    ``thesis`` and ``fdd`` are numbers or short strings (``fdd`` is None when
+    not run); ``verdict`` is one of :data:`VERDICTS`: ``reproduced`` (equal,
+    or inside the thesis' printed range), ``within-tolerance`` (close, by the
+    rule the experiment states, e.g. no farther from the created fault than
+    the thesis' own estimate), ``differs``, ``not-run``.
+    """
+
+    name: str
+    thesis: object
+    fdd: object
+    verdict: str
+
+
 @dataclass(frozen=True)
 class Outcome:
-    """What a rerun gives: fdd's blocks and the verdict (status, one line)."""
+    """What a rerun gives: fdd's blocks, the verdict (status, one line) and the compared items."""
 
     blocks: list
     status: str
     line: str
+    items: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -48,6 +70,16 @@ class Experiment:
     thesis: list  # blocks: text paragraphs and Tables transcribed from the thesis
     run: Callable[[bool], Outcome]
     long: bool = False
+    items: Callable[[], list] | None = None  # (name, thesis value) of every item, listed when not run
+
+
+def _verdict(ok: bool, close: bool = False) -> str:
+    return "reproduced" if ok else ("within-tolerance" if close else "differs")
+
+
+def _num(value: float, digits: int = 4):
+    """A finite float rounded for the JSON items (None stays None)."""
+    return None if value is None else float(f"{float(value):.{digits}g}")
 
 
 def _spec(name: str) -> str:
@@ -81,18 +113,52 @@ def _examples(quick: bool) -> Outcome:
     fo44 = float(fuzzy_observability(q41[None])[0])
     fo45 = float(fuzzy_observability(q45[None])[0])
     rows = [["4.1 crisp DES, G then alpha", "[0, 1]", _vec(q41)],
-            ["4.2 FDES, q0 = [0.8, 0.2], mu = (0.3, 0.6, 0.1)", "[0.6, 0.3]", _vec(q42)],
+            ["4.2 FDES, q0 = [0.8, 0.2], mu = (0.3, 0.6, 0.1)", "none printed", _vec(q42)],
             ["4.4 crisp FO at q = [0, 1]", "observable (q∘W∘qᵀ = 0, FO = 1)", fmt(fo44)],
             ["4.5 FDES, q0 = [0.9, 0.1]", "[0.6, 0.3]", _vec(q45)],
             ["4.5 FO of [0.6, 0.3]", "0.5", fmt(fo45)]]
-    ok = (np.allclose(q41, [0, 1]) and np.allclose(q42, [0.6, 0.3]) and np.allclose(q45, [0.6, 0.3])
-          and abs(fo44 - 1) < 1e-12 and abs(fo45 - 0.5) < 1e-12)
+    # Example 4.2 prints the matrices but computes no state (fdd's value is shown, not compared)
+    checks = [np.allclose(q41, [0, 1]), None, abs(fo44 - 1) < 1e-12, np.allclose(q45, [0.6, 0.3]),
+              abs(fo45 - 0.5) < 1e-12]
+    ok = all(c for c in checks if c is not None)
+    items = tuple(Item(r[0], r[1], r[2], _verdict(c)) for r, c in zip(rows, checks) if c is not None)
     blocks = [Table(["example", "thesis", "fdd"], rows),
               "fdd des run specs/examples/actuator_fdes.yaml EVENTS.csv; fdd observability STATES.csv"]
     if ok:
         return Outcome(blocks, "reproduced", "every state vector and FO value equals the thesis' (Example 4.5: "
-                                             "q = [0.6, 0.3], FO = 0.5)")
-    return Outcome(blocks, "differs", "see the table")
+                                             "q = [0.6, 0.3], FO = 0.5)", items)
+    return Outcome(blocks, "differs", "see the table", items)
+
+
+def _examples_5(quick: bool) -> Outcome:
+    from ..plants import load_plant
+    from ..plants.inspect import describe
+
+    rows, items = [], []
+    thesis = {"5_1": ("not observable (x2)", "diagnosable: fc = y' - y - u"),
+              "5_2": ("observable if fc = 0: x1 = y - u, x2 = y' - u' - u",
+                      "not diagnosable: fc = x2' + x2 + y - u")}
+    for ex, (obs, diag) in thesis.items():
+        rep = describe(load_plant(_spec(f"examples/example_{ex}.yaml")))
+        rank, n = rep["observability_rank"], rep["order"]
+        fault = rep["faults"][0]
+        r = fault["relative_degree"]
+        fdd_obs = f"observability rank {rank} of {n}"
+        fdd_diag = (f"diagnosable from y and its first {r} derivative{'s' if r > 1 else ''} (relative degree {r})"
+                    if fault["diagnosable"] else "not diagnosable")
+        label = ex.replace("_", ".")
+        rows += [[f"{label} observability", obs, fdd_obs], [f"{label} diagnosability", diag, fdd_diag]]
+        items.append(Item(f"Example {label} observable", obs, fdd_obs, _verdict((rank == n) == (ex == "5_2"))))
+        items.append(Item(f"Example {label} diagnosable", diag, fdd_diag,
+                          _verdict(bool(fault["diagnosable"]) == (ex == "5_1"))))
+    blocks = [Table(["example", "thesis", "fdd"], rows),
+              "fdd plant check specs/examples/example_5_1.yaml (and _5_2): the observability rank of the measured "
+              "outputs and each fault's relative degree (the smallest k with C A^(k-1) E != 0)"]
+    good = sum(i.verdict == "reproduced" for i in items)
+    return Outcome(blocks, "reproduced" if good == len(items) else "differs",
+                   f"{good} of {len(items)} statements agree; Example 5.2's fault has relative degree 2, so it is "
+                   "reconstructable from y'' (fc = y'' + y' + y - u'' - 2u' - 2u; the thesis' own formula needs x2' = "
+                   "y'' - u'' - u'): not diagnosable only if derivatives beyond the first are excluded", tuple(items))
 
 
 def _vec(q) -> str:
@@ -109,11 +175,13 @@ def _two_tank(quick: bool) -> Outcome:
     auto = load_model(_spec("two_tank_des.yaml"))
     simulated = auto.extra["abstraction"]
     spec = load_spec(_spec("two_tank_des.yaml"), ("des",)).model.abstraction
-    counts, rows_of = {}, {}
+    counts, rows_of, items = {}, {}, []
     for method, abst in (("qualitative", qualitative(spec, simulated.places, simulated.events)),
                          ("simulated", simulated)):
         rows = compare_with_thesis(abst)
         rows_of[method] = rows
+        items += [Item(f"Table 4.3 {r['from']} -> {r['to']} ({method})", " ".join(r["thesis"]) or "-",
+                       " ".join(r["fdd"]) or "-", _verdict(r["agree"])) for r in rows]
         fdd = {(r["from"], r["to"], e) for r in rows for e in r["fdd"]}
         thesis = {(r["from"], r["to"], e) for r in rows for e in r["thesis"]}
         counts[method] = (sum(r["agree"] for r in rows), len(rows), len(fdd & thesis), len(thesis - fdd),
@@ -140,7 +208,7 @@ def _two_tank(quick: bool) -> Outcome:
                    f"the sign abstraction agrees with {q[0]} of {q[1]} Table 4.3 entries ({q[3]} of the thesis' "
                    f"{q[5]} transitions missing, {q[4]} extra), the simulated eq 4-22 with {s[0]} of {s[1]} (corner "
                    "moves need both levels to cross a band edge at once); Figures 4.5/4.6 are lost, the level plots "
-                   "are shown without comparison")
+                   "are shown without comparison", tuple(items))
 
 
 # --- motor PCA (section 3.4, Tables 3.1 and 3.2, Scenarios I-V) ---------------------------------------
@@ -165,7 +233,7 @@ def _motor_pca(quick: bool) -> Outcome:
     duration = 5.0
     _, normal = _simulate("induction_motor.yaml", "nominal", duration)
     blocks: list = []
-    eig_rows, monitors = [], {}
+    eig_rows, monitors, items = [], {}, []
     worst = 0.0
     for case, cols, table in (("with inputs", WITH_INPUTS, TABLE_3_1), ("outputs only", OUTPUTS_ONLY, TABLE_3_2)):
         for shape, lags in (("static", 1), ("dynamic", 6)):
@@ -177,9 +245,15 @@ def _motor_pca(quick: bool) -> Outcome:
             lam = model.eigenvalues
             pct = 100 * np.cumsum(lam) / lam.sum()
             ref = np.array(table[shape])
+            tname = "3.1" if table is TABLE_3_1 else "3.2"
             for k, v in enumerate(ref[:6]):
                 if v > 0.01 * ref[0]:  # the round-off eigenvalues are compared by the table only
                     worst = max(worst, abs(lam[k] - v) / v)
+                    rel = abs(lam[k] - v) / v
+                    verdict = _verdict(rel < 0.01, rel < 0.25)
+                else:
+                    verdict = _verdict(bool(lam[k] <= 0.01 * lam[0]))
+                items.append(Item(f"Table {tname} {shape} eigenvalue {k + 1}", _num(v), _num(lam[k]), verdict))
                 eig_rows.append([f"{case}, {shape}", str(k + 1), fmt(float(v)), fmt(float(lam[k])),
                                  f"{pct[k]:.2f}"])
     blocks.append(Table(["data matrix", "PC", "thesis eigenvalue", "fdd eigenvalue", "fdd cumulative %"], eig_rows,
@@ -194,13 +268,16 @@ def _motor_pca(quick: bool) -> Outcome:
             cols, model = monitors[key]
             res = MonitorStream(model, "either", 3).push(data.select(cols))
             after = np.flatnonzero(res.alarm & (t >= onset)) if onset is not None else np.array([], int)
+            name = f"{label} {scenario}, dynamic {key[0]}"
             if onset is not None:
                 hit = after.size > 0
                 detected += hit
                 missed += not hit
                 row.append(f"alarm at {fmt(float(t[after[0]]))} s" if hit else "no alarm")
+                items.append(Item(name, "alarm after the onset", row[-1], _verdict(hit)))
             else:
                 row.append("alarm" if res.alarm.any() else "no alarm")
+                items.append(Item(name, "no alarm (robust)", row[-1], _verdict(not res.alarm.any())))
             if figure is None and scenario == "bearing_abrupt" and key[0] == "with inputs":
                 figure = Figure("motor-pca-scenario-i", "Scenario I, dynamic monitor with inputs: T² and SPE "
                                                         "(compare Figure 3.6)",
@@ -217,7 +294,7 @@ def _motor_pca(quick: bool) -> Outcome:
     line = (f"variance tables match (eigenvalues above 1 % of the first within {100 * worst:.0f} %, 3 PCs pass "
             f"80 %); detection does not: {detected} of {runs} fault runs alarm after the onset, "
             f"{input_alarms} of {len(PCA_SCENARIOS) - runs} input changes alarm (docs/pca.md)")
-    return Outcome(blocks, status, line)
+    return Outcome(blocks, status, line, tuple(items))
 
 
 # --- motor diagnosis (section 6.2.5, Scenarios I-III, Figures 6.3-6.8) -------------------------------
@@ -234,7 +311,7 @@ def _motor_diagnosis(quick: bool) -> Outcome:
     from ..spec.document import load_spec
 
     diag = build(load_spec(_spec("motor_diagnoser.yaml"), ("diagnoser",)))
-    rows, figures, good = [], [], {"fdes": 0, "fdeds": 0}
+    rows, figures, good, items = [], [], {"fdes": 0, "fdeds": 0}, []
     for label, scenario, expected in DIAG_SCENARIOS:
         plant, data = _simulate("induction_motor.yaml", scenario, 5.0)
         sig = signals_from_table(plant, data)
@@ -248,6 +325,8 @@ def _motor_diagnosis(quick: bool) -> Outcome:
             good[kind] += ok
             rows.append([label, kind, ", ".join(expected), ", ".join(f"{f.name} {f.degree:.2f}" for f in res.faults)
                          or "none", "yes" if ok else "no"])
+            items.append(Item(f"Scenario {label} {kind}: isolated faults", ", ".join(expected),
+                              ", ".join(sorted(found)) or "none", _verdict(ok)))
             if kind == "fdes":
                 names = list(res.place_names)
                 figures.append(Figure(f"motor-diagnosis-{scenario}", f"Scenario {label}: FDES diagnoser outputs "
@@ -263,7 +342,7 @@ def _motor_diagnosis(quick: bool) -> Outcome:
     return Outcome(blocks, status, f"the FDES isolates exactly the created faults in {good['fdes']} of {n} "
                                    f"scenarios, the FDEDS in {good['fdeds']} of {n} (docs/diagnose.md: the FDEDS "
                                    "carries Table 6.3 in full, gated by the healthy places as 6.2.3 says; residual "
-                                   "scales, thresholds and gain are fdd's calibration)")
+                                   "scales, thresholds and gain are fdd's calibration)", tuple(items))
 
 
 HELI_SCENARIOS = [("1", "abrupt_rotor", ["param3", "param4"]),
@@ -279,7 +358,7 @@ def _helicopter(quick: bool) -> Outcome:
     from ..spec.document import load_spec
 
     diag = build(load_spec(_spec("helicopter_diagnoser.yaml"), ("diagnoser",)))
-    rows, figures, good = [], [], 0
+    rows, figures, good, items = [], [], 0, []
     for label, scenario, expected in HELI_SCENARIOS:
         plant, data = _simulate("helicopter.yaml", scenario)
         sig = signals_from_table(plant, data)
@@ -292,6 +371,8 @@ def _helicopter(quick: bool) -> Outcome:
         brief = [f.name for f in res.faults if f.degree < thr[f.name]]
         ok = sorted(f.name for f in final) == sorted(expected)
         good += ok
+        items.append(Item(f"Scenario {label} {scenario}: isolated faults", ", ".join(expected),
+                          ", ".join(sorted(f.name for f in final)) or "none", _verdict(ok)))
         rows.append([label, scenario, ", ".join(expected),
                      ", ".join(f"{f.name} {f.degree:.2f}" for f in final) or "none", ", ".join(brief) or "none",
                      "yes" if ok else "no"])
@@ -307,7 +388,8 @@ def _helicopter(quick: bool) -> Outcome:
                     "fdd extract kmeans)"), *figures]
     return Outcome(blocks, "reproduced" if good == n else "differs",
                    f"the k-means FDES isolates exactly the thesis' faults in {good} of {n} scenarios "
-                   "(docs/diagnose.md: the 20 % parameter-5 fault stays below threshold as in the thesis)")
+                   "(docs/diagnose.md: the 20 % parameter-5 fault stays below threshold as in the thesis)",
+                   tuple(items))
 
 
 # --- fault estimation through fdd identify / fdd invert (sections 3.2, 3.5, 3.6) ------------------------
@@ -346,6 +428,13 @@ def _estimate(spec: str, scenario: str, command: list[str], duration: float | No
     return created, est, doc
 
 
+def _estimate_item(name: str, created: float, thesis: float, fdd: float) -> Item:
+    """An estimated fault against the thesis' estimate: reproduced within 0.5 points of it; within
+    tolerance when no farther from the created value than the thesis' own estimate (+ 0.5 points)."""
+    return Item(name, _num(thesis), _num(fdd), _verdict(abs(fdd - thesis) <= 0.5,
+                                                       abs(fdd - created) <= abs(thesis - created) + 0.5))
+
+
 def _rank(values: dict) -> list[str]:
     return [k for k, v in sorted(values.items(), key=lambda kv: -kv[1]) if v > 0.5]
 
@@ -364,7 +453,7 @@ PIPE_TABLES = {
 
 
 def _pipeline(quick: bool) -> Outcome:
-    rows, worst_fdd, worst_thesis, same_order = [], 0.0, 0.0, 0
+    rows, worst_fdd, worst_thesis, same_order, items = [], 0.0, 0.0, 0, []
     names, created_all, est_all = [], [], []
     for scenario, table in PIPE_TABLES.items():
         created, est, _ = _estimate("gas_pipeline.yaml", scenario, ["invert"])
@@ -374,6 +463,8 @@ def _pipeline(quick: bool) -> Outcome:
             if th is not None:
                 worst_thesis = max(worst_thesis, abs(th - c))
             rows.append([scenario, leak, fmt(created[leak]), "" if th is None else fmt(th), fmt(est[leak], 3)])
+            if th is not None:
+                items.append(_estimate_item(f"{scenario} {leak} %", c, th, est[leak]))
         same_order += _rank(est) == _rank(created)
         if scenario == "multiple_23456":
             names = sorted(created)
@@ -387,26 +478,29 @@ def _pipeline(quick: bool) -> Outcome:
     status = "reproduced" if same_order == n else "differs"
     return Outcome(blocks, status, f"fdd ranks the leaks as created in {same_order} of {n} scenarios, largest "
                                    f"error {worst_fdd:.2g} points (the thesis' largest: {worst_thesis:.3g}; fdd's "
-                                   "measurements are noise-free)")
+                                   "measurements are noise-free)", tuple(items))
 
 
 QT_SCENARIOS = [("I", "leak_tank1", {"a_leak1": 30}), ("II", "leak_tanks23", {"a_leak2": 60, "a_leak3": 20})]
 
 
 def _quadruple_tank(quick: bool) -> Outcome:
-    rows, good = [], 0
+    rows, good, items = [], 0, []
     for label, scenario, thesis in QT_SCENARIOS:
         created, est, doc = _estimate("quadruple_tank.yaml", scenario,
                                       ["identify", "--window", "350:1000", "--starts", "2" if quick else "5"])
         ok = _rank(est) == _rank(created)
         good += ok
+        items.append(Item(f"Scenario {label}: fault priorities", ", ".join(_rank(created)), ", ".join(_rank(est)),
+                          _verdict(ok)))
         for name in sorted(est):
             rows.append([label, name, fmt(thesis.get(name, 0)), fmt(created[name], 3), fmt(est[name], 3)])
     blocks = [Table(["scenario", "fault", "thesis created %", "fdd created %", "fdd estimated %"], rows,
                     "fdd identify specs/quadruple_tank.yaml RUN.csv --window 350:1000 (the thesis prints Scenario "
                     "I's result in a lost figure and no numbers for Scenario II)")]
     return Outcome(blocks, "reproduced" if good == len(QT_SCENARIOS) else "differs",
-                   f"the estimated fault priorities equal the created ones in {good} of {len(QT_SCENARIOS)} scenarios")
+                   f"the estimated fault priorities equal the created ones in {good} of {len(QT_SCENARIOS)} scenarios",
+                   tuple(items))
 
 
 MOTOR_ID = [("3.3", "ident_bearing", "2.38:2.58", {"Tdamp": (10, "8-12")}),
@@ -416,7 +510,7 @@ MOTOR_ID = [("3.3", "ident_bearing", "2.38:2.58", {"Tdamp": (10, "8-12")}),
 
 
 def _motor_identification(quick: bool) -> Outcome:
-    rows, inside, total, good = [], 0, 0, 0
+    rows, inside, total, good, items = [], 0, 0, 0, []
     for table, scenario, window, thesis in MOTOR_ID:
         created, est, _ = _estimate("induction_motor.yaml", scenario,
                                     ["identify", "--window", window, "--starts", "2" if quick else "5"], 2.7)
@@ -428,11 +522,30 @@ def _motor_identification(quick: bool) -> Outcome:
             inside += hit
             total += 1
             rows.append([table, name, fmt(c), band + " %", fmt(est[name], 3), "yes" if hit else "no"])
+            items.append(Item(f"Table {table} {name} %", band if c else "below 1 (not created)", _num(est[name]),
+                              _verdict(hit)))
     blocks = [Table(["table", "fault", "created %", "thesis calculated", "fdd estimated %", "in the thesis' range"],
                     rows, "fdd identify specs/induction_motor.yaml RUN.csv --window T_IN:T_F")]
     return Outcome(blocks, "reproduced" if good == len(MOTOR_ID) and inside == total else "differs",
                    f"priorities as created in {good} of {len(MOTOR_ID)} scenarios; {inside} of {total} estimates in "
-                   "the thesis' calculated range (or below 1 % where nothing was created)")
+                   "the thesis' calculated range (or below 1 % where nothing was created)", tuple(items))
+
+
+def _pca_items() -> list:
+    out = []
+    for tname, table in (("3.1", TABLE_3_1), ("3.2", TABLE_3_2)):
+        for shape in ("static", "dynamic"):
+            out += [(f"Table {tname} {shape} eigenvalue {k + 1}", v) for k, v in enumerate(table[shape][:6])]
+    for label, scenario, onset in PCA_SCENARIOS:
+        for case in ("with inputs", "outputs only"):
+            out.append((f"{label} {scenario}, dynamic {case}", "alarm after the onset" if onset is not None
+                        else "no alarm (robust)"))
+    return out
+
+
+def _motor_id_items() -> list:
+    return [(f"Table {table} {name} %", band) for table, _, _, thesis in MOTOR_ID for name, (_, band) in
+            sorted(thesis.items())]
 
 
 def _thesis_table(header, rows, title):
@@ -445,7 +558,9 @@ EXPERIMENTS: list[Experiment] = [
                ["Scenario I: incipient tank-1 leak a_leak1 = 0.81 cm² (30 % of the outlet) at 350 s; Scenario II: "
                 "a_leak2 = 1.62 cm² (60 %) and a_leak3 = 0.54 cm² (20 %) at 350 s; noise σ 0.1. 'The created fault "
                 "priorities and calculated fault priorities are exactly same.'"],
-               _quadruple_tank, long=True),
+               _quadruple_tank, long=True,
+               items=lambda: [(f"Scenario {label}: fault priorities", ", ".join(thesis)) for label, _, thesis in
+                              QT_SCENARIOS]),
     Experiment("motor-pca", "Induction motor: PCA monitoring (3.4, Tables 3.1/3.2, Scenarios I-V, static and "
                             "dynamic, with and without inputs)",
                [_thesis_table(["PC", "static eigenvalue", "dynamic eigenvalue"],
@@ -454,7 +569,7 @@ EXPERIMENTS: list[Experiment] = [
                 "Three PCs exceed 80 % of the variance; lag 6. Static residuals 'show zero residual for all "
                 "scenarios'; the dynamic residuals (Figures 3.6-3.37) rise after each bearing/winding fault, and "
                 "the input changes (Figures 3.8-3.10, 3.17-3.19, 3.21) test robustness."],
-               _motor_pca, long=True),
+               _motor_pca, long=True, items=_pca_items),
     Experiment("motor-identification", "Induction motor: identification-based fault estimation (3.5, Tables "
                                        "3.3-3.5)",
                [_thesis_table(["table", "fault", "created", "calculated"],
@@ -463,7 +578,7 @@ EXPERIMENTS: list[Experiment] = [
                                ["3.5", "xM / Rs / Tdamp / xLS", "5 / 5 / 50 / 5 %", "2.8-8 / 3.1-6 / 35-53.86 / "
                                                                                    "3-8.86 %"]],
                               "Tables 3.3-3.5: created and calculated faults")],
-               _motor_identification, long=True),
+               _motor_identification, long=True, items=_motor_id_items),
     Experiment("pipeline-inversion", "Gas pipeline: inverse-model fault estimation (3.6, Tables 3.6, 3.7)",
                [_thesis_table(["scenario", "created %", "calculated %"],
                               [["single II", "pipe5 10", "pipe5 10.9, pipe3 1.08, pipe1 0.16"],
@@ -477,22 +592,44 @@ EXPERIMENTS: list[Experiment] = [
                ["Scenario I: 10 % incipient bearing fault; II: winding -10 % at 2.35 s; III: winding -5 % and "
                 "friction 5 at 2.35 s. Figures 6.3-6.8 (lost) show the FDES and FDEDS diagnoser outputs isolating "
                 "the created faults."],
-               _motor_diagnosis, long=True),
+               _motor_diagnosis, long=True,
+               items=lambda: [(f"Scenario {label} {kind}: isolated faults", ", ".join(expected))
+                              for label, _, expected in DIAG_SCENARIOS for kind in ("fdes", "fdeds")]),
     Experiment("helicopter-fdes", "Helicopter: FDES diagnosis with rules from k-means (6.3, three scenarios)",
                ["Figures 6.11-6.13: multiple abrupt and incipient rotor/actuator faults isolated by a 12-place "
                 "FDES whose rules come from k-means over simulated residuals."],
-               _helicopter, long=True),
+               _helicopter, long=True,
+               items=lambda: [(f"Scenario {label} {scenario}: isolated faults", ", ".join(expected))
+                              for label, scenario, expected in HELI_SCENARIOS]),
     Experiment("examples-4", "Examples 4.1-4.5: DES/FDES evolution and fuzzy observability",
                ["Example 4.2/4.5: f(α) = [[0, 0.3], [0, 0]], f(β) = [[0.6, 0], [0, 0]], f(σ) = [[0, 0], [0, 0.1]]; "
                 "from q0 = [0.9, 0.1], q = [0.6, 0.3] and FO = 0.5. Example 4.4: the crisp DES is observable at "
                 "q = [0, 1]."],
                _examples),
+    Experiment("examples-5", "Examples 5.1 and 5.2: observability and diagnosability of linear systems",
+               ["Example 5.1: x1' = x1 + u + fc, x2' = -x2 + x1, y = x1, 'which is diagnosable (fc = y' - y - u) but "
+                "not observable'. Example 5.2: x1' = x2 + u, x2' = -x2 - x1 + fc, y = x1 + u, 'which is not "
+                "diagnosable (fc = x2' + x2 + y - u is not diagnosable with respect to u and y) but observable if fc "
+                "equals zero (x1 = y - u, x2 = y' - u' - u)' (derivative dots restored; the OCR drops them)."],
+               _examples_5),
     Experiment("two-tank", "Two-tank system: discrete abstraction (Example 4.3, Table 4.3) and level "
                            "trajectories (Figures 4.5, 4.6)",
                ["Table 4.3: the transitions between the cells a-n of Table 4.1 under the events e1-e4 of Table 4.2. "
                 "Figures 4.5 and 4.6: tank levels for a crisp and a fuzzy event sequence from state e."],
                _two_tank),
 ]
+
+
+def json_document(sections: list) -> dict:
+    """The ``fdd reproduce --json`` document of :func:`run_all`'s sections (schema 'reproduce')."""
+    exps = []
+    for sec in sections:
+        status, line = sec.verdict
+        exps.append({"name": sec.anchor, "title": sec.title, "status": status.replace(" ", "-"), "line": line,
+                     "items": [{"name": i.name, "thesis": i.thesis, "fdd": i.fdd, "verdict": i.verdict}
+                               for i in sec.items]})
+    counts = {v: sum(i["verdict"] == v for e in exps for i in e["items"]) for v in VERDICTS}
+    return {"version": 1, "experiments": exps, "items": counts}
 
 
 def run_all(experiments: list[Experiment], quick: bool = False, tick: Callable[[str], None] | None = None) -> list:
@@ -512,8 +649,15 @@ def run_all(experiments: list[Experiment], quick: bool = False, tick: Callable[[
                 outcome = exp.run(quick)
             except FddError as exc:
                 outcome = Outcome([], "not run", f"fdd failed: {exc.render()}")
-        out.append(Section(exp.title, [], (outcome.status, outcome.line), (list(exp.thesis), outcome.blocks),
-                           exp.name))
+        items = list(outcome.items)
+        if not items and outcome.status == "not run" and exp.items is not None:
+            items = [Item(name, thesis, None, "not-run") for name, thesis in exp.items()]
+        blocks = list(outcome.blocks)
+        if items:
+            counts = {v: sum(i.verdict == v for i in items) for v in VERDICTS}
+            blocks.append("items (fdd reproduce --json): " + ", ".join(f"{n} {v}" for v, n in counts.items() if n))
+        out.append(Section(exp.title, [], (outcome.status, outcome.line), (list(exp.thesis), blocks),
+                           exp.name, items))
         if tick is not None:
             tick(exp.name)
     return out

@@ -188,6 +188,35 @@ SCHEMAS: dict[str, dict] = {
             "no_rule_fired": {"type": "integer", "minimum": 0},
         },
     },
+    "reproduce": {
+        "$schema": DIALECT,
+        "title": "fdd reproduce --json",
+        "description": "Every thesis experiment rerun, with its compared items and a verdict for each.",
+        "type": "object",
+        "required": ["version", "experiments", "items"],
+        "properties": {
+            "version": {"const": 1},
+            "experiments": {"type": "array", "items": {
+                "type": "object", "required": ["name", "title", "status", "line", "items"],
+                "properties": {
+                    "name": {"type": "string"}, "title": {"type": "string"},
+                    "status": {"enum": ["reproduced", "differs", "not-run"]},
+                    "line": {"type": "string", "description": "the one-line verdict of docs/reproduction.md"},
+                    "items": {"type": "array", "items": {
+                        "type": "object", "required": ["name", "thesis", "fdd", "verdict"],
+                        "properties": {
+                            "name": {"type": "string"},
+                            "thesis": {"type": ["number", "string"], "description": "the thesis' value"},
+                            "fdd": {"type": ["number", "string", "null"], "description": "null when not run"},
+                            "verdict": {"enum": ["reproduced", "within-tolerance", "differs", "not-run"]}},
+                        "additionalProperties": False}}},
+                "additionalProperties": False}},
+            "items": {"type": "object", "description": "how many items have each verdict",
+                      "required": ["reproduced", "within-tolerance", "differs", "not-run"],
+                      "additionalProperties": {"type": "integer", "minimum": 0}},
+        },
+        "additionalProperties": False,
+    },
     "des abstract": {
         "$schema": DIALECT,
         "title": "fdd des abstract --json",
@@ -308,7 +337,13 @@ SCHEMAS: dict[str, dict] = {
             "inputs": {"type": "array", "items": {"type": "object", "required": ["name"]}},
             "outputs": {"type": "array", "items": {"type": "object", "required": ["name", "measured"]}},
             "parameters": {"type": "array", "items": {"type": "object", "required": ["name", "value"]}},
-            "faults": {"type": "array", "items": {"type": "object", "required": ["name", "kind"]}},
+            "faults": {"type": "array", "items": {"type": "object", "required": ["name", "kind"], "properties": {
+                "relative_degree": {"type": ["integer", "null"],
+                                    "description": "smallest k with C A^(k-1) E != 0 (linearised; null: the fault "
+                                                   "never reaches the measured outputs, or no direction)"},
+                "diagnosable": {"type": ["boolean", "null"],
+                                "description": "reconstructable from u, y and their derivatives (Definition 5.2, "
+                                               "linearised); null for faults without a state direction"}}}},
             "scenarios": {"type": "array", "items": {"type": "string"}},
             "equilibrium": {"type": ["object", "null"], "additionalProperties": {"type": "number"}},
             "linearization": {"type": ["object", "null"]},
