@@ -226,12 +226,32 @@ PCA_SCENARIOS = [("I", "bearing_abrupt", 1.8), ("I b", "bearing_incipient", 1.5)
                  ("input change", "voltage_frequency_drop", None), ("V b", "voltage_frequency_small", None)]
 
 
+#: the thesis' figure of each PCA scenario (dynamic, with inputs; the output-only figures are 3.22-3.37)
+PCA_FIGURES = {"bearing_abrupt": "3.6", "bearing_incipient": "3.7", "winding_abrupt": "3.11",
+               "winding_incipient": "3.28", "winding_then_bearing": "3.15", "winding_and_bearing": "3.16",
+               "bearing_then_winding": "3.20", "voltage_drop": "3.8", "frequency_drop": "3.9",
+               "voltage_frequency_drop": "3.10", "voltage_frequency_small": "3.21"}
+#: the feasible input change of 3.4 (Scenario V b): the conclusion's robustness claim covers it only
+FEASIBLE = "voltage_frequency_small"
+PCA_MONITORS = (("with inputs", "whole run"), ("with inputs", "running motor"), ("outputs only", "whole run"),
+                ("outputs only", "running motor"))
+
+
+def _ratio(stat: np.ndarray, t: np.ndarray, onset: float) -> float:
+    """Mean of a monitor statistic over the 0.5 s after ``onset`` / over the 0.5 s before it (after start-up)."""
+    pre = (t >= max(0.5, onset - 0.5)) & (t < onset)
+    post = (t >= onset) & (t < onset + 0.5)
+    return float(np.nanmean(stat[post]) / np.nanmean(stat[pre]))
+
+
 def _motor_pca(quick: bool) -> Outcome:
     from ..detect.pca import fit_monitor
     from ..detect.stream import MonitorStream
+    from ..io import Table as DataTable
 
     duration = 5.0
     _, normal = _simulate("induction_motor.yaml", "nominal", duration)
+    running = DataTable(normal.columns, normal.data[normal.column("time") >= 0.5], normal.file)
     blocks: list = []
     eig_rows, monitors, items = [], {}, []
     worst = 0.0
@@ -242,6 +262,9 @@ def _motor_pca(quick: bool) -> Outcome:
             pcs = 2 if (case, shape) == ("outputs only", "static") else 3
             model = fit_monitor(normal.select(cols), cols, lags, pcs, None, 0.99, "jackson-mudholkar", normal.file)
             monitors[(case, shape)] = (cols, model)
+            if shape == "dynamic":
+                monitors[(case, "running motor")] = (cols, fit_monitor(running.select(cols), cols, lags, pcs, None, 0.99,
+                                                                 "jackson-mudholkar", normal.file))
             lam = model.eigenvalues
             pct = 100 * np.cumsum(lam) / lam.sum()
             ref = np.array(table[shape])
@@ -258,42 +281,66 @@ def _motor_pca(quick: bool) -> Outcome:
                                  f"{pct[k]:.2f}"])
     blocks.append(Table(["data matrix", "PC", "thesis eigenvalue", "fdd eigenvalue", "fdd cumulative %"], eig_rows,
                         "Tables 3.1 and 3.2 against fdd (3000 samples of the nominal run, autoscaled)"))
-    det_rows, figure = [], None
-    detected = missed = 0
+    det_rows, ratio_rows, ratios, figure = [], [], {}, None
     for label, scenario, onset in PCA_SCENARIOS:
         _, data = _simulate("induction_motor.yaml", scenario, duration, seed=1)
         t = data.column("time")
-        row = [label, scenario]
-        for key in (("with inputs", "dynamic"), ("outputs only", "dynamic")):
-            cols, model = monitors[key]
+        row, rrow = [label, scenario], [label, scenario, PCA_FIGURES[scenario]]
+        for case, train in PCA_MONITORS:
+            cols, model = monitors[(case, "dynamic" if train == "whole run" else train)]
             res = MonitorStream(model, "either", 3).push(data.select(cols))
-            after = np.flatnonzero(res.alarm & (t >= onset)) if onset is not None else np.array([], int)
-            name = f"{label} {scenario}, dynamic {key[0]}"
-            if onset is not None:
-                hit = after.size > 0
-                detected += hit
-                missed += not hit
-                row.append(f"alarm at {fmt(float(t[after[0]]))} s" if hit else "no alarm")
-                items.append(Item(name, "alarm after the onset", row[-1], _verdict(hit)))
-            else:
-                row.append("alarm" if res.alarm.any() else "no alarm")
-                items.append(Item(name, "no alarm (robust)", row[-1], _verdict(not res.alarm.any())))
-            if figure is None and scenario == "bearing_abrupt" and key[0] == "with inputs":
+            start = onset if onset is not None else 1.0  # the input changes step at 1.0 s
+            r = (_ratio(res.t2, t, start), _ratio(res.spe, t, start))
+            ratios[(scenario, case, train)] = r
+            rrow.append(f"{r[0]:.3g} / {r[1]:.3g}")
+            if train == "whole run":
+                after = np.flatnonzero(res.alarm & (t >= start))
+                row.append(f"alarm at {fmt(float(t[after[0]]))} s" if after.size else "no alarm")
+            if figure is None and scenario == "bearing_abrupt" and case == "with inputs":
                 figure = Figure("motor-pca-scenario-i", "Scenario I, dynamic monitor with inputs: T² and SPE "
                                                         "(compare Figure 3.6)",
                                 plots.pca_statistics(t, res.t2, model.t2_limit, res.spe, model.spe_limit,
                                                      res.alarm, onset, "motor PCA, Scenario I"))
         det_rows.append(row)
+        ratio_rows.append(rrow)
+    faults = [s for _, s, onset in PCA_SCENARIOS if onset is not None]
+    separated = {}
+    for case, train in PCA_MONITORS:
+        feasible = ratios[(FEASIBLE, case, train)][1]
+        fault_spe = [ratios[(s, case, train)][1] for s in faults]
+        separated[(case, train)] = sum(v > feasible for v in fault_spe)
+        for label, scenario, onset in PCA_SCENARIOS:
+            if onset is None and scenario != FEASIBLE:
+                continue  # the large input changes: figures lost, no claim the conclusion makes
+            v = ratios[(scenario, case, train)][1]
+            name = f"{label} {scenario}: SPE after/before, dynamic {case}, trained on the {train}"
+            if onset is None:
+                items.append(Item(name, f"robust: feasible input change (Figure {PCA_FIGURES[scenario]})", _num(v, 3),
+                                  _verdict(v < min(fault_spe))))
+            else:
+                items.append(Item(name, f"residual rises after the fault (Figure {PCA_FIGURES[scenario]})",
+                                  _num(v, 3), _verdict(v > feasible)))
+    blocks.append(Table(["scenario", "fdd scenario", "thesis figure", *(f"{c}, {tr}: T² / SPE" for c, tr in
+                                                                        PCA_MONITORS)], ratio_rows,
+                        "mean T² and SPE over the 0.5 s after the onset / over the 0.5 s before it (input changes: "
+                        "at 1.0 s); dynamic monitors (lag 6, 3 PCs) trained on the whole nominal run (Tables 3.1/3.2) "
+                        "or on the running motor (t >= 0.5 s); no limits"))
     blocks.append(Table(["scenario", "fdd scenario", "dynamic, with inputs", "dynamic, outputs only"], det_rows,
-                        "first alarm (either statistic, 3 consecutive exceedances, 99 % limits)"))
+                        "fdd's own check, not the thesis': first alarm (either statistic, 3 consecutive exceedances, "
+                        "99 % limits; the thesis gives no limits), monitors trained on the whole run"))
     if figure is not None:
         blocks.append(figure)
-    runs = sum(1 for _, _, onset in PCA_SCENARIOS if onset is not None)
-    input_alarms = sum(r[2] == "alarm" for r, (_, _, onset) in zip(det_rows, PCA_SCENARIOS) if onset is None)
-    status = "reproduced" if worst < 0.25 and missed == 0 and input_alarms == 0 else "differs"
+    n = len(faults)
+    best = separated[("with inputs", "running motor")]
+    status = "reproduced" if worst < 0.25 and all(v == n for v in separated.values()) else "differs"
     line = (f"variance tables match (eigenvalues above 1 % of the first within {100 * worst:.0f} %, 3 PCs pass "
-            f"80 %); detection does not: {detected} of {runs} fault runs alarm after the onset, "
-            f"{input_alarms} of {len(PCA_SCENARIOS) - runs} input changes alarm (docs/pca.md)")
+            f"80 %); detection, by SPE after/before ratios: trained on the whole run (Table 3.1) "
+            f"{separated[('with inputs', 'whole run')]} of {n} faults rise above the feasible input change (V b), "
+            f"trained on the running motor {best} of {n} (V b "
+            f"{ratios[(FEASIBLE, 'with inputs', 'running motor')][1]:.3g}x, faults "
+            f"{min(ratios[(s, 'with inputs', 'running motor')][1] for s in faults):.3g}-"
+            f"{max(ratios[(s, 'with inputs', 'running motor')][1] for s in faults):.3g}x); the large input changes rise "
+            "as much as the faults (docs/pca.md)")
     return Outcome(blocks, status, line, tuple(items))
 
 
@@ -536,10 +583,13 @@ def _pca_items() -> list:
     for tname, table in (("3.1", TABLE_3_1), ("3.2", TABLE_3_2)):
         for shape in ("static", "dynamic"):
             out += [(f"Table {tname} {shape} eigenvalue {k + 1}", v) for k, v in enumerate(table[shape][:6])]
-    for label, scenario, onset in PCA_SCENARIOS:
-        for case in ("with inputs", "outputs only"):
-            out.append((f"{label} {scenario}, dynamic {case}", "alarm after the onset" if onset is not None
-                        else "no alarm (robust)"))
+    for case, train in PCA_MONITORS:
+        for label, scenario, onset in PCA_SCENARIOS:
+            if onset is None and scenario != FEASIBLE:
+                continue
+            claim = (f"robust: feasible input change (Figure {PCA_FIGURES[scenario]})" if onset is None else
+                     f"residual rises after the fault (Figure {PCA_FIGURES[scenario]})")
+            out.append((f"{label} {scenario}: SPE after/before, dynamic {case}, trained on the {train}", claim))
     return out
 
 
