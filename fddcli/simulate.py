@@ -11,7 +11,7 @@ generator, in a fixed order, so the same seed gives the same bytes.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Mapping
 
 import numpy as np
@@ -63,6 +63,7 @@ class Run:
     noise_y: np.ndarray
     noise_x: np.ndarray
     disturbance: np.ndarray | None  # (m, T) samples, linearly interpolated
+    positions: dict[int, float] = field(default_factory=dict)  # leak faults: position along the pipe (0, 1)
 
 
 def _sigmas(value, names: tuple[str, ...]) -> np.ndarray:
@@ -115,6 +116,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
     t_eval = np.asarray(t_eval, dtype=float)
     t_end = float(t_eval[-1])
     profiles: dict[int, Profile] = {}
+    positions: dict[int, float] = {}
     for name, ev in sc.faults.items():
         fault = plant.faults[name]
         mag = ev.value if ev.value is not None else ev.percent * fault.nominal / 100.0
@@ -123,6 +125,8 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
             end = ev.end if ev.end is not None else t_end
             switches = intermittent_switches(ev.start, end, ev.mean_on, ev.mean_off, rng)
         profiles[fault_names.index(name)] = Profile(ev.profile, float(mag), ev.start, ev.end, switches)
+        if ev.position is not None and ev.position != 0.5:
+            positions[fault_names.index(name)] = float(ev.position)
     for name, value in const_faults.items():
         if name not in plant.faults:
             raise UsageError(f"unknown fault '{name}'{did_you_mean(name, plant.faults)}")
@@ -164,7 +168,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
     nu = _sigmas(noise.inputs if noise else None, plant.inputs)
     ny = _sigmas(noise.outputs if noise else None, plant.measured)
     nx = _sigmas(noise.states if noise else None, plant.states)
-    return Run(t_eval, profiles, tuple(sig), setpoints, nu, ny, nx, disturbance), rng, sc
+    return Run(t_eval, profiles, tuple(sig), setpoints, nu, ny, nx, disturbance, positions), rng, sc
 
 
 def operating_point(plant: Plant, sc) -> Plant:
@@ -515,7 +519,7 @@ def _batched_output(plant: Plant, t, X, U, P):
 
 def _simulate_network(plant: Plant, run, rng, noise: bool) -> Trajectory:
     """One static solve per sample time (faults may follow time profiles)."""
-    from .plants.network_build import solve_leaks
+    from .plants.network_build import solve_leaks, solve_leaks_at
 
     info = plant.network_spec
     t = run.t_eval
@@ -527,8 +531,12 @@ def _simulate_network(plant: Plant, run, rng, noise: bool) -> Trajectory:
     X = np.empty((len(plant.states), t.size))
     guess = None
     for j in range(t.size):
-        P, q, d = solve_leaks(plant, U[:ns, j], U[ns:, j], F[:, j], guess)
-        guess = P
+        if run.positions:
+            # leaks off the fault model's mid node: the forward model splits their pipes there (section 3.6.2)
+            P, q, d = solve_leaks_at(plant, U[:ns, j], U[ns:, j], F[:, j], run.positions)
+        else:
+            P, q, d = solve_leaks(plant, U[:ns, j], U[ns:, j], F[:, j], guess)
+            guess = P
         Y[:n_real, j] = P[:n_real]
         Y[n_real:n_real + 2 * len(info.base.pipes), j] = q
         Y[n_real + 2 * len(info.base.pipes):, j] = -d[list(info.supplies)]

@@ -442,6 +442,10 @@ def _check_scenarios(spec, smap, issues, inputs, outputs, states, loops) -> None
             if ev.end is not None and ev.end <= ev.start:
                 issues.add("E622", f"time profile of '{fname}' ends at {ev.end} before it starts at {ev.start}",
                            smap.span(p + ("end",)))
+            if ev.position is not None and (spec.faults[fname].kind != "leak" or not 0.0 < ev.position < 1.0):
+                issues.add("E622", f"'position' of fault '{fname}' must be a number between 0 and 1 (exclusive) "
+                                   f"on a leak fault, but found '{ev.position:g}' on a "
+                                   f"'{spec.faults[fname].kind}' fault", smap.span(p + ("position",)))
             if ev.profile == "intermittent" and (ev.mean_on is None or ev.mean_off is None
                                                  or ev.mean_on <= 0 or ev.mean_off <= 0):
                 issues.add("E622", f"intermittent fault '{fname}' needs positive 'mean_on' and 'mean_off'",

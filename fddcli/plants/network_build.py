@@ -134,3 +134,68 @@ def solve_leaks(plant: Plant, supply_pressure: np.ndarray, demand: np.ndarray, l
         raise NumericalError("the network equations did not converge to positive pressures; "
                              "the leaks or demands may exceed what the supply can deliver")
     return P, q, d
+
+
+def solve_leaks_at(plant: Plant, supply_pressure: np.ndarray, demand: np.ndarray, leak_percent: np.ndarray,
+                   positions: dict[int, float]):
+    """Like :func:`solve_leaks`, with leaks off the mid node: a finer discretisation of their pipes.
+
+    Every pipe is split at 0.5 (the fault model's node, whose pressure is the
+    plant's state) and at the positions of the leaks it carries (fault index ->
+    fraction of the length from the pipe's ``from`` node); a point leak between
+    two segments is exact for the steady Weymouth law (eq 3-12 holds on each
+    segment). Returns what :func:`solve_leaks` returns, in the fault model's
+    layout: real then mid-node pressures, the flows of ``<pipe>_a`` (the
+    first segment, leaving the ``from`` node) and ``<pipe>_b`` (the last,
+    entering the ``to`` node), and the consumptions of the fault model's nodes.
+    """
+    info: NetworkInfo = plant.network_spec
+    base: Network = info.base
+    n, K = len(base.nodes), len(base.pipes)
+    cuts = [{0.5} for _ in range(K)]
+    leak_at = {}
+    for f, k in enumerate(info.leak_pipe):
+        x = positions.get(f, 0.5)
+        cuts[k].add(x)
+        leak_at[f] = (k, x)
+    names, src, dst, a, length, node_of = list(base.nodes), [], [], [], [], {}
+    first, last = [0] * K, [0] * K
+    for k in range(K):
+        xs = sorted(cuts[k])
+        ids = []
+        for x in xs:
+            node_of[(k, x)] = len(names)
+            ids.append(len(names))
+            names.append(f"x_{base.pipes[k]}_{x:g}")
+        chain = [int(base.src[k])] + ids + [int(base.dst[k])]
+        bounds = [0.0] + xs + [1.0]
+        first[k] = len(src)
+        for s_, d_, lo, hi in zip(chain[:-1], chain[1:], bounds[:-1], bounds[1:]):
+            src.append(s_)
+            dst.append(d_)
+            a.append(base.a[k])
+            length.append(base.length[k] * (hi - lo))
+        last[k] = len(src) - 1
+    fine = Network(tuple(names), tuple(f"s{i}" for i in range(len(src))), np.array(src), np.array(dst),
+                   np.array(a), np.array(length))
+    d = np.zeros(len(names))
+    d[list(info.consumers)] = demand
+    for f, pct in enumerate(leak_percent):
+        k, x = leak_at[f]
+        d[node_of[(k, x)]] += pct / 100.0 * abs(info.nominal_flow[k])
+    P, qf, df, ok = fine.solve(dict(zip(info.supplies, supply_pressure)), d)
+    if not ok or not np.all(np.isfinite(P)) or np.any(P <= 0):
+        raise NumericalError("the discretised network equations did not converge to positive pressures; "
+                             "the leaks or demands may exceed what the supply can deliver")
+    net: Network = plant.network
+    P_out = np.empty(len(net.nodes))
+    P_out[:n] = P[:n]
+    P_out[info.mid] = [P[node_of[(k, 0.5)]] for k in range(K)]
+    q = np.empty(2 * K)
+    q[0::2] = qf[first]
+    q[1::2] = qf[last]
+    d_out = np.zeros(len(net.nodes))
+    d_out[:n] = df[:n]
+    for f, pct in enumerate(leak_percent):
+        d_out[info.mid[leak_at[f][0]]] += pct / 100.0 * abs(info.nominal_flow[leak_at[f][0]])
+    return P_out, q, d_out

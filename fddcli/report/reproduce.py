@@ -517,15 +517,59 @@ def _pipeline(quick: bool) -> Outcome:
             names = sorted(created)
             created_all = [created[n] for n in names]
             est_all = [est[n] for n in names]
+    off_rows, off_items, off_order = _pipeline_off_node()
+    items += off_items
     blocks = [Table(["scenario", "pipe", "created %", "thesis calculated %", "fdd calculated %"], rows,
                     "fdd simulate specs/gas_pipeline.yaml -s SCENARIO | fdd invert specs/gas_pipeline.yaml -"),
+              Table(["scenario", "pipe", "created %", "thesis calculated %", f"fdd, leaks at {OFF_NODE} of the pipe"],
+                    off_rows, "leaks off the model's mid node (a finer discretisation of the forward model, the "
+                              "mid-node inverse model), the thesis' measurements P, Q, Ps, Qs plus qin_p3 "
+                              "(docs/estimate.md)"),
               Figure("pipeline-multiple-iv", "Table 3.7 Scenario IV: created versus fdd's estimated leaks",
                      plots.fault_bars(names, np.array(created_all), np.array(est_all), "gas pipeline, 5 leaks"))]
     n = len(PIPE_TABLES)
     status = "reproduced" if same_order == n else "differs"
     return Outcome(blocks, status, f"fdd ranks the leaks as created in {same_order} of {n} scenarios, largest "
                                    f"error {worst_fdd:.2g} points (the thesis' largest: {worst_thesis:.3g}; fdd's "
-                                   "measurements are noise-free)", tuple(items))
+                                   "measurements are noise-free, its leaks at the model's node); with the leaks at "
+                                   f"{OFF_NODE} of their pipes and the thesis' measurements, {off_order} of {n} keep "
+                                   "the created order and spurious small leaks appear as in Tables 3.6/3.7",
+                   tuple(items))
+
+
+#: where the off-node pipeline runs put every leak, as a fraction of its pipe from the 'from' node
+OFF_NODE = 0.45
+OFF_NODE_MEASURED = ["P_*", "Q_*", "Ps_*", "Qs_*", "qin_p3"]
+
+
+def _pipeline_off_node():
+    """Tables 3.6/3.7 with the leaks at :data:`OFF_NODE` of their pipes, inverted with the mid-node model."""
+    import dataclasses
+
+    from ..estimate.invert import invert
+    from ..io import Table as DataTable
+    from ..plants import load_plant
+    from ..simulate import simulate
+
+    plant = load_plant(_spec("gas_pipeline.yaml"))
+    rows, items, same_order = [], [], 0
+    for scenario, table in PIPE_TABLES.items():
+        sc = plant.scenarios[scenario]
+        moved = sc.model_copy(update={"faults": {k: v.model_copy(update={"position": OFF_NODE})
+                                                 for k, v in sc.faults.items()}})
+        p = dataclasses.replace(plant, scenarios={**plant.scenarios, "off-node": moved})
+        names, data = simulate(p, "off-node").columns()
+        est = {f.name: f.percent for f in invert(plant, DataTable(tuple(names), data, scenario),
+                                                 measure=OFF_NODE_MEASURED).faults}
+        created = {k: float(v.value) for k, v in sc.faults.items()}
+        same_order += _rank(est)[:len(created)] == _rank(created)
+        for leak in sorted(set(table) | {k for k, v in est.items() if v >= 0.5}):
+            c = created.get(leak, 0.0)
+            th = table.get(leak, (c, None))[1]
+            rows.append([scenario, leak, fmt(c), "" if th is None else fmt(th), fmt(est[leak], 3)])
+            if th is not None:
+                items.append(_estimate_item(f"{scenario} {leak} %, leaks at {OFF_NODE} of the pipe", c, th, est[leak]))
+    return rows, items, same_order
 
 
 QT_SCENARIOS = [("I", "leak_tank1", {"a_leak1": 30}), ("II", "leak_tanks23", {"a_leak2": 60, "a_leak3": 20})]

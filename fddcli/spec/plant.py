@@ -130,6 +130,9 @@ class FaultEvent(SpecModel):
     end: float | None = None
     mean_on: float | None = None
     mean_off: float | None = None
+    #: leak faults: where the leak sits along its pipe, 0 < position < 1 from the pipe's 'from' node
+    #: (default: the fault model's mid node, 0.5); section 3.6.2: real leaks need not sit there
+    position: float | None = None
 
 
 class Sine(SpecModel):
