@@ -111,6 +111,9 @@ faults:
   act3: {kind: actuator, input: col, description: percentage loss of the collective actuator}
   act4: {kind: actuator, input: ped, description: percentage loss of the pedal actuator}
   stuck1: {kind: stuck, input: lat, description: lateral cyclic actuator stuck at its value at the fault time}
+  stuck2: {kind: stuck, input: lon, description: longitudinal cyclic actuator stuck at its value at the fault time}
+  stuck3: {kind: stuck, input: col, description: collective actuator stuck at its value at the fault time}
+  stuck4: {kind: stuck, input: ped, description: pedal actuator stuck at its value at the fault time}
   tail_incidence: {kind: actuator, input: tail, description: "tail-incidence actuator loss, undetectable (zero column of B)"}
 solver: {method: RK45, rtol: 1.0e-8, atol: 1.0e-10}
 duration: 1

@@ -145,3 +145,20 @@ def test_error_sequence_longer_than_data_exit_4(small, tmp_path, capsys):
     assert main(["diagnose", "--rules", str(small / "r_diagnoser.yaml"), str(data)]) == 4
     assert capsys.readouterr().err == (f"{data}:3: error: the super events of 'helicopter_diagnoser' are sequences "
                                        "of 4 sub-events, but the data has only 2 rows\n")
+
+
+def test_ramp_trains_each_faulty_type_also_ramped_in():
+    # --ramp: every faulty type again as 'name~ramp' with an incipient profile over the ramp; the ramped run's
+    # residuals grow from zero where the abrupt run's jump (6.3.3 Scenario 2 is incipient)
+    from fddcli.diagnose.extract import parse_scenarios, training_set, with_ramps
+    from fddcli.plants import load_plant
+
+    plant = load_plant(SPECS / "helicopter.yaml")
+    types = with_ramps(parse_scenarios(plant, ["single:0.5"], ["param3"]), 0.2)
+    assert [(t.name, t.faults, t.ramp) for t in types] == [
+        ("healthy", (), 0.0), ("param3=0.5", (("param3", 0.5),), 0.0), ("param3=0.5~ramp", (("param3", 0.5),), 0.2)]
+    data = training_set(plant, types, start=0.02)
+    abrupt, ramped = (np.abs(r).max(axis=1) for r in data.residuals[1:])
+    k = data.onset + 5  # 0.01 s into the fault: the ramp has reached 5 % of its size
+    assert 0 < ramped[k] < 0.2 * abrupt[k]
+    assert ramped[-1] == pytest.approx(abrupt[-1], rel=0.5)  # both end at the full size's effect, order of magnitude

@@ -12,8 +12,8 @@ from ..errors import UsageError
 
 
 def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
-            cut, sweep, stride):
-    from ..diagnose.extract import extract_kmeans, parse_scenarios, training_set
+            cut, sweep, stride, ramp=0.0):
+    from ..diagnose.extract import extract_kmeans, parse_scenarios, training_set, with_ramps
     from ..plants import load_plant
     from .console import info, tracked
 
@@ -29,7 +29,9 @@ def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, s
         raise UsageError(f"--sweep expects whole numbers separated by commas, but found '{sweep}'") from None
     plant = load_plant(spec)
     fault_list = [f.strip() for f in faults.split(",") if f.strip()] if faults else None
-    types = parse_scenarios(plant, scenarios or ["single:0.5"], fault_list)
+    if ramp < 0:
+        raise UsageError(f"--ramp must be 0 (abrupt only) or a positive number of seconds, but found '{ramp:g}'")
+    types = with_ramps(parse_scenarios(plant, scenarios or ["single:0.5"], fault_list), ramp)
     info(f"simulating {len(types)} fault types of '{plant.name}' (fault model vs healthy model)")
     with tracked(f"simulating {len(types)} fault types") as advance:
         data = training_set(plant, types, base, start, progress=advance)
@@ -100,6 +102,7 @@ def register(app: typer.Typer) -> None:
     cut_opt = typer.Option(0.01, "--cut", help="Super-event memberships below this fraction of a sample's largest are set to zero.")
     out_opt = typer.Option(..., "-o", "--output", help="Write the extracted rule spec (kind: fuzzy, Appendix A notation) here.")
     diag_opt = typer.Option(None, "--diagnoser", help="Write the diagnoser spec (super-event generator + rules) here; default RULES_diagnoser.yaml beside -o.")
+    ramp_opt = typer.Option(0.0, "--ramp", metavar="SECONDS", help="Also train every faulty type ramped in over SECONDS from --start (incipient faults), as a fault type of its own with the same consequents; 0: abrupt only.")
     stride_opt = typer.Option(1, "--stride", min=1, help="Take every STRIDE-th window of the training runs as a super event (1: all of them).")
     json_opt = typer.Option(False, "--json", help="Print a JSON summary (counts, cost curve, fitness) on stdout.")
 
@@ -110,7 +113,7 @@ def register(app: typer.Typer) -> None:
                    seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                    sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                    diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt,
-                   stride: int = stride_opt) -> None:
+                   stride: int = stride_opt, ramp: float = ramp_opt) -> None:
         """Extract rules by k-means clustering of residuals (thesis 5.2.4.3.2, 6.3.2.1).
 
         Simulates the fault model and the healthy model over the fault types,
@@ -121,7 +124,7 @@ def register(app: typer.Typer) -> None:
         from ..diagnose.ga import fitness, fitness_data
 
         plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride)
+                                  detect, sub_cut, cut, sweep, stride, ramp)
         diag = _write(ex, output, diagnoser)
         _report(ex, fitness(fitness_data(ex, data), ex.consequents), output, diag, as_json)
 
@@ -132,6 +135,7 @@ def register(app: typer.Typer) -> None:
                seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt, stride: int = stride_opt,
+               ramp: float = ramp_opt,
                population: int = typer.Option(30, "--population", min=2, help="Chromosomes per generation."),
                generations: int = typer.Option(40, "--generations", min=1, help="Number of generations."),
                elite: int = typer.Option(2, "--elite", min=0, help="Best chromosomes kept unchanged each generation."),
@@ -151,7 +155,7 @@ def register(app: typer.Typer) -> None:
         if elite >= population:
             raise UsageError(f"--elite must be smaller than --population ({population}), but found '{elite}'")
         plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride)
+                                  detect, sub_cut, cut, sweep, stride, ramp)
         fd = fitness_data(ex, data, stride=fitness_stride)
         with tracked(f"genetic algorithm, {generations} generations") as advance:
             res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], population, generations, elite,

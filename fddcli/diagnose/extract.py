@@ -29,10 +29,15 @@ from ..errors import UsageError, did_you_mean
 
 @dataclass(frozen=True)
 class FaultType:
-    """One training case: a name and the size of each fault it injects (empty: healthy)."""
+    """One training case: a name and the size of each fault it injects (empty: healthy).
+
+    ``ramp`` > 0: the faults ramp in over that many seconds from the start
+    (an incipient fault, Figure 1.1) instead of stepping in.
+    """
 
     name: str
     faults: tuple[tuple[str, float], ...]
+    ramp: float = 0.0
 
     def size(self, fault: str) -> float:
         return dict(self.faults).get(fault, 0.0)
@@ -144,12 +149,19 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
     return list(out.values())
 
 
+def with_ramps(types: list[FaultType], ramp: float) -> list[FaultType]:
+    """``types`` and, for every faulty one, the same faults ramped in over ``ramp`` seconds (``name~ramp``)."""
+    if ramp <= 0:
+        return list(types)
+    return list(types) + [FaultType(f"{ft.name}~ramp", ft.faults, float(ramp)) for ft in types if ft.faults]
+
+
 def training_set(plant, types: list[FaultType], base: str = "nominal", start: float = 0.0,
                  progress=None) -> TrainingSet:
     """Residuals of each fault type: the fault model vs the healthy model with the same inputs (Figure 6.9).
 
-    Every type injects its faults abruptly at ``start`` into the ``base``
-    scenario's inputs; residuals are normalised by the outputs' nominal
+    Every type injects its faults at ``start`` into the ``base`` scenario's
+    inputs, abruptly or ramped over the type's ``ramp``; residuals are normalised by the outputs' nominal
     values and clipped into [-1, 1], as ``fdd residuals`` writes them.
     """
     from ..detect.residuals import normalise
@@ -169,7 +181,9 @@ def training_set(plant, types: list[FaultType], base: str = "nominal", start: fl
             res.append(np.zeros((healthy.t.size, len(plant.measured))))
             continue
         run = Scenario(inputs=sc.inputs, setpoints=sc.setpoints, duration=sc.duration, dt=sc.dt,
-                       faults={f: FaultEvent(value=v, start=start) for f, v in ft.faults})
+                       faults={f: FaultEvent(value=v, start=start) if not ft.ramp else
+                               FaultEvent(value=v, start=start, profile="incipient", end=start + ft.ramp)
+                               for f, v in ft.faults})
         y = simulate(plant, run, healthy.t, noise=False).y
         res.append(normalise(y - healthy.y, plant).T.copy())
     onset = int(np.searchsorted(healthy.t, start - 1e-12))
