@@ -88,3 +88,27 @@ def test_appendix_a_rules_load_and_follow_the_printed_numbers():
     for group in ("2 (actuator-2", "5 (actuator-1 stuck)", "6 (actuator-2 stuck)", "8 (actuator-4 stuck)",
                   "9 (parameter-1"):
         assert group in loaded.model.description.replace("\n", " ")
+
+
+def test_twelve_place_diagnoser_trained_with_ramps_finds_scenario_2s_param3(tmp_path):
+    # specs/helicopter12_diagnoser.yaml (docs/diagnose.md): the thesis' 12 places, trained on abrupt and
+    # ramped faults; Scenario 2 (incipient) now ends on param3 0.5, which the 10-place one lost
+    from fddcli.cli.app import main
+    from fddcli.diagnose.build import build
+    from fddcli.diagnose.run import run
+    from fddcli.io import read_table
+    from fddcli.spec.document import load_spec
+
+    diag = build(load_spec(SPECS / "helicopter12_diagnoser.yaml", ("diagnoser",)))
+    assert diag.place_names == ("param1", "param2", "param3", "param4", "act1", "act2", "act3", "act4",
+                                "stuck1", "stuck2", "stuck3", "stuck4")
+    assert main(["--quiet", "simulate", str(SPECS / "helicopter.yaml"), "--scenario", "incipient_rotor",
+                 "-o", str(tmp_path / "s.csv")]) == 0
+    assert main(["--quiet", "residuals", str(SPECS / "helicopter.yaml"), str(tmp_path / "s.csv"),
+                 "-o", str(tmp_path / "r.csv")]) == 0
+    res = run(diag, read_table(str(tmp_path / "r.csv")), "fdes")
+    final = dict(zip(res.place_names, res.places[-1]))
+    peak = dict(zip(res.place_names, res.places.max(axis=0)))
+    assert final["param3"] == pytest.approx(0.5, abs=0.01)
+    assert [p for p, v in final.items() if v >= 0.25] == ["param3"]  # param4 is lost at the end (peak 0.5)
+    assert peak["param4"] == pytest.approx(0.5, abs=0.01)
