@@ -234,7 +234,8 @@ def test_qualitative_two_tank_abstraction_agrees_with_32_of_36_table_4_3_entries
     # the sign abstraction (e1: h1 =, h2 -; e2: h1 -, h2 +; e3: h1 +, h2 -; e4: both +) with neighbouring
     # and diagonal moves; docs/des.md explains the four entries that differ
     assert main(["des", "abstract", TWO_TANK, "--method", "qualitative", "--json"]) == 0
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     doc = json.loads(capsys.readouterr().out)
     assert schema_errors(doc, SCHEMAS["des abstract"]) == [] and doc["source"] == "qualitative"
@@ -337,7 +338,8 @@ transitions:
 
 
 def test_diagnosability_json_follows_its_schema_and_exits_0_for_every_verdict(tmp_path, capsys):
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     spec = tmp_path / "m.yaml"
     spec.write_text(NOT_LIVE)
@@ -363,7 +365,8 @@ def test_diagnosability_json_follows_its_schema_and_exits_0_for_every_verdict(tm
 
 
 def test_observability_and_abstract_json_follow_their_schemas(monkeypatch, capsys):
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     stdin(monkeypatch, "time,G,P\n0,0.6,0.3\n1,0,0\n")
     assert main(["observability", "-", "--json", "--empty", "nan"]) == 0

@@ -66,7 +66,8 @@ def test_committed_reproduction_page_has_every_experiment_and_a_verdict_each():
 
 
 def test_reproduce_json_lists_every_item_with_a_verdict(cli, tmp_path):
-    from fddcli.report.schemas import SCHEMAS, schema_errors
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
 
     result = cli("reproduce", "--quick", "-o", tmp_path / "r", "--only", "examples-4", "--only", "examples-5",
                  "--only", "motor-diagnosis", "--json")

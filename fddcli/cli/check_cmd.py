@@ -24,18 +24,17 @@ def emit_issues(fmt: str, suite: str, files: list[tuple[str, list]], document: d
 
     ``files`` holds ``(path, issues)`` per file; ``document`` is the JSON form.
     """
-    import json
-
     from .. import __version__
     from ..io import atomic_output
     from ..report.ci import Annotation, github, junit, sarif
+    from .output import json_text
 
     if fmt not in OUTPUT_FORMATS:
         raise UsageError(f"--output-format must be one of {', '.join(repr(f) for f in OUTPUT_FORMATS)}, "
                          f"but found '{fmt}'")
     anns = [(path, [Annotation.from_issue(i, path) for i in issues]) for path, issues in files]
     if fmt == "json":
-        text = json.dumps(document, indent=2, allow_nan=False) + "\n"
+        text = json_text(document)
     elif fmt == "github":
         text = github(a for _, group in anns for a in group)
     elif fmt == "junit":
