@@ -85,6 +85,7 @@ def _invocations(tmp: Path) -> dict[str, list]:
                            "-n", "5", "-o", tmp / "km.yaml"],
         "extract ga": ["extract", "ga", SPECS / "two_tank.yaml", "-s", "single:0.5", "-k", "2", "-r", "1", "-n", "5",
                        "--generations", "2", "-o", tmp / "ga.yaml"],
+        "reproduce": ["reproduce", "--quick", "-o", tmp / "repro", "--only", "examples-4"],
     }
 
 
