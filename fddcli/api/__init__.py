@@ -28,7 +28,7 @@ __all__ = [
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
     "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "extraction",
-    "reproduce", "read_table",
+    "reproduce", "reproduction_document", "read_table",
 ]
 
 COMPOSITIONS = ("max-min", "max-product")
@@ -790,6 +790,21 @@ def extraction(ex, fitness: float, rules_file: str, diagnoser_file: str, **extra
 
 
 # --- the thesis experiments ---------------------------------------------------------------------------
+
+def reproduction_document(sections: list):
+    """The ``fdd reproduce --json`` document (:class:`~fddcli.api.results.Reproduction`) of :func:`reproduce`'s sections."""
+    from ..report.reproduce import VERDICTS
+    from .results import Reproduction, ReproductionExperiment, ReproductionItem
+
+    exps = []
+    for sec in sections:
+        status, line = sec.verdict
+        exps.append(ReproductionExperiment(
+            name=sec.anchor, title=sec.title, status=status.replace(" ", "-"), line=line,
+            items=[ReproductionItem(name=i.name, thesis=i.thesis, fdd=i.fdd, verdict=i.verdict) for i in sec.items]))
+    counts = {v: sum(i.verdict == v for e in exps for i in e.items) for v in VERDICTS}
+    return Reproduction(experiments=exps, items=counts)
+
 
 def reproduce(names: Sequence[str] | None = None, quick: bool = False, tick: Callable[[str], None] | None = None):
     """Rerun the thesis experiments (``fdd reproduce``); one report section per experiment.

@@ -156,10 +156,9 @@ def reproduce(
         results = api.reproduce(only, quick)
     _write_reproduction(results, Path(output), markdown)
     if as_json:
-        from ..report.reproduce import json_document
         from .output import emit_json
 
-        emit_json(json_document(results))
+        emit_json(api.reproduction_document(results))
     counts = {s: sum(r.verdict[0] == s for r in results) for s in ("reproduced", "differs", "not run")}
     info(f"wrote {Path(output) / 'index.html'}: {counts['reproduced']} reproduced, {counts['differs']} differ, "
          f"{counts['not run']} not run")

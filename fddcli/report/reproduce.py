@@ -703,20 +703,6 @@ EXPERIMENTS: list[Experiment] = [
 ]
 
 
-def json_document(sections: list):
-    """The ``fdd reproduce --json`` document of :func:`run_all`'s sections (``fddcli.api.results.Reproduction``)."""
-    from ..api.results import Reproduction, ReproductionExperiment, ReproductionItem
-
-    exps = []
-    for sec in sections:
-        status, line = sec.verdict
-        exps.append(ReproductionExperiment(
-            name=sec.anchor, title=sec.title, status=status.replace(" ", "-"), line=line,
-            items=[ReproductionItem(name=i.name, thesis=i.thesis, fdd=i.fdd, verdict=i.verdict) for i in sec.items]))
-    counts = {v: sum(i.verdict == v for e in exps for i in e.items) for v in VERDICTS}
-    return Reproduction(experiments=exps, items=counts)
-
-
 def run_all(experiments: list[Experiment], quick: bool = False, tick: Callable[[str], None] | None = None) -> list:
     """Rerun ``experiments``; one :class:`~fddcli.report.document.Section` each, in order.
 
