@@ -178,3 +178,50 @@ def test_dot_export_marks_unobservable_and_fault_edges():
 def test_override_with_unknown_event_names_it():
     with pytest.raises(ValueError, match="unknown event 'g'"):
         auto(SAME_OBSERVATION).with_overrides(faults=["g"])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 10_000), st.integers(3, 40), st.booleans())
+def test_symmetric_search_decides_as_the_plain_verifier(seed, n, signature):
+    # the deciding search stores each label-0 pair once; it must find a confusing cycle exactly when
+    # the plain verifier search does, and reach no more states
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from des_factory import EVENTS, UNOBSERVABLE, random_live
+
+    from fddcli.des.verifier import OBS_NORMAL, UO_FAULT, UO_NORMAL, _search
+
+    a = from_edges([str(i) for i in range(n)], EVENTS, random_live(n, seed, signature), ["0"],
+                   [e not in UNOBSERVABLE for e in EVENTS])
+    src, ev, dst = a.edges()
+    kind = np.where(a.observable, OBS_NORMAL, UO_NORMAL)
+    kind[EVENTS.index("f")] = UO_FAULT
+    m = len(EVENTS)
+    order = np.lexsort((ev, src))
+    sp = np.cumsum(np.bincount(src[order] * m + ev[order] + 1, minlength=n * m + 1))
+    out = []
+    for sym in (True, False):
+        marks = np.zeros((2 * n * n + 31) // 32, np.uint64)
+        res = _search(n, m, sp, dst[order], ev[order], kind, np.array([0]), marks, 4, sym)
+        out.append((res[0], res[6]))
+    (f_sym, s_sym), (f_plain, s_plain) = out
+    assert f_sym == f_plain
+    if not f_plain:
+        assert s_sym <= s_plain
+
+
+def test_a_verifier_too_large_for_memory_is_refused_before_anything_is_allocated():
+    from fddcli.des.automaton import from_index_edges
+    from fddcli.errors import DataError
+
+    n = 50_000  # a live ring with an unobservable fault chord: only the verifier's size is in the way
+    src = np.concatenate([np.arange(n), [0]])
+    dst = np.concatenate([(np.arange(n) + 1) % n, [n // 2]])
+    ev = np.concatenate([np.zeros(n, np.int64), [1]])
+    a = from_index_edges([str(i) for i in range(n)], ["a", "f"], src, ev, dst, [0], [True, False], [None, "f"])
+    with pytest.raises(DataError, match=r"^the automaton has 50,000 states: its verifier has 5,000,000,000 possible "
+                                        r"states, whose marks would take 1\.2 GiB \(at most 1 GiB\); split the model "
+                                        r"or abstract it first$"):
+        diagnosability(a)
