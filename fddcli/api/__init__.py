@@ -643,7 +643,7 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
         raise UsageError(f"'{path}' has no 'abstraction' section to build")
     if method == "qualitative":
         abst = qualitative(loaded.model.abstraction, abst.places, abst.events)
-        auto = replace(auto, structure=abst.structure)
+        auto = replace(auto, dense=abst.structure, sparse=None)
     rows = compare_with_thesis(abst)
     agree = sum(r["agree"] for r in rows)
     loops = [SelfLoop(place=p, events=[abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]])
