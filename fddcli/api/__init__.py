@@ -29,7 +29,7 @@ __all__ = [
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
     "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "extraction",
-    "reproduce", "read_table",
+    "reproduce", "reproduction_document", "read_table",
 ]
 
 COMPOSITIONS = ("max-min", "max-product")
@@ -620,18 +620,33 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
     return Evolution(tuple(cols), data, str(events), model=auto, dead=np.flatnonzero(traj[1:].max(axis=1) == 0))
 
 
-def abstract(model, rebuild: bool = False) -> Abstraction:
-    """The discrete abstraction of a des spec compared with the thesis' Table 4.3 (``fdd des abstract``)."""
+def abstract(model, rebuild: bool = False, method: str = "simulated", write: bool = False) -> Abstraction:
+    """The discrete abstraction of a des spec compared with the thesis' Table 4.3 (``fdd des abstract``).
+
+    ``method``: 'simulated' integrates eq 4-22 (or reads the stored result);
+    'qualitative' builds the sign abstraction (``fddcli.des.two_tank.qualitative``);
+    ``write`` only says that the caller will store the result (refused for 'qualitative').
+    """
+    from dataclasses import replace
+
     from ..des.model import lower
-    from ..des.two_tank import compare_with_thesis
+    from ..des.two_tank import compare_with_thesis, qualitative
     from ..spec.document import load_spec
 
+    if method not in ("simulated", "qualitative"):
+        raise OptionError(f"expected 'simulated' or 'qualitative', but found '{method}'", "--method")
+    if method == "qualitative" and (write or rebuild):
+        raise UsageError(f"'--{'write' if write else 'rebuild'}' concerns the simulated abstraction; "
+                         "drop it or use '--method simulated'")
     path = spec_path(model)
     loaded = load_spec(path, expected=("des", "fdes", "fdeds"))
     auto = lower(loaded, rebuild=rebuild)
     abst = auto.extra.get("abstraction")
     if abst is None:
         raise UsageError(f"'{path}' has no 'abstraction' section to build")
+    if method == "qualitative":
+        abst = qualitative(loaded.model.abstraction, abst.places, abst.events)
+        auto = replace(auto, dense=abst.structure, sparse=None)
     rows = compare_with_thesis(abst)
     agree = sum(r["agree"] for r in rows)
     loops = [SelfLoop(place=p, events=[abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]])
@@ -800,6 +815,21 @@ def extraction(ex, fitness: float, rules_file: str, diagnoser_file: str, **extra
 
 
 # --- the thesis experiments ---------------------------------------------------------------------------
+
+def reproduction_document(sections: list):
+    """The ``fdd reproduce --json`` document (:class:`~fddcli.api.results.Reproduction`) of :func:`reproduce`'s sections."""
+    from ..report.reproduce import VERDICTS
+    from .results import Reproduction, ReproductionExperiment, ReproductionItem
+
+    exps = []
+    for sec in sections:
+        status, line = sec.verdict
+        exps.append(ReproductionExperiment(
+            name=sec.anchor, title=sec.title, status=status.replace(" ", "-"), line=line,
+            items=[ReproductionItem(name=i.name, thesis=i.thesis, fdd=i.fdd, verdict=i.verdict) for i in sec.items]))
+    counts = {v: sum(i.verdict == v for e in exps for i in e.items) for v in VERDICTS}
+    return Reproduction(experiments=exps, items=counts)
+
 
 def reproduce(names: Sequence[str] | None = None, quick: bool = False, tick: Callable[[str], None] | None = None):
     """Rerun the thesis experiments (``fdd reproduce``); one report section per experiment.

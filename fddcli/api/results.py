@@ -257,8 +257,9 @@ class Abstraction(Result):
     version: Literal[1] = 1
     model: str
     composition: Composition
-    source: Literal["stored", "simulated"] = meta(
-        description="read from the spec's abstraction.computed block, or simulated now")
+    source: Literal["stored", "simulated", "qualitative"] = meta(
+        description="read from the spec's abstraction.computed block, simulated now, or the sign abstraction "
+                    "(--method qualitative)")
     key: str = meta(pattern="^[0-9a-f]{16}$", description="fingerprint of the abstraction settings")
     transitions: list[TransitionEntry]
     agree: int = meta(minimum=0)
@@ -366,6 +367,38 @@ class GammaDelta(Result):
     fault_places: list[str]
     table: list[GammaDeltaRow]
     degree: float | None = meta(minimum=0, maximum=1, description="fuzzy diagnosability degree 1 - delta(gamma = 1)")
+
+
+# --- fdd reproduce --------------------------------------------------------------------------------------
+
+@result
+class ReproductionItem(Result):
+    """One compared number or statement of a thesis experiment."""
+
+    name: str
+    thesis: float | str = meta(description="the thesis' value")
+    fdd: float | str | None = meta(description="fdd's value; null when not run")
+    verdict: Literal["reproduced", "within-tolerance", "differs", "not-run"]
+
+
+@result
+class ReproductionExperiment(Result):
+    """One experiment: its verdict line and compared items."""
+
+    name: str
+    title: str
+    status: Literal["reproduced", "differs", "not-run"]
+    line: str = meta(description="the one-line verdict of docs/reproduction.md")
+    items: list[ReproductionItem]
+
+
+@result
+class Reproduction(Result):
+    """Every thesis experiment rerun, with its compared items and a verdict for each."""
+
+    version: Literal[1] = 1
+    experiments: list[ReproductionExperiment]
+    items: dict[str, int] = meta(description="how many items have each verdict")
 
 
 # --- fdd plant check ----------------------------------------------------------------------------------
@@ -617,6 +650,7 @@ MODELS: dict[str, tuple[type, ...]] = {
     "observability": (Observability, AlphaBeta),
     "diagnosability": (Verdict, GammaDelta),
     "plant check": (PlantReport,),
+    "reproduce": (Reproduction,),
     "identify": (Identification,),
     "invert": (Inversion,),
     "extract kmeans": (Extraction,),

@@ -114,19 +114,25 @@ def abstract(
                                help="Simulate and store the result in MODEL.yaml itself (its 'abstraction.computed' "
                                     "block, rewritten atomically; nothing else in the file changes), so later "
                                     "loads skip the simulation."),
+    method: str = typer.Option("simulated", "--method", metavar="METHOD",
+                               help="'simulated': integrate eq 4-22 from a grid in every cell (the physical "
+                                    "check, the default); 'qualitative': the sign abstraction (each level rises, "
+                                    "falls or stays under each event; neighbouring and diagonal moves)."),
 ) -> None:
     """Build a discrete abstraction from the continuous model and compare it with Table 4.3.
 
     A spec may store the simulated result ('--write'); it is used while its key
     matches the abstraction settings, and simulated again (with a warning) once they change.
+    '--method qualitative' builds the sign abstraction instead (nothing is simulated or stored).
     """
     from ..api import abstract as build_abstraction
     from ..des.formats import to_yaml
     from ..des.two_tank import store_computed
 
-    doc = build_abstraction(model, rebuild=rebuild or write)
+    doc = build_abstraction(model, rebuild=rebuild or write, method=method, write=write)
     loaded, auto, abst = doc.loaded
-    _warn_stale(auto, model)
+    if method == "simulated":
+        _warn_stale(auto, model)
     if write:
         _write_text(store_computed(loaded.text, loaded.smap, abst), model)
         info(f"stored the abstraction in '{model}' (key {abst.key})")

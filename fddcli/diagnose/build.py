@@ -126,19 +126,54 @@ def _checked_rule_file(path: Path, display: str, system: str, span: Span, issues
 
 
 def _table_system(table, events_used: list[str]):
-    """The Mamdani system and rules of an event table (``IF event THEN place is term``)."""
+    """The Mamdani system and rules of an event table (``IF event THEN place is term``).
+
+    With ``table.when`` (places q_a, q_b, ...) each row becomes one rule per
+    place, ``IF event AND q_a THEN ...``; under max aggregation their union
+    fires with ``min(mu_event, max(q_a, q_b, ...))``, the rule "IF event occurs
+    and state is q_i" of section 6.2.3.  The inputs are the events, then the
+    ``when`` places.
+    """
     from ..rules.ast import Proposition, Ref, Rule
     from ..spec.fuzzy import System, Term, Variable
 
     occurs = [Term(name="occurs", mf="trimf", params=[0.0, 1.0, 1.0])]
     inputs = [Variable(name=f"ev_{e}", range=(0.0, 1.0), terms=occurs) for e in events_used]
+    inputs += [Variable(name=f"in_{p}", range=(0.0, 1.0), terms=occurs) for p in table.when]
     out = Variable(name="out", range=table.range, terms=table.terms)
     system = System(inputs=inputs, outputs=[out], rules=[], resolution=table.resolution)
     tnames = [t.name for t in table.terms]
-    rules = tuple(Rule((Proposition(Ref(f"ev_{e}", i + 1), Ref("occurs", 1)),),
-                       (Proposition(Ref("out", 1), Ref(term, tnames.index(term) + 1)),))
-                  for i, (e, term) in enumerate(table.rules.items()))
-    return system, rules
+    n_ev = len(events_used)
+    rules = []
+    for i, (e, term) in enumerate(table.rules.items()):
+        event = Proposition(Ref(f"ev_{e}", i + 1), Ref("occurs", 1))
+        then = (Proposition(Ref("out", 1), Ref(term, tnames.index(term) + 1)),)
+        if not table.when:
+            rules.append(Rule((event,), then))
+        for k, p in enumerate(table.when):
+            rules.append(Rule((event, Proposition(Ref(f"in_{p}", n_ev + k + 1), Ref("occurs", 1))), then))
+    return system, tuple(rules)
+
+
+def _reverse_labels(system, rules, names: list[str]):
+    """Rules with the term indices of variables ``names`` read in reverse order (k of n -> n + 1 - k)."""
+    from ..rules.ast import Ref
+
+    flip = {}
+    for group, vars_ in ((0, system.inputs), (1, system.outputs)):
+        for i, v in enumerate(vars_):
+            if v.name in names:
+                flip[(group, i + 1)] = [t.name for t in v.terms]
+
+    def turned(p, group):
+        terms = flip.get((group, p.variable.index))
+        if terms is None or p.term.index is None:
+            return p
+        k = len(terms) + 1 - p.term.index
+        return p.__class__(p.variable, Ref(terms[k - 1], k), p.hedges, p.span)
+
+    return tuple(r.with_(antecedent=tuple(turned(p, 0) for p in r.antecedent),
+                         consequent=tuple(turned(p, 1) for p in r.consequent)) for r in rules)
 
 
 def build(loaded, binds: list[str] | None = None) -> Diagnoser:
@@ -307,6 +342,12 @@ def _bind(names: _Names, rb, path, counts: list[int]):
     in_names = [v.name for v in sysm.inputs]
     out_names = [v.name for v in sysm.outputs]
     ok = True
+    for k, var in enumerate(rb.reverse_labels):
+        if var not in in_names + out_names:
+            issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no variable '{var}' to reverse the "
+                               f"labels of{did_you_mean(var, in_names + out_names)}",
+                       smap.span(path + ("reverse_labels", k)))
+            ok = False
     for key, declared, p in (("inputs", in_names, path + ("inputs",)), ("outputs", out_names, path + ("outputs",))):
         for var in getattr(rb, key):
             if var not in declared:
@@ -337,7 +378,8 @@ def _bind(names: _Names, rb, path, counts: list[int]):
     if not ok:
         return None
     counts.append(len(checked.rules))
-    return Binding(sysm, checked.rules, tuple(ins), tuple(outs))
+    rules = _reverse_labels(sysm, checked.rules, rb.reverse_labels) if rb.reverse_labels else checked.rules
+    return Binding(sysm, rules, tuple(ins), tuple(outs))
 
 
 def _table_binding(names: _Names, tb, path, counts: list[int]):
@@ -350,6 +392,11 @@ def _table_binding(names: _Names, tb, path, counts: list[int]):
         issues.add("E802", f"event table writes '{tb.place}', which is not a place of the diagnoser"
                            f"{did_you_mean(tb.place, place_index)}", smap.span(path + ("place",)))
         ok = False
+    for k, p in enumerate(tb.when):
+        if p not in place_index:
+            issues.add("E802", f"event table holds in '{p}', which is not a place of the diagnoser"
+                               f"{did_you_mean(p, place_index)}", smap.span(path + ("when", k)))
+            ok = False
     tnames = [t.name for t in tb.terms]
     for e, term in tb.rules.items():
         if e not in event_names:
@@ -365,8 +412,9 @@ def _table_binding(names: _Names, tb, path, counts: list[int]):
         return None
     used = list(tb.rules)
     system, rules = _table_system(tb, used)
-    counts.append(len(rules))
-    return Binding(system, rules, tuple(names.signal[e] for e in used), (place_index[tb.place],))
+    counts.append(len(tb.rules))
+    return Binding(system, rules, tuple(names.signal[e] for e in used) + tuple(names.signal[p] for p in tb.when),
+                   (place_index[tb.place],))
 
 
 def _forms(names: _Names, kind: str, sec) -> dict:
@@ -393,7 +441,7 @@ def _forms(names: _Names, kind: str, sec) -> dict:
     if bindings and all(b is not None for b in bindings):
         try:
             program = lower_rules(bindings, len(names.src_names) + len(names.event_names) + len(names.super_names),
-                                  P)
+                                  P, share=kind == "fdes")
         except ValueError as exc:
             issues.add("E810", str(exc), smap.span((kind, "rules")))
         else:
@@ -535,7 +583,7 @@ def _from_fuzzy(loaded, binds: list[str] | None = None) -> Diagnoser:
         cs = checked[kind]
         sig = tuple(per_kind[kind][inputs.index(v.name)] if v.name in inputs else S + places.index(v.name)
                     for v in cs.system.inputs)
-        program = lower_rules([Binding(cs.system, cs.rules, sig, tuple(range(P)))], S, P)
+        program = lower_rules([Binding(cs.system, cs.rules, sig, tuple(range(P)))], S, P, share=kind == "fdes")
         forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", np.ones(P), len(cs.rules))
     return Diagnoser(
         name=spec.name or Path(loaded.file).stem, file=loaded.file, time_column="time", sample_time=None,

@@ -70,6 +70,7 @@ class Section:
     columns: tuple[list, list] | None = None
     anchor: str = ""
     lead: bool = False  # the verdict: rendered first, before the table of contents, its first block the headline
+    items: list = field(default_factory=list)  # fdd reproduce: its Items (name, thesis, fdd, verdict)
 
 
 @dataclass
