@@ -108,15 +108,32 @@ class DataError(FddError, ValueError):
 
     exit_code = ExitCode.DATA
 
-    def __init__(self, message: str, file: str | None = None, row: int | None = None):
-        self.message, self.file, self.row = message, file, row
+    def __init__(self, message: str, file: str | None = None, row: int | None = None, col: int | None = None):
+        self.message, self.file, self.row, self.col = message, file, row, col
         super().__init__(message)
 
     def render(self) -> str:
         where = ""
         if self.file is not None:
-            where = f"{self.file}:{self.row}: " if self.row is not None else f"{self.file}: "
+            where = f"{self.file}: "
+            if self.row is not None:
+                where = f"{self.file}:{self.row}:{self.col}: " if self.col is not None else f"{self.file}:{self.row}: "
         return f"{where}error: {self.message}"
+
+
+def no_such_file(path: str) -> DataError:
+    """The one error for an input file that does not exist (exit 4), with a did-you-mean among
+    the files of its folder: ``FILE: error: no such file (did you mean 'x.csv'?)``."""
+    import os
+
+    folder, base = os.path.split(str(path))
+    try:
+        names = [n for n in os.listdir(folder or ".") if not n.startswith(".")]
+    except OSError:
+        names = []
+    close = difflib.get_close_matches(base, names, n=1, cutoff=0.6) if base else []
+    hint = f" (did you mean '{os.path.join(folder, close[0])}'?)" if close else ""
+    return DataError(f"no such file{hint}", str(path))
 
 
 class NumericalError(FddError, ArithmeticError):

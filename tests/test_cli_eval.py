@@ -63,9 +63,9 @@ def test_no_rule_fired_warns_with_the_count(cli, winding):
 @pytest.mark.parametrize("stdin,message", [
     (f"speed_residual,current_residual\n0,0\n",
      "<stdin>:1: error: missing columns 'zero_winding', 'winding'; the file has 'speed_residual', 'current_residual'"),
-    (f"{HEADER}\n0,0,1,0\n0,abc,1,0\n", "<stdin>:3: error: non-numeric value 'abc' in column 'current_residual'"),
-    (f"{HEADER}\n0,nan,1,0\n", "<stdin>:2: error: non-finite value 'nan' in column 'current_residual'"),
-    (f"{HEADER}\n0,0,1,inf\n", "<stdin>:2: error: non-finite value 'inf' in column 'winding'"),
+    (f"{HEADER}\n0,0,1,0\n0,abc,1,0\n", "<stdin>:3:2: error: non-numeric value 'abc' in column 'current_residual'"),
+    (f"{HEADER}\n0,nan,1,0\n", "<stdin>:2:2: error: non-finite value 'nan' in column 'current_residual'"),
+    (f"{HEADER}\n0,0,1,inf\n", "<stdin>:2:4: error: non-finite value 'inf' in column 'winding'"),
     (f"{HEADER}\n0,0,1\n", "<stdin>:2: error: expected 4 cells as in the header, but found 3"),
     ("", "<stdin>:1: error: the file is empty; expected a header row and data rows"),
     (f"{HEADER}\n", "<stdin>:1: error: the file has a header but no data rows"),

@@ -36,14 +36,14 @@ def test_des_run_unknown_event_exits_4(monkeypatch, capsys):
     assert main(["des", "run", ACT, "-"]) == 4
     out = capsys.readouterr()
     assert out.out == ""
-    assert out.err == ("<stdin>:3: error: unknown event 'sigmaa' (did you mean 'sigma'?); the model declares "
+    assert out.err == ("<stdin>:3:1: error: unknown event 'sigmaa' (did you mean 'sigma'?); the model declares "
                        "'alpha', 'beta', 'sigma'\n")
 
 
 def test_des_run_membership_outside_unit_interval_exits_4(monkeypatch, capsys):
     stdin(monkeypatch, "alpha,beta,sigma\n0.3,1.5,0\n")
     assert main(["des", "run", ACT, "-"]) == 4
-    assert capsys.readouterr().err == "<stdin>:2: error: membership '1.5' of event 'beta' is outside [0, 1]\n"
+    assert capsys.readouterr().err == "<stdin>:2:2: error: membership '1.5' of event 'beta' is outside [0, 1]\n"
 
 
 def test_observability_csv_summary_and_empty_rows(monkeypatch, capsys):
@@ -394,15 +394,15 @@ def test_bad_spec_is_one_positioned_line_exit_3_and_nothing_written(case, tmp_pa
 
 BAD_DATA = {
     "event outside": ("des", "alpha,beta,sigma\n0.3,0.6,-0.1\n",
-                      "<stdin>:2: error: membership '-0.1' of event 'sigma' is outside [0, 1]"),
+                      "<stdin>:2:3: error: membership '-0.1' of event 'sigma' is outside [0, 1]"),
     "event name": ("des", "event\nalpha\ngama\n",
-                   "<stdin>:3: error: unknown event 'gama' (did you mean 'sigma'?); the model declares 'alpha', 'beta', 'sigma'"),
+                   "<stdin>:3:1: error: unknown event 'gama' (did you mean 'sigma'?); the model declares 'alpha', 'beta', 'sigma'"),
     "event column": ("des", "alpha,beta,gamma\n0.3,0.6,0.1\n",
-                     "<stdin>:1: error: unknown event column 'gamma' (did you mean 'sigma'?); the model declares "
+                     "<stdin>:1:3: error: unknown event column 'gamma' (did you mean 'sigma'?); the model declares "
                      "'alpha', 'beta', 'sigma'"),
     "cells": ("des", "alpha,beta,sigma\n0.3,0.6\n", "<stdin>:2: error: expected 3 cells as in the header, but found 2"),
-    "number": ("des", "alpha,beta,sigma\n0.3,x,0.1\n", "<stdin>:2: error: non-numeric value 'x' in column 'beta'"),
-    "place outside": ("fo", "G,P\n0.6,0.3\n0.2,1.3\n", "<stdin>:3: error: membership '1.3' of place 'P' is outside [0, 1]"),
+    "number": ("des", "alpha,beta,sigma\n0.3,x,0.1\n", "<stdin>:2:2: error: non-numeric value 'x' in column 'beta'"),
+    "place outside": ("fo", "G,P\n0.6,0.3\n0.2,1.3\n", "<stdin>:3:2: error: membership '1.3' of place 'P' is outside [0, 1]"),
     "place column": ("fo --places G,Q", "G,P\n0.6,0.3\n", "<stdin>:1: error: missing column 'Q'; the file has 'G', 'P'"),
     "all zero": ("fo", "G,P\n0.6,0.3\n0,0\n", "<stdin>:3: error: every place has membership 0, so FO is undefined "
                  "(eq 4-31 divides by q∘qᵀ = 0); pass '--empty nan' to write NaN"),

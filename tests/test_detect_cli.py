@@ -152,7 +152,7 @@ def test_error_nan_row(capsys, tmp_path):
     f = tmp_path / "n.csv"
     f.write_text("a,b\n1,2\n3,nan\n")
     code, _, err = run(capsys, ["pca", "fit", str(f)])
-    assert code == 4 and err == f"{f}:3: error: non-finite value 'nan' in column 'b'\n"
+    assert code == 4 and err == f"{f}:3:2: error: non-finite value 'nan' in column 'b'\n"
 
 
 def test_error_lag_longer_than_data(capsys, tmp_path):

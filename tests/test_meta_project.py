@@ -21,6 +21,7 @@ README = REPO / "README.md"
 #: STYLE.md's layers, lowest first; a module may import its own package and lower levels only
 LAYERS: dict[str, float] = {
     "fddcli": 0, "errors": 0, "io": 0,
+    "data": 0,  # the data layer (formats, chunked columnar read/write); io.py re-exports it
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
     "spec": 1, "rules": 1,

@@ -235,7 +235,7 @@ def test_a_failing_report_leaves_no_file(cli, outputs, tmp_path):
     bad.write_text("time,r.y\n0,1\n1,x\n")
     out = tmp_path / "r.md"
     result = cli("report", outputs["res"], bad, "-o", out)
-    assert result.code == 4 and result.err == f"{bad}:3: error: non-numeric value 'x' in column 'r.y'\n"
+    assert result.code == 4 and result.err == f"{bad}:3:2: error: non-numeric value 'x' in column 'r.y'\n"
     assert list(tmp_path.iterdir()) == [bad]
 
 

@@ -9,6 +9,7 @@ from typing import Optional
 import typer
 
 from .console import info, warn
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 
 
 def _split(text: Optional[str]) -> Optional[list[str]]:
@@ -77,16 +78,17 @@ def run(
                                              help="FDEDS only: 'euler' (eq 4-17) or 'solve_ivp' (eq 4-20); default from the spec."),
     dt: Optional[float] = typer.Option(None, "--dt", metavar="SECONDS",
                                        help="FDEDS only: step length Δt (> 0); default from the spec."),
+    fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Run a model over an event sequence: one row per step ('step', one column per place; row 0 is q0).
 
     With a 'time' column in EVENTS the output has one too: row k + 1 carries the time of the
     event row that produced it, and row 0 (the initial state) the time of the first event.
     """
-    import numpy as np
-
-    from ..des.run import read_events, simulate
-    from ..io import write_table
+    from ..data import check_format
+    from ..des.run import run_stream
     from ..sidecar import write_sidecar
 
     if integrator is not None and integrator not in ("euler", "solve_ivp"):
@@ -95,22 +97,15 @@ def run(
     if dt is not None and not dt > 0:
         raise typer.BadParameter(f"expected a step length > 0, but found '{dt:g}'", param_hint="--dt")
     auto = _model(model)
-    mu, time, _ = read_events(events, auto)
-    traj = simulate(auto, auto.initial[None], mu[None], integrator, dt)[0]
-    dead = np.flatnonzero(traj[1:].max(axis=1) == 0)
-    if len(dead):
-        warn(f"every place has membership 0 from step {dead[0] + 1} on (no transition of the model "
+    # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
+    # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
+    dead = run_stream(auto, events, output, integrator, dt, fmt=check_format(fmt), chunk_rows=chunk_rows,
+                      follow=follow)
+    if dead is not None:
+        warn(f"every place has membership 0 from step {dead} on (no transition of the model "
              "matches the events there)")
     info(f"composition: {auto.composition}" if auto.kind != "fdeds" else
          f"fdeds: rules '{auto.extra['rules'].system}' from '{auto.extra['rules'].file}'")
-    cols = ["step"] + list(auto.places)
-    data = np.column_stack([np.arange(len(traj)), traj])
-    if time is not None:
-        cols.insert(1, "time")
-        # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
-        # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
-        data = np.column_stack([data[:, :1], np.concatenate([time[:1], time]), data[:, 1:]])
-    write_table(cols, data, output)
     write_sidecar(output, "des-run", command="des run", spec=model, composition=auto.composition)
 
 
@@ -232,6 +227,9 @@ def observability(
     samples: int = typer.Option(4000, "--samples", min=1, metavar="N", help="With --model: sampled state pairs."),
     seed: int = typer.Option(0, "--seed", help="With --model: random seed."),
     at_initial: bool = typer.Option(False, "--at-initial", help="With --model: observability at the spec's initial state only."),
+    fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Fuzzy observability degree per row (eq 4-31), or the α → β table of a model (Definition 4.7).
 
@@ -249,48 +247,23 @@ def observability(
         return
     if state is None:
         raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
-    import numpy as np
-
-    from ..des.observability import fuzzy_observability
-    from ..errors import DataError
-    from ..io import read_table, write_table
+    from ..data import check_format
+    from ..des.observability import observability_stream
     from ..sidecar import write_sidecar
 
-    table = read_table(state)
-    names = _split(places) or [c for c in table.columns if c not in ("time", "step")]
-    q = table.select(names)
-    bad = np.argwhere((q < 0) | (q > 1))
-    if len(bad):
-        r, c = bad[0]
-        raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", table.file, int(r) + 2)
     comp = comp or "max-min"
-    fo = fuzzy_observability(q, comp)
-    nan_rows = np.flatnonzero(np.isnan(fo))
-    if len(nan_rows) and empty == "error":
-        raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
-                        "pass '--empty nan' to write NaN", table.file, int(nan_rows[0]) + 2)
+    write = output is not None or not (summary or as_json)
+    doc = observability_stream(state, _split(places), comp, empty, threshold, output, write, fmt=check_format(fmt),
+                               chunk_rows=chunk_rows, follow=follow)
     if summary or as_json:
-        ok = ~np.isnan(fo)
-        low = np.flatnonzero(ok & (fo < threshold))
-        doc = {"composition": comp, "rows": int(len(fo)), "places": names,
-               "min": float(fo[ok].min()) if ok.any() else None,
-               "mean": float(fo[ok].mean()) if ok.any() else None,
-               "max": float(fo[ok].max()) if ok.any() else None,
-               "threshold": threshold, "below_threshold": int(len(low)),
-               "rows_below": [int(r) + 2 for r in low[:1000]], "undefined_rows": [int(r) + 2 for r in nan_rows[:1000]]}
         if as_json:
             _json(doc)
         else:
             sys.stdout.write("".join(f"{k},{v}\n" for k, v in doc.items()
                                      if k in ("composition", "rows", "min", "mean", "max", "below_threshold")))
-        if output is None:
-            return
-    cols, data = ["fo"], fo[:, None]
-    if "time" in table.columns:
-        cols, data = ["time", "fo"], np.column_stack([table.column("time"), fo])
-    info(f"composition: {comp}")
-    write_table(cols, data, output)
-    write_sidecar(output, "observability", command="observability", composition=comp)
+    if write:
+        info(f"composition: {comp}")
+        write_sidecar(output, "observability", command="observability", composition=comp)
 
 
 def _alpha_beta(model, comp, horizon, levels, samples, seed, at_initial, as_json):

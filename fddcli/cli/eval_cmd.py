@@ -7,6 +7,7 @@ from typing import Optional
 
 import typer
 
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .rules_cmd import pick_system
 
 
@@ -18,6 +19,9 @@ def register(app: typer.Typer) -> None:
         kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to evaluate when the spec holds several (default: fdes)."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON summary on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
+        fmt: Optional[str] = FORMAT_OPTION,
+        chunk_rows: int = CHUNK_OPTION,
+        follow: bool = FOLLOW_OPTION,
     ) -> None:
         """Evaluate a compiled fuzzy rule base over every row of a CSV.
 
@@ -25,32 +29,28 @@ def register(app: typer.Typer) -> None:
         variable. When no rule fires for an output, it takes the midpoint of
         the output's range (MATLAB's evalfis) and a warning counts those samples.
         """
-        import numpy as np
-
         from ..check import check_fuzzy, load_fuzzy
         from ..compile.program import compile_system
-        from ..io import read_table, write_table
+        from ..compile.stream import evaluate_stream
+        from ..data import check_format
         from ..sidecar import write_sidecar
         from .console import info, warn
 
         checked = check_fuzzy(load_fuzzy(rules))
         chosen = pick_system(checked, kind, rules)
         program = compile_system(chosen)
-        table = read_table(data)
-        X = table.select(program.input_names)
-        Y, missing = program.evaluate_counted(X)
+        write = bool(output) or not as_json
+        run = evaluate_stream(program, data, output, write, fmt=check_format(fmt), chunk_rows=chunk_rows,
+                              follow=follow)
+        missing, n = run.missing, run.samples
         if missing:
-            warn(f"no rule fired for an output in {missing} of {X.shape[0]} samples "
-                 f"({missing / X.shape[0]:.1%}); such outputs take the midpoint of their range")
-        columns = list(program.input_names) + list(program.output_names)
-        if output or not as_json:
-            write_table(columns, np.hstack([X, Y]), output)
+            warn(f"no rule fired for an output in {missing} of {n} samples "
+                 f"({missing / n:.1%}); such outputs take the midpoint of their range")
+        if write:
             write_sidecar(output, "evaluation", command="eval", spec=rules, system=chosen.name)
         summary = {
-            "version": 1, "rules": rules, "kind": chosen.name, "samples": int(X.shape[0]),
-            "inputs": list(program.input_names), "outputs": {
-                name: {"min": float(Y[:, j].min()), "mean": float(Y[:, j].mean()), "max": float(Y[:, j].max())}
-                for j, name in enumerate(program.output_names)},
+            "version": 1, "rules": rules, "kind": chosen.name, "samples": n,
+            "inputs": list(program.input_names), "outputs": run.outputs(program.output_names),
             "no_rule_fired": missing,
         }
         if as_json:
@@ -59,7 +59,7 @@ def register(app: typer.Typer) -> None:
             from rich.markup import escape
             from rich.table import Table
 
-            t = Table(title=escape(f"{rules} [{chosen.name}]: {X.shape[0]} samples, {program.ir.n_rules} rules"))
+            t = Table(title=escape(f"{rules} [{chosen.name}]: {n} samples, {program.ir.n_rules} rules"))
             for col in ("output", "min", "mean", "max"):
                 t.add_column(col)
             for name, s in summary["outputs"].items():

@@ -199,3 +199,63 @@ def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, 
         admitted.append(int(ok.sum()))
         bounds.append(float(dq[ok].max()) if ok.any() else 0.0)
     return SampledBound([float(a) for a in levels], bounds, admitted, samples, horizon, seed)
+
+
+def observability_stream(state: str, places: list[str] | None, composition: str, empty: str, threshold: float,
+                         output: str | None, write: bool, *, fmt: str | None = None, chunk_rows: int = 65536,
+                         follow: bool = False) -> dict:
+    """Fuzzy observability (eq 4-31) of every row of a state table, chunk by chunk.
+
+    Writes ``time`` (when the input has it) and ``fo`` per row to ``output`` when ``write``;
+    eq 4-31 is row-wise, so the chunked result is the single-pass one. Returns the summary
+    (composition, rows, places, min/mean/max, rows below ``threshold``, undefined rows).
+    """
+    import contextlib
+
+    from ..data import iter_table_chunks, open_table
+    from ..errors import DataError
+
+    rows = 0
+    import math
+
+    lo, hi, sums, defined = np.inf, -np.inf, [], 0
+    below: list[int] = []
+    n_below = 0
+    undefined: list[int] = []
+    names = None
+    with contextlib.ExitStack() as stack:
+        out = None
+        for chunk in iter_table_chunks(state, chunk_rows, follow=follow):
+            if names is None:
+                names = places or [c for c in chunk.columns if c not in ("time", "step")]
+                has_time = "time" in chunk.columns
+                if write:
+                    out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"], fmt,
+                                                         follow=follow))
+            q = chunk.select(names)
+            bad = np.argwhere((q < 0) | (q > 1))
+            if len(bad):
+                r, c = bad[0]
+                raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", chunk.file,
+                                chunk.row_of(int(r)), chunk.columns.index(names[c]) + 1)
+            fo = fuzzy_observability(q, composition)
+            nan_rows = np.flatnonzero(np.isnan(fo))
+            if len(nan_rows) and empty == "error":
+                raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
+                                "pass '--empty nan' to write NaN", chunk.file, chunk.row_of(int(nan_rows[0])))
+            ok = ~np.isnan(fo)
+            if ok.any():
+                lo, hi = min(lo, float(fo[ok].min())), max(hi, float(fo[ok].max()))
+                sums.append(math.fsum(fo[ok].tolist()))
+                defined += int(ok.sum())
+            low = np.flatnonzero(ok & (fo < threshold))
+            n_below += len(low)
+            below += [chunk.row_of(int(r)) for r in low[:max(0, 1000 - len(below))]]
+            undefined += [chunk.row_of(int(r)) for r in nan_rows[:max(0, 1000 - len(undefined))]]
+            rows += len(fo)
+            if out is not None:
+                out.write(np.column_stack([chunk.column("time"), fo]) if has_time else fo[:, None])
+    return {"composition": composition, "rows": rows, "places": names,
+            "min": lo if defined else None, "mean": math.fsum(sums) / defined if defined else None,
+            "max": hi if defined else None, "threshold": threshold, "below_threshold": n_below,
+            "rows_below": below, "undefined_rows": undefined}

@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -14,36 +12,77 @@ from .model import Automaton
 PASSIVE = ("time", "step")
 
 
-def _read_text(path: str) -> tuple[str, str]:
-    if path == "-":
-        name, raw = "<stdin>", sys.stdin.buffer.read()
-    else:
-        name = path
-        try:
-            raw = Path(path).read_bytes()
-        except FileNotFoundError:
-            raise DataError("no such file", path) from None
-        except OSError as exc:
-            raise DataError(f"cannot read the file: {exc.strerror}", path) from None
-    try:
-        return name, raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise DataError("the file is not valid UTF-8 text", name, raw[: exc.start].count(b"\n") + 1) from None
+def _cells(line: str, n: int, name: str, row: int, sep: str = ",") -> list[str]:
+    from ..data.read import split_cells
 
-
-def _cells(line: str, n: int, name: str, row: int) -> list[str]:
-    cells = [c.strip() for c in line.split(",")]
+    cells = [c.strip() for c in split_cells(line, sep)]
     if len(cells) != n:
         raise DataError(f"expected {n} cells as in the header, but found {len(cells)}", name, row)
     return cells
 
 
-def read_events(path: str, auto: Automaton) -> tuple[np.ndarray, np.ndarray | None, str]:
-    """Event memberships of shape (T, m) from a CSV file (``-`` for stdin).
+def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: bool = False):
+    """Event memberships of a CSV (``-`` for stdin) in chunks: yields ``(mu, time, name)``.
 
     The file either has an ``event`` column of event names (a crisp sequence, one event per
     step) or one column per event holding its membership in [0, 1]; a ``time`` column is
     passed through, events without a column have membership 0.
+
+    Yields
+    ------
+    mu : ndarray, shape (T_k, m)
+    time : ndarray, shape (T_k,) or None
+    name : str
+        The file name used in messages.
+    """
+    from ..data import iter_text_lines
+
+    name, cols, sep, blocks = iter_text_lines(path, follow=follow)
+    m = auto.n_events
+    ti = cols.index("time") if "time" in cols else None
+    if "event" in cols:
+        ci = cols.index("event")
+        idx = None
+    else:
+        for j, c in enumerate(cols):
+            if c not in auto.events and c not in PASSIVE:
+                raise DataError(f"unknown event column '{c}'{did_you_mean(c, auto.events)}; the model declares "
+                                f"{', '.join(repr(e) for e in auto.events)}", name, 1, j + 1)
+        idx = [(j, auto.events.index(c)) for j, c in enumerate(cols) if c in auto.events]
+        if not idx:
+            raise DataError("no event column; expected an 'event' column of names or one column per event", name, 1)
+    any_rows = False
+    for first, lines in blocks:
+        body = [(first + k, ln) for k, ln in enumerate(lines) if ln.strip()]
+        for s in range(0, len(body), chunk_rows):
+            part = body[s:s + chunk_rows]
+            mu = np.zeros((len(part), m))
+            time = np.zeros(len(part)) if ti is not None else None
+            for r, (row, ln) in enumerate(part):
+                cells = _cells(ln, len(cols), name, row, sep)
+                if idx is None:
+                    ev = cells[ci]
+                    if ev not in auto.events:
+                        raise DataError(f"unknown event '{ev}'{did_you_mean(ev, auto.events)}; the model declares "
+                                        f"{', '.join(repr(e) for e in auto.events)}", name, row, ci + 1)
+                    mu[r, auto.events.index(ev)] = 1.0
+                else:
+                    for j, e in idx:
+                        v = _number(cells[j], cols[j], name, row, j + 1)
+                        if not 0.0 <= v <= 1.0:
+                            raise DataError(f"membership '{cells[j]}' of event '{cols[j]}' is outside [0, 1]",
+                                            name, row, j + 1)
+                        mu[r, e] = v
+                if ti is not None:
+                    time[r] = _number(cells[ti], "time", name, row, ti + 1)
+            any_rows = True
+            yield mu, time, name
+    if not any_rows:
+        raise DataError("the file has a header but no data rows", name, 1)
+
+
+def read_events(path: str, auto: Automaton) -> tuple[np.ndarray, np.ndarray | None, str]:
+    """Event memberships of shape (T, m) from a CSV file (``-`` for stdin); see :func:`iter_events`.
 
     Returns
     -------
@@ -52,63 +91,19 @@ def read_events(path: str, auto: Automaton) -> tuple[np.ndarray, np.ndarray | No
     name : str
         The file name used in messages.
     """
-    from ..io import parse_header
-
-    name, text = _read_text(path)
-    lines = text.splitlines()
-    if not lines or not lines[0].strip():
-        raise DataError("the file is empty; expected a header row and data rows", name, 1)
-    cols = parse_header(lines[0], name)
-    body = [(k + 2, ln) for k, ln in enumerate(lines[1:]) if ln.strip()]
-    if not body:
-        raise DataError("the file has a header but no data rows", name, 1)
-    m = auto.n_events
-    mu = np.zeros((len(body), m))
-    time = None
-    if "event" in cols:
-        ci = cols.index("event")
-        ti = cols.index("time") if "time" in cols else None
-        if ti is not None:
-            time = np.zeros(len(body))
-        for r, (row, ln) in enumerate(body):
-            cells = _cells(ln, len(cols), name, row)
-            ev = cells[ci]
-            if ev not in auto.events:
-                raise DataError(f"unknown event '{ev}'{did_you_mean(ev, auto.events)}; the model declares "
-                                f"{', '.join(repr(e) for e in auto.events)}", name, row)
-            mu[r, auto.events.index(ev)] = 1.0
-            if ti is not None:
-                time[r] = _number(cells[ti], "time", name, row)
-        return mu, time, name
-    for c in cols:
-        if c not in auto.events and c not in PASSIVE:
-            raise DataError(f"unknown event column '{c}'{did_you_mean(c, auto.events)}; the model declares "
-                            f"{', '.join(repr(e) for e in auto.events)}", name, 1)
-    idx = [(j, auto.events.index(c)) for j, c in enumerate(cols) if c in auto.events]
-    if not idx:
-        raise DataError("no event column; expected an 'event' column of names or one column per event", name, 1)
-    ti = cols.index("time") if "time" in cols else None
-    if ti is not None:
-        time = np.zeros(len(body))
-    for r, (row, ln) in enumerate(body):
-        cells = _cells(ln, len(cols), name, row)
-        for j, e in idx:
-            v = _number(cells[j], cols[j], name, row)
-            if not 0.0 <= v <= 1.0:
-                raise DataError(f"membership '{cells[j]}' of event '{cols[j]}' is outside [0, 1]", name, row)
-            mu[r, e] = v
-        if ti is not None:
-            time[r] = _number(cells[ti], "time", name, row)
-    return mu, time, name
+    parts = list(iter_events(path, auto, 1 << 30))
+    mu = np.concatenate([p[0] for p in parts])
+    time = None if parts[0][1] is None else np.concatenate([p[1] for p in parts])
+    return mu, time, parts[0][2]
 
 
-def _number(s: str, col: str, name: str, row: int) -> float:
+def _number(s: str, col: str, name: str, row: int, j: int | None = None) -> float:
     try:
         v = float(s)
     except ValueError:
-        raise DataError(f"non-numeric value '{s}' in column '{col}'", name, row) from None
+        raise DataError(f"non-numeric value '{s}' in column '{col}'", name, row, j) from None
     if not math.isfinite(v):
-        raise DataError(f"non-finite value '{s}' in column '{col}'", name, row)
+        raise DataError(f"non-finite value '{s}' in column '{col}'", name, row, j)
     return v
 
 
@@ -127,3 +122,46 @@ def simulate(auto: Automaton, q0: np.ndarray, mu: np.ndarray, integrator: str | 
     from .evolve import evolve
 
     return evolve(auto.structure, q0, mu, auto.composition)
+
+
+def run_stream(auto: Automaton, events: str, output: str | None, integrator: str | None = None,
+               dt: float | None = None, *, fmt: str | None = None, chunk_rows: int = 65536,
+               follow: bool = False) -> int | None:
+    """``fdd des run``: the trajectory of ``auto`` over an event file, chunk by chunk.
+
+    Writes ``step``, (``time``,) one column per place: row 0 is q0, row k + 1 the state after
+    event row k. The state is carried from chunk to chunk (each step depends only on the state
+    before it, eqs 4-1/4-17/4-20), so any chunk size gives the single-pass trajectory.
+
+    Returns
+    -------
+    int or None
+        The first step from which every place has membership 0 (no transition matched), if any.
+    """
+    import contextlib
+
+    from ..data import open_table
+
+    q = np.asarray(auto.initial, dtype=np.float64)
+    step = 0
+    dead = None
+    with contextlib.ExitStack() as stack:
+        out = None
+        for mu, time, _ in iter_events(events, auto, chunk_rows, follow):
+            traj = simulate(auto, q[None], mu[None], integrator, dt)[0]
+            if out is None:
+                cols = ["step"] + (["time"] if time is not None else []) + list(auto.places)
+                out = stack.enter_context(open_table(output, cols, fmt, follow=follow))
+                rows, times = traj, (np.concatenate([time[:1], time]) if time is not None else None)
+            else:
+                rows, times = traj[1:], time
+            zero = np.flatnonzero(traj[1:].max(axis=1) == 0)
+            if dead is None and len(zero):
+                dead = step + int(zero[0]) + 1
+            first = 0 if step == 0 else step + 1
+            steps = np.arange(first, first + rows.shape[0], dtype=np.float64)
+            blocks = [steps[:, None]] + ([times[:, None]] if times is not None else []) + [rows]
+            out.write(np.hstack(blocks))
+            q = traj[-1]
+            step += mu.shape[0]
+    return dead

@@ -1,0 +1,421 @@
+"""Reading tables: CSV/TSV (plain or gzip) parsed by polars block by block, Parquet and Arrow IPC
+by polars' scanners; always in chunks of bounded size, so a file of any length streams.
+
+Text is read as blocks of whole lines (about 4 MiB; with ``follow``, whatever lines have
+arrived). Each block goes to polars' CSV parser, whose float parsing is correctly rounded and
+accepts a subset of what Python's ``float()`` accepts (no ``1_0``, no padding spaces, no
+non-ASCII digits). When polars refuses a block, or the block has a blank line, an empty cell,
+a ragged row or a non-finite value that is not allowed, the exact row-by-row parser below reads
+it instead: it accepts everything ``float()`` accepts and raises the precise
+``FILE:ROW:COL: error: … column 'name'`` message. Both give bit-identical numbers
+(``tests/test_data_read.py`` compares them on generated input).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import sys
+from dataclasses import dataclass
+from typing import Iterator, Sequence
+
+from ..errors import DataError, UsageError, no_such_file
+from .formats import format_of, is_text, separator, sniff
+
+#: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
+BLOCK_BYTES = 1 << 22
+
+
+@dataclass(frozen=True)
+class Table:
+    """A numeric table: column names and a float64 array of shape (rows, columns).
+
+    ``first_row`` is the file row of ``data[0]`` (the header is row 1); ``rows`` holds every
+    row's file row when blank lines were skipped (else ``None``: row ``i`` is ``first_row + i``).
+    """
+
+    columns: tuple[str, ...]
+    data: "object"  # numpy.ndarray, shape (rows, len(columns))
+    file: str
+    first_row: int = 2
+    rows: "object" = None
+
+    def column(self, name: str):
+        return self.data[:, self.columns.index(name)]
+
+    def row_of(self, i: int) -> int:
+        """The file row (1-based, header = 1) of data row ``i``."""
+        return int(self.rows[i]) if self.rows is not None else self.first_row + int(i)
+
+    def select(self, names: Sequence[str]):
+        """Array of shape (rows, len(names)); exit-4 error naming missing columns."""
+        missing = [n for n in names if n not in self.columns]
+        if missing:
+            raise DataError(
+                f"missing column{'s' if len(missing) > 1 else ''} {', '.join(repr(m) for m in missing)}; "
+                f"the file has {', '.join(repr(c) for c in self.columns)}", self.file, 1)
+        idx = [self.columns.index(n) for n in names]
+        return self.data[:, idx]
+
+
+def split_cells(line: str, sep: str = ",") -> list[str]:
+    """The cells of one line; RFC 4180 quotes (``"2.00"``, ``"a,b"``) when the line has any."""
+    line = line.rstrip("\r\n")
+    if '"' in line:
+        return next(csv.reader([line], delimiter=sep))
+    return line.split(sep)
+
+
+def parse_header(line: str, name: str, sep: str = ",") -> tuple[str, ...]:
+    cols = tuple(c.strip() for c in split_cells(line, sep))
+    if not any(cols):
+        raise DataError("the header row is empty; expected column names", name, 1)
+    for i, c in enumerate(cols):
+        if not c:
+            raise DataError(f"column {i + 1} of the header has no name", name, 1, i + 1)
+    dup = sorted({c for c in cols if cols.count(c) > 1})
+    if dup:
+        raise DataError(f"duplicate column name '{dup[0]}' in the header", name, 1, cols.index(dup[0]) + 1)
+    return cols
+
+
+def parse_rows(lines: list[str], cols: tuple[str, ...], name: str, first_row: int,
+               allow_nonfinite: bool, allow_empty_cells: bool, sep: str = ","):
+    """The exact row-by-row parser: (data (k, n) float64, file row of each of the k rows).
+
+    Whitespace-only lines are skipped; every other line must have one cell per column,
+    each a number ``float()`` accepts (finite unless ``allow_nonfinite``; empty only with
+    ``allow_empty_cells``, read as NaN).
+    """
+    import numpy as np
+
+    n = len(cols)
+    out = np.empty((len(lines), n), dtype=np.float64)
+    rows = np.empty(len(lines), dtype=np.int64)
+    k = 0
+    for i, line in enumerate(lines):
+        row = first_row + i
+        if not line.strip():
+            continue
+        cells = split_cells(line, sep)
+        if len(cells) != n:
+            raise DataError(f"expected {n} cells as in the header, but found {len(cells)}", name, row)
+        for j, cell in enumerate(cells):
+            s = cell.strip()
+            if not s and allow_empty_cells:
+                out[k, j] = math.nan
+                continue
+            try:
+                v = float(s)
+            except ValueError:
+                raise DataError(f"non-numeric value '{s}' in column '{cols[j]}'", name, row, j + 1) from None
+            if not allow_nonfinite and not math.isfinite(v):
+                raise DataError(f"non-finite value '{s}' in column '{cols[j]}'", name, row, j + 1)
+            out[k, j] = v
+        rows[k] = row
+        k += 1
+    return out[:k], rows[:k]
+
+
+def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
+    """The rows of ``block`` (whole lines) parsed by polars, or ``None`` when the exact parser must decide."""
+    import numpy as np
+    import polars as pl
+
+    lines = block.count(b"\n") + (0 if block.endswith(b"\n") else 1)
+    names = [f"c{j}" for j in range(n)]
+    try:
+        frame = pl.read_csv(block, has_header=False, new_columns=names, schema={c: pl.Float64 for c in names},
+                            separator=sep, quote_char='"', infer_schema=False, raise_if_empty=False,
+                            truncate_ragged_lines=False)
+    except (pl.exceptions.PolarsError, ValueError, TypeError):
+        return None
+    if frame.height != lines or frame.width != n or any(frame.null_count().row(0)):
+        return None
+    out = frame.to_numpy(order="c")
+    if out.dtype != np.float64:
+        return None
+    if not allow_nonfinite and not np.isfinite(out).all():
+        return None
+    return out
+
+
+def _decode(block: bytes, name: str, first_row: int) -> str:
+    try:
+        return block.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DataError("the file is not valid UTF-8 text", name, first_row + block[: exc.start].count(b"\n")) from None
+
+
+def _stdin():
+    """stdin's binary stream, or a usage error (exit 2) when it is closed (``<&-``)."""
+    stream = sys.stdin
+    try:
+        if stream is None or stream.closed:
+            raise ValueError
+        return stream.buffer
+    except (ValueError, AttributeError):
+        raise UsageError("standard input is closed; give a file name or pipe the data into '-'") from None
+
+
+class _Prepend:
+    """A binary stream with ``head`` (bytes already read from ``rest``) put back in front."""
+
+    def __init__(self, head: bytes, rest):
+        self._head, self._rest = head, rest
+
+    def read1(self, n: int = -1) -> bytes:
+        if self._head:
+            out, self._head = self._head, b""
+            return out
+        return getattr(self._rest, "read1", self._rest.read)(n)
+
+    def read(self, n: int = -1) -> bytes:
+        out, self._head = self._head, b""
+        more = self._rest.read(n - len(out) if n is not None and n >= 0 else -1)
+        return out + more
+
+    def close(self) -> None:
+        self._rest.close()
+
+
+def open_source(path: str, fmt: str | None = None):
+    """(display name, binary stream, format) of an input path (``-`` is stdin)."""
+    if path == "-":
+        stream = _stdin()
+        name = "<stdin>"
+        found = fmt
+        if found is None:
+            if hasattr(stream, "peek"):
+                head = stream.peek(8)[:8]
+            else:
+                head = stream.read(8)
+                stream = _Prepend(head, stream)
+            found = sniff(head) or "csv"  # text: a tab-separated header makes it TSV (see _sep_of)
+    else:
+        name = str(path)
+        found = format_of(path, fmt)
+        try:
+            stream = open(path, "rb")
+        except FileNotFoundError:
+            raise no_such_file(path) from None
+        except IsADirectoryError:
+            raise DataError("is a directory; expected a data file", name) from None
+        except OSError as exc:
+            raise DataError(f"cannot read the file: {exc.strerror}", name) from None
+        if fmt is None:
+            try:
+                magic = sniff(stream.peek(8)[:8])
+            except OSError as exc:
+                raise DataError(f"cannot read the file: {exc.strerror}", name) from None
+            if magic is not None and not (magic == "csv.gz" and found.endswith(".gz")):
+                found = magic
+    if found.endswith(".gz"):
+        import gzip
+
+        stream = gzip.GzipFile(fileobj=stream, mode="rb")
+    return name, stream, found
+
+
+def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Iterator[bytes]:
+    """Blocks of whole lines from a binary stream; the last may lack its newline.
+
+    Without ``follow`` a block is at least ``block`` bytes (except the last); with it, a block
+    is whatever complete lines have arrived, so each row is handed on as soon as it is read.
+    """
+    read = getattr(stream, "read1", stream.read)
+    pending = b""
+    while True:
+        data = read(block)
+        if not data:
+            if pending:
+                yield pending
+            return
+        pending += data
+        if follow or len(pending) >= block:
+            cut = pending.rfind(b"\n")
+            if cut >= 0:
+                yield pending[:cut + 1]
+                pending = pending[cut + 1:]
+
+
+def _text_header(blocks: Iterator[bytes], name: str) -> tuple[str, bytes]:
+    """The header line (decoded, BOM removed) and the rest of the block it came in."""
+    buf = b""
+    for b in blocks:
+        buf += b
+        if b"\n" in buf:
+            break
+    cut = buf.find(b"\n")
+    head, rest = (buf, b"") if cut < 0 else (buf[:cut + 1], buf[cut + 1:])
+    if head.startswith(b"\xef\xbb\xbf"):
+        head = head[3:]
+    try:
+        text = head.decode("utf-8")
+    except UnicodeDecodeError:
+        raise DataError("the file is not valid UTF-8 text", name, 1) from None
+    if not text.strip():
+        raise DataError("the file is empty; expected a header row and data rows", name, 1)
+    return text, rest
+
+
+def iter_text_lines(path: str, fmt: str | None = None, follow: bool = False):
+    """(name, columns, separator, blocks): a text table's header and its later lines as
+    ``(first_row, decoded lines)`` blocks, for readers of non-numeric cells (event names)."""
+    name, stream, found = open_source(path, fmt)
+    if not is_text(found):
+        raise DataError(f"expected a CSV or TSV text file here, but found {found}", name)
+    blocks = line_blocks(stream, follow)
+    header, rest = _text_header(blocks, name)
+    sep = _sep_of(header, found, fmt)
+    cols = parse_header(header, name, sep)
+
+    def gen():
+        row = 2
+        for b in ([rest] if rest else []) + [b for b in blocks]:
+            text = _decode(b, name, row)
+            lines = text.splitlines()
+            yield row, lines
+            row += len(lines)
+    return name, cols, sep, gen()
+
+
+def _sep_of(header: str, found: str, fmt: str | None) -> str:
+    if fmt is None and found == "csv" and "\t" in header and "," not in header:
+        return "\t"
+    return separator(found)
+
+
+def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_empty_cells, follow):
+    import numpy as np
+
+    blocks = line_blocks(stream, follow)
+    header, rest = _text_header(blocks, name)
+    sep = _sep_of(header, found, fmt)
+    cols = parse_header(header, name, sep)
+    n = len(cols)
+    row = 2
+
+    def _all():
+        if rest:
+            yield rest
+        yield from blocks
+
+    any_rows = False
+    for block in _all():
+        fast = parse_fast(block, n, allow_nonfinite, sep)
+        if fast is not None:
+            data, rows = fast, None
+            nlines = fast.shape[0]
+        else:
+            lines = _decode(block, name, row).split("\n")
+            if lines and lines[-1] == "":
+                lines.pop()
+            nlines = len(lines)
+            data, rows = parse_rows(lines, cols, name, row, allow_nonfinite, allow_empty_cells, sep)
+            if rows.size and rows[-1] - rows[0] == rows.size - 1:
+                rows = None if rows[0] == row else rows
+        first = row
+        row += nlines
+        if not data.shape[0]:
+            continue
+        any_rows = True
+        for s in range(0, data.shape[0], chunk_rows):
+            part = data[s:s + chunk_rows]
+            if rows is None:
+                yield Table(cols, part, name, first + s, None)
+            else:
+                r = rows[s:s + chunk_rows]
+                yield Table(cols, part, name, int(r[0]), r)
+    if not any_rows:
+        raise DataError("the file has a header but no data rows", name, 1)
+
+
+def _binary_chunks(name, stream, found, chunk_rows, allow_nonfinite, allow_empty_cells):
+    import numpy as np
+    import polars as pl
+
+    from .text import format_repr
+
+    if stream is sys.stdin.buffer or not hasattr(stream, "name"):
+        stream = io.BytesIO(stream.read())  # polars scans a file or bytes, not a pipe
+    try:
+        lf = pl.scan_parquet(stream) if found == "parquet" else pl.scan_ipc(stream)
+        schema = lf.collect_schema()
+    except (pl.exceptions.PolarsError, OSError) as exc:
+        raise DataError(f"cannot read the {found} file: {exc}".splitlines()[0], name) from None
+    cols = tuple(schema.names())
+    if not cols:
+        raise DataError("the file has no columns; expected named numeric columns", name, 1)
+    for j, (c, dtype) in enumerate(schema.items()):
+        if not (dtype.is_numeric() or dtype == pl.Boolean):
+            raise DataError(f"column '{c}' holds {dtype}, not numbers", name, 1, j + 1)
+    row = 2
+    any_rows = False
+    try:
+        batches = lf.select(pl.all().cast(pl.Float64)).collect_batches(chunk_size=chunk_rows)
+        for frame in batches:
+            nulls = frame.null_count().row(0)
+            data = frame.to_numpy(order="c").astype(np.float64, copy=False)
+            if any(nulls):
+                if not allow_empty_cells:
+                    j = next(k for k, v in enumerate(nulls) if v)
+                    i = int(frame.get_column(frame.columns[j]).is_null().arg_max())
+                    raise DataError(f"empty value in column '{cols[j]}'", name, row + i, j + 1)
+            elif not allow_nonfinite:
+                bad = ~np.isfinite(data)
+                if bad.any():
+                    i, j = map(int, np.argwhere(bad)[0])
+                    raise DataError(f"non-finite value '{format_repr(data[i, j]) or 'nan'}' in column "
+                                    f"'{cols[j]}'", name, row + i, j + 1)
+            if data.shape[0]:
+                any_rows = True
+                for s in range(0, data.shape[0], chunk_rows):
+                    yield Table(cols, data[s:s + chunk_rows], name, row + s)
+            row += data.shape[0]
+    except pl.exceptions.PolarsError as exc:
+        raise DataError(f"cannot read the {found} file: {exc}".splitlines()[0], name) from None
+    if not any_rows:
+        raise DataError("the file has columns but no data rows", name, 1)
+
+
+def iter_table_chunks(path: str, chunk_rows: int = 65536, allow_empty_cells: bool = False, *,
+                      allow_nonfinite: bool = False, follow: bool = False, fmt: str | None = None
+                      ) -> Iterator[Table]:
+    """Stream a table in chunks of at most ``chunk_rows`` rows (bounded memory).
+
+    ``path`` is a file (format by extension, see :mod:`fddcli.data.formats`) or ``-`` for
+    stdin (format sniffed, or ``fmt``). With ``follow`` each chunk is handed on as soon as its
+    lines arrive (a live producer on stdin).
+    """
+    if chunk_rows < 1:
+        raise ValueError("chunk_rows must be >= 1")
+    name, stream, found = open_source(path, fmt)
+    try:
+        if is_text(found):
+            yield from _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_empty_cells,
+                                    follow)
+        else:
+            yield from _binary_chunks(name, stream, found, chunk_rows, allow_nonfinite, allow_empty_cells)
+    except OSError as exc:
+        raise DataError(f"cannot read the file: {exc.strerror or exc}", name) from None
+    finally:
+        if path != "-":
+            stream.close()
+
+
+def read_table(path: str, allow_nonfinite: bool = False, allow_empty_cells: bool = False,
+               fmt: str | None = None) -> Table:
+    """Read a whole table into one :class:`Table` (``-`` reads stdin)."""
+    import numpy as np
+
+    parts = list(iter_table_chunks(path, 1 << 30, allow_empty_cells, allow_nonfinite=allow_nonfinite, fmt=fmt))
+    if len(parts) == 1:
+        return parts[0]
+    data = np.concatenate([p.data for p in parts])
+    first = parts[0]
+    contiguous = all(p.rows is None for p in parts) and all(
+        parts[k + 1].first_row == parts[k].first_row + parts[k].data.shape[0] for k in range(len(parts) - 1))
+    rows = None if contiguous else np.concatenate(
+        [p.rows if p.rows is not None else np.arange(p.data.shape[0]) + p.first_row for p in parts])
+    return Table(first.columns, data, first.file, first.first_row, rows)
