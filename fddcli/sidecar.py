@@ -23,7 +23,8 @@ from pathlib import Path
 
 from . import __version__
 from .errors import DataError
-from .io import atomic_output
+from .data.formats import format_of
+from .data.write import atomic_output
 
 #: version of the sidecar layout
 FORMAT = 1
@@ -93,9 +94,37 @@ def write_sidecar(output: str | os.PathLike | None, kind: str, *, command: str |
         return None
     doc = sidecar_document(kind, command=command, spec=spec, seed=seed, **extra)
     target = sidecar_path(output)
+    text = json.dumps(doc, indent=2, sort_keys=True, allow_nan=False) + "\n"
+    if format_of(str(output)) == "parquet":
+        embed_parquet_metadata(str(output), text)
     with atomic_output(str(target)) as fh:
-        fh.write(json.dumps(doc, indent=2, sort_keys=True, allow_nan=False) + "\n")
+        fh.write(text)
     return target
+
+
+#: the key of the sidecar in a Parquet output's key-value metadata
+PARQUET_KEY = "fdd.sidecar"
+
+
+def embed_parquet_metadata(path: str, text: str) -> None:
+    """Store the sidecar ``text`` under :data:`PARQUET_KEY` in the key-value metadata of Parquet ``path``.
+
+    The file is rewritten by a streaming scan (bounded memory) into a temporary sibling and renamed.
+    """
+    import polars as pl
+
+    if not Path(path).is_file():
+        return
+    with atomic_output(path, "wb") as fh:
+        pl.scan_parquet(path).sink_parquet(fh, metadata={PARQUET_KEY: text})
+
+
+def parquet_sidecar(path: str) -> dict | None:
+    """The sidecar stored in a Parquet file's key-value metadata, or ``None``."""
+    import polars as pl
+
+    meta = pl.read_parquet_metadata(path)
+    return json.loads(meta[PARQUET_KEY]) if PARQUET_KEY in meta else None
 
 
 def _version_tuple(text: str) -> tuple[int, ...]:

@@ -8,13 +8,7 @@ from typing import Optional
 import typer
 
 from .console import info
-
-OUTPUT_COLUMNS = ("t2", "t2_limit", "spe", "spe_limit", "alarm", "spe_scaled")
-
-
-def _text(values) -> list[str]:
-    """Shortest round-trip text per value; NaN as an empty cell."""
-    return ["" if v != v else repr(v) for v in values.tolist()]
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 
 
 def _check_columns(header: tuple[str, ...], model, file: str) -> list[int]:
@@ -47,17 +41,14 @@ def detect(
                                          help="Write the per-sample CSV here (default: stdout, unless --json)."),
     as_json: bool = typer.Option(False, "--json",
                                  help="Print a JSON summary on stdout: alarm rate, first alarm, contributions."),
-    chunk_rows: int = typer.Option(65536, "--chunk-rows", min=1, metavar="N",
-                                   help="Rows read and evaluated at a time (bounds the memory)."),
+    chunk_rows: int = CHUNK_OPTION,
+    fmt: Optional[str] = FORMAT_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Per-sample Hotelling T², SPE, their limits and an alarm; exit 1 when an alarm is raised."""
-    import contextlib
-
-    import numpy as np
-
+    from ..data import check_format
     from ..detect.pca import contributions, model_from_spec
-    from ..detect.stream import STATISTICS, MonitorStream
-    from ..io import atomic_output, iter_table_chunks
+    from ..detect.stream import STATISTICS, MonitorStream, stream_detect
     from ..sidecar import write_sidecar
     from ..spec.monitor import load_monitor
 
@@ -67,31 +58,9 @@ def detect(
     model = model_from_spec(load_monitor(monitor))
     stream = MonitorStream(model, statistic, persist)
     write_csv = output is not None or not as_json
-    limits = (repr(float(model.t2_limit)), repr(float(model.spe_limit)))
-    first_time = None
-    file = data
-    with contextlib.ExitStack() as stack:
-        fh = stack.enter_context(atomic_output(output)) if write_csv else None
-        idx = time_col = None
-        for chunk in iter_table_chunks(data, chunk_rows):
-            file = chunk.file
-            if idx is None:
-                idx = _check_columns(chunk.columns, model, chunk.file)
-                time_col = chunk.columns.index("time") if "time" in chunk.columns else None
-                if fh is not None:
-                    fh.write(",".join((("time",) if time_col is not None else ()) + OUTPUT_COLUMNS) + "\n")
-            had_alarm = stream.first_alarm is not None
-            start = stream.samples
-            res = stream.push(chunk.data[:, idx])
-            if not had_alarm and stream.first_alarm is not None and time_col is not None:
-                first_time = float(chunk.data[stream.first_alarm.sample - start, time_col])
-            if fh is not None:
-                n = res.alarm.size
-                cols = [_text(res.t2), [limits[0]] * n, _text(res.spe), [limits[1]] * n,
-                        ["1" if a else "0" for a in res.alarm.tolist()], _text(res.spe_scaled)]
-                if time_col is not None:
-                    cols.insert(0, _text(np.ascontiguousarray(chunk.data[:, time_col])))
-                fh.write("\n".join(map(",".join, zip(*cols))) + "\n")
+    run = stream_detect(stream, data, output if write_csv else False, check_format(fmt), chunk_rows, follow,
+                        lambda header, file: _check_columns(header, model, file))
+    first_time, file = run.first_time, run.file
     if write_csv:
         write_sidecar(output, "detect", command="detect", monitor=monitor, statistic=statistic, persist=persist)
     evaluated = max(stream.samples - model.lags + 1, 0)

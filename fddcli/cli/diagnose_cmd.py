@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 
 from ..errors import ExitCode, UsageError
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 
 
 def register(app: typer.Typer) -> None:
@@ -20,6 +21,9 @@ def register(app: typer.Typer) -> None:
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print the isolated faults and places as JSON on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
         exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a fault place crosses its threshold."),
+        fmt: Optional[str] = FORMAT_OPTION,
+        chunk_rows: int = CHUNK_OPTION,
+        follow: bool = FOLLOW_OPTION,
     ) -> None:
         """Diagnose faults from residuals with an FDES or FDEDS diagnoser (thesis chapters 5 and 6).
 
@@ -30,9 +34,9 @@ def register(app: typer.Typer) -> None:
         """
         import numpy as np
 
+        from ..data import check_format
         from ..diagnose.build import build
-        from ..diagnose.run import run
-        from ..io import read_table, write_table
+        from ..diagnose.stream import diagnose_stream
         from ..sidecar import write_sidecar
         from ..spec.document import load_spec
         from .console import info
@@ -42,23 +46,20 @@ def register(app: typer.Typer) -> None:
         if form not in (None, "rules", "transitions"):
             raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
         diag = build(load_spec(rules, ("diagnoser", "fuzzy")))
-        table = read_table(data)
-        res = run(diag, table, kind, form)
+        write = bool(output) or not as_json
+        res = diagnose_stream(diag, data, output if write else False, kind, form, fmt=check_format(fmt),
+                              chunk_rows=chunk_rows, follow=follow)
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
-        columns = ["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)]
-        if output or not as_json:
-            write_table(columns, np.column_stack([res.time, res.places, res.alarms[:, with_thr].astype(float)]),
-                        output)
+        if write:
             write_sidecar(output, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=kind, form=res.form,
                           thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
-        opened = np.flatnonzero(res.gate)
         summary = {
-            "version": 1, "diagnoser": diag.name, "kind": kind, "form": res.form, "samples": int(res.time.size),
-            "detected_at": float(res.time[opened[0]]) if opened.size else None,
+            "version": 1, "diagnoser": diag.name, "kind": kind, "form": res.form, "samples": res.samples,
+            "detected_at": res.detected_at,
             "faults": [{"name": f.name, "degree": f.degree, "percent": f.percent, "peak": f.peak,
                         "first_time": f.first_time, "rank": f.rank} for f in res.faults],
             "places": [{"name": n, "threshold": None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
-                        "final": float(res.places[-1, i]), "peak": float(res.places[:, i].max())}
+                        "final": float(res.final[i]), "peak": float(res.peak[i])}
                        for i, n in enumerate(res.place_names)],
         }
         if as_json:
@@ -67,8 +68,9 @@ def register(app: typer.Typer) -> None:
             from rich.markup import escape
             from rich.table import Table
 
-            title = (f"{diag.name} [{kind} {res.form}]: {res.time.size} samples, "
-                     + (f"detector fired at t = {summary['detected_at']:g}" if opened.size else "no detection"))
+            title = (f"{diag.name} [{kind} {res.form}]: {res.samples} samples, "
+                     + (f"detector fired at t = {res.detected_at:g}" if res.detected_at is not None
+                        else "no detection"))
             t = Table(title=escape(title))
             for col in ("rank", "fault", "degree", "peak", "first isolated"):
                 t.add_column(col)

@@ -6,6 +6,7 @@ from typing import Optional
 import typer
 
 from .console import info
+from .dataopts import FORMAT_OPTION
 
 METHODS = ("model", "luenberger", "parity", "fdeds")
 
@@ -47,13 +48,14 @@ def residuals(
     raw: bool = typer.Option(False, "--raw", help="Write y − ŷ in output units (no normalisation into [−1, 1])."),
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT.csv",
                                          help="Write the residual CSV here (default: stdout)."),
+    fmt: Optional[str] = FORMAT_OPTION,
 ) -> None:
     """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value."""
     import numpy as np
 
     from ..detect.observers import GAIN_METHODS, design_gain, run_observer
     from ..detect.residuals import normalise, open_loop, parity_residuals, signals_from_table
-    from ..io import read_table, write_table
+    from ..data import check_format, read_table, write_table
     from ..sidecar import write_sidecar
     from ..plants import load_plant
 
@@ -63,7 +65,7 @@ def residuals(
     if gain not in GAIN_METHODS:
         raise typer.BadParameter(f"expected 'kalman' or 'place', but found '{gain}'", param_hint="--gain")
     if method == "fdeds":
-        _fdeds(spec, data, observer, gain, _poles(poles), measured, states, output)
+        _fdeds(spec, data, observer, gain, _poles(poles), measured, states, output, check_format(fmt))
         return
     plant = load_plant(spec)
     pole_list = _poles(poles)
@@ -91,7 +93,7 @@ def residuals(
         if not raw:
             r = normalise(r, plant)
         names = [f"r.{m}" for m in plant.measured]
-    write_table(["time", *names], np.vstack([sig.t[None, :], r]).T, output)
+    write_table(["time", *names], np.vstack([sig.t[None, :], r]).T, output, check_format(fmt))
     write_sidecar(output, "residuals", command="residuals", spec=spec, method=method, normalised=not raw)
     peak = np.nanmax(np.abs(r), axis=1) if r.size else []
     info(f"{method} residuals of {len(names)} signals over {sig.t.size} samples; largest |r|: "
@@ -99,7 +101,7 @@ def residuals(
 
 
 def _fdeds(spec: str, data: str, observer: str | None, gain: str, pole_list, measured: str | None,
-           states: bool, output: str | None) -> None:
+           states: bool, output: str | None, fmt: str | None = None) -> None:
     """``--method fdeds``: the event-based Luenberger observer of eq 5-11 over an FDEDS model."""
     import numpy as np
 
@@ -137,7 +139,7 @@ def _fdeds(spec: str, data: str, observer: str | None, gain: str, pole_list, mea
     if states:
         cols += [f"q.{p}" for p in model.places]
         blocks.append(q_hat)
-    write_table(cols, np.hstack(blocks), output)
+    write_table(cols, np.hstack(blocks), output, fmt)
     write_sidecar(output, "residuals", command="residuals", spec=spec, method="fdeds")
     info(f"fdeds observer of '{model.name}' over {obs.t.size} samples (dt {obs.dt:g}), measured "
          f"{', '.join(meas)}; largest |r|: " + ", ".join(f"r.{m} {v:.3g}" for m, v in zip(meas, np.abs(r).max(axis=0))))

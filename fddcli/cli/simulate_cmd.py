@@ -6,6 +6,7 @@ from typing import Optional
 import typer
 
 from .console import SETTINGS, info
+from .dataopts import FORMAT_OPTION
 
 
 def register(app: typer.Typer) -> None:
@@ -31,9 +32,10 @@ def simulate_cmd(
     no_noise: bool = typer.Option(False, "--no-noise", help="Leave out the scenario's measurement noise."),
     list_: bool = typer.Option(False, "--list", help="List the scenario names, one per line, and exit."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="Write the CSV here instead of stdout."),
+    fmt: Optional[str] = FORMAT_OPTION,
 ) -> None:
     from ..errors import UsageError
-    from ..io import atomic_output, table_text
+    from ..data import check_format, write_table
     from ..sidecar import write_sidecar
     from ..plants import load_plant
 
@@ -72,9 +74,7 @@ def simulate_cmd(
         traj = simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method,
                         rtol=rtol, atol=atol, max_step=max_step)
     names, data = traj.columns()
-    text = table_text(names, data)
-    with atomic_output(output) as fh:
-        fh.write(text)
+    write_table(names, data, output, check_format(fmt))
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
 
 

@@ -75,7 +75,8 @@ def parse_header(line: str, name: str, sep: str = ",") -> tuple[str, ...]:
             raise DataError(f"column {i + 1} of the header has no name", name, 1, i + 1)
     dup = sorted({c for c in cols if cols.count(c) > 1})
     if dup:
-        raise DataError(f"duplicate column name '{dup[0]}' in the header", name, 1, cols.index(dup[0]) + 1)
+        second = cols.index(dup[0], cols.index(dup[0]) + 1)
+        raise DataError(f"duplicate column name '{dup[0]}' in the header", name, 1, second + 1)
     return cols
 
 
@@ -171,9 +172,11 @@ class _Prepend:
         return getattr(self._rest, "read1", self._rest.read)(n)
 
     def read(self, n: int = -1) -> bytes:
-        out, self._head = self._head, b""
-        more = self._rest.read(n - len(out) if n is not None and n >= 0 else -1)
-        return out + more
+        if n is None or n < 0:
+            out, self._head = self._head, b""
+            return out + self._rest.read()
+        out, self._head = self._head[:n], self._head[n:]
+        return out + (self._rest.read(n - len(out)) if len(out) < n else b"")
 
     def close(self) -> None:
         self._rest.close()

@@ -240,10 +240,14 @@ def open_table(out: str | None, columns: Sequence[str], fmt: str | None = None,
 
 
 def write_table(columns: Sequence[str], data, out: str | None, fmt: str | None = None,
-                styles: Sequence[str] | str | None = None) -> None:
-    """Write a whole table to ``out`` (stdout when ``None`` or ``-``) in one go."""
+                styles: Sequence[str] | str | None = None, chunk_rows: int = 65536) -> None:
+    """Write a whole table to ``out`` (stdout when ``None`` or ``-``), formatted a chunk at a time."""
+    import numpy as np
+
+    data = np.asarray(data, dtype=np.float64).reshape(-1, len(columns))
     with open_table(out, columns, fmt, styles) as w:
-        w.write(data)
+        for s in range(0, max(data.shape[0], 1), chunk_rows):
+            w.write(data[s:s + chunk_rows])
 
 
 def table_text(columns: Sequence[str], data, styles: Sequence[str] | str | None = None) -> str:

@@ -111,3 +111,69 @@ class MonitorStream:
             self._tail = buf[-(lags - 1):].copy()
         self.samples += n
         return ChunkResult(t2, spe, scaled, alarm)
+
+
+#: the per-sample columns of ``fdd detect`` (after ``time`` when the input has one)
+OUTPUT_COLUMNS = ("t2", "t2_limit", "spe", "spe_limit", "alarm", "spe_scaled")
+
+
+@dataclass
+class DetectRun:
+    """What :func:`stream_detect` saw: the input's name and the time of the first alarm."""
+
+    file: str
+    first_time: float | None
+
+
+def stream_detect(stream: MonitorStream, data: str, output, fmt: str | None = None, chunk_rows: int = 65536,
+                  follow: bool = False, check_columns=None) -> DetectRun:
+    """Push a table through ``stream`` chunk by chunk, writing the per-sample statistics.
+
+    Parameters
+    ----------
+    stream : MonitorStream
+    data : str
+        Input table (``-`` for stdin).
+    output : str, None or False
+        Output table (``None``: stdout; ``False``: write nothing).
+    check_columns : callable(header, file) -> list[int]
+        The indices of the monitored columns (raises for missing or unknown ones).
+
+    Returns
+    -------
+    DetectRun
+    """
+    import contextlib
+
+    from ..data import iter_table_chunks, open_table
+
+    model = stream.model
+    t2_limit, spe_limit = float(model.t2_limit), float(model.spe_limit)
+    first_time = None
+    file = data
+    with contextlib.ExitStack() as stack:
+        out = None
+        idx = time_col = None
+        for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
+            file = chunk.file
+            if idx is None:
+                idx = check_columns(chunk.columns, chunk.file)
+                time_col = chunk.columns.index("time") if "time" in chunk.columns else None
+                if output is not False:
+                    cols = (("time",) if time_col is not None else ()) + OUTPUT_COLUMNS
+                    styles = ["repr"] * len(cols)
+                    styles[cols.index("alarm")] = "number"
+                    out = stack.enter_context(open_table(output, cols, fmt, styles, follow))
+            had_alarm = stream.first_alarm is not None
+            start = stream.samples
+            res = stream.push(chunk.data[:, idx])
+            if not had_alarm and stream.first_alarm is not None and time_col is not None:
+                first_time = float(chunk.data[stream.first_alarm.sample - start, time_col])
+            if out is not None:
+                n = res.alarm.size
+                blocks = [res.t2, np.full(n, t2_limit), res.spe, np.full(n, spe_limit),
+                          res.alarm.astype(np.float64), res.spe_scaled]
+                if time_col is not None:
+                    blocks.insert(0, chunk.data[:, time_col])
+                out.write(np.column_stack(blocks))
+    return DetectRun(file, first_time)

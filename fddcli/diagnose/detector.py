@@ -20,14 +20,14 @@ def _build():
     import numba
 
     @numba.njit(cache=True, nogil=True)
-    def alarms(r, tau, release, persistence):
-        """Per-residual alarm state, r (B, T, S) -> (B, T, S) bool."""
+    def alarms(r, tau, release, persistence, state_on, state_run):
+        """Per-residual alarm state, r (B, T, S) -> (B, T, S) bool; (B, S) state in and out."""
         B, T, S = r.shape
         out = np.zeros((B, T, S), np.bool_)
         for b in range(B):
             for s in range(S):
-                on = False
-                run = 0
+                on = state_on[b, s]
+                run = state_run[b, s]
                 for t in range(T):
                     a = abs(r[b, t, s])
                     if not on:
@@ -41,12 +41,14 @@ def _build():
                             on = False
                             run = 0
                     out[b, t, s] = on
+                state_on[b, s] = on
+                state_run[b, s] = run
         return out
 
     _CACHE["alarms"] = alarms
 
 
-def residual_alarms(residuals, threshold, persistence, hysteresis) -> np.ndarray:
+def residual_alarms(residuals, threshold, persistence, hysteresis, state=None) -> np.ndarray:
     """Alarm state of each residual (section 6.2.1).
 
     Parameters
@@ -59,6 +61,9 @@ def residual_alarms(residuals, threshold, persistence, hysteresis) -> np.ndarray
         Consecutive samples needed to raise or release (>= 1).
     hysteresis : (S,) float64
         The alarm is released below ``tau - hysteresis``.
+    state : tuple of two (B, S) arrays (bool, int64), optional
+        Alarm state and run length before the first sample, updated in place to the state
+        after the last one (for chunk-by-chunk use: the chunks then give the single-pass result).
 
     Returns
     -------
@@ -69,8 +74,11 @@ def residual_alarms(residuals, threshold, persistence, hysteresis) -> np.ndarray
     r = np.asarray(residuals, np.float64)
     single = r.ndim == 2
     tau = np.asarray(threshold, np.float64)
-    out = _CACHE["alarms"](np.ascontiguousarray(r[None] if single else r), tau,
-                           tau - np.asarray(hysteresis, np.float64), np.asarray(persistence, np.int64))
+    rb = np.ascontiguousarray(r[None] if single else r)
+    if state is None:
+        state = (np.zeros((rb.shape[0], rb.shape[2]), np.bool_), np.zeros((rb.shape[0], rb.shape[2]), np.int64))
+    out = _CACHE["alarms"](rb, tau, tau - np.asarray(hysteresis, np.float64), np.asarray(persistence, np.int64),
+                           state[0], state[1])
     return out[0] if single else out
 
 

@@ -1,0 +1,226 @@
+"""A diagnoser run chunk by chunk (on-line diagnosis, section 6.2.1) with bounded memory.
+
+Every stage of :func:`fddcli.diagnose.run.run` is carried across chunk boundaries, so any
+chunk size gives exactly the single-pass result (``tests/test_data_stream.py`` compares 1, 7
+and all rows per chunk):
+
+* the sample step: the last time stamp (and the first step, which needs the second row: the
+  first chunk is held back until a second row has arrived);
+* super events: the last ``N - 1`` sub-event memberships (a super event is a sequence of
+  ``N`` sub-events, 6.3.2.2);
+* the detector: each residual's alarm state and run length (persistence, hysteresis) and
+  the latch;
+* the places: the last state, which the next sample starts from (eqs 4-8, 4-9);
+* the summary: final and peak places, the first alarm per place, the first detection.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import DataError
+from ..priority import FaultAssessment, rank_faults
+from .build import Diagnoser, RuleForm
+from .cluster import sub_event_memberships, super_event_memberships
+from .detector import residual_alarms
+from .engine import run_rule_program, run_transition_matrices
+from .events import fuzzify, normalise, product_alphabet
+from .run import source_values
+
+
+@dataclass(frozen=True, eq=False)
+class Summary:
+    """The outcome of a streamed run (no per-sample arrays)."""
+
+    kind: str
+    form: str
+    samples: int
+    detected_at: float | None
+    faults: list[FaultAssessment]
+    place_names: tuple[str, ...]
+    thresholds: np.ndarray
+    final: np.ndarray
+    peak: np.ndarray
+
+    @property
+    def fault_found(self) -> bool:
+        return bool(self.faults)
+
+
+class DiagnoserStream:
+    """Push residual tables chunk by chunk; each call returns the rows it completed.
+
+    ``push(table)`` returns ``(t, places, alarms)`` for the rows decided so far (possibly none:
+    the first row waits for the second, which gives its step); ``close()`` returns the rest and
+    :meth:`summary` the ranked faults.
+    """
+
+    def __init__(self, diag: Diagnoser, kind: str = "fdes", form: str | None = None):
+        self.diag, self.kind = diag, kind
+        self.form_name, self.f = diag.form(kind, form)
+        self.q = np.asarray(diag.q0, np.float64).copy()
+        self.samples = 0
+        self.file = ""
+        self._pending: list = []  # (raw, time) of the first rows, until the first step is known
+        self._h: float | None = None  # the constant step, once known
+        self._last_time: float | None = None
+        se = diag.super_events
+        self._sub_tail = None if se is None else np.zeros((0, se.centres.shape[0]))
+        d = diag.detector
+        if d is not None:
+            s = len(d["index"])
+            self._det = (np.zeros((1, s), np.bool_), np.zeros((1, s), np.int64))
+        self._latched = False
+        self._detected_at = None
+        P = len(diag.place_names)
+        self._peak = np.full(P, -np.inf)
+        self._first = [None] * P
+
+    # -- stages ---------------------------------------------------------------------------
+    def _times(self, time: np.ndarray | None, n: int, row0: int) -> tuple[np.ndarray, np.ndarray]:
+        diag = self.diag
+        start = self.samples
+        if time is None:
+            h = diag.sample_time or 1.0
+            return np.arange(start, start + n) * h, np.full(n, h)
+        prev = np.concatenate([[self._last_time], time]) if self._last_time is not None else time
+        d = np.diff(prev)
+        bad = np.flatnonzero(d <= 0)
+        if bad.size:
+            k = int(bad[0]) + (0 if self._last_time is not None else 1)  # index in this chunk of the bad row
+            raise DataError(f"column '{diag.time_column}' must increase, but row {row0 + k} is not after the "
+                            "row before it", self.file, row0 + k)
+        if diag.sample_time is not None:
+            step = np.full(n, diag.sample_time)
+        elif self._last_time is None:
+            h = float(d[0]) if d.size else 1.0
+            step = np.concatenate([[h], d])
+        else:
+            step = d
+        self._last_time = float(time[-1])
+        return time, step
+
+    def _signals(self, raw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        diag = self.diag
+        r = normalise(raw, diag.nominal, diag.magnitude)
+        if diag.event_names:
+            mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
+            events = product_alphabet(mus, diag.tnorm)
+        else:
+            events = np.zeros((r.shape[0], 0))
+        blocks = [r, events]
+        se = diag.super_events
+        if se is not None:
+            n = se.sequences.shape[1]
+            sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
+            hist = np.concatenate([self._sub_tail, sub])
+            k = self._sub_tail.shape[0]
+            blocks.append(super_event_memberships(hist, se.sequences, se.cut)[k:])
+            self._sub_tail = hist[max(0, hist.shape[0] - (n - 1)):] if n > 1 else hist[:0]
+        return np.concatenate(blocks, axis=1), r
+
+    def _gate(self, r: np.ndarray) -> np.ndarray:
+        d = self.diag.detector
+        if d is None:
+            return np.ones(r.shape[0], bool)
+        a = residual_alarms(r[:, d["index"]], d["threshold"], d["persistence"], d["hysteresis"], self._det)
+        det = a.any(axis=-1) if d["combine"] == "any" else a.all(axis=-1)
+        if d["latch"]:
+            det = np.logical_or.accumulate(det) | self._latched
+            self._latched = bool(det[-1]) if det.size else self._latched
+        return det
+
+    def _run(self, raw: np.ndarray, time: np.ndarray | None, row0: int):
+        diag = self.diag
+        t, dt = self._times(time, raw.shape[0], row0)
+        data, r = self._signals(raw)
+        g = self._gate(r)
+        S, E = len(diag.source_names), len(diag.event_names)
+        if diag.super_events is not None:
+            g = g & (data[:, S + E:].sum(axis=1) > 0)
+        if isinstance(self.f, RuleForm):
+            q = run_rule_program(self.f.program, data, g, dt, self.q, self.f.dynamic, self.f.gain)
+        else:
+            q = run_transition_matrices(data[:, S:S + E], g, self.q, self.f.matrices, self.f.composition)
+        thr = diag.thresholds
+        has = ~np.isnan(thr)
+        alarms = np.zeros(q.shape, bool)
+        alarms[:, has] = q[:, has] >= thr[has]
+        if self._detected_at is None and g.any():
+            self._detected_at = float(t[int(np.argmax(g))])
+        self._peak = np.maximum(self._peak, q.max(axis=0))
+        for p in np.flatnonzero(alarms.any(axis=0)):
+            if self._first[p] is None:
+                self._first[p] = float(t[int(np.argmax(alarms[:, p]))])
+        self.q = q[-1].copy()
+        self.samples += raw.shape[0]
+        return t, q, alarms
+
+    # -- public -----------------------------------------------------------------------------
+    def push(self, table):
+        """Rows of ``table`` (a :class:`fddcli.data.Table` chunk) -> ``(t, places, alarms)`` completed."""
+        self.file = table.file
+        raw = source_values(self.diag, table)
+        tc = self.diag.time_column
+        time = np.ascontiguousarray(table.column(tc)) if tc in table.columns else None
+        needs_second = time is not None and self.diag.sample_time is None and self._last_time is None
+        if needs_second:
+            self._pending.append((raw, time, table.row_of(0)))
+            if sum(p[0].shape[0] for p in self._pending) < 2:
+                return None
+            return self._flush_pending()
+        return self._run(raw, time, table.row_of(0))
+
+    def _flush_pending(self):
+        raw = np.concatenate([p[0] for p in self._pending])
+        time = np.concatenate([p[1] for p in self._pending]) if self._pending[0][1] is not None else None
+        row0 = self._pending[0][2]
+        self._pending = []
+        return self._run(raw, time, row0)
+
+    def close(self):
+        """The held-back rows (a one-row input), and the end-of-data checks."""
+        out = self._flush_pending() if self._pending else None
+        se = self.diag.super_events
+        if se is not None and self.samples < se.sequences.shape[1]:
+            n = se.sequences.shape[1]
+            raise DataError(f"the super events of '{self.diag.name}' are sequences of {n} sub-events, but the data "
+                            f"has only {self.samples} row{'s' if self.samples != 1 else ''}", self.file,
+                            self.samples + 1)
+        return out
+
+    def summary(self) -> Summary:
+        diag = self.diag
+        hit = [f is not None for f in self._first]
+        faults = rank_faults(list(diag.place_names), self.q, self._peak, self._first, self.kind, keep=hit)
+        return Summary(self.kind, self.form_name, self.samples, self._detected_at, faults, diag.place_names,
+                       diag.thresholds, self.q, self._peak)
+
+
+def diagnose_stream(diag: Diagnoser, data: str, output, kind: str = "fdes", form: str | None = None, *,
+                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Summary:
+    """``fdd diagnose``: run ``diag`` over a residual table chunk by chunk, writing each chunk's
+    ``time``, places and ``alarm.<place>`` columns (``output`` ``False``: write nothing)."""
+    import contextlib
+
+    from ..data import iter_table_chunks, open_table
+
+    stream = DiagnoserStream(diag, kind, form)
+    with_thr = [i for i, t in enumerate(diag.thresholds) if not np.isnan(t)]
+    columns = ["time", *diag.place_names, *(f"alarm.{diag.place_names[i]}" for i in with_thr)]
+    with contextlib.ExitStack() as stack:
+        out = stack.enter_context(open_table(output, columns, fmt, follow=follow)) if output is not False else None
+
+        def emit(part):
+            if part is not None and out is not None:
+                t, q, alarms = part
+                out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
+
+        for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
+            emit(stream.push(chunk))
+        emit(stream.close())
+    return stream.summary()
+
+
+__all__ = ["DiagnoserStream", "Summary", "diagnose_stream"]

@@ -1,0 +1,50 @@
+"""The CSV writer's number text equals Python's ``repr`` (and ``format_number``) for every float."""
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fddcli.data.text import format_number, format_repr, rows_text
+
+SPECIAL = [0.0, -0.0, np.inf, -np.inf, np.nan, 1e15, 1e15 - 1, -1e15, 1e16, 1e-5, -1e-5, 5e-324, -5e-324,
+           1e-4, 9.999999999999999e-05, 1e-05 * 0.9999999999999999, 2.0 ** 53, 2.0 ** 53 + 2, 123456789012345.6,
+           1.7976931348623157e308, 2.2250738585072014e-308, 0.1, 0.30000000000000004, 100.0, 1e21, 1e22, 3e-7]
+
+
+def _texts(values, style):
+    return rows_text(np.asarray(values, dtype=np.float64)[:, None], [style]).decode().split("\n")[:-1]
+
+
+def _values():
+    rng = np.random.default_rng(0)
+    n = 40_000
+    with np.errstate(all="ignore"):
+        scaled = rng.random(n) * 10.0 ** rng.integers(-330, 310, n).astype(float)
+        bits = np.frombuffer(rng.bytes(8 * n), dtype=np.float64)
+    ints = rng.integers(-10 ** 16, 10 ** 16, n).astype(float)
+    return np.concatenate([SPECIAL, scaled, -scaled, bits, ints, rng.standard_normal(n)])
+
+
+def test_repr_style_equals_python_repr_for_every_exponent():
+    v = _values()
+    assert _texts(v, "repr") == [format_repr(x) for x in v.tolist()]
+
+
+def test_number_style_equals_format_number():
+    v = _values()
+    want = ["" if x != x else (repr(x) if not np.isfinite(x) else format_number(x)) for x in v.tolist()]
+    assert _texts(v, "number") == want
+
+
+def test_whole_numbers_and_negative_zero():
+    assert _texts([-0.0, 3.0, 1e15, 2.5, np.nan], "number") == ["0", "3", "1000000000000000.0", "2.5", ""]
+    assert _texts([-0.0, 3.0, 1e-05, 1.5e-07], "repr") == ["-0.0", "3.0", "1e-05", "1.5e-07"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=1, max_size=50),
+       st.sampled_from(["number", "repr"]))
+def test_any_floats(values, style):
+    fmt = format_repr if style == "repr" else (lambda x: format_number(x) if np.isfinite(x) or x != x else repr(x))
+    assert _texts(values, style) == [fmt(x) for x in values]
