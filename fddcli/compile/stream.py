@@ -62,12 +62,14 @@ def evaluate_stream(program, data: str, output: str | None, write: bool = True, 
     summary = EvalSummary()
     columns = list(program.input_names) + list(program.output_names)
     with contextlib.ExitStack() as stack:
-        out = stack.enter_context(open_table(output, columns, fmt, follow=follow)) if write else None
+        out = None
         for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
             summary.file = chunk.file
             X = chunk.select(program.input_names)
             Y, missing = program.evaluate_counted(X)
             summary.add(Y, missing)
-            if out is not None:
+            if write:
+                if out is None:  # opened once the first chunk is good: a bad header writes nothing
+                    out = stack.enter_context(open_table(output, columns, fmt, follow=follow))
                 out.write(np.hstack([X, Y]))
     return summary

@@ -229,9 +229,6 @@ def observability_stream(state: str, places: list[str] | None, composition: str,
             if names is None:
                 names = places or [c for c in chunk.columns if c not in ("time", "step")]
                 has_time = "time" in chunk.columns
-                if write:
-                    out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"], fmt,
-                                                         follow=follow))
             q = chunk.select(names)
             bad = np.argwhere((q < 0) | (q > 1))
             if len(bad):
@@ -253,6 +250,9 @@ def observability_stream(state: str, places: list[str] | None, composition: str,
             below += [chunk.row_of(int(r)) for r in low[:max(0, 1000 - len(below))]]
             undefined += [chunk.row_of(int(r)) for r in nan_rows[:max(0, 1000 - len(undefined))]]
             rows += len(fo)
+            if write and out is None:
+                out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"], fmt,
+                                                     follow=follow))
             if out is not None:
                 out.write(np.column_stack([chunk.column("time"), fo]) if has_time else fo[:, None])
     return {"composition": composition, "rows": rows, "places": names,

@@ -218,11 +218,15 @@ def raw_statistics(x: np.ndarray, proj: Projection) -> np.ndarray:
         Columns T², SPE, scaled residual.
     """
     out = np.empty((x.shape[0], 3))
+    from ..compile.rowwise import matmul_rows
+
+    # row-wise kernels, not BLAS: a row's result does not depend on how many rows come with it
+    # (BLAS picks kernels by shape), so a stream cut into chunks gives the single pass bit for bit
     for lo in range(0, x.shape[0], _BLOCK):  # blocks that stay in cache, not a loop over samples
-        s = x[lo:lo + _BLOCK] @ proj.rotation
+        s = matmul_rows(x[lo:lo + _BLOCK], proj.rotation)
         s -= proj.offset
         np.square(s, out=s)
-        np.matmul(s, proj.weights, out=out[lo:lo + _BLOCK])
+        out[lo:lo + _BLOCK] = matmul_rows(s, proj.weights)
     return out
 
 

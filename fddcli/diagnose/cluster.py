@@ -142,14 +142,18 @@ def sub_event_memberships(x: np.ndarray, centres: np.ndarray, cut: float = 0.05)
     -------
     (T, K) float64, rows summing to 1
     """
-    d2 = squared_distances(np.asarray(x, np.float64), np.asarray(centres, np.float64))
+    from ..compile.rowwise import sqdist_rows, sum_rows
+
+    # row-wise kernels: a sample's memberships never depend on the samples around it, so an
+    # on-line run in chunks gives the single pass bit for bit (fddcli.compile.rowwise)
+    d2 = sqdist_rows(x, centres)
     dmin = d2.min(axis=1, keepdims=True)
     scale = np.where(dmin > 0, dmin, 1.0)
     # inverse squared distance relative to the nearest centre (1 at the nearest), exact zeros handled
     with np.errstate(divide="ignore"):
         w = np.where(dmin > 0, scale / np.where(d2 > 0, d2, np.inf), (d2 == 0).astype(np.float64))
     w = np.where(w >= cut * w.max(axis=1, keepdims=True), w, 0.0)
-    return w / w.sum(axis=1, keepdims=True)
+    return w / sum_rows(w)[:, None]
 
 
 def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float = 0.01,
@@ -181,6 +185,8 @@ def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float =
     seq = np.asarray(sequences, np.int64)
     T = sub.shape[0]
     Z, N = seq.shape
+    from ..compile.rowwise import sum_rows
+
     out = np.zeros((T, Z))
     first = start + N - 1
     if first >= T or Z == 0:
@@ -194,7 +200,7 @@ def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float =
             prod *= sub[b0 - j:b1 - j][:, seq[:, N - 1 - j]]
         top = prod.max(axis=1, keepdims=True)
         prod = np.where((prod >= cut * top) & (top > 0), prod, 0.0)
-        total = prod.sum(axis=1, keepdims=True)
+        total = sum_rows(prod)[:, None]
         out[b0:b1] = np.divide(prod, total, out=np.zeros_like(prod), where=total > 0)
     return out
 

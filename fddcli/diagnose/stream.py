@@ -210,12 +210,14 @@ def diagnose_stream(diag: Diagnoser, data: str, output, kind: str = "fdes", form
     with_thr = [i for i, t in enumerate(diag.thresholds) if not np.isnan(t)]
     columns = ["time", *diag.place_names, *(f"alarm.{diag.place_names[i]}" for i in with_thr)]
     with contextlib.ExitStack() as stack:
-        out = stack.enter_context(open_table(output, columns, fmt, follow=follow)) if output is not False else None
+        out = []  # opened at the first completed rows, so a bad first chunk writes nothing
 
         def emit(part):
-            if part is not None and out is not None:
+            if part is not None and output is not False:
+                if not out:
+                    out.append(stack.enter_context(open_table(output, columns, fmt, follow=follow)))
                 t, q, alarms = part
-                out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
+                out[0].write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
 
         for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
             emit(stream.push(chunk))

@@ -1,0 +1,82 @@
+"""Row-wise dense products whose result for a row never depends on the other rows.
+
+BLAS (``a @ b``), ``np.einsum`` and even ``a.sum(axis=1)`` choose kernels, blockings and
+summation orders by the shape of the whole array, so one row's result can change in the last
+bit with the number of rows computed alongside it. A stream cut into chunks must give the
+single-pass result bit for bit (``tests/test_data_stream.py``), so the on-line paths — the PCA
+monitor's statistics (eq 2-13) and the sub-event distances (6.3.2.2) — use these compiled
+loops, which add the terms of each row left to right (no fast-math reassociation).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+_CACHE: dict = {}
+
+
+def _build():
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def matmul_rows(a, b):
+        n, m = a.shape
+        k = b.shape[1]
+        out = np.empty((n, k))
+        for i in range(n):
+            for c in range(k):
+                acc = 0.0
+                for j in range(m):
+                    acc += a[i, j] * b[j, c]
+                out[i, c] = acc
+        return out
+
+    @numba.njit(cache=True, nogil=True)
+    def sqdist_rows(x, c):
+        n, m = x.shape
+        k = c.shape[0]
+        out = np.empty((n, k))
+        for i in range(n):
+            for r in range(k):
+                acc = 0.0
+                for j in range(m):
+                    d = x[i, j] - c[r, j]
+                    acc += d * d
+                out[i, r] = acc
+        return out
+
+    @numba.njit(cache=True, nogil=True)
+    def sum_rows(a):
+        n, m = a.shape
+        out = np.empty(n)
+        for i in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += a[i, j]
+            out[i] = acc
+        return out
+
+    _CACHE.update(matmul_rows=matmul_rows, sqdist_rows=sqdist_rows, sum_rows=sum_rows)
+
+
+def _kernel(name: str):
+    if not _CACHE:
+        _build()
+    return _CACHE[name]
+
+
+def matmul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for a (n, m) and b (m, k), each output row summed left to right."""
+    return _kernel("matmul_rows")(np.ascontiguousarray(a, np.float64), np.ascontiguousarray(b, np.float64))
+
+
+def sqdist_rows(x: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """``||x_i - c_r||^2`` for x (n, m) and c (k, m) -> (n, k), summed left to right."""
+    return _kernel("sqdist_rows")(np.ascontiguousarray(x, np.float64), np.ascontiguousarray(c, np.float64))
+
+
+def sum_rows(a: np.ndarray) -> np.ndarray:
+    """The sum of each row of a (n, m), left to right."""
+    return _kernel("sum_rows")(np.ascontiguousarray(a, np.float64))
+
+
+__all__ = ["matmul_rows", "sqdist_rows", "sum_rows"]
