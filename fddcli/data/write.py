@@ -101,6 +101,25 @@ def atomic_output(path: str | None, mode: str = "w"):
         raise
 
 
+@contextlib.contextmanager
+def _sigint_deferred(active: bool):
+    """Hold a Ctrl-C back until the block ends (a live output then never ends mid-row)."""
+    import signal
+    import threading
+
+    if not active or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    previous = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
+
+
 class TableWriter:
     """Write a table chunk by chunk (use :func:`open_table`).
 
@@ -141,9 +160,10 @@ class TableWriter:
         if is_text(self.fmt):
             from .text import rows_text
 
-            with _write_errors(self.where):
-                self._fh.write(rows_text(data, self.styles, self._sep))
-            self._flush()
+            text = rows_text(data, self.styles, self._sep)
+            with _sigint_deferred(self.follow), _write_errors(self.where):
+                self._fh.write(text)
+                self._flush()
             return
         import polars as pl
 
