@@ -68,6 +68,56 @@ for _name in COMMAND_MODULES:
     importlib.import_module(f"fddcli.cli.{_name}").register(app)
 
 
+class _ClosedOutput:
+    """sys.stdout when fd 1 was closed at start (``>&-``): writing to it is a usage error (exit 2)."""
+
+    closed = True
+    encoding = "utf-8"
+
+    def _fail(self, *_args, **_kwargs):
+        from ..errors import UsageError
+
+        raise UsageError("standard output is closed; give -o FILE or let the output go somewhere")
+
+    write = writelines = _fail
+    buffer = property(_fail)
+
+    def flush(self) -> None:
+        pass
+
+    def isatty(self) -> bool:
+        return False
+
+    def fileno(self) -> int:
+        raise OSError("standard output is closed")
+
+
+def _closed_standard_streams() -> None:
+    """Make closed standard streams harmless: Python sets them to ``None`` when their fd is closed.
+
+    Each closed fd is first held by /dev/null, so no file fdd opens later lands on fd 0, 1 or 2
+    (where a stray write would go into it). A closed stderr is silent (the exit code is what it
+    would be), a closed stdout makes a write to it a clean exit-2 error, a closed stdin is reported
+    by the data layer when '-' is read.
+    """
+    import os
+
+    for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
+        if getattr(sys, name) is not None:
+            continue
+        try:
+            os.fstat(fd)
+        except OSError:
+            got = os.open(os.devnull, os.O_RDONLY if fd == 0 else os.O_WRONLY)
+            if got != fd:
+                os.dup2(got, fd)
+                os.close(got)
+        if name == "stdout":
+            sys.stdout = _ClosedOutput()
+        elif name == "stderr":
+            sys.stderr = open(os.devnull, "w", encoding="utf-8")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -77,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     """
     args = sys.argv[1:] if argv is None else argv
     SETTINGS.debug = "--debug" in args
+    _closed_standard_streams()
     try:
         app(args=args, prog_name="fdd", standalone_mode=True)
         return 0

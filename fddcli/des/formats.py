@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import DataError, no_such_file
 from .model import Automaton, from_edges
 
 
@@ -104,7 +104,7 @@ def read_gen(path: str) -> Automaton:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise DataError("no such file", name) from None
+        raise no_such_file(name) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError(f"cannot read the file: {exc}", name) from None
     if re.search(r"<Generator[^>]*\s\w+=", text) or "<StateSet" in text or "<TransitionRelation" in text:
@@ -230,7 +230,7 @@ def read_fsm(path: str) -> Automaton:
     try:
         lines = Path(path).read_text(encoding="utf-8").splitlines()
     except FileNotFoundError:
-        raise DataError("no such file", name) from None
+        raise no_such_file(name) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError(f"cannot read the file: {exc}", name) from None
     rows = [(k + 1, ln.split()) for k, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]

@@ -5,7 +5,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import DataError
+from ..errors import DataError, no_such_file
 from ..sidecar import read_sidecar
 
 #: kinds a CSV can hold, recognised from its header when there is no sidecar
@@ -98,7 +98,7 @@ def _read_json(path: str) -> dict:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise DataError("no such file", path) from None
+        raise no_such_file(path) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError(f"cannot read the file: {exc}", path) from None
     if not text.strip():
@@ -116,7 +116,7 @@ def _monitor(path: str, meta: dict | None) -> Input:
     from ..spec.loader import load_file
 
     if not Path(path).is_file():
-        raise DataError("no such file", path)
+        raise no_such_file(path)
     if not Path(path).read_bytes().strip():
         raise DataError("the file is empty; expected a PCA monitor", path, 1)
     tree, _ = load_file(path)

@@ -20,7 +20,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import Issue, Span, SpecError
+from ..errors import Issue, Span, SpecError, no_such_file
 
 _INT = re.compile(r"[-+]?(0|[1-9][0-9_]*)$")
 _LEADING_ZERO = re.compile(r"[-+]?0[0-9_]+$|[-+]?0o[0-7]+$")
@@ -154,7 +154,8 @@ def read_text(path: str | Path, display: str | None = None) -> str:
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
-        raise SpecError(Issue("E100", f"no such file '{name}'", None)) from None
+        hint = no_such_file(str(path)).message[len("no such file"):]
+        raise SpecError(Issue("E100", f"no such file '{name}'{hint}", None)) from None
     except OSError as exc:
         raise SpecError(Issue("E100", f"cannot read '{name}': {exc.strerror}", None)) from None
     try:
