@@ -6,9 +6,8 @@ Prints, in one run:
   ``MonitorStream``) in rows/s on ROWS x COLS with a 10-PC monitor, beside a
   scikit-learn ``StandardScaler`` + ``PCA`` + numpy computation of the same
   statistics (when scikit-learn is installed; fdd itself never needs it);
-* the CSV reader of ``fddcli.io`` (``iter_table_chunks``) on CSV_ROWS x COLS:
-  numpy's C reader (the fast path) beside the row-by-row parser it falls
-  back to (the reader before the fast path);
+* the CSV reader of the data layer (``fddcli.data.iter_table_chunks``) on CSV_ROWS x COLS:
+  polars' parser (the fast path) beside the exact row-by-row parser it falls back to;
 * ``fdd detect`` end to end on a CSV file of ROWS x COLS in a subprocess
   (CSV parsing, statistics, CSV writing) with the subprocess' peak RSS;
 * the ``fdd pca fit`` kernel on FIT_ROWS x FIT_COLS beside scikit-learn's
@@ -96,22 +95,23 @@ def bench_kernel(rows, cols, comps, chunk=65536):
 
 
 def bench_csv(rows, cols, tmp):
-    from fddcli import io as fio
+    from fddcli.data import iter_table_chunks
+    from fddcli.data import read as rd
 
     path = os.path.join(tmp, "parse.csv")
     write_csv(path, correlated(rows, cols, 10, 4))
 
     def read():
-        return sum(t.data.shape[0] for t in fio.iter_table_chunks(path))
+        return sum(t.data.shape[0] for t in iter_table_chunks(path))
 
     t_fast = best(read, 2)
-    fast = fio._parse_fast
-    fio._parse_fast = lambda *a: None          # the row-by-row parser alone (the reader before the fast path)
+    fast = rd.parse_fast
+    rd.parse_fast = lambda *a: None          # the exact row-by-row parser alone (what a bad block falls back to)
     try:
         t_slow = best(read, 1)
     finally:
-        fio._parse_fast = fast
-    print(f"CSV reader     numpy fast path   : {rows / t_fast:12,.0f} rows/s  ({rows:,} x {cols}, chunks of 65536)")
+        rd.parse_fast = fast
+    print(f"CSV reader     polars fast path  : {rows / t_fast:12,.0f} rows/s  ({rows:,} x {cols}, chunks of 65536)")
     print(f"CSV reader     row-by-row parser : {rows / t_slow:12,.0f} rows/s  -> fast/row-by-row = "
           f"{t_slow / t_fast:.2f}x")
 

@@ -226,7 +226,7 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
     Without ``follow`` a block is at least ``block`` bytes (except the last); with it, a block
     is whatever complete lines have arrived, so each row is handed on as soon as it is read.
     """
-    read = getattr(stream, "read1", stream.read)
+    read = getattr(stream, "read1", stream.read) if follow else stream.read
     pending = b""
     while True:
         data = read(block)
@@ -234,12 +234,12 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
             if pending:
                 yield pending
             return
-        pending += data
-        if follow or len(pending) >= block:
-            cut = pending.rfind(b"\n")
-            if cut >= 0:
-                yield pending[:cut + 1]
-                pending = pending[cut + 1:]
+        cut = data.rfind(b"\n")
+        if cut < 0:
+            pending += data
+            continue
+        yield pending + data[:cut + 1] if pending else data[:cut + 1]
+        pending = data[cut + 1:]
 
 
 def _text_header(blocks: Iterator[bytes], name: str) -> tuple[str, bytes]:

@@ -1,0 +1,185 @@
+"""The data layer end to end: fdd commands on ROWS-row files vs the polars read+write floor.
+
+Prints, in one run:
+
+* ``fdd detect`` (8 columns, a 4-PC monitor), ``fdd eval`` (the 73-rule bearing FDES of
+  ``specs/motor_bearing.yaml``, 4 inputs) and ``fdd observability`` (10 places) end to end on
+  a CSV of ROWS rows, each in a subprocess (start-up, parsing, kernel, writing), in rows/s;
+  beside each, the floor: polars reading the same file and writing a CSV of the same shape as
+  fdd's output, in this process, and the ratio fdd / floor (the issue's goal: within 2x);
+* the same three commands on Parquet in and out (the formats' cost beside CSV);
+* peak RSS of ``fdd observability`` (10 places) and ``fdd eval`` at each of MEM_ROWS rows
+  (the goal: flat in the input length, under 300 MB);
+* ``--follow`` latency: a producer writes one row at a time to ``fdd eval - --follow``; the
+  time from writing a row to reading its result, median and worst of LATENCY_ROWS rows.
+
+Throughput is per CPU-second (user + system time of fdd's process, of every polars thread for the
+floor), which a loaded machine disturbs far less than wall time; wall times are printed beside.
+fdd's figure includes its start-up (Python, typer, numba's cached kernels, polars: ~0.7 CPU-s).
+
+Usage: ``python bench/bench_io.py [--rows 1000000] [--mem-rows 3000000,10000000]
+[--latency-rows 50] [--no-mem]``
+"""
+from __future__ import annotations
+
+import argparse
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+ENV = {**os.environ, "PYTHONPATH": str(REPO)}
+FDD = [sys.executable, "-m", "fddcli", "-q"]
+
+
+def write_frame(path: str, columns: list[str], make, rows: int, chunk: int = 500_000) -> None:
+    """Write ROWS rows made chunk by chunk by ``make(start, n)`` (bounded memory), any format."""
+    from fddcli.data import open_table
+
+    with open_table(path, columns) as w:
+        for s in range(0, rows, chunk):
+            w.write(make(s, min(chunk, rows - s)))
+
+
+def run_fdd(args: list[str]) -> tuple[float, float, float]:
+    """(wall seconds, CPU seconds, peak RSS in MB) of one fdd subprocess."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(FDD + args, env=ENV, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    dt = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    err = proc.stderr.read().decode()
+    if proc.returncode not in (0, 1):
+        raise SystemExit(f"fdd {' '.join(args)} failed ({proc.returncode}): {err}")
+    return dt, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
+
+
+def floor(path: str, out_cols: int, out: str) -> tuple[float, float]:
+    """(wall, CPU seconds of every thread) of polars reading ``path`` and writing a float table of
+    ``out_cols`` columns of the same length."""
+    import polars as pl
+
+    t0, c0 = time.perf_counter(), time.process_time()
+    df = pl.read_parquet(path) if path.endswith(".parquet") else pl.read_csv(path)
+    cols = df.columns
+    res = df.select([pl.col(cols[j % len(cols)]).alias(f"o{j}") for j in range(out_cols)])
+    if out.endswith(".parquet"):
+        res.write_parquet(out)
+    else:
+        res.write_csv(out)
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
+def inputs(tmp: str, rows: int, ext: str) -> dict:
+    """The three commands' inputs (and the monitor), written once per format."""
+    from fddcli.detect.pca import fit_monitor, monitor_yaml
+
+    rng = np.random.default_rng(0)
+    mix = np.random.default_rng(1).standard_normal((4, 8))
+    mon = os.path.join(tmp, "monitor.yaml")
+    if not os.path.exists(mon):
+        train = rng.standard_normal((20_000, 4)) @ mix + 0.3 * rng.standard_normal((20_000, 8))
+        model = fit_monitor(train, [f"x{j}" for j in range(8)], 1, 4, None, 0.99, "jackson-mudholkar", "bench")
+        Path(mon).write_text(monitor_yaml(model))
+
+    def detect_rows(s, n):
+        r = np.random.default_rng(s)
+        return r.standard_normal((n, 4)) @ mix + 0.3 * r.standard_normal((n, 8))
+
+    def eval_rows(s, n):
+        r = np.random.default_rng(s + 1)
+        return np.column_stack([r.uniform(-1, 1, (n, 2)), r.random((n, 2))])
+
+    def fo_rows(s, n):
+        r = np.random.default_rng(s + 2)
+        return np.column_stack([np.arange(s, s + n) * 0.01, r.random((n, 10))])
+
+    paths = {}
+    for name, cols, make in (("detect", [f"x{j}" for j in range(8)], detect_rows),
+                             ("eval", ["speed_residual", "current_residual", "zero_bearing", "bearing"], eval_rows),
+                             ("fo", ["time"] + [f"q{j}" for j in range(10)], fo_rows)):
+        p = os.path.join(tmp, f"{name}_{rows}{ext}")
+        if not os.path.exists(p):
+            write_frame(p, cols, make, rows)
+        paths[name] = p
+    paths["monitor"] = mon
+    return paths
+
+
+def bench_e2e(tmp: str, rows: int, ext: str) -> None:
+    p = inputs(tmp, rows, ext)
+    out = os.path.join(tmp, f"out{ext}")
+    rules = str(REPO / "specs" / "motor_bearing.yaml")
+    cases = [("detect", ["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o", out], p["detect"], 6),
+             ("eval", ["eval", p["eval"], "-r", rules, "-o", out], p["eval"], 6),
+             ("observability", ["observability", p["fo"], "-o", out], p["fo"], 2)]
+    for name, args, src, out_cols in cases:
+        fdd = min((run_fdd(args)[:2] for _ in range(2)), key=lambda r: r[1])
+        flo = min((floor(src, out_cols, os.path.join(tmp, f"floor{ext}")) for _ in range(2)), key=lambda r: r[1])
+        print(f"{name:14s} {ext[1:]:7s} fdd {rows / fdd[1]:10,.0f} rows/CPU-s (wall {fdd[0]:5.2f} s)   polars "
+              f"read+write floor {rows / flo[1]:10,.0f} rows/CPU-s (wall {flo[0]:5.2f} s)   "
+              f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x")
+
+
+def bench_memory(tmp: str, sizes: list[int]) -> None:
+    rules = str(REPO / "specs" / "motor_bearing.yaml")
+    for rows in sizes:
+        p = inputs(tmp, rows, ".csv")
+        t_fo, _, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")])
+        t_ev, _, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")])
+        print(f"peak RSS  {rows:>12,} rows   observability (10 places) {rss_fo:6.0f} MB ({t_fo:5.1f} s)   "
+              f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)")
+        for name in ("fo", "eval", "detect"):
+            os.unlink(p[name])
+
+
+def bench_latency(n: int) -> None:
+    rules = str(REPO / "specs" / "motor_bearing.yaml")
+    proc = subprocess.Popen(FDD + ["eval", "-", "-r", rules, "--follow"], env=ENV, cwd=REPO,
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdin.write(b"speed_residual,current_residual,zero_bearing,bearing\n")
+    proc.stdin.flush()
+    lat = []
+    for k in range(n + 1):
+        t0 = time.perf_counter()
+        proc.stdin.write(f"{(k % 7) / 10},0.2,0.5,0.5\n".encode())
+        proc.stdin.flush()
+        if k == 0:
+            proc.stdout.readline()  # the header, written with the first result
+        proc.stdout.readline()
+        if k:  # the first row also pays the start-up (numba kernels loading)
+            lat.append(time.perf_counter() - t0)
+        time.sleep(0.02)
+    proc.stdin.close()
+    proc.wait()
+    print(f"--follow eval latency over {n} rows: median {1e3 * statistics.median(lat):.1f} ms, "
+          f"worst {1e3 * max(lat):.1f} ms (row written -> its result read)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rows", type=int, default=1_000_000)
+    ap.add_argument("--mem-rows", default="3000000,10000000")
+    ap.add_argument("--latency-rows", type=int, default=50)
+    ap.add_argument("--no-mem", action="store_true")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory(prefix="fdd-bench-io.") as tmp:
+        for ext in (".csv", ".parquet"):
+            bench_e2e(tmp, args.rows, ext)
+        bench_latency(args.latency_rows)
+        if not args.no_mem:
+            bench_memory(tmp, [int(x) for x in args.mem_rows.split(",")])
+
+
+if __name__ == "__main__":
+    main()
