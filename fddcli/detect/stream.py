@@ -125,17 +125,30 @@ class DetectRun:
     first_time: float | None
 
 
-def stream_detect(stream: MonitorStream, data: str, output, fmt: str | None = None, chunk_rows: int = 65536,
-                  follow: bool = False, check_columns=None) -> DetectRun:
-    """Push a table through ``stream`` chunk by chunk, writing the per-sample statistics.
+class _TextSink:
+    """A text stream taking the rows as CSV (``fddcli.api.monitor(out=...)``)."""
+
+    def __init__(self, fh, columns, styles):
+        self.fh, self.styles = fh, styles
+        fh.write(",".join(columns) + "\n")
+
+    def write(self, data) -> None:
+        from ..data.text import rows_text
+
+        self.fh.write(rows_text(data, self.styles).decode())
+
+
+def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None, follow: bool = False,
+                  check_columns=None) -> DetectRun:
+    """Push tables through ``stream`` chunk by chunk, writing the per-sample statistics.
 
     Parameters
     ----------
     stream : MonitorStream
-    data : str
-        Input table (``-`` for stdin).
-    output : str, None or False
-        Output table (``None``: stdout; ``False``: write nothing).
+    chunks : iterable of fddcli.data.Table
+        The input, e.g. :func:`fddcli.data.iter_table_chunks`.
+    output : str, None, False or a text stream
+        Output table (``None``: stdout; ``False``: write nothing; a stream: CSV text into it).
     check_columns : callable(header, file) -> list[int]
         The indices of the monitored columns (raises for missing or unknown ones).
 
@@ -145,16 +158,16 @@ def stream_detect(stream: MonitorStream, data: str, output, fmt: str | None = No
     """
     import contextlib
 
-    from ..data import iter_table_chunks, open_table
+    from ..data import open_table
 
     model = stream.model
     t2_limit, spe_limit = float(model.t2_limit), float(model.spe_limit)
     first_time = None
-    file = data
+    file = None
     with contextlib.ExitStack() as stack:
         out = None
         idx = time_col = None
-        for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
+        for chunk in chunks:
             file = chunk.file
             if idx is None:
                 idx = check_columns(chunk.columns, chunk.file)
@@ -163,7 +176,8 @@ def stream_detect(stream: MonitorStream, data: str, output, fmt: str | None = No
                     cols = (("time",) if time_col is not None else ()) + OUTPUT_COLUMNS
                     styles = ["repr"] * len(cols)
                     styles[cols.index("alarm")] = "number"
-                    out = stack.enter_context(open_table(output, cols, fmt, styles, follow))
+                    out = (_TextSink(output, cols, styles) if hasattr(output, "write") else
+                           stack.enter_context(open_table(output, cols, fmt, styles, follow)))
             had_alarm = stream.first_alarm is not None
             start = stream.samples
             res = stream.push(chunk.data[:, idx])
