@@ -59,7 +59,7 @@ def run_fdd(args: list[str]) -> tuple[float, float, float]:
     dt = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
     err = proc.stderr.read().decode()
-    if proc.returncode not in (0, 1):
+    if proc.returncode != 0:
         raise SystemExit(f"fdd {' '.join(args)} failed ({proc.returncode}): {err}")
     return dt, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
 
