@@ -138,12 +138,14 @@ def spec_error(code: str, message: str, span: Span | None = None) -> SpecError:
 class DataError(FddError, ValueError):
     """Invalid data (exit 4), rendered ``FILE:ROW: error: message``.
 
-    ``row`` is the 1-based line number in the file (the header is row 1).
+    ``row`` is the 1-based line number in the file (the header is row 1);
+    ``col``, when given, the 1-based column (``FILE:ROW:COL: error: message``).
     """
 
     exit_code = ExitCode.DATA
 
-    def __init__(self, message: str, file: str | None = None, row: int | None = None, col: int | None = None):
+    def __init__(self, message: str, file: str | None = None, row: int | None = None,
+                 col: int | None = None):
         self.message, self.file, self.row, self.col = message, file, row, col
         super().__init__(message)
 

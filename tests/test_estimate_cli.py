@@ -65,10 +65,16 @@ def test_identify_from_stdin_with_trigger(tank_csv, monkeypatch, capsys):
     import sys
 
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(open(tank_csv, "rb").read())))
-    code = main(["identify", TANK, "-", "--faults", "a_leak1", "--trigger", "0.7", "--length", "40",
-                 "--starts", "1", "--json"])
+    code = main(["identify", TANK, "-", "--faults", "a_leak1", "--length", "40", "--starts", "1", "--json"])
     doc = json.loads(capsys.readouterr().out)
-    assert code == 0 and 350 < doc["trigger"]["time"] < 362
+    # the default trigger: 5 noise levels of the baseline (the first 20 % of the record), 3 samples running
+    trig = doc["trigger"]
+    assert code == 0 and 350 < trig["time"] < 362 and trig["threshold"] == 5.0 and trig["persistence"] == 3
+    assert trig["baseline"] == [0.0, 82.0] and trig["detected"] == trig["time"] + 2
+    assert doc["window"] == [trig["time"], trig["time"] + 40]
+    assert doc["uncertainty"]["method"] == "newey-west+input-noise"
+    assert doc["faults"][0]["interval_method"] == "newey-west+input-noise"
+    assert schema_errors(doc, SCHEMAS["identify"]) == []
 
 
 def test_invert_json_contract(pipe_csv, capsys):
@@ -159,10 +165,23 @@ def test_unknown_fault(tank_csv, capsys):
                    "'a_leak2', 'a_leak3', 'a_leak4'")
 
 
-def test_no_window(tank_csv, capsys):
-    code, err = _run(["identify", TANK, tank_csv], capsys)
-    assert code == 2
-    assert err == "error: give the estimation window with --window T_IN:T_F or a residual threshold with --trigger"
+def test_trigger_within_the_baseline_exits_4(tank_csv, capsys):
+    # the issue's example: a threshold of 0.05 noise levels fires on the noise at t = 0
+    code, err = _run(["identify", TANK, tank_csv, "--trigger", "0.05"], capsys)
+    assert code == 4
+    assert err.startswith(f"{tank_csv}: error: the trigger fires within the fault-free baseline [0, 82], at t = 0 "
+                          "(residual ")
+    assert err.endswith("noise levels, threshold '0.05', 3 samples running): the baseline is not fault-free or "
+                        "the threshold is within the noise; give --baseline over a fault-free part, a larger "
+                        "--trigger, or --window")
+    # a baseline that ends after the fault: the trigger fires inside it
+    code, err = _run(["identify", TANK, tank_csv, "--baseline", "0:380"], capsys)
+    assert code == 4 and "within the fault-free baseline [0, 380], at t = " in err
+
+
+def test_length_goes_with_the_trigger(tank_csv, capsys):
+    code, err = _run(["identify", TANK, tank_csv, "--window", "360:400", "--length", "10"], capsys)
+    assert code == 2 and err == "error: --length goes with the trigger, not with --window"
 
 
 def test_unconverged_optimiser_exits_5_with_flagged_estimates(tank_csv, capsys):
@@ -174,3 +193,40 @@ def test_unconverged_optimiser_exits_5_with_flagged_estimates(tank_csv, capsys):
     assert cap.err.strip().startswith("error: the optimiser did not converge from any of 2 starts (the maximum "
                                       "number of function evaluations is exceeded); best cost so far ")
     assert cap.err.strip().endswith("; the estimates printed are unconverged")
+
+
+def test_invert_adequacy_flags_missing_leaks(pipe_csv, capsys):
+    """Table 3.7 II (leaks 2, 3, 4) solved with the right candidates: the residual equations hold (adequate);
+    with only leak5, leak6 as candidates (a redundant system) 36 % of the leak-free misfit is left."""
+    code = main(["invert", PIPE, pipe_csv, "--measure", "P_*,Q_*,Ps_*,Qs_*,qin_p3", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["adequate"] is True and doc["adequacy"]["cost_ratio"] < 1e-20
+    assert schema_errors(doc, SCHEMAS["invert"]) == []
+    code = main(["invert", PIPE, pipe_csv, "--measure", "P_*,Q_*,Ps_*,Qs_*,qin_p3", "--faults", "leak5,leak6",
+                 "--json"])
+    cap = capsys.readouterr()
+    doc = json.loads(cap.out)
+    assert code == 0 and doc["converged"] is True and doc["adequate"] is False
+    assert doc["adequacy"]["cost_ratio"] == pytest.approx(0.36, abs=0.01)
+    assert cap.err == ("warning: the fault model does not explain the data: cost of the residual equations / "
+                       "their cost without leaks = 0.36 (limit 1e-06); the measurements need leaks elsewhere or "
+                       "other faults than the candidates\n")
+
+
+def test_identify_warns_when_the_model_does_not_explain_the_data(tank_csv, capsys):
+    """A constant leak over [300, 410] (the leak starts at 350): inadequate, with the numbers; --fit-onset
+    over the same window explains it."""
+    code = main(["identify", TANK, tank_csv, "--faults", "a_leak1", "--window", "300:410", "--starts", "1",
+                 "--json"])
+    cap = capsys.readouterr()
+    doc = json.loads(cap.out)
+    assert code == 0 and doc["converged"] is True and doc["adequate"] is False
+    assert cap.err.startswith("warning: the fault model does not explain the data: residual mean square / "
+                              "baseline noise variance = ")
+    assert "Ljung–Box Q = " in cap.err
+    code = main(["identify", TANK, tank_csv, "--faults", "a_leak1", "--window", "300:410", "--starts", "1",
+                 "--fit-onset", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert code == 0 and doc["adequate"] is True
+    assert 345 <= doc["onset"]["time"] <= 355 and doc["onset"]["interval"][0] <= doc["onset"]["time"]
+    assert 27 <= doc["faults"][0]["percent"] <= 33

@@ -22,6 +22,7 @@ README = REPO / "README.md"
 LAYERS: dict[str, float] = {
     "fddcli": 0, "errors": 0, "io": 0,
     "data": 0,  # the data layer (formats, chunked columnar read/write); io.py re-exports it
+    "source": 0,  # SourceMap: value paths -> spans, shared by spec/ and the .fis/.fll readers in rules/
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)

@@ -18,10 +18,11 @@ from ..errors import DataError, OptionError, UsageError, did_you_mean
 from ..io import Table
 from ..resources import spec_path
 from .results import (
-    AlphaBeta, AlphaBetaRow, Abstraction, Contribution, CostPoint, Detection, Diagnosis, EstimatedFault,
-    Evaluation, Extraction, FirstAlarm, GammaDelta, GammaDeltaRow, Identification, Inversion, IsolatedFault,
-    IssueDoc, Lasso, MonitorSummary, Observability, OutputRange, PlaceSummary, PlantReport, Root, RuleFileReport,
-    RuleSetSummary, RulesCheck, SelfLoop, Start, TransitionEntry, Trigger, VarianceRow, Verdict, Witness,
+    AdequacyDoc, AlphaBeta, AlphaBetaRow, Abstraction, Contribution, CostPoint, Detection, Diagnosis,
+    EstimatedFault, Evaluation, Extraction, FirstAlarm, GammaDelta, GammaDeltaRow, Identification, Inversion,
+    IsolatedFault, IssueDoc, Lasso, MonitorSummary, NoiseDoc, Observability, Onset, OutputRange, PlaceSummary,
+    PlantReport, Root, RuleFileReport, RuleSetSummary, RulesCheck, SelfLoop, Start, TransitionEntry, Trigger,
+    Uncertainty, VarianceRow, Verdict, Witness,
 )
 
 __all__ = [
@@ -97,6 +98,35 @@ def pick_system(checked: dict, kind: str | None, file: str):
     return checked[kind]
 
 
+#: loaded specs by (what, real path, mtime, size, option) while a fleet runs (None: no reuse)
+_LOADED: dict[tuple, object] | None = None
+
+
+def keep_loaded(on: bool) -> None:
+    """Reuse loaded rule bases, diagnosers and monitors (``on``), or forget them and stop reusing.
+
+    A fleet turns this on for the assets of one job, so each worker loads and
+    compiles a spec once; single commands never reuse (a spec a diagnoser
+    includes may change between two runs without its own file changing).
+    """
+    global _LOADED
+    _LOADED = {} if on else None
+
+
+def _memo(what: str, path: str, option, build):
+    """``build()``, or while :func:`keep_loaded` is on, the object built before from the same file version."""
+    if _LOADED is None:
+        return build()
+    try:
+        st = os.stat(path)
+    except OSError:
+        return build()  # the loader reports the missing file in its own words
+    key = (what, os.path.realpath(path), st.st_mtime_ns, st.st_size, option)
+    if key not in _LOADED:
+        _LOADED[key] = build()
+    return _LOADED[key]
+
+
 def load_rules(path, system: str | None = None):
     """Load, check and compile a rule base (YAML ``kind: fuzzy``, MATLAB .fis or fuzzylite .fll).
 
@@ -120,7 +150,8 @@ def load_rules(path, system: str | None = None):
     if _loaded(path):
         return path
     path = spec_path(path)
-    return compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path))
+    return _memo("rules", path, system,
+                 lambda: compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path)))
 
 
 def _rule_file_report(path: str) -> RuleFileReport:
@@ -374,7 +405,8 @@ def load_monitor(path):
 
     if _loaded(path):
         return path
-    return model_from_spec(_load(spec_path(path)))
+    path = spec_path(path)
+    return _memo("monitor", path, None, lambda: model_from_spec(_load(path)))
 
 
 def monitor_summary(monitor) -> MonitorSummary:
@@ -450,7 +482,8 @@ def _estimated(res, idx, a, extra: bool) -> EstimatedFault:
         return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
                               rank=a.rank, interval=[float(v) for v in res.interval[j, -1]],
                               spread=[float(v) for v in res.spread[j, -1]],
-                              segments=[float(v) for v in res.values[j]])
+                              segments=[float(v) for v in res.values[j]],
+                              interval_method=res.uncertainty["method"])
     return EstimatedFault(name=a.name, estimate=a.estimate, unit=a.unit, percent=a.percent, degree=a.degree,
                           rank=a.rank, interval=[float(v) for v in res.interval[j]])
 
@@ -465,23 +498,34 @@ def identification_result(plant: str, res) -> Identification:
         substeps=res.substeps,
         starts=[Start(start=[float(v) for v in s.x0], estimate=[float(v) for v in s.x], cost=s.cost,
                       converged=s.converged, evaluations=s.nfev) for s in res.starts],
-        faults=[_estimated(res, idx, a, True) for a in res.faults], result=res)
+        faults=[_estimated(res, idx, a, True) for a in res.faults],
+        adequate=None if res.adequacy is None else res.adequacy.adequate,
+        adequacy=None if res.adequacy is None else AdequacyDoc(**res.adequacy.to_dict()),
+        noise=None if res.noise is None else NoiseDoc(**res.noise.to_dict(res.signals)),
+        uncertainty=Uncertainty(**res.uncertainty), onset=None if res.onset is None else Onset(**res.onset),
+        initial_state=None if res.initial_state is None else dict(zip(res.signals, res.initial_state)),
+        result=res)
 
 
 def identify(plant, data, faults: Sequence[str] = (), *, window: str | tuple | None = None,
              trigger: float | None = None, length: float | None = None, segments: int = 1, starts: int = 5,
              seed: int = 0, bounds: Sequence[str] = (), normalize: bool = False, max_nfev: int = 100,
-             progress: Callable | None = None) -> Identification:
+             progress: Callable | None = None, baseline: str | tuple | None = None, persistence: int = 3,
+             fit_onset: bool = False) -> Identification:
     """Estimate each fault's size by system identification (``fdd identify``, eqs 2-17, 2-18).
 
-    ``window`` is 'T_IN:T_F' or (t_in, t_f); ``bounds`` 'FAULT=LO:HI' overrides.
-    An unconverged result is returned (``converged`` False), not raised.
+    ``window`` and ``baseline`` are 'T0:T1' or (t0, t1); ``bounds`` 'FAULT=LO:HI' overrides.
+    Without a window the trigger opens it: ``trigger`` (default 5) noise levels of the
+    fault-free baseline for ``persistence`` samples; ``fit_onset`` estimates the onset.
+    An unconverged result is returned (``converged`` False), not raised; whether the
+    model explains the data is ``adequate``.
     """
     from ..estimate.pipeline import identify_spec
 
     p, res = identify_spec(spec_path(plant), lambda: _table(data), faults, window=window, trigger=trigger, length=length,
                            segments=segments, starts=starts, seed=seed, bounds=bounds, normalize=normalize,
-                           max_nfev=max_nfev, progress=progress)
+                           max_nfev=max_nfev, progress=progress, baseline=baseline, persistence=persistence,
+                           fit_onset=fit_onset)
     return identification_result(p.name, res)
 
 
@@ -499,7 +543,9 @@ def invert(plant, data, faults: Sequence[str] = (), *, measure: Sequence[str] = 
         starts=res.starts, unique=res.unique, rank_leak_free=res.rank_leak_free, suggested_measurement=res.suggestion,
         roots=[Root(row=r.row + 1, leaks={n: float(v) for n, v in zip(res.names, r.values)}, cost=r.cost,
                     chosen=r.chosen) for r in res.roots],
-        faults=[_estimated(res, idx, a, False) for a in res.faults], result=res, table=table)
+        faults=[_estimated(res, idx, a, False) for a in res.faults],
+        adequate=None if res.adequacy is None else res.adequacy.adequate,
+        adequacy=None if res.adequacy is None else AdequacyDoc(**res.adequacy.to_dict()), result=res, table=table)
     return out
 
 
@@ -696,7 +742,7 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     witness = None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
                                                                    for k in ("faulty", "normal", "observation")})
     return Verdict(verdict=v.verdict, diagnosable=v.diagnosable, witness=witness, reason=v.reason,
-                   faults=v.per_fault, verifier_states=v.verifier_states)
+                   faults=v.per_fault, verifier_states=v.verifier_states, memory_bytes=v.memory_bytes)
 
 
 def _gamma_delta(auto, horizon, levels, samples, seed) -> GammaDelta:
@@ -724,7 +770,8 @@ def load_diagnoser(path):
 
     if _loaded(path):
         return path
-    return build(load_spec(spec_path(path), ("diagnoser", "fuzzy")))
+    path = spec_path(path)
+    return _memo("diagnoser", path, None, lambda: build(load_spec(path, ("diagnoser", "fuzzy"))))
 
 
 def diagnose_options(kind: str, form: str | None) -> None:

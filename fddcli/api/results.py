@@ -341,6 +341,7 @@ class Verdict(Result):
     faults: dict[str, Literal["diagnosable", "not-diagnosable"]] = meta(
         description="verdict per fault class (empty when an assumption is violated)")
     verifier_states: int = meta(minimum=0)
+    memory_bytes: int = meta(json=False, default=0)  # the largest search's bitsets and stack (stderr only)
 
 
 @result
@@ -410,18 +411,72 @@ class EstimatedFault(Result):
     percent: float = meta(description="estimate in % of the fault's nominal scale")
     degree: float = meta(description="estimate / nominal scale")
     rank: int = meta(minimum=1, description="priority, 1 = largest")
-    interval: list[float] = meta(description="[lo, hi] in the fault's unit: 95 % from the Jacobian (identify), "
+    interval: list[float] = meta(description="[lo, hi] in the fault's unit: 95 % by 'interval_method' (identify), "
                                              "min/max over the rows (invert)")
     spread: list[float] = meta(required=False, description="[lo, hi] over the converged starts (identify)")
     segments: list[float] = meta(required=False, description="estimate per piecewise-constant segment (identify)")
+    interval_method: str = meta(required=False, description="how the interval was computed (identify): "
+                                                            "newey-west or newey-west+input-noise")
 
 
 @result
 class Trigger(Result):
-    """Where a --trigger opened the estimation window."""
+    """Where the noise-normalised trigger opened the estimation window."""
 
-    threshold: float
+    threshold: float = meta(description="in noise levels of the fault-free baseline")
+    time: float = meta(description="first sample of the run above the threshold: the window's start")
+    detected: float = meta(description="the run's last sample")
+    persistence: int = meta(minimum=1, description="samples running above the threshold")
+    residual: float = meta(description="max over signals |residual| / noise level at 'time'")
+    baseline: list[float] = meta(description="[t0, t1] of the fault-free baseline")
+
+
+@result
+class NoiseDoc(Result):
+    """The noise level of each fitted signal over the fault-free baseline."""
+
+    baseline: list[float]
+    samples: int = meta(minimum=0)
+    sigma: dict[str, float] = meta(description="RMS of the fault-free residual, floored at the solver tolerance")
+    ar_order: int = meta(minimum=1)
+    ar: dict[str, list[float]] = meta(description="AR coefficients of the baseline residual")
+
+
+@result
+class AdequacyDoc(Result):
+    """Whether the fault model explains the data (fddcli.estimate.uncertainty.adequacy)."""
+
+    adequate: bool
+    cost_ratio: float | None = meta(description="identify: residual mean square / baseline noise variance; "
+                                                "invert: cost at the roots / cost without leaks")
+    cost_ratio_limit: float
+    ljung_box: float | None = meta(description="Ljung-Box Q of the whitened residual (null: not tested)")
+    lags: int = meta(minimum=0)
+    p_value: float | None
+    alpha: float
+    exact: bool = meta(description="the residual is at the solver's tolerance (noise-free data)")
+
+
+@result
+class Uncertainty(Result):
+    """How the intervals were computed."""
+
+    method: str = meta(description="newey-west, or newey-west+input-noise (the inputs' noise propagated)")
+    level: float
+    lags: int = meta(minimum=0, description="Newey-West bandwidth")
+    input_noise: dict[str, float] = meta(description="white-noise level of each measured input")
+    inflation: dict[str, float] = meta(description="Newey-West / textbook standard deviation per fault")
+
+
+@result
+class Onset(Result):
+    """The onset of an abrupt fault estimated with its size (--fit-onset)."""
+
     time: float
+    interval: list[float] = meta(description="95 % profile-likelihood interval")
+    method: Literal["profile-likelihood"]
+    evaluated: int = meta(minimum=1, description="onsets fitted")
+    at_window_start: bool
 
 
 @result
@@ -455,6 +510,12 @@ class Identification(Result):
     substeps: int = meta(minimum=1)
     starts: list[Start]
     faults: list[EstimatedFault]
+    adequate: bool | None = meta(description="the fault model explains the data (null: not judged)")
+    adequacy: AdequacyDoc | None
+    noise: NoiseDoc | None
+    uncertainty: Uncertainty
+    onset: Onset | None
+    initial_state: dict[str, float] | None = meta(description="the window's estimated initial state")
     result: Any = meta(json=False, default=None)
 
 
@@ -493,6 +554,8 @@ class Inversion(Result):
     suggested_measurement: str | None = meta(description="a column that would make the leaks unique (or null)")
     roots: list[Root] = meta(description="the distinct roots of every row that has several")
     faults: list[EstimatedFault]
+    adequate: bool | None = meta(description="the candidate leaks explain the measurements")
+    adequacy: AdequacyDoc | None
     result: Any = meta(json=False, default=None)
     table: Any = meta(json=False, default=None)  # the measurements
 

@@ -119,6 +119,18 @@ def _closed_standard_streams() -> None:
             sys.stderr = open(os.devnull, "w", encoding="utf-8")
 
 
+_CLICK = None
+
+
+def _click_command():
+    """The click command tree, built once: typer rebuilds it on every ``app()`` call, which
+    costs more than most commands themselves when tests run fdd in-process hundreds of times."""
+    global _CLICK
+    if _CLICK is None:
+        _CLICK = typer.main.get_command(app)
+    return _CLICK
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; return the exit code.
 
@@ -130,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     SETTINGS.debug = "--debug" in args
     _closed_standard_streams()
     try:
-        app(args=args, prog_name="fdd", standalone_mode=True)
+        _click_command()(args=args, prog_name="fdd", standalone_mode=True)
         return 0
     except SystemExit as exc:
         code = exc.code

@@ -1,7 +1,9 @@
 """``fdd eval``: evaluate a compiled rule base over a CSV."""
 from __future__ import annotations
 
-from typing import Optional
+from typing import List, Optional
+
+from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 import typer
 
@@ -11,7 +13,8 @@ from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_(
-        data: str = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables."),
+        ctx: typer.Context,
+        data: List[str] = typer.Argument(..., help="Input CSV with a header row ('-' reads stdin); columns named after the input variables; several files, a folder or a glob run a fleet."),
         rules: str = typer.Option(..., "--rules", "-r", help="Rule spec: YAML (kind: fuzzy), MATLAB .fis or fuzzylite .fll."),
         kind: Optional[str] = typer.Option(None, "--kind", help="Rule set to evaluate when the spec holds several (default: fdes)."),
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
@@ -19,6 +22,8 @@ def register(app: typer.Typer) -> None:
         fmt: Optional[str] = FORMAT_OPTION,
         chunk_rows: int = CHUNK_OPTION,
         follow: bool = FOLLOW_OPTION,
+        workers: Optional[int] = workers_option(),
+        scheduler: Optional[str] = scheduler_option(),
     ) -> None:
         """Evaluate a compiled fuzzy rule base over every row of a CSV.
 
@@ -32,8 +37,10 @@ def register(app: typer.Typer) -> None:
         from .console import warn
         from .output import emit_json, emit_table
 
+        if fleet_mode(data):
+            return run_fleet("eval", ctx, data, output, True, workers, scheduler)
         write = bool(output) or not as_json
-        res = evaluate_stream(rules, data, output, write, kind=kind, fmt=check_format(fmt), chunk_rows=chunk_rows,
+        res = evaluate_stream(rules, data[0], output, write, kind=kind, fmt=check_format(fmt), chunk_rows=chunk_rows,
                               follow=follow)
         n = res.samples
         if res.no_rule_fired:

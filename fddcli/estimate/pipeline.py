@@ -15,21 +15,23 @@ from ..errors import UsageError
 def identify_spec(spec, table, faults: Sequence[str] = (), *, window=None, trigger: float | None = None,
                   length: float | None = None, segments: int = 1, starts: int = 5, seed: int = 0,
                   bounds: Sequence[str] = (), normalize: bool = False, max_nfev: int = 100,
-                  progress: Callable | None = None):
+                  progress: Callable | None = None, baseline=None, persistence: int = 3, fit_onset: bool = False):
     """System identification of a plant spec's faults (eqs 2-17, 2-18): (plant, Identification).
 
-    ``window`` is 'T_IN:T_F' or (t_in, t_f); ``bounds`` are 'FAULT=LO:HI' overrides;
+    ``window`` and ``baseline`` are 'T0:T1' or (t0, t1); ``bounds`` are 'FAULT=LO:HI' overrides;
     ``table`` may be a zero-argument function that reads it (after the spec is checked).
+    Without a window the noise-normalised trigger opens it (``trigger`` noise levels for
+    ``persistence`` samples); ``fit_onset`` estimates the onset with the sizes.
     """
     from ..plants.build import build
     from ..spec.document import load_spec
-    from .identify import identify, parse_bounds, parse_window, select_faults
+    from .identify import identify, parse_baseline, parse_bounds, parse_window, select_faults
     from .sensitivity import build_model
 
     if window is not None and trigger is not None:
         raise UsageError("give either --window or --trigger, not both")
-    if length is not None and trigger is None:
-        raise UsageError("--length needs --trigger")
+    if length is not None and window is not None:
+        raise UsageError("--length goes with the trigger, not with --window")
     if length is not None and not length > 0:
         raise UsageError(f"--length must be positive, but found '{length}'")
     if max_nfev < 1:
@@ -41,11 +43,13 @@ def identify_spec(spec, table, faults: Sequence[str] = (), *, window=None, trigg
     names = select_faults(plant, list(faults))
     over = parse_bounds(list(bounds), plant)
     win = parse_window(window) if isinstance(window, str) else window
+    base = parse_baseline(baseline) if isinstance(baseline, str) else baseline
     table = _value(table)
     model = build_model(plant, names, loaded.model, plant.measured)
     kw = {} if progress is None else {"progress": progress}
     return plant, identify(plant, model, table, window=win, trigger=trigger, length=length, segments=segments,
-                           starts=starts, seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev, **kw)
+                           starts=starts, seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev,
+                           baseline=base, persistence=persistence, fit_onset=fit_onset, **kw)
 
 
 def invert_plant(plant, table, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
