@@ -94,7 +94,7 @@ def test_a_bad_file_is_reported_by_name_and_the_others_complete(cli, fleet, tmp_
     doc = json.loads(result.out)
     bad = [a for a in doc["assets"] if a["asset"] == "motor_bad"][0]
     assert bad["status"] == "error" and bad["exit_code"] == 4
-    assert bad["error"] == f"{fleet / 'motor_bad.csv'}:2: error: non-numeric value 'zz' in column 'speed_residual'"
+    assert bad["error"] == f"{fleet / 'motor_bad.csv'}:2:2: error: non-numeric value 'zz' in column 'speed_residual'"
     assert doc["totals"]["errors"] == 1 and doc["totals"]["faulty"] == 2
     assert f"asset 'motor_bad': {bad['error']}" in result.err
 

@@ -195,11 +195,31 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     table = _table(data)
     X = table.select(program.input_names)
     Y, missing = program.evaluate_counted(X)
+    from ..compile.stream import EvalSummary
+
+    run = EvalSummary()  # the summary evaluate_stream keeps, so both give the same document
+    run.add(Y, missing)
     return Evaluation(
         rules=name, kind=program.name, samples=int(X.shape[0]), inputs=list(program.input_names),
-        outputs={n: OutputRange(min=float(Y[:, j].min()), mean=float(Y[:, j].mean()), max=float(Y[:, j].max()))
-                 for j, n in enumerate(program.output_names)},
+        outputs={n: OutputRange(**v) for n, v in run.outputs(program.output_names).items()},
         no_rule_fired=missing, X=X, Y=Y, output_names=tuple(program.output_names), n_rules=program.ir.n_rules)
+
+
+def evaluate_stream(rules, data, output=None, write: bool = True, *, kind: str | None = None,
+                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Evaluation:
+    """:func:`evaluate` chunk by chunk, writing inputs and outputs to ``output`` as it goes (``fdd eval``).
+
+    Memory does not grow with the input; the result has no ``X``/``Y`` arrays.
+    """
+    from ..compile.stream import evaluate_stream as _stream
+
+    name = _name(rules, "<rules>")
+    program = load_rules(rules, kind)
+    run = _stream(program, data, output, write, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
+    return Evaluation(
+        rules=name, kind=program.name, samples=run.samples, inputs=list(program.input_names),
+        outputs={n: OutputRange(**v) for n, v in run.outputs(program.output_names).items()},
+        no_rule_fired=run.missing, output_names=tuple(program.output_names), n_rules=program.ir.n_rules)
 
 
 # --- plants -------------------------------------------------------------------------------------------
@@ -404,9 +424,6 @@ def monitor_summary(monitor) -> MonitorSummary:
                for r in rows])
 
 
-MONITOR_OUTPUT = ("t2", "t2_limit", "spe", "spe_limit", "alarm", "spe_scaled")
-
-
 def _check_monitor_columns(header: tuple[str, ...], model, file: str) -> list[int]:
     missing = [c for c in model.columns if c not in header]
     if missing:
@@ -422,61 +439,36 @@ def _check_monitor_columns(header: tuple[str, ...], model, file: str) -> list[in
     return [header.index(c) for c in model.columns]
 
 
-def _cells(values) -> list[str]:
-    """Shortest round-trip text per value; NaN as an empty cell."""
-    return ["" if v != v else repr(v) for v in values.tolist()]
-
-
 def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk_rows: int = 65536,
-            out=None) -> Detection:
+            out=None, output=False, fmt: str | None = None, follow: bool = False) -> Detection:
     """Stream data through a PCA monitor (``fdd detect``, section 2.4.3.2).
 
     ``data`` is a path or '-' (read ``chunk_rows`` rows at a time), a Table or
-    (columns, array). Per-sample Hotelling T², SPE, their limits and an alarm;
-    ``out`` (a text stream), when given, receives that per-sample CSV chunk by chunk.
+    (columns, array). Per-sample Hotelling T², SPE, their limits and an alarm,
+    written chunk by chunk to ``output`` (a path, ``None`` for stdout; ``False``:
+    nothing) in ``fmt``, or to ``out`` (a text stream) as CSV.
     """
-    import numpy as np
-
+    from ..data import iter_table_chunks
     from ..detect.pca import contributions
-    from ..detect.stream import STATISTICS, MonitorStream
-    from ..io import iter_table_chunks
+    from ..detect.stream import STATISTICS, MonitorStream, stream_detect
 
     if statistic not in STATISTICS:
         raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "--statistic")
     name = _name(monitor, "<monitor>")
     model = load_monitor(monitor)
     stream = MonitorStream(model, statistic, persist)
-    limits = (repr(float(model.t2_limit)), repr(float(model.spe_limit)))
-    first_time = None
-    file = _name(data, "<table>")
-    idx = time_col = None
-    tables = [_table(data)] if not isinstance(data, (str, os.PathLike)) else iter_table_chunks(str(data), chunk_rows)
-    for chunk in tables:
-        file = chunk.file
-        if idx is None:
-            idx = _check_monitor_columns(chunk.columns, model, chunk.file)
-            time_col = chunk.columns.index("time") if "time" in chunk.columns else None
-            if out is not None:
-                out.write(",".join((("time",) if time_col is not None else ()) + MONITOR_OUTPUT) + "\n")
-        had_alarm = stream.first_alarm is not None
-        start = stream.samples
-        res = stream.push(chunk.data[:, idx])
-        if not had_alarm and stream.first_alarm is not None and time_col is not None:
-            first_time = float(chunk.data[stream.first_alarm.sample - start, time_col])
-        if out is not None:
-            n = res.alarm.size
-            cols = [_cells(res.t2), [limits[0]] * n, _cells(res.spe), [limits[1]] * n,
-                    ["1" if a else "0" for a in res.alarm.tolist()], _cells(res.spe_scaled)]
-            if time_col is not None:
-                cols.insert(0, _cells(np.ascontiguousarray(chunk.data[:, time_col])))
-            out.write("\n".join(map(",".join, zip(*cols))) + "\n")
+    chunks = ([_table(data)] if not isinstance(data, (str, os.PathLike))
+              else iter_table_chunks(str(data), chunk_rows, follow=follow))
+    run = stream_detect(stream, chunks, out if out is not None else output, fmt, follow,
+                        lambda header, file: _check_monitor_columns(header, model, file))
+    file = run.file if run.file is not None else _name(data, "<table>")
     evaluated = max(stream.samples - model.lags + 1, 0)
     rate = stream.alarms / evaluated if evaluated else 0.0
     first = None
     if stream.first_alarm is not None:
         fa = stream.first_alarm
         contrib = {k: [Contribution(**c) for c in v] for k, v in contributions(fa.row, model).items()}
-        first = FirstAlarm(sample=fa.sample, time=first_time, t2=fa.t2, spe=fa.spe, contributions=contrib)
+        first = FirstAlarm(sample=fa.sample, time=run.first_time, t2=fa.t2, spe=fa.spe, contributions=contrib)
     return Detection(data=file, monitor=name, statistic=statistic, persist=persist, samples=stream.samples,
                      evaluated=evaluated, alarms=stream.alarms, alarm_rate=rate, t2_limit=model.t2_limit,
                      spe_limit=model.spe_limit, first_alarm=first)
@@ -620,6 +612,26 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
     return Evolution(tuple(cols), data, str(events), model=auto, dead=np.flatnonzero(traj[1:].max(axis=1) == 0))
 
 
+def evolve_stream(model, events, output=None, integrator: str | None = None, dt: float | None = None, *,
+                  fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False):
+    """:func:`evolve` chunk by chunk, writing each chunk's rows to ``output`` (``None``: stdout).
+
+    Returns
+    -------
+    (Automaton, int or None)
+        The model, and the first step from which every place has membership 0, if any.
+    """
+    from ..des.run import run_stream
+
+    if integrator is not None and integrator not in ("euler", "solve_ivp"):
+        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "--integrator")
+    if dt is not None and not dt > 0:
+        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "--dt")
+    auto = load_model(model)
+    dead = run_stream(auto, str(events), output, integrator, dt, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
+    return auto, dead
+
+
 def abstract(model, rebuild: bool = False, method: str = "simulated", write: bool = False) -> Abstraction:
     """The discrete abstraction of a des spec compared with the thesis' Table 4.3 (``fdd des abstract``).
 
@@ -698,6 +710,22 @@ def observability(q, composition: str = "max-min", *, places: Sequence[str] | No
                         rows_below=[int(r) + 2 for r in low[:1000]],
                         undefined_rows=[int(r) + 2 for r in nan_rows[:1000]], fo=fo, table=table)
     return out
+
+
+def observability_stream(state, output=None, write: bool = True, composition: str = "max-min", *,
+                         places: Sequence[str] | None = None, threshold: float = 0.5, empty: str = "error",
+                         fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Observability:
+    """:func:`observability` of a table path or '-' chunk by chunk, writing ``time``/``fo`` to ``output``
+    as it goes when ``write``; memory does not grow with the input (no ``fo``/``table`` arrays)."""
+    from ..des.observability import observability_stream as _stream
+
+    if empty not in ("error", "nan"):
+        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "--empty")
+    if composition not in COMPOSITIONS:
+        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "--composition")
+    doc = _stream(str(state), list(places) if places else None, composition, empty, threshold, output, write,
+                  fmt=fmt, chunk_rows=chunk_rows, follow=follow)
+    return Observability(**doc)
 
 
 def alpha_beta(model, composition: str | None = None, horizon: int = 10,
@@ -800,6 +828,31 @@ def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Di
                               rank=f.rank) for f in res.faults],
         places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
                              final=float(res.places[-1, i]), peak=float(res.places[:, i].max()))
+                for i, n in enumerate(res.place_names)],
+        run=res)
+
+
+def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str | None = None, *,
+                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Diagnosis:
+    """:func:`diagnose` chunk by chunk over a path or '-', writing ``time``, the places and
+    ``alarm.<place>`` to ``output`` as it goes (``False``: nothing; ``None``: stdout).
+
+    Memory does not grow with the input; ``run`` is a :class:`fddcli.diagnose.stream.Summary`
+    (faults, place names, thresholds, final and peak places; no arrays over time).
+    """
+    import numpy as np
+
+    from ..diagnose.stream import diagnose_stream as _stream
+
+    diagnose_options(kind, form)
+    diag = load_diagnoser(diagnoser)
+    res = _stream(diag, str(data), output, kind, form, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
+    return Diagnosis(
+        diagnoser=diag.name, kind=kind, form=res.form, samples=res.samples, detected_at=res.detected_at,
+        faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
+                              rank=f.rank) for f in res.faults],
+        places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
+                             final=float(res.final[i]), peak=float(res.peak[i]))
                 for i, n in enumerate(res.place_names)],
         run=res)
 

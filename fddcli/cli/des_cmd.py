@@ -8,6 +8,7 @@ from typing import Optional
 import typer
 
 from .console import info, warn
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 
 
 def _split(text: Optional[str]) -> Optional[list[str]]:
@@ -75,28 +76,29 @@ def run(
                                              help="FDEDS only: 'euler' (eq 4-17) or 'solve_ivp' (eq 4-20); default from the spec."),
     dt: Optional[float] = typer.Option(None, "--dt", metavar="SECONDS",
                                        help="FDEDS only: step length Δt (> 0); default from the spec."),
+    fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Run a model over an event sequence: one row per step ('step', one column per place; row 0 is q0).
 
     With a 'time' column in EVENTS the output has one too: row k + 1 carries the time of the
     event row that produced it, and row 0 (the initial state) the time of the first event.
     """
-    from ..api import evolve
-    from ..io import write_table
+    from ..api import evolve_stream
+    from ..data import check_format
     from ..sidecar import write_sidecar
     from .output import options
 
     with options():
-        table = evolve(model, events, integrator, dt)
-    auto = table.model
+        auto, dead = evolve_stream(model, events, output, integrator, dt, fmt=check_format(fmt),
+                                   chunk_rows=chunk_rows, follow=follow)
     _warn_stale(auto, model)
-    dead = table.dead
-    if len(dead):
-        warn(f"every place has membership 0 from step {dead[0] + 1} on (no transition of the model "
+    if dead is not None:
+        warn(f"every place has membership 0 from step {dead} on (no transition of the model "
              "matches the events there)")
     info(f"composition: {auto.composition}" if auto.kind != "fdeds" else
          f"fdeds: rules '{auto.extra['rules'].system}' from '{auto.extra['rules'].file}'")
-    write_table(list(table.columns), table.data, output)
     write_sidecar(output, "des-run", command="des run", spec=model, composition=auto.composition)
 
 
@@ -216,6 +218,9 @@ def observability(
     samples: int = typer.Option(4000, "--samples", min=1, metavar="N", help="With --model: sampled state pairs."),
     seed: int = typer.Option(0, "--seed", help="With --model: random seed."),
     at_initial: bool = typer.Option(False, "--at-initial", help="With --model: observability at the spec's initial state only."),
+    fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Fuzzy observability degree per row (eq 4-31), or the α → β table of a model (Definition 4.7).
 
@@ -233,17 +238,16 @@ def observability(
         return
     if state is None:
         raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
-    import numpy as np
-
-    from ..api import observability as fo_summary
-    from ..io import write_table
+    from ..api import observability_stream
+    from ..data import check_format
     from ..sidecar import write_sidecar
     from .output import options
 
     comp = comp or "max-min"
+    write = output is not None or not (summary or as_json)
     with options():
-        doc = fo_summary(state, comp, places=_split(places), threshold=threshold, empty=empty)
-    fo, table = doc.fo, doc.table
+        doc = observability_stream(state, output, write, comp, places=_split(places), threshold=threshold,
+                                   empty=empty, fmt=check_format(fmt), chunk_rows=chunk_rows, follow=follow)
     if summary or as_json:
         if as_json:
             _json(doc)
@@ -251,14 +255,9 @@ def observability(
             d = doc.to_dict()
             sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
                                                                 "below_threshold")))
-        if output is None:
-            return
-    cols, data = ["fo"], fo[:, None]
-    if "time" in table.columns:
-        cols, data = ["time", "fo"], np.column_stack([table.column("time"), fo])
-    info(f"composition: {comp}")
-    write_table(cols, data, output)
-    write_sidecar(output, "observability", command="observability", composition=comp)
+    if write:
+        info(f"composition: {comp}")
+        write_sidecar(output, "observability", command="observability", composition=comp)
 
 
 def _alpha_beta(model, comp, horizon, levels, samples, seed, at_initial, as_json):

@@ -6,6 +6,7 @@ from typing import List, Optional
 import typer
 
 from .console import info
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 
@@ -25,14 +26,13 @@ def detect(
                                  help="Print a JSON summary on stdout: alarm rate, first alarm, contributions."),
     workers: Optional[int] = workers_option(),
     scheduler: Optional[str] = scheduler_option(),
-    chunk_rows: int = typer.Option(65536, "--chunk-rows", min=1, metavar="N",
-                                   help="Rows read and evaluated at a time (bounds the memory)."),
+    chunk_rows: int = CHUNK_OPTION,
+    fmt: Optional[str] = FORMAT_OPTION,
+    follow: bool = FOLLOW_OPTION,
 ) -> None:
     """Per-sample Hotelling T², SPE, their limits and an alarm; exit 1 when an alarm is raised."""
-    import contextlib
-
     from ..api import monitor as run_monitor
-    from ..io import atomic_output
+    from ..data import check_format
     from ..sidecar import write_sidecar
     from .output import emit_json, options
 
@@ -40,9 +40,9 @@ def detect(
         return run_fleet("detect", ctx, data, output, exit_zero, workers, scheduler)
     data = data[0]
     write_csv = output is not None or not as_json
-    with contextlib.ExitStack() as stack, options():
-        fh = stack.enter_context(atomic_output(output)) if write_csv else None
-        res = run_monitor(monitor, data, statistic, persist, chunk_rows=chunk_rows, out=fh)
+    with options():
+        res = run_monitor(monitor, data, statistic, persist, chunk_rows=chunk_rows,
+                          output=output if write_csv else False, fmt=check_format(fmt), follow=follow)
     if write_csv:
         write_sidecar(output, "detect", command="detect", monitor=monitor, statistic=statistic, persist=persist)
     if as_json:

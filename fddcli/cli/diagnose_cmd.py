@@ -6,6 +6,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import ExitCode, UsageError
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 
@@ -27,6 +28,9 @@ def register(app: typer.Typer) -> None:
         fail_on: str = typer.Option("any", "--fail-on", help="Which isolated faults make the run exit 1: 'any', 'none' or fault place names separated by commas (a CI replay gate)."),
         max_degree: Optional[float] = typer.Option(None, "--max-degree", help="Let an isolated fault through while its degree stays at or below this value in [0, 1]."),
         output_format: Optional[str] = typer.Option(None, "--output-format", help="Print the isolated faults for CI on stdout instead of the CSV: 'github' (workflow-command annotations) or 'junit' (a JUnit XML report, one test case per fault place)."),
+        fmt: Optional[str] = FORMAT_OPTION,
+        chunk_rows: int = CHUNK_OPTION,
+        follow: bool = FOLLOW_OPTION,
         workers: Optional[int] = workers_option(),
         scheduler: Optional[str] = scheduler_option(),
     ) -> None:
@@ -39,10 +43,9 @@ def register(app: typer.Typer) -> None:
         """
         import numpy as np
 
-        from ..api import diagnose as run_diagnosis
-        from ..api import diagnose_options, load_diagnoser
+        from ..api import diagnose_options, diagnose_stream, load_diagnoser
+        from ..data import check_format
         from ..diagnose.gate import failing, parse_gate
-        from ..io import write_table
         from ..sidecar import write_sidecar
         from .output import emit_json, emit_table
 
@@ -54,13 +57,12 @@ def register(app: typer.Typer) -> None:
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
         diag = load_diagnoser(rules, bind)
         gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
-        d = run_diagnosis(diag, data, kind, form)
+        write = bool(output) or not (as_json or output_format)
+        d = diagnose_stream(diag, data, output if write else False, kind, form, fmt=check_format(fmt),
+                            chunk_rows=chunk_rows, follow=follow)
         res = d.run
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
-        columns = ["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)]
-        if output or not (as_json or output_format):
-            write_table(columns, np.column_stack([res.time, res.places, res.alarms[:, with_thr].astype(float)]),
-                        output)
+        if write:
             write_sidecar(output, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=kind, form=res.form,
                           thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
         failed = failing(res.faults, gate)
@@ -75,7 +77,7 @@ def register(app: typer.Typer) -> None:
             sys.stdout.write(github(anns.values()) if output_format == "github" else
                              junit(f"fdd diagnose {data}", diagnosis_cases(res, anns, diag.name)))
         else:
-            title = (f"{d.diagnoser} [{kind} {res.form}]: {res.time.size} samples, "
+            title = (f"{d.diagnoser} [{kind} {res.form}]: {d.samples} samples, "
                      + ("no detector" if diag.detector is None else
                         f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
             rows = [(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}") for f in res.faults]

@@ -8,6 +8,7 @@ from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 import typer
 
 from .rules_cmd import KIND_ALIAS, SYSTEM_OPTION, system_name
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 
 
 def register(app: typer.Typer) -> None:
@@ -20,6 +21,9 @@ def register(app: typer.Typer) -> None:
         kind: Optional[str] = KIND_ALIAS,
         output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the CSV here instead of stdout (atomically)."),
         as_json: bool = typer.Option(False, "--json", help="Print a JSON summary on stdout instead of the CSV (with -o, the CSV still goes to the file)."),
+        fmt: Optional[str] = FORMAT_OPTION,
+        chunk_rows: int = CHUNK_OPTION,
+        follow: bool = FOLLOW_OPTION,
         workers: Optional[int] = workers_option(),
         scheduler: Optional[str] = scheduler_option(),
     ) -> None:
@@ -29,23 +33,22 @@ def register(app: typer.Typer) -> None:
         variable. When no rule fires for an output, it takes the midpoint of
         the output's range (MATLAB's evalfis) and a warning counts those samples.
         """
-        import numpy as np
-
-        from ..api import evaluate
-        from ..io import write_table
+        from ..api import evaluate_stream
+        from ..data import check_format
         from ..sidecar import write_sidecar
         from .console import warn
         from .output import emit_json, emit_table
 
         if fleet_mode(data):
             return run_fleet("eval", ctx, data, output, True, workers, scheduler)
-        res = evaluate(rules, data[0], system_name(system, kind))
+        write = bool(output) or not as_json
+        res = evaluate_stream(rules, data[0], output, write, kind=system_name(system, kind), fmt=check_format(fmt),
+                              chunk_rows=chunk_rows, follow=follow)
         n = res.samples
         if res.no_rule_fired:
             warn(f"no rule fired for an output in {res.no_rule_fired} of {n} samples "
                  f"({res.no_rule_fired / n:.1%}); such outputs take the midpoint of their range")
-        if output or not as_json:
-            write_table([*res.inputs, *res.output_names], np.hstack([res.X, res.Y]), output)
+        if write:
             write_sidecar(output, "evaluation", command="eval", spec=rules, system=res.kind)
         if as_json:
             emit_json(res)

@@ -247,8 +247,9 @@ def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetR
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    # fork: the workers start with fdd already imported; each then keeps its compiled kernels warm
-    ctx = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
+    # spawn, not fork: polars' reader threads in this process would deadlock a forked child; each worker
+    # imports fdd once and then keeps its compiled kernels and loaded specs for every asset it gets
+    ctx = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=min(workers, len(assets)), mp_context=ctx, initializer=_init_worker,
                              initargs=(job,)) as pool:
         results = []

@@ -6,6 +6,7 @@ from typing import List, Optional
 import typer
 
 from .console import info
+from .dataopts import FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 METHODS = ("model", "luenberger", "parity", "fdeds")
@@ -51,6 +52,7 @@ def residuals(
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT.csv",
                                          help="Write the residual CSV here (default: stdout); for a fleet a folder "
                                               "DIR/ that gets DIR/<asset>.csv."),
+    fmt: Optional[str] = FORMAT_OPTION,
     workers: Optional[int] = workers_option(),
     scheduler: Optional[str] = scheduler_option(),
 ) -> None:
@@ -58,13 +60,14 @@ def residuals(
     import numpy as np
 
     from ..api import residuals as compute
-    from ..io import write_table
+    from ..data import check_format, write_table
     from ..sidecar import write_sidecar
     from .output import options
 
     if method not in METHODS:
         raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'",
                                  param_hint="--method")
+    fmt = check_format(fmt)
     if fleet_mode(data):
         return run_fleet("residuals", ctx, data, output, True, workers, scheduler,
                          head=(spec,))
@@ -74,7 +77,7 @@ def residuals(
     with options():
         table = compute(spec, data, method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
                         measured=names, states=states)
-    write_table(list(table.columns), table.data, output)
+    write_table(list(table.columns), table.data, output, fmt)
     if method == "fdeds":
         model, obs, meas, r = table.model, table.observer, table.measured, table.residuals
         write_sidecar(output, "residuals", command="residuals", spec=spec, method="fdeds")

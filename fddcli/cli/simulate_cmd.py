@@ -6,6 +6,7 @@ from typing import Optional
 import typer
 
 from .console import SETTINGS, info
+from .dataopts import FORMAT_OPTION
 
 
 def register(app: typer.Typer) -> None:
@@ -31,9 +32,10 @@ def simulate_cmd(
     no_noise: bool = typer.Option(False, "--no-noise", help="Leave out the scenario's measurement noise."),
     list_: bool = typer.Option(False, "--list", help="List the scenario names, one per line, and exit."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="Write the CSV here instead of stdout."),
+    fmt: Optional[str] = FORMAT_OPTION,
 ) -> None:
     from .. import api
-    from ..io import atomic_output
+    from ..data import check_format, write_table
     from ..sidecar import write_sidecar
 
     plant = api.load_plant(spec)
@@ -56,9 +58,8 @@ def simulate_cmd(
                                 progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
     else:
         traj = api.simulate(plant, scenario, **kw)
-    text = traj.to_csv()
-    with atomic_output(output) as fh:
-        fh.write(text)
+    names, data = traj.columns()
+    write_table(names, data, output, check_format(fmt))
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
 
 

@@ -42,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import DataError, no_such_file
 from .automaton import Automaton, from_index_edges
 
 #: libFAUDES indices are 32-bit unsigned (``Idx``); 0 is no state
@@ -548,7 +548,7 @@ def read_gen(path: str) -> Automaton:
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
-        raise DataError("no such file", name) from None
+        raise no_such_file(name) from None
     except OSError as exc:
         raise DataError(f"cannot read the file: {exc}", name) from None
     try:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..errors import Issue, Span, SpecError
+from ..errors import Issue, Span, SpecError, no_such_file
 from ..source import SourceMap  # noqa: F401 (re-exported: spec.loader.SourceMap)
 
 _INT = re.compile(r"[-+]?(0|[1-9][0-9_]*)$")
@@ -115,7 +115,8 @@ def read_text(path: str | Path, display: str | None = None) -> str:
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
-        raise SpecError(Issue("E100", f"no such file '{name}'", None)) from None
+        hint = no_such_file(str(path)).message[len("no such file"):]
+        raise SpecError(Issue("E100", f"no such file '{name}'{hint}", None)) from None
     except OSError as exc:
         raise SpecError(Issue("E100", f"cannot read '{name}': {exc.strerror}", None)) from None
     try:
