@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import Issue, SpecError
+from .errors import Issue, SpecError, did_you_mean
 from .rules.ast import Rule
+from .rules.fltree import FlRule, parse_fl_rules, props
 from .rules.parse import SpanOf, parse_rules
 from .rules.resolve import resolve_rules, var_infos
 from .spec.document import Loaded, load_spec, load_tree
@@ -26,6 +27,8 @@ class CheckedSystem:
     name: str
     system: System
     rules: tuple[Rule, ...]
+    #: ``semantics: fuzzylite``: each rule block's rules (``rules`` is then empty)
+    blocks: tuple[tuple[FlRule, ...], ...] = ()
 
 
 def rule_span_of(smap: SourceMap, path: tuple, rules: list[str] | str) -> SpanOf:
@@ -56,6 +59,8 @@ def check_system(name: str, system: System, smap: SourceMap,
         The checked system (``None`` when there are issues) and the issues.
     """
     path = ("systems", name) if path is None else path
+    if system.semantics == "fuzzylite":
+        return _check_fl(name, system, smap, path)
     rpath = path + ("rules",)
     rules, issues = parse_rules(system.rules, rule_span_of(smap, rpath, system.rules), system.notation,
                                 len(system.inputs), len(system.outputs))
@@ -72,6 +77,48 @@ def check_system(name: str, system: System, smap: SourceMap,
     if issues:
         return None, issues
     return CheckedSystem(name, system, resolved), []
+
+
+def _check_fl(name: str, system: System, smap: SourceMap, path: tuple) -> tuple[CheckedSystem | None, list[Issue]]:
+    """Parse a fuzzylite-semantics system's rule blocks and resolve their names."""
+    issues: list[Issue] = []
+    inputs = {v.name: v for v in system.inputs}
+    outputs = {v.name: v for v in system.outputs}
+    blocks = []
+    n_rules = 0
+    for block, sub in system.fl_blocks():
+        rpath = path + sub
+        span_of = rule_span_of(smap, rpath, block.rules)
+        rules, found = parse_fl_rules(block.rules, lambda k, col, f=span_of: f(k, 0, col))
+        issues += found
+        for rule in rules:
+            for p in props(rule.antecedent):
+                _resolve_fl(p, {**inputs, **outputs}, "variable", issues)
+            for q in rule.consequent:
+                _resolve_fl(q, outputs, "output variable", issues, inputs)
+        blocks.append(tuple(rules))
+        n_rules += len(block.rules)
+    if not n_rules:
+        issues.append(Issue("E406", "the rule base is empty; expected at least one rule", smap.key_span(path)))
+    if issues:
+        return None, issues
+    return CheckedSystem(name, system, (), tuple(blocks)), []
+
+
+def _resolve_fl(p, variables: dict, role: str, issues: list[Issue], wrong: dict | None = None) -> None:
+    var = variables.get(p.variable)
+    if var is None:
+        if wrong and p.variable in wrong:
+            issues.append(Issue("E404", f"input variable '{p.variable}' cannot appear in the consequent; expected "
+                                        f"one of the outputs {', '.join(repr(v) for v in variables)}", p.span))
+            return
+        tail = did_you_mean(p.variable, list(variables)) or f"; expected one of {', '.join(repr(v) for v in variables)}"
+        issues.append(Issue("E401", f"unknown {role} '{p.variable}'{tail}", p.span))
+        return
+    if p.term is not None and p.term not in var.term_names():
+        names = var.term_names()
+        tail = did_you_mean(p.term, names) or f"; expected one of {', '.join(repr(t) for t in names)}"
+        issues.append(Issue("E402", f"unknown term '{p.term}' for variable '{p.variable}'{tail}", p.span))
 
 
 def check_fuzzy(loaded: Loaded) -> dict[str, CheckedSystem]:

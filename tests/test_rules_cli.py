@@ -114,7 +114,10 @@ def test_convert_to_rule_lines_and_fll(cli, tmp_path):
     fll = cli("rules", "convert", fis, "--to", "fll").out
     assert fll.startswith("Engine: tipper\n") and "  rule: if service is good then tip is average\n" in fll
     fll_file = write(tmp_path, "tipper.fll", fll)
-    assert cli("rules", "convert", fll_file, "--to", "native").out.splitlines()[0] == "1 1, 1 (1) : 2"
+    assert cli("rules", "convert", fll_file, "--to", "readable").out.splitlines()[0] == (
+        "if service is poor or food is rancid then tip is cheap")
+    res = cli("rules", "convert", fll_file, "--to", "native")
+    assert res.code == 3 and "has fuzzylite semantics, which 'native' cannot hold" in res.err
 
 
 def test_convert_error_writes_no_output_file(cli, tmp_path):

@@ -156,32 +156,45 @@ def test_fis_structure_errors(edit, expected):
     assert expected in [i.render() for i in exc.value.issues]
 
 
-def test_published_fuzzylite_tipper_fll_imports_like_the_fis():
+def test_published_fuzzylite_tipper_fll_imports_with_fuzzylite_semantics():
+    """The .fll keeps fuzzylite's settings (fuzzylite 5 keys too) and evaluates as pyfuzzylite does."""
+    import fuzzylite as fl
+
+    from fddcli.fl.program import compile_fl
+
     fll = check_fuzzy(load_fll(TIPPER_FLL))["tipper"]
     fis = check_fuzzy(load_fis(TIPPER_FIS))["tipper"]
-    assert fll.rules == fis.rules
-    assert fll.system.resolution == 200
-    assert fll.system.inputs == fis.system.inputs and fll.system.outputs == fis.system.outputs
+    assert fll.system.semantics == "fuzzylite" and fis.system.semantics == "matlab"
+    assert fll.system.inputs == fis.system.inputs
+    assert fll.system.outputs[0].terms == fis.system.outputs[0].terms
+    assert fll.system.fl_output(fll.system.outputs[0]) == ("max", "centroid", 200, "automatic")
+    assert [len(b) for b in fll.blocks] == [3] and fll.blocks[0][0].antecedent.op == "or"
+    X = np.array([[2.0, 1.0], [4.0, 5.0], [7.0, 8.0], [0.0, 10.0]])
+    engine = fl.FllImporter().from_string(TIPPER_FLL.replace("accumulation", "aggregation")
+                                           .replace("  implication: Minimum\n",
+                                                    "  implication: Minimum\n  activation: General\n"))
+    engine.input_variable("service").value, engine.input_variable("food").value = X[:, 0], X[:, 1]
+    engine.process()
+    np.testing.assert_allclose(compile_fl(fll).evaluate(X)[:, 0], engine.output_variable("tip").value, rtol=1e-12)
 
 
-def test_fll_round_trip_keeps_hedges_and_weights():
-    checked = check_fuzzy(load_fll(TIPPER_FLL.replace(
-        "if service is good then", "if service is very good and food is not somewhat rancid then") .replace(
-        "tip is average", "tip is average with 0.25")))["tipper"]
-    text = write_fll("tipper", checked.system, checked.rules)
-    again = check_fuzzy(load_fll(text))["tipper"]
-    assert again.rules == checked.rules
-    assert again.rules[1].antecedent[1].hedges == ("not", "somewhat") and again.rules[1].weight == 0.25
-    assert write_fll("tipper", again.system, again.rules) == text
+def test_fll_round_trip_keeps_hedges_weights_and_blocks():
+    text = TIPPER_FLL.replace("if service is good then", "if service is very good and food is not somewhat rancid "
+                              "then").replace("tip is average", "tip is average with 0.25")
+    checked = check_fuzzy(load_fll(text))["tipper"]
+    written = write_fll("tipper", checked.system, checked.rules)
+    again = check_fuzzy(load_fll(written))["tipper"]
+    assert again.blocks == checked.blocks and again.system == checked.system
+    rule = again.blocks[0][1]
+    assert rule.antecedent.right.hedges == ("not", "somewhat") and rule.weight == 0.25
+    assert write_fll("tipper", again.system, again.rules) == written
 
 
 def test_fll_unknown_term_class_is_reported():
     with pytest.raises(SpecError) as exc:
-        read_fll(TIPPER_FLL.replace("poor Gaussian 0.000 1.500", "poor Ramp 0 1"), "t.fll")
-    assert exc.value.issues[0].render() == (
-        "t.fll:6:9: error[E333]: term class 'Ramp' has no MATLAB equivalent; expected one of 'Triangle', "
-        "'Trapezoid', 'Gaussian', 'GaussianProduct', 'Bell', 'Sigmoid', 'SigmoidDifference', 'SigmoidProduct', "
-        "'ZShape', 'SShape', 'PiShape', 'Constant', 'Linear'")
+        read_fll(TIPPER_FLL.replace("poor Gaussian 0.000 1.500", "poor Wave 0 1"), "t.fll")
+    assert exc.value.issues[0].render().startswith(
+        "t.fll:6:9: error[E333]: unknown term class 'Wave'; expected one of 'Triangle', 'Trapezoid', ")
 
 
 def test_fll_parameter_order_matches_fuzzylite_definitions():
@@ -301,24 +314,22 @@ def test_fis_and_fll_round_trip_random_systems(data):
             + "".join(v for v, _ in outs) + "    rules:\n" + "".join(rows))
     checked = check_fuzzy(load_text(text, "r.yaml"))["s"]
     fis = check_fuzzy(load_fis(write_fis("s", checked.system, checked.rules)))["s"]
+    assert fis.rules == checked.rules
+    assert fis.system.inputs == checked.system.inputs and fis.system.outputs == checked.system.outputs
+    # a MATLAB system written as .fll reads back with fuzzylite semantics: same variables and terms,
+    # the rules as readable text
     fll = check_fuzzy(load_fll(write_fll("s", checked.system, checked.rules)))["s"]
-    # readable (.fll) rules with one antecedent proposition have no connection: they read back as 'and'
-    single_and = tuple(r if len(r.antecedent) > 1 else r.with_(connection="and") for r in checked.rules)
-    assert fis.rules == checked.rules and fll.rules == single_and
-    for other in (fis, fll):
-        assert other.system.inputs == checked.system.inputs and other.system.outputs == checked.system.outputs
+    assert fll.system.inputs == checked.system.inputs
+    assert [v.terms for v in fll.system.outputs] == [v.terms for v in checked.system.outputs]
+    assert [len(b) for b in fll.blocks] == [len(checked.rules)]
 
 
-def test_fll_outputs_with_different_defuzzifiers_are_reported():
-    second = ("OutputVariable: tip2\n  range: 0 30\n  defuzzifier: Bisector 101\n"
+def test_fll_outputs_keep_their_own_defuzzifiers():
+    second = ("OutputVariable: tip2\n  range: 0 30\n  aggregation: Maximum\n  defuzzifier: Bisector 101\n"
               "  term: cheap Triangle 0 5 10\nRuleBlock: \n")
-    with pytest.raises(SpecError) as exc:
-        read_fll(TIPPER_FLL.replace("RuleBlock: \n", second), "t.fll")
-    assert [i.render() for i in exc.value.issues] == [
-        "t.fll:28:16: error[E334]: output 'tip2' sets defuzzification 'bisector', but an earlier output sets "
-        "'centroid'; fdd uses one defuzzification per system",
-        "t.fll:28:16: error[E334]: output 'tip2' sets resolution '101', but an earlier output sets '200'; "
-        "fdd uses one resolution per system"]
+    s = check_fuzzy(load_fll(TIPPER_FLL.replace("RuleBlock: \n", second)))["tipper"].system
+    assert [s.fl_output(v) for v in s.outputs] == [("max", "centroid", 200, "automatic"),
+                                                   ("max", "bisector", 101, "automatic")]
 
 
 def test_fis_without_a_system_section():

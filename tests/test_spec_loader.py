@@ -82,7 +82,8 @@ def test_schema_errors_are_all_collected_with_positions():
 def test_wrong_type_and_bad_literal():
     text = SYSTEM.replace("  s:\n", "  s:\n    and: max\n    resolution: many\n")
     assert messages(text) == [
-        "s.yaml:5:10: error[E203]: 'systems.s.and' must be one of 'min' or 'prod', but found 'max'",
+        "s.yaml:5:10: error[E203]: 'systems.s.and' must be one of 'min', 'prod', 'bounded_difference', "
+        "'drastic_product', 'einstein_product', 'hamacher_product', 'nilpotent_minimum' or 'none', but found 'max'",
         "s.yaml:6:17: error[E203]: 'systems.s.resolution': input should be a valid integer, "
         "unable to parse string as an integer, but found 'many'",
     ]

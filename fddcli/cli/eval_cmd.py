@@ -28,18 +28,21 @@ def register(app: typer.Typer) -> None:
         import numpy as np
 
         from ..check import check_fuzzy, load_fuzzy
-        from ..compile.program import compile_system
+        from ..fl.program import compile_any
         from ..io import read_table, write_table
         from ..sidecar import write_sidecar
         from .console import info, warn
 
-        checked = check_fuzzy(load_fuzzy(rules))
-        chosen = pick_system(checked, kind, rules)
-        program = compile_system(chosen)
+        loaded = load_fuzzy(rules)
+        chosen = pick_system(check_fuzzy(loaded), kind, rules)
+        program = compile_any(chosen, loaded.smap.span)
         table = read_table(data)
         X = table.select(program.input_names)
         Y, missing = program.evaluate_counted(X)
-        if missing:
+        if missing and chosen.system.semantics == "fuzzylite":
+            warn(f"an output is undefined (nan) in {missing} of {X.shape[0]} samples "
+                 f"({missing / X.shape[0]:.1%}), as in fuzzylite; set the output's 'default' to replace it")
+        elif missing:
             warn(f"no rule fired for an output in {missing} of {X.shape[0]} samples "
                  f"({missing / X.shape[0]:.1%}); such outputs take the midpoint of their range")
         columns = list(program.input_names) + list(program.output_names)
@@ -49,8 +52,7 @@ def register(app: typer.Typer) -> None:
         summary = {
             "version": 1, "rules": rules, "kind": chosen.name, "samples": int(X.shape[0]),
             "inputs": list(program.input_names), "outputs": {
-                name: {"min": float(Y[:, j].min()), "mean": float(Y[:, j].mean()), "max": float(Y[:, j].max())}
-                for j, name in enumerate(program.output_names)},
+                name: _stats(Y[:, j]) for j, name in enumerate(program.output_names)},
             "no_rule_fired": missing,
         }
         if as_json:
@@ -63,5 +65,15 @@ def register(app: typer.Typer) -> None:
             for col in ("output", "min", "mean", "max"):
                 t.add_column(col)
             for name, s in summary["outputs"].items():
-                t.add_row(name, f"{s['min']:.4g}", f"{s['mean']:.4g}", f"{s['max']:.4g}")
+                t.add_row(name, *(f"{s[k]:.4g}" if s[k] is not None else "nan" for k in ("min", "mean", "max")))
             info(t)
+
+
+def _stats(y) -> dict:
+    """min/mean/max of one output column over its defined (non-NaN) values; None when there are none."""
+    import numpy as np
+
+    y = y[~np.isnan(y)]
+    if not y.size:
+        return {"min": None, "mean": None, "max": None}
+    return {"min": float(y.min()), "mean": float(y.mean()), "max": float(y.max())}

@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from ..errors import SpecError, UsageError, did_you_mean
+from ..errors import Issue, SpecError, UsageError, did_you_mean
 
 FORMATS = ("yaml", "native", "appendix_a", "readable", "fis", "fll")
 
@@ -44,12 +44,21 @@ def _file_report(path: str) -> tuple[dict, SpecError | None]:
         for name, system in model.systems.items():
             ins = [v.name for v in system.inputs]
             outs = [v.name for v in system.outputs]
-            n = len(checked[name].rules) if name in checked else 0
+            n = _n_rules(checked[name]) if name in checked else 0
             report["systems"].append({"name": name, "inputs": ins, "outputs": outs, "rules": n})
             report["inputs"] += [v for v in ins if v not in report["inputs"]]
             report["outputs"] += [v for v in outs if v not in report["outputs"]]
             report["rules"] += n
     return report, error
+
+
+def _n_rules(checked) -> int:
+    return len(checked.rules) + sum(len(b) for b in checked.blocks)
+
+
+def _fl_rule_texts(checked) -> list[str]:
+    """A fuzzylite-semantics system's rules as written, block after block."""
+    return [" ".join(r.split()) for block, _ in checked.system.fl_blocks() for r in block.rules]
 
 
 def register(app: typer.Typer) -> None:
@@ -103,6 +112,11 @@ def register(app: typer.Typer) -> None:
         from .console import info
 
         chosen = pick_system(check_fuzzy(load_fuzzy(file)), kind, file)
+        if chosen.system.semantics == "fuzzylite":
+            lines = _fl_rule_texts(chosen)
+            info(f"{file} [{chosen.name}]: {len(lines)} rules in {len(chosen.blocks)} block(s), fuzzylite semantics")
+            sys.stdout.write("".join(line + "\n" for line in lines))
+            return
         table = Table(title=f"{file} [{chosen.name}]: {len(chosen.rules)} rules")
         for col in ("#", "if", "then", "weight"):
             table.add_column(col)
@@ -150,7 +164,12 @@ def register(app: typer.Typer) -> None:
         else:
             chosen = pick_system(checked, kind, file)
             system = chosen.system
-            if to == "fis":
+            if system.semantics == "fuzzylite" and to != "fll":
+                if to != "readable":
+                    raise SpecError(Issue("E333", f"'{file}' has fuzzylite semantics, which '{to}' cannot hold; "
+                                                  "convert it to yaml, fll or readable"))
+                text = "".join(line + "\n" for line in _fl_rule_texts(chosen))
+            elif to == "fis":
                 text = write_fis(chosen.name, system, chosen.rules)
             elif to == "fll":
                 text = write_fll(chosen.name, system, chosen.rules)

@@ -25,14 +25,19 @@ The FuzzyLite Language, as fuzzylite's ``FllExporter`` writes it::
       activation: General
       rule: if service is poor or food is rancid then tip is cheap
 
-Term classes map to MATLAB shapes with fuzzylite's own parameter order
-(``Gaussian mean sigma`` is ``gaussmf [sigma mean]``, ``Bell center width
-slope`` is ``gbellmf [width slope center]``, as fuzzylite's FIS importer
-maps them).  The defuzzifier's resolution is fdd's ``resolution``; note that
-fuzzylite integrates on that many midpoints, MATLAB and fdd on that many
-points including both ends.  Issue codes: E330 syntax, E331 missing
-section, E333 a term class or feature with no MATLAB equivalent, E334
-settings that differ between outputs (fdd has one per system).
+An engine read from ``.fll`` has ``semantics: fuzzylite``: it keeps every
+setting of the file (per-output aggregation, defuzzifier and resolution,
+defaults, lock flags, several rule blocks with their own operators and
+activation methods) and evaluates as fuzzylite 8 does (docs/engine.md).
+Term classes that MATLAB also has map to MATLAB's shapes with fuzzylite's
+own parameter order (``Gaussian mean sigma`` is ``gaussmf [sigma mean]``,
+``Bell center width slope`` is ``gbellmf [width slope center]``, as
+fuzzylite's FIS importer maps them); the others keep fuzzylite's names
+(``ramp``, ``discrete``, ...) and order.  An optional last parameter is the
+term's height.  ``Function`` formulas are rewritten into fdd's expression
+language (``lt(x, 1)`` is ``(x < 1)``, ``fabs`` is ``abs``) and back.
+Issue codes: E330 syntax, E331 missing section, E333 a feature fdd cannot
+represent.
 """
 from __future__ import annotations
 
@@ -44,7 +49,7 @@ from ..spec.loader import SourceMap
 from .ast import Rule
 from .format import format_number, format_rules
 
-#: fuzzylite term class -> (MATLAB shape, permutation: MATLAB param i = fll param perm[i])
+#: fuzzylite term class -> (fdd shape, permutation: fdd param i = fll param perm[i]; None: as is)
 TERMS: dict[str, tuple[str, tuple[int, ...] | None]] = {
     "Triangle": ("trimf", (0, 1, 2)),
     "Trapezoid": ("trapmf", (0, 1, 2, 3)),
@@ -59,14 +64,33 @@ TERMS: dict[str, tuple[str, tuple[int, ...] | None]] = {
     "PiShape": ("pimf", (0, 1, 2, 3)),
     "Constant": ("constant", (0,)),
     "Linear": ("linear", None),
+    "Ramp": ("ramp", (0, 1)),
+    "Rectangle": ("rectangle", (0, 1)),
+    "Cosine": ("cosine", (0, 1)),
+    "Concave": ("concave", (0, 1)),
+    "Spike": ("spike", (0, 1)),
+    "Arc": ("arc", (0, 1)),
+    "Binary": ("binary", (0, 1)),
+    "SemiEllipse": ("semiellipse", (0, 1)),
+    "Discrete": ("discrete", None),
+    "Function": ("function", None),
 }
 _SHAPES = {shape: (cls, perm) for cls, (shape, perm) in TERMS.items()}
-_TNORM = {"Minimum": "min", "AlgebraicProduct": "prod"}
-_SNORM = {"Maximum": "max", "AlgebraicSum": "probor", "UnboundedSum": "sum"}
-_DEFUZZ = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom", "SmallestOfMaximum": "som",
-           "LargestOfMaximum": "lom", "WeightedAverage": "wtaver", "WeightedSum": "wtsum"}
+TNORM_CLASSES = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "bounded_difference",
+                 "DrasticProduct": "drastic_product", "EinsteinProduct": "einstein_product",
+                 "HamacherProduct": "hamacher_product", "NilpotentMinimum": "nilpotent_minimum"}
+SNORM_CLASSES = {"Maximum": "max", "AlgebraicSum": "probor", "BoundedSum": "bounded_sum", "DrasticSum": "drastic_sum",
+                 "EinsteinSum": "einstein_sum", "HamacherSum": "hamacher_sum",
+                 "NilpotentMaximum": "nilpotent_maximum", "NormalizedSum": "normalized_sum", "UnboundedSum": "sum"}
+DEFUZZ_CLASSES = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom", "SmallestOfMaximum": "som",
+                  "LargestOfMaximum": "lom", "WeightedAverage": "wtaver", "WeightedSum": "wtsum"}
+_WEIGHTED = {"Automatic": "automatic", "TakagiSugeno": "takagi_sugeno", "Tsukamoto": "tsukamoto"}
+_ACTIVATIONS = ("General", "First", "Last", "Threshold", "Highest", "Lowest", "Proportional")
 _SECTIONS = ("Engine", "InputVariable", "OutputVariable", "RuleBlock")
 _NUMBER = re.compile(r"[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$")
+_PARAM = re.compile(r"[-+]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|inf)$")
+#: fuzzylite's default integral-defuzzifier resolution (``IntegralDefuzzifier.default_resolution``)
+FL_RESOLUTION = 1000
 
 
 def _inverse(d: dict[str, str]) -> dict[str, str]:
@@ -106,13 +130,13 @@ def _entries(text: str, file: str, issues: list[Issue]) -> list[tuple[_Entry, li
 
 
 def read_fll(text: str, file: str) -> tuple[dict, SourceMap]:
-    """Parse ``.fll`` text into a ``kind: fuzzy`` spec tree and its source map.
+    """Parse ``.fll`` text into a ``kind: fuzzy`` spec tree (``semantics: fuzzylite``) and its source map.
 
     Raises
     ------
     SpecError
-        E330, E331, E333 and E334 issues (all of them); schema and rule
-        issues are left to ``load_tree`` and ``check_fuzzy``.
+        E330, E331 and E333 issues (all of them); schema and rule issues are
+        left to ``load_tree`` and ``check_fuzzy``.
     """
     issues: list[Issue] = []
     smap = SourceMap(file)
@@ -127,7 +151,7 @@ def read_fll(text: str, file: str) -> tuple[dict, SourceMap]:
     smap.spans[("systems",)] = smap.spans[spath] = smap.key_spans[spath] = root
     if head:
         smap.spans[("name",)] = Span(file, head.line, head.vcol)
-    system: dict = {}
+    system: dict = {"semantics": "fuzzylite"}
     tree = {"fdd": 1, "kind": "fuzzy", "name": name, "systems": {name: system}}
     for entry in (engines[0][1] if engines else []):
         if entry.key == "description" and entry.value:
@@ -135,44 +159,28 @@ def read_fll(text: str, file: str) -> tuple[dict, SourceMap]:
             smap.spans[spath + ("description",)] = Span(file, entry.line, entry.vcol)
     inputs: list[dict] = []
     outputs: list[dict] = []
-    out_settings: dict[str, tuple[str, str, _Entry]] = {}
-    blocks = [s for s in sections if s[0].key == "ruleblock"]
-    rules: list[str] = []
+    blocks: list[dict] = []
+    linear: list[tuple[dict, Span]] = []
     for sec, entries in sections:
         if sec.key in ("inputvariable", "outputvariable"):
             is_in = sec.key == "inputvariable"
             target = inputs if is_in else outputs
             vpath = spath + ("inputs" if is_in else "outputs", len(target))
             smap.spans[vpath[:-1]] = smap.spans.get(vpath[:-1], Span(file, sec.line, sec.col))
-            target.append(_variable(sec, entries, vpath, smap, file, issues, out_settings, spath))
-    for key, (skey, value, entry) in out_settings.items():
-        system[skey] = value
-        smap.spans[spath + (skey,)] = Span(file, entry.line, entry.vcol)
-        smap.key_spans[spath + (skey,)] = Span(file, entry.line, entry.col)
-    if any(v == "wtaver" or v == "wtsum" for _, v, _ in out_settings.values()):
-        system["type"] = "sugeno"
-    if len(blocks) > 1:
-        issues.append(Issue("E333", "fdd reads one rule block per engine, but found another 'RuleBlock'",
-                            Span(file, blocks[1][0].line, blocks[1][0].col)))
-    rpath = spath + ("rules",)
-    if blocks:
-        bsec, bentries = blocks[0]
-        smap.spans[rpath] = smap.key_spans[rpath] = Span(file, bsec.line, bsec.col)
-        for entry in bentries:
-            if entry.key == "rule":
-                smap.spans[rpath + (len(rules),)] = Span(file, entry.line, entry.vcol)
-                rules.append(entry.value)
-            elif entry.key in ("conjunction", "disjunction", "implication", "activation"):
-                _norm(entry, system, spath, smap, file, issues)
-            elif entry.key == "enabled":
-                _enabled(entry, file, issues)
-            elif entry.key != "description":
-                issues.append(Issue("E330", f"unknown key '{entry.key}' in a rule block", Span(file, entry.line,
-                                                                                              entry.col)))
-    else:
+            target.append(_variable(sec, entries, vpath, smap, file, issues, linear))
+        elif sec.key == "ruleblock":
+            bpath = spath + ("blocks", len(blocks))
+            smap.spans.setdefault(bpath[:-1], Span(file, sec.line, sec.col))
+            blocks.append(_block(sec, entries, bpath, smap, file, issues))
+    for term, span in linear:  # fuzzylite's Linear may omit the constant (then 0)
+        if len(term["params"]) == len(inputs):
+            term["params"].append(0.0)
+        elif len(term["params"]) != len(inputs) + 1:
+            issues.append(Issue("E330", f"term '{term['name']}': Linear takes {len(inputs)} coefficients and an "
+                                        f"optional constant, but found {len(term['params'])} numbers", span))
+    if not blocks:
         issues.append(Issue("E331", "missing 'RuleBlock:' section with the rules", root))
-    system["notation"] = "readable"
-    system["inputs"], system["outputs"], system["rules"] = inputs, outputs, rules
+    system["inputs"], system["outputs"], system["blocks"] = inputs, outputs, blocks
     if not engines:
         issues.append(Issue("E331", "missing 'Engine:' line naming the engine", Span(file, 1, 1)))
     if issues:
@@ -180,34 +188,71 @@ def read_fll(text: str, file: str) -> tuple[dict, SourceMap]:
     return tree, smap
 
 
-def _enabled(entry: _Entry, file: str, issues: list[Issue]) -> None:
-    if entry.value.lower() != "true":
-        issues.append(Issue("E333", f"expected 'enabled: true' (fdd has no disabled parts), but found "
-                                    f"'{entry.value}'", Span(file, entry.line, entry.vcol)))
+def _flag(entry: _Entry, file: str, issues: list[Issue]) -> bool:
+    v = entry.value.lower()
+    if v not in ("true", "false"):
+        issues.append(Issue("E330", f"expected 'true' or 'false', but found '{entry.value}'",
+                            Span(file, entry.line, entry.vcol)))
+    return v == "true"
 
 
-def _norm(entry: _Entry, system: dict, spath: tuple, smap: SourceMap, file: str, issues: list[Issue]) -> None:
-    value = entry.value.split()[0] if entry.value else ""
+def _block(sec: _Entry, entries: list[_Entry], bpath: tuple, smap: SourceMap, file: str,
+           issues: list[Issue]) -> dict:
+    block: dict = {"name": sec.value}
+    smap.spans[bpath] = smap.key_spans[bpath] = Span(file, sec.line, sec.col)
+    rules: list[str] = []
+    rpath = bpath + ("rules",)
+    smap.spans[rpath] = smap.key_spans[rpath] = Span(file, sec.line, sec.col)
+    for entry in entries:
+        span = Span(file, entry.line, entry.vcol)
+        if entry.key == "rule":
+            smap.spans[rpath + (len(rules),)] = span
+            rules.append(entry.value)
+        elif entry.key in ("conjunction", "disjunction", "implication", "activation"):
+            key, value = _operator(entry, span, issues)
+            if key is not None:
+                block[key] = value
+                smap.spans[bpath + (key,)] = span
+                smap.key_spans[bpath + (key,)] = Span(file, entry.line, entry.col)
+        elif entry.key == "enabled":
+            block["enabled"] = _flag(entry, file, issues)
+        elif entry.key == "description":
+            if entry.value:
+                block["description"] = entry.value
+        else:
+            issues.append(Issue("E330", f"unknown key '{entry.key}' in a rule block", Span(file, entry.line,
+                                                                                          entry.col)))
+    block["rules"] = rules
+    return block
+
+
+def _operator(entry: _Entry, span: Span, issues: list[Issue]) -> tuple[str | None, str | None]:
+    parts = entry.value.split()
+    value = parts[0] if parts else "none"
     if entry.key == "activation":
-        if value in ("", "General", "none"):
-            return
-        if value not in _TNORM:
-            issues.append(Issue("E333", f"activation '{value}' has no MATLAB equivalent; expected 'General'",
-                                Span(file, entry.line, entry.vcol)))
-            return
-        key = "implication"  # fuzzylite 5 wrote the implication as 'activation'
-    else:
-        key = {"conjunction": "and", "disjunction": "or", "implication": "implication"}[entry.key]
-    if value in ("", "none"):
-        return
-    table = _SNORM if key == "or" else _TNORM
-    system[key] = table.get(value, value)
-    smap.spans[spath + (key,)] = Span(file, entry.line, entry.vcol)
-    smap.key_spans[spath + (key,)] = Span(file, entry.line, entry.col)
+        if value in TNORM_CLASSES:  # fuzzylite 5 wrote the implication as 'activation'
+            return "implication", TNORM_CLASSES[value]
+        if value == "none":
+            return None, None
+        if value not in _ACTIVATIONS:
+            issues.append(Issue("E333", f"unknown activation '{value}'; expected one of "
+                                        f"{', '.join(repr(a) for a in _ACTIVATIONS)}", span))
+            return None, None
+        return "activation", " ".join([value.lower()] + parts[1:])
+    key = {"conjunction": "and", "disjunction": "or", "implication": "implication"}[entry.key]
+    table = SNORM_CLASSES if key == "or" else TNORM_CLASSES
+    if value == "none":
+        return key, "none"
+    if value not in table:
+        kind = "s-norm" if key == "or" else "t-norm"
+        issues.append(Issue("E333", f"unknown {kind} '{value}'; expected one of {', '.join(repr(c) for c in table)}",
+                            span))
+        return None, None
+    return key, table[value]
 
 
 def _variable(sec: _Entry, entries: list[_Entry], vpath: tuple, smap: SourceMap, file: str, issues: list[Issue],
-              out_settings: dict, spath: tuple) -> dict:
+              linear: list) -> dict:
     var: dict = {"name": sec.value}
     smap.spans[vpath] = Span(file, sec.line, sec.col)
     smap.spans[vpath + ("name",)] = Span(file, sec.line, sec.vcol)
@@ -217,28 +262,49 @@ def _variable(sec: _Entry, entries: list[_Entry], vpath: tuple, smap: SourceMap,
     output = vpath[-2] == "outputs"
     for entry in entries:
         span = Span(file, entry.line, entry.vcol)
-        if entry.key == "range":
+        key = entry.key
+        if key == "range":
             parts = entry.value.split()
             if len(parts) != 2 or not all(_NUMBER.match(p) for p in parts):
                 issues.append(Issue("E330", f"expected a range such as '0 10', but found '{entry.value}'", span))
                 continue
             var["range"] = [float(p) for p in parts]
             smap.spans[vpath + ("range",)] = span
-        elif entry.key == "term":
+        elif key == "term":
             term = _term(entry, span, file, issues)
             if term is not None:
                 smap.spans[tpath + (len(terms),)] = span
                 smap.spans[tpath + (len(terms), "params")] = span
+                smap.spans[tpath + (len(terms), "expression")] = span
+                if term["mf"] == "linear":
+                    linear.append((term, span))
                 terms.append(term)
-        elif entry.key == "description":
+        elif key == "description":
             if entry.value:
                 var["description"] = entry.value
-        elif entry.key == "enabled":
-            _enabled(entry, file, issues)
-        elif output and entry.key in ("aggregation", "accumulation", "defuzzifier"):
-            _output_setting(sec.value, entry, span, issues, out_settings)
-        elif entry.key in ("lock-range", "lock-valid", "lock-previous", "default"):
+        elif key in ("enabled", "lock-range") or (output and key == "lock-previous"):
+            var[key] = _flag(entry, file, issues)
+            smap.spans[vpath + (key,)] = span
+        elif key == "lock-valid":
             continue
+        elif output and key in ("aggregation", "accumulation"):
+            value = entry.value.split()[0] if entry.value else "none"
+            if value != "none" and value not in SNORM_CLASSES:
+                issues.append(Issue("E333", f"unknown s-norm '{value}'; expected one of "
+                                            f"{', '.join(repr(c) for c in SNORM_CLASSES)}", span))
+                continue
+            var["aggregation"] = SNORM_CLASSES.get(value, "none")
+            smap.spans[vpath + ("aggregation",)] = span
+        elif output and key == "defuzzifier":
+            _defuzzifier(var, entry, span, issues)
+            smap.spans[vpath + ("defuzzification",)] = smap.spans[vpath + ("resolution",)] = span
+        elif output and key == "default":
+            if entry.value.lower() != "nan":
+                if not _NUMBER.match(entry.value):
+                    issues.append(Issue("E330", f"expected a number or 'nan', but found '{entry.value}'", span))
+                    continue
+                var["default"] = float(entry.value)
+                smap.spans[vpath + ("default",)] = span
         else:
             issues.append(Issue("E330", f"unknown key '{entry.key}' in variable '{sec.value}'",
                                 Span(file, entry.line, entry.col)))
@@ -246,23 +312,29 @@ def _variable(sec: _Entry, entries: list[_Entry], vpath: tuple, smap: SourceMap,
     return var
 
 
-def _output_setting(var: str, entry: _Entry, span: Span, issues: list[Issue], out_settings: dict) -> None:
+def _defuzzifier(var: dict, entry: _Entry, span: Span, issues: list[Issue]) -> None:
     parts = entry.value.split()
     if not parts or parts[0] == "none":
         return
-    settings: list[tuple[str, str]] = []
-    if entry.key in ("aggregation", "accumulation"):
-        settings.append(("aggregation", _SNORM.get(parts[0], parts[0])))
+    if parts[0] not in DEFUZZ_CLASSES:
+        issues.append(Issue("E333", f"unknown defuzzifier '{parts[0]}'; expected one of "
+                                    f"{', '.join(repr(c) for c in DEFUZZ_CLASSES)}", span))
+        return
+    var["defuzzification"] = DEFUZZ_CLASSES[parts[0]]
+    weighted = parts[0].startswith("Weighted")
+    if len(parts) > 2:
+        issues.append(Issue("E330", f"expected '{parts[0]} [parameter]', but found '{entry.value}'", span))
+    elif weighted:
+        kind = parts[1] if len(parts) > 1 else "Automatic"
+        if kind not in _WEIGHTED:
+            issues.append(Issue("E330", f"expected 'Automatic', 'TakagiSugeno' or 'Tsukamoto' after '{parts[0]}', "
+                                        f"but found '{kind}'", span))
+        else:
+            var["weighted"] = _WEIGHTED[kind]
+    elif len(parts) > 1 and not parts[1].isdigit():
+        issues.append(Issue("E330", f"expected a resolution after '{parts[0]}', but found '{parts[1]}'", span))
     else:
-        settings.append(("defuzzification", _DEFUZZ.get(parts[0], parts[0])))
-        if len(parts) > 1 and parts[1].isdigit():
-            settings.append(("resolution", int(parts[1])))
-    for key, value in settings:
-        if key in out_settings and out_settings[key][1] != value:
-            issues.append(Issue("E334", f"output '{var}' sets {key} '{value}', but an earlier output sets "
-                                        f"'{out_settings[key][1]}'; fdd uses one {key} per system", span))
-            continue
-        out_settings[key] = (key, value, entry)
+        var["resolution"] = int(parts[1]) if len(parts) > 1 else FL_RESOLUTION
 
 
 def _term(entry: _Entry, span: Span, file: str, issues: list[Issue]) -> dict | None:
@@ -272,27 +344,175 @@ def _term(entry: _Entry, span: Span, file: str, issues: list[Issue]) -> dict | N
         return None
     name, cls, raw = parts[0], parts[1], parts[2:]
     if cls not in TERMS:
-        issues.append(Issue("E333", f"term class '{cls}' has no MATLAB equivalent; expected one of "
+        issues.append(Issue("E333", f"unknown term class '{cls}'; expected one of "
                                     f"{', '.join(repr(c) for c in TERMS)}", span))
         return None
-    if not all(_NUMBER.match(p) for p in raw):
+    shape, perm = TERMS[cls]
+    if cls == "Function":
+        formula = entry.value.split(None, 2)[2] if len(parts) > 2 else ""
+        try:
+            return {"name": name, "mf": "function", "expression": fl_to_fdd_formula(formula)}
+        except ValueError as exc:
+            issues.append(Issue("E333", f"term '{name}': {exc}", span))
+            return None
+    if not all(_PARAM.match(p) for p in raw):
         issues.append(Issue("E330", f"expected numbers after '{cls}', but found '{' '.join(raw)}'", span))
         return None
     params = [float(p) for p in raw]
-    shape, perm = TERMS[cls]
-    if perm is None:
-        return {"name": name, "mf": shape, "params": params}
-    if len(params) == len(perm) + 1:
-        if params[-1] != 1.0:
-            issues.append(Issue("E333", f"term '{name}' has height {format_number(params[-1])}; MATLAB membership "
-                                        "functions have height 1", span))
-            return None
-        params = params[:-1]
+    term: dict = {"name": name, "mf": shape}
+    if cls == "Linear":
+        term["params"] = params
+        return term
+    if cls == "Discrete":
+        if len(params) % 2:
+            term["height"] = params.pop()
+        term["params"] = params
+        return term
+    if len(params) == len(perm) + 1 and cls != "Constant":
+        term["height"] = params.pop()
     if len(params) != len(perm):
-        issues.append(Issue("E330", f"term '{name}': {cls} takes {len(perm)} parameters, but found {len(params)}",
-                            span))
+        issues.append(Issue("E330", f"term '{name}': {cls} takes {len(perm)} parameters (and an optional height), "
+                                    f"but found {len(params)}", span))
         return None
-    return {"name": name, "mf": shape, "params": [params[i] for i in perm]}
+    term["params"] = [params[i] for i in perm]
+    return term
+
+
+# ------------------------------------------------------------- Function formulas
+_FTOKEN = re.compile(r"\s*(?:(?P<num>(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)|(?P<name>[A-Za-z_][A-Za-z0-9_.]*)"
+                     r"|(?P<op>\*\*|<=|>=|==|!=|[-+*/^(),<>%!~]))")
+_FL_CMP = {"lt": "<", "le": "<=", "gt": ">", "ge": ">=", "eq": "==", "neq": "!="}
+_CMP_FL = {v: k for k, v in _FL_CMP.items()}
+#: functions both languages have (fuzzylite name -> fdd name)
+_FL_FUNCS = {"sqrt": "sqrt", "exp": "exp", "log": "log", "sin": "sin", "cos": "cos", "tanh": "tanh", "fabs": "abs",
+             "abs": "abs", "min": "min", "max": "max"}
+
+
+def _ftokens(text: str) -> list[str]:
+    out, pos = [], 0
+    text = text.rstrip()
+    while pos < len(text):
+        m = _FTOKEN.match(text, pos)
+        if not m or m.end() == pos:
+            raise ValueError(f"unexpected character '{text[pos:].strip()[:1]}' in the formula '{text}'")
+        out.append(m.group(0).strip())
+        pos = m.end()
+    return out
+
+
+def _groups(tokens: list[str], i: int) -> tuple[list[list[str]], int]:
+    """Split the comma-separated arguments after ``tokens[i] == '('``; returns them and the index after ')'."""
+    depth, args, cur = 0, [], []
+    j = i + 1
+    while j < len(tokens):
+        t = tokens[j]
+        if t == "(":
+            depth += 1
+        elif t == ")":
+            if depth == 0:
+                args.append(cur)
+                return args, j + 1
+            depth -= 1
+        elif t == "," and depth == 0:
+            args.append(cur)
+            cur = []
+            j += 1
+            continue
+        cur.append(t)
+        j += 1
+    raise ValueError("unbalanced parentheses in the formula")
+
+
+def _join(tokens: list[str]) -> str:
+    """Tokens as text with one canonical spacing (``f(a, b) * (c < d)``), so conversions reach a fixed point."""
+    out = ""
+    for i, t in enumerate(tokens):
+        prev = tokens[i - 1] if i else ""
+        glue = i == 0 or t in (")", ",") or prev == "(" or (t == "(" and re.match(r"[A-Za-z_]", prev))
+        out += t if glue else " " + t
+    return out
+
+
+def _fl_to_fdd(tokens: list[str]) -> list[str]:
+    out, i = [], 0
+    while i < len(tokens):
+        t = tokens[i]
+        if t in ("%", "!", "~"):
+            raise ValueError(f"the operator '{t}' is not in fdd's expression language")
+        if re.match(r"[A-Za-z_]", t) and i + 1 < len(tokens) and tokens[i + 1] == "(":
+            args, i = _groups(tokens, i + 1)
+            conv = [_fl_to_fdd(a) for a in args]
+            if t in _FL_CMP:
+                if len(conv) != 2:
+                    raise ValueError(f"'{t}' takes 2 arguments, but found {len(conv)}")
+                out += ["(", *conv[0], _FL_CMP[t], *conv[1], ")"]
+            elif t in _FL_FUNCS:
+                out += [_FL_FUNCS[t], "("]
+                for k, a in enumerate(conv):
+                    out += ([","] if k else []) + a
+                out.append(")")
+            else:
+                raise ValueError(f"the function '{t}' is not in fdd's expression language (it has "
+                                 f"{', '.join(sorted(set(_FL_FUNCS) | set(_FL_CMP)))})")
+            continue
+        out.append(t)
+        i += 1
+    return out
+
+
+def fl_to_fdd_formula(formula: str) -> str:
+    """A fuzzylite ``Function`` formula in fdd's expression language (comparisons as operators)."""
+    if not formula.strip():
+        raise ValueError("a Function term needs a formula")
+    return _join(_fl_to_fdd(_ftokens(formula)))
+
+
+def _split_cmp(tokens: list[str]) -> int | None:
+    depth = 0
+    for k, t in enumerate(tokens):
+        depth += t == "("
+        depth -= t == ")"
+        if depth == 0 and t in _CMP_FL:
+            return k
+    return None
+
+
+def _fdd_to_fl(tokens: list[str]) -> list[str]:
+    # a comparison is the loosest operator of fdd's grammar: it splits its whole group
+    k = _split_cmp(tokens)
+    if k is not None:
+        return [_CMP_FL[tokens[k]], "(", *_fdd_to_fl(tokens[:k]), ",", *_fdd_to_fl(tokens[k + 1:]), ")"]
+    out, i = [], 0
+    while i < len(tokens):
+        t = tokens[i]
+        if t == "**":
+            out.append("^")
+            i += 1
+        elif t == "(":
+            (inner,), i = _groups(tokens, i)
+            conv = _fdd_to_fl(inner)
+            out += conv if _split_cmp(inner) is not None else ["(", *conv, ")"]
+        elif re.match(r"[A-Za-z_]", t) and i + 1 < len(tokens) and tokens[i + 1] == "(":
+            args, i = _groups(tokens, i + 1)
+            conv = [_fdd_to_fl(a) for a in args]
+            if t == "clip":
+                out += ["min", "(", "max", "(", *conv[0], ",", *conv[1], ")", ",", *conv[2], ")"]
+                continue
+            if t == "where":
+                raise ValueError("fuzzylite's formulas have no 'where'")
+            out += ["fabs" if t == "abs" else t, "("]
+            for k2, a in enumerate(conv):
+                out += ([","] if k2 else []) + a
+            out.append(")")
+        else:
+            out.append(t)
+            i += 1
+    return out
+
+
+def fdd_to_fl_formula(expression: str) -> str:
+    """fdd's expression text as a fuzzylite formula (``a < b`` is ``lt(a, b)``, ``abs`` is ``fabs``)."""
+    return _join(_fdd_to_fl(_ftokens(expression)))
 
 
 def _fll_params(shape: str, params: Sequence[float]) -> tuple[str, list[float]]:
@@ -309,6 +529,22 @@ def _line(text: str) -> str:
     return " ".join(text.split())
 
 
+def _term_line(t) -> str:
+    if t.mf == "function":
+        try:
+            return f"  term: {t.name} Function {fdd_to_fl_formula(t.expression)}"
+        except ValueError as exc:
+            raise SpecError(Issue("E333", f"term '{t.name}': {exc}")) from None
+    cls, params = _fll_params(t.mf, t.params)
+    if t.height != 1.0:
+        params = list(params) + [t.height]
+    return f"  term: {t.name} {cls} {' '.join(format_number(v) for v in params)}".rstrip()
+
+
+def _flag_text(v: bool) -> str:
+    return "true" if v else "false"
+
+
 def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
     """The ``.fll`` text of a system (fuzzylite ``FllExporter`` layout).
 
@@ -319,9 +555,13 @@ def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
     system : fddcli.spec.fuzzy.System
         The system's model.
     rules : sequence of Rule
-        Its resolved rules (written in readable notation, hedges included).
+        Its resolved rules (written in readable notation, hedges included);
+        a ``semantics: fuzzylite`` system writes its rule blocks' texts.
     """
+    if system.semantics == "fuzzylite":
+        return _write_fuzzylite(name, system)
     readable = format_rules(rules, "readable", len(system.inputs), len(system.outputs))
+    snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
     lines = [f"Engine: {name}"]
     if system.description:
         lines.append(f"  description: {_line(system.description)}")
@@ -334,17 +574,53 @@ def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
                       "  lock-range: false"]
             if kind == "OutputVariable":
                 sugeno = system.type == "sugeno"
-                agg = "none" if sugeno else _inverse(_SNORM)[system.aggregation]
-                defuzz = _inverse(_DEFUZZ)[system.defuzzification]
+                agg = "none" if sugeno else snorm[system.aggregation]
                 arg = "TakagiSugeno" if sugeno else str(system.resolution)
-                lines += [f"  aggregation: {agg}", f"  defuzzifier: {defuzz} {arg}", "  default: nan",
-                          "  lock-previous: false"]
-            for t in var.terms:
-                cls, params = _fll_params(t.mf, t.params)
-                lines.append(f"  term: {t.name} {cls} {' '.join(format_number(v) for v in params)}")
+                lines += [f"  aggregation: {agg}", f"  defuzzifier: {defuzz[system.defuzzification]} {arg}",
+                          "  default: nan", "  lock-previous: false"]
+            lines += [_term_line(t) for t in var.terms]
     lines += [f"RuleBlock: {system.type}", "  enabled: true",
-              f"  conjunction: {_inverse(_TNORM)[system.and_method]}",
-              f"  disjunction: {_inverse(_SNORM)[system.or_method]}",
-              f"  implication: {_inverse(_TNORM)[system.implication]}", "  activation: General"]
+              f"  conjunction: {tnorm[system.and_method]}",
+              f"  disjunction: {snorm[system.or_method]}",
+              f"  implication: {tnorm[system.implication]}", "  activation: General"]
     lines += [f"  rule: {r}" for r in readable]
+    return "\n".join(lines) + "\n"
+
+
+def _write_fuzzylite(name: str, system) -> str:
+    snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
+    snorm["none"] = tnorm["none"] = "none"
+    weighted = _inverse(_WEIGHTED)
+    lines = [f"Engine: {name}"]
+    if system.description:
+        lines.append(f"  description: {_line(system.description)}")
+    for kind, variables in (("InputVariable", system.inputs), ("OutputVariable", system.outputs)):
+        for var in variables:
+            lines += [f"{kind}: {var.name}"]
+            if var.description:
+                lines.append(f"  description: {_line(var.description)}")
+            lines += [f"  enabled: {_flag_text(var.enabled)}",
+                      f"  range: {' '.join(format_number(v) for v in var.range)}",
+                      f"  lock-range: {_flag_text(var.lock_range)}"]
+            if kind == "OutputVariable":
+                agg, method, resolution, kind_w = system.fl_output(var)
+                d = defuzz[method]
+                if method in ("wtaver", "wtsum"):
+                    d += "" if kind_w == "automatic" else f" {weighted[kind_w]}"
+                elif resolution != FL_RESOLUTION:
+                    d += f" {resolution}"
+                default = "nan" if var.default is None else format_number(var.default)
+                lines += [f"  aggregation: {snorm[agg]}", f"  defuzzifier: {d}", f"  default: {default}",
+                          f"  lock-previous: {_flag_text(var.lock_previous)}"]
+            lines += [_term_line(t) for t in var.terms]
+    for block, _ in system.fl_blocks():
+        lines.append(f"RuleBlock: {block.name}".rstrip())
+        if block.description:
+            lines.append(f"  description: {_line(block.description)}")
+        words = block.activation.split()
+        activation = " ".join([next(a for a in _ACTIVATIONS if a.lower() == words[0])] + words[1:])
+        lines += [f"  enabled: {_flag_text(block.enabled)}", f"  conjunction: {tnorm[block.and_method]}",
+                  f"  disjunction: {snorm[block.or_method]}", f"  implication: {tnorm[block.implication]}",
+                  f"  activation: {activation}"]
+        lines += [f"  rule: {_line(r)}" for r in block.rules]
     return "\n".join(lines) + "\n"

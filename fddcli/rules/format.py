@@ -16,6 +16,8 @@ from .ast import Proposition, Rule
 def format_number(v: float) -> str:
     """Shortest text that reads back as the same float; whole numbers without '.0'."""
     v = float(v)
+    if v in (float("inf"), float("-inf")):
+        return "inf" if v > 0 else "-inf"
     if v == int(v) and abs(v) < 1e15:
         return str(int(v))
     return repr(v)

@@ -33,6 +33,8 @@ def _str(s: str) -> str:
 
 
 def _num(v: float) -> str:
+    if v in (float("inf"), float("-inf")):
+        return ".inf" if v > 0 else "-.inf"
     return format_number(v)
 
 
@@ -59,17 +61,57 @@ def system_rules_text(system: System) -> tuple[str, list[str]]:
         return "readable", format_rules(resolved, "readable", len(system.inputs), len(system.outputs))
 
 
-def _variable(var: Variable, pad: str) -> list[str]:
+def _variable(var: Variable, pad: str, fl: bool = False) -> list[str]:
     lines = [f"{pad}- name: {_str(var.name)}", f"{pad}  range: {_nums(var.range)}"]
     if var.description is not None:
         lines.append(f"{pad}  description: {_str(var.description)}")
-    lines.append(f"{pad}  terms:")
+    if fl:
+        for key, default in (("enabled", True), ("lock_range", False), ("lock_previous", False)):
+            if getattr(var, key) != default:
+                lines.append(f"{pad}  {key.replace('_', '-')}: {str(getattr(var, key)).lower()}")
+        for key in ("aggregation", "defuzzification", "resolution", "weighted", "default"):
+            value = getattr(var, key)
+            if value is not None:
+                lines.append(f"{pad}  {key}: {_num(value) if key == 'default' else value}")
+    lines.append(f"{pad}  terms:" if var.terms else f"{pad}  terms: []")
     for t in var.terms:
-        lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: {t.mf}, params: {_nums(t.params)}}}")
+        extra = f", height: {_num(t.height)}" if t.height != 1.0 else ""
+        if t.mf == "function":
+            lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: function, expression: {json.dumps(t.expression)}}}")
+        else:
+            lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: {t.mf}, params: {_nums(t.params)}{extra}}}")
+    return lines
+
+
+def _fl_system(name: str, system: System) -> list[str]:
+    """A ``semantics: fuzzylite`` system: every setting written, rules as their fuzzylite text."""
+    p = "    "
+    lines = [f"  {_str(name)}:", f"{p}semantics: fuzzylite"]
+    if system.description is not None:
+        lines.append(f"{p}description: {_str(system.description)}")
+    for key, variables in (("inputs", system.inputs), ("outputs", system.outputs)):
+        lines.append(f"{p}{key}:")
+        for var in variables:
+            lines += _variable(var, p + "  ", fl=True)
+    lines.append(f"{p}blocks:")
+    for block, _ in system.fl_blocks():
+        lines.append(f"{p}  - name: {_str(block.name)}")
+        if block.description is not None:
+            lines.append(f"{p}    description: {_str(block.description)}")
+        if not block.enabled:
+            lines.append(f"{p}    enabled: false")
+        lines += [f"{p}    and: {block.and_method}", f"{p}    or: {block.or_method}",
+                  f"{p}    implication: {block.implication}", f"{p}    activation: {_str(block.activation)}",
+                  f"{p}    rules:" if block.rules else f"{p}    rules: []"]
+        lines += [f"{p}      - {json.dumps(r)}" for r in block.rules]
+    if system.notes is not None:
+        lines.append(f"{p}notes: {_str(system.notes)}")
     return lines
 
 
 def _system(name: str, system: System) -> list[str]:
+    if system.semantics == "fuzzylite":
+        return _fl_system(name, system)
     notation, rules = system_rules_text(system)
     p = "    "
     lines = [f"  {_str(name)}:", f"{p}type: {system.type}", f"{p}and: {system.and_method}",

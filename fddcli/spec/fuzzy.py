@@ -5,6 +5,13 @@ inference methods (MATLAB Fuzzy Logic Toolbox semantics by default), its
 input and output variables with ordered, labelled terms (the order gives the
 1-based index used by the native rule notation) and its rules as text in any
 notation the rule parser reads.
+
+``semantics: fuzzylite`` evaluates a system as fuzzylite 8 does (docs/engine.md
+lists every difference): it admits fuzzylite's whole vocabulary — the terms
+of :data:`FL_SHAPES` and term heights, every t-norm and s-norm of
+:data:`FL_TNORMS`/:data:`FL_SNORMS`, the activation methods, per-output
+aggregation, defuzzifier, default and lock flags, and several rule
+``blocks`` in fuzzylite's rule language (:mod:`fddcli.rules.fltree`).
 """
 from __future__ import annotations
 
@@ -25,8 +32,27 @@ MF_PARAMS: dict[str, int] = {
 }
 #: Sugeno output shapes (``linear`` takes one coefficient per input plus a constant)
 SUGENO_SHAPES = ("constant", "linear")
+#: fuzzylite terms with no MATLAB shape (parameters in fuzzylite's order; ``discrete`` takes
+#: ``x1 y1 x2 y2 ...``, ``function`` an ``expression`` in fdd's expression language)
+FL_SHAPES = ("ramp", "rectangle", "cosine", "concave", "spike", "arc", "binary", "semiellipse",
+             "discrete", "function")
+MF_PARAMS.update({s: 2 for s in FL_SHAPES[:8]} | {"function": 0})
 MfShape = Literal["trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf",
-                  "psigmf", "zmf", "smf", "pimf", "constant", "linear"]
+                  "psigmf", "zmf", "smf", "pimf", "constant", "linear", "ramp", "rectangle", "cosine",
+                  "concave", "spike", "arc", "binary", "semiellipse", "discrete", "function"]
+#: fuzzylite's t-norms and s-norms (``min``/``prod``/``max``/``probor``/``sum`` are MATLAB's names too)
+FL_TNORMS = ("min", "prod", "bounded_difference", "drastic_product", "einstein_product", "hamacher_product",
+             "nilpotent_minimum")
+FL_SNORMS = ("max", "probor", "bounded_sum", "drastic_sum", "einstein_sum", "hamacher_sum", "nilpotent_maximum",
+             "normalized_sum", "sum")
+TNorm = Literal["min", "prod", "bounded_difference", "drastic_product", "einstein_product", "hamacher_product",
+                "nilpotent_minimum", "none"]
+SNorm = Literal["max", "probor", "bounded_sum", "drastic_sum", "einstein_sum", "hamacher_sum",
+                "nilpotent_maximum", "normalized_sum", "sum", "none"]
+Defuzz = Literal["centroid", "bisector", "mom", "som", "lom", "wtaver", "wtsum"]
+#: fuzzylite activation methods and their parameters (``first 2 0.1``, ``threshold >= 0.5``)
+ACTIVATION = re.compile(r"(general|proportional)$|(first|last) +([0-9]+)( +\S+)?$|(highest|lowest)( +[0-9]+)?$"
+                        r"|threshold +(<|<=|==|!=|>=|>) +(\S+)$")
 
 
 def _ident(v: str, what: str) -> str:
@@ -45,7 +71,9 @@ class Term(SpecModel):
 
     name: str
     mf: MfShape
-    params: list[float]
+    params: list[float] = []
+    height: float = 1.0
+    expression: str | None = None
 
     @field_validator("name")
     @classmethod
@@ -55,9 +83,18 @@ class Term(SpecModel):
     @model_validator(mode="after")
     def _check_params(self) -> Term:
         p = self.params
-        if any(not math.isfinite(x) for x in p):
+        if any(math.isnan(x) for x in p):
             raise ValueError(f"term '{self.name}': parameters must be finite numbers")
         n = MF_PARAMS.get(self.mf)
+        if self.mf == "function" and not self.expression:
+            raise ValueError(f"term '{self.name}': a function term needs an 'expression'")
+        if self.expression is not None and self.mf != "function":
+            raise ValueError(f"term '{self.name}': only a function term takes an 'expression'")
+        if self.mf == "discrete" and (len(p) < 2 or len(p) % 2):
+            raise ValueError(f"term '{self.name}': discrete takes pairs 'x1 y1 x2 y2 ...', but found "
+                             f"{len(p)} number{'s' if len(p) != 1 else ''}")
+        if not math.isfinite(self.height):
+            raise ValueError(f"term '{self.name}': the height must be a finite number")
         if n is not None and len(p) != n:
             raise ValueError(f"term '{self.name}': {self.mf} takes {n} parameter{'s' if n > 1 else ''}, "
                              f"but found {len(p)}")
@@ -90,8 +127,19 @@ class Variable(SpecModel):
 
     name: str
     range: tuple[float, float]
-    terms: list[Term] = Field(min_length=1)
+    terms: list[Term]
     description: str | None = None
+    # fuzzylite semantics only (docs/engine.md): flags and the per-output inference settings
+    enabled: bool = True
+    lock_range: bool = Field(False, alias="lock-range")
+    lock_previous: bool = Field(False, alias="lock-previous")
+    default: float | None = None
+    aggregation: SNorm | None = None
+    defuzzification: Defuzz | None = None
+    resolution: int | None = Field(None, ge=1, le=1_000_001)
+    weighted: Literal["automatic", "takagi_sugeno", "tsukamoto"] | None = None
+
+    model_config = SpecModel.model_config | {"populate_by_name": True}
 
     @field_validator("name")
     @classmethod
@@ -101,13 +149,9 @@ class Variable(SpecModel):
     @model_validator(mode="after")
     def _check(self) -> Variable:
         lo, hi = self.range
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
             raise ValueError(f"variable '{self.name}': range needs two finite numbers lo < hi, "
                              f"but found '[{lo:g}, {hi:g}]'")
-        names = [t.name for t in self.terms]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"variable '{self.name}': term '{dup[0]}' is declared twice")
         return self
 
     def term_names(self) -> list[str]:
@@ -117,18 +161,21 @@ class Variable(SpecModel):
 class System(SpecModel):
     """One rule set with its inference methods (defaults: MATLAB's Mamdani)."""
 
+    semantics: Literal["matlab", "fuzzylite"] = "matlab"
     type: Literal["mamdani", "sugeno"] = "mamdani"
-    and_method: Literal["min", "prod"] = Field("min", alias="and")
-    or_method: Literal["max", "probor"] = Field("max", alias="or")
-    implication: Literal["min", "prod"] = "min"
-    aggregation: Literal["max", "sum", "probor"] = "max"
-    defuzzification: Literal["centroid", "bisector", "mom", "som", "lom", "wtaver", "wtsum"] = "centroid"
-    resolution: int = Field(101, ge=2, le=1_000_001)
+    and_method: TNorm = Field("min", alias="and")
+    or_method: SNorm = Field("max", alias="or")
+    implication: TNorm = "min"
+    activation: str = "general"
+    aggregation: SNorm = "max"
+    defuzzification: Defuzz = "centroid"
+    resolution: int = Field(101, ge=1, le=1_000_001)
     notation: Literal["auto", "native", "appendix_a", "readable"] = "auto"
     description: str | None = None
     inputs: list[Variable] = Field(min_length=1)
     outputs: list[Variable] = Field(min_length=1)
-    rules: list[str] | str
+    rules: list[str] | str = []
+    blocks: list[RuleBlock] = []
     missing_rules: list[int] = []
     notes: str | None = None
 
@@ -140,6 +187,91 @@ class System(SpecModel):
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise ValueError(f"variable '{dup[0]}' is declared twice")
+        if self.semantics == "fuzzylite":
+            return self._check_fuzzylite()
+        return self._check_matlab()
+
+    def fl_blocks(self) -> list[tuple[RuleBlock, tuple]]:
+        """fuzzylite semantics: the rule blocks with the tree path of each one's rules.
+
+        A system with ``rules`` and no ``blocks`` is one block with the
+        system's operators and activation.
+        """
+        if self.blocks:
+            return [(b, ("blocks", k, "rules")) for k, b in enumerate(self.blocks)]
+        rules = [self.rules] if isinstance(self.rules, str) else list(self.rules)
+        block = RuleBlock(**{"and": self.and_method, "or": self.or_method, "implication": self.implication,
+                             "activation": self.activation, "rules": rules})
+        return [(block, ("rules",))]
+
+    def fl_output(self, var: Variable) -> tuple[str, str, int, str]:
+        """fuzzylite semantics: an output's (aggregation, defuzzification, resolution, weighted type).
+
+        A variable's own setting wins over the system's; the resolution
+        defaults to fuzzylite's 1000 unless the system sets one.
+        """
+        agg = var.aggregation if var.aggregation is not None else self.aggregation
+        defuzz = var.defuzzification if var.defuzzification is not None else self.defuzzification
+        if var.resolution is not None:
+            res = var.resolution
+        else:
+            res = self.resolution if "resolution" in self.model_fields_set else 1000
+        return agg, defuzz, res, var.weighted or "automatic"
+
+    def _check_fuzzylite(self) -> System:
+        if self.blocks and self.rules:
+            raise ValueError("give the rules either as 'rules' or as 'blocks', not both")
+        if not ACTIVATION.match(self.activation):
+            raise ValueError(_bad_activation(self.activation))
+        for var in self.inputs:
+            for key in ("aggregation", "defuzzification", "resolution", "weighted", "default"):
+                if getattr(var, key) is not None:
+                    raise ValueError(f"input '{var.name}': '{key}' is an output setting")
+            if var.lock_previous:
+                raise ValueError(f"input '{var.name}': 'lock-previous' is an output setting")
+        for var in self.outputs:
+            if var.default is not None and math.isinf(var.default):
+                raise ValueError(f"output '{var.name}': the default must be a finite number or absent (nan)")
+        return self
+
+    def _check_matlab(self) -> System:
+        if self.blocks:
+            raise ValueError("rule 'blocks' need 'semantics: fuzzylite'; a MATLAB system has one rule list")
+        for key, value, allowed in (("and", self.and_method, ("min", "prod")), ("or", self.or_method, ("max", "probor")),
+                                    ("implication", self.implication, ("min", "prod")),
+                                    ("aggregation", self.aggregation, ("max", "sum", "probor"))):
+            if value not in allowed:
+                raise ValueError(f"'{key}: {value}' is a fuzzylite operator; expected "
+                                 f"{' or '.join(repr(a) for a in allowed)}, or set 'semantics: fuzzylite'")
+        if self.activation != "general":
+            raise ValueError(f"'activation: {self.activation}' needs 'semantics: fuzzylite'")
+        if self.resolution < 2:
+            raise ValueError(f"'resolution' must be at least 2 with MATLAB semantics, but found {self.resolution}")
+        for var in self.inputs + self.outputs:
+            lo, hi = var.range
+            if not lo < hi:
+                raise ValueError(f"variable '{var.name}': range needs two finite numbers lo < hi, "
+                                 f"but found '[{lo:g}, {hi:g}]'")
+            if not var.terms:
+                raise ValueError(f"variable '{var.name}' has no terms; a MATLAB variable needs at least one")
+            names = var.term_names()
+            dup = sorted({n for n in names if names.count(n) > 1})
+            if dup:  # fuzzylite allows it (rules then name the last term of that name)
+                raise ValueError(f"variable '{var.name}': term '{dup[0]}' is declared twice")
+            for t in var.terms:
+                if any(math.isinf(x) for x in t.params):
+                    raise ValueError(f"term '{t.name}': parameters must be finite numbers")
+            extra = [k for k in ("aggregation", "defuzzification", "resolution", "weighted", "default")
+                     if getattr(var, k) is not None]
+            extra += [k for k in ("lock_range", "lock_previous") if getattr(var, k)]
+            if extra or not var.enabled:
+                key = extra[0].replace("_", "-") if extra else "enabled"
+                raise ValueError(f"variable '{var.name}': '{key}' needs 'semantics: fuzzylite'")
+            for t in var.terms:
+                if t.mf in FL_SHAPES or t.height != 1.0:
+                    what = f"'{t.mf}'" if t.mf in FL_SHAPES else "a height other than 1"
+                    raise ValueError(f"term '{t.name}' of '{var.name}': {what} is fuzzylite's; set "
+                                     "'semantics: fuzzylite'")
         if self.type == "mamdani" and self.defuzzification in ("wtaver", "wtsum"):
             raise ValueError(f"defuzzification '{self.defuzzification}' is for sugeno systems; "
                              "expected centroid, bisector, mom, som or lom")
@@ -165,6 +297,36 @@ class System(SpecModel):
                     raise ValueError(f"input '{var.name}' term '{t.name}': '{t.mf}' is only allowed "
                                      "for sugeno outputs")
         return self
+
+
+def _bad_activation(value: str) -> str:
+    return (f"activation '{value}' is not one of fuzzylite's; expected 'general', 'proportional', "
+            "'first N [THRESHOLD]', 'last N [THRESHOLD]', 'highest [N]', 'lowest [N]' or 'threshold OP VALUE'")
+
+
+class RuleBlock(SpecModel):
+    """A fuzzylite rule block: its operators, activation method and rules (``semantics: fuzzylite``)."""
+
+    name: str = ""
+    description: str | None = None
+    enabled: bool = True
+    and_method: TNorm = Field("none", alias="and")
+    or_method: SNorm = Field("none", alias="or")
+    implication: TNorm = "none"
+    activation: str = "general"
+    rules: list[str] = []
+
+    model_config = SpecModel.model_config | {"populate_by_name": True}
+
+    @field_validator("activation")
+    @classmethod
+    def _activation(cls, v: str) -> str:
+        if not ACTIVATION.match(v):
+            raise ValueError(_bad_activation(v))
+        return v
+
+
+System.model_rebuild()
 
 
 class FuzzySpec(SpecModel):

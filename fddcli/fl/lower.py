@@ -1,0 +1,373 @@
+"""Lower a checked ``semantics: fuzzylite`` system into flat index arrays (:class:`FlIR`).
+
+Variables get slots (inputs first, then outputs) in one value vector that
+persists from sample to sample, which is what fuzzylite's engine state is:
+``lock-previous`` reads an output's previous value, a chained rule reads an
+output's aggregated degree, and a ``Function`` term reads any variable's
+current value.  Terms are parameter rows in fuzzylite's order; antecedents
+are postfix programs over propositions; ``Function`` formulas (fdd's
+expression language, checked by :func:`fddcli.plants.expr.parse`) become
+postfix byte code that the kernel interprets, so no spec text is ever
+executed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import Issue, Span, SpecError
+from ..rules.fll import TERMS
+from ..rules.fltree import FlOp, FlProp
+from .ops import HEDGE_CODE, MONOTONIC, SNORM_CODE, TAKAGI_SUGENO, TERM_CODE, TNORM_CODE
+
+#: activation method -> code; Threshold comparators -> code
+ACTIVATION_CODE = {"general": 0, "first": 1, "last": 2, "threshold": 3, "highest": 4, "lowest": 5, "proportional": 6}
+COMPARATOR_CODE = {"<": 0, "<=": 1, "==": 2, "!=": 3, ">=": 4, ">": 5}
+INTEGRAL = {"centroid": 0, "bisector": 1, "mom": 2, "som": 3, "lom": 4}
+WEIGHTED = {"wtaver": 5, "wtsum": 6}
+#: byte code of Function formulas: ops below 10 push, 10-25 binary, 30+ calls
+OP_CONST, OP_VAR, OP_X, OP_NEG = 0, 1, 2, 3
+_BIN = {"+": 10, "-": 11, "*": 12, "/": 13, "**": 14, "<": 20, "<=": 21, ">": 22, ">=": 23, "==": 24, "!=": 25}
+_CALL = {"sqrt": 30, "exp": 31, "log": 32, "sin": 33, "cos": 34, "tanh": 35, "abs": 36, "min": 37, "max": 38,
+         "clip": 39, "where": 40}
+#: fdd shape -> fuzzylite class (inverse of the .fll table)
+FL_CLASS = {shape: cls for cls, (shape, _) in TERMS.items()}
+
+
+@dataclass(frozen=True, eq=False)
+class FlIR:
+    """A fuzzylite engine as arrays (``V`` variables, ``T`` terms, ``R`` rules, ``B`` blocks, ``O`` outputs).
+
+    Attributes (all numpy arrays unless noted)
+    ------------------------------------------
+    var_lo, var_hi, var_lock, var_enabled : (V,) — range, lock-range, enabled.
+    term_code, term_height, term_p0, term_plen : (T,) — class code (``ops.TERM_CLASSES``),
+        height and the slice of ``params`` (Function: of ``fn_ops``/``fn_arg``).
+    params : flat parameters; fn_ops (int64), fn_arg (float64): Function byte code.
+    prop_var, prop_term, prop_h0, prop_hlen : antecedent propositions (term -1 after ``any``),
+        hedges ``hedges[h0:h0+hlen]`` as written (applied last to first).
+    ant_ops : postfix programs, ``>= 0`` a proposition, -1 AND, -2 OR; rule_a0, rule_alen slice it.
+    rule_weight, rule_c0, rule_clen : weight and conclusions ``conc_*[c0:c0+clen]``.
+    conc_out, conc_term, conc_h0, conc_hlen : consequent propositions.
+    block_* : enabled, and/or/implication codes (``ops.TNORMS``/``SNORMS``), activation code,
+        its rule count and threshold, comparator, and the rules ``[r0, r0+rlen)``.
+    out_agg, out_defuzz, out_res, out_tsukamoto, out_default, out_lock_prev, out_a0 :
+        per output: aggregation code, defuzzifier code (``INTEGRAL``/``WEIGHTED``),
+        resolution, 1 when weighted by Tsukamoto inverses, default (NaN: none),
+        lock-previous, and the start of its activated-term buffer.
+    """
+
+    n_inputs: int
+    n_outputs: int
+    n_rules: int
+    var_lo: np.ndarray
+    var_hi: np.ndarray
+    var_lock: np.ndarray
+    var_enabled: np.ndarray
+    term_code: np.ndarray
+    term_height: np.ndarray
+    term_p0: np.ndarray
+    term_plen: np.ndarray
+    params: np.ndarray
+    fn_ops: np.ndarray
+    fn_arg: np.ndarray
+    prop_var: np.ndarray
+    prop_term: np.ndarray
+    prop_h0: np.ndarray
+    prop_hlen: np.ndarray
+    hedges: np.ndarray
+    ant_ops: np.ndarray
+    rule_a0: np.ndarray
+    rule_alen: np.ndarray
+    rule_weight: np.ndarray
+    rule_c0: np.ndarray
+    rule_clen: np.ndarray
+    conc_out: np.ndarray
+    conc_term: np.ndarray
+    conc_h0: np.ndarray
+    conc_hlen: np.ndarray
+    block_enabled: np.ndarray
+    block_and: np.ndarray
+    block_or: np.ndarray
+    block_imp: np.ndarray
+    block_act: np.ndarray
+    block_act_n: np.ndarray
+    block_act_thr: np.ndarray
+    block_act_cmp: np.ndarray
+    block_r0: np.ndarray
+    block_rlen: np.ndarray
+    out_agg: np.ndarray
+    out_defuzz: np.ndarray
+    out_res: np.ndarray
+    out_tsukamoto: np.ndarray
+    out_default: np.ndarray
+    out_lock_prev: np.ndarray
+    out_a0: np.ndarray
+
+    def arrays(self) -> tuple:
+        """The arrays as one tuple, the ``ir`` argument of the kernel."""
+        return (self.var_lo, self.var_hi, self.var_lock, self.var_enabled, self.term_code, self.term_height,
+                self.term_p0, self.term_plen, self.params, self.fn_ops, self.fn_arg, self.prop_var, self.prop_term,
+                self.prop_h0, self.prop_hlen, self.hedges, self.ant_ops, self.rule_a0, self.rule_alen,
+                self.rule_weight, self.rule_c0, self.rule_clen, self.conc_out, self.conc_term, self.conc_h0,
+                self.conc_hlen, self.block_enabled, self.block_and, self.block_or, self.block_imp, self.block_act,
+                self.block_act_n, self.block_act_thr, self.block_act_cmp, self.block_r0, self.block_rlen,
+                self.out_agg, self.out_defuzz, self.out_res, self.out_tsukamoto, self.out_default,
+                self.out_lock_prev, self.out_a0)
+
+    def state(self) -> tuple:
+        """Fresh engine state and work buffers, the ``ws`` argument of the kernel.
+
+        ``vals`` (V,) holds every variable's current value (NaN at start, as
+        fuzzylite's ``Engine.restart``); the rest are scratch.
+        """
+        V = self.var_lo.shape[0]
+        n_act = int(self.out_a0[-1])
+        R = max(self.n_rules, 1)
+        S = max(int(self.ant_ops.shape[0]), int(self.fn_ops.shape[0]), 1) + 1
+        return (np.full(V, np.nan), np.zeros(max(n_act, 1), dtype=np.int64), np.zeros(max(n_act, 1)),
+                np.zeros(max(n_act, 1), dtype=np.int64), np.zeros(max(self.n_outputs, 1), dtype=np.int64),
+                np.zeros(R), np.zeros(R, dtype=np.int64), np.zeros(S), np.zeros(S))
+
+
+def _activation(text: str) -> tuple[int, int, float, int]:
+    words = text.split()
+    code = ACTIVATION_CODE[words[0]]
+    n, thr, cmp = 1, 0.0, 5
+    if words[0] in ("first", "last"):
+        n = int(words[1]) if len(words) > 1 else 1
+        thr = float(words[2]) if len(words) > 2 else 0.0
+    elif words[0] in ("highest", "lowest"):
+        n = int(words[1]) if len(words) > 1 else 1
+    elif words[0] == "threshold":
+        cmp, thr = COMPARATOR_CODE[words[1]], float(words[2])
+    return code, n, thr, cmp
+
+
+def _bytecode(node, slots: dict[str, int], ops: list[int], args: list[float]) -> None:
+    from ..plants import expr as E
+
+    if isinstance(node, E.Num):
+        ops.append(OP_CONST)
+        args.append(float(node.value))
+    elif isinstance(node, E.Name):
+        if node.id == "x":
+            ops.append(OP_X)
+            args.append(0.0)
+        else:
+            ops.append(OP_VAR)
+            args.append(float(slots[node.id]))
+    elif isinstance(node, E.Unary):
+        _bytecode(node.operand, slots, ops, args)
+        if node.op == "-":
+            ops.append(OP_NEG)
+            args.append(0.0)
+    elif isinstance(node, E.Binary):
+        _bytecode(node.left, slots, ops, args)
+        _bytecode(node.right, slots, ops, args)
+        ops.append(_BIN[node.op])
+        args.append(0.0)
+    elif isinstance(node, E.Call):
+        if node.fn in ("min", "max"):  # variadic: fold left
+            _bytecode(node.args[0], slots, ops, args)
+            for a in node.args[1:]:
+                _bytecode(a, slots, ops, args)
+                ops.append(_CALL[node.fn])
+                args.append(0.0)
+            return
+        for a in node.args:
+            _bytecode(a, slots, ops, args)
+        ops.append(_CALL[node.fn])
+        args.append(0.0)
+    else:
+        raise TypeError(f"unexpected expression node {node!r}")
+
+
+def parse_function(expression: str, names: list[str], span: Span | None):
+    """The checked tree of a Function term's formula (variables: ``names`` and ``x``).
+
+    Raises
+    ------
+    SpecError
+        E60x issues of fdd's expression language, at the term.
+    """
+    from ..plants import expr as E
+
+    try:
+        tree = E.parse(expression)
+    except E.ExprError as exc:
+        raise SpecError(Issue(exc.code, f"in the formula '{expression}': {exc.message}", span)) from None
+    errors = E.check_names(tree, list(names) + ["x"])
+    if errors:
+        raise SpecError([Issue(e.code, f"in the formula '{expression}': {e.message}", span) for e in errors])
+    return tree
+
+
+def lower_fl(checked, span_of=None) -> FlIR:
+    """Lower a checked fuzzylite system (``fddcli.check.CheckedSystem`` with ``blocks``).
+
+    ``span_of(path)`` (optional) locates a spec path for messages.
+
+    Raises
+    ------
+    SpecError
+        E410 when the engine could not run in fuzzylite (a connective,
+        implication or aggregation that is ``none`` where a rule needs it, a
+        Tsukamoto defuzzifier over a non-monotonic term, mixed weighted
+        terms), E60x in a Function formula.
+    """
+    system = checked.system
+    spath = ("systems", checked.name)
+    where = (lambda path: span_of(spath + path)) if span_of else (lambda path: None)
+    variables = list(system.inputs) + list(system.outputs)
+    n_in, n_out = len(system.inputs), len(system.outputs)
+    slots = {v.name: k for k, v in enumerate(variables)}
+    names = [v.name for v in variables]
+    issues: list[Issue] = []
+    term_index: dict[tuple[int, str], int] = {}
+    codes, heights, p0, plen, params, fn_ops, fn_arg, term_cls = [], [], [], [], [], [], [], []
+    for k, var in enumerate(variables):
+        part = ("inputs", k) if k < n_in else ("outputs", k - n_in)
+        for j, t in enumerate(var.terms):
+            cls = FL_CLASS[t.mf]
+            term_index[(k, t.name)] = len(codes)  # a later term of the same name wins (fuzzylite)
+            codes.append(TERM_CODE[cls])
+            term_cls.append(cls)
+            heights.append(t.height)
+            if cls == "Function":
+                try:
+                    tree = parse_function(t.expression, names, where(part + ("terms", j)))
+                except SpecError as exc:
+                    issues += exc.issues
+                    tree = None
+                p0.append(len(fn_ops))
+                if tree is not None:
+                    _bytecode(tree, slots, fn_ops, fn_arg)
+                plen.append(len(fn_ops) - p0[-1])
+                continue
+            perm = TERMS[cls][1]
+            row = list(t.params)
+            if perm is not None:  # fdd (MATLAB) order -> fuzzylite order
+                row = [0.0] * len(perm)
+                for i, q in enumerate(perm):
+                    row[q] = t.params[i]
+            p0.append(len(params))
+            params.extend(row)
+            plen.append(len(row))
+    props, hedges, ant_ops, a0, alen = [], [], [], [], []
+    weights, c0, clen, concs = [], [], [], []
+    blocks = []
+    out_conc_terms: list[list[tuple[int, int]]] = [[] for _ in range(n_out)]  # (term, block)
+    and_used: dict[int, bool] = {}
+    for b, ((block, sub), rules) in enumerate(zip(system.fl_blocks(), checked.blocks)):
+        r0 = len(weights)
+        for r, rule in enumerate(rules):
+            a0.append(len(ant_ops))
+
+            def emit(node, b=b, sub=sub, r=r):
+                if isinstance(node, FlProp):
+                    k = slots[node.variable]
+                    term = -1 if node.term is None else term_index[(k, node.term)]
+                    ant_ops.append(len(props))
+                    props.append((k, term, len(hedges), len(node.hedges)))
+                    hedges.extend(HEDGE_CODE[h] for h in node.hedges)
+                    return
+                emit(node.left)
+                emit(node.right)
+                ant_ops.append(-1 if node.op == "and" else -2)
+                connective = block.and_method if node.op == "and" else block.or_method
+                if connective == "none":
+                    kind = "conjunction ('and')" if node.op == "and" else "disjunction ('or')"
+                    issues.append(Issue("E410", f"this rule uses '{node.op}', but its rule block has no {kind}; "
+                                                f"set the block's '{node.op}'", rule.span))
+
+            emit(rule.antecedent)
+            alen.append(len(ant_ops) - a0[-1])
+            weights.append(rule.weight)
+            c0.append(len(concs))
+            for q in rule.consequent:
+                o = slots[q.variable] - n_in
+                t = term_index[(o + n_in, q.term)]
+                concs.append((o, t, len(hedges), len(q.hedges)))
+                hedges.extend(HEDGE_CODE[h] for h in q.hedges)
+                out_conc_terms[o].append((t, b, rule.span))
+            clen.append(len(concs) - c0[-1])
+        act = _activation(block.activation)
+        blocks.append((int(block.enabled), TNORM_CODE[block.and_method], SNORM_CODE[block.or_method],
+                       TNORM_CODE[block.implication], *act, r0, len(weights) - r0))
+        and_used[b] = True
+    out_agg, out_defuzz, out_res, out_tsu, out_default, out_lock, out_a0 = [], [], [], [], [], [], [0]
+    for o, var in enumerate(system.outputs):
+        agg, method, res, wtype = system.fl_output(var)
+        uses = out_conc_terms[o]
+        vpath = ("outputs", o)
+        tsukamoto = 0
+        if method in INTEGRAL and uses:
+            if agg == "none":
+                issues.append(Issue("E410", f"output '{var.name}' is defuzzified by '{method}' over its aggregated "
+                                            "terms, but has no aggregation; set its 'aggregation'",
+                                    where(vpath)))
+            for t, b, span in uses:
+                if system.fl_blocks()[b][0].implication == "none":
+                    issues.append(Issue("E410", f"this rule implies output '{var.name}' (defuzzified by '{method}'), "
+                                                "but its rule block has no implication; set the block's "
+                                                "'implication'", span))
+                    break
+        if method in WEIGHTED:
+            kinds = set()
+            for t, _, _ in uses:
+                cls = term_cls[t]
+                kinds.add("takagi_sugeno" if cls in TAKAGI_SUGENO else "tsukamoto" if cls in MONOTONIC
+                          else "automatic")
+            kind = wtype
+            if wtype == "automatic":
+                if len(kinds) > 1:
+                    issues.append(Issue("E410", f"output '{var.name}': weighted defuzzification cannot infer one "
+                                                f"type from terms of types {', '.join(sorted(kinds))}; set "
+                                                "'weighted'", where(vpath)))
+                kind = kinds.pop() if len(kinds) == 1 else "automatic"
+            if kind == "tsukamoto":
+                bad = sorted({term_cls[t] for t, _, _ in uses if term_cls[t] not in MONOTONIC})
+                if bad:
+                    issues.append(Issue("E410", f"output '{var.name}': Tsukamoto's defuzzification needs monotonic "
+                                                f"terms ({', '.join(MONOTONIC)}), but found {', '.join(bad)}",
+                                        where(vpath)))
+                tsukamoto = 1
+        out_agg.append(SNORM_CODE[agg])
+        out_defuzz.append(INTEGRAL.get(method, WEIGHTED.get(method, 0)))
+        out_res.append(res)
+        out_tsu.append(tsukamoto)
+        out_default.append(np.nan if var.default is None else var.default)
+        out_lock.append(int(var.lock_previous))
+        out_a0.append(out_a0[-1] + len(uses))
+    if issues:
+        raise SpecError(issues)
+
+    def i64(v, cols=None):
+        return np.array(v, dtype=np.int64) if len(v) else np.zeros(0, dtype=np.int64)
+
+    def f64(v):
+        return np.array(v, dtype=np.float64) if len(v) else np.zeros(0)
+
+    props_a = np.array(props, dtype=np.int64).reshape(-1, 4)
+    concs_a = np.array(concs, dtype=np.int64).reshape(-1, 4)
+    blocks_a = list(zip(*blocks))
+    return FlIR(
+        n_inputs=n_in, n_outputs=n_out, n_rules=len(weights),
+        var_lo=f64([v.range[0] for v in variables]), var_hi=f64([v.range[1] for v in variables]),
+        var_lock=i64([int(v.lock_range) for v in variables]), var_enabled=i64([int(v.enabled) for v in variables]),
+        term_code=i64(codes), term_height=f64(heights), term_p0=i64(p0), term_plen=i64(plen),
+        params=f64(params), fn_ops=i64(fn_ops), fn_arg=f64(fn_arg),
+        prop_var=props_a[:, 0].copy(), prop_term=props_a[:, 1].copy(), prop_h0=props_a[:, 2].copy(),
+        prop_hlen=props_a[:, 3].copy(), hedges=i64(hedges), ant_ops=i64(ant_ops), rule_a0=i64(a0),
+        rule_alen=i64(alen), rule_weight=f64(weights), rule_c0=i64(c0), rule_clen=i64(clen),
+        conc_out=concs_a[:, 0].copy(), conc_term=concs_a[:, 1].copy(), conc_h0=concs_a[:, 2].copy(),
+        conc_hlen=concs_a[:, 3].copy(),
+        block_enabled=i64(blocks_a[0]), block_and=i64(blocks_a[1]), block_or=i64(blocks_a[2]),
+        block_imp=i64(blocks_a[3]), block_act=i64(blocks_a[4]), block_act_n=i64(blocks_a[5]),
+        block_act_thr=f64(blocks_a[6]), block_act_cmp=i64(blocks_a[7]), block_r0=i64(blocks_a[8]),
+        block_rlen=i64(blocks_a[9]),
+        out_agg=i64(out_agg), out_defuzz=i64(out_defuzz), out_res=i64(out_res), out_tsukamoto=i64(out_tsu),
+        out_default=f64(out_default), out_lock_prev=i64(out_lock), out_a0=i64(out_a0),
+    )

@@ -1,0 +1,53 @@
+"""A compiled fuzzylite-semantics engine, and the one entry point that compiles either semantics."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .lower import FlIR, lower_fl
+
+
+@dataclass(frozen=True, eq=False)
+class FlSystem:
+    """A ``semantics: fuzzylite`` engine ready to run (same interface as ``CompiledSystem``).
+
+    ``evaluate(X)`` runs the rows in order through a fresh engine state, as
+    fuzzylite evaluates a data set (``lock-previous`` and chained rules see
+    the previous row).
+    """
+
+    name: str
+    ir: FlIR
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+
+    def evaluate_counted(self, X) -> tuple[np.ndarray, int]:
+        """Outputs and the number of samples with an undefined (NaN) output."""
+        from .kernel import process
+
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        if X.ndim != 2 or X.shape[1] != self.ir.n_inputs:
+            raise ValueError(f"expected inputs of shape (n, {self.ir.n_inputs}), but found {X.shape}")
+        Y = process(self.ir, X)
+        return Y, int(np.isnan(Y).any(axis=1).sum()) if Y.size else 0
+
+    def evaluate(self, X) -> np.ndarray:
+        """Outputs of shape (n, n_outputs) for inputs of shape (n, n_inputs)."""
+        return self.evaluate_counted(X)[0]
+
+
+def compile_fl(checked, span_of=None) -> FlSystem:
+    """Compile a checked ``semantics: fuzzylite`` system; ``span_of(path)`` locates messages."""
+    system = checked.system
+    return FlSystem(checked.name, lower_fl(checked, span_of), tuple(v.name for v in system.inputs),
+                    tuple(v.name for v in system.outputs))
+
+
+def compile_any(checked, span_of=None):
+    """The compiled engine of a checked system, by its semantics (MATLAB or fuzzylite)."""
+    if checked.system.semantics == "fuzzylite":
+        return compile_fl(checked, span_of)
+    from ..compile.program import compile_system
+
+    return compile_system(checked)

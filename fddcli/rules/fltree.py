@@ -1,0 +1,221 @@
+"""fuzzylite's rule language as a tree (stdlib only).
+
+``if A is very a and (B is b or C is any) then Y is y and Z is not z with 0.5``
+
+fuzzylite reads an antecedent as an infix expression whose operands are
+propositions: ``and`` binds tighter than ``or``, both associate to the left,
+parentheses group (``fuzzylite.rule.Antecedent.load``).  A proposition's
+variable may be an input or an output variable (an output proposition reads
+that output's aggregated degree for the term: chained rule blocks).  The
+hedges are fuzzylite's (``not very somewhat seldom extremely any``); a
+proposition whose last hedge is ``any`` has no term.  The consequent is a
+list of ``output is hedges term`` joined by ``and``.
+
+Used by engines with ``semantics: fuzzylite``; the MATLAB-semantics rule
+notations are :mod:`fddcli.rules.parse`'s.  Issue code E320.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Callable, Union
+
+from ..errors import Issue, Span
+
+FL_HEDGES = ("not", "very", "somewhat", "seldom", "extremely", "any")
+_TOKEN = re.compile(r"\(|\)|[^\s()]+")
+
+
+@dataclass(frozen=True)
+class FlProp:
+    """``variable is hedges term`` (``term`` is None after ``any``)."""
+
+    variable: str
+    hedges: tuple[str, ...]
+    term: str | None
+    span: Span | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class FlOp:
+    """``left and right`` or ``left or right``."""
+
+    op: str
+    left: "FlNode"
+    right: "FlNode"
+
+
+FlNode = Union[FlProp, FlOp]
+
+
+@dataclass(frozen=True)
+class FlRule:
+    """One fuzzylite rule."""
+
+    antecedent: FlNode
+    consequent: tuple[FlProp, ...]
+    weight: float = 1.0
+    span: Span | None = field(default=None, compare=False)
+
+
+class _Fail(Exception):
+    def __init__(self, message: str, col: int):
+        self.message, self.col = message, col
+
+
+def props(node: FlNode):
+    """The propositions of an antecedent, left to right."""
+    if isinstance(node, FlProp):
+        yield node
+    else:
+        yield from props(node.left)
+        yield from props(node.right)
+
+
+def parse_fl_rule(text: str, span_at: Callable[[int], Span]) -> FlRule:
+    """Parse one rule; ``span_at(col)`` maps a 0-based column of ``text`` to a file position.
+
+    Raises
+    ------
+    ValueError
+        As ``_Fail`` wrapped in an :class:`Issue` by :func:`parse_fl_rules`.
+    """
+    body = text.split("#", 1)[0]
+    toks = [(m.group(0), m.start()) for m in _TOKEN.finditer(body)]
+    if not toks or toks[0][0] != "if":
+        raise _Fail(f"expected a rule 'if ... then ...', but found '{body.strip()}'", toks[0][1] if toks else 0)
+    try:
+        then = next(i for i, t in enumerate(toks) if t[0] == "then")
+    except StopIteration:
+        raise _Fail("expected 'then' after the antecedent", len(body.rstrip())) from None
+    ant = toks[1:then]
+    rest = toks[then + 1:]
+    weight = 1.0
+    if "with" in [t for t, _ in rest]:
+        w = [t for t, _ in rest].index("with")
+        tail = rest[w + 1:]
+        if len(tail) != 1:
+            col = tail[1][1] if len(tail) > 1 else len(body.rstrip())
+            raise _Fail("expected one number after 'with'", col)
+        try:
+            weight = float(tail[0][0])
+        except ValueError:
+            raise _Fail(f"expected a number after 'with', but found '{tail[0][0]}'", tail[0][1]) from None
+        rest = rest[:w]
+    if not ant:
+        raise _Fail("expected an antecedent after 'if'", toks[0][1] + 2)
+    if not rest:
+        raise _Fail("expected a consequent after 'then'", toks[then][1] + 4)
+    pos = [0]
+
+    def peek():
+        return ant[pos[0]] if pos[0] < len(ant) else None
+
+    def prop(tokens, i, end_col):
+        if i >= len(tokens):
+            raise _Fail("expected a variable", end_col)
+        var, vcol = tokens[i]
+        if var in ("(", ")", "and", "or", "is"):
+            raise _Fail(f"expected a variable, but found '{var}'", vcol)
+        if i + 1 >= len(tokens) or tokens[i + 1][0] != "is":
+            col = tokens[i + 1][1] if i + 1 < len(tokens) else end_col
+            raise _Fail(f"expected 'is' after '{var}'", col)
+        j = i + 2
+        hedges: list[str] = []
+        while j < len(tokens) and tokens[j][0] in FL_HEDGES:
+            hedges.append(tokens[j][0])
+            j += 1
+            if hedges[-1] == "any":
+                return FlProp(var, tuple(hedges), None, span_at(vcol)), j
+        if j >= len(tokens) or tokens[j][0] in ("(", ")", "and", "or"):
+            col = tokens[j][1] if j < len(tokens) else end_col
+            raise _Fail(f"expected a hedge or a term of '{var}'", col)
+        return FlProp(var, tuple(hedges), tokens[j][0], span_at(vcol)), j + 1
+
+    end = toks[then][1]
+
+    def atom():
+        t = peek()
+        if t is not None and t[0] == "(":
+            pos[0] += 1
+            node = disj()
+            t = peek()
+            if t is None or t[0] != ")":
+                raise _Fail("expected ')'", t[1] if t else end)
+            pos[0] += 1
+            return node
+        node, pos[0] = prop(ant, pos[0], end)
+        return node
+
+    def conj():
+        node = atom()
+        while peek() is not None and peek()[0] == "and":
+            pos[0] += 1
+            node = FlOp("and", node, atom())
+        return node
+
+    def disj():
+        node = conj()
+        while peek() is not None and peek()[0] == "or":
+            pos[0] += 1
+            node = FlOp("or", node, conj())
+        return node
+
+    antecedent = disj()
+    if peek() is not None:
+        raise _Fail(f"expected 'and', 'or' or 'then', but found '{peek()[0]}'", peek()[1])
+    conclusions = []
+    i = 0
+    end = len(body.rstrip())
+    while True:
+        p, i = prop(rest, i, end)
+        if p.term is None:
+            raise _Fail("a consequent needs a term, not 'any'", rest[i - 1][1])
+        conclusions.append(p)
+        if i >= len(rest):
+            break
+        if rest[i][0] != "and":
+            raise _Fail(f"expected 'and' or 'with', but found '{rest[i][0]}'", rest[i][1])
+        i += 1
+    return FlRule(antecedent, tuple(conclusions), weight, span_at(toks[0][1]))
+
+
+def parse_fl_rules(texts: list[str], span_at: Callable[[int, int], Span]) -> tuple[list[FlRule], list[Issue]]:
+    """Parse rule texts; ``span_at(item, col)`` maps a position to the file. Collects every issue."""
+    rules, issues = [], []
+    for k, text in enumerate(texts):
+        try:
+            rules.append(parse_fl_rule(text, lambda col, k=k: span_at(k, col)))
+        except _Fail as exc:
+            issues.append(Issue("E320", exc.message, span_at(k, exc.col)))
+    return rules, issues
+
+
+def format_fl_node(node: FlNode, parent: str | None = None) -> str:
+    """fuzzylite text of an antecedent (parentheses only where ``or`` sits under ``and``)."""
+    if isinstance(node, FlProp):
+        return format_fl_prop(node)
+    text = f"{format_fl_node(node.left, node.op)} {node.op} {_right(node)}"
+    return f"({text})" if (parent == "and" and node.op == "or") else text
+
+
+def _right(node: FlOp) -> str:
+    # left associativity: a right operand with the same operator needs parentheses
+    r = node.right
+    text = format_fl_node(r, node.op)
+    if isinstance(r, FlOp) and r.op == node.op:
+        return f"({text})"
+    return text
+
+
+def format_fl_prop(p: FlProp) -> str:
+    words = [p.variable, "is", *p.hedges] + ([p.term] if p.term is not None else [])
+    return " ".join(words)
+
+
+def format_fl_rule(rule: FlRule, weight_text: Callable[[float], str]) -> str:
+    """fuzzylite text of a rule (``with W`` only when the weight is not 1)."""
+    text = f"if {format_fl_node(rule.antecedent)} then " + " and ".join(format_fl_prop(q) for q in rule.consequent)
+    if rule.weight != 1.0:
+        text += f" with {weight_text(rule.weight)}"
+    return text
