@@ -6,7 +6,13 @@ Measures fdd's compiled engine (``fdd eval``'s kernel: numba, one core) on the
 ``ControlSystemSimulation`` with the same rules on a subset, one sample at a
 time; prints samples/s of both and their ratio.  Also checks that both agree.
 
-    python bench/bench_rules.py [--samples N] [--skfuzzy-samples M] [--repeats R]
+The second baseline is pyfuzzylite 8's vectorised engine (the ``bench``
+extra; GPL-3, never imported by fdd) on the same rule base written as
+``.fll``: fuzzylite semantics (centroid over 101 midpoints), so it is compared
+with fdd's fuzzylite-semantics kernel on that ``.fll`` (same numbers, to
+1e-9), and both rates are printed beside the MATLAB-semantics one.
+
+    python bench/bench_rules.py [--samples N] [--skfuzzy-samples M] [--fuzzylite-samples K] [--repeats R]
 """
 from __future__ import annotations
 
@@ -35,6 +41,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=1_000_000)
     ap.add_argument("--skfuzzy-samples", type=int, default=200)
+    ap.add_argument("--fuzzylite-samples", type=int, default=20_000)
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
 
@@ -54,6 +61,8 @@ def main() -> None:
         best = min(best, time.perf_counter() - t0)
     fdd_rate = args.samples / best
     print(f"fdd compiled engine:   {fdd_rate:>14,.0f} samples/s  ({args.samples:,} samples, best of {args.repeats})")
+
+    pyfuzzylite_baseline(checked, X, fdd_rate, args.fuzzylite_samples, args.repeats)
 
     try:
         sim = control_simulation(checked)
@@ -81,6 +90,55 @@ def main() -> None:
     print(f"scikit-fuzzy control:  {sk_rate:>14,.1f} samples/s  ({n} samples, one compute() each; "
           f"{skipped} with no rule fired)")
     print(f"ratio fdd / scikit-fuzzy: {fdd_rate / sk_rate:,.0f}x   (max |difference| where both fire: {diff:.2e})")
+
+
+def pyfuzzylite_baseline(checked, X, fdd_rate: float, n: int, repeats: int) -> None:
+    """pyfuzzylite's vectorised engine and fdd's fuzzylite-semantics kernel on the rule base as .fll."""
+    try:
+        import fuzzylite as fl
+    except ImportError:
+        print("pyfuzzylite: skipped (not installed; pip install -e '.[bench]')")
+        return
+    import tempfile
+    import warnings
+
+    from fddcli.fl.program import compile_fl
+    from fddcli.rules.fll import write_fll
+
+    text = write_fll("bearing", checked.system, checked.rules)
+    engine = fl.FllImporter().from_string(text)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "bearing.fll"
+        path.write_text(text)
+        fl_checked = next(iter(check_fuzzy(load_fuzzy(str(path))).values()))
+    program = compile_fl(fl_checked)
+    Xn = X[:n]
+    best = float("inf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for _ in range(max(1, repeats // 2)):
+            t0 = time.perf_counter()
+            for j, var in enumerate(engine.input_variables):
+                var.value = Xn[:, j]
+            engine.process()
+            best = min(best, time.perf_counter() - t0)
+    ref = np.column_stack([np.asarray(v.value, dtype=float) for v in engine.output_variables])
+    fl_rate = n / best
+    program.evaluate(X[:100])
+    Xf = X[:10 * n]  # the general fuzzylite kernel is slower than the MATLAB one: 10x pyfuzzylite's samples
+    best = float("inf")
+    for _ in range(max(1, repeats // 2)):
+        t0 = time.perf_counter()
+        Y = program.evaluate(Xf)
+        best = min(best, time.perf_counter() - t0)
+    fdd_fl_rate = len(Xf) / best
+    diff = float(np.nanmax(np.abs(Y[:n] - ref) / np.maximum(np.abs(ref), 1e-300)))
+    print(f"fdd, fuzzylite semantics: {fdd_fl_rate:>11,.0f} samples/s  (the rule base as .fll, centroid over "
+          f"101 midpoints; {len(Xf):,} samples)")
+    print(f"pyfuzzylite vectorised:   {fl_rate:>11,.0f} samples/s  ({n:,} samples, one process() of arrays; "
+          f"max relative difference to fdd {diff:.1e})")
+    print(f"ratio fdd (matlab) / pyfuzzylite: {fdd_rate / fl_rate:,.0f}x   "
+          f"fdd (fuzzylite) / pyfuzzylite: {fdd_fl_rate / fl_rate:,.0f}x")
 
 
 if __name__ == "__main__":

@@ -52,6 +52,23 @@ def _file_report(path: str) -> tuple[dict, SpecError | None]:
     return report, error
 
 
+def _parse_at(text: str, names: list[str]) -> dict[str, float]:
+    """``IN=V,IN=V`` as a mapping; exit 2 on an unknown input or a bad number."""
+    out: dict[str, float] = {}
+    for part in text.split(","):
+        name, sep, value = part.partition("=")
+        name = name.strip()
+        if not sep or name not in names:
+            raise typer.BadParameter(f"expected IN=V with IN one of {', '.join(names)}, but found '{part.strip()}'"
+                                     + (did_you_mean(name, names) if sep else ""), param_hint="--at")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise typer.BadParameter(f"expected a number for '{name}', but found '{value.strip()}'",
+                                     param_hint="--at") from None
+    return out
+
+
 def _n_rules(checked) -> int:
     return len(checked.rules) + sum(len(b) for b in checked.blocks)
 
@@ -129,6 +146,54 @@ def register(app: typer.Typer) -> None:
             table.add_row(str(rule.number or k), cond, then, format_number(rule.weight))
         info(table)
         sys.stdout.write("".join(line + "\n" for line in lines))
+
+    @rules_app.command("plot")
+    def plot(
+        file: str = typer.Argument(..., help="Rule file: YAML spec (kind: fuzzy), .fis or .fll."),
+        to: str = typer.Option(..., "-o", help="Picture to write: FILE.svg or FILE.png (atomically)."),
+        system: Optional[str] = typer.Option(None, "--system", help="Rule set to draw when the file holds "
+                                                                    "several (default: the only one, else fdes)."),
+        surface: Optional[str] = typer.Option(None, "--surface", metavar="IN1,IN2",
+                                              help="Draw an output over these two inputs (the others at --at)."),
+        output: Optional[str] = typer.Option(None, "--output", metavar="OUT",
+                                             help="The output variable of --surface (default: the first)."),
+        at: Optional[str] = typer.Option(None, "--at", metavar="IN=V,...",
+                                         help="Input values: without --surface, draw the rule view at this point "
+                                              "(unnamed inputs at their range's midpoint)."),
+    ) -> None:
+        """Draw a rule base: membership functions, an output surface or the rule view.
+
+        Without --surface or --at, every variable's membership functions,
+        labelled with term names, ranges and units (plotmf). --surface draws
+        an output over two inputs (gensurf); --at alone draws each rule's
+        firing, implication, the aggregate and the defuzzified value (ruleview).
+        """
+        from ..check import check_fuzzy, load_fuzzy
+        from ..fl.program import compile_any
+        from ..io import atomic_output
+        from ..report.rule_plots import rules_plot
+
+        fmt = to.rsplit(".", 1)[-1].lower() if "." in to else ""
+        if fmt not in ("svg", "png"):
+            raise typer.BadParameter(f"expected a file name ending in .svg or .png, but found '{to}'", param_hint="-o")
+        loaded = load_fuzzy(file)
+        chosen = pick_system(check_fuzzy(loaded), system, file)
+        names = [v.name for v in chosen.system.inputs]
+        point = _parse_at(at, names) if at else None
+        pair = None
+        if surface is not None:
+            pair = tuple(s.strip() for s in surface.split(","))
+            if len(pair) != 2 or any(p not in names for p in pair) or pair[0] == pair[1]:
+                raise typer.BadParameter(f"expected two different inputs of {', '.join(names)}, but found "
+                                         f"'{surface}'", param_hint="--surface")
+            outs = [v.name for v in chosen.system.outputs]
+            if output is not None and output not in outs:
+                raise typer.BadParameter(f"no output '{output}'{did_you_mean(output, outs)}; expected one of "
+                                         f"{', '.join(outs)}", param_hint="--output")
+        program = compile_any(chosen, loaded.smap.span) if pair else None
+        data = rules_plot(chosen, program, pair, output, point, fmt)
+        with atomic_output(to, "wb") as fh:
+            fh.write(data)
 
     @rules_app.command("convert")
     def convert(

@@ -65,6 +65,8 @@ def _variable(var: Variable, pad: str, fl: bool = False) -> list[str]:
     lines = [f"{pad}- name: {_str(var.name)}", f"{pad}  range: {_nums(var.range)}"]
     if var.description is not None:
         lines.append(f"{pad}  description: {_str(var.description)}")
+    if var.unit is not None:
+        lines.append(f"{pad}  unit: {_str(var.unit)}")
     if fl:
         for key, default in (("enabled", True), ("lock_range", False), ("lock_previous", False)):
             if getattr(var, key) != default:

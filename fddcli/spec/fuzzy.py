@@ -129,6 +129,7 @@ class Variable(SpecModel):
     range: tuple[float, float]
     terms: list[Term]
     description: str | None = None
+    unit: str | None = None
     # fuzzylite semantics only (docs/engine.md): flags and the per-output inference settings
     enabled: bool = True
     lock_range: bool = Field(False, alias="lock-range")

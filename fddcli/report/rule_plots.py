@@ -1,0 +1,286 @@
+"""Pictures of a fuzzy rule base, as the Fuzzy Logic Toolbox draws them (plotmf, gensurf, ruleview).
+
+* :func:`membership_figure` — every variable's terms over its range, each
+  curve labelled with its term name, the axis with the variable's name,
+  unit and range (``plotmf``);
+* :func:`surface_figure` — one output over a grid of two inputs, the other
+  inputs held at a point (``gensurf``);
+* :func:`rule_view_figure` — for one input point, each rule's antecedent
+  memberships and firing degree, its implied output set, the aggregate and
+  the defuzzified value marked (``ruleview``).
+
+The curves come from fdd's own evaluators (MATLAB or fuzzylite semantics, as
+the system says): the membership functions, the compiled engine and the
+reference interpreters; matplotlib is imported inside the functions and no
+pyplot state is used.  :func:`render` writes SVG (text kept as text, so the
+term names can be searched) or PNG bytes, deterministically.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+_POINTS = 401
+
+
+def _figure(rows: int, cols: int, width: float, height: float):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), layout="constrained")
+    return fig, fig.subplots(rows, cols, squeeze=False)
+
+
+def _label(var) -> str:
+    unit = f" [{var.unit}]" if getattr(var, "unit", None) else ""
+    lo, hi = var.range
+    return f"{var.name}{unit}   range [{lo:g}, {hi:g}]"
+
+
+class _Curves:
+    """Membership curves and crisp inference of one checked system, in its own semantics."""
+
+    def __init__(self, checked):
+        self.checked = checked
+        self.system = checked.system
+        self.fl = self.system.semantics == "fuzzylite"
+        if self.fl:
+            from ..fl.reference import FlReference
+
+            self.ref = FlReference(checked)
+
+    def grid(self, var) -> np.ndarray:
+        lo, hi = var.range
+        return np.linspace(lo, hi, _POINTS) if hi > lo else np.array([lo])
+
+    def curve(self, var, term, xs: np.ndarray) -> np.ndarray | None:
+        """The term's membership over ``xs`` (None for a Sugeno output term, drawn as a line)."""
+        if term.mf in ("constant", "linear") and not self.fl:
+            return None
+        if self.fl:
+            t = self.ref.term(var.name, term.name)
+            return np.array([self.ref.membership(t, float(x)) for x in xs])
+        from ..compile.membership import evaluate
+
+        return evaluate(term.mf, term.params, xs)
+
+
+def membership_figure(checked):
+    """Every input's and output's terms, labelled, one panel per variable (plotmf)."""
+    c = _Curves(checked)
+    variables = [("input", v) for v in c.system.inputs] + [("output", v) for v in c.system.outputs]
+    fig, axes = _figure(len(variables), 1, 7.5, 0.5 + 1.9 * len(variables))
+    for ax, (role, var) in zip(axes[:, 0], variables):
+        xs = c.grid(var)
+        for k, term in enumerate(var.terms):
+            color = f"C{k % 10}"
+            ys = c.curve(var, term, xs)
+            if ys is None or not np.isfinite(ys).any():
+                x0 = term.params[-1] if term.mf == "constant" else float(np.mean(var.range))
+                ax.axvline(x0, color=color, lw=1.5)
+                ax.text(x0, 1.02, term.name, color=color, ha="center", va="bottom", fontsize=8)
+                continue
+            ax.plot(xs, ys, color=color, lw=1.5)
+            k_peak = int(np.nanargmax(ys))
+            ax.text(xs[k_peak], float(ys[k_peak]) + 0.03, term.name, color=color, ha="center", va="bottom",
+                    fontsize=8)
+        ax.set_xlim(*var.range) if var.range[1] > var.range[0] else None
+        ax.set_ylim(-0.02, 1.18)
+        ax.set_ylabel("membership")
+        ax.set_xlabel(f"{role} {_label(var)}")
+    fig.suptitle(f"{checked.name}: membership functions ({c.system.semantics} semantics)")
+    return fig
+
+
+def _point(system, at: dict[str, float]) -> np.ndarray:
+    return np.array([at.get(v.name, (v.range[0] + v.range[1]) / 2) for v in system.inputs], dtype=float)
+
+
+def surface_figure(checked, program, inputs: tuple[str, str], output: str, at: dict[str, float] | None = None,
+                   points: int = 41):
+    """``output`` over a ``points`` x ``points`` grid of two inputs, the others at ``at`` (gensurf)."""
+    system = checked.system
+    names = [v.name for v in system.inputs]
+    i, j = names.index(inputs[0]), names.index(inputs[1])
+    o = [v.name for v in system.outputs].index(output)
+    base = _point(system, at or {})
+    a = np.linspace(*system.inputs[i].range, points)
+    b = np.linspace(*system.inputs[j].range, points)
+    A, B = np.meshgrid(a, b)
+    X = np.tile(base, (A.size, 1))
+    X[:, i], X[:, j] = A.ravel(), B.ravel()
+    Z = np.empty(A.size)
+    if system.semantics == "fuzzylite":  # every grid point from a fresh engine state (no lock-previous carry)
+        for k in range(A.size):
+            Z[k] = program.evaluate(X[k:k + 1])[0, o]
+    else:
+        Z = program.evaluate(X)[:, o]
+    fig, _ = _figure(1, 1, 6.5, 5.0)
+    fig.clear()
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_surface(A, B, Z.reshape(A.shape), cmap="viridis", linewidth=0, antialiased=False)
+    ax.set_xlabel(_label(system.inputs[i]))
+    ax.set_ylabel(_label(system.inputs[j]))
+    ax.set_zlabel(_label(system.outputs[o]))
+    held = ", ".join(f"{n}={base[k]:g}" for k, n in enumerate(names) if k not in (i, j))
+    fig.suptitle(f"{checked.name}: {output} over {inputs[0]}, {inputs[1]}" + (f" ({held})" if held else ""))
+    return fig
+
+
+def _matlab_view(checked, x: np.ndarray):
+    """Per rule: (label, antecedent (var index, term, hedges, membership), firing, implied curves per output)."""
+    from ..compile.membership import HEDGE_CODE, evaluate, hedge
+    from ..compile.reference import _firing, infer
+    from ..rules.format import format_readable
+
+    system = checked.system
+    rows = []
+    for rule in checked.rules:
+        w = _firing(system, rule, list(x))
+        ants = []
+        for p in rule.antecedent:
+            k = p.variable.index - 1
+            term = system.inputs[k].terms[p.term.index - 1]
+            mu = float(evaluate(term.mf, term.params, np.array([x[k]]))[0])
+            for h in reversed(p.hedges):
+                mu = hedge(HEDGE_CODE[h], mu)
+            ants.append((k, term, mu))
+        implied = {}
+        for q in rule.consequent:
+            o = q.variable.index - 1
+            var = system.outputs[o]
+            term = var.terms[q.term.index - 1]
+            if system.type == "sugeno":
+                continue
+            xs = np.linspace(*var.range, system.resolution)
+            mu = evaluate(term.mf, term.params, xs)
+            for h in reversed(q.hedges):
+                mu = np.array([hedge(HEDGE_CODE[h], float(m)) for m in mu])
+            implied[o] = (xs, np.minimum(w, mu) if system.implication == "min" else w * mu)
+        rows.append((format_readable(rule), ants, w, implied))
+    ys, _ = infer(system, checked.rules, list(x))
+    return rows, ys
+
+
+def _fl_view(checked, x: np.ndarray):
+    """fuzzylite semantics: one row per activated term of each output (rule order), as the engine saw it."""
+    from ..fl import ops
+    from ..fl.reference import FlReference
+
+    ref = FlReference(checked)
+    ys = ref.process(list(x))
+    rows = []
+    for o, var in enumerate(checked.system.outputs):
+        agg, method, res, _ = checked.system.fl_output(var)
+        xs = np.linspace(*var.range, _POINTS) if var.range[1] > var.range[0] else np.array([var.range[0]])
+        for t, d, imp in ref.fuzzy[var.name]:
+            if method in ("wtaver", "wtsum") or imp == "none":
+                implied = {}
+            else:
+                mu = np.array([ops.tnorm(ops.TNORM_CODE[imp], d, ref.membership(t, float(v))) for v in xs])
+                implied = {o: (xs, mu)}
+            rows.append((f"{var.name} is {t.name}", [], d, implied))
+    return rows, ys
+
+
+def rule_view_figure(checked, at: dict[str, float]):
+    """The rule view at one input point (ruleview): memberships, firing, implication, aggregate, output."""
+    system = checked.system
+    x = _point(system, at)
+    c = _Curves(checked)
+    rows, ys = (_fl_view if c.fl else _matlab_view)(checked, x)
+    n_in, n_out = len(system.inputs), len(system.outputs)
+    cols = (0 if c.fl else n_in) + n_out
+    fig, axes = _figure(len(rows) + 1, cols, 2.2 * cols + 1.5, 0.8 + 0.9 * (len(rows) + 1))
+    for r, (label, ants, w, implied) in enumerate(rows):
+        axes[r, 0].set_ylabel(f"{r + 1}", rotation=0, ha="right", va="center", fontsize=8)
+        for k, term, mu in ants:
+            ax = axes[r, k]
+            xs = c.grid(system.inputs[k])
+            ax.plot(xs, c.curve(system.inputs[k], term, xs), color="C0", lw=1)
+            ax.axvline(x[k], color="C3", lw=1)
+            ax.set_title(f"{term.name}: {mu:.3g}", fontsize=7, pad=2)
+        for o in range(n_out):
+            ax = axes[r, (0 if c.fl else n_in) + o]
+            if o in implied:
+                xs, mu = implied[o]
+                ax.fill_between(xs, 0, mu, color="C1", alpha=0.6, lw=0)
+            ax.set_title((f"{label} " if c.fl else "") + f"w={w:.3g}", fontsize=7, pad=2)
+        for ax in axes[r]:
+            ax.set_ylim(0, 1.05)
+            ax.set_yticks([])
+            ax.set_xticks([])
+    last = axes[len(rows)]
+    for k in range(0 if c.fl else n_in):
+        last[k].set_xlabel(f"{system.inputs[k].name} = {x[k]:g}", fontsize=8)
+        last[k].axis("off")
+    for o, var in enumerate(system.outputs):
+        ax = last[(0 if c.fl else n_in) + o]
+        aggregate = None
+        for _, _, _, implied in rows:
+            if o in implied:
+                xs, mu = implied[o]
+                aggregate = mu if aggregate is None else _aggregate(system, var, aggregate, mu)
+        if aggregate is not None:
+            ax.fill_between(xs, 0, aggregate, color="C2", alpha=0.7, lw=0)
+        y = ys[o]
+        if math.isfinite(y):
+            ax.axvline(y, color="C3", lw=2)
+        ax.set_ylim(0, 1.05)
+        ax.set_yticks([])
+        ax.set_xlabel(f"{var.name} = {y:.4g}", fontsize=8)
+    point = ", ".join(f"{v.name}={x[k]:g}" for k, v in enumerate(system.inputs))
+    fig.suptitle(f"{checked.name}: rule view at {point}", fontsize=9)
+    return fig
+
+
+def _aggregate(system, var, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    if system.semantics == "fuzzylite":
+        from ..fl import ops
+
+        code = ops.SNORM_CODE[system.fl_output(var)[0]]
+        return np.array([ops.snorm(code, float(p), float(q)) for p, q in zip(a, b)])
+    if system.aggregation == "sum":
+        return a + b
+    if system.aggregation == "probor":
+        return a + b - a * b
+    return np.maximum(a, b)
+
+
+def render(fig, fmt: str) -> bytes:
+    """SVG (text kept as text) or PNG bytes of ``fig``, without run-dependent metadata."""
+    import io
+
+    from matplotlib import rc_context
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig)
+    buf = io.BytesIO()
+    if fmt == "svg":
+        with rc_context({"svg.hashsalt": "fdd", "svg.fonttype": "none"}):
+            fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
+    else:
+        fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def rules_plot(checked, program=None, surface: tuple[str, str] | None = None, output: str | None = None,
+               at: dict[str, float] | None = None, fmt: str = "svg") -> bytes:
+    """The picture ``fdd rules plot`` draws, as bytes: memberships, a surface or the rule view.
+
+    Parameters
+    ----------
+    checked : fddcli.check.CheckedSystem
+    program : compiled engine (``fddcli.fl.program.compile_any``), needed for a surface.
+    surface : (IN1, IN2), optional — draw ``output`` over these two inputs.
+    output : str, optional — the surface's output (default: the first).
+    at : dict, optional — input values: the held inputs of a surface, or the rule-view point.
+    fmt : 'svg' or 'png'.
+    """
+    if surface is not None:
+        fig = surface_figure(checked, program, surface, output or checked.system.outputs[0].name, at)
+    elif at is not None:
+        fig = rule_view_figure(checked, at)
+    else:
+        fig = membership_figure(checked)
+    return render(fig, fmt)
