@@ -41,7 +41,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=1_000_000)
     ap.add_argument("--skfuzzy-samples", type=int, default=200)
-    ap.add_argument("--fuzzylite-samples", type=int, default=20_000)
+    ap.add_argument("--fuzzylite-samples", type=int, default=5_000)
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
 
@@ -125,7 +125,7 @@ def pyfuzzylite_baseline(checked, X, fdd_rate: float, n: int, repeats: int) -> N
     ref = np.column_stack([np.asarray(v.value, dtype=float) for v in engine.output_variables])
     fl_rate = n / best
     program.evaluate(X[:100])
-    Xf = X[:10 * n]  # the general fuzzylite kernel is slower than the MATLAB one: 10x pyfuzzylite's samples
+    Xf = X[:n]  # the same samples as pyfuzzylite (the general fuzzylite kernel sweeps every activated term)
     best = float("inf")
     for _ in range(max(1, repeats // 2)):
         t0 = time.perf_counter()
