@@ -280,7 +280,14 @@ def activate(b, ir, ws, n_in):
 
 
 @numba.njit(**_JIT)
-def defuzzify(o, ir, ws, n_in, ybuf):
+def _zero_safe(code):
+    """Terms that are finite on every finite x (their spec checks exclude the degenerate parameters):
+    an activated term of degree 0 then adds exactly nothing to the aggregate, whatever the norms."""
+    return code <= 11 or code == 14 or code == 19 or code == 21
+
+
+@numba.njit(**_JIT)
+def defuzzify(o, ir, ws, n_in, ybuf, live):
     """The output's crisp value from its activated terms (NaN when undefined)."""
     var_lo, var_hi = ir[0], ir[1]
     out_agg, out_defuzz, out_res, out_tsukamoto, out_a0 = ir[36], ir[37], ir[38], ir[39], ir[42]
@@ -317,6 +324,12 @@ def defuzzify(o, ir, ws, n_in, ybuf):
             wsum = wsum + w
         y = _div(ws_, wsum)
         return y * wsum if code == 6 else y
+    # t(0, mu) = 0 and s(y, 0) = y hold exactly for every norm: skip the degree-0 terms
+    n_live = 0
+    for k in range(a0, a0 + na):
+        if act_deg[k] != 0.0 or not _zero_safe(term_code[act_term[k]]):
+            live[n_live] = k
+            n_live += 1
     lo = var_lo[n_in + o]
     hi = var_hi[n_in + o]
     N = out_res[o]
@@ -333,7 +346,8 @@ def defuzzify(o, ir, ws, n_in, ybuf):
     for i in range(N):
         x = lo + (i + 0.5) * dx
         y = 0.0
-        for k in range(a0, a0 + na):
+        for j in range(n_live):
+            k = live[j]
             mu = _mu(act_term[k], x, term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg, vals,
                      fstack, n_in)
             y = snorm(agg, y, tnorm(act_imp[k], act_deg[k], mu))
@@ -391,7 +405,7 @@ def defuzzify(o, ir, ws, n_in, ybuf):
 
 
 @numba.njit(**_JIT)
-def process_rows(X, Y, ws, ir, ybuf):
+def process_rows(X, Y, ws, ir, ybuf, live):
     """Run every row of ``X`` (n, inputs) through the engine state ``ws``; outputs into ``Y`` (n, outputs)."""
     var_lo, var_hi, var_lock, var_enabled = ir[0], ir[1], ir[2], ir[3]
     block_enabled = ir[26]
@@ -413,7 +427,7 @@ def process_rows(X, Y, ws, ir, ybuf):
         for o in range(n_out):
             s = n_in + o
             if var_enabled[s] == 1:
-                value = defuzzify(o, ir, ws, n_in, ybuf)
+                value = defuzzify(o, ir, ws, n_in, ybuf, live)
                 previous = vals[s]
                 if out_lock_prev[o] == 1 and value != value:
                     value = previous
@@ -435,5 +449,6 @@ def process(ir, X, ws=None) -> np.ndarray:
     Y = np.empty((X.shape[0], ir.n_outputs))
     ws = ir.state() if ws is None else ws
     ybuf = np.empty(max(int(ir.out_res.max()) if ir.out_res.size else 1, 1))
-    process_rows(X, Y, ws, ir.arrays(), ybuf)
+    live = np.empty(max(int(ir.out_a0[-1]), 1), dtype=np.int64)
+    process_rows(X, Y, ws, ir.arrays(), ybuf, live)
     return Y
