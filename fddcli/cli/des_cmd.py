@@ -314,6 +314,8 @@ def diagnosability(
         return
     sys.stdout.write(f"{doc.verdict}\n")
     info(doc.reason)
+    if doc.diagnosable is not None:
+        info(f"verifier: {doc.verifier_states:,} states reached, {doc.memory_bytes / 2**20:.1f} MiB")
     w = doc.witness
     if w:
         for k in ("faulty", "normal", "observation"):

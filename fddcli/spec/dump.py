@@ -10,36 +10,28 @@ notation cannot express (``very``, ``somewhat``) keeps readable rules.
 """
 from __future__ import annotations
 
-import json
-import re
 from typing import Any
 
 from ..errors import SpecError
-from ..rules.format import format_number, format_rules
+from ..rules.format import format_rules
 from ..rules.parse import parse_rules
 from ..rules.resolve import resolve_rules, var_infos
 from .base import validate
+from .emit import flow, quoted, short, word
 from .fuzzy import FuzzySpec, System, Variable
 from .loader import SourceMap
 
-_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
-_RESERVED = {"true", "false", "null", "yes", "no", "on", "off", "y", "n", "nan", "inf"}
-
-
-def _str(s: str) -> str:
-    if _PLAIN.match(s) and s.lower() not in _RESERVED:
-        return s
-    return json.dumps(s, ensure_ascii=False)
+_str = word
 
 
 def _num(v: float) -> str:
-    if v in (float("inf"), float("-inf")):
+    if v in (float("inf"), float("-inf")):  # YAML's infinities (fuzzylite terms may have them)
         return ".inf" if v > 0 else "-.inf"
-    return format_number(v)
+    return short(v)
 
 
 def _nums(vs) -> str:
-    return "[" + ", ".join(_num(v) for v in vs) + "]"
+    return flow(vs, short)
 
 
 def system_rules_text(system: System) -> tuple[str, list[str]]:
@@ -79,7 +71,7 @@ def _variable(var: Variable, pad: str, fl: bool = False) -> list[str]:
     for t in var.terms:
         extra = f", height: {_num(t.height)}" if t.height != 1.0 else ""
         if t.mf == "function":
-            lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: function, expression: {json.dumps(t.expression)}}}")
+            lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: function, expression: {quoted(t.expression)}}}")
         else:
             lines.append(f"{pad}    - {{name: {_str(t.name)}, mf: {t.mf}, params: {_nums(t.params)}{extra}}}")
     return lines
@@ -105,7 +97,7 @@ def _fl_system(name: str, system: System) -> list[str]:
         lines += [f"{p}    and: {block.and_method}", f"{p}    or: {block.or_method}",
                   f"{p}    implication: {block.implication}", f"{p}    activation: {_str(block.activation)}",
                   f"{p}    rules:" if block.rules else f"{p}    rules: []"]
-        lines += [f"{p}      - {json.dumps(r)}" for r in block.rules]
+        lines += [f"{p}      - {quoted(r)}" for r in block.rules]
     if system.notes is not None:
         lines.append(f"{p}notes: {_str(system.notes)}")
     return lines
@@ -129,7 +121,7 @@ def _system(name: str, system: System) -> list[str]:
         for var in variables:
             lines += _variable(var, p + "  ")
     lines.append(f"{p}rules:")
-    lines += [f"{p}  - {json.dumps(r)}" for r in rules]
+    lines += [f"{p}  - {quoted(r)}" for r in rules]
     if system.missing_rules:
         lines.append(f"{p}missing_rules: [{', '.join(str(n) for n in system.missing_rules)}]")
     if system.notes is not None:
