@@ -145,13 +145,17 @@ def load_rules(path, system: str | None = None):
         (n, len(input_names)) to outputs (n, len(output_names)).
     """
     from ..check import check_fuzzy, load_fuzzy
-    from ..compile.program import compile_system
+    from ..fl.program import compile_any
 
     if _loaded(path):
         return path
     path = spec_path(path)
-    return _memo("rules", path, system,
-                 lambda: compile_system(pick_system(check_fuzzy(load_fuzzy(path)), system, path)))
+
+    def build():
+        loaded = load_fuzzy(path)
+        return compile_any(pick_system(check_fuzzy(loaded), system, path), loaded.smap.span)
+
+    return _memo("rules", path, system, build)
 
 
 def _rule_file_report(path: str) -> RuleFileReport:
@@ -170,7 +174,7 @@ def _rule_file_report(path: str) -> RuleFileReport:
         for name, system in model.systems.items():
             ins = [v.name for v in system.inputs]
             outs = [v.name for v in system.outputs]
-            n = len(checked[name].rules) if name in checked else 0
+            n = len(checked[name].rules) + sum(len(b) for b in checked[name].blocks) if name in checked else 0
             systems.append(RuleSetSummary(name=name, inputs=ins, outputs=outs, rules=n))
             inputs += [v for v in ins if v not in inputs]
             outputs += [v for v in outs if v not in outputs]
@@ -188,8 +192,15 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     """Evaluate a rule base over every row of a table (``fdd eval``).
 
     When no rule fires for an output it takes the midpoint of the output's
-    range (MATLAB's evalfis); ``no_rule_fired`` counts those samples.
+    range (MATLAB's evalfis); ``no_rule_fired`` counts those samples.  A
+    fuzzylite-semantics engine leaves such outputs NaN (or its ``default``):
+    ``no_rule_fired`` then counts samples with a NaN output, and the ranges
+    are over the defined values.
     """
+    import warnings
+
+    import numpy as np
+
     name = _name(rules, "<rules>")
     program = load_rules(rules, kind)
     table = _table(data)
@@ -202,7 +213,8 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     return Evaluation(
         rules=name, kind=program.name, samples=int(X.shape[0]), inputs=list(program.input_names),
         outputs={n: OutputRange(**v) for n, v in run.outputs(program.output_names).items()},
-        no_rule_fired=missing, X=X, Y=Y, output_names=tuple(program.output_names), n_rules=program.ir.n_rules)
+        no_rule_fired=missing, X=X, Y=Y, output_names=tuple(program.output_names), n_rules=program.ir.n_rules,
+        semantics="fuzzylite" if program.__class__.__name__ == "FlSystem" else "matlab")
 
 
 def evaluate_stream(rules, data, output=None, write: bool = True, *, kind: str | None = None,

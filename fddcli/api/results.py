@@ -106,6 +106,7 @@ class Evaluation(Result):
     Y: Any = meta(json=False, default=None)
     output_names: tuple = meta(json=False, default=())
     n_rules: int = meta(json=False, default=0)
+    semantics: str = meta(json=False, default="matlab")
 
 
 # --- fdd pca show / fdd detect ---------------------------------------------------------------------------

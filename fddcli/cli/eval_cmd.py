@@ -45,7 +45,10 @@ def register(app: typer.Typer) -> None:
         res = evaluate_stream(rules, data[0], output, write, kind=system_name(system, kind), fmt=check_format(fmt),
                               chunk_rows=chunk_rows, follow=follow)
         n = res.samples
-        if res.no_rule_fired:
+        if res.no_rule_fired and res.semantics == "fuzzylite":
+            warn(f"an output is undefined (nan) in {res.no_rule_fired} of {n} samples "
+                 f"({res.no_rule_fired / n:.1%}), as in fuzzylite; set the output's 'default' to replace it")
+        elif res.no_rule_fired:
             warn(f"no rule fired for an output in {res.no_rule_fired} of {n} samples "
                  f"({res.no_rule_fired / n:.1%}); such outputs take the midpoint of their range")
         if write:
