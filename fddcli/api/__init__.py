@@ -860,7 +860,7 @@ def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str 
     diag = load_diagnoser(diagnoser)
     res = _stream(diag, str(data), output, kind, form, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return Diagnosis(
-        diagnoser=diag.name, kind=kind, form=res.form, samples=res.samples, detected_at=res.detected_at,
+        diagnoser=diag.name, kind=kind, form=res.form, samples=res.samples, detected_at=res.detected_at if diag.detector is not None else None,
         faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
                               rank=f.rank) for f in res.faults],
         places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),

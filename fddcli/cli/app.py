@@ -145,7 +145,7 @@ def _click_command():
     costs more than most commands themselves when tests run fdd in-process hundreds of times."""
     global _CLICK
     if _CLICK is None:
-        from .manpage import attach_examples
+        from .examples import attach_examples
 
         _CLICK = typer.main.get_command(app)
         attach_examples(_CLICK)

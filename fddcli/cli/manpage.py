@@ -19,6 +19,7 @@ from pathlib import Path
 from .. import RELEASE_DATE, __version__
 from ..errors import EXIT_CODE_MEANINGS, ExitCode
 from ..resources import man_dir
+from .examples import EXAMPLES, examples  # noqa: F401 (EXAMPLES re-exported for the tests)
 
 #: the repository's man/ directory (the package is installed editable from the source tree)
 MAN_DIR = man_dir()
@@ -262,70 +263,6 @@ def _usage(node: Node) -> str:
     if node.is_group:
         words.append(f"{_italic('COMMAND')} [{_italic('ARGS')}]...")
     return " ".join(words)
-
-
-#: one or more real command lines per command, each taken verbatim from README.md or docs/
-#: (a test checks that); the man page's EXAMPLES section and ``--help``'s epilog both come from here
-EXAMPLES: dict[str, list[str]] = {
-    "": ["fdd simulate specs/quadruple_tank.yaml --list",
-         "fdd eval --rules specs/motor_winding.yaml data/motor_residuals.csv | tail -1"],
-    "check": ["fdd check specs/motor_winding.yaml specs/two_tank_des.yaml"],
-    "plant check": ["fdd plant check specs/two_tank.yaml | head -1"],
-    "simulate": ["fdd simulate specs/quadruple_tank.yaml --list",
-                 "fdd -q simulate specs/quadruple_tank.yaml --scenario leak_tank1 --seed 1 -o run.csv"],
-    "residuals": ["fdd -q residuals specs/induction_motor.yaml run.csv -o residuals.csv"],
-    "observer train": ["fdd observer train specs/quadruple_tank.yaml normal.csv --epochs 5 -o observer.yaml"],
-    "pca fit": ["fdd pca fit normal.csv --columns v1,v2,y1,y2 -o monitor.yaml"],
-    "pca show": ["fdd pca show monitor.yaml | head -3", "fdd pca show monitor.yaml --json > variance.json"],
-    "detect": ["fdd detect --monitor monitor.yaml run.csv --persist 3 -o stats.csv  # exit 1: the leak"],
-    "rules check": ["fdd rules check specs/motor_winding.yaml specs/motor_bearing.yaml", "fdd rules check winding.fis"],
-    "rules show": ["fdd rules show specs/motor_winding.yaml --system fdes | head -2"],
-    "rules convert": ["fdd rules convert specs/motor_winding.yaml --system fdes --to fis -o winding.fis",
-                      "fdd rules convert winding.fis --to native > winding_rules.txt"],
-    "eval": ["fdd eval --rules specs/motor_winding.yaml data/motor_residuals.csv | tail -1",
-             "fdd eval --rules winding.fis data/motor_residuals.csv --json > outputs.json"],
-    "diagnose": ["fdd diagnose --rules specs/motor_diagnoser.yaml res.csv --json > faults.json  # exit 1: winding",
-                 "fdd diagnose --rules winding.fis data/motor_residuals.csv -o places.csv  # exit 1: winding"],
-    "diagnoser build": ["fdd diagnoser build specs/examples/valve_des.yaml --format dot -o valve_diagnoser.dot"],
-    "extract kmeans": ["fdd extract kmeans specs/quadruple_tank.yaml --scenarios single:0.3 --faults a_leak1,a_leak2 "
-                       "--centres 4 --restarts 1 --sequence 5 -o tank_rules.yaml"],
-    "extract ga": ["fdd extract ga specs/quadruple_tank.yaml --scenarios single:0.3 --faults a_leak1,a_leak2 --centres 4 "
-                   "--restarts 1 --sequence 5 --generations 3 --population 6 -o ga_rules.yaml"],
-    "identify": ["fdd identify specs/quadruple_tank.yaml run.csv --window 350:400 --starts 1 --faults a_leak1,a_leak2"],
-    "invert": ["fdd -q simulate specs/gas_pipeline.yaml -s single_pipe5 | fdd invert specs/gas_pipeline.yaml -"],
-    "des run": ["fdd des run specs/examples/actuator_fdes.yaml data/actuator_events.csv | tee states.csv"],
-    "des abstract": ["fdd des abstract specs/two_tank_des.yaml | head -2"],
-    "des convert": ["fdd des convert specs/examples/valve_des.yaml -o model.gen"],
-    "des dot": ["fdd des dot specs/examples/valve_des.yaml -o valve.dot"],
-    "observability": ["fdd observability states.csv --summary"],
-    "diagnosability": ["fdd diagnosability model.gen --faults stick"],
-    "report": ["fdd report motor.csv res.csv faults.json -o report.html"],
-    "plot": ["fdd plot stats.csv -o plots/"],
-    "reproduce": ["fdd reproduce --quick --only examples-4 -o reproduction/"],
-    "schema": ["fdd schema diagnose | head -3"],
-}
-
-
-def examples(path: tuple[str, ...]) -> list[str]:
-    """The example command lines of the command ``fdd PATH...`` (a group: its own, else its subcommands')."""
-    key = " ".join(path)
-    if key in EXAMPLES:
-        return EXAMPLES[key]
-    return [line for k, lines in EXAMPLES.items() if k.startswith(key + " ") for line in lines][:3]
-
-
-def attach_examples(root) -> None:
-    """Give every command of the click tree under ``root`` an ``Examples:`` epilog for ``--help``."""
-
-    def walk(command, path):
-        lines = examples(path)
-        if lines and not command.epilog:
-            # '\b' keeps click from rewrapping the lines
-            command.epilog = "\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)
-        for name, sub in getattr(command, "commands", {}).items():
-            walk(sub, path + (name,))
-
-    walk(root, ())
 
 
 def _examples_section(node: Node) -> str:
