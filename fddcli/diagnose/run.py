@@ -48,14 +48,17 @@ def source_values(diag: Diagnoser, table) -> np.ndarray:
     return read_sources(diag.source_names, diag.source_reads, table, owner, diag.missing_hint)
 
 
+def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
+    """Product-alphabet event memberships (T, E) of the normalised sources (T, S) (Table 6.1)."""
+    if not diag.event_names:
+        return np.zeros((r.shape[0], 0))
+    mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
+    return product_alphabet(mus, diag.tnorm)
+
+
 def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
     """Data signals (T, S + E + Z) from the normalised sources (T, S)."""
-    if diag.event_names:
-        mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
-        events = product_alphabet(mus, diag.tnorm)
-    else:
-        events = np.zeros((r.shape[0], 0))
-    blocks = [r, events]
+    blocks = [r, event_memberships(diag, r)]
     se = diag.super_events
     if se is not None:
         n = se.sequences.shape[1]

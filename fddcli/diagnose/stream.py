@@ -25,8 +25,7 @@ from .build import Diagnoser, RuleForm
 from .cluster import sub_event_memberships, super_event_memberships
 from .detector import residual_alarms
 from .engine import run_rule_program, run_transition_matrices
-from .events import fuzzify, product_alphabet
-from .run import source_values
+from .run import event_memberships, source_values
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,12 +102,7 @@ class DiagnoserStream:
 
     def _signals(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         diag = self.diag  # r: the sources as their bindings read them (scaled, magnitudes; binding.read_sources)
-        if diag.event_names:
-            mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
-            events = product_alphabet(mus, diag.tnorm)
-        else:
-            events = np.zeros((r.shape[0], 0))
-        blocks = [r, events]
+        blocks = [r, event_memberships(diag, r)]
         se = diag.super_events
         if se is not None:
             n = se.sequences.shape[1]
