@@ -11,6 +11,7 @@ generator, in a fixed order, so the same seed gives the same bytes.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -326,7 +327,10 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         extra = not (ts.size and ts[-1] == hi)
         if extra:
             ts = np.append(ts, hi)
-        sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
+        try:
+            sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
+        except _NotFinite as exc:
+            raise not_finite(plant, "equation", exc.values, exc.t) from None
         if sol.status < 0 or sol.t.size != ts.size:
             reached = sol.t[-1] if sol.t.size else lo
             raise NumericalError(f"the solver '{method}' failed at t = {reached:.6g}: {sol.message}")
@@ -339,6 +343,29 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         if progress is not None:
             progress(hi, t1)
     return Z, held
+
+
+class _NotFinite(Exception):
+    """Raised inside the solver's right-hand side: a state derivative is not finite."""
+
+    def __init__(self, t: float, values: np.ndarray):
+        self.t, self.values = float(t), np.asarray(values)
+
+
+def not_finite(plant: Plant, what: str, values: np.ndarray, t: float) -> NumericalError:
+    """The error for a non-finite equation (``what="equation"``) or output value at time ``t``.
+
+    It names the first state (or output) whose value is not finite and the
+    expression that gave it, when the plant was built from expressions.
+    """
+    i = int(np.argmax(~np.isfinite(values)))
+    fn = plant.rhs if what == "equation" else plant.output
+    names = plant.states if what == "equation" else plant.outputs
+    labels = getattr(fn, "labels", ())
+    expr = f" ('{labels[i]}')" if i < len(labels) and labels[i] else ""
+    kind = "the equation of state" if what == "equation" else "output"
+    return NumericalError(f"{kind} '{names[i]}'{expr} gives {values[i]} at t = {t:.6g}; expected a finite "
+                          "value: check the domain of sqrt, log, division and powers")
 
 
 def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active, p, p_faults, act, stuck,
@@ -402,6 +429,10 @@ def _segment_rhs(plant, run, n, loops, refs, rhs, output, u_seg, fa, fb, active,
             for ii, k, hold in stuck_held:
                 u[ii] = u[ii] + f[k] * (hold - u[ii])
         dx = rhs3(t, x, u)
+        # scipy's step control never ends on a NaN derivative at t = 0: stop here instead
+        # (summing the floats is the cheap test; a finite sum that overflowed is confirmed)
+        if not math.isfinite(sum(dx.tolist())) and not np.isfinite(dx).all():
+            raise _NotFinite(t, dx)
         if add_on:
             dx = dx + Fm @ f[add_cols]
         if limits:
@@ -486,6 +517,9 @@ def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
         X = np.minimum(np.maximum(X, plant.x_min[:, None]), plant.x_max[:, None])
     P = _param_matrix(plant, F)
     Y = _batched_output(plant, t, X, U, P)
+    if not np.isfinite(Y).all():
+        j = int(np.argmax(~np.isfinite(Y).all(axis=0)))
+        raise not_finite(plant, "output", Y[:, j], t[j])
     # additive output faults belong to y = Cx + Du + Ef (eq 1-9); multiplicative sensor
     # faults (eq 1-5) then act on the whole signal the sensor sees
     for k, f in enumerate(faults):

@@ -39,7 +39,7 @@ LAYERS: dict[str, float] = {
 }
 #: exec of code fdd generates itself (never of spec text), with the reason
 EXEC_ALLOWED: dict[str, str] = {
-    "fddcli/plants/expr.py": "compiles a function from an ast.Module built from a checked expression tree",
+    "fddcli/plants/expr/codegen.py": "compiles a function from an ast.Module built from a checked expression tree",
 }
 HEAVY = ("numpy", "scipy", "numba", "skfuzzy", "matplotlib")
 

@@ -4,6 +4,7 @@ All issues of a file are collected (E6xx) before :class:`SpecError` is raised:
 
 E601 expression syntax · E602 undeclared name · E603 unknown function or arity ·
 E604 forbidden construct (attribute, index, string) · E605 too deep/long ·
+E606 constant subexpression with no finite value ·
 E610 matrix shape · E611 duplicate or invalid name · E612 missing section · E613 no equilibrium ·
 E620 fault model reference · E621 scenario reference · E622 time profile ·
 E623 noise σ · E624 controller · E625 network.
@@ -37,7 +38,7 @@ def _parse(text: str, path: tuple, smap: SourceMap, issues: IssueList, declared)
     except E.ExprError as exc:
         issues.add(exc.code, exc.message, _expr_span(smap, path, text, exc.offset))
         return None
-    for err in E.check_names(tree, declared):
+    for err in E.check_names(tree, declared) + E.constant_errors(tree):
         issues.add(err.code, err.message, _expr_span(smap, path, text, err.offset))
     return tree
 
@@ -177,8 +178,10 @@ def _build_ode(spec, smap, issues, states, inputs, param_names):
     ordered = [tree for _, tree in sorted(eqs, key=lambda p: p[0])]
     ordered, defs, outs = _with_limits(spec, states, ordered, defs, outs)
     args = ("t", "x", "u", "p")
-    rhs = E.compile_vector(ordered, symbols, args, defs, shape_from="x", name=f"{spec.name}_rhs", static="p")
-    output = E.compile_vector(outs, symbols, args, defs, shape_from="x", name=f"{spec.name}_output", static="p")
+    rhs = E.compile_vector(ordered, symbols, args, defs, shape_from="x", name=f"{spec.name}_rhs", static="p",
+                           labels=[spec.equations[s] for s in states])
+    output = E.compile_vector(outs, symbols, args, defs, shape_from="x", name=f"{spec.name}_output", static="p",
+                              labels=[spec.outputs[o].expr for o in spec.outputs])
     return rhs, output, tuple(spec.outputs)
 
 

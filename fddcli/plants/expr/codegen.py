@@ -1,24 +1,17 @@
-"""Safe expression language for plant equations: tokenizer, parser, compiler.
-
-Grammar (precedence from low to high)::
-
-    expr       := additive (CMP additive)?          CMP: < <= > >= == !=
-    additive   := term (('+' | '-') term)*
-    term       := unary (('*' | '/') unary)*
-    unary      := ('-' | '+') unary | power
-    power      := atom (('**' | '^') unary)?        right-associative; -x**2 is -(x**2)
-    atom       := NUMBER | NAME | FUNC '(' expr (',' expr)* ')' | '(' expr ')'
-
-Only declared names and the functions in :data:`FUNCTIONS` are accepted; there
-is no attribute access, indexing, string, keyword or call of anything else,
-and nesting is bounded by :data:`MAX_DEPTH`. Every error carries the 0-based
-offset of the offending character.
+"""Code generator: expression trees -> Python functions over numpy arrays or floats.
 
 The tree is compiled by building a Python ``ast`` tree from these nodes only
 (spec text never reaches ``compile``): each declared name becomes a local
-variable read from the argument arrays, each function a numpy ufunc bound in a
-globals mapping without builtins. The result runs at the speed of hand-written
-numpy code, which is what lets the spec layer cost nothing at run time.
+variable read from the argument arrays, each function the numpy (or, on the
+1-D fast path, the float) form of its :data:`~.functions.FUNCTIONS` entry,
+bound in a globals mapping without builtins. The result runs at the speed of
+hand-written numpy code, which is what lets the spec layer cost nothing at
+run time.
+
+On the float fast path, ``a ** b`` is ``math.pow``, which raises where the
+power has no real value (a negative base to a fractional power) instead of
+returning a complex number; the caller then falls back to numpy, which gives
+NaN, and the simulator reports the non-finite value.
 """
 from __future__ import annotations
 
@@ -27,341 +20,8 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
-#: function name -> (minimum arity, maximum arity or None for variadic)
-FUNCTIONS: dict[str, tuple[int, int | None]] = {
-    "sqrt": (1, 1), "exp": (1, 1), "log": (1, 1), "sin": (1, 1), "cos": (1, 1),
-    "tanh": (1, 1), "abs": (1, 1), "min": (2, None), "max": (2, None),
-    "clip": (3, 3), "where": (3, 3),
-}
-#: nesting bound (parentheses, calls, unary operators and powers all count)
-MAX_DEPTH = 64
-#: length bound of one expression, in characters
-MAX_LENGTH = 20000
-
-_CMP = ("<=", ">=", "==", "!=", "<", ">")
-
-
-class ExprError(ValueError):
-    """An expression error at a 0-based character ``offset`` (code E601-E605)."""
-
-    def __init__(self, code: str, message: str, offset: int):
-        self.code, self.message, self.offset = code, message, offset
-        super().__init__(message)
-
-
-# ---------------------------------------------------------------- tree nodes
-@dataclass(frozen=True)
-class Num:
-    value: float
-    pos: int
-
-
-@dataclass(frozen=True)
-class Name:
-    id: str
-    pos: int
-
-
-@dataclass(frozen=True)
-class Unary:
-    op: str
-    operand: object
-    pos: int
-
-
-@dataclass(frozen=True)
-class Binary:
-    op: str  # + - * / ** and the comparisons
-    left: object
-    right: object
-    pos: int
-
-
-@dataclass(frozen=True)
-class Call:
-    fn: str
-    args: tuple
-    pos: int
-
-
-@dataclass(frozen=True)
-class Const:
-    """A hoisted value that depends on parameters only (made by the compiler, never parsed)."""
-
-    index: int
-    pos: int = 0
-
-
-Node = Num | Name | Unary | Binary | Call
-
-
-# ---------------------------------------------------------------- tokenizer
-@dataclass(frozen=True)
-class Token:
-    kind: str  # num name op ( ) , end
-    text: str
-    pos: int
-
-
-def tokenize(text: str) -> list[Token]:
-    """Split ``text`` into tokens; an unknown character is an :class:`ExprError`."""
-    if len(text) > MAX_LENGTH:
-        raise ExprError("E605", f"expression is too long: expected at most {MAX_LENGTH} characters, "
-                                f"but found {len(text)}", 0)
-    out: list[Token] = []
-    i, n = 0, len(text)
-    while i < n:
-        c = text[i]
-        if c in " \t\r\n":
-            i += 1
-            continue
-        if c.isdigit() or (c == "." and i + 1 < n and text[i + 1].isdigit()):
-            j = i
-            while j < n and text[j].isdigit():
-                j += 1
-            if j < n and text[j] == ".":
-                j += 1
-                while j < n and text[j].isdigit():
-                    j += 1
-            if j < n and text[j] in "eE":
-                k = j + 1
-                if k < n and text[k] in "+-":
-                    k += 1
-                if k < n and text[k].isdigit():
-                    while k < n and text[k].isdigit():
-                        k += 1
-                    j = k
-                else:
-                    raise ExprError("E601", f"malformed number '{text[i:k]}': expected digits after the exponent", i)
-            if j < n and (text[j].isalpha() or text[j] == "_"):
-                raise ExprError("E601", f"malformed number '{text[i:j + 1]}'", i)
-            out.append(Token("num", text[i:j], i))
-            i = j
-            continue
-        if c.isalpha() or c == "_":
-            j = i
-            while j < n and (text[j].isalnum() or text[j] == "_"):
-                j += 1
-            out.append(Token("name", text[i:j], i))
-            i = j
-            continue
-        two = text[i:i + 2]
-        if two in ("**", "<=", ">=", "==", "!="):
-            out.append(Token("op", two, i))
-            i += 2
-            continue
-        if c in "+-*/^<>":
-            out.append(Token("op", "**" if c == "^" else c, i))
-            i += 1
-            continue
-        if c in "(),":
-            out.append(Token(c, c, i))
-            i += 1
-            continue
-        if c == ".":
-            raise ExprError("E604", "attribute access is not allowed in an expression", i)
-        if c == "[":
-            raise ExprError("E604", "indexing is not allowed in an expression", i)
-        if c in "'\"":
-            raise ExprError("E604", "strings are not allowed in an expression", i)
-        if c == "=":
-            raise ExprError("E601", "unexpected '='; use '==' to compare", i)
-        raise ExprError("E601", f"unexpected character '{c}'", i)
-    out.append(Token("end", "", n))
-    return out
-
-
-# ---------------------------------------------------------------- parser
-class _Parser:
-    def __init__(self, text: str):
-        self.toks = tokenize(text)
-        self.i = 0
-        self.depth = 0
-
-    def peek(self) -> Token:
-        return self.toks[self.i]
-
-    def take(self) -> Token:
-        t = self.toks[self.i]
-        self.i += 1
-        return t
-
-    def _enter(self, pos: int) -> None:
-        self.depth += 1
-        if self.depth > MAX_DEPTH:
-            raise ExprError("E605", f"expression is nested too deeply: expected at most {MAX_DEPTH} levels", pos)
-
-    def parse(self) -> Node:
-        node = self.expr()
-        t = self.peek()
-        if t.kind != "end":
-            raise ExprError("E601", f"unexpected {_describe(t)} after a complete expression", t.pos)
-        return node
-
-    def expr(self) -> Node:
-        left = self.additive()
-        t = self.peek()
-        if t.kind == "op" and t.text in _CMP:
-            self.take()
-            right = self.additive()
-            nt = self.peek()
-            if nt.kind == "op" and nt.text in _CMP:
-                raise ExprError("E601", "chained comparisons are not allowed; combine them with where()", nt.pos)
-            return Binary(t.text, left, right, t.pos)
-        return left
-
-    def additive(self) -> Node:
-        node = self.term()
-        while (t := self.peek()).kind == "op" and t.text in "+-" and len(t.text) == 1:
-            self.take()
-            node = Binary(t.text, node, self.term(), t.pos)
-        return node
-
-    def term(self) -> Node:
-        node = self.unary()
-        while (t := self.peek()).kind == "op" and t.text in ("*", "/"):
-            self.take()
-            node = Binary(t.text, node, self.unary(), t.pos)
-        return node
-
-    def unary(self) -> Node:
-        t = self.peek()
-        if t.kind == "op" and t.text in ("-", "+"):
-            self.take()
-            self._enter(t.pos)
-            node = Unary(t.text, self.unary(), t.pos)
-            self.depth -= 1
-            return node
-        return self.power()
-
-    def power(self) -> Node:
-        base = self.atom()
-        t = self.peek()
-        if t.kind == "op" and t.text == "**":
-            self.take()
-            self._enter(t.pos)
-            node = Binary("**", base, self.unary(), t.pos)
-            self.depth -= 1
-            return node
-        return base
-
-    def atom(self) -> Node:
-        t = self.take()
-        if t.kind == "num":
-            return Num(float(t.text), t.pos)
-        if t.kind == "name":
-            if self.peek().kind == "(":
-                return self.call(t)
-            return Name(t.text, t.pos)
-        if t.kind == "(":
-            self._enter(t.pos)
-            node = self.expr()
-            close = self.take()
-            if close.kind != ")":
-                raise ExprError("E601", f"expected ')', but found {_describe(close)}", close.pos)
-            self.depth -= 1
-            return node
-        raise ExprError("E601", f"expected a number, a name or '(', but found {_describe(t)}", t.pos)
-
-    def call(self, name: Token) -> Node:
-        from ..errors import did_you_mean
-
-        if name.text not in FUNCTIONS:
-            hint = did_you_mean(name.text, FUNCTIONS)
-            raise ExprError("E603", f"unknown function '{name.text}'{hint}; expected one of "
-                                    f"{', '.join(FUNCTIONS)}", name.pos)
-        self.take()  # (
-        self._enter(name.pos)
-        args = [self.expr()]
-        while self.peek().kind == ",":
-            self.take()
-            args.append(self.expr())
-        close = self.take()
-        if close.kind != ")":
-            raise ExprError("E601", f"expected ',' or ')', but found {_describe(close)}", close.pos)
-        self.depth -= 1
-        lo, hi = FUNCTIONS[name.text]
-        if len(args) < lo or (hi is not None and len(args) > hi):
-            want = f"{lo}" if lo == hi else (f"at least {lo}" if hi is None else f"{lo} to {hi}")
-            raise ExprError("E603", f"function '{name.text}' takes {want} argument{'s' if want != '1' else ''}, "
-                                    f"but found {len(args)}", name.pos)
-        return Call(name.text, tuple(args), name.pos)
-
-
-def _describe(t: Token) -> str:
-    return "the end of the expression" if t.kind == "end" else f"'{t.text}'"
-
-
-def parse(text: str) -> Node:
-    """Parse ``text`` into a tree; raise :class:`ExprError` with an offset."""
-    return _Parser(text).parse()
-
-
-def walk(node: Node):
-    """Every node of the tree (iterative, so deep trees cannot overflow the stack)."""
-    stack = [node]
-    while stack:
-        n = stack.pop()
-        yield n
-        if isinstance(n, Unary):
-            stack.append(n.operand)
-        elif isinstance(n, Binary):
-            stack.extend((n.right, n.left))
-        elif isinstance(n, Call):
-            stack.extend(reversed(n.args))
-
-
-def names(node: Node) -> list[Name]:
-    """Every :class:`Name` in the tree, in source order."""
-    return sorted((n for n in walk(node) if isinstance(n, Name)), key=lambda m: m.pos)
-
-
-def check_names(node: Node, declared: Mapping[str, object] | Sequence[str]) -> list[ExprError]:
-    """An E602 error for every name of ``node`` not in ``declared``."""
-    from ..errors import did_you_mean
-
-    errs = []
-    for n in names(node):
-        if n.id not in declared:
-            hint = did_you_mean(n.id, declared)
-            errs.append(ExprError("E602", f"undeclared name '{n.id}'{hint}", n.pos))
-    return errs
-
-
-# ---------------------------------------------------------------- reference interpreter
-_SCALAR = {
-    "sqrt": math.sqrt, "exp": math.exp, "log": math.log, "sin": math.sin, "cos": math.cos,
-    "tanh": math.tanh, "abs": abs, "min": min, "max": max,
-    "clip": lambda x, lo, hi: min(max(x, lo), hi),
-    "where": lambda c, a, b: a if c else b,
-}
-
-
-def evaluate(node: Node, env: Mapping[str, float]) -> float:
-    """Slow, obvious scalar interpreter: the oracle the compiled code is tested against."""
-    if isinstance(node, Num):
-        return node.value
-    if isinstance(node, Name):
-        return float(env[node.id])
-    if isinstance(node, Unary):
-        v = evaluate(node.operand, env)
-        return -v if node.op == "-" else v
-    if isinstance(node, Call):
-        return float(_SCALAR[node.fn](*(evaluate(a, env) for a in node.args)))
-    a, b = evaluate(node.left, env), evaluate(node.right, env)
-    op = node.op
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
-    if op == "/":
-        return a / b
-    if op == "**":
-        return a ** b
-    return float({"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op])
-
+from .functions import FUNCTIONS
+from .nodes import Binary, Call, Const, Name, Node, Num, Unary, names, walk
 
 # ---------------------------------------------------------------- compiler
 _BINOPS = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div, "**": ast.Pow}
@@ -371,22 +31,15 @@ _CMPOPS = {"<": ast.Lt, "<=": ast.LtE, ">": ast.Gt, ">=": ast.GtE, "==": ast.Eq,
 def _globals():
     import numpy as np
 
-    def _clip(x, lo, hi):
-        return np.minimum(np.maximum(x, lo), hi)
-
-    return {"__builtins__": {}, "_f_sqrt": np.sqrt, "_f_exp": np.exp, "_f_log": np.log,
-            "_f_sin": np.sin, "_f_cos": np.cos, "_f_tanh": np.tanh, "_f_abs": np.abs,
-            "_f_min": np.minimum, "_f_max": np.maximum, "_f_clip": _clip, "_f_where": np.where,
-            "_f_float": np.float64, "_np_empty": np.empty, "_np_shape": np.shape}
+    table = {f"_f_{f.name}": f.vector(np) for f in FUNCTIONS.values()}
+    return {"__builtins__": {}, **table, "_f_float": np.float64, "_np_empty": np.empty, "_np_shape": np.shape}
 
 
 def _scalar_globals():
     import numpy as np
 
-    return {"__builtins__": {}, "_f_sqrt": math.sqrt, "_f_exp": math.exp, "_f_log": math.log,
-            "_f_sin": math.sin, "_f_cos": math.cos, "_f_tanh": math.tanh, "_f_abs": abs,
-            "_f_min": min, "_f_max": max, "_f_clip": lambda x, lo, hi: min(max(x, lo), hi),
-            "_f_where": lambda c, a, b: a if c else b, "_np_array": np.array}
+    table = {f"_f_{f.name}": f.scalar for f in FUNCTIONS.values()}
+    return {"__builtins__": {}, **table, "_f_pow": math.pow, "_np_array": np.array, "_scalar": True}
 
 
 def _load(name: str) -> ast.Name:
@@ -429,7 +82,7 @@ class Symbol:
 
 def compile_vector(exprs: Sequence[Node], symbols: Mapping[str, Symbol], args: Sequence[str],
                    definitions: Sequence[tuple[str, Node]] = (), shape_from: str | None = None,
-                   name: str = "fn", static: str | None = None) -> Callable:
+                   name: str = "fn", static: str | None = None, labels: Sequence[str] = ()) -> Callable:
     """Compile expressions into ``f(*args) -> ndarray`` of shape ``(len(exprs),) + batch``.
 
     The returned function takes a fast path for 1-D arguments: the same tree
@@ -454,9 +107,12 @@ def compile_vector(exprs: Sequence[Node], symbols: Mapping[str, Symbol], args: S
     shape_from : argument whose trailing shape (``a.shape[1:]``) is the batch
         shape of the result; ``None`` for a 1-D result.
     static : argument whose subexpressions are hoisted (see above).
+    labels : the source text of each expression, kept as ``f.labels`` for
+        messages (which expression gave a non-finite value).
     """
     vec = _compile(exprs, symbols, args, definitions, shape_from, name, scalar=False)
     if shape_from is None:
+        vec.labels = tuple(labels)
         return vec
     pos = [i for i, a in enumerate(args) if any(s.arg == a and s.index is not None for s in symbols.values())]
     if static is None:
@@ -474,6 +130,7 @@ def compile_vector(exprs: Sequence[Node], symbols: Mapping[str, Symbol], args: S
             return vec(*a)
 
     fn.__name__ = name
+    fn.labels = tuple(labels)
     fn.vectorized = vec
     fn.point = fast
     if static is not None:
@@ -670,7 +327,13 @@ def _compile(exprs, symbols, args, definitions, shape_from, name, scalar: bool, 
 
 
 class _ScalarCalls(ast.NodeTransformer):
-    """Over Python floats, ``where`` becomes a conditional expression (no call)."""
+    """Over Python floats, ``where`` becomes a conditional expression (no call), ``**`` ``math.pow``."""
+
+    def visit_BinOp(self, node: ast.BinOp):
+        self.generic_visit(node)
+        if isinstance(node.op, ast.Pow):
+            return ast.Call(func=_load("_f_pow"), args=[node.left, node.right], keywords=[])
+        return node
 
     def visit_Call(self, node: ast.Call):
         self.generic_visit(node)
@@ -681,7 +344,7 @@ class _ScalarCalls(ast.NodeTransformer):
 
 
 def _finish(body, args, name, namespace):
-    if namespace.get("_np_array") is not None and namespace.get("_f_sqrt") is math.sqrt:
+    if namespace.get("_scalar"):
         body = [_ScalarCalls().visit(stmt) for stmt in body]
     fn = ast.FunctionDef(
         name=name, args=ast.arguments(posonlyargs=[], args=[ast.arg(arg=f"_a_{a}") for a in args],
