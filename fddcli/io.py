@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Iterator, Sequence
 
 from .errors import DataError
+from .files import input_problem
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,8 @@ class Table:
 def _open_text(path: str):
     if path == "-":
         return "<stdin>", sys.stdin.buffer.read()
+    if (why := input_problem(path)) is not None:
+        raise DataError(f"cannot read the file: {why}", path)
     try:
         return path, Path(path).read_bytes()
     except FileNotFoundError:
@@ -154,6 +157,8 @@ def iter_table_chunks(path: str, chunk_rows: int = 65536, allow_empty_cells: boo
         name, stream = "<stdin>", io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8-sig")
     else:
         name = path
+        if (why := input_problem(path)) is not None:
+            raise DataError(f"cannot read the file: {why}", path)
         try:
             stream = open(path, encoding="utf-8-sig", newline="")
         except FileNotFoundError:

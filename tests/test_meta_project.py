@@ -23,6 +23,7 @@ LAYERS: dict[str, float] = {
     "fddcli": 0, "errors": 0, "io": 0,
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
+    "files": 0,  # what an input path is (directory, device, FIFO, size) before reading it (stdlib)
     "spec": 1, "rules": 1,
     "check": 2,
     "compile": 3,

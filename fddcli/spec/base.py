@@ -5,9 +5,10 @@ at the YAML position of the offending value, collecting all of them.
 """
 from __future__ import annotations
 
+import math
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
 from ..errors import Issue, SpecError, did_you_mean
 from .loader import SourceMap
@@ -17,6 +18,16 @@ class SpecModel(BaseModel):
     """Base of every spec model: immutable, unknown keys rejected."""
 
     model_config = ConfigDict(frozen=True, extra="forbid", strict=False)
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _no_nan(cls, v, info: ValidationInfo):
+        # '.nan' compares false with every bound, so a NaN limit or value would pass every
+        # later check unnoticed; a number field that is NaN is refused here (mappings and
+        # lists of numbers are checked by the models that hold them)
+        if isinstance(v, float) and math.isnan(v):
+            raise ValueError(f"'{info.field_name}' must be a number, but found '.nan'")
+        return v
 
 
 def _describe(value: Any) -> str:

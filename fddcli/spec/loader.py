@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import Issue, Span, SpecError
+from ..files import MAX_SPEC_BYTES, input_problem
 
 _INT = re.compile(r"[-+]?(0|[1-9][0-9_]*)$")
 _LEADING_ZERO = re.compile(r"[-+]?0[0-9_]+$|[-+]?0o[0-7]+$")
@@ -111,9 +112,32 @@ def _node_span(node, file: str) -> Span:
     return Span(file, node.start_mark.line + 1, node.start_mark.column + 1)
 
 
-def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str]):
+#: deepest nesting of mappings and lists in a spec (the shipped specs need fewer than 10)
+MAX_NESTING = 100
+#: the tree built from a text of n characters may hold ALIAS_FACTOR·n + ALIAS_ALLOWANCE values; a value
+#: written out takes at least one character, so only aliases ('*name') that expand too much reach it
+ALIAS_FACTOR, ALIAS_ALLOWANCE = 10, 100_000
+
+
+@dataclass
+class _Budget:
+    """What the tree built from a YAML node graph may still cost (aliases share nodes)."""
+
+    left: int
+    ancestors: set = field(default_factory=set)
+
+
+def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str], budget: _Budget):
     import yaml
 
+    budget.left -= 1
+    if budget.left < 0:
+        raise SpecError(Issue(
+            "E110", "the aliases ('*name') of this anchored value expand to too many values; "
+            "write the values out or use fewer aliases", _node_span(node, file)))
+    if len(path) > MAX_NESTING:
+        raise SpecError(Issue("E109", f"mappings and lists are nested too deeply: expected at most "
+                                      f"{MAX_NESTING} levels", _node_span(node, file)))
     smap.spans[path] = _node_span(node, file)
     if isinstance(node, yaml.ScalarNode):
         smap.styles[path] = node.style or ""
@@ -125,8 +149,21 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str])
             if ln < len(text_lines):
                 smap.styles[("__indent__",) + path] = len(text_lines[ln]) - len(text_lines[ln].lstrip(" "))
         return _scalar(node, file)
+    if id(node) in budget.ancestors:
+        raise SpecError(Issue("E110", "recursive alias: this anchored value contains an alias ('*name') "
+                                      "of itself", _node_span(node, file)))
+    budget.ancestors.add(id(node))
+    try:
+        return _build_collection(node, file, path, smap, text_lines, budget)
+    finally:
+        budget.ancestors.discard(id(node))
+
+
+def _build_collection(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str], budget: _Budget):
+    import yaml
+
     if isinstance(node, yaml.SequenceNode):
-        return [_build(n, file, path + (i,), smap, text_lines) for i, n in enumerate(node.value)]
+        return [_build(n, file, path + (i,), smap, text_lines, budget) for i, n in enumerate(node.value)]
     if isinstance(node, yaml.MappingNode):
         out: dict = {}
         seen: dict = {}
@@ -143,7 +180,7 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str])
                     "each key may appear once", _node_span(knode, file)))
             seen[key] = _node_span(knode, file)
             smap.key_spans[path + (key,)] = seen[key]
-            out[key] = _build(vnode, file, path + (key,), smap, text_lines)
+            out[key] = _build(vnode, file, path + (key,), smap, text_lines, budget)
         return out
     raise SpecError(Issue("E103", "unsupported YAML node", _node_span(node, file)))  # pragma: no cover
 
@@ -151,6 +188,9 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str])
 def read_text(path: str | Path, display: str | None = None) -> str:
     """Read a spec file as UTF-8, turning I/O and decoding failures into spec errors."""
     name = display or str(path)
+    why = input_problem(path, MAX_SPEC_BYTES)
+    if why is not None:
+        raise SpecError(Issue("E108", f"cannot read '{name}': {why}", Span(name, 1, 1)))
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
@@ -165,6 +205,31 @@ def read_text(path: str | Path, display: str | None = None) -> str:
         raise SpecError(Issue("E101", "the file is not valid UTF-8 text", Span(name, line, col))) from None
 
 
+def _nesting_error(text: str, file: str) -> None:
+    """Raise E109 at the first mapping or list nested deeper than :data:`MAX_NESTING`.
+
+    The event parser keeps its own stack (no recursion), so this works where
+    composing the node tree ran out of stack. It returns when the text is
+    nested less deeply (or is invalid YAML before that point).
+    """
+    import yaml
+
+    depth = 0
+    try:
+        # PyYAML's own parser: libyaml's scanner reads ahead and fails at its own depth limit first
+        for ev in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(ev, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+                depth += 1
+                if depth > MAX_NESTING:
+                    raise SpecError(Issue("E109", f"mappings and lists are nested too deeply: expected at most "
+                                                  f"{MAX_NESTING} levels", Span(file, ev.start_mark.line + 1,
+                                                                                ev.start_mark.column + 1)))
+            elif isinstance(ev, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+                depth -= 1
+    except yaml.YAMLError:
+        return
+
+
 def load_yaml(text: str, file: str) -> tuple[object, SourceMap]:
     """Parse YAML text into a plain tree and its :class:`SourceMap`."""
     import yaml
@@ -176,8 +241,14 @@ def load_yaml(text: str, file: str) -> tuple[object, SourceMap]:
         # text so that messages do not depend on whether libyaml is installed
         try:
             node = yaml.compose(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-        except yaml.YAMLError:
+        except yaml.YAMLError as exc:
+            if "nesting depth" in str(exc):  # libyaml stops at 1,000 levels; say where 100 are passed
+                _nesting_error(text, file)
             node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        # PyYAML's own composer recurses once per level: find the level that is too deep
+        _nesting_error(text, file)
+        raise SpecError(Issue("E109", "mappings and lists are nested too deeply", Span(file, 1, 1))) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         span = Span(file, mark.line + 1, mark.column + 1) if mark else Span(file, 1, 1)
@@ -187,7 +258,8 @@ def load_yaml(text: str, file: str) -> tuple[object, SourceMap]:
         raise SpecError(Issue("E100", f"invalid YAML: {exc}", Span(file, 1, 1))) from None
     if node is None:
         raise SpecError(Issue("E107", "the file is empty; expected a mapping starting with 'fdd: 1'", Span(file, 1, 1)))
-    return _build(node, file, (), smap, text.splitlines()), smap
+    budget = _Budget(ALIAS_ALLOWANCE + ALIAS_FACTOR * len(text))
+    return _build(node, file, (), smap, text.splitlines(), budget), smap
 
 
 def load_file(path: str | Path, display: str | None = None) -> tuple[object, SourceMap]:
