@@ -116,7 +116,7 @@ def _node_span(node, file: str) -> Span:
 MAX_NESTING = 100
 #: the tree built from a text of n characters may hold ALIAS_FACTOR·n + ALIAS_ALLOWANCE values; a value
 #: written out takes at least one character, so only aliases ('*name') that expand too much reach it
-ALIAS_FACTOR, ALIAS_ALLOWANCE = 10, 100_000
+ALIAS_FACTOR, ALIAS_ALLOWANCE = 10, 10_000
 
 
 @dataclass
