@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DataError
-from .model import Automaton, from_edges
+from ..files import input_problem
+from .model import Automaton, from_edges, structure_problem
 
 
 def _quote(s: str) -> str:
@@ -227,6 +228,8 @@ def to_gen(auto: Automaton) -> str:
 def read_fsm(path: str) -> Automaton:
     """Read a UMDES ``.fsm`` file."""
     name = str(path)
+    if (why := input_problem(path)) is not None:
+        raise DataError(f"cannot read the file: {why}", name)
     try:
         lines = Path(path).read_text(encoding="utf-8").splitlines()
     except FileNotFoundError:
@@ -241,7 +244,12 @@ def read_fsm(path: str) -> Automaton:
         count = int(first[0])
     except ValueError:
         raise DataError(f"expected the number of states, but found '{first[0]}'", name, line) from None
+    if count < 1:
+        raise DataError(f"expected a positive number of states, but found '{first[0]}'", name, line)
+    if (why := structure_problem(count, 1)) is not None:  # refused before reading the blocks
+        raise DataError(why, name, line)
     states, events, edges, marked, obs = [], [], [], [], {}
+    declared: dict[str, int] = {}
     i = 1
     for _ in range(count):
         if i >= len(rows):
@@ -253,6 +261,13 @@ def read_fsm(path: str) -> Automaton:
             nt = int(head[2])
         except ValueError:
             raise DataError(f"expected a transition count, but found '{head[2]}'", name, line) from None
+        if nt < 0:
+            raise DataError(f"expected a transition count of 0 or more, but found '{head[2]}'", name, line)
+        if head[1] not in ("0", "1"):
+            raise DataError(f"expected the marked flag 0 or 1, but found '{head[1]}'", name, line)
+        if head[0] in declared:
+            raise DataError(f"state '{head[0]}' is declared twice (first at line {declared[head[0]]})", name, line)
+        declared[head[0]] = line
         states.append(head[0])
         if head[1] == "1":
             marked.append(head[0])
@@ -264,6 +279,10 @@ def read_fsm(path: str) -> Automaton:
             if len(tr) < 2:
                 raise DataError("a transition line needs 'event target [c|uc] [o|uo]'", name, line)
             e, tgt = tr[0], tr[1]
+            for flag, allowed, what in zip(tr[2:4], (("c", "uc"), ("o", "uo")), ("controllable", "observable")):
+                if flag not in allowed:
+                    raise DataError(f"expected '{allowed[0]}' or '{allowed[1]}' ({what} or not), but found "
+                                    f"'{flag}'", name, line)
             if e not in events:
                 events.append(e)
             flag = tr[3] if len(tr) > 3 else "o"
@@ -271,7 +290,7 @@ def read_fsm(path: str) -> Automaton:
             edges.append((head[0], e, tgt))
             i += 1
     for a, _, b in edges:
-        if b not in states:
+        if b not in declared:
             raise DataError(f"transition to undeclared state '{b}' (from '{a}')", name)
     return from_edges(states, events, edges, [states[0]], [obs[e] for e in events], name=Path(name).stem,
                       marked=marked)

@@ -95,6 +95,25 @@ class Automaton:
                          self.fault_places, self.composition, self.kind, self.name, self.marked, self.extra)
 
 
+#: the largest transition structure (|Σ|·|X|² float64 entries) a model may allocate
+MAX_STRUCTURE_BYTES = 8 * 2**30
+
+
+def structure_problem(n_places: int, n_events: int) -> str | None:
+    """Why a dense structure of ``n_events`` × ``n_places``² is refused (too large), else None.
+
+    Checked before allocating, so a 200,000-state file is refused at once
+    instead of asking numpy for hundreds of GiB.
+    """
+    need = 8 * n_events * n_places * n_places
+    if need <= MAX_STRUCTURE_BYTES:
+        return None
+    events = f"{n_events:,} event" + ("" if n_events == 1 else "s")
+    return (f"the model is too large: {n_places:,} states and {events} need {need / 2**30:,.1f} GiB "
+            f"for the transition structure (|events|·|states|² numbers), more than the "
+            f"{MAX_STRUCTURE_BYTES / 2**30:.0f} GiB allowed; reduce the model first")
+
+
 def from_edges(places, events, edges, initial, observable=None, faults=None, name="model",
                marked=(), kind="des") -> Automaton:
     """Build a crisp :class:`Automaton` from an edge list of names.
@@ -111,6 +130,10 @@ def from_edges(places, events, edges, initial, observable=None, faults=None, nam
     places, events = tuple(places), tuple(events)
     pi = {p: k for k, p in enumerate(places)}
     ei = {e: k for k, e in enumerate(events)}
+    if (why := structure_problem(len(places), len(events))) is not None:
+        from ..errors import DataError
+
+        raise DataError(why)
     s = np.zeros((len(events), len(places), len(places)))
     for a, e, b in edges:
         s[ei[e], pi[a], pi[b]] = 1.0
@@ -156,6 +179,9 @@ def lower(loaded, rebuild: bool = False) -> Automaton:
     n, m = len(places), len(events)
     pidx = {p: k for k, p in enumerate(places)}
     eidx = {e: k for k, e in enumerate(events)}
+    if (why := structure_problem(n, m)) is not None:
+        issues.add("E512", why, smap.span(("places",)))
+        issues.raise_if_any()
     structure = np.zeros((m, n, n))
     crisp = spec.kind == "des"
 
