@@ -93,10 +93,10 @@ class Plant:
         with np.errstate(all="ignore"):  # a difference step may leave a square root's domain
             F = self.rhs(t, X, U, p)
             Y = self.output(t, X, U, p)
-        A = (F[:, :n] - F[:, n:2 * n]) / (2 * hx)
-        B = (F[:, 2 * n:2 * n + m] - F[:, 2 * n + m:]) / (2 * hu)
-        C = (Y[:, :n] - Y[:, n:2 * n]) / (2 * hx)
-        D = (Y[:, 2 * n:2 * n + m] - Y[:, 2 * n + m:]) / (2 * hu)
+            A = (F[:, :n] - F[:, n:2 * n]) / (2 * hx)
+            B = (F[:, 2 * n:2 * n + m] - F[:, 2 * n + m:]) / (2 * hu)
+            C = (Y[:, :n] - Y[:, n:2 * n]) / (2 * hx)
+            D = (Y[:, 2 * n:2 * n + m] - Y[:, 2 * n + m:]) / (2 * hu)
         return A, B, C, D
 
     def equilibrium(self, u: np.ndarray | None = None, x_guess: np.ndarray | None = None,
@@ -113,7 +113,10 @@ class Plant:
         else:
             def fun(x):
                 return self.rhs(0.0, x, u, p)
-        sol = root(fun, x0, method="hybr")
-        if not sol.success or not np.all(np.isfinite(sol.x)) or np.abs(fun(sol.x)).max() > 1e-8 * max(1.0, np.abs(sol.x).max()):
+        with np.errstate(all="ignore"):  # a trial point may leave a square root's domain: no equilibrium there
+            sol = root(fun, x0, method="hybr")
+            bad = (not sol.success or not np.all(np.isfinite(sol.x))
+                   or not np.abs(fun(sol.x)).max() <= 1e-8 * max(1.0, np.abs(sol.x).max()))
+        if bad:
             return None
         return sol.x

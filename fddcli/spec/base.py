@@ -39,7 +39,11 @@ def _describe(value: Any) -> str:
         return "a mapping"
     if isinstance(value, list):
         return "a list"
-    return f"'{value}'"
+    text = str(value)
+    if "\n" in text.strip() or len(text) > 60:
+        # one line per message: a block of text is shown by its start
+        return f"'{text.strip().splitlines()[0][:40]}…'" if text.strip() else "''"
+    return f"'{text.strip() if chr(10) in text else text}'"
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:

@@ -254,8 +254,17 @@ def load_yaml(text: str, file: str) -> tuple[object, SourceMap]:
         span = Span(file, mark.line + 1, mark.column + 1) if mark else Span(file, 1, 1)
         problem = (exc.problem or "invalid YAML").strip()
         raise SpecError(Issue("E100", f"invalid YAML: {problem}", span)) from None
+    except yaml.reader.ReaderError as exc:
+        # a control character: the reader gives a character offset, not a line
+        at = min(exc.position, len(text))
+        line = text.count("\n", 0, at) + 1
+        col = at - (text.rfind("\n", 0, at) + 1) + 1
+        raise SpecError(Issue("E100", f"invalid YAML: unacceptable character #x{exc.character:04x} "
+                                      "(a control character); remove it or quote it as an escape",
+                              Span(file, line, col))) from None
     except yaml.YAMLError as exc:
-        raise SpecError(Issue("E100", f"invalid YAML: {exc}", Span(file, 1, 1))) from None
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "invalid YAML"
+        raise SpecError(Issue("E100", f"invalid YAML: {first}", Span(file, 1, 1))) from None
     if node is None:
         raise SpecError(Issue("E107", "the file is empty; expected a mapping starting with 'fdd: 1'", Span(file, 1, 1)))
     budget = _Budget(ALIAS_ALLOWANCE + ALIAS_FACTOR * len(text))
