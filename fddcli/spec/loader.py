@@ -123,8 +123,12 @@ ALIAS_FACTOR, ALIAS_ALLOWANCE = 10, 10_000
 class _Budget:
     """What the tree built from a YAML node graph may still cost (aliases share nodes)."""
 
-    left: int
+    limit: int
+    left: int = 0
     ancestors: set = field(default_factory=set)
+
+    def __post_init__(self):
+        self.left = self.limit
 
 
 def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str], budget: _Budget):
@@ -133,7 +137,7 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str],
     budget.left -= 1
     if budget.left < 0:
         raise SpecError(Issue(
-            "E110", "the aliases ('*name') of this anchored value expand to too many values; "
+            "E110", f"aliases ('*name') expand the document to more than {budget.limit:,} values here; "
             "write the values out or use fewer aliases", _node_span(node, file)))
     if len(path) > MAX_NESTING:
         raise SpecError(Issue("E109", f"mappings and lists are nested too deeply: expected at most "
