@@ -85,7 +85,8 @@ def _tokens(text: str, name: str):
         m = _TOKEN.match(text, pos)
         if not m or m.end() == pos:
             if text[pos:].strip():
-                raise DataError(f"cannot read token at '{text[pos:pos + 20].strip()}'", name)
+                raise DataError(f"cannot read token at '{' '.join(text[pos:pos + 20].split())}'", name,
+                                text.count("\n", 0, pos) + 1)
             break
         pos = m.end()
         if m.group(1) is not None:
