@@ -127,11 +127,11 @@ HEAD = "fdd: 1\nkind: plant\n"
      "mappings and lists are nested too deeply: expected at most 100 levels"),
     ("a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
         f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join([f'*{chr(97 + i)}'] * 9)}]\n" for i in range(8)),
-     "3:14: error[E110]", "aliases ('*name') expand the document to more than 13,970 values here; "
+     "3:14: error[E113]", "aliases ('*name') expand the document to more than 13,970 values here; "
                           "write the values out or use fewer aliases"),
-    ("zz: &r [*r]\n", "3:5: error[E110]",
+    ("zz: &r [*r]\n", "3:5: error[E113]",
      "recursive alias: this anchored value contains an alias ('*name') of itself"),
-    ("zz: &r {a: *r}\n", "3:5: error[E110]",
+    ("zz: &r {a: *r}\n", "3:5: error[E113]",
      "recursive alias: this anchored value contains an alias ('*name') of itself"),
     ("b: \x1f2\n", "3:4: error[E100]",
      "invalid YAML: unacceptable character #x001f (a control character); remove it or quote it as an escape"),

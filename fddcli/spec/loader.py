@@ -137,7 +137,7 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str],
     budget.left -= 1
     if budget.left < 0:
         raise SpecError(Issue(
-            "E110", f"aliases ('*name') expand the document to more than {budget.limit:,} values here; "
+            "E113", f"aliases ('*name') expand the document to more than {budget.limit:,} values here; "
             "write the values out or use fewer aliases", _node_span(node, file)))
     if len(path) > MAX_NESTING:
         raise SpecError(Issue("E109", f"mappings and lists are nested too deeply: expected at most "
@@ -154,7 +154,7 @@ def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str],
                 smap.styles[("__indent__",) + path] = len(text_lines[ln]) - len(text_lines[ln].lstrip(" "))
         return _scalar(node, file)
     if id(node) in budget.ancestors:
-        raise SpecError(Issue("E110", "recursive alias: this anchored value contains an alias ('*name') "
+        raise SpecError(Issue("E113", "recursive alias: this anchored value contains an alias ('*name') "
                                       "of itself", _node_span(node, file)))
     budget.ancestors.add(id(node))
     try:
