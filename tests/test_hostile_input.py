@@ -169,8 +169,9 @@ def test_a_directory_fifo_or_device_is_not_read_as_a_spec(cli, tmp_path):
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="FIFOs and /dev/zero are POSIX")
-def test_a_directory_fifo_or_device_is_not_read_as_data(cli, tmp_path, repo):
-    for path, what in _special_files(tmp_path):
+def test_a_fifo_or_device_is_not_read_as_data(cli, tmp_path, repo):
+    # a directory of data files is a fleet run (several assets), not an error
+    for path, what in _special_files(tmp_path)[1:]:
         res = cli("eval", "--rules", repo / "specs/motor_winding.yaml", path)
         assert res.code == 4
         assert res.err == (f"{path}: error: cannot read the file: it is {what}; expected a regular file "
