@@ -115,3 +115,28 @@ def test_fault_columns_are_named_alike_in_simulate_and_estimate(cli, tmp_path):
     top = min(faults, key=lambda f: f["rank"])
     truth = float(run.read_text().splitlines()[-1].split(",")[header.index(top["column"])])
     assert top["name"] == "a_leak1" and top["estimate"] == pytest.approx(truth, rel=0.05)
+
+
+@pytest.mark.parametrize("argv", [
+    ["eval", "-r", "specs/motor_winding.yaml", "{big}"],          # rows written by the data layer
+    ["simulate", "specs/quadruple_tank.yaml", "--scenario", "leak_tank1"],  # text written by the command itself
+])
+def test_a_reader_that_stops_early_is_not_a_fault(tmp_path, argv):
+    """`fdd ... | head -1`: the broken pipe ends fdd with exit 0 and no message (click alone exits 1)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    big = tmp_path / "big.csv"
+    rows = "\n".join(f"{0.01 * (k % 90):.2f},0.1,1,0" for k in range(200_000))
+    big.write_text("speed_residual,current_residual,zero_winding,winding\n" + rows + "\n")
+    proc = subprocess.Popen([sys.executable, "-m", "fddcli", "-q", *[a.format(big=big) for a in argv]],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=repo,
+                            env={**os.environ, "PYTHONPATH": str(repo)})
+    assert proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 0
+    assert err == ""

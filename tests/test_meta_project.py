@@ -25,6 +25,7 @@ LAYERS: dict[str, float] = {
     "source": 0,  # SourceMap: value paths -> spans, shared by spec/ and the .fis/.fll readers in rules/
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
+    "files": 0,  # what an input path is (directory, device, FIFO, size) before reading it (stdlib)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
     "spec": 1, "rules": 1,
     "check": 2,
@@ -48,7 +49,7 @@ LAYERS: dict[str, float] = {
 }
 #: exec of code fdd generates itself (never of spec text), with the reason
 EXEC_ALLOWED: dict[str, str] = {
-    "fddcli/plants/expr.py": "compiles a function from an ast.Module built from a checked expression tree",
+    "fddcli/plants/expr/codegen.py": "compiles a function from an ast.Module built from a checked expression tree",
 }
 HEAVY = ("numpy", "scipy", "numba", "skfuzzy", "matplotlib")
 

@@ -201,6 +201,8 @@ def main(argv: list[str] | None = None) -> int:
         _click_command()(args=args, prog_name="fdd", standalone_mode=True)
         return 0
     except SystemExit as exc:
+        if type(sys.stdout).__name__.endswith("PacifyFlushWrapper"):
+            return 0  # click met a broken pipe (`fdd ... | head`) and exits 1: the reader stopped, not a fault
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else int(ExitCode.USAGE))
     except FddError as exc:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Iterator, Sequence
 
 from ..errors import DataError, UsageError, no_such_file
+from ..files import input_problem
 from .formats import format_of, is_text, separator, sniff
 
 #: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
@@ -198,12 +199,12 @@ def open_source(path: str, fmt: str | None = None):
     else:
         name = str(path)
         found = format_of(path, fmt)
+        if (why := input_problem(path)) is not None:
+            raise DataError(f"cannot read the file: {why}", name)
         try:
             stream = open(path, "rb")
         except FileNotFoundError:
             raise no_such_file(path) from None
-        except IsADirectoryError:
-            raise DataError("is a directory; expected a data file", name) from None
         except OSError as exc:
             raise DataError(f"cannot read the file: {exc.strerror}", name) from None
         if fmt is None:

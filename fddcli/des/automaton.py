@@ -24,6 +24,21 @@ from ..errors import DataError, did_you_mean
 MAX_DENSE_ENTRIES = 50_000_000
 
 
+def structure_problem(n_places: int, n_events: int) -> str | None:
+    """Why dense matrices of ``n_events`` × ``n_places``² are refused (too large), else None.
+
+    Checked before allocating, so a 200,000-state model is refused at once
+    instead of asking numpy for hundreds of GiB.
+    """
+    need = n_events * n_places * n_places
+    if need <= MAX_DENSE_ENTRIES:
+        return None
+    events = f"{n_events:,} event" + ("" if n_events == 1 else "s")
+    return (f"the model is too large: {n_places:,} states and {events} need {8 * need / 2**30:,.1f} GiB "
+            f"for the transition matrices (|events|·|states|² numbers), more than the "
+            f"{8 * MAX_DENSE_ENTRIES / 2**30:.1f} GiB allowed")
+
+
 @dataclass(frozen=True)
 class Automaton:
     """A crisp or fuzzy discrete-event model over ``n`` places and ``m`` events.
@@ -75,15 +90,13 @@ class Automaton:
     def structure(self) -> np.ndarray:
         """Transition degrees, shape (m, n, n); built from the edge list on first use.
 
-        Raises ``DataError`` when the matrices would exceed ``MAX_DENSE_ENTRIES``.
+        Raises ``DataError`` when :func:`structure_problem` refuses the size.
         """
         if self.dense is None:
             m, n = self.n_events, self.n_places
-            if m * n * n > MAX_DENSE_ENTRIES:
-                raise DataError(f"the automaton has {n:,} states and {m} events: {m * n * n:,} transition-matrix "
-                                f"entries are more than this command can hold ({MAX_DENSE_ENTRIES:,}); "
-                                "'fdd diagnosability', 'fdd des convert' and 'fdd des dot' work on it",
-                                self.name)
+            if (why := structure_problem(n, m)) is not None:
+                raise DataError(why + "; 'fdd diagnosability', 'fdd des convert' and 'fdd des dot' work on it "
+                                "without them", self.name)
             s = np.zeros((m, n, n))
             src, ev, dst = self.sparse
             s[ev, src, dst] = 1.0

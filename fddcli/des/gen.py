@@ -93,6 +93,11 @@ def _unescape(s: str) -> str:
     return re.sub(r"&[a-z]+;", lambda m: _ENTITIES.get(m.group(0), m.group(0)), s) if "&" in s else s
 
 
+def _one_line(msg: str) -> str:
+    """An error message on one line: a quoted piece of the file shows its line breaks as ``\\n``."""
+    return msg.replace("\r", "\\r").replace("\n", "\\n")
+
+
 def tokenize(text: str, name: str) -> list[_Tok]:
     """The libFAUDES tokens of ``text`` with 1-based line and column."""
     out: list[_Tok] = []
@@ -104,7 +109,7 @@ def tokenize(text: str, name: str) -> list[_Tok]:
 
     def fail(msg: str, pos: int):
         ln, col = where(pos)
-        raise DataError(msg, name, ln, col)
+        raise DataError(_one_line(msg), name, ln, col)
 
     pos, n = 0, len(text)
     while True:
@@ -158,7 +163,8 @@ def tokenize(text: str, name: str) -> list[_Tok]:
                 body = body[1:] if closing else (body[:-1] if empty else body)
                 tm = re.match(r"\s*([A-Za-z_:][\w.:\-]*)", body)
                 if not tm or (closing and body[tm.end():].strip()):
-                    fail(f"cannot read the tag '<{text[pos + 1:end]}>'", pos)
+                    shown = " ".join(text[pos + 1:end].split())
+                    fail(f"cannot read the tag '<{shown[:40]}{'…' if len(shown) > 40 else ''}>'", pos)
                 attrs, rest = {}, body[tm.end():]
                 while rest.strip():
                     am = _ATTR.match(rest)
@@ -197,7 +203,7 @@ class _Reader:
     # -- tokens ----------------------------------------------------------------------------
     def error(self, msg: str, tok: _Tok | None):
         line, col = (tok.line, tok.col) if tok is not None else self.eof
-        raise DataError(msg, self.file, line, col)
+        raise DataError(_one_line(msg), self.file, line, col)
 
     def peek(self) -> _Tok | None:
         return self.toks[self.k] if self.k < len(self.toks) else None

@@ -12,7 +12,7 @@ import re
 import numpy as np
 
 from ..errors import IssueList, Span, did_you_mean
-from .automaton import Automaton, from_edges  # noqa: F401  (from_edges: re-exported for callers)
+from .automaton import Automaton, from_edges, structure_problem  # noqa: F401  (from_edges: re-exported for callers)
 
 NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
 COMPOSITIONS = ("max-min", "max-product")
@@ -51,6 +51,9 @@ def lower(loaded, rebuild: bool = False) -> Automaton:
     n, m = len(places), len(events)
     pidx = {p: k for k, p in enumerate(places)}
     eidx = {e: k for k, e in enumerate(events)}
+    if (why := structure_problem(n, m)) is not None:
+        issues.add("E512", why, smap.span(("places",)))
+        issues.raise_if_any()
     structure = np.zeros((m, n, n))
     crisp = spec.kind == "des"
 
