@@ -10,7 +10,11 @@ The second baseline is pyfuzzylite 8's vectorised engine (the ``bench``
 extra; GPL-3, never imported by fdd) on the same rule base written as
 ``.fll``: fuzzylite semantics (centroid over 101 midpoints), so it is compared
 with fdd's fuzzylite-semantics kernel on that ``.fll`` (same numbers, to
-1e-9), and both rates are printed beside the MATLAB-semantics one.
+1e-9), and both rates are printed beside the MATLAB-semantics one.  fdd's
+fuzzylite kernel runs on all ``--samples`` (as the MATLAB one), pyfuzzylite
+on ``--fuzzylite-samples`` (its arrays grow with rules x resolution x samples).
+
+Ratios print with two significant digits below 10 (``0.42x``), whole above.
 
     python bench/bench_rules.py [--samples N] [--skfuzzy-samples M] [--fuzzylite-samples K] [--repeats R]
 """
@@ -35,6 +39,11 @@ from fddcli.check import check_fuzzy, load_fuzzy  # noqa: E402
 from fddcli.compile.program import compile_system  # noqa: E402
 
 SPEC = Path(__file__).resolve().parent.parent / "specs" / "motor_bearing.yaml"
+
+
+def ratio(r: float) -> str:
+    """A ratio for the report: two significant digits below 10 (``0.42x``, ``2.4x``), whole numbers above."""
+    return f"{r:.2g}x" if r < 10 else f"{r:,.0f}x"
 
 
 def main() -> None:
@@ -89,7 +98,7 @@ def main() -> None:
     diff = float(np.abs(ref[ok] - Y[:n][ok]).max()) if ok.any() else float("nan")
     print(f"scikit-fuzzy control:  {sk_rate:>14,.1f} samples/s  ({n} samples, one compute() each; "
           f"{skipped} with no rule fired)")
-    print(f"ratio fdd / scikit-fuzzy: {fdd_rate / sk_rate:,.0f}x   (max |difference| where both fire: {diff:.2e})")
+    print(f"ratio fdd / scikit-fuzzy: {ratio(fdd_rate / sk_rate)}   (max |difference| where both fire: {diff:.2e})")
 
 
 def pyfuzzylite_baseline(checked, X, fdd_rate: float, n: int, repeats: int) -> None:
@@ -124,21 +133,21 @@ def pyfuzzylite_baseline(checked, X, fdd_rate: float, n: int, repeats: int) -> N
             best = min(best, time.perf_counter() - t0)
     ref = np.column_stack([np.asarray(v.value, dtype=float) for v in engine.output_variables])
     fl_rate = n / best
-    program.evaluate(X[:100])
-    Xf = X[:n]  # the same samples as pyfuzzylite (the general fuzzylite kernel sweeps every activated term)
+    program.evaluate(X[:100])  # numba compilation (or disk cache load) before the clock
     best = float("inf")
-    for _ in range(max(1, repeats // 2)):
+    for _ in range(repeats):
         t0 = time.perf_counter()
-        Y = program.evaluate(Xf)
+        Y = program.evaluate(X)
         best = min(best, time.perf_counter() - t0)
-    fdd_fl_rate = len(Xf) / best
+    fdd_fl_rate = len(X) / best
     diff = float(np.nanmax(np.abs(Y[:n] - ref) / np.maximum(np.abs(ref), 1e-300)))
     print(f"fdd, fuzzylite semantics: {fdd_fl_rate:>11,.0f} samples/s  (the rule base as .fll, centroid over "
-          f"101 midpoints; {len(Xf):,} samples)")
+          f"101 midpoints; {len(X):,} samples, best of {repeats})")
     print(f"pyfuzzylite vectorised:   {fl_rate:>11,.0f} samples/s  ({n:,} samples, one process() of arrays; "
           f"max relative difference to fdd {diff:.1e})")
-    print(f"ratio fdd (matlab) / pyfuzzylite: {fdd_rate / fl_rate:,.0f}x   "
-          f"fdd (fuzzylite) / pyfuzzylite: {fdd_fl_rate / fl_rate:,.0f}x")
+    print(f"ratio fdd (matlab) / pyfuzzylite: {ratio(fdd_rate / fl_rate)}   "
+          f"fdd (fuzzylite) / pyfuzzylite: {ratio(fdd_fl_rate / fl_rate)}   "
+          f"fdd (fuzzylite) / fdd (matlab): {ratio(fdd_fl_rate / fdd_rate)}")
 
 
 if __name__ == "__main__":

@@ -88,6 +88,24 @@ def defuzzify(agg, xs, code):
     return best
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def imply_max(a, cv, s, prod):
+    """``a = max(a, imp(s, cv))`` pointwise: a consequent curve implied by strength ``s`` and max-aggregated.
+
+    ``a`` and ``cv`` are equal-length slices of the aggregate and of the
+    curve sampled on the universe; ``imp`` is ``min`` (Mamdani, max-min
+    composition) or, when ``prod``, the product (max-product).  The MATLAB
+    kernel and the fuzzylite kernel (Maximum with Minimum or AlgebraicProduct)
+    both sweep with it; zero-based loops over slices, which LLVM vectorises.
+    """
+    if prod:
+        for k in range(a.shape[0]):
+            a[k] = max(a[k], s * cv[k])
+    else:
+        for k in range(a.shape[0]):
+            a[k] = max(a[k], min(s, cv[k]))
+
+
 @numba.njit(cache=True, nogil=True)
 def _zero(a):
     """Set a 1-D slice to 0 (zero-based loop: vectorised)."""
@@ -227,15 +245,7 @@ def infer_one(x, y, ws, rb):
                     continue
                 # zero-based loops over slices: no negative-index checks, so LLVM
                 # vectorises them (about 6x faster than range(lo, hi) indexing)
-                a = agg[curve_lo[c]:curve_hi[c]]
-                cv = curve_values[c, curve_lo[c]:curve_hi[c]]
-                sc = s[c]
-                if imp_code == 0:
-                    for k in range(a.shape[0]):
-                        a[k] = max(a[k], min(sc, cv[k]))
-                else:
-                    for k in range(a.shape[0]):
-                        a[k] = max(a[k], sc * cv[k])
+                imply_max(agg[curve_lo[c]:curve_hi[c]], curve_values[c, curve_lo[c]:curve_hi[c]], s[c], imp_code != 0)
         else:
             for f in range(n_fired):
                 c = rule_cons[fired_idx[f], o]

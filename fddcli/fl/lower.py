@@ -12,7 +12,9 @@ executed.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -25,6 +27,10 @@ from .ops import HEDGE_CODE, MONOTONIC, SNORM_CODE, TAKAGI_SUGENO, TERM_CODE, TN
 ACTIVATION_CODE = {"general": 0, "first": 1, "last": 2, "threshold": 3, "highest": 4, "lowest": 5, "proportional": 6}
 COMPARATOR_CODE = {"<": 0, "<=": 1, "==": 2, "!=": 3, ">=": 4, ">": 5}
 INTEGRAL = {"centroid": 0, "bisector": 1, "mom": 2, "som": 3, "lom": 4}
+#: terms whose membership reads the engine's values (Linear, Function): never sampled in advance
+DYNAMIC = ("Linear", "Function")
+#: at most this many output-term samples are kept (a resolution of 1e6 over many terms is evaluated per point)
+MAX_SAMPLES = 1 << 22
 WEIGHTED = {"wtaver": 5, "wtsum": 6}
 #: byte code of Function formulas: ops below 10 push, 10-25 binary, 30+ calls
 OP_CONST, OP_VAR, OP_X, OP_NEG = 0, 1, 2, 3
@@ -44,10 +50,17 @@ class FlIR:
     var_lo, var_hi, var_lock, var_enabled : (V,) — range, lock-range, enabled.
     term_code, term_height, term_p0, term_plen : (T,) — class code (``ops.TERM_CLASSES``),
         height and the slice of ``params`` (Function: of ``fn_ops``/``fn_arg``).
+    term_var : (T,) — the variable slot of each term (an input's terms come first, in slot order).
+    term_curve : (T,) — the row of :attr:`derived`'s curves that holds the term sampled at its
+        output's defuzzifier midpoints; -1 for input terms, terms of weighted outputs and
+        Linear/Function terms (they read the engine's values, so they are evaluated per point).
     params : flat parameters; fn_ops (int64), fn_arg (float64): Function byte code.
     prop_var, prop_term, prop_h0, prop_hlen : antecedent propositions (term -1 after ``any``),
         hedges ``hedges[h0:h0+hlen]`` as written (applied last to first).
     ant_ops : postfix programs, ``>= 0`` a proposition, -1 AND, -2 OR; rule_a0, rule_alen slice it.
+    rule_chain : (R,) — 1 when the antecedent is ``p1 and p2 and ...`` over input propositions and
+        the weight is finite: while every input membership is in [0, 1] (and so every hedged one),
+        the degree is 0 from the first proposition that is (``t(0, mu) = 0`` for each t-norm).
     rule_weight, rule_c0, rule_clen : weight and conclusions ``conc_*[c0:c0+clen]``.
     conc_out, conc_term, conc_h0, conc_hlen : consequent propositions.
     block_* : enabled, and/or/implication codes (``ops.TNORMS``/``SNORMS``), activation code,
@@ -56,6 +69,9 @@ class FlIR:
         per output: aggregation code, defuzzifier code (``INTEGRAL``/``WEIGHTED``),
         resolution, 1 when weighted by Tsukamoto inverses, default (NaN: none),
         lock-previous, and the start of its activated-term buffer.
+    out_imp : (O,) — the implication of every rule block that concludes on the output when they
+        all share one (``ops.TNORMS`` code), else 0.
+    out_read : (O,) — 1 when a proposition reads the output (chained rules), else 0.
     """
 
     n_inputs: int
@@ -104,6 +120,11 @@ class FlIR:
     out_default: np.ndarray
     out_lock_prev: np.ndarray
     out_a0: np.ndarray
+    term_var: np.ndarray
+    term_curve: np.ndarray
+    out_imp: np.ndarray
+    rule_chain: np.ndarray
+    out_read: np.ndarray
 
     def arrays(self) -> tuple:
         """The arrays as one tuple, the ``ir`` argument of the kernel."""
@@ -114,21 +135,36 @@ class FlIR:
                 self.conc_hlen, self.block_enabled, self.block_and, self.block_or, self.block_imp, self.block_act,
                 self.block_act_n, self.block_act_thr, self.block_act_cmp, self.block_r0, self.block_rlen,
                 self.out_agg, self.out_defuzz, self.out_res, self.out_tsukamoto, self.out_default,
-                self.out_lock_prev, self.out_a0)
+                self.out_lock_prev, self.out_a0, self.term_var, self.term_curve, self.out_imp,
+                self.rule_chain, self.out_read)
+
+    @cached_property
+    def derived(self) -> tuple:
+        """Arrays the kernel derives once: sampled output terms, the rule index (``kernel.derive``)."""
+        from .kernel import derive
+
+        return derive(self)
 
     def state(self) -> tuple:
         """Fresh engine state and work buffers, the ``ws`` argument of the kernel.
 
         ``vals`` (V,) holds every variable's current value (NaN at start, as
-        fuzzylite's ``Engine.restart``); the rest are scratch.
+        fuzzylite's ``Engine.restart``); the rest are scratch: the activated
+        terms (term, degree, implication, count per output), rule degrees and
+        picks, the two postfix stacks, the input terms' memberships (T,), the
+        aggregate and one curve over the universe (K,), and the per-term
+        strengths (T,), the rules to visit (R,).
         """
         V = self.var_lo.shape[0]
-        n_act = int(self.out_a0[-1])
+        n_act = max(int(self.out_a0[-1]), 1)
         R = max(self.n_rules, 1)
         S = max(int(self.ant_ops.shape[0]), int(self.fn_ops.shape[0]), 1) + 1
-        return (np.full(V, np.nan), np.zeros(max(n_act, 1), dtype=np.int64), np.zeros(max(n_act, 1)),
-                np.zeros(max(n_act, 1), dtype=np.int64), np.zeros(max(self.n_outputs, 1), dtype=np.int64),
-                np.zeros(R), np.zeros(R, dtype=np.int64), np.zeros(S), np.zeros(S))
+        T = max(int(self.term_code.shape[0]), 1)
+        K = max(int(self.out_res.max()) if self.out_res.size else 1, 1)
+        return (np.full(V, np.nan), np.zeros(n_act, dtype=np.int64), np.zeros(n_act),
+                np.zeros(n_act, dtype=np.int64), np.zeros(max(self.n_outputs, 1), dtype=np.int64),
+                np.zeros(R), np.zeros(R, dtype=np.int64), np.zeros(S), np.zeros(S),
+                np.zeros(T), np.zeros(K), np.zeros(K), np.zeros(T), np.zeros(R, dtype=np.int64))
 
 
 def _activation(text: str) -> tuple[int, int, float, int]:
@@ -255,7 +291,7 @@ def lower_fl(checked, span_of=None) -> FlIR:
             p0.append(len(params))
             params.extend(row)
             plen.append(len(row))
-    props, hedges, ant_ops, a0, alen = [], [], [], [], []
+    props, hedges, ant_ops, a0, alen, chain = [], [], [], [], [], []
     weights, c0, clen, concs = [], [], [], []
     blocks = []
     out_conc_terms: list[list[tuple[int, int]]] = [[] for _ in range(n_out)]  # (term, block)
@@ -284,6 +320,10 @@ def lower_fl(checked, span_of=None) -> FlIR:
 
             emit(rule.antecedent)
             alen.append(len(ant_ops) - a0[-1])
+            program = ant_ops[a0[-1]:]
+            chain.append(int(all(op >= 0 and props[op][0] < n_in for op in program[:1] + program[1::2])
+                             and all(op == -1 for op in program[2::2]) and len(program) % 2 == 1
+                             and math.isfinite(rule.weight)))
             weights.append(rule.weight)
             c0.append(len(concs))
             for q in rule.consequent:
@@ -298,6 +338,8 @@ def lower_fl(checked, span_of=None) -> FlIR:
                        TNORM_CODE[block.implication], *act, r0, len(weights) - r0))
         and_used[b] = True
     out_agg, out_defuzz, out_res, out_tsu, out_default, out_lock, out_a0 = [], [], [], [], [], [], [0]
+    out_imp, term_curve, curve_terms = [], [-1] * len(codes), []
+    term_var = [k for k, var in enumerate(variables) for _ in var.terms]
     for o, var in enumerate(system.outputs):
         agg, method, res, wtype = system.fl_output(var)
         uses = out_conc_terms[o]
@@ -341,6 +383,14 @@ def lower_fl(checked, span_of=None) -> FlIR:
         out_default.append(np.nan if var.default is None else var.default)
         out_lock.append(int(var.lock_previous))
         out_a0.append(out_a0[-1] + len(uses))
+        imps = {TNORM_CODE[system.fl_blocks()[b][0].implication] for _, b, _ in uses}
+        out_imp.append(imps.pop() if len(imps) == 1 else 0)
+        if method in INTEGRAL:  # its fixed terms are sampled once at the midpoints (Linear/Function read values)
+            mine = [t for t, cls in enumerate(term_cls) if term_var[t] == n_in + o and cls not in DYNAMIC]
+            curve_terms += [(t, res) for t in mine]
+    if len(curve_terms) * max((res for _, res in curve_terms), default=0) <= MAX_SAMPLES:  # a (C, K) array
+        for row, (t, _) in enumerate(curve_terms):
+            term_curve[t] = row
     if issues:
         raise SpecError(issues)
 
@@ -370,4 +420,6 @@ def lower_fl(checked, span_of=None) -> FlIR:
         block_rlen=i64(blocks_a[9]),
         out_agg=i64(out_agg), out_defuzz=i64(out_defuzz), out_res=i64(out_res), out_tsukamoto=i64(out_tsu),
         out_default=f64(out_default), out_lock_prev=i64(out_lock), out_a0=i64(out_a0),
+        term_var=i64(term_var), term_curve=i64(term_curve), out_imp=i64(out_imp), rule_chain=i64(chain),
+        out_read=i64([int(any(p[0] == n_in + o for p in props)) for o in range(n_out)]),
     )
