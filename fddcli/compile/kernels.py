@@ -42,6 +42,22 @@ def area_moment(agg, xs):
 
 
 @numba.njit(cache=True, nogil=True)
+def mean_at(agg, xs, value):
+    """Mean of the points ``xs`` where ``agg == value``, summed in order (NaN where there is none).
+
+    The mean of maxima here and fuzzylite's mean of maxima and bisector ties
+    (:mod:`fddcli.fl.kernel`).
+    """
+    s = 0.0
+    n = 0
+    for k in range(xs.shape[0]):
+        if agg[k] == value:
+            s += xs[k]
+            n += 1
+    return s / n if n > 0 else np.nan
+
+
+@numba.njit(cache=True, nogil=True)
 def defuzzify(agg, xs, code):
     """Discrete defuzzification of an aggregated output (MATLAB ``defuzz``).
 
@@ -69,13 +85,7 @@ def defuzzify(agg, xs, code):
         if agg[k] > peak:
             peak = agg[k]
     if code == 2:  # mean of maxima
-        s = 0.0
-        n = 0
-        for k in range(K):
-            if agg[k] == peak:
-                s += xs[k]
-                n += 1
-        return s / n
+        return mean_at(agg, xs, peak)
     best = np.nan
     for k in range(K):
         if agg[k] == peak:

@@ -153,13 +153,13 @@ def membership(code, x, p0, p1, p2, p3):
 
 @register_jitable
 def hedge(code, mu):
-    """Apply one hedge: ``not`` 1 - mu, ``very`` mu^2, ``somewhat`` sqrt(mu) (fuzzylite)."""
+    """Apply one hedge: ``not`` 1 - mu, ``very`` mu^2, ``somewhat`` sqrt(mu) (fuzzylite; NaN below 0, as numpy)."""
     if code == 1:
         return 1.0 - mu
     if code == 2:
         return mu * mu
     if code == 3:
-        return math.sqrt(mu)
+        return math.sqrt(mu) if mu >= 0.0 else math.nan
     return mu
 
 

@@ -10,8 +10,26 @@ from .kernels import kernel
 from .lower import lower
 
 
+class RuleEngine:
+    """What every compiled engine shares (MATLAB's here, fuzzylite's in :mod:`fddcli.fl.program`).
+
+    A subclass has ``ir`` (with ``n_inputs``) and ``evaluate_counted``.
+    """
+
+    def as_inputs(self, X) -> np.ndarray:
+        """``X`` as C-contiguous float64 of shape (n, n_inputs); ValueError for any other shape."""
+        X = np.ascontiguousarray(X, dtype=np.float64)
+        if X.ndim != 2 or X.shape[1] != self.ir.n_inputs:
+            raise ValueError(f"expected inputs of shape (n, {self.ir.n_inputs}), but found {X.shape}")
+        return X
+
+    def evaluate(self, X) -> np.ndarray:
+        """Outputs of shape (n, n_outputs) for inputs of shape (n, n_inputs)."""
+        return self.evaluate_counted(X)[0]
+
+
 @dataclass(frozen=True, eq=False)
-class CompiledSystem:
+class CompiledSystem(RuleEngine):
     """A rule system ready to run.
 
     ``evaluate(X)`` maps inputs of shape (n, n_inputs), columns in the order
@@ -25,16 +43,10 @@ class CompiledSystem:
 
     def evaluate_counted(self, X) -> tuple[np.ndarray, int]:
         """Outputs and the number of samples with an output for which no rule fired."""
-        X = np.ascontiguousarray(X, dtype=np.float64)
-        if X.ndim != 2 or X.shape[1] != self.ir.n_inputs:
-            raise ValueError(f"expected inputs of shape (n, {self.ir.n_inputs}), but found {X.shape}")
+        X = self.as_inputs(X)
         Y = np.empty((X.shape[0], self.ir.n_outputs))
         missing = kernel("infer_batch")(X, Y, self.ir.workspace(), self.ir.arrays())
         return Y, int(missing)
-
-    def evaluate(self, X) -> np.ndarray:
-        """Outputs of shape (n, n_outputs) for inputs of shape (n, n_inputs)."""
-        return self.evaluate_counted(X)[0]
 
 
 def compile_system(checked) -> CompiledSystem:

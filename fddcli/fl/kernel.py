@@ -53,7 +53,7 @@ import math
 import numba
 import numpy as np
 
-from ..compile.kernels import area_moment, imply_max
+from ..compile.kernels import area_moment, imply_max, mean_at
 from .ops import (HEDGE_CODE, SNORM_CODE, TNORM_CODE, _div, _exp, _log, _pow, _sqrt, _trig, degree, fmax, fmin, hedge,
                   shape, snorm, tnorm, tsukamoto)
 
@@ -251,44 +251,28 @@ def _bisector(y, xs):
             nan_area = True
         elif a < best:
             best = a
-    if nan_area:
-        return math.nan
-    s = 0.0
-    c = 0
-    for i in range(N):
-        if y[i] == best:
-            s += xs[i]
-            c += 1
-    return s / c if c > 0 else math.nan
+    return math.nan if nan_area else mean_at(y, xs, best)
 
 
 @numba.njit(**_JIT)
 def _maxima(y, xs, code):
     """Mean (2), smallest (3) or largest (4) of the midpoints where ``y`` peaks; NaN if a NaN or no peak > 0."""
-    has_nan = False
+    N = y.shape[0]
     ymax = -math.inf
-    cnt = 0
-    xsum = 0.0
-    xfirst = math.nan
-    xlast = math.nan
-    for i in range(y.shape[0]):
+    for i in range(N):
         if y[i] != y[i]:
-            has_nan = True
-        elif y[i] > ymax:
+            return math.nan
+        if y[i] > ymax:
             ymax = y[i]
-            cnt = 1
-            xsum = xs[i]
-            xfirst = xs[i]
-            xlast = xs[i]
-        elif y[i] == ymax:
-            cnt += 1
-            xsum += xs[i]
-            xlast = xs[i]
-    if has_nan or not ymax > 0.0:
+    if not ymax > 0.0:
         return math.nan
     if code == 2:
-        return xsum / cnt
-    return xfirst if code == 3 else xlast
+        return mean_at(y, xs, ymax)
+    for j in range(N):
+        i = j if code == 3 else N - 1 - j
+        if y[i] == ymax:
+            return xs[i]
+    return math.nan
 
 
 @numba.njit(**_JIT)

@@ -18,6 +18,8 @@ import math
 
 from numba.extending import register_jitable
 
+from ..compile.membership import hedge as matlab_hedge
+
 NAN = math.nan
 INF = math.inf
 
@@ -40,7 +42,7 @@ SNORMS = ("none", "max", "probor", "bounded_sum", "drastic_sum", "einstein_sum",
           "nilpotent_maximum", "normalized_sum", "sum")
 TNORM_CODE = {n: i for i, n in enumerate(TNORMS)}
 SNORM_CODE = {n: i for i, n in enumerate(SNORMS)}
-#: hedges (0 = none in padded arrays)
+#: hedges (0 = none in padded arrays); the first three codes are the MATLAB kernel's (``compile.membership``)
 HEDGES = ("", "not", "very", "somewhat", "seldom", "extremely", "any")
 HEDGE_CODE = {n: i for i, n in enumerate(HEDGES) if n}
 
@@ -182,6 +184,20 @@ def zshape(x, s, e):
 
 
 @register_jitable
+def trapezoid(x, a, b, c, d):
+    """fuzzylite's Trapezoid (and Triangle, ``b == c``): infinite feet make a shoulder, NaN stays NaN."""
+    if x < a or x > d:
+        return 0.0
+    if (b <= x and x <= c) or (a == -INF and x < b) or (d == INF and x > c):
+        return 1.0
+    if x < b:
+        return _div(x - a, b - a)
+    if x > c:
+        return _div(d - x, d - c)
+    return NAN
+
+
+@register_jitable
 def shape(code, x, p, o, n, h):
     """Membership of ``x`` in the parametric term ``code`` with parameters ``p[o:o+n]`` and height ``h``.
 
@@ -191,32 +207,10 @@ def shape(code, x, p, o, n, h):
     the engine's variables).
     """
     nf = _nanfactor(x)
-    if code == 0:  # Triangle left top right
-        a, b, c = p[o + 0], p[o + 1], p[o + 2]
-        if x < a or x > c:
-            y = 0.0
-        elif x == b or (a == -INF and x < b) or (c == INF and x > b):
-            y = 1.0
-        elif x < b:
-            y = _div(x - a, b - a)
-        elif x > b:
-            y = _div(c - x, c - b)
-        else:
-            y = NAN
-        return h * nf * y
+    if code == 0:  # Triangle left top right: fuzzylite's formula is the trapezoid's with b == c
+        return h * nf * trapezoid(x, p[o + 0], p[o + 1], p[o + 1], p[o + 2])
     if code == 1:  # Trapezoid
-        a, b, c, d = p[o + 0], p[o + 1], p[o + 2], p[o + 3]
-        if x < a or x > d:
-            y = 0.0
-        elif (b <= x and x <= c) or (a == -INF and x < b) or (d == INF and x > c):
-            y = 1.0
-        elif x < b:
-            y = _div(x - a, b - a)
-        elif x > c:
-            y = _div(d - x, d - c)
-        else:
-            y = NAN
-        return h * nf * y
+        return h * nf * trapezoid(x, p[o + 0], p[o + 1], p[o + 2], p[o + 3])
     if code == 2:  # Gaussian mean sd
         return h * nf * gaussian(x, p[o + 0], p[o + 1])
     if code == 3:  # GaussianProduct mean_a sd_a mean_b sd_b
@@ -349,62 +343,66 @@ def tsukamoto(code, y, p, o, h):
 
 
 @register_jitable
-def tnorm(code, a, b):
-    """fuzzylite's t-norms (:data:`TNORMS`)."""
-    if code == 1:
+def norm(code, a, b):
+    """fuzzylite's t-norm ``code`` (:data:`TNORMS`) or, for ``-code``, s-norm (:data:`SNORMS`).
+
+    One table: each t-norm beside its dual s-norm (NormalizedSum and
+    UnboundedSum have none), in fuzzylite's formulas.
+    """
+    if code == 1:  # Minimum
         return _min(a, b)
-    if code == 2:
-        return a * b
-    if code == 3:
-        return _max(0.0, a + b - 1.0)
-    if code == 4:
-        return _min(a, b) if _max(a, b) == 1.0 else 0.0
-    if code == 5:
-        return _div(a * b, 2.0 - (a + b - a * b))
-    if code == 6:
-        return _div(a * b, a + b - a * b) if a + b != 0.0 else 0.0
-    if code == 7:
-        return _min(a, b) if a + b > 1.0 else 0.0
-    return NAN
-
-
-@register_jitable
-def snorm(code, a, b):
-    """fuzzylite's s-norms (:data:`SNORMS`)."""
-    if code == 1:
+    if code == -1:  # Maximum
         return _max(a, b)
-    if code == 2:
+    if code == 2:  # AlgebraicProduct
+        return a * b
+    if code == -2:  # AlgebraicSum
         return a + b - a * b
-    if code == 3:
+    if code == 3:  # BoundedDifference
+        return _max(0.0, a + b - 1.0)
+    if code == -3:  # BoundedSum
         return _min(1.0, a + b)
-    if code == 4:
+    if code == 4:  # DrasticProduct
+        return _min(a, b) if _max(a, b) == 1.0 else 0.0
+    if code == -4:  # DrasticSum
         return _max(a, b) if _min(a, b) == 0.0 else 1.0
-    if code == 5:
+    if code == 5:  # EinsteinProduct
+        return _div(a * b, 2.0 - (a + b - a * b))
+    if code == -5:  # EinsteinSum
         return _div(a + b, 1.0 + a * b)
-    if code == 6:
+    if code == 6:  # HamacherProduct
+        return _div(a * b, a + b - a * b) if a + b != 0.0 else 0.0
+    if code == -6:  # HamacherSum
         return _div(a + b - 2.0 * a * b, 1.0 - a * b) if a * b != 1.0 else 1.0
-    if code == 7:
+    if code == 7:  # NilpotentMinimum
+        return _min(a, b) if a + b > 1.0 else 0.0
+    if code == -7:  # NilpotentMaximum
         return _max(a, b) if a + b < 1.0 else 1.0
-    if code == 8:
+    if code == -8:  # NormalizedSum
         return _div(a + b, _max(1.0, a + b))
-    if code == 9:
+    if code == -9:  # UnboundedSum
         return a + b
     return NAN
 
 
 @register_jitable
+def tnorm(code, a, b):
+    """fuzzylite's t-norms (:data:`TNORMS`; 0, ``none``, is NaN)."""
+    return norm(code, a, b) if code > 0 else NAN
+
+
+@register_jitable
+def snorm(code, a, b):
+    """fuzzylite's s-norms (:data:`SNORMS`; 0, ``none``, is NaN)."""
+    return norm(-code, a, b) if code > 0 else NAN
+
+
+@register_jitable
 def hedge(code, x):
-    """fuzzylite's hedges (:data:`HEDGES`)."""
-    if code == 1:
-        return 1.0 - x
-    if code == 2:
-        return x * x
-    if code == 3:
-        return _sqrt(x)
+    """fuzzylite's hedges (:data:`HEDGES`); ``not``, ``very`` and ``somewhat`` are the MATLAB kernel's."""
     if code == 4:  # seldom
         return _sqrt(0.5 * x) if x <= 0.5 else 1.0 - _sqrt(0.5 * (1.0 - x))
     if code == 5:  # extremely
         return 2.0 * x * x if x <= 0.5 else 1.0 - 2.0 * (1.0 - x) * (1.0 - x)
-    if code == 6:
+    if code == 6:  # any
         return 1.0
-    return x
+    return matlab_hedge(code, x)

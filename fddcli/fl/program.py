@@ -5,11 +5,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..compile.program import RuleEngine
 from .lower import FlIR, lower_fl
 
 
 @dataclass(frozen=True, eq=False)
-class FlSystem:
+class FlSystem(RuleEngine):
     """A ``semantics: fuzzylite`` engine ready to run (same interface as ``CompiledSystem``).
 
     ``evaluate(X)`` runs the rows in order through a fresh engine state, as
@@ -26,15 +27,8 @@ class FlSystem:
         """Outputs and the number of samples with an undefined (NaN) output."""
         from .kernel import process
 
-        X = np.ascontiguousarray(X, dtype=np.float64)
-        if X.ndim != 2 or X.shape[1] != self.ir.n_inputs:
-            raise ValueError(f"expected inputs of shape (n, {self.ir.n_inputs}), but found {X.shape}")
-        Y = process(self.ir, X)
+        Y = process(self.ir, self.as_inputs(X))
         return Y, int(np.isnan(Y).any(axis=1).sum()) if Y.size else 0
-
-    def evaluate(self, X) -> np.ndarray:
-        """Outputs of shape (n, n_outputs) for inputs of shape (n, n_inputs)."""
-        return self.evaluate_counted(X)[0]
 
 
 def compile_fl(checked, span_of=None) -> FlSystem:

@@ -34,45 +34,17 @@ class _Term:
         self.tree = parse_function(term.expression, names, None) if self.cls == "Function" else None
 
 
+#: a Function formula's functions where fuzzylite's numbers differ from Python's (NaN or inf, not an exception);
+#: min, max, clip, where and abs are the expression language's own (Python's builtins, as fuzzylite's)
+_FL_FUNCTIONS = {"sqrt": ops._sqrt, "exp": ops._exp, "log": ops._log, "sin": lambda v: ops._trig(0, v),
+                 "cos": lambda v: ops._trig(1, v), "tanh": lambda v: ops._trig(2, v)}
+
+
 def _eval(node, env: dict) -> float:
+    """A Function formula's value: the expression language's tree walk with fuzzylite's numeric rules."""
     from ..plants import expr as E
 
-    if isinstance(node, E.Num):
-        return float(node.value)
-    if isinstance(node, E.Name):
-        return env[node.id]
-    if isinstance(node, E.Unary):
-        v = _eval(node.operand, env)
-        return -v if node.op == "-" else v
-    if isinstance(node, E.Call):
-        a = [_eval(x, env) for x in node.args]
-        fn = node.fn
-        if fn in ("min", "max"):
-            acc = a[0]
-            for v in a[1:]:
-                acc = (v if v < acc else acc) if fn == "min" else (v if v > acc else acc)  # Python's min/max
-            return acc
-        if fn == "clip":
-            lo = a[1] if a[1] > a[0] else a[0]
-            return a[2] if a[2] < lo else lo
-        if fn == "where":
-            return a[1] if a[0] != 0.0 else a[2]
-        return {"sqrt": ops._sqrt, "exp": ops._exp, "log": ops._log, "abs": abs,
-                "sin": lambda v: ops._trig(0, v), "cos": lambda v: ops._trig(1, v),
-                "tanh": lambda v: ops._trig(2, v)}[fn](a[0])
-    a, b = _eval(node.left, env), _eval(node.right, env)
-    op = node.op
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
-    if op == "/":
-        return ops._div(a, b)
-    if op == "**":
-        return ops._pow(a, b)
-    return float({"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op])
+    return E.evaluate(node, env, div=ops._div, power=ops._pow, functions=_FL_FUNCTIONS)
 
 
 class FlReference:

@@ -10,7 +10,8 @@ anything is compiled.
 from __future__ import annotations
 
 import math
-from typing import Mapping
+import operator
+from typing import Callable, Mapping
 
 from .functions import FUNCTIONS
 from .nodes import Binary, Call, ExprError, Name, Node, Num, Unary, children
@@ -19,7 +20,7 @@ _CMPS = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a
          ">=": lambda a, b: a >= b, "==": lambda a, b: a == b, "!=": lambda a, b: a != b}
 
 
-def _binary(op: str, a: float, b: float) -> float:
+def _binary(op: str, a: float, b: float, div: Callable = operator.truediv, power: Callable = operator.pow) -> float:
     if op == "+":
         return a + b
     if op == "-":
@@ -27,24 +28,35 @@ def _binary(op: str, a: float, b: float) -> float:
     if op == "*":
         return a * b
     if op == "/":
-        return a / b
+        return div(a, b)
     if op == "**":
-        return a ** b
+        return power(a, b)
     return float(_CMPS[op](a, b))
 
 
-def evaluate(node: Node, env: Mapping[str, float]) -> float:
-    """Slow, obvious scalar interpreter: the oracle the compiled code is tested against."""
-    if isinstance(node, Num):
-        return node.value
-    if isinstance(node, Name):
-        return float(env[node.id])
-    if isinstance(node, Unary):
-        v = evaluate(node.operand, env)
-        return -v if node.op == "-" else v
-    if isinstance(node, Call):
-        return float(FUNCTIONS[node.fn].scalar(*(evaluate(a, env) for a in node.args)))
-    return _binary(node.op, evaluate(node.left, env), evaluate(node.right, env))
+def evaluate(node: Node, env: Mapping[str, float], *, div: Callable = operator.truediv,
+             power: Callable = operator.pow, functions: Mapping[str, Callable] | None = None) -> float:
+    """Slow, obvious scalar interpreter: the oracle the compiled code is tested against.
+
+    ``div``, ``power`` and ``functions`` (name -> scalar, in place of the
+    table's ``scalar`` for those names) let an engine with other numeric
+    rules walk the same trees: fuzzylite's, where ``1/0`` is ``inf`` and
+    ``sqrt(-1)`` NaN as in numpy (:mod:`fddcli.fl.reference`).
+    """
+    def walk(n: Node) -> float:
+        if isinstance(n, Num):
+            return n.value
+        if isinstance(n, Name):
+            return float(env[n.id])
+        if isinstance(n, Unary):
+            v = walk(n.operand)
+            return -v if n.op == "-" else v
+        if isinstance(n, Call):
+            fn = functions.get(n.fn) if functions else None
+            return float((fn or FUNCTIONS[n.fn].scalar)(*(walk(a) for a in n.args)))
+        return _binary(n.op, walk(n.left), walk(n.right), div, power)
+
+    return walk(node)
 
 
 _LARGEST = f"{1.7976931348623157e308:.2g}"
