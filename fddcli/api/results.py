@@ -301,8 +301,8 @@ class AlphaBetaRow(Result):
 
 
 @result
-class AlphaBeta(Result):
-    """The sampled alpha-beta observability table of a model (Definition 4.7)."""
+class SampledTable(Result):
+    """The head of a table sampled over random event sequences of a model: which model, how sampled."""
 
     version: Literal[1] = 1
     model: str
@@ -310,6 +310,12 @@ class AlphaBeta(Result):
     horizon: int = meta(minimum=1)
     samples: int = meta(minimum=1)
     seed: int
+
+
+@result
+class AlphaBeta(SampledTable):
+    """The sampled alpha-beta observability table of a model (Definition 4.7)."""
+
     table: list[AlphaBetaRow]
 
 
@@ -356,15 +362,9 @@ class GammaDeltaRow(Result):
 
 
 @result
-class GammaDelta(Result):
+class GammaDelta(SampledTable):
     """A fuzzy model's sampled gamma-delta diagnosability table (Definition 5.5)."""
 
-    version: Literal[1] = 1
-    model: str
-    composition: Composition
-    horizon: int = meta(minimum=1)
-    samples: int = meta(minimum=1)
-    seed: int
     fault_places: list[str]
     table: list[GammaDeltaRow]
     degree: float | None = meta(minimum=0, maximum=1, description="fuzzy diagnosability degree 1 - delta(gamma = 1)")
