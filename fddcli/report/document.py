@@ -27,6 +27,7 @@ td{overflow-wrap:break-word}table{max-width:100%}
 section.lead{background:#f4f7fb;border:1px solid #c8d4e4;border-radius:6px;padding:0.2rem 1rem 0.6rem}
 section.lead h2{margin-top:0.6rem}p.headline{font-size:1.1rem;font-weight:600}
 p.warning{background:#fff1d6;border-left:4px solid #e0a030;padding:0.3rem 0.6rem}
+details{margin:0 0 0.8rem}summary{cursor:pointer;color:#245}
 """
 
 
@@ -37,6 +38,7 @@ class Table:
     header: list[str]
     rows: list[list[str]]
     title: str = ""
+    fold: int = 0  # HTML shows this many rows and folds the rest under <details> (0: never fold)
 
 
 @dataclass
@@ -53,6 +55,15 @@ class Figure:
     name: str
     caption: str
     figure: object  # matplotlib.figure.Figure
+    data: object = None  # what the figure draws, when a test or a caller needs the numbers (a surface grid)
+
+
+@dataclass
+class Links:
+    """A sentence followed by links to sections of the same page: ``(label, anchor)`` each."""
+
+    text: str
+    targets: list[tuple[str, str]] = field(default_factory=list)
 
 
 @dataclass
@@ -117,9 +128,23 @@ def _cell(text: str) -> str:
 
 def _html_table(t: Table) -> str:
     head = "".join(f"<th>{html.escape(h)}</th>" for h in t.header)
-    body = "".join("<tr>" + "".join(_cell(c) for c in row) + "</tr>" for row in t.rows)
+    shown = t.rows[:t.fold] if 0 < t.fold < len(t.rows) - 1 else t.rows
+
+    def body(rows):
+        return "".join("<tr>" + "".join(_cell(c) for c in row) + "</tr>" for row in rows)
+
     cap = f"<caption>{html.escape(t.title)}</caption>" if t.title else ""
-    return f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    out = f"<table>{cap}<thead><tr>{head}</tr></thead><tbody>{body(shown)}</tbody></table>"
+    if len(shown) < len(t.rows):  # the rest folded: no script, the browser opens <details> itself
+        rest = t.rows[len(shown):]
+        out += (f'<details><summary>{len(rest)} more rows ({len(t.rows)} in all)</summary>'
+                f"<table><thead><tr>{head}</tr></thead><tbody>{body(rest)}</tbody></table></details>")
+    return out
+
+
+def _links_html(block: "Links") -> str:
+    links = ", ".join(f'<a href="#{html.escape(a)}">{html.escape(label)}</a>' for label, a in block.targets)
+    return f"<p>{html.escape(block.text)} {links}</p>"
 
 
 def _inline_svg(data: bytes) -> str:
@@ -141,6 +166,8 @@ def _html_block(block, figs, fmt: str) -> str:
         return f"<figure>{img}<figcaption>{html.escape(block.caption)}</figcaption></figure>"
     if isinstance(block, Caveat):
         return f'<p class="warning">warning: {html.escape(block.text)}</p>'
+    if isinstance(block, Links):
+        return _links_html(block)
     return f"<p>{html.escape(str(block))}</p>"
 
 
@@ -202,6 +229,8 @@ def _md_block(block, figs, image_dir: str | None) -> str:
         return f"![{block.caption}]({image_dir}/{name})\n\n*{block.caption}*"
     if isinstance(block, Caveat):
         return f"> **warning:** {block.text}"
+    if isinstance(block, Links):
+        return block.text + " " + ", ".join(f"[{label}](#{a})" for label, a in block.targets)
     return str(block)
 
 
@@ -220,7 +249,10 @@ def to_markdown(report: Report, image_dir: str | None, fmt: str = "png") -> tupl
             out += [_md_block(b, figs, image_dir), ""]
     for p in report.intro:
         out += [p, ""]
+    linked = {a for s in report.sections for b in s.blocks if isinstance(b, Links) for _, a in b.targets}
     for s in [s for s in report.sections if not s.lead]:
+        if (s.anchor or slug(s.title)) in linked:
+            out += [f'<a id="{s.anchor or slug(s.title)}"></a>', ""]
         out += [f"## {s.title}", ""]
         if s.verdict:
             out += [f"**{s.verdict[0]}**: {s.verdict[1]}", ""]

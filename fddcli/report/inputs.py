@@ -22,6 +22,42 @@ class Input:
     document: dict | None = None  # JSON kinds and the monitor's YAML tree
     sidecar: dict | None = None
     units: dict[str, str] = field(default_factory=dict)  # column -> unit, from the plant spec the sidecar names
+    rule_bases: list["RuleBase"] = field(default_factory=list)  # kind "rules": a rule file, or a diagnoser's
+
+
+@dataclass
+class RuleUse:
+    """How a diagnoser wires one system of a rule base (a ``fdes.rules`` / ``fdeds.rules`` entry)."""
+
+    diagnoser: str  # the diagnoser spec's path as given
+    name: str  # the diagnoser's name
+    kind: str  # fdes or fdeds
+    index: int  # 1-based position in that section's rule list
+    inputs: dict[str, str] = field(default_factory=dict)  # rule input -> the diagnoser signal it reads
+    outputs: dict[str, str] = field(default_factory=dict)  # rule output -> the place it writes
+    reverse_labels: list[str] = field(default_factory=list)
+
+
+@dataclass
+class RuleBase:
+    """One rule file shown in a report: every system of it, checked as ``fdd rules check`` does.
+
+    ``checked`` holds the systems whose rules resolve; ``issues`` maps a system
+    (or '' for the file's ``sources``/``places``) to the issues found, which
+    the report shows as warnings instead of refusing the file.
+    """
+
+    file: str
+    format: str  # yaml, fis or fll
+    loaded: object  # fddcli.spec.document.Loaded
+    checked: dict = field(default_factory=dict)  # name -> fddcli.check.CheckedSystem
+    issues: dict[str, list] = field(default_factory=dict)  # system name ('' for the file) -> [Issue]
+    systems: list[str] = field(default_factory=list)  # the systems shown, in file order
+    uses: dict[str, list[RuleUse]] = field(default_factory=dict)  # system -> the diagnoser entries using it
+
+    @property
+    def name(self) -> str:
+        return self.loaded.model.name or Path(self.file).stem
 
 
 def kind_of_columns(columns: tuple[str, ...]) -> str | None:
@@ -59,7 +95,8 @@ def kind_of_document(doc) -> str | None:
 
 
 def _expected() -> str:
-    return "an output of fdd simulate, residuals, detect, diagnose, des run, observability, pca fit/show, eval, identify or invert"
+    return ("an output of fdd simulate, residuals, detect, diagnose, des run, observability, pca fit/show, eval, "
+            "identify or invert, or a rule base (.fis, .fll, kind: fuzzy) or a diagnoser spec")
 
 
 def load(path: str) -> Input:
@@ -76,6 +113,8 @@ def load(path: str) -> Input:
     meta = read_sidecar(path) if path != "-" else None
     kind = meta["kind"] if meta else None
     suffix = Path(path).suffix.lower()
+    if kind is None and path != "-" and _foreign_rules(path):
+        return rule_input(path)
     if kind in ("detect-summary", "pca-show", "diagnosis-summary", "estimation") or (kind is None and suffix == ".json"):
         doc = _read_json(path)
         kind = kind or kind_of_document(doc)
@@ -83,7 +122,7 @@ def load(path: str) -> Input:
             raise DataError(f"unknown kind of JSON document; expected {_expected()} (--json)", path)
         return Input(path, kind, document=doc, sidecar=meta)
     if kind == "monitor" or (kind is None and suffix in (".yaml", ".yml")):
-        return _monitor(path, meta)
+        return _yaml(path, meta)
     table = read_table(path, allow_empty_cells=True)
     # a CSV fdd did not write (no sidecar, unknown columns) is reported as a generic time series
     kind = kind or kind_of_columns(table.columns) or "table"
@@ -129,6 +168,121 @@ def _read_json(path: str) -> dict:
         return json.loads(text)
     except json.JSONDecodeError as exc:
         raise DataError(f"not valid JSON: {exc.msg}", path, exc.lineno) from None
+
+
+def _foreign_rules(path: str) -> str | None:
+    """'fis' or 'fll' for a MATLAB .fis or fuzzylite .fll rule base (by suffix, else by its first line)."""
+    from ..validate import sniff
+
+    suffix = Path(path).suffix.lower()
+    if suffix in (".fis", ".fll"):
+        return suffix[1:]
+    if suffix in (".csv", ".json", ".yaml", ".yml", ".parquet", ".arrow", ".feather"):
+        return None
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096).decode("utf-8", "replace")
+    except OSError:
+        return None
+    found = sniff(path, head)
+    return found if found in ("fis", "fll") else None
+
+
+def _yaml(path: str, meta: dict | None) -> Input:
+    """A YAML input: a PCA monitor, a rule base (kind: fuzzy) or a diagnoser (the rule bases it uses)."""
+    from ..spec.loader import load_file
+
+    if not Path(path).is_file():
+        raise no_such_file(path)
+    if not Path(path).read_bytes().strip():
+        raise DataError("the file is empty; expected a PCA monitor, a rule base or a diagnoser spec", path, 1)
+    tree, _ = load_file(path)
+    found = tree.get("kind") if isinstance(tree, dict) else None
+    if found == "fuzzy":
+        return rule_input(path)
+    if found == "diagnoser":
+        return diagnoser_input(path)
+    if found != "monitor":
+        raise DataError(f"unknown kind of YAML input '{found}'; expected a PCA monitor (kind: monitor) "
+                        "written by 'fdd pca fit', a rule base (kind: fuzzy) or a diagnoser (kind: diagnoser)", path)
+    return _monitor(path, meta)
+
+
+def read_rule_base(path: str, display: str | None = None) -> RuleBase:
+    """Load a rule file and check every system of it; issues are kept, not raised.
+
+    Raises
+    ------
+    SpecError
+        (exit 3) only when the file cannot be read as a rule base at all
+        (YAML syntax, schema): then there is nothing to show.
+    """
+    from ..check import check_rule_sources, check_system, load_fuzzy
+
+    shown = display or path
+    fmt = _foreign_rules(path) or "yaml"
+    loaded = load_fuzzy(path, shown, None if fmt == "yaml" else fmt)
+    base = RuleBase(shown, fmt, loaded, systems=list(loaded.model.systems))
+    for name, system in loaded.model.systems.items():
+        checked, issues = check_system(name, system, loaded.smap)
+        if checked is not None:
+            base.checked[name] = checked
+        if issues:
+            base.issues[name] = issues
+    more = check_rule_sources(loaded.model, loaded.smap)
+    if more:
+        base.issues[""] = more
+    return base
+
+
+def rule_input(path: str) -> Input:
+    """A rule base given to the report (.fis, .fll or YAML ``kind: fuzzy``): every system of it."""
+    if not Path(path).is_file():
+        raise no_such_file(path)
+    return Input(path, "rules", rule_bases=[read_rule_base(path)])
+
+
+def diagnoser_input(path: str) -> Input:
+    """A diagnoser spec given to the report: the rule bases its ``fdes``/``fdeds`` sections run.
+
+    Each rule file appears once, with the systems the diagnoser uses and how
+    it wires their inputs and outputs.
+    """
+    import os
+
+    from ..spec.document import load_spec
+
+    loaded = load_spec(path, ("diagnoser",))
+    spec = loaded.model
+    folder = Path(path).parent
+    bases: dict[str, RuleBase] = {}
+    for kind in ("fdes", "fdeds"):
+        sec = getattr(spec, kind)
+        for k, rb in enumerate(sec.rules if sec is not None else []):
+            file = str(folder / rb.file)
+            key = os.path.realpath(file)
+            if key not in bases:
+                bases[key] = read_rule_base(file)
+                bases[key].systems = []
+            base = bases[key]
+            if rb.system not in base.loaded.model.systems:
+                from ..errors import Issue, SpecError, did_you_mean
+
+                systems = base.loaded.model.systems
+                raise SpecError([Issue("E804", f"rule spec '{file}' has no system '{rb.system}'"
+                                               f"{did_you_mean(rb.system, systems)}; expected one of "
+                                               f"{', '.join(repr(s) for s in systems)}",
+                                       loaded.smap.span((kind, "rules", k, "system")))])
+            if rb.system not in base.systems:
+                base.systems.append(rb.system)
+            base.uses.setdefault(rb.system, []).append(
+                RuleUse(path, spec.name or Path(path).stem, kind, k + 1, dict(rb.inputs), dict(rb.outputs),
+                        list(rb.reverse_labels)))
+    if not bases:
+        raise DataError("the diagnoser runs no rule base (no 'rules' in its 'fdes' or 'fdeds' section); "
+                        "expected a diagnoser with rule bases, or give a rule file", path)
+    return Input(path, "rules", document={"diagnoser": spec.name or Path(path).stem},
+                 rule_bases=list(bases.values()))
 
 
 def _monitor(path: str, meta: dict | None) -> Input:

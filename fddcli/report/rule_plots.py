@@ -18,6 +18,7 @@ term names can be searched) or PNG bytes, deterministically.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -35,6 +36,11 @@ def _label(var) -> str:
     unit = f" [{var.unit}]" if getattr(var, "unit", None) else ""
     lo, hi = var.range
     return f"{var.name}{unit}   range [{lo:g}, {hi:g}]"
+
+
+def _short_label(var) -> str:
+    """A 3-D axis label: the variable and its unit (the ticks show the range)."""
+    return f"{var.name} [{var.unit}]" if getattr(var, "unit", None) else var.name
 
 
 class _Curves:
@@ -65,12 +71,20 @@ class _Curves:
         return evaluate(term.mf, term.params, xs)
 
 
-def membership_figure(checked):
-    """Every input's and output's terms, labelled, one panel per variable (plotmf)."""
+def membership_figure(checked, panels=None, title: str | None = None):
+    """Every input's and output's terms, labelled, one panel per variable (plotmf).
+
+    ``panels`` (optional) lists the panels to draw as ``(role, variable,
+    axis label)``; by default every input, then every output, each labelled
+    with its name, unit and range.  ``fdd report`` passes one panel per group
+    of variables that share their terms.
+    """
     c = _Curves(checked)
-    variables = [("input", v) for v in c.system.inputs] + [("output", v) for v in c.system.outputs]
-    fig, axes = _figure(len(variables), 1, 7.5, 0.5 + 1.9 * len(variables))
-    for ax, (role, var) in zip(axes[:, 0], variables):
+    if panels is None:
+        panels = [(role, v, f"{role} {_label(v)}") for role, v in
+                  [("input", v) for v in c.system.inputs] + [("output", v) for v in c.system.outputs]]
+    fig, axes = _figure(len(panels), 1, 7.5, 0.5 + 1.9 * len(panels))
+    for ax, (role, var, xlabel) in zip(axes[:, 0], panels):
         xs = c.grid(var)
         for k, term in enumerate(var.terms):
             color = f"C{k % 10}"
@@ -87,8 +101,8 @@ def membership_figure(checked):
         ax.set_xlim(*var.range) if var.range[1] > var.range[0] else None
         ax.set_ylim(-0.02, 1.18)
         ax.set_ylabel("membership")
-        ax.set_xlabel(f"{role} {_label(var)}")
-    fig.suptitle(f"{checked.name}: membership functions ({c.system.semantics} semantics)")
+        ax.set_xlabel(xlabel)
+    fig.suptitle(title or f"{checked.name}: membership functions ({c.system.semantics} semantics)")
     return fig
 
 
@@ -96,9 +110,42 @@ def _point(system, at: dict[str, float]) -> np.ndarray:
     return np.array([at.get(v.name, (v.range[0] + v.range[1]) / 2) for v in system.inputs], dtype=float)
 
 
-def surface_figure(checked, program, inputs: tuple[str, str], output: str, at: dict[str, float] | None = None,
-                   points: int = 41):
-    """``output`` over a ``points`` x ``points`` grid of two inputs, the others at ``at`` (gensurf)."""
+@dataclass(frozen=True)
+class SurfaceGrid:
+    """One output over a grid of two inputs (gensurf's data).
+
+    ``Z[r, c]`` is the output at ``inputs[0] = a[c]``, ``inputs[1] = b[r]``
+    and the other inputs at ``base``; ``no_rule`` counts the grid points
+    where no rule fired (MATLAB semantics: the output there is the midpoint of
+    its range; fuzzylite: NaN or the output's default) and ``mask`` (the
+    shape of ``Z``) marks them.
+    """
+
+    inputs: tuple[str, str]
+    output: str
+    a: np.ndarray
+    b: np.ndarray
+    Z: np.ndarray
+    base: np.ndarray
+    no_rule: int
+    mask: np.ndarray | None = None
+
+
+def _evaluate(system, program, X: np.ndarray, o: int) -> tuple[np.ndarray, np.ndarray]:
+    """Output ``o`` at every row of ``X`` and where no rule fired for it (or for any output: MATLAB's count)."""
+    if system.semantics == "fuzzylite":  # every point from a fresh engine state (no lock-previous carry)
+        y = np.vstack([program.evaluate(X[k:k + 1]) for k in range(X.shape[0])])[:, o]
+        return y, np.isnan(y)
+    Y, missing = program.evaluate_counted(X)
+    mask = np.zeros(X.shape[0], dtype=bool)
+    if missing:  # the kernel counts the rows; one row at a time says which (microseconds each)
+        mask = np.array([program.evaluate_counted(X[k:k + 1])[1] > 0 for k in range(X.shape[0])])
+    return Y[:, o], mask
+
+
+def surface_grid(checked, program, inputs: tuple[str, str], output: str, at: dict[str, float] | None = None,
+                 points: int = 41) -> SurfaceGrid:
+    """``output`` over a ``points`` x ``points`` grid of two inputs, the others at ``at`` (default mid-range)."""
     system = checked.system
     names = [v.name for v in system.inputs]
     i, j = names.index(inputs[0]), names.index(inputs[1])
@@ -109,21 +156,60 @@ def surface_figure(checked, program, inputs: tuple[str, str], output: str, at: d
     A, B = np.meshgrid(a, b)
     X = np.tile(base, (A.size, 1))
     X[:, i], X[:, j] = A.ravel(), B.ravel()
-    Z = np.empty(A.size)
-    if system.semantics == "fuzzylite":  # every grid point from a fresh engine state (no lock-previous carry)
-        for k in range(A.size):
-            Z[k] = program.evaluate(X[k:k + 1])[0, o]
-    else:
-        Z = program.evaluate(X)[:, o]
-    fig, _ = _figure(1, 1, 6.5, 5.0)
-    fig.clear()
-    ax = fig.add_subplot(projection="3d")
-    ax.plot_surface(A, B, Z.reshape(A.shape), cmap="viridis", linewidth=0, antialiased=False)
-    ax.set_xlabel(_label(system.inputs[i]))
-    ax.set_ylabel(_label(system.inputs[j]))
-    ax.set_zlabel(_label(system.outputs[o]))
-    held = ", ".join(f"{n}={base[k]:g}" for k, n in enumerate(names) if k not in (i, j))
-    fig.suptitle(f"{checked.name}: {output} over {inputs[0]}, {inputs[1]}" + (f" ({held})" if held else ""))
+    z, mask = _evaluate(system, program, X, o)
+    return SurfaceGrid((inputs[0], inputs[1]), output, a, b, z.reshape(A.shape), base, int(mask.sum()),
+                       mask.reshape(A.shape))
+
+
+def surface_figure(checked, program, inputs: tuple[str, str], output: str, at: dict[str, float] | None = None,
+                   points: int = 41, grid: SurfaceGrid | None = None, title: str | None = None):
+    """``output`` over a ``points`` x ``points`` grid of two inputs, the others at ``at`` (gensurf).
+
+    ``grid`` (optional) is the :func:`surface_grid` to draw, when the caller has it already;
+    ``title`` replaces the default one (which lists every held input).
+    """
+    system = checked.system
+    names = [v.name for v in system.inputs]
+    g = grid if grid is not None else surface_grid(checked, program, inputs, output, at, points)
+    i, j = names.index(g.inputs[0]), names.index(g.inputs[1])
+    o = [v.name for v in system.outputs].index(g.output)
+    A, B = np.meshgrid(g.a, g.b)
+    from matplotlib.figure import Figure
+
+    # no layout engine: constrained layout cannot place a 3-D axes' labels, so the axes is shrunk to leave room
+    fig = Figure(figsize=(6.5, 5.0))
+    ax = fig.add_axes((0.02, 0.02, 0.86, 0.86), projection="3d")
+    ax.set_box_aspect(None, zoom=0.88)
+    ax.plot_surface(A, B, g.Z, cmap="viridis", linewidth=0, antialiased=False)
+    ax.set_xlabel(_short_label(system.inputs[i]))
+    ax.set_ylabel(_short_label(system.inputs[j]))
+    ax.set_zlabel(_short_label(system.outputs[o]))
+    held = ", ".join(f"{n}={g.base[k]:g}" for k, n in enumerate(names) if k not in (i, j))
+    fig.suptitle(title or f"{checked.name}: {g.output} over {g.inputs[0]}, {g.inputs[1]}"
+                 + (f" ({held})" if held else ""), fontsize=10, wrap=True)
+    return fig
+
+
+def response_grid(checked, program, input_: str, output: str, points: int = 201) -> SurfaceGrid:
+    """``output`` over ``points`` values of a one-input system's input (the curve a surface becomes)."""
+    system = checked.system
+    o = [v.name for v in system.outputs].index(output)
+    a = np.linspace(*system.inputs[0].range, points)
+    z, mask = _evaluate(system, program, a[:, None], o)
+    return SurfaceGrid((input_, input_), output, a, a[:1], z[None, :], np.array([]), int(mask.sum()), mask[None, :])
+
+
+def response_figure(checked, grid: SurfaceGrid):
+    """A one-input system's output over its input, from :func:`response_grid`."""
+    system = checked.system
+    o = [v.name for v in system.outputs].index(grid.output)
+    fig, axes = _figure(1, 1, 6.5, 3.2)
+    ax = axes[0, 0]
+    ax.plot(grid.a, grid.Z[0], color="C0", lw=1.5)
+    ax.set_xlabel(_label(system.inputs[0]))
+    ax.set_ylabel(_label(system.outputs[o]))
+    ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{checked.name}: {grid.output} over {grid.inputs[0]}")
     return fig
 
 

@@ -1,10 +1,12 @@
 """One report section per input: the tables and figures each kind of fdd output calls for."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from . import plots
-from .document import Caveat, Figure, Section, Table
+from .document import Caveat, Figure, Links, Section, Table
 from .inputs import Input
 
 
@@ -373,10 +375,32 @@ def verdict_section(v) -> Section:
                          "false": "false: not simulated"}.get(f.truth or "", "not compared"), f.truth_detail]
             rows.append(row)
         sec.blocks.append(Table(header, rows))
+    if v.rule_bases:
+        same = len({(r.type, r.semantics) for r in v.rule_bases}) == 1  # then the headline says it
+        rows, last = [], None
+        for r in v.rule_bases:
+            rows.append([r.file if r.file != last else "", r.system, *([] if same else [f"{r.type}, {r.semantics}"]),
+                         _short(r.input_names), _short(r.output_names),
+                         "do not resolve" if r.rules is None else str(r.rules)])
+            last = r.file
+        sec.blocks.append(Table(["rule base", "system", *([] if same else ["type, semantics"]), "inputs", "outputs",
+                                 "rules"], rows, "rule bases (units and ranges in their sections)"))
     for w in v.warnings:
         sec.blocks.append(Caveat(w))
     sec.blocks += v.notes
+    for text, targets in v.links:
+        sec.blocks.append(Links(text + ":", targets))
+    if v.rule_bases and not v.links:
+        sec.blocks.append(Links("their sections:", [(f"{r.system} ({Path(r.file).name})", r.anchor)
+                                                    for r in v.rule_bases]))
     return sec
+
+
+def _short(names: list[str], most: int = 6) -> str:
+    """Variable names as one cell; a long list as its first and last names and the count."""
+    if len(names) <= most:
+        return ", ".join(names)
+    return f"{names[0]} … {names[-1]} ({len(names)})"
 
 
 def _place_faults(inputs: list[Input]) -> dict[str, list[str]]:
@@ -413,7 +437,12 @@ def build_report(inputs: list[Input], options: dict, title: str = "fdd report"):
     onsets = [fault_onset(_time(i), i.table.select([c for c in i.table.columns if c.startswith("fault.")]))
               for i in inputs if i.kind == "simulation"]
     opts["onset"] = min((o for o in onsets if o is not None), default=None)
-    sections = [verdict_section(assess(inputs, _place_faults(inputs)))]
-    sections += [BUILDERS[i.kind](i, opts) for i in inputs]
+    from .rule_sections import rule_sections
+
+    shown = {id(i): rule_sections(i) for i in inputs if i.kind == "rules"}  # before the verdict: it has their warnings
+    views = [view for pairs in shown.values() for _, view in pairs]
+    sections = [verdict_section(assess(inputs, _place_faults(inputs), views))]
+    for i in inputs:
+        sections += [sec for sec, _ in shown[id(i)]] if i.kind == "rules" else [BUILDERS[i.kind](i, opts)]
     return Report(title, [f"{len(inputs)} input{'s' if len(inputs) != 1 else ''}: "
                           + ", ".join(f"'{i.file}' ({i.kind})" for i in inputs)], sections)

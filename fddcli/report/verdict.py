@@ -48,6 +48,10 @@ class Verdict:
     findings: list[Finding] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    #: the rule bases among the inputs (:class:`fddcli.report.rule_sections.SystemView`), one per system shown
+    rule_bases: list = field(default_factory=list)
+    #: ``(sentence, [(label, anchor)])``: a diagnosis and the sections of the rule bases it ran
+    links: list = field(default_factory=list)
 
 
 def _g(v: float) -> str:
@@ -195,6 +199,7 @@ class _Builder:
         self.findings: list[Finding] = []
         self.warnings: list[str] = []
         self.notes: list[str] = []
+        self.links: list = []
 
     def warn(self, text: str) -> None:
         if text not in self.warnings:
@@ -224,7 +229,86 @@ def _headline(v: _Builder, truth: dict[str, Truth]) -> str:
     return head
 
 
-def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None) -> Verdict:
+def _same_file(path: str, spec: str | None, sha: str | None) -> bool:
+    """True when ``spec`` (as a sidecar names it, relative to where fdd ran) or its SHA-256 ``sha`` is ``path``."""
+    import os
+
+    from ..sidecar import spec_hash
+
+    if spec and os.path.exists(spec) and os.path.realpath(spec) == os.path.realpath(path):
+        return True
+    return bool(sha) and spec_hash(path) == sha
+
+
+def rules_used(inp: Input, views: list) -> list:
+    """The rule-base systems among ``views`` that the diagnosis ``inp`` ran.
+
+    A diagnosis CSV's sidecar names the spec given to ``--rules`` and the
+    diagnoser kind; a ``--json`` summary names the diagnoser and its kind.  A
+    diagnoser spec runs the systems its section of that kind lists; a rule
+    spec run as a diagnoser runs its system of that name (fdes or fdeds).
+    """
+    meta = inp.sidecar or {}
+    spec, sha = meta.get("spec"), meta.get("spec_sha256")
+    if inp.kind == "diagnosis":
+        name, kind = None, meta.get("diagnoser_kind") or "fdes"
+    else:
+        d = inp.document or {}
+        name, kind = d.get("diagnoser"), d.get("kind") or "fdes"
+    used = []
+    for view in views:
+        if view.uses:
+            hit = any(u.kind == kind and (_same_file(u.diagnoser, spec, sha) or (name is not None and u.name == name))
+                      for u in view.uses)
+        else:
+            hit = view.system == kind and (_same_file(view.file, spec, sha)
+                                           or (name is not None and view.name == name))
+        if hit:
+            used.append(view)
+    return used
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}{'s' * (n != 1)}"
+
+
+def _rules_headline(views: list) -> str:
+    """What the rule bases are, in one line: one system in full, several by their count (the table has them)."""
+    def rules(view) -> str:
+        return "rules that do not resolve" if view.rules is None else _count(view.rules, "rule")
+
+    semantics = " and ".join(dict.fromkeys(v.semantics for v in views)) + " semantics"
+    if len(views) == 1:
+        view = views[0]
+        return (f"rule base '{view.name}' ('{view.file}'), system '{view.system}': {view.type}, {semantics}, "
+                f"{_count(len(view.inputs), 'input')}, {_count(len(view.outputs), 'output')}, {rules(view)}")
+    files = list(dict.fromkeys(v.file for v in views))
+    diagnosers = list(dict.fromkeys(u.name for v in views for u in v.uses))
+    total = sum(v.rules or 0 for v in views)
+    what = (f"rule base '{views[0].name}' ('{files[0]}')" if len(files) == 1 else
+            f"{_count(len(files), 'rule file')} ({', '.join(repr(f) for f in files)})")
+    types = " and ".join(dict.fromkeys(v.type for v in views))
+    return (f"{what}" + (f" run by the diagnoser '{', '.join(diagnosers)}'" if diagnosers else "")
+            + f": {_count(len(views), 'system')} ({types}, {semantics}), {_count(total, 'rule')}")
+
+
+def _rule_bases(inputs: list[Input], views: list, v: "_Builder") -> None:
+    import os
+
+    for view in views:
+        for w in view.warnings:
+            v.warn(f"'{view.system}' of '{view.file}': {w}")
+    for inp in inputs:
+        if inp.kind not in ("diagnosis", "diagnosis-summary"):
+            continue
+        used = rules_used(inp, views)
+        if used:
+            v.links.append((f"the diagnosis '{inp.file}' ran the rule base{'s' * (len(used) != 1)}",
+                            [(f"{u.system} ({os.path.basename(u.file)})", u.anchor) for u in used]))
+
+
+def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None,
+           rule_views: list | None = None) -> Verdict:
     """The verdict of a report over ``inputs``.
 
     Parameters
@@ -234,9 +318,15 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
         Diagnoser place -> the plant faults it stands for (the places'
         ``faults:`` in the diagnoser spec), for comparing a diagnosis with a
         simulation.
+    rule_views : list of SystemView, optional
+        The rule-base systems the report shows (:mod:`fddcli.report.rule_sections`):
+        their warnings join the verdict's, a diagnosis that ran them links to
+        their sections, and without any diagnosis or estimate the headline
+        says what the rule bases are.
     """
     truth = simulated_faults(inputs)
     v = _Builder()
+    views = list(rule_views or [])
     for inp in inputs:
         if inp.kind == "diagnosis-summary":
             _diagnosis(inp, truth, place_faults or {}, v)
@@ -253,7 +343,9 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
         v.note("simulated: " + ", ".join(
             f"'{n}' = {_g(tr.value)} {tr.unit}".rstrip() + (f" from {_g(tr.onset)} s" if tr.onset is not None else "")
             for n, tr in truth.items() if tr.value != 0) if _active(truth) else "the simulation holds no fault")
-    return Verdict(_headline(v, truth), v.findings, v.warnings, v.notes)
+    _rule_bases(inputs, views, v)
+    headline = _rules_headline(views) if views and not v.findings else _headline(v, truth)
+    return Verdict(headline, v.findings, v.warnings, v.notes, views, v.links)
 
 
 def diagnosis_document(inp: Input) -> dict:
@@ -274,4 +366,4 @@ def diagnosis_document(inp: Input) -> dict:
 
 
 __all__ = ["MATCH_TOLERANCE", "REPORTED_DEGREE", "Finding", "Truth", "Verdict", "assess", "diagnosis_document",
-           "simulated_faults"]
+           "rules_used", "simulated_faults"]
