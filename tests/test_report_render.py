@@ -217,7 +217,8 @@ def test_unknown_json_and_yaml_are_exit_4(cli, tmp_path):
     spec.write_text("fdd: 1\nkind: plant\n")
     result = cli("report", spec)
     assert (result.code, result.err) == (4, f"{spec}: error: unknown kind of YAML input 'plant'; expected a PCA "
-                                            "monitor (kind: monitor) written by 'fdd pca fit'\n")
+                                            "monitor (kind: monitor) written by 'fdd pca fit', a rule base (kind: "
+                                            "fuzzy) or a diagnoser (kind: diagnoser)\n")
 
 
 def test_sidecar_from_a_newer_fdd_is_exit_4(cli, outputs, tmp_path):

@@ -95,8 +95,7 @@ def kind_of_document(doc) -> str | None:
 
 
 def _expected() -> str:
-    return ("an output of fdd simulate, residuals, detect, diagnose, des run, observability, pca fit/show, eval, "
-            "identify or invert, or a rule base (.fis, .fll, kind: fuzzy) or a diagnoser spec")
+    return "an output of fdd simulate, residuals, detect, diagnose, des run, observability, pca fit/show, eval, identify or invert"
 
 
 def load(path: str) -> Input:

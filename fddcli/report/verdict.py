@@ -293,11 +293,22 @@ def _rules_headline(views: list) -> str:
 
 
 def _rule_bases(inputs: list[Input], views: list, v: "_Builder") -> None:
+    """Rule-base warnings and links; beside a diagnosis or estimate, the warnings are one line naming the
+    systems (the verdict answers for the diagnosis, each rule section has its own warnings in full)."""
     import os
 
-    for view in views:
-        for w in view.warnings:
-            v.warn(f"'{view.system}' of '{view.file}': {w}")
+    if v.findings:
+        gaps = [f"'{w.system}' of '{os.path.basename(w.file)}'" for w in views if w.warnings and w.rules is not None]
+        broken = [f"'{w.system}' of '{os.path.basename(w.file)}'" for w in views if w.rules is None]
+        if gaps:
+            v.warn(f"the rule base{'s' * (len(gaps) != 1)} {', '.join(gaps)} "
+                   f"{'have' if len(gaps) != 1 else 'has'} inputs where no rule fires: see their sections")
+        if broken:
+            v.warn(f"the rules of {', '.join(broken)} do not resolve ('fdd rules check' findings): see their sections")
+    else:
+        for view in views:
+            for w in view.warnings:
+                v.warn(f"'{view.system}' of '{view.file}': {w}")
     for inp in inputs:
         if inp.kind not in ("diagnosis", "diagnosis-summary"):
             continue
@@ -345,7 +356,8 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
             for n, tr in truth.items() if tr.value != 0) if _active(truth) else "the simulation holds no fault")
     _rule_bases(inputs, views, v)
     headline = _rules_headline(views) if views and not v.findings else _headline(v, truth)
-    return Verdict(headline, v.findings, v.warnings, v.notes, views, v.links)
+    # beside a diagnosis the rule bases are linked, not tabulated: the verdict's table is the diagnosis'
+    return Verdict(headline, v.findings, v.warnings, v.notes, [] if v.findings else views, v.links)
 
 
 def diagnosis_document(inp: Input) -> dict:
