@@ -60,9 +60,11 @@ def write_page(report, output: str | None, fmt: str = "png") -> list[Path]:
 
 def report(
     inputs: list[str] = typer.Argument(..., metavar="INPUT...",
-                                       help="Outputs of fdd (CSV or --json documents, PCA monitors); "
-                                            "'-' reads one from stdin. The kind comes from the sidecar "
-                                            "FILE.fdd.json, or else from the columns."),
+                                       help="Outputs of fdd (CSV or --json documents, PCA monitors), any other "
+                                            "CSV, and rule bases (.fis, .fll, YAML kind: fuzzy, or a diagnoser "
+                                            "spec: the rule bases it runs); '-' reads one from stdin. The kind "
+                                            "comes from the sidecar FILE.fdd.json, or else from the columns or "
+                                            "the spec's kind."),
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="REPORT.html|REPORT.md",
                                          help="Write the report here: '.html' is one self-contained page, "
                                               "'.md' writes its images into REPORT_files/ beside it "
@@ -74,7 +76,16 @@ def report(
                                                    "as an alarm)."),
     title: str = typer.Option("fdd report", "--title", help="Title of the page."),
 ) -> None:
-    """Turn fdd outputs into one report: plots where people look, tables where they read."""
+    """Turn fdd outputs into one report: plots where people look, tables where they read.
+
+    The first section is the verdict: the faults found, when and how sure,
+    against the simulated truth when a simulation is given, and every
+    warning. A rule base gets one section per system: its inference
+    settings, every variable's terms with units, ranges and parameters, the
+    membership functions, the rule table (long tables folded) and the output
+    surfaces over pairs of inputs, the others at mid-range (computed as
+    'fdd eval' does); beside a diagnosis that ran it, the verdict links to it.
+    """
     from ..report.sections import build_report
 
     if fmt not in FORMATS:
