@@ -168,3 +168,43 @@ def test_man_page_example_is_a_valid_spec(repo):
     checked = check_fuzzy(load_text("fdd: 1\nkind: fuzzy\n" + block, "fdd-rules.7"))["fdes"]
     assert [r.number for r in checked.rules] == [None, 2, 3, None]
     assert checked.rules[2].weight == 0.5 and checked.rules[3].notation == "readable"
+
+
+TWO_BLOCK_FLL = """\
+Engine: two_blocks
+InputVariable: a
+  enabled: true
+  range: 0.000 1.000
+  term: lo Triangle 0.000 0.000 1.000
+  term: hi Triangle 0.000 1.000 1.000
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: lo Triangle 0.000 0.000 1.000
+  term: hi Triangle 0.000 1.000 1.000
+RuleBlock: first
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is lo then y is lo
+RuleBlock: second
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is very hi then y is hi
+"""
+
+
+def test_show_prints_a_fuzzylite_engine_block_after_block(cli, tmp_path):
+    """A .fll keeps fuzzylite's semantics: its rules as written, every rule block, on stdout."""
+    res = cli("rules", "show", write(tmp_path, "two.fll", TWO_BLOCK_FLL))
+    assert res.code == 0
+    assert res.out == "if a is lo then y is lo\nif a is very hi then y is hi\n"
+    assert "2 rules in 2 block(s), fuzzylite semantics" in res.err

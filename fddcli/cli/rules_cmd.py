@@ -130,22 +130,18 @@ def register(app: typer.Typer) -> None:
 
         from ..check import check_fuzzy, load_fuzzy
         from ..rules.format import format_number, format_readable
-        from .console import show as show_table
+        from .console import info, show as show_table
 
         chosen = pick_system(check_fuzzy(load_fuzzy(spec_path(file))), system_name(system, kind), file)
-        if not sys.stdout.isatty():
-            sys.stdout.write("".join(format_readable(rule) + "\n" for rule in chosen.rules))
-            return
-        table = Table(title=escape(f"{file} [{chosen.name}]: {len(chosen.rules)} rules"))
-
-
-        chosen = pick_system(check_fuzzy(load_fuzzy(spec_path(file))), kind, file)
         if chosen.system.semantics == "fuzzylite":
             lines = _fl_rule_texts(chosen)
             info(f"{file} [{chosen.name}]: {len(lines)} rules in {len(chosen.blocks)} block(s), fuzzylite semantics")
             sys.stdout.write("".join(line + "\n" for line in lines))
             return
-        table = Table(title=f"{file} [{chosen.name}]: {len(chosen.rules)} rules")
+        if not sys.stdout.isatty():
+            sys.stdout.write("".join(format_readable(rule) + "\n" for rule in chosen.rules))
+            return
+        table = Table(title=escape(f"{file} [{chosen.name}]: {len(chosen.rules)} rules"))
         for col in ("#", "if", "then", "weight"):
             table.add_column(col)
         for k, rule in enumerate(chosen.rules, start=1):
