@@ -48,3 +48,29 @@ def test_whole_numbers_and_negative_zero():
 def test_any_floats(values, style):
     fmt = format_repr if style == "repr" else (lambda x: format_number(x) if np.isfinite(x) or x != x else repr(x))
     assert _texts(values, style) == [fmt(x) for x in values]
+
+
+def _cells(data, styles):
+    one = {"repr": format_repr, "number": lambda x: format_number(x) if np.isfinite(x) or x != x else repr(x)}
+    return "".join(",".join(one[st](float(x)) for x, st in zip(row, styles)) + "\n" for row in data).encode()
+
+
+def test_sparse_rewritten_cells_are_spliced_into_polars_text():
+    # a few cells polars lays out differently (1e-5 <= |v| < 1e-4, one-digit exponents, whole numbers in
+    # 'number' style) among many it writes right: those rows are written again and spliced in
+    rng = np.random.default_rng(3)
+    data = rng.standard_normal((5000, 4))
+    picks = rng.choice(data.size, 60, replace=False)
+    special = np.array([1.5e-05, -2e-05, 3.25e-07, 7.0, -0.0, 0.0, np.nan, 1e-4, 12.0, -9.87654e-06])
+    data.flat[picks] = special[np.arange(picks.size) % special.size]
+    data[0, 0], data[-1, 3] = 1e-05, 4.0  # the first and the last row
+    for styles in (["repr"] * 4, ["number"] * 4, ["repr", "number", "number", "repr"]):
+        assert rows_text(data, styles) == _cells(data, styles)
+    assert rows_text(data, ["repr"] * 4, "\t") == _cells(data, ["repr"] * 4).replace(b",", b"\t")
+
+
+def test_dense_rewritten_cells_take_the_text_columns_way():
+    rng = np.random.default_rng(4)
+    data = np.round(rng.standard_normal((2000, 3)) * 4) / rng.choice([1.0, 2.0, 1e5], (2000, 3))
+    for styles in (["repr"] * 3, ["number"] * 3, ["number", "repr", "number"]):
+        assert rows_text(data, styles) == _cells(data, styles)

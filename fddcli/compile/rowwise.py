@@ -4,31 +4,46 @@ BLAS (``a @ b``), ``np.einsum`` and even ``a.sum(axis=1)`` choose kernels, block
 summation orders by the shape of the whole array, so one row's result can change in the last
 bit with the number of rows computed alongside it. A stream cut into chunks must give the
 single-pass result bit for bit (``tests/test_data_stream.py``), so the on-line paths — the PCA
-monitor's statistics (eq 2-13) and the sub-event distances (6.3.2.2) — use these compiled
-loops, which add the terms of each row left to right (no fast-math reassociation).
+monitor's statistics (eq 2-13) and the sub-event distances (6.3.2.2) — use these loops, which
+add the terms of each row left to right starting from 0.0.
+
+:func:`matmul_rows` (the monitor's) is numpy: one elementwise operation per term (elementwise
+operations round each element alone, whatever the shape), a loop over the few columns, never
+over the rows; bit for bit the compiled loop's result, and ``fdd detect`` then starts without
+numba (about 0.6 CPU-s and 100 MB less). The two others are compiled: their caller (the
+diagnosers' event generator) runs numba kernels anyway, and there they are faster.
 """
 from __future__ import annotations
 
 import numpy as np
+
+#: rows per block: a block's transposed columns and its accumulators stay in the CPU cache
+_BLOCK = 8192
+
+
+def matmul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for a (n, m) and b (m, k), each output row summed left to right."""
+    a = np.asarray(a, np.float64)
+    b = np.asarray(b, np.float64)
+    n, m = a.shape
+    k = b.shape[1]
+    out = np.empty((n, k))
+    for lo in range(0, n, _BLOCK):
+        at = np.ascontiguousarray(a[lo:lo + _BLOCK].T)  # (m, rows): term j of every row, contiguous
+        acc = np.zeros((k, at.shape[1]))
+        tmp = np.empty_like(acc)
+        for j in range(m):
+            np.multiply(b[j][:, None], at[j][None, :], out=tmp)
+            acc += tmp
+        out[lo:lo + _BLOCK] = acc.T
+    return out
+
 
 _CACHE: dict = {}
 
 
 def _build():
     import numba
-
-    @numba.njit(cache=True, nogil=True)
-    def matmul_rows(a, b):
-        n, m = a.shape
-        k = b.shape[1]
-        out = np.empty((n, k))
-        for i in range(n):
-            for c in range(k):
-                acc = 0.0
-                for j in range(m):
-                    acc += a[i, j] * b[j, c]
-                out[i, c] = acc
-        return out
 
     @numba.njit(cache=True, nogil=True)
     def sqdist_rows(x, c):
@@ -55,18 +70,13 @@ def _build():
             out[i] = acc
         return out
 
-    _CACHE.update(matmul_rows=matmul_rows, sqdist_rows=sqdist_rows, sum_rows=sum_rows)
+    _CACHE.update(sqdist_rows=sqdist_rows, sum_rows=sum_rows)
 
 
 def _kernel(name: str):
     if not _CACHE:
         _build()
     return _CACHE[name]
-
-
-def matmul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a @ b`` for a (n, m) and b (m, k), each output row summed left to right."""
-    return _kernel("matmul_rows")(np.ascontiguousarray(a, np.float64), np.ascontiguousarray(b, np.float64))
 
 
 def sqdist_rows(x: np.ndarray, c: np.ndarray) -> np.ndarray:

@@ -124,7 +124,6 @@ def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
     import numpy as np
     import polars as pl
 
-    lines = block.count(b"\n") + (0 if block.endswith(b"\n") else 1)
     names = [f"c{j}" for j in range(n)]
     try:
         frame = pl.read_csv(block, has_header=False, new_columns=names, schema={c: pl.Float64 for c in names},
@@ -132,7 +131,11 @@ def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
                             truncate_ragged_lines=False)
     except (pl.exceptions.PolarsError, ValueError, TypeError):
         return None
-    if frame.height != lines or frame.width != n or any(frame.null_count().row(0)):
+    if frame.width != n or any(frame.null_count().row(0)):
+        return None
+    # polars reads a blank line as a row of nulls (refused above), so without quotes (a quoted
+    # field may hold a newline) and with two columns or more, its rows are the block's lines
+    if (n == 1 or b'"' in block) and frame.height != block.count(b"\n") + (0 if block.endswith(b"\n") else 1):
         return None
     out = frame.to_numpy(order="c")
     if out.dtype != np.float64:
@@ -227,6 +230,15 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
     Without ``follow`` a block is at least ``block`` bytes (except the last); with it, a block
     is whatever complete lines have arrived, so each row is handed on as soon as it is read.
     """
+    if not follow and hasattr(stream, "readline"):
+        # a block and the rest of its last line: one read, no re-joining of a cut line
+        while True:
+            data = stream.read(block)
+            if not data:
+                return
+            if not data.endswith(b"\n"):
+                data += stream.readline()
+            yield data
     read = getattr(stream, "read1", stream.read) if follow else stream.read
     pending = b""
     while True:

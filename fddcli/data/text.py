@@ -61,6 +61,10 @@ def number_expr(x):
             .otherwise(repr_expr(x)))
 
 
+#: up to this many cells of a column are rewritten by Python's ``repr`` rather than polars' regexes
+_PYTHON_CELLS = 4096
+
+
 def column_series(v, style: str):
     """A polars Series whose CSV text is the ``style`` text of each value of ``v`` (float64).
 
@@ -86,16 +90,71 @@ def column_series(v, style: str):
     if not fix.any():
         return s.fill_nan(None) if nan.any() else s
     idx = np.flatnonzero(fix)
-    expr = number_expr if style == "number" else repr_expr
-    texts = pl.DataFrame({"x": v[idx]}).select(expr(pl.col("x"))).to_series()
+    if idx.size <= _PYTHON_CELLS:  # a few cells: Python's own text (polars would compile its regexes)
+        one = format_number if style == "number" else format_repr
+        texts = pl.Series([one(x) for x in v[idx].tolist()], dtype=pl.Utf8)
+    else:
+        expr = number_expr if style == "number" else repr_expr
+        texts = pl.DataFrame({"x": v[idx]}).select(expr(pl.col("x"))).to_series()
     s = s.cast(pl.Utf8).scatter(idx, texts)
     if nan.any():
         s = s.scatter(np.flatnonzero(nan), None)
     return s
 
 
+def _fast_series(v, style: str):
+    """(Series, fix) for column ``v``: the Series polars writes fast (Float64, or Int64 when every
+    value is whole in ``number`` style) and the mask of the rows whose text it gets wrong
+    (``None`` when there are none); see :func:`column_series` for the rules."""
+    import numpy as np
+    import polars as pl
+
+    with np.errstate(invalid="ignore"):
+        a = np.abs(v)
+        fix = (a < 1e-4) & (v != 0)
+        if style == "number":
+            whole = (a < 1e15) & (np.floor(v) == v)
+            if whole.all():
+                return pl.Series(v.astype(np.int64)), None
+            fix |= whole
+    s = pl.Series(v, dtype=pl.Float64)
+    if np.isnan(v).any():
+        s = s.fill_nan(None)
+    return s, (fix if fix.any() else None)
+
+
+def _write_frame(columns, sep: str) -> bytes:
+    import io
+
+    import polars as pl
+
+    buf = io.BytesIO()
+    pl.DataFrame([c.alias(f"c{j}") for j, c in enumerate(columns)]).write_csv(
+        buf, include_header=False, separator=sep, quote_style="never", line_terminator="\n", null_value="")
+    return buf.getvalue()
+
+
+def _line_bounds(text: bytes):
+    """Start and end (past the newline) of every line of ``text``, as int64 arrays."""
+    import numpy as np
+
+    ends = np.flatnonzero(np.frombuffer(text, dtype=np.uint8) == 10) + 1
+    starts = np.empty_like(ends)
+    starts[:1] = 0
+    starts[1:] = ends[:-1]
+    return starts, ends
+
+
+#: above this fraction of rows needing a rewritten cell, every row goes the slow (text column) way
+_SPLICE_MAX = 0.25
+
+
 def rows_text(data, styles, sep: str = ",") -> bytes:
     """The CSV rows (no header) of ``data``, each ending in a newline, as UTF-8 bytes.
+
+    polars writes the float (or integer) columns in one call; the few rows with a cell whose
+    polars text differs from ``repr`` (:func:`column_series`) are written again through text
+    columns and spliced in, so the cost stays that of polars' writer when such cells are rare.
 
     Parameters
     ----------
@@ -103,18 +162,36 @@ def rows_text(data, styles, sep: str = ",") -> bytes:
     styles : sequence of str
         One of :data:`STYLES` per column.
     """
-    import io
-
     import numpy as np
-    import polars as pl
 
     data = np.asarray(data, dtype=np.float64)
-    if data.shape[0] == 0:
+    n = data.shape[0]
+    if n == 0:
         return b""
     if data.shape[1] == 0:
-        return b"\n" * data.shape[0]
-    frame = pl.DataFrame([column_series(data[:, j], st).alias(f"c{j}") for j, st in enumerate(styles)])
-    buf = io.BytesIO()
-    frame.write_csv(buf, include_header=False, separator=sep, quote_style="never", line_terminator="\n",
-                    null_value="")
-    return buf.getvalue()
+        return b"\n" * n
+    fast, fixes = [], None
+    for j, st in enumerate(styles):
+        s, fix = _fast_series(np.ascontiguousarray(data[:, j]), st)
+        fast.append(s)
+        if fix is not None:
+            fixes = fix if fixes is None else fixes | fix
+    if fixes is None:
+        return _write_frame(fast, sep)
+    rows = np.flatnonzero(fixes)
+    if rows.size > _SPLICE_MAX * n:
+        return _write_frame([column_series(data[:, j], st) for j, st in enumerate(styles)], sep)
+    text = _write_frame(fast, sep)
+    sub = data[rows]
+    fixed = _write_frame([column_series(sub[:, j], st) for j, st in enumerate(styles)], sep)
+    starts, ends = _line_bounds(text)
+    fstarts, fends = _line_bounds(fixed)
+    view, fview = memoryview(text), memoryview(fixed)
+    parts = []
+    prev = 0
+    for lo, hi, flo, fhi in zip(starts[rows].tolist(), ends[rows].tolist(), fstarts.tolist(), fends.tolist()):
+        parts.append(view[prev:lo])
+        parts.append(fview[flo:fhi])
+        prev = hi
+    parts.append(view[prev:])
+    return b"".join(parts)
