@@ -406,6 +406,16 @@ def iter_table_chunks(path: str, chunk_rows: int = 65536, allow_empty_cells: boo
     """
     if chunk_rows < 1:
         raise ValueError("chunk_rows must be >= 1")
+    chunks = _chunks(path, chunk_rows, allow_empty_cells, allow_nonfinite, follow, fmt)
+    if follow:
+        yield from chunks
+    else:
+        from .ahead import read_ahead
+
+        yield from read_ahead(chunks)  # the next block is parsed while the caller computes this one
+
+
+def _chunks(path, chunk_rows, allow_empty_cells, allow_nonfinite, follow, fmt):
     name, stream, found = open_source(path, fmt)
     try:
         if is_text(found):

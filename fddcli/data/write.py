@@ -139,10 +139,16 @@ class TableWriter:
         self._buffered = 0
         self._parts: list[str] = []
         self._spill_dir: str | None = None
+        self._behind = None
         if is_text(fmt):
             self._sep = separator(fmt)
             self._fh.write((self._sep.join(self.columns) + "\n").encode())
             self._flush()
+            if not follow:
+                from .ahead import WriteBehind
+
+                # chunk k is formatted and written while the command computes chunk k + 1
+                self._behind = WriteBehind(self._write_text)
 
     def _flush(self):
         if self.follow:
@@ -158,12 +164,10 @@ class TableWriter:
             raise ValueError(f"expected rows of {len(self.columns)} values, got shape {data.shape}")
         self.rows += data.shape[0]
         if is_text(self.fmt):
-            from .text import rows_text
-
-            text = rows_text(data, self.styles, self._sep)
-            with _sigint_deferred(self.follow), _write_errors(self.where):
-                self._fh.write(text)
-                self._flush()
+            if self._behind is not None:
+                self._behind.put(np.array(data, copy=True))  # the caller may reuse its buffer
+            else:
+                self._write_text(data)
             return
         import polars as pl
 
@@ -172,6 +176,14 @@ class TableWriter:
         self._buffered += data.shape[0]
         if self._buffered >= self.SPILL_ROWS:
             self._spill()
+
+    def _write_text(self, data) -> None:
+        from .text import rows_text
+
+        text = rows_text(data, self.styles, self._sep)
+        with _sigint_deferred(self.follow), _write_errors(self.where):
+            self._fh.write(text)
+            self._flush()
 
     def _spill(self):
         import polars as pl
@@ -188,6 +200,8 @@ class TableWriter:
     def finish(self) -> None:
         """Write what is buffered (Parquet/Arrow) into the output stream."""
         if is_text(self.fmt):
+            if self._behind is not None:
+                self._behind.close()
             return
         import polars as pl
 
@@ -207,6 +221,8 @@ class TableWriter:
             self.cleanup()
 
     def cleanup(self) -> None:
+        if self._behind is not None:
+            self._behind.abort()
         if self._spill_dir is not None:
             import shutil
 
