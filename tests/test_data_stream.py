@@ -87,6 +87,22 @@ def test_observability_chunks(cli, tmp_path):
     assert len(docs) == 1
 
 
+def test_simulate_and_residuals_write_the_same_bytes_in_any_chunking(cli, tmp_path):
+    # both compute over the whole horizon (an adaptive ODE solve, noise drawn for every sample) and
+    # then write a chunk at a time: the text equals the trajectory's own CSV (Trajectory.to_csv)
+    args = ("simulate", SPECS / "two_tank.yaml", "--duration", "30", "--dt", "0.1", "--seed", "3")
+    sim = _runs(cli, *args)
+    from fddcli import api
+
+    traj = api.simulate(api.load_plant(str(SPECS / "two_tank.yaml")), "nominal", duration=30.0, dt=0.1, seed=3)
+    assert sim == traj.to_csv() and len(sim.splitlines()) == 302
+    (tmp_path / "sim.csv").write_text(sim)
+    res = _runs(cli, "residuals", SPECS / "two_tank.yaml", tmp_path / "sim.csv")
+    table = api.residuals(str(SPECS / "two_tank.yaml"), str(tmp_path / "sim.csv"))
+    write_table(list(table.columns), table.data, str(tmp_path / "ref.csv"))
+    assert res == (tmp_path / "ref.csv").read_text() and res.splitlines()[0].startswith("time,r.")
+
+
 def test_detect_with_lags_and_persistence_chunks(cli, tmp_path):
     rng = np.random.default_rng(3)
     train = rng.standard_normal((300, 3))

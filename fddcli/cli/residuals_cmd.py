@@ -6,7 +6,7 @@ from typing import List, Optional
 import typer
 
 from .console import info
-from .dataopts import FORMAT_OPTION
+from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
 METHODS = ("model", "luenberger", "parity", "fdeds")
@@ -53,6 +53,7 @@ def residuals(
                                          help="Write the residual CSV here (default: stdout); for a fleet a folder "
                                               "DIR/ that gets DIR/<asset>.csv."),
     fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
     workers: Optional[int] = workers_option(),
     scheduler: Optional[str] = scheduler_option(),
 ) -> None:
@@ -77,7 +78,9 @@ def residuals(
     with options():
         table = compute(spec, data, method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
                         measured=names, states=states)
-    write_table(list(table.columns), table.data, output, fmt)
+    # the residuals come from one pass of the model over the whole horizon (an adaptive ODE solve
+    # that chunks would cut); the table is then written a chunk at a time
+    write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
     if method == "fdeds":
         model, obs, meas, r = table.model, table.observer, table.measured, table.residuals
         write_sidecar(output, "residuals", command="residuals", spec=spec, method="fdeds")

@@ -6,7 +6,7 @@ from typing import Optional
 import typer
 
 from .console import SETTINGS, info
-from .dataopts import FORMAT_OPTION
+from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 
 
 def register(app: typer.Typer) -> None:
@@ -33,6 +33,7 @@ def simulate_cmd(
     list_: bool = typer.Option(False, "--list", help="List the scenario names, one per line, and exit."),
     output: Optional[str] = typer.Option(None, "--output", "-o", help="Write the CSV here instead of stdout."),
     fmt: Optional[str] = FORMAT_OPTION,
+    chunk_rows: int = CHUNK_OPTION,
 ) -> None:
     from .. import api
     from ..data import check_format, write_table
@@ -59,7 +60,7 @@ def simulate_cmd(
     else:
         traj = api.simulate(plant, scenario, **kw)
     names, data = traj.columns()
-    write_table(names, data, output, check_format(fmt))
+    write_table(names, data, output, check_format(fmt), chunk_rows=chunk_rows)  # formatted a chunk at a time
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
 
 
