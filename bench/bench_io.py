@@ -8,14 +8,16 @@ Prints, in one run:
   beside each, the floor: polars reading the same file and writing a CSV of the same shape as
   fdd's output, in this process, and the ratio fdd / floor (the issue's goal: within 2x);
 * the same three commands on Parquet in and out (the formats' cost beside CSV);
-* peak RSS of ``fdd observability`` (10 places) and ``fdd eval`` at each of MEM_ROWS rows
+* peak RSS of ``fdd observability`` (10 places), ``fdd eval`` and ``fdd detect`` at each of MEM_ROWS rows
   (the goal: flat in the input length, under 300 MB);
 * ``--follow`` latency: a producer writes one row at a time to ``fdd eval - --follow``; the
   time from writing a row to reading its result, median and worst of LATENCY_ROWS rows.
 
 Throughput is per CPU-second (user + system time of fdd's process, of every polars thread for the
 floor), which a loaded machine disturbs far less than wall time; wall times are printed beside.
-fdd's figure includes its start-up (Python, typer, numba's cached kernels, polars: ~0.7 CPU-s).
+fdd's figure includes its start-up (Python, typer, pydantic, numpy and polars: ~0.8 CPU-s; eval also
+loads numba's cached kernels). The load average at the start and the end is printed: other jobs on
+the machine inflate both figures.
 
 Usage: ``python bench/bench_io.py [--rows 1000000] [--mem-rows 3000000,10000000]
 [--latency-rows 50] [--no-mem]``
@@ -137,8 +139,10 @@ def bench_memory(tmp: str, sizes: list[int]) -> None:
         p = inputs(tmp, rows, ".csv")
         t_fo, _, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")])
         t_ev, _, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")])
+        t_de, _, rss_de = run_fdd(["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o",
+                                   os.path.join(tmp, "de_out.csv")])
         print(f"peak RSS  {rows:>12,} rows   observability (10 places) {rss_fo:6.0f} MB ({t_fo:5.1f} s)   "
-              f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)")
+              f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)   detect {rss_de:6.0f} MB ({t_de:5.1f} s)")
         for name in ("fo", "eval", "detect"):
             os.unlink(p[name])
 
@@ -173,12 +177,14 @@ def main() -> None:
     ap.add_argument("--latency-rows", type=int, default=50)
     ap.add_argument("--no-mem", action="store_true")
     args = ap.parse_args()
+    print("load average at the start: %.2f %.2f %.2f (1, 5, 15 min; %d cores)" % (*os.getloadavg(), os.cpu_count()))
     with tempfile.TemporaryDirectory(prefix="fdd-bench-io.") as tmp:
         for ext in (".csv", ".parquet"):
             bench_e2e(tmp, args.rows, ext)
         bench_latency(args.latency_rows)
         if not args.no_mem:
             bench_memory(tmp, [int(x) for x in args.mem_rows.split(",")])
+    print("load average at the end: %.2f %.2f %.2f" % os.getloadavg())
 
 
 if __name__ == "__main__":
