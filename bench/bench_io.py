@@ -53,17 +53,26 @@ def write_frame(path: str, columns: list[str], make, rows: int, chunk: int = 500
             w.write(make(s, min(chunk, rows - s)))
 
 
+#: runs fdd and prints its peak RSS from a small process: a child forked straight from this one
+#: would report this process's RSS (hundreds of MB of test data) as its own until it execs
+_RSS_PROBE = ("import resource, subprocess, sys; rc = subprocess.call(sys.argv[1:], stdout=subprocess.DEVNULL); "
+              "sys.stderr.write('\\nfdd-peak-rss-kb %d\\n' % resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); "
+              "sys.exit(rc)")
+
+
 def run_fdd(args: list[str]) -> tuple[float, float, float]:
     """(wall seconds, CPU seconds, peak RSS in MB) of one fdd subprocess."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(FDD + args, env=ENV, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
+    proc = subprocess.Popen([sys.executable, "-c", _RSS_PROBE, *FDD, *args], env=ENV, cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)  # CPU of the probe and of fdd (the probe's is ~0.02 s)
     dt = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
     err = proc.stderr.read().decode()
     if proc.returncode != 0:
         raise SystemExit(f"fdd {' '.join(args)} failed ({proc.returncode}): {err}")
-    return dt, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
+    rss_kb = int(err.rsplit("fdd-peak-rss-kb ", 1)[1].split()[0])
+    return dt, usage.ru_utime + usage.ru_stime, rss_kb / 1024
 
 
 def floor(path: str, out_cols: int, out: str) -> tuple[float, float]:
