@@ -1,7 +1,7 @@
 """Reading tables: CSV/TSV (plain or gzip) parsed by polars block by block, Parquet and Arrow IPC
 by polars' scanners; always in chunks of bounded size, so a file of any length streams.
 
-Text is read as blocks of whole lines (about 4 MiB; with ``follow``, whatever lines have
+Text is read as blocks of whole lines (about 2 MiB, plus the rest of the last line; with ``follow``, whatever lines have
 arrived). Each block goes to polars' CSV parser, whose float parsing is correctly rounded and
 accepts a subset of what Python's ``float()`` accepts (no ``1_0``, no padding spaces, no
 non-ASCII digits). When polars refuses a block, or the block has a blank line, an empty cell,
@@ -24,7 +24,7 @@ from ..files import input_problem
 from .formats import format_of, is_text, separator, sniff
 
 #: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
-BLOCK_BYTES = 1 << 22
+BLOCK_BYTES = 1 << 21
 
 
 @dataclass(frozen=True)
