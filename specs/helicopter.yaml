@@ -141,12 +141,18 @@ scenarios:
       param4: {value: 0.5, profile: incipient, start: 0.02, end: 0.52}
       param5: {value: 0.2, profile: incipient, start: 0.02, end: 0.52}
   abrupt_rotor_stuck:
-    description: 6.3.3 third scenario - 50 % abrupt faults in parameters 3 and 4 and a 50 % stuck actuator 1 at 0.02 s
+    description: >-
+      6.3.3 third scenario - 50 % abrupt faults in parameters 3 and 4 and a stuck actuator 1 at 0.02 s.
+      The thesis calls it a "50 % stuck fault" and defines it as "actuator begins to work normally, at
+      the instant t, it sticks and remains at working condition of time t", and Appendix A's stuck
+      labels are binary (no stuck / stuck), so the actuator holds its value (stuck1 = 1). fdd's earlier
+      reading, a half blend u + 0.5 (u(t0) - u), differs from a 50 % loss of act1 by a constant 0.0007
+      rad and is diagnosed as act1 (docs/diagnose.md).
     inputs: *excitation
     faults:
       param3: {value: 0.5, start: 0.02}
       param4: {value: 0.5, start: 0.02}
-      stuck1: {value: 0.5, start: 0.02}
+      stuck1: {value: 1, start: 0.02}
   actuator_loss:
     description: 30 % loss of the longitudinal cyclic actuator at 0.02 s
     inputs: *excitation

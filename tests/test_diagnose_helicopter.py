@@ -1,70 +1,188 @@
-"""The helicopter application (6.3): the shipped k-means diagnoser on the three scenarios of 6.3.3, Appendix A."""
+"""The helicopter application (6.3): the 12-place k-means diagnoser on the three scenarios of 6.3.3, Appendix A."""
 from __future__ import annotations
 
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
+PLACES = ("param1", "param2", "param3", "param4", "act1", "act2", "act3", "act4",
+          "stuck1", "stuck2", "stuck3", "stuck4")
+
+
+def _measured(d: Path, scenario: str) -> Path:
+    """docs/diagnose.md's recipe: the fault-free run's (commanded) inputs beside the faulty run's outputs."""
+    from fddcli.cli.app import main
+
+    for s in ("nominal", scenario):
+        if not (d / f"{s}.csv").exists():
+            assert main(["--quiet", "simulate", str(SPECS / "helicopter.yaml"), "--scenario", s,
+                         "-o", str(d / f"{s}.csv")]) == 0
+    healthy = (d / "nominal.csv").read_text().splitlines()
+    faulty = (d / f"{scenario}.csv").read_text().splitlines()
+    # paste -d, <(cut -d, -f1-6 nominal.csv) <(cut -d, -f7-12 SCENARIO.csv)
+    rows = [",".join(h.split(",")[:6] + f.split(",")[6:12]) for h, f in zip(healthy, faulty)]
+    (d / f"m_{scenario}.csv").write_text("\n".join(rows) + "\n")
+    assert main(["--quiet", "residuals", str(SPECS / "helicopter.yaml"), str(d / f"m_{scenario}.csv"),
+                 "-o", str(d / f"r_{scenario}.csv")]) == 0
+    return d / f"r_{scenario}.csv"
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    # the documented pipeline: fdd simulate -> fdd residuals -> the diagnoser
-    from fddcli.cli.app import main
+def diag():
     from fddcli.diagnose.build import build
-    from fddcli.diagnose.run import run
-    from fddcli.io import read_table
     from fddcli.spec.document import load_spec
 
+    return build(load_spec(SPECS / "helicopter12_diagnoser.yaml", ("diagnoser",)))
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory, diag):
+    from fddcli.diagnose.run import run
+    from fddcli.io import read_table
+
     d = tmp_path_factory.mktemp("heli")
-    diag = build(load_spec(SPECS / "helicopter_diagnoser.yaml", ("diagnoser",)))
     out = {}
     for s in ("abrupt_rotor", "incipient_rotor", "abrupt_rotor_stuck"):
-        assert main(["--quiet", "simulate", str(SPECS / "helicopter.yaml"), "--scenario", s, "-o", str(d / f"{s}.csv")]) == 0
-        assert main(["--quiet", "residuals", str(SPECS / "helicopter.yaml"), str(d / f"{s}.csv"),
-                     "-o", str(d / f"r_{s}.csv")]) == 0
-        res = run(diag, read_table(str(d / f"r_{s}.csv")), "fdes")
+        path = _measured(d, s)
+        res = run(diag, read_table(str(path)), "fdes")
         out[s] = (dict(zip(res.place_names, res.places[-1])), dict(zip(res.place_names, res.places.max(axis=0))),
-                  res)
+                  res, path)
     return out
 
 
-@pytest.mark.parametrize("scenario", ["abrupt_rotor", "abrupt_rotor_stuck"])
-def test_abrupt_50_percent_faults_of_parameters_3_and_4_are_isolated(runs, scenario):
-    final, _, res = runs[scenario]
-    assert final["param3"] == pytest.approx(0.5, abs=0.01) and final["param4"] == pytest.approx(0.5, abs=0.01)
-    assert [f.name for f in res.faults[:2]] == ["param3", "param4"]
+def _isolated(final: dict) -> list[str]:
+    return sorted(p for p, v in final.items() if v >= 0.25)
 
 
-def test_incipient_20_percent_parameter_5_fault_stays_below_threshold(runs):
-    # as the thesis found (Figure 6.12); fdd's place threshold is 0.25
-    final, peak, _ = runs["incipient_rotor"]
-    assert peak["param5"] < 0.25
+def test_twelve_places_four_parameters_four_actuators_four_stuck(diag):
+    # Appendix A: parameters 1-4, four actuators each with a percentage and a stuck fault
+    assert diag.place_names == PLACES
+    assert diag.super_events.spacing == 20 and diag.super_events.sequences.shape[1] == 20
+    assert diag.super_events.centres.shape[0] == 101
 
 
-def test_what_is_not_reproduced(runs):
-    # documented in docs/diagnose.md: in the incipient scenario the diagnoser ends on act3 rather
-    # than param3, and the stuck lateral actuator of scenario 3 is not isolated at the end
-    final, _, _ = runs["incipient_rotor"]
-    assert final["param3"] < 0.25 and final["act3"] > 0.25
-    final3, _, _ = runs["abrupt_rotor_stuck"]
-    assert final3["stuck1"] < 0.25
+@pytest.mark.parametrize("scenario, expected", [
+    ("abrupt_rotor", {"param3": 0.5, "param4": 0.5}),
+    ("incipient_rotor", {"param3": 0.5, "param4": 0.5}),
+    ("abrupt_rotor_stuck", {"param3": 0.5, "param4": 0.5, "stuck1": 1.0}),
+])
+def test_each_scenario_ends_on_exactly_the_thesis_faults(runs, scenario, expected):
+    # 6.3.3 Scenarios 1-3 (Figures 6.11-6.13): the faults created, at the sizes created, at the end of the run
+    final, _, res, _ = runs[scenario]
+    assert _isolated(final) == sorted(expected)
+    for p, v in expected.items():
+        assert final[p] == pytest.approx(v, abs=0.01)
+    assert sorted(f.name for f in res.faults if f.degree >= 0.25) == sorted(expected)
+
+
+def test_what_crosses_the_threshold_on_the_way(runs):
+    # documented in docs/diagnose.md: before the last super events, places of faults that look alike
+    # (the fuselage and wing parameters, whose residuals are 1.5-4 % of the scale) cross 0.25 for a while
+    transient = {s: sorted(p for p in PLACES if runs[s][1][p] >= 0.25 and runs[s][0][p] < 0.25) for s in runs}
+    assert transient == TRANSIENTS
+
+
+TRANSIENTS = {"abrupt_rotor": ["param1", "param2"], "incipient_rotor": ["act4", "param2"], "abrupt_rotor_stuck": []}
+
+
+def test_incipient_20_percent_parameter_5_fault_is_not_isolated(runs):
+    # as the thesis found (Figure 6.12); param5, the horizontal tail, is no place of the 12
+    assert "param5" not in runs["incipient_rotor"][2].place_names
+
+
+def test_residuals_of_the_recorded_inputs_hide_actuator_faults(tmp_path):
+    # fdd simulate records the inputs after the actuator faults, so fdd residuals on its CSV alone sees
+    # a 30 % loss of the longitudinal cyclic as nothing (hence the commanded-input recipe above)
+    from fddcli.cli.app import main
+    from fddcli.io import read_table
+
+    spec = str(SPECS / "helicopter.yaml")
+    assert main(["--quiet", "simulate", spec, "--scenario", "actuator_loss", "-o", str(tmp_path / "a.csv")]) == 0
+    assert main(["--quiet", "residuals", spec, str(tmp_path / "a.csv"), "-o", str(tmp_path / "r.csv")]) == 0
+    assert np.abs(read_table(str(tmp_path / "r.csv")).data[:, 1:]).max() < 1e-4
+    r = read_table(str(_measured(tmp_path, "actuator_loss"))).data[:, 1:]
+    assert np.abs(r).max() > 0.1
+
+
+def test_a_half_stuck_actuator_is_a_percentage_loss(diag):
+    # fdd's earlier reading of the "50 % stuck fault", u + 0.5 (u(t0) - u), is within 0.0007 rad of a
+    # 50 % loss of act1 and is diagnosed as one
+    from fddcli.diagnose.extract import FaultType, training_set
+    from fddcli.diagnose.run import run
+    from fddcli.io import Table
+    from fddcli.plants import load_plant
+
+    plant = load_plant(SPECS / "helicopter.yaml")
+    half = FaultType("half", (("param3", 0.5), ("param4", 0.5), ("stuck1", 0.5)))
+    data = training_set(plant, [FaultType("healthy", ()), half], "nominal", 0.02)
+    r = data.residuals[1]
+    res = run(diag, Table(("time", *(f"r.{m}" for m in plant.measured)),
+                          np.column_stack([np.arange(r.shape[0]) * data.dt, r]), "half"), "fdes")
+    final = dict(zip(res.place_names, res.places[-1]))
+    assert "act1" in _isolated(final) and "stuck1" not in _isolated(final)
+
+
+def test_chunked_run_with_spaced_sub_events_equals_the_single_pass(runs, diag):
+    # a super event reaches (20 - 1) x 20 samples back: the stream keeps that much history
+    from fddcli.diagnose.stream import diagnose_stream
+
+    final, peak, res, path = runs["abrupt_rotor_stuck"]
+    for rows in (7, 64):
+        s = diagnose_stream(diag, str(path), False, chunk_rows=rows)
+        assert np.array_equal(s.final, res.places[-1]) and np.array_equal(s.peak, res.places.max(axis=0))
+
+
+def test_spaced_super_events_are_the_products_over_every_spacing_th_sample():
+    # eq of 6.3.2.2 with sub-events h samples apart: the same as spacing 1 on the decimated sub-events
+    from fddcli.diagnose.cluster import super_event_memberships
+
+    rng = np.random.default_rng(3)
+    sub = rng.random((60, 4))
+    sub /= sub.sum(axis=1, keepdims=True)
+    seq = rng.integers(0, 4, (9, 3))
+    h = 5
+    full = super_event_memberships(sub, seq, 0.0, spacing=h)
+    assert np.all(full[:(3 - 1) * h] == 0)
+    for t in range((3 - 1) * h, 60):
+        idx = np.arange(t - (3 - 1) * h, t + 1, h)
+        assert np.allclose(full[t], super_event_memberships(sub[idx], seq, 0.0)[-1])
+
+
+def test_training_types_with_fixed_sizes_and_ramps():
+    # the 117 types of docs/diagnose.md: stuck faults are stuck or not (size 1), actuators only medium
+    from fddcli.diagnose.extract import parse_scenarios
+    from fddcli.plants import load_plant
+
+    plant = load_plant(SPECS / "helicopter.yaml")
+    faults = ["param1", "param2", "param3", "param4", "act1=0.5", "act2=0.5", "act3=0.5", "act4=0.5",
+              "stuck1=1", "stuck2=1", "stuck3=1", "stuck4=1"]
+    types = parse_scenarios(plant, ["single:0.2/0.5", "double:0.5", "param3=0.5+param4=0.5~0.5"], faults)
+    assert len(types) == 1 + 16 + 66 + 1
+    assert {ft.size("stuck2") for ft in types} == {0.0, 1.0} and {ft.size("act1") for ft in types} == {0.0, 0.5}
+    assert types[-1].name == "param3=0.5+param4=0.5~ramp" and types[-1].ramp == 0.5
+    assert [ft.ramp for ft in types[:-1]] == [0.0] * 83
+    from fddcli.errors import UsageError
+
+    with pytest.raises(UsageError, match="ramp time in seconds after '~'"):
+        parse_scenarios(plant, ["param3=0.5~soon"], faults)
 
 
 def test_shipped_rules_regenerate_deterministically_on_small_settings(tmp_path):
     from fddcli.cli.app import main
 
     args = ["--quiet", "extract", "kmeans", str(SPECS / "helicopter.yaml"), "-s", "single:0.5,param3=0.5+param4=0.5",
-            "--faults", "param3,param4,param5", "--start", "0.02", "-k", "8", "-n", "20", "-r", "2", "--seed", "7",
-            "--stride", "10"]
+            "--faults", "param3,param4,param5", "--start", "0.02", "-k", "8", "-n", "5", "-r", "2", "--seed", "7",
+            "--stride", "10", "--spacing", "20"]
     assert main([*args, "-o", str(tmp_path / "a.yaml")]) == 0
     assert main([*args, "-o", str(tmp_path / "b.yaml")]) == 0
     assert (tmp_path / "a.yaml").read_bytes() == (tmp_path / "b.yaml").read_bytes()
+    assert "  spacing: 20\n" in (tmp_path / "a_diagnoser.yaml").read_text()
     # the shipped spec records the settings it was extracted with
-    head = (SPECS / "helicopter_diagnoser_rules.yaml").read_text().splitlines()[:10]
-    assert any("centres 101, sequence 20, stride 10, restarts 3, seed 7" in line for line in head)
+    head = (SPECS / "helicopter12_rules.yaml").read_text().splitlines()[:30]
+    assert any("centres 101, sequence 20, spacing 20, stride 5, restarts 3, seed 7" in line for line in head)
 
 
 def test_appendix_a_rules_load_and_follow_the_printed_numbers():
@@ -90,25 +208,15 @@ def test_appendix_a_rules_load_and_follow_the_printed_numbers():
         assert group in loaded.model.description.replace("\n", " ")
 
 
-def test_twelve_place_diagnoser_trained_with_ramps_finds_scenario_2s_param3(tmp_path):
-    # specs/helicopter12_diagnoser.yaml (docs/diagnose.md): the thesis' 12 places, trained on abrupt and
-    # ramped faults; Scenario 2 (incipient) now ends on param3 0.5, which the 10-place one lost
-    from fddcli.cli.app import main
-    from fddcli.diagnose.build import build
-    from fddcli.diagnose.run import run
-    from fddcli.io import read_table
-    from fddcli.spec.document import load_spec
+def test_appendix_a_as_a_cross_check_diagnoser():
+    # fed one super event at a time (the thesis prints no generator for its super events): no legible
+    # super event concludes a medium param3 fault, so Appendix A cannot give Scenario 1's param3 + param4
+    from fddcli.report.reproduce import appendix_a_conclusions
 
-    diag = build(load_spec(SPECS / "helicopter12_diagnoser.yaml", ("diagnoser",)))
-    assert diag.place_names == ("param1", "param2", "param3", "param4", "act1", "act2", "act3", "act4",
-                                "stuck1", "stuck2", "stuck3", "stuck4")
-    assert main(["--quiet", "simulate", str(SPECS / "helicopter.yaml"), "--scenario", "incipient_rotor",
-                 "-o", str(tmp_path / "s.csv")]) == 0
-    assert main(["--quiet", "residuals", str(SPECS / "helicopter.yaml"), str(tmp_path / "s.csv"),
-                 "-o", str(tmp_path / "r.csv")]) == 0
-    res = run(diag, read_table(str(tmp_path / "r.csv")), "fdes")
-    final = dict(zip(res.place_names, res.places[-1]))
-    peak = dict(zip(res.place_names, res.places.max(axis=0)))
-    assert final["param3"] == pytest.approx(0.5, abs=0.01)
-    assert [p for p, v in final.items() if v >= 0.25] == ["param3"]  # param4 is lost at the end (peak 0.5)
-    assert peak["param4"] == pytest.approx(0.5, abs=0.01)
+    got = dict(appendix_a_conclusions())
+    assert sorted(got) == [8, 11, 12, 13, 14, 15, 16, 17, 18, 19, 25, 26, 27, 28, 29]
+    assert all(c.get("param3_percent", 0) < 0.3 for c in got.values())
+    assert [k for k, c in got.items() if c.get("param4_percent", 0) > 0.49] == [26, 27, 28]
+    assert got[19] == pytest.approx({"act1_percent": 0.5, "act3_percent": 0.5, "act4_percent": 0.5,
+                                     "param2_percent": 0.25, "param3_percent": 0.25, "param4_percent": 0.25},
+                                    abs=0.01)

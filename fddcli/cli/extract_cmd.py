@@ -10,7 +10,7 @@ from ..errors import UsageError
 
 
 def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
-            cut, sweep, stride, ramp=0.0):
+            cut, sweep, stride, ramp=0.0, spacing=1):
     from ..api import load_plant
     from ..diagnose.extract import extract_kmeans, parse_scenarios, training_set, with_ramps
     from .console import info, tracked
@@ -35,7 +35,7 @@ def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, s
         data = training_set(plant, types, base, start, progress=advance)
     ex = extract_kmeans(plant, data, centres if centres == "auto" else int(centres), sequence, restarts, seed,
                         sub_cut=sub_cut, super_cut=cut, threshold=threshold, detect=detect, sweep=ks,
-                        plant_name=plant.name, stride=stride)
+                        plant_name=plant.name, stride=stride, spacing=spacing)
     if ex.costs:
         from rich.table import Table
 
@@ -115,8 +115,8 @@ def register(app: typer.Typer) -> None:
     app.add_typer(extract_app, name="extract")
 
     spec_arg = typer.Argument(..., metavar="PLANT.yaml", help="Plant spec (kind: plant) whose fault model is simulated.")
-    scen_opt = typer.Option(None, "--scenarios", "-s", help="Fault types to train on, repeatable or comma-separated: a plant scenario name, 'fault=size+fault=size', or 'single:|double:|triple:SIZE/SIZE' (every combination of the --faults). Default 'single:0.5'.")
-    faults_opt = typer.Option(None, "--faults", help="Comma-separated faults the single/double/triple generators combine (default: all the plant's faults).")
+    scen_opt = typer.Option(None, "--scenarios", "-s", help="Fault types to train on, repeatable or comma-separated: a plant scenario name, 'fault=size+fault=size', or 'single:|double:|triple:SIZE/SIZE' (every combination of the --faults); an item ending in '~SECONDS' ramps its faults in over SECONDS (incipient). Default 'single:0.5'.")
+    faults_opt = typer.Option(None, "--faults", help="Comma-separated faults the single/double/triple generators combine (default: all the plant's faults); 'name=SIZE' gives that fault one size in every generator (e.g. a stuck actuator: stuck or not).")
     base_opt = typer.Option("nominal", "--base", help="Scenario whose inputs every training run uses.")
     start_opt = typer.Option(0.0, "--start", help="Time at which the training faults start (abrupt).")
     centres_opt = typer.Option("auto", "--centres", "-k", help="Number of k-means centres (sub-events), or 'auto' to sweep --sweep and take the knee of the cost curve.")
@@ -132,6 +132,7 @@ def register(app: typer.Typer) -> None:
     diag_opt = typer.Option(None, "--diagnoser", help="Write the diagnoser spec (super-event generator + rules) here; default RULES_diagnoser.yaml beside -o.")
     ramp_opt = typer.Option(0.0, "--ramp", metavar="SECONDS", help="Also train every faulty type ramped in over SECONDS from --start (incipient faults), as a fault type of its own with the same consequents; 0: abrupt only.")
     stride_opt = typer.Option(1, "--stride", min=1, help="Take every STRIDE-th window of the training runs as a super event (1: all of them).")
+    spacing_opt = typer.Option(1, "--spacing", min=1, metavar="SAMPLES", help="Samples between consecutive sub-events of a super event (the sub-event period; 1: adjacent samples), so a super event spans (N - 1) x SAMPLES + 1 samples.")
     json_opt = typer.Option(False, "--json", help="Print a JSON summary (counts, cost curve, fitness) on stdout.")
     strict_opt = typer.Option(False, "--strict", help="Fail (exit 5, nothing kept) when the written diagnoser "
                                                       "isolates none of its training faults (else a warning).")
@@ -143,7 +144,8 @@ def register(app: typer.Typer) -> None:
                    seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                    sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                    diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt,
-                   stride: int = stride_opt, strict: bool = strict_opt, ramp: float = ramp_opt) -> None:
+                   stride: int = stride_opt, strict: bool = strict_opt, ramp: float = ramp_opt,
+                   spacing: int = spacing_opt) -> None:
         """Extract rules by k-means clustering of residuals (thesis 5.2.4.3.2, 6.3.2.1).
 
         Simulates the fault model and the healthy model over the fault types,
@@ -154,7 +156,7 @@ def register(app: typer.Typer) -> None:
         from ..diagnose.ga import fitness, fitness_data
 
         plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride, ramp)
+                                  detect, sub_cut, cut, sweep, stride, ramp, spacing)
         diag = _write(ex, output, diagnoser)
         isolation = _checked(ex, data, output, diag, strict)
         _report(ex, fitness(fitness_data(ex, data), ex.consequents), output, diag, as_json,
@@ -167,7 +169,7 @@ def register(app: typer.Typer) -> None:
                seed: int = seed_opt, threshold: float = thr_opt, detect: float = detect_opt,
                sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt, stride: int = stride_opt,
-               strict: bool = strict_opt, ramp: float = ramp_opt,
+               strict: bool = strict_opt, ramp: float = ramp_opt, spacing: int = spacing_opt,
                population: int = typer.Option(30, "--population", min=2, help="Chromosomes per generation."),
                generations: int = typer.Option(40, "--generations", min=1, help="Number of generations."),
                elite: int = typer.Option(2, "--elite", min=0, help="Best chromosomes kept unchanged each generation."),
@@ -187,7 +189,7 @@ def register(app: typer.Typer) -> None:
         if elite >= population:
             raise UsageError(f"--elite must be smaller than --population ({population}), but found '{elite}'")
         plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride, ramp)
+                                  detect, sub_cut, cut, sweep, stride, ramp, spacing)
         fd = fitness_data(ex, data, stride=fitness_stride)
         with tracked(f"genetic algorithm, {generations} generations") as advance:
             res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], population, generations, elite,

@@ -52,6 +52,12 @@ class SuperEventForm:
     sequences: np.ndarray  # (Z, N) 0-based sub-event indices, oldest first
     sub_cut: float
     cut: float
+    spacing: int = 1  # samples between consecutive sub-events of a sequence
+
+    @property
+    def span(self) -> int:
+        """Samples a super event covers: ``(N - 1) spacing + 1``."""
+        return (self.sequences.shape[1] - 1) * self.spacing + 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -509,7 +515,7 @@ def _super_events(spec, src_names: list[str], issues: IssueList, smap):
             any(n not in src_names for n in names):
         return None, list(se.events)
     form = SuperEventForm(np.asarray([src_names.index(n) for n in names], np.int64), np.asarray(se.centres, float),
-                          np.asarray(rows, np.int64), se.sub_cut, se.cut)
+                          np.asarray(rows, np.int64), se.sub_cut, se.cut, se.spacing)
     return form, list(se.events)
 
 

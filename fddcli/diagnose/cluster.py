@@ -157,14 +157,16 @@ def sub_event_memberships(x: np.ndarray, centres: np.ndarray, cut: float = 0.05)
 
 
 def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float = 0.01,
-                            start: int = 0) -> np.ndarray:
+                            start: int = 0, spacing: int = 1) -> np.ndarray:
     """Super-event memberships: products over the last ``N`` sub-events (6.3.2.2).
 
-    ``mu_s(t) = prod_{j=0}^{N-1} mu_{seq_s[N-1-j]}(t - j)`` — the last element
-    of a sequence is the newest sub-event.  Per sample, products below
-    ``cut`` times the largest are set to zero and the rest normalised to sum
-    1; a sample where no super event matches (or fewer than ``N`` samples
-    of history exist since ``start``) gets all zeros.
+    ``mu_s(t) = prod_{j=0}^{N-1} mu_{seq_s[N-1-j]}(t - j h)`` — the last element
+    of a sequence is the newest sub-event, ``h`` the ``spacing`` (samples
+    between two sub-events of a sequence, so a super event spans
+    ``(N - 1) h + 1`` samples).  Per sample, products below ``cut`` times the
+    largest are set to zero and the rest normalised to sum 1; a sample where
+    no super event matches (or that has less than the span of history since
+    ``start``) gets all zeros.
 
     Parameters
     ----------
@@ -176,6 +178,8 @@ def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float =
         Relative level below which a super event is "too small".
     start : int
         First sample of the history (e.g. the detection time).
+    spacing : int
+        Samples between consecutive sub-events of a sequence (1: adjacent samples).
 
     Returns
     -------
@@ -187,8 +191,9 @@ def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float =
     Z, N = seq.shape
     from ..compile.rowwise import sum_rows
 
+    h = int(spacing)
     out = np.zeros((T, Z))
-    first = start + N - 1
+    first = start + (N - 1) * h
     if first >= T or Z == 0:
         return out
     # blocks of time bound the (block, Z) temporaries; within a block, one gather per sequence position
@@ -197,7 +202,7 @@ def super_event_memberships(sub: np.ndarray, sequences: np.ndarray, cut: float =
         b1 = min(T, b0 + block)
         prod = np.ones((b1 - b0, Z))
         for j in range(N):
-            prod *= sub[b0 - j:b1 - j][:, seq[:, N - 1 - j]]
+            prod *= sub[b0 - j * h:b1 - j * h][:, seq[:, N - 1 - j]]
         top = prod.max(axis=1, keepdims=True)
         prod = np.where((prod >= cut * top) & (top > 0), prod, 0.0)
         total = sum_rows(prod)[:, None]

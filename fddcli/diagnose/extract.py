@@ -79,6 +79,7 @@ class Extraction:
     detect: float = 0.05
     method: str = "kmeans"
     settings: dict = field(default_factory=dict)
+    spacing: int = 1  # samples between consecutive sub-events of a super event
 
 
 def degree(plant, fault: str, value: float) -> float:
@@ -93,27 +94,50 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
     An item is a plant scenario name (its faults at their declared values),
     a combination ``a=0.5+b=0.5``, or a generator ``single:0.2/0.5``,
     ``double:0.5``, ``triple:0.5`` (every combination of 1, 2 or 3 faults of
-    ``faults`` — default all the plant's faults — at each listed size).
-    Several items may share one argument, separated by commas.
+    ``faults`` — default all the plant's faults — at each listed size; a
+    fault given as ``name=size`` in ``faults`` always takes that size, e.g. a
+    stuck actuator, which is either stuck or not).  An item ending in
+    ``~SECONDS`` ramps its faults in over that many seconds (incipient)
+    instead of stepping them in.  Several items may share one argument,
+    separated by commas.
     """
     names = list(plant.faults)
-    pool = list(faults) if faults else names
-    for f in pool:
+    pool, fixed_size = [], {}
+    for entry in (list(faults) if faults else names):
+        f, eq, v = entry.partition("=")
+        f = f.strip()
         if f not in plant.faults:
             raise UsageError(f"--faults names unknown fault '{f}'{did_you_mean(f, names)}; "
                              f"expected some of {', '.join(repr(n) for n in names)}")
-    out: dict[tuple, FaultType] = {(): FaultType("healthy", ())}
+        if eq:
+            try:
+                fixed_size[f] = float(v)
+            except ValueError:
+                raise UsageError(f"expected a fault size after '{f}=' in --faults, but found '{v}'") from None
+        pool.append(f)
+    out: dict[tuple, FaultType] = {((), 0.0): FaultType("healthy", ())}
     order = {n: i for i, n in enumerate(names)}
 
-    def add(combo: dict[str, float], name: str | None = None) -> None:
+    def add(combo: dict[str, float], name: str | None = None, ramp: float = 0.0) -> None:
         key = tuple(sorted(combo.items(), key=lambda kv: order[kv[0]]))
-        if key and key not in out:
-            out[key] = FaultType(name or "+".join(f"{f}={v:g}" for f, v in key), key)
+        if key and (key, ramp) not in out:
+            base = name or "+".join(f"{f}={v:g}" for f, v in key)
+            out[(key, ramp)] = FaultType(f"{base}~ramp" if ramp else base, key, ramp)
 
     for arg in items:
         for item in (s.strip() for s in arg.split(",")):
             if not item:
                 continue
+            item, tilde, secs = item.partition("~")
+            ramp = 0.0
+            if tilde:
+                try:
+                    ramp = float(secs)
+                except ValueError:
+                    ramp = -1.0
+                if not ramp > 0:
+                    raise UsageError(f"expected a ramp time in seconds after '~' in --scenarios, such as "
+                                     f"'{item}~0.5', but found '{secs}'")
             gen = item.split(":", 1)
             if len(gen) == 2 and gen[0] in ("single", "double", "triple"):
                 n = ("single", "double", "triple").index(gen[0]) + 1
@@ -124,7 +148,7 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                                      f"'{item}'") from None
                 for size in sizes:
                     for combo in itertools.combinations(pool, n):
-                        add({f: size for f in combo})
+                        add({f: fixed_size.get(f, size) for f in combo}, ramp=ramp)
             elif "=" in item:
                 combo = {}
                 for part in item.split("+"):
@@ -137,15 +161,15 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                     except ValueError:
                         raise UsageError(f"expected a fault size after '{f}=' in --scenarios, but found "
                                          f"'{v}'") from None
-                add(combo)
+                add(combo, ramp=ramp)
             elif item in plant.scenarios:
                 sc = plant.scenarios[item]
                 add({f: (ev.value if ev.value is not None else ev.percent * plant.faults[f].nominal / 100.0)
-                     for f, ev in sc.faults.items()}, item)
+                     for f, ev in sc.faults.items()}, item, ramp)
             else:
                 raise UsageError(f"unknown scenario '{item}' in --scenarios{did_you_mean(item, plant.scenarios)}; "
                                  "expected a scenario of the plant, 'fault=size+...', or "
-                                 "'single:|double:|triple:SIZES'")
+                                 "'single:|double:|triple:SIZES', optionally ending in '~SECONDS'")
     return list(out.values())
 
 
@@ -153,7 +177,9 @@ def with_ramps(types: list[FaultType], ramp: float) -> list[FaultType]:
     """``types`` and, for every faulty one, the same faults ramped in over ``ramp`` seconds (``name~ramp``)."""
     if ramp <= 0:
         return list(types)
-    return list(types) + [FaultType(f"{ft.name}~ramp", ft.faults, float(ramp)) for ft in types if ft.faults]
+    have = {(ft.faults, ft.ramp) for ft in types}
+    return list(types) + [FaultType(f"{ft.name}~ramp", ft.faults, float(ramp)) for ft in types
+                          if ft.faults and not ft.ramp and (ft.faults, float(ramp)) not in have]
 
 
 def training_set(plant, types: list[FaultType], base: str = "nominal", start: float = 0.0,
@@ -191,22 +217,25 @@ def training_set(plant, types: list[FaultType], base: str = "nominal", start: fl
     return TrainingSet(tuple(types), tuple(res), onset, tuple(plant.measured), dt)
 
 
-def windows(labels: np.ndarray, n: int, first: int, stride: int = 1) -> np.ndarray:
-    """The windows of ``n`` consecutive labels ending at or after sample ``first``, every ``stride``-th: (W, n)."""
+def windows(labels: np.ndarray, n: int, first: int, stride: int = 1, spacing: int = 1) -> np.ndarray:
+    """The windows of ``n`` labels ``spacing`` samples apart ending at or after sample ``first``,
+    every ``stride``-th: (W, n), oldest first."""
     T = labels.shape[0]
-    ends = np.arange(max(first, n - 1), T, stride)
+    ends = np.arange(max(first, (n - 1) * spacing), T, stride)
     if ends.size == 0:
         return np.zeros((0, n), np.int64)
-    return labels[ends[:, None] - np.arange(n - 1, -1, -1)[None, :]]
+    return labels[ends[:, None] - spacing * np.arange(n - 1, -1, -1)[None, :]]
 
 
-def super_events(labels: list[np.ndarray], n: int, onset: int, stride: int = 1) -> tuple[np.ndarray, np.ndarray]:
+def super_events(labels: list[np.ndarray], n: int, onset: int, stride: int = 1,
+                 spacing: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Distinct sub-event windows of the training runs and the fault type owning each.
 
     A window seen in several types belongs to the one where it occurs most
     often (ties: the earlier type, the healthy type first).  The healthy run
     contributes all its windows, a faulty run those ending after the onset;
-    with ``stride`` only every ``stride``-th window is taken (fewer super events).
+    with ``stride`` only every ``stride``-th window is taken (fewer super events); ``spacing``
+    is the number of samples between two sub-events of a window (the sub-event period).
 
     Returns
     -------
@@ -217,7 +246,7 @@ def super_events(labels: list[np.ndarray], n: int, onset: int, stride: int = 1) 
     rows: dict[bytes, np.ndarray] = {}
     big = np.iinfo(np.int64).max
     for i, lab in enumerate(labels):
-        w = windows(lab, n, 0 if i == 0 else onset, stride)
+        w = windows(lab, n, 0 if i == 0 else onset, stride, spacing)
         uniq, idx, cnt = np.unique(w, axis=0, return_index=True, return_counts=True)
         for row, k, c in zip(uniq, idx, cnt):
             key = row.tobytes()
@@ -249,7 +278,7 @@ def consequents(types: list[FaultType], places: list[str], plant) -> tuple[tuple
 def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, restarts: int, seed: int,
                    places: list[str] | None = None, sub_cut: float = 0.05, super_cut: float = 0.01,
                    threshold: float = 0.25, detect: float = 0.05, sweep: list[int] | None = None,
-                   plant_name: str = "", stride: int = 1) -> Extraction:
+                   plant_name: str = "", stride: int = 1, spacing: int = 1) -> Extraction:
     """Extract a rule base by k-means (5.2.4.3.2, 6.3.2.1).
 
     Parameters
@@ -263,6 +292,8 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     restarts, seed : k-means restarts and seed (the lowest ``J`` of eq 5-14 is kept)
     places : fault places (default: every fault injected by some type)
     stride : take every ``stride``-th training window as a super event
+    spacing : samples between consecutive sub-events of a super event (the sub-event period;
+        a super event spans ``(sequence - 1) * spacing + 1`` samples)
 
     Returns
     -------
@@ -271,8 +302,9 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     from .cluster import cost_curve, elbow, kmeans, squared_distances
 
     T = data.residuals[0].shape[0]
-    if sequence > T:
-        raise UsageError(f"--sequence {sequence} is longer than the training runs ({T} samples)")
+    if (sequence - 1) * spacing + 1 > T:
+        raise UsageError(f"--sequence {sequence}" + (f" with --spacing {spacing}" if spacing > 1 else "")
+                         + f" spans {(sequence - 1) * spacing + 1} samples, more than the training runs ({T} samples)")
     nominal = np.max([np.abs(r).max(axis=0) for r in data.residuals], axis=0)
     nominal = np.where(nominal > 0, nominal, 1.0)
     # samples: the healthy run once, the faulty runs from the onset
@@ -289,7 +321,7 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
         raise UsageError(f"--centres {k} is more than the {x.shape[0]} training samples")
     km = kmeans(x, k, restarts, seed)
     labels = [np.argmin(squared_distances(r / nominal, km.centres), axis=1) for r in data.residuals]
-    seqs, owner = super_events(labels, sequence, data.onset, stride)
+    seqs, owner = super_events(labels, sequence, data.onset, stride, spacing)
     types = list(data.types)
     if places is None:
         places = [f for f in plant.faults if any(ft.size(f) for ft in types)]
@@ -302,8 +334,9 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
         sizes=np.asarray([[degree(plant, p, ft.size(p)) for p in places] for ft in types]).reshape(len(types), -1),
         consequents=table[list(rule_types)], rule_types=rule_types,
         cost=km.cost, costs=curve, sub_cut=sub_cut, super_cut=super_cut, threshold=threshold, detect=detect,
-        settings={"centres": k, "sequence": sequence, "stride": stride, "restarts": restarts, "seed": seed,
-                  "samples": int(x.shape[0]), "types": len(types)})
+        settings={"centres": k, "sequence": sequence, **({"spacing": spacing} if spacing > 1 else {}),
+                  "stride": stride, "restarts": restarts, "seed": seed, "samples": int(x.shape[0]),
+                  "types": len(types)}, spacing=int(spacing))
 
 
 # --- writers -----------------------------------------------------------------------------------------
@@ -382,7 +415,8 @@ def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     out.append("places:")
     for p in ex.places:
         out.append(f"  - {{name: {p}, initial: 0, threshold: {_num(ex.threshold)}}}")
-    out += ["super_events:", f"  sequence: {ex.sequence}", f"  sub_cut: {_num(ex.sub_cut)}",
+    out += ["super_events:", f"  sequence: {ex.sequence}", *([f"  spacing: {ex.spacing}"] if ex.spacing > 1 else []),
+            f"  sub_cut: {_num(ex.sub_cut)}",
             f"  cut: {_num(ex.super_cut)}", "  centres:"]
     for c in ex.centres:
         out.append("    - [" + ", ".join(_num(v) for v in c) + "]")

@@ -53,7 +53,7 @@ def fitness_data(ex, data, resolution: int = 101, stride: int = 1) -> FitnessDat
     strengths, created = [], []
     for i, r in enumerate(data.residuals):
         sub = sub_event_memberships(r / ex.nominal, ex.centres, ex.sub_cut)
-        sup = super_event_memberships(sub, ex.sequences, ex.super_cut)
+        sup = super_event_memberships(sub, ex.sequences, ex.super_cut, spacing=ex.spacing)
         w = np.stack([sup[:, b].max(axis=1) if b.size else np.zeros(sup.shape[0]) for b in rule_bits], axis=1)
         rows = np.arange(0 if i == 0 else data.onset, w.shape[0], stride)
         rows = rows[w[rows].max(axis=1) > 0]

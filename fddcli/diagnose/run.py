@@ -56,17 +56,26 @@ def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
     return product_alphabet(mus, diag.tnorm)
 
 
+def too_short(diag: Diagnoser) -> str:
+    """The start of the error for data shorter than a super event's span (6.3.2.2)."""
+    se = diag.super_events
+    n = se.sequences.shape[1]
+    if se.spacing == 1:
+        return f"the super events of '{diag.name}' are sequences of {n} sub-events"
+    return (f"the super events of '{diag.name}' are sequences of {n} sub-events {se.spacing} samples apart "
+            f"({se.span} rows)")
+
+
 def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
     """Data signals (T, S + E + Z) from the normalised sources (T, S)."""
     blocks = [r, event_memberships(diag, r)]
     se = diag.super_events
     if se is not None:
-        n = se.sequences.shape[1]
-        if r.shape[0] < n:
-            raise DataError(f"the super events of '{diag.name}' are sequences of {n} sub-events, but the data has "
-                            f"only {r.shape[0]} row{'s' if r.shape[0] != 1 else ''}", file, r.shape[0] + 1)
+        if r.shape[0] < se.span:
+            raise DataError(f"{too_short(diag)}, but the data has only {r.shape[0]} row{'s' if r.shape[0] != 1 else ''}",
+                            file, r.shape[0] + 1)
         sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
-        blocks.append(super_event_memberships(sub, se.sequences, se.cut))
+        blocks.append(super_event_memberships(sub, se.sequences, se.cut, spacing=se.spacing))
     return np.concatenate(blocks, axis=1)
 
 

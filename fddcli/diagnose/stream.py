@@ -6,8 +6,8 @@ and all rows per chunk):
 
 * the sample step: the last time stamp (and the first step, which needs the second row: the
   first chunk is held back until a second row has arrived);
-* super events: the last ``N - 1`` sub-event memberships (a super event is a sequence of
-  ``N`` sub-events, 6.3.2.2);
+* super events: the last ``(N - 1) h`` sub-event memberships (a super event is a sequence of
+  ``N`` sub-events ``h`` samples apart, 6.3.2.2);
 * the detector: each residual's alarm state and run length (persistence, hysteresis) and
   the latch;
 * the places: the last state, which the next sample starts from (eqs 4-8, 4-9);
@@ -25,7 +25,7 @@ from .build import Diagnoser, RuleForm
 from .cluster import sub_event_memberships, super_event_memberships
 from .detector import residual_alarms
 from .engine import run_rule_program, run_transition_matrices
-from .run import event_memberships, source_values
+from .run import event_memberships, source_values, too_short
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,12 +105,12 @@ class DiagnoserStream:
         blocks = [r, event_memberships(diag, r)]
         se = diag.super_events
         if se is not None:
-            n = se.sequences.shape[1]
+            keep = se.span - 1  # the history a super event reaches back
             sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
             hist = np.concatenate([self._sub_tail, sub])
             k = self._sub_tail.shape[0]
-            blocks.append(super_event_memberships(hist, se.sequences, se.cut)[k:])
-            self._sub_tail = hist[max(0, hist.shape[0] - (n - 1)):] if n > 1 else hist[:0]
+            blocks.append(super_event_memberships(hist, se.sequences, se.cut, spacing=se.spacing)[k:])
+            self._sub_tail = hist[max(0, hist.shape[0] - keep):] if keep > 0 else hist[:0]
         return np.concatenate(blocks, axis=1), r
 
     def _gate(self, r: np.ndarray) -> np.ndarray:
@@ -176,11 +176,9 @@ class DiagnoserStream:
         """The held-back rows (a one-row input), and the end-of-data checks."""
         out = self._flush_pending() if self._pending else None
         se = self.diag.super_events
-        if se is not None and self.samples < se.sequences.shape[1]:
-            n = se.sequences.shape[1]
-            raise DataError(f"the super events of '{self.diag.name}' are sequences of {n} sub-events, but the data "
-                            f"has only {self.samples} row{'s' if self.samples != 1 else ''}", self.file,
-                            self.samples + 1)
+        if se is not None and self.samples < se.span:
+            raise DataError(f"{too_short(self.diag)}, but the data has only {self.samples} "
+                            f"row{'s' if self.samples != 1 else ''}", self.file, self.samples + 1)
         return out
 
     def summary(self) -> Summary:

@@ -114,12 +114,15 @@ class SuperEvents(SpecModel):
     ``centres`` are the sub-events (k-means centres over the normalised
     ``sources``, one coordinate per source); each entry of ``events`` is a
     super event: the 1-based sub-events of its sequence, oldest first, all of
-    length ``sequence``.  ``sub_cut`` and ``cut`` are the relative levels
-    below which sub-event and super-event memberships are set to zero.
+    length ``sequence``, whose consecutive sub-events lie ``spacing`` samples
+    apart (the sub-event period; 1: adjacent samples).  ``sub_cut`` and
+    ``cut`` are the relative levels below which sub-event and super-event
+    memberships are set to zero.
     """
 
     sources: list[str] | None = None
     sequence: int = Field(ge=1)
+    spacing: int = Field(1, ge=1)
     sub_cut: float = Field(0.05, ge=0.0, lt=1.0)
     cut: float = Field(0.01, ge=0.0, lt=1.0)
     centres: list[list[float]] = Field(min_length=1)
