@@ -733,10 +733,13 @@ EXPERIMENTS: list[Experiment] = [
                               for label, _, expected in DIAG_SCENARIOS for kind in ("fdes", "fdeds")]),
     Experiment("helicopter-fdes", "Helicopter: FDES diagnosis with rules from k-means (6.3, three scenarios)",
                ["Figures 6.11-6.13: multiple abrupt and incipient rotor/actuator faults isolated by a 12-place "
-                "FDES whose rules come from k-means over simulated residuals."],
+                "FDES whose rules come from k-means over simulated residuals; Scenario 2's 20 % incipient "
+                "parameter-5 fault 'stays under a predefined threshold'. Appendix A: the rule sets of the 12 "
+                "places (groups 2, 5, 6, 8, 9 illegible)."],
                _helicopter, long=True,
-               items=lambda: [(f"Scenario {label} {scenario}: isolated faults", ", ".join(expected))
-                              for label, scenario, expected in HELI_SCENARIOS]),
+               items=lambda: [*((f"Scenario {label} {scenario}: isolated faults", ", ".join(expected))
+                                for label, scenario, expected in HELI_SCENARIOS),
+                              ("Scenario 2 incipient_rotor: 20 % param5 fault", "below threshold")]),
     Experiment("examples-4", "Examples 4.1-4.5: DES/FDES evolution and fuzzy observability",
                ["Example 4.2/4.5: f(α) = [[0, 0.3], [0, 0]], f(β) = [[0.6, 0], [0, 0]], f(σ) = [[0, 0], [0, 0.1]]; "
                 "from q0 = [0.9, 0.1], q = [0.6, 0.3] and FO = 0.5. Example 4.4: the crisp DES is observable at "
