@@ -428,17 +428,16 @@ def appendix_a_conclusions() -> list[tuple[int, dict[str, float]]]:
     """The legible Appendix A groups fed one super event at a time: (k, {group: degree}) for every
     super event k that some printed rule reads (the thesis prints no super-event generator, so no
     residual can feed them; a one-hot super event is the only input they can be given)."""
-    from ..api import load_rules
-    from ..check import check_fuzzy
-    from ..spec.document import load_spec
+    from ..check import check_fuzzy, load_fuzzy
+    from ..fl.program import compile_any
 
-    spec = _spec("helicopter_appendix_a.yaml")
-    read = {name: {r.antecedent[0].variable.index for r in cs.rules}
-            for name, cs in check_fuzzy(load_spec(spec)).items()}
+    loaded = load_fuzzy(_spec("helicopter_appendix_a.yaml"))
+    checked = check_fuzzy(loaded)
+    read = {name: {r.antecedent[0].variable.index for r in cs.rules} for name, cs in checked.items()}
     ks = sorted(set().union(*read.values()))
     out: dict[int, dict[str, float]] = {k: {} for k in ks}
     for name, rules in read.items():
-        program = load_rules(spec, name)
+        program = compile_any(checked[name], loaded.smap.span)
         X = np.zeros((len(ks), len(program.input_names)))
         X[np.arange(len(ks)), np.asarray(ks) - 1] = 1.0
         Y = program.evaluate(X)
