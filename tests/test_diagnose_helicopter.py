@@ -82,10 +82,17 @@ def test_what_crosses_the_threshold_on_the_way(runs):
     # documented in docs/diagnose.md: before the last super events, places of faults that look alike
     # (the fuselage and wing parameters, whose residuals are 1.5-4 % of the scale) cross 0.25 for a while
     transient = {s: sorted(p for p in PLACES if runs[s][1][p] >= 0.25 and runs[s][0][p] < 0.25) for s in runs}
-    assert transient == TRANSIENTS
-
-
-TRANSIENTS = {"abrupt_rotor": ["param1", "param2"], "incipient_rotor": ["act4", "param2"], "abrupt_rotor_stuck": []}
+    assert transient == {"abrupt_rotor": ["param1", "param2"], "incipient_rotor": ["act4", "param2"],
+                         "abrupt_rotor_stuck": []}
+    # the places stay 0 until 0.76 s, the first sample with a whole super event (19 x 20 samples) behind it
+    share = {}
+    for s, (_, _, res, _) in runs.items():
+        assert not res.places[res.time < 0.759].any()
+        on = res.places[res.time >= 0.759] >= 0.25
+        share[s] = {p: round(float(on[:, i].mean()), 2) for i, p in enumerate(res.place_names) if on[:, i].any()}
+    assert share == {"abrupt_rotor": {"param1": 0.36, "param2": 0.17, "param3": 1.0, "param4": 1.0},
+                     "incipient_rotor": {"param2": 0.17, "param3": 1.0, "param4": 0.8, "act4": 0.12},
+                     "abrupt_rotor_stuck": {"param3": 1.0, "param4": 0.79, "stuck1": 1.0}}
 
 
 def test_incipient_20_percent_parameter_5_fault_is_not_isolated(runs):
