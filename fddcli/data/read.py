@@ -1,8 +1,9 @@
 """Reading tables: CSV/TSV (plain or gzip) parsed by polars block by block, Parquet and Arrow IPC
 by polars' scanners; always in chunks of bounded size, so a file of any length streams.
 
-Text is read as blocks of whole lines (about 4 MiB; with ``follow``, whatever lines have
-arrived). Each block goes to polars' CSV parser, whose float parsing is correctly rounded and
+Text is read as blocks of whole lines (about 2 MiB, plus the rest of the last line; with
+``follow``, whatever lines have arrived); a thread parses the next block while the caller
+works on this one (:mod:`.ahead`). Each block goes to polars' CSV parser, whose float parsing is correctly rounded and
 accepts a subset of what Python's ``float()`` accepts (no ``1_0``, no padding spaces, no
 non-ASCII digits). When polars refuses a block, or the block has a blank line, an empty cell,
 a ragged row or a non-finite value that is not allowed, the exact row-by-row parser below reads
@@ -24,7 +25,7 @@ from ..files import input_problem
 from .formats import format_of, is_text, separator, sniff
 
 #: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
-BLOCK_BYTES = 1 << 22
+BLOCK_BYTES = 1 << 21
 
 
 @dataclass(frozen=True)
@@ -124,7 +125,6 @@ def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
     import numpy as np
     import polars as pl
 
-    lines = block.count(b"\n") + (0 if block.endswith(b"\n") else 1)
     names = [f"c{j}" for j in range(n)]
     try:
         frame = pl.read_csv(block, has_header=False, new_columns=names, schema={c: pl.Float64 for c in names},
@@ -132,7 +132,11 @@ def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
                             truncate_ragged_lines=False)
     except (pl.exceptions.PolarsError, ValueError, TypeError):
         return None
-    if frame.height != lines or frame.width != n or any(frame.null_count().row(0)):
+    if frame.width != n or any(frame.null_count().row(0)):
+        return None
+    # polars reads a blank line as a row of nulls (refused above), so without quotes (a quoted
+    # field may hold a newline) and with two columns or more, its rows are the block's lines
+    if (n == 1 or b'"' in block) and frame.height != block.count(b"\n") + (0 if block.endswith(b"\n") else 1):
         return None
     out = frame.to_numpy(order="c")
     if out.dtype != np.float64:
@@ -227,6 +231,15 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
     Without ``follow`` a block is at least ``block`` bytes (except the last); with it, a block
     is whatever complete lines have arrived, so each row is handed on as soon as it is read.
     """
+    if not follow and hasattr(stream, "readline"):
+        # a block and the rest of its last line: one read, no re-joining of a cut line
+        while True:
+            data = stream.read(block)
+            if not data:
+                return
+            if not data.endswith(b"\n"):
+                data += stream.readline()
+            yield data
     read = getattr(stream, "read1", stream.read) if follow else stream.read
     pending = b""
     while True:
@@ -394,6 +407,16 @@ def iter_table_chunks(path: str, chunk_rows: int = 65536, allow_empty_cells: boo
     """
     if chunk_rows < 1:
         raise ValueError("chunk_rows must be >= 1")
+    chunks = _chunks(path, chunk_rows, allow_empty_cells, allow_nonfinite, follow, fmt)
+    if follow:
+        yield from chunks
+    else:
+        from .ahead import read_ahead
+
+        yield from read_ahead(chunks)  # the next block is parsed while the caller computes this one
+
+
+def _chunks(path, chunk_rows, allow_empty_cells, allow_nonfinite, follow, fmt):
     name, stream, found = open_source(path, fmt)
     try:
         if is_text(found):
