@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -39,12 +40,20 @@ def _write_assets(folder: Path, n: int, rows: int, seed: int = 0) -> None:
                    header="time,speed_residual,current_residual", comments="")
 
 
+CPU: list[float] = []  # CPU seconds (user + system) of each _fdd run, its worker processes included
+
+
 def _fdd(*args: str) -> float:
+    """Wall seconds of one ``fdd`` process; its CPU seconds (children and grandchildren) go to CPU."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     run = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
     if run.returncode not in (0, 1):
         raise SystemExit(run.stderr)
-    return time.perf_counter() - t0
+    return wall
 
 
 def main() -> None:

@@ -845,12 +845,15 @@ def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Di
 
 
 def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str | None = None, *,
-                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Diagnosis:
+                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False,
+                    runner: Callable | None = None) -> Diagnosis:
     """:func:`diagnose` chunk by chunk over a path or '-', writing ``time``, the places and
     ``alarm.<place>`` to ``output`` as it goes (``False``: nothing; ``None``: stdout).
 
     Memory does not grow with the input; ``run`` is a :class:`fddcli.diagnose.stream.Summary`
-    (faults, place names, thresholds, final and peak places; no arrays over time).
+    (faults, place names, thresholds, final and peak places; no arrays over time). ``runner``
+    replaces :func:`fddcli.diagnose.stream.diagnose_stream` (same arguments, same result): the
+    series run as chained tasks on workers (``fdd diagnose --task-rows``).
     """
     import numpy as np
 
@@ -858,7 +861,7 @@ def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str 
 
     diagnose_options(kind, form)
     diag = load_diagnoser(diagnoser)
-    res = _stream(diag, str(data), output, kind, form, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
+    res = (runner or _stream)(diag, str(data), output, kind, form, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return Diagnosis(
         diagnoser=diag.name, kind=kind, form=res.form, samples=res.samples, detected_at=res.detected_at if diag.detector is not None else None,
         faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,

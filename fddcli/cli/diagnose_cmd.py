@@ -8,6 +8,7 @@ import typer
 from ..errors import ExitCode, UsageError
 from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
+from .series import series_runner
 
 
 def register(app: typer.Typer) -> None:
@@ -33,6 +34,12 @@ def register(app: typer.Typer) -> None:
         follow: bool = FOLLOW_OPTION,
         workers: Optional[int] = workers_option(),
         scheduler: Optional[str] = scheduler_option(),
+        task_rows: Optional[int] = typer.Option(None, "--task-rows", min=1, metavar="R",
+                                                help="Run one long series as a chain of tasks of about R rows, "
+                                                     "each handing the diagnoser's state to the next (on "
+                                                     "--scheduler, or a local worker with --workers 2 or more); "
+                                                     "the result is the single-pass run's. Needs -o FILE "
+                                                     "(CSV or TSV) or --json."),
     ) -> None:
         """Diagnose faults from residuals with an FDES or FDEDS diagnoser (thesis chapters 5 and 6).
 
@@ -52,6 +59,7 @@ def register(app: typer.Typer) -> None:
         diagnose_options(kind, form)
         if fleet_mode(data):
             return run_fleet("diagnose", ctx, data, output, exit_zero, workers, scheduler)
+        runner = series_runner(rules, bind, task_rows, data, workers, scheduler, follow)
         data = data[0]
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
@@ -59,7 +67,7 @@ def register(app: typer.Typer) -> None:
         gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
         write = bool(output) or not (as_json or output_format)
         d = diagnose_stream(diag, data, output if write else False, kind, form, fmt=check_format(fmt),
-                            chunk_rows=chunk_rows, follow=follow)
+                            chunk_rows=chunk_rows, follow=follow, runner=runner)
         res = d.run
         with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
         if write:

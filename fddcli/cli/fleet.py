@@ -173,11 +173,11 @@ class Job:
     run: str = ""  # unique per fleet invocation: a worker reloads the specs for every new run
 
 
-_WARM: Job | None = None  # the job whose specs this process keeps loaded
+_WARM: object = None  # the job whose specs this process keeps loaded
 
 
-def _warm(job: Job) -> None:
-    """Keep the specs of ``job`` loaded in this process (and forget those of another job)."""
+def _warm(job) -> None:
+    """Keep the specs of ``job`` (a fleet's or a series' job) loaded in this process (and forget those of another job)."""
     global _WARM
     from ..api import keep_loaded
 
@@ -220,6 +220,11 @@ def _faults(command: str, doc: dict) -> list[dict]:
 
 _JOB: Job | None = None
 
+#: thread pools of the libraries a worker loads; each worker gets cores // workers threads, so N workers
+#: do not run N times as many threads as there are cores (unless the user set these variables)
+THREAD_VARIABLES = ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                    "MKL_NUM_THREADS")
+
 
 def _init_worker(job: Job) -> None:
     global _JOB
@@ -228,6 +233,36 @@ def _init_worker(job: Job) -> None:
 
 def _pooled(asset: Asset) -> AssetResult:
     return run_asset(_JOB, asset)
+
+
+@contextlib.contextmanager
+def worker_pool(workers: int, initializer=None, initargs=()):
+    """``workers`` local worker processes (a :class:`multiprocessing.pool.Pool`), started by spawn.
+
+    Spawn, not fork: polars' reader threads in this process would deadlock a forked child. Each
+    worker's thread pools are capped at ``cores // workers`` threads: the variables are read when
+    a library is imported, so they are set in the environment the workers start from (and put
+    back at once: this process keeps its own). On leaving, the workers are terminated rather than
+    joined: every task has returned by then and its outputs were renamed into place, and a
+    worker's orderly exit (unloading numba and polars) costs about half a second.
+    """
+    import multiprocessing
+
+    threads = str(max(1, (os.cpu_count() or 1) // workers))
+    saved = {k: os.environ.get(k) for k in THREAD_VARIABLES}
+    try:
+        for k in THREAD_VARIABLES:
+            os.environ.setdefault(k, threads)
+        pool = multiprocessing.get_context("spawn").Pool(workers, initializer, initargs)
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+    try:
+        yield pool
+    finally:
+        pool.terminate()
+        pool.join()
 
 
 def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetResult]:
@@ -244,24 +279,21 @@ def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetR
             keep_loaded(False)  # this process goes on: later single commands load afresh
             _WARM = None
         return results
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    # spawn, not fork: polars' reader threads in this process would deadlock a forked child; each worker
-    # imports fdd once and then keeps its compiled kernels and loaded specs for every asset it gets
-    ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(assets)), mp_context=ctx, initializer=_init_worker,
-                             initargs=(job,)) as pool:
+    # each worker imports fdd once and then keeps its compiled kernels and loaded specs for every
+    # asset it gets; one asset per task, handed to whichever worker is free (assets differ in size)
+    with worker_pool(min(workers, len(assets)), _init_worker, (job,)) as pool:
         results = []
-        for k, r in enumerate(pool.map(_pooled, assets, chunksize=1)):
+        for k, r in enumerate(pool.imap(_pooled, assets, chunksize=1)):
             results.append(r)
             tick(k + 1, len(assets))
         return results
 
 
-def _run_dask(job: Job, assets: list[Asset], scheduler: str, tick) -> list[AssetResult]:
+@contextlib.contextmanager
+def dask_client(scheduler: str):
+    """A dask.distributed client of ``scheduler``, or a usage error (exit 2) naming what is missing."""
     try:
-        from distributed import Client, as_completed
+        from distributed import Client
     except ImportError:
         raise UsageError("--scheduler needs dask.distributed: pip install 'fdd[fleet]'") from None
     try:
@@ -269,6 +301,13 @@ def _run_dask(job: Job, assets: list[Asset], scheduler: str, tick) -> list[Asset
     except OSError as exc:
         raise UsageError(f"cannot reach the dask scheduler '{scheduler}': {exc}") from None
     with client:
+        yield client
+
+
+def _run_dask(job: Job, assets: list[Asset], scheduler: str, tick) -> list[AssetResult]:
+    from distributed import as_completed
+
+    with dask_client(scheduler) as client:
         futures = client.map(run_asset, [job] * len(assets), assets, pure=False, retries=2,
                              key=[f"fdd-{job.command}-{a.name}-{job.run}" for a in assets])
         index = {f.key: k for k, f in enumerate(futures)}

@@ -290,7 +290,7 @@ def _sep_of(header: str, found: str, fmt: str | None) -> str:
     return separator(found)
 
 
-def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_empty_cells, follow):
+def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_empty_cells, follow, first_row=2):
     import numpy as np
 
     blocks = line_blocks(stream, follow)
@@ -298,7 +298,7 @@ def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_em
     sep = _sep_of(header, found, fmt)
     cols = parse_header(header, name, sep)
     n = len(cols)
-    row = 2
+    row = first_row
 
     def _all():
         if rest:
@@ -406,6 +406,49 @@ def iter_table_chunks(path: str, chunk_rows: int = 65536, allow_empty_cells: boo
     finally:
         if path != "-":
             stream.close()
+
+
+class _Span:
+    """The bytes ``[start, end)`` of a file, read as a stream (a text table's slice of whole lines)."""
+
+    def __init__(self, fh, start: int, end: int):
+        fh.seek(start)
+        self._fh, self._left = fh, end - start
+
+    def read(self, n: int = -1) -> bytes:
+        n = self._left if n is None or n < 0 else min(n, self._left)
+        out = self._fh.read(n) if n else b""
+        self._left -= len(out)
+        return out
+
+
+def iter_text_span(path: str, start: int, end: int, first_row: int, chunk_rows: int = 65536,
+                   allow_empty_cells: bool = False, *, allow_nonfinite: bool = False, fmt: str | None = None
+                   ) -> Iterator[Table]:
+    """The rows of the bytes ``[start, end)`` of a plain CSV/TSV file, which start at file row
+    ``first_row`` (whole lines; the header is the file's first line), as :func:`iter_table_chunks`
+    gives them: same numbers, same errors with the file's own row numbers. A span of blank lines
+    gives nothing. One long series is split so into tasks (``fdd diagnose --task-rows``)."""
+    name, fh, found = open_source(path, fmt)
+    try:
+        if not is_text(found) or found.endswith(".gz"):
+            raise UsageError(f"only plain CSV or TSV files are read by byte span, but '{name}' is {found}")
+        header = fh.readline()
+        parse_header(_text_header(iter([header]), name)[0], name, _sep_of(header.decode("utf-8", "replace"),
+                                                                          found, fmt))
+        yielded = False
+        try:
+            for t in _text_chunks(name, _Prepend(header, _Span(fh, start, end)), found, fmt, chunk_rows,
+                                  allow_nonfinite, allow_empty_cells, False, first_row):
+                yielded = True
+                yield t
+        except DataError as exc:
+            if yielded or exc.row != 1:  # the header is good: row 1 says this span has no data rows
+                raise
+    except OSError as exc:
+        raise DataError(f"cannot read the file: {exc.strerror or exc}", name) from None
+    finally:
+        fh.close()
 
 
 def read_table(path: str, allow_nonfinite: bool = False, allow_empty_cells: bool = False,

@@ -183,6 +183,26 @@ class DiagnoserStream:
                             self.samples + 1)
         return out
 
+    #: what :meth:`state` leaves out: the diagnoser and its form, which :meth:`resume` is given again
+    _FIXED = ("diag", "kind", "form_name", "f")
+
+    def state(self) -> dict:
+        """Everything the rows after the last push depend on (places, detector, latch, super-event
+        tail, step, the summary so far), picklable: a chunk of the series can run in another process
+        and hand it on (``fdd diagnose --task-rows``)."""
+        import copy
+
+        return copy.deepcopy({k: v for k, v in vars(self).items() if k not in self._FIXED})
+
+    @classmethod
+    def resume(cls, diag: Diagnoser, kind: str, form: str | None, state: dict) -> "DiagnoserStream":
+        """The stream of ``diag`` as :meth:`state` left it: pushing the next rows gives the single-pass result."""
+        import copy
+
+        stream = cls(diag, kind, form)
+        vars(stream).update(copy.deepcopy(state))
+        return stream
+
     def summary(self) -> Summary:
         diag = self.diag
         hit = [f is not None for f in self._first]
