@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fddcli.cli.fleet import Asset, expand, fleet_mode
@@ -135,13 +136,14 @@ def _wait_for(port: int, seconds: float = 60.0) -> None:
     raise TimeoutError(f"nothing listens on 127.0.0.1:{port}")
 
 
-@pytest.fixture
-def cluster(tmp_path):
-    """A real dask scheduler and two workers on 127.0.0.1, started and stopped by process id."""
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """A real dask scheduler and two workers on 127.0.0.1, started and stopped by process id (one per module)."""
     pytest.importorskip("distributed")
+    tmp_path = tmp_path_factory.mktemp("dask")
     port = _free_port()
     env = {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""),
-           "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+           "DASK_DISTRIBUTED__WORKER__DAEMON": "False", "POLARS_MAX_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
     dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     procs = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=tmp_path)]
@@ -173,3 +175,92 @@ def test_a_dask_cluster_gives_the_local_result(cli, fleet, tmp_path, cluster):
     remote = cli("-q", "diagnose", "--rules", RULES, fleet, "--json", "--scheduler", cluster)
     assert remote.code == local.code == 1, remote.err
     assert json.loads(remote.out) == json.loads(local.out)
+
+
+# --- one long series as a chain of tasks (--task-rows) ------------------------------------------------
+
+HELI = str(REPO / "specs/helicopter_diagnoser.yaml")
+
+
+def _heli(path: Path, n: int = 300, seed: int = 4, blank_at: int | None = None, bad_at: int | None = None) -> Path:
+    """Helicopter residuals with a fault from row 2n/5: super events (a sub-event history), a detector with
+    persistence and latch, and a sample step from the time column all carry state across a task boundary."""
+    rng = np.random.default_rng(seed)
+    r = rng.normal(0, 0.01, (n, 6))
+    r[2 * n // 5:, 2] += 0.4
+    r[2 * n // 5:, 3] -= 0.2
+    lines = ["time," + ",".join(f"r.y_{c}" for c in "uvwpqr")]
+    for k in range(n):
+        cells = [repr(k * 0.02), *(repr(float(v)) for v in r[k])]
+        if k == bad_at:
+            cells[3] = "zz"
+        lines.append(",".join(cells))
+        if k == blank_at:
+            lines.append("")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _series(cli, spec, data, out, *extra):
+    res = cli("-q", "diagnose", "--rules", spec, data, "-o", out, "--json", "--exit-zero", *extra)
+    return res.code, res.out, res.err, out.read_bytes() if out.exists() else None
+
+
+def test_plan_spans_cut_the_file_after_newlines(tmp_path):
+    from fddcli.cli.series import plan_spans
+
+    data = _heli(tmp_path / "r.csv", n=1000)
+    raw = data.read_bytes()
+    spans = plan_spans(str(data), 64)
+    assert spans[0].start == raw.index(b"\n") + 1 and spans[-1].end == len(raw) and spans[-1].last
+    assert all(a.end == b.start for a, b in zip(spans, spans[1:])) and not any(s.last for s in spans[:-1])
+    assert all(raw[s.start - 1:s.start] == b"\n" for s in spans)
+    rows = [raw[s.start:s.end].count(b"\n") for s in spans]
+    assert sum(rows) == 1000 and len(spans) == pytest.approx(1000 / 64, abs=2)
+    assert max(rows) < 2 * 64
+    assert plan_spans(str(data), 10_000) == [type(spans[0])(0, spans[0].start, len(raw), True)]
+
+
+@pytest.mark.parametrize("task_rows,workers,rows", [("1", "1", 120), ("7", "1", 300), ("50", "2", 300)])
+def test_a_series_in_chained_tasks_equals_the_single_pass_run(cli, tmp_path, task_rows, workers, rows):
+    # a blank line inside the series shifts every later file row: the chain keeps counting them
+    data = _heli(tmp_path / "r.csv", n=rows, blank_at=30)
+    single = _series(cli, HELI, data, tmp_path / "single.csv")
+    assert single[0] == 0 and json.loads(single[1])["faults"], single[2]
+    chained = _series(cli, HELI, data, tmp_path / "chain.csv", "--task-rows", task_rows, "--workers", workers)
+    assert chained == single[:3] + (single[3],)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["chain.csv", "chain.csv.fdd.json", "r.csv", "single.csv",
+                                                          "single.csv.fdd.json"]  # no part is left behind
+
+
+def test_a_chained_fdeds_series_takes_its_step_from_the_time_column(cli, tmp_path):
+    data = REPO / "data/motor_residuals.csv"
+    single = _series(cli, RULES, data, tmp_path / "single.csv", "--kind", "fdeds")
+    for rows in ("1", "3"):
+        assert _series(cli, RULES, data, tmp_path / f"c{rows}.csv", "--kind", "fdeds", "--task-rows", rows) == \
+            single[:3] + (single[3],)
+
+
+def test_a_bad_row_in_a_later_task_is_the_single_pass_error(cli, tmp_path):
+    data = _heli(tmp_path / "r.csv", blank_at=10, bad_at=250)
+    one = cli("-q", "diagnose", "--rules", HELI, data, "-o", tmp_path / "one.csv")
+    chain = cli("-q", "diagnose", "--rules", HELI, data, "-o", tmp_path / "chain.csv", "--task-rows", "40")
+    assert chain.code == one.code == 4
+    assert chain.err == one.err == f"{data}:253:4: error: non-numeric value 'zz' in column 'r.y_w'\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.csv"]  # nothing written, no part left
+
+
+def test_task_rows_needs_a_file_out(cli, tmp_path):
+    data = _heli(tmp_path / "r.csv", n=50)
+    res = cli("-q", "diagnose", "--rules", HELI, data, "--task-rows", "10")
+    assert res.code == 2 and "--task-rows writes the output in parts beside its file: give -o FILE" in res.err
+    res = cli("-q", "diagnose", "--rules", HELI, data, "--task-rows", "10", "-o", tmp_path / "o.parquet")
+    assert res.code == 2 and "--task-rows joins CSV or TSV outputs" in res.err
+
+
+def test_a_series_in_chained_tasks_on_a_dask_cluster(cli, tmp_path, cluster):
+    data = _heli(tmp_path / "r.csv", blank_at=60)
+    single = _series(cli, HELI, data, tmp_path / "single.csv")
+    chained = _series(cli, HELI, data, tmp_path / "chain.csv", "--task-rows", "25", "--scheduler", cluster)
+    assert chained == single[:3] + (single[3],)
+    assert not list(tmp_path.glob(".*.part"))
