@@ -186,12 +186,14 @@ def _heli(path: Path, n: int = 300, seed: int = 4, blank_at: int | None = None, 
     """Helicopter residuals with a fault from row 2n/5: super events (a sub-event history), a detector with
     persistence and latch, and a sample step from the time column all carry state across a task boundary."""
     rng = np.random.default_rng(seed)
-    r = rng.normal(0, 0.01, (n, 6))
+    r = rng.normal(0, 0.001, (n, 6))  # |r| / nominal stays under the detector's 0.05 until the blip
     r[2 * n // 5:, 2] += 0.4
     r[2 * n // 5:, 3] -= 0.2
+    r[n // 6:n // 6 + 2, 0] += 0.4  # two rows over the threshold: the detector's persistence (2) fires on the second
     lines = ["time," + ",".join(f"r.y_{c}" for c in "uvwpqr")]
     for k in range(n):
-        cells = [repr(k * 0.02), *(repr(float(v)) for v in r[k])]
+        # lines of one length: spans of R rows are exactly R rows, so the blip's two rows are in two tasks
+        cells = [f"{k * 0.02:.6f}", *(f"{v:+.12e}" for v in r[k])]
         if k == bad_at:
             cells[3] = "zz"
         lines.append(",".join(cells))

@@ -85,7 +85,7 @@ def plan_spans(path: str, task_rows: int, fmt: str | None = None) -> list[Span]:
         step = max(1, int(task_rows * per_row))
         cuts = [header_end]
         while cuts[-1] + step < size:
-            fh.seek(cuts[-1] + step)
+            fh.seek(cuts[-1] + step - 1)  # rows of the average length: the task_rows-th row's newline
             skipped = 0
             while True:
                 block = fh.read(_SAMPLE_BYTES)
@@ -95,7 +95,7 @@ def plan_spans(path: str, task_rows: int, fmt: str | None = None) -> list[Span]:
                 skipped += len(block)
             if nl < 0:
                 break
-            cut = cuts[-1] + step + skipped + nl + 1
+            cut = cuts[-1] + step - 1 + skipped + nl + 1
             if cut >= size:
                 break
             cuts.append(cut)
