@@ -120,6 +120,19 @@ def test_fleet_output_must_be_a_folder(cli, fleet, tmp_path):
     assert "a fleet writes one file per asset: -o takes a folder (DIR/)" in result.err
 
 
+def test_workers_get_their_share_of_the_cores_and_this_process_keeps_its_environment(monkeypatch):
+    from fddcli.cli.fleet import THREAD_VARIABLES, worker_pool
+
+    for name in ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")  # the user's own setting is kept
+    with worker_pool(2) as pool:
+        got = pool.map(os.getenv, ["POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS"])
+    assert got == [str(max(1, os.cpu_count() // 2))] * 2 + ["3"]
+    assert "POLARS_MAX_THREADS" not in os.environ and os.environ["OMP_NUM_THREADS"] == "3"
+    assert "MKL_NUM_THREADS" in THREAD_VARIABLES
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
