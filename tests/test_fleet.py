@@ -127,7 +127,7 @@ def test_workers_get_their_share_of_the_cores_and_this_process_keeps_its_environ
         monkeypatch.delenv(name, raising=False)
     monkeypatch.setenv("OMP_NUM_THREADS", "3")  # the user's own setting is kept
     with worker_pool(2) as pool:
-        got = pool.map(os.getenv, ["POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS"])
+        got = list(pool.map(os.getenv, ["POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS"]))
     assert got == [str(max(1, os.cpu_count() // 2))] * 2 + ["3"]
     assert "POLARS_MAX_THREADS" not in os.environ and os.environ["OMP_NUM_THREADS"] == "3"
     assert "MKL_NUM_THREADS" in THREAD_VARIABLES

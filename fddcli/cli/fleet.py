@@ -237,32 +237,36 @@ def _pooled(asset: Asset) -> AssetResult:
 
 @contextlib.contextmanager
 def worker_pool(workers: int, initializer=None, initargs=()):
-    """``workers`` local worker processes (a :class:`multiprocessing.pool.Pool`), started by spawn.
+    """``workers`` local worker processes (a :class:`concurrent.futures.ProcessPoolExecutor`), started by spawn.
 
-    Spawn, not fork: polars' reader threads in this process would deadlock a forked child. Each
-    worker's thread pools are capped at ``cores // workers`` threads: the variables are read when
-    a library is imported, so they are set in the environment the workers start from (and put
-    back at once: this process keeps its own). On leaving, the workers are terminated rather than
-    joined: every task has returned by then and its outputs were renamed into place, and a
-    worker's orderly exit (unloading numba and polars) costs about half a second.
+    Spawn, not fork: polars' reader threads in this process would deadlock a forked child. A
+    worker that dies (killed, out of memory) breaks the pool, and the run stops with an error
+    instead of waiting for it. Each worker's thread pools are capped at ``cores // workers``
+    threads: the variables are read when a library is imported, so they are set in the
+    environment the workers start from while the pool lives (the libraries of this process are
+    loaded already, or load after it, with the user's settings). On leaving, the workers are
+    terminated rather than joined: every task has returned by then and its outputs were renamed
+    into place, and a worker's orderly exit (unloading numba and polars) costs about 0.4 s.
     """
     import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
 
     threads = str(max(1, (os.cpu_count() or 1) // workers))
     saved = {k: os.environ.get(k) for k in THREAD_VARIABLES}
+    for k in THREAD_VARIABLES:
+        os.environ.setdefault(k, threads)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=initializer, initargs=initargs)
     try:
-        for k in THREAD_VARIABLES:
-            os.environ.setdefault(k, threads)
-        pool = multiprocessing.get_context("spawn").Pool(workers, initializer, initargs)
+        yield pool
     finally:
         for k, v in saved.items():
             if v is None:
                 os.environ.pop(k, None)
-    try:
-        yield pool
-    finally:
-        pool.terminate()
-        pool.join()
+        procs = list((getattr(pool, "_processes", None) or {}).values())
+        for proc in procs:
+            proc.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetResult]:
@@ -283,7 +287,7 @@ def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetR
     # asset it gets; one asset per task, handed to whichever worker is free (assets differ in size)
     with worker_pool(min(workers, len(assets)), _init_worker, (job,)) as pool:
         results = []
-        for k, r in enumerate(pool.imap(_pooled, assets, chunksize=1)):
+        for k, r in enumerate(pool.map(_pooled, assets)):
             results.append(r)
             tick(k + 1, len(assets))
         return results

@@ -223,9 +223,9 @@ def _chain_local(job: SeriesJob, spans: list[Span], diag, workers: int, tick) ->
     # as between the workers of a cluster
     with worker_pool(1) as pool:
         for k, span in enumerate(spans):
-            result = pool.apply(run_span, (job, span, result))
+            result = pool.submit(run_span, job, span, result).result()
             tick(k + 1, len(spans))
-        return pool.apply(join_parts, (job, result))
+        return pool.submit(join_parts, job, result).result()
 
 
 def _chain_dask(job: SeriesJob, spans: list[Span], scheduler: str, tick) -> dict:
