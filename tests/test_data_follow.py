@@ -76,6 +76,11 @@ def _next(producer):
     (["observability"], "time,G,P", "{k},{x},0.5"),
 ])
 def test_each_row_is_answered_before_the_next_arrives_and_ctrl_c_exits_130(command, header, row):
+    # the same command on two rows first: on a fresh clone numba compiles its kernels into the cache
+    # (a minute or more on a loaded machine), which is not what the per-row waits below measure
+    rows = "".join(row.format(k=k, x=0.2) + "\n" for k in range(2))
+    subprocess.run([sys.executable, "-m", "fddcli", "-q", *command, "-"], input=header + "\n" + rows, text=True,
+                   capture_output=True, env=ENV, cwd=REPO, timeout=900)
     producer, fdd = _pipeline(command, header, row)
     out = _Lines(fdd.stdout)
     try:
