@@ -178,3 +178,46 @@ def test_peak_memory_does_not_grow_with_the_input(tmp_path):
     small, large = _peak_rss_mb(100_000, tmp_path), _peak_rss_mb(800_000, tmp_path)
     # 8x the rows: the whole input as float64 alone would add 25 MB, its text 30 MB more
     assert large < small + 20, (small, large)
+
+
+LOCK_PREVIOUS_FLL = """\
+Engine: holds
+InputVariable: a
+  enabled: true
+  range: 0.000 1.000
+  term: lo Triangle 0.000 0.000 0.500
+  term: hi Triangle 0.500 1.000 1.000
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  lock-previous: true
+  term: lo Triangle 0.000 0.000 1.000
+  term: hi Triangle 0.000 1.000 1.000
+RuleBlock: rules
+  enabled: true
+  conjunction: Minimum
+  disjunction: Maximum
+  implication: Minimum
+  activation: General
+  rule: if a is lo then y is lo
+  rule: if a is hi then y is hi
+"""
+
+
+def test_eval_of_a_lock_previous_engine_carries_its_state_across_chunks(cli, tmp_path):
+    """At a = 0.5 no rule fires and fuzzylite's lock-previous keeps the last value: in every chunk
+    size that value is the previous row's, even when that row ended the previous chunk."""
+    fll = tmp_path / "holds.fll"
+    fll.write_text(LOCK_PREVIOUS_FLL)
+    a = np.where(np.arange(40) % 3 == 0, 0.5, np.random.default_rng(2).random(40))
+    a[0] = 0.1
+    f = tmp_path / "a.csv"
+    write_table(["a"], a[:, None], str(f))
+    out = _runs(cli, "eval", "--rules", fll, f)
+    y = np.array([float(line.split(",")[1]) for line in out.splitlines()[1:]])
+    held = np.flatnonzero(a == 0.5)
+    assert held.size == 13 and np.isfinite(y).all()
+    np.testing.assert_array_equal(y[held], y[held - 1])

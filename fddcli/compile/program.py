@@ -27,6 +27,10 @@ class RuleEngine:
         """Outputs of shape (n, n_outputs) for inputs of shape (n, n_inputs)."""
         return self.evaluate_counted(X)[0]
 
+    def run(self):
+        """``evaluate_counted`` for consecutive chunks of one data set (a stateless engine: the same function)."""
+        return self.evaluate_counted
+
 
 @dataclass(frozen=True, eq=False)
 class CompiledSystem(RuleEngine):

@@ -61,12 +61,13 @@ def evaluate_stream(program, data: str, output: str | None, write: bool = True, 
 
     summary = EvalSummary()
     columns = list(program.input_names) + list(program.output_names)
+    evaluate = program.run()  # one run over every chunk (a fuzzylite engine carries its state)
     with contextlib.ExitStack() as stack:
         out = None
         for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
             summary.file = chunk.file
             X = chunk.select(program.input_names)
-            Y, missing = program.evaluate_counted(X)
+            Y, missing = evaluate(X)
             summary.add(Y, missing)
             if write:
                 if out is None:  # opened once the first chunk is good: a bad header writes nothing

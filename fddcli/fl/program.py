@@ -27,8 +27,20 @@ class FlSystem(RuleEngine):
         """Outputs and the number of samples with an undefined (NaN) output."""
         from .kernel import process
 
-        Y = process(self.ir, self.as_inputs(X))
-        return Y, int(np.isnan(Y).any(axis=1).sum()) if Y.size else 0
+        return self.run()(X)
+
+    def run(self):
+        """``evaluate_counted`` for consecutive chunks of one data set: one engine state carried across
+        them, so ``lock-previous`` and chained rules see the previous chunk's last row."""
+        from .kernel import process
+
+        ws = self.ir.state()
+
+        def chunk(X) -> tuple[np.ndarray, int]:
+            Y = process(self.ir, self.as_inputs(X), ws)
+            return Y, int(np.isnan(Y).any(axis=1).sum()) if Y.size else 0
+
+        return chunk
 
 
 def compile_fl(checked, span_of=None) -> FlSystem:
