@@ -190,13 +190,7 @@ def _rename(node, names_: dict):
     """The tree with every Name in ``names_`` replaced by its new name."""
     if isinstance(node, E.Name) and node.id in names_:
         return E.Name(names_[node.id], node.pos)
-    if isinstance(node, E.Unary):
-        return E.Unary(node.op, _rename(node.operand, names_), node.pos)
-    if isinstance(node, E.Binary):
-        return E.Binary(node.op, _rename(node.left, names_), _rename(node.right, names_), node.pos)
-    if isinstance(node, E.Call):
-        return E.Call(node.fn, tuple(_rename(a, names_) for a in node.args), node.pos)
-    return node
+    return E.map_children(node, lambda child: _rename(child, names_))
 
 
 def _with_limits(spec, states, eqs, defs, outs):

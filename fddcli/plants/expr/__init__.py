@@ -18,9 +18,9 @@ from __future__ import annotations
 from .codegen import Symbol, compile_vector
 from .functions import FUNCTIONS, Function
 from .interp import constant_errors, evaluate
-from .nodes import Binary, Call, Const, ExprError, Name, Node, Num, Unary, names, walk
+from .nodes import Binary, Call, Const, ExprError, Name, Node, Num, Unary, map_children, names, walk
 from .syntax import MAX_DEPTH, MAX_HEIGHT, MAX_LENGTH, Token, check_names, parse, tokenize
 
 __all__ = ["FUNCTIONS", "MAX_DEPTH", "MAX_HEIGHT", "MAX_LENGTH", "Binary", "Call", "Const", "ExprError",
            "Function", "Name", "Node", "Num", "Symbol", "Token", "Unary", "check_names", "compile_vector",
-           "constant_errors", "evaluate", "names", "parse", "tokenize", "walk"]
+           "constant_errors", "evaluate", "map_children", "names", "parse", "tokenize", "walk"]

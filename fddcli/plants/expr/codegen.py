@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 from .functions import FUNCTIONS
-from .nodes import Binary, Call, Const, Name, Node, Num, Unary, names, walk
+from .nodes import Binary, Call, Const, Name, Node, Num, Unary, map_children, names, walk
 
 # ---------------------------------------------------------------- compiler
 _BINOPS = {"+": ast.Add, "-": ast.Sub, "*": ast.Mult, "/": ast.Div, "**": ast.Pow}
@@ -200,13 +200,7 @@ def _compile_hoisted(exprs, symbols, args, definitions, name, static):
         """Static names and definitions → their Const; used inside const trees."""
         if isinstance(node, Name) and node.id in def_const:
             return Const(def_const[node.id])
-        if isinstance(node, Unary):
-            return Unary(node.op, subst(node.operand), node.pos)
-        if isinstance(node, Binary):
-            return Binary(node.op, subst(node.left), subst(node.right), node.pos)
-        if isinstance(node, Call):
-            return Call(node.fn, tuple(subst(a) for a in node.args), node.pos)
-        return node
+        return map_children(node, subst)
 
     def rewrite(node):
         if isinstance(node, Num):
@@ -215,13 +209,7 @@ def _compile_hoisted(exprs, symbols, args, definitions, name, static):
             if isinstance(node, Name) and node.id in def_const:
                 return Const(def_const[node.id])
             return add(subst(node))
-        if isinstance(node, Unary):
-            return Unary(node.op, rewrite(node.operand), node.pos)
-        if isinstance(node, Binary):
-            return Binary(node.op, rewrite(node.left), rewrite(node.right), node.pos)
-        if isinstance(node, Call):
-            return Call(node.fn, tuple(rewrite(a) for a in node.args), node.pos)
-        return node
+        return map_children(node, rewrite)
 
     dyn_defs = []
     for dname, tree in definitions:

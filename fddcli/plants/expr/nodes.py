@@ -79,6 +79,17 @@ def children(node) -> tuple:
     return ()
 
 
+def map_children(node, fn):
+    """``node`` rebuilt with ``fn`` applied to each direct subtree (a leaf is returned as it is)."""
+    if isinstance(node, Unary):
+        return Unary(node.op, fn(node.operand), node.pos)
+    if isinstance(node, Binary):
+        return Binary(node.op, fn(node.left), fn(node.right), node.pos)
+    if isinstance(node, Call):
+        return Call(node.fn, tuple(fn(a) for a in node.args), node.pos)
+    return node
+
+
 def walk(node: Node):
     """Every node of the tree (iterative, so deep trees cannot overflow the stack)."""
     stack = [node]
