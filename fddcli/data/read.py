@@ -153,15 +153,17 @@ def _decode(block: bytes, name: str, first_row: int) -> str:
         raise DataError("the file is not valid UTF-8 text", name, first_row + block[: exc.start].count(b"\n")) from None
 
 
-def _stdin():
-    """stdin's binary stream, or a usage error (exit 2) when it is closed (``<&-``)."""
-    stream = sys.stdin
+def standard_buffer(name: str, advice: str):
+    """The binary stream of ``sys.stdin`` or ``sys.stdout`` (``name``), or a usage error (exit 2) when
+    it is closed (``<&-``, ``>&-``): "standard input is closed; ADVICE"."""
+    stream = getattr(sys, name)
     try:
         if stream is None or stream.closed:
             raise ValueError
         return stream.buffer
     except (ValueError, AttributeError):
-        raise UsageError("standard input is closed; give a file name or pipe the data into '-'") from None
+        what = "input" if name == "stdin" else "output"
+        raise UsageError(f"standard {what} is closed; {advice}") from None
 
 
 class _Prepend:
@@ -190,7 +192,7 @@ class _Prepend:
 def open_source(path: str, fmt: str | None = None):
     """(display name, binary stream, format) of an input path (``-`` is stdin)."""
     if path == "-":
-        stream = _stdin()
+        stream = standard_buffer("stdin", "give a file name or pipe the data into '-'")
         name = "<stdin>"
         found = fmt
         if found is None:

@@ -13,16 +13,7 @@ from typing import Sequence
 
 from ..errors import DataError, UsageError
 from .formats import format_of, is_text, separator
-
-
-def _stdout_buffer():
-    stream = sys.stdout
-    try:
-        if stream is None or stream.closed:
-            raise ValueError
-        return stream.buffer
-    except (ValueError, AttributeError):
-        raise UsageError("standard output is closed; give -o FILE or let the output go somewhere") from None
+from .read import standard_buffer
 
 
 def check_output_path(path: str) -> Path:
@@ -62,7 +53,7 @@ def atomic_output(path: str | None, mode: str = "w"):
     a usage error (exit 2); a failed write (``/dev/full``) is exit 4.
     """
     if path in (None, "-"):
-        buf = _stdout_buffer()
+        buf = standard_buffer("stdout", "give -o FILE or let the output go somewhere")
         with _write_errors("<stdout>"):
             if "b" in mode:
                 yield buf
