@@ -61,7 +61,7 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy")
 
 
 @numba.njit(**_JIT)
-def fn_eval(ops, args, p0, plen, x, vals, stack):
+def fn_value(ops, args, p0, plen, x, vals, stack):
     """Interpret a Function term's byte code at ``x`` (variables read from ``vals``)."""
     sp = 0
     for k in range(p0, p0 + plen):
@@ -152,7 +152,7 @@ def _mu(t, x, term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg
             s += params[p0 + i] * vals[i]
         return s + params[p0 + n_in]
     if code == 22:
-        return fn_eval(fn_ops, fn_arg, p0, term_plen[t], x, vals, fstack)
+        return fn_value(fn_ops, fn_arg, p0, term_plen[t], x, vals, fstack)
     return shape(code, x, params, p0, term_plen[t], term_height[t])
 
 

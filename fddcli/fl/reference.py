@@ -40,7 +40,7 @@ _FL_FUNCTIONS = {"sqrt": ops._sqrt, "exp": ops._exp, "log": ops._log, "sin": lam
                  "cos": lambda v: ops._trig(1, v), "tanh": lambda v: ops._trig(2, v)}
 
 
-def _eval(node, env: dict) -> float:
+def _formula_value(node, env: dict) -> float:
     """A Function formula's value: the expression language's tree walk with fuzzylite's numeric rules."""
     from ..plants import expr as E
 
@@ -70,7 +70,7 @@ class FlReference:
         if t.cls == "Linear":
             return sum(c * self.values[v.name] for c, v in zip(t.p, self.inputs)) + t.p[-1]
         if t.cls == "Function":
-            return _eval(t.tree, {**self.values, "x": x})
+            return _formula_value(t.tree, {**self.values, "x": x})
         return ops.shape(t.code, x, t.p, 0, len(t.p), t.height)
 
     # ---------------------------------------------------------------- rules
