@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fddcli.compile.rowwise import matmul_rows, sqdist_rows, sum_rows
+from fddcli.compile.rowwise import matmul_columns, sqdist_rows, sum_rows
+from fddcli.detect.pca import Projection, raw_statistics
 
 
 def _left_to_right(a, b):
@@ -19,22 +20,47 @@ def _left_to_right(a, b):
 
 
 @pytest.mark.parametrize("n,m,k", [(300, 8, 8), (17, 24, 3), (5, 1, 1), (0, 3, 2)])
-def test_matmul_rows_is_the_left_to_right_sum_bit_for_bit(n, m, k):
+def test_matmul_columns_is_the_left_to_right_sum_bit_for_bit(n, m, k):
     rng = np.random.default_rng(n + m)
     a = rng.standard_normal((n, m)) * 10.0 ** rng.integers(-8, 8, (n, m))
     a[::5, 0] = -0.0
     b = rng.standard_normal((m, k))
-    assert matmul_rows(a, b).tobytes() == _left_to_right(a, b).tobytes()
+    got = matmul_columns(np.ascontiguousarray(a.T), b)
+    assert got.shape == (k, n)
+    assert np.ascontiguousarray(got.T).tobytes() == _left_to_right(a, b).tobytes()
 
 
-def test_a_rows_result_does_not_depend_on_the_rows_around_it():
+def _monitor_projection(rng, w=9, a=4):
+    lam = np.sort(rng.random(w))[::-1] + 0.1
+    weights = np.zeros((w, 3))
+    weights[:a, 0], weights[a:, 1], weights[a:w - 1, 2] = 1.0 / lam[:a], 1.0, 1.0 / lam[a:w - 1]
+    return Projection(rng.standard_normal((w, w)), rng.standard_normal(w), weights)
+
+
+def test_the_monitor_statistics_are_each_rows_left_to_right_sums():
+    rng = np.random.default_rng(3)
+    proj = _monitor_projection(rng)
+    x = rng.standard_normal((40, 9))
+    s = (_left_to_right(x, proj.rotation) - proj.offset) ** 2
+    want = np.empty((40, 3))  # eq 2-13: T² over the first a directions, SPE over the rest, in order
+    for i in range(40):
+        for c in range(3):
+            acc = 0.0
+            for j in np.flatnonzero(proj.weights[:, c]):
+                acc += float(s[i, j]) * float(proj.weights[j, c])
+            want[i, c] = acc
+    assert raw_statistics(x, proj).tobytes() == want.tobytes()
+
+
+def test_a_rows_statistics_do_not_depend_on_the_rows_around_it():
     rng = np.random.default_rng(1)
-    a, b = rng.standard_normal((20_000, 9)), rng.standard_normal((9, 4))
-    whole = matmul_rows(a, b)
-    for cut in (7, 8191, 8193):  # the kernel's own blocks are 8192 rows
-        parts = np.concatenate([matmul_rows(a[s:s + cut], b) for s in range(0, a.shape[0], cut)])
+    proj = _monitor_projection(rng)
+    x = rng.standard_normal((20_000, 9))
+    whole = raw_statistics(x, proj)
+    for cut in (7, 4095, 4097):  # the monitor's own blocks are 4096 rows
+        parts = np.concatenate([raw_statistics(x[s:s + cut], proj) for s in range(0, x.shape[0], cut)])
         assert parts.tobytes() == whole.tobytes()
-    ones = np.concatenate([matmul_rows(a[s:s + 1], b) for s in range(300)])
+    ones = np.concatenate([raw_statistics(x[s:s + 1], proj) for s in range(300)])
     assert ones.tobytes() == whole[:300].tobytes()
 
 

@@ -7,7 +7,7 @@ single-pass result bit for bit (``tests/test_data_stream.py``), so the on-line p
 monitor's statistics (eq 2-13) and the sub-event distances (6.3.2.2) — use these loops, which
 add the terms of each row left to right starting from 0.0.
 
-:func:`matmul_rows` (the monitor's) is numpy: one elementwise operation per term (elementwise
+:func:`matmul_columns` (the monitor's) is numpy: one elementwise operation per term (elementwise
 operations round each element alone, whatever the shape), a loop over the few columns, never
 over the rows; bit for bit the compiled loop's result, and ``fdd detect`` then starts without
 numba (about 0.6 CPU-s and 100 MB less). The two others are compiled: their caller (the
@@ -17,26 +17,16 @@ from __future__ import annotations
 
 import numpy as np
 
-#: rows per block: a block's transposed columns and its accumulators stay in the CPU cache
-_BLOCK = 8192
 
-
-def matmul_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a @ b`` for a (n, m) and b (m, k), each output row summed left to right."""
-    a = np.asarray(a, np.float64)
-    b = np.asarray(b, np.float64)
-    n, m = a.shape
-    k = b.shape[1]
-    out = np.empty((n, k))
-    for lo in range(0, n, _BLOCK):
-        at = np.ascontiguousarray(a[lo:lo + _BLOCK].T)  # (m, rows): term j of every row, contiguous
-        acc = np.zeros((k, at.shape[1]))
-        tmp = np.empty_like(acc)
-        for j in range(m):
-            np.multiply(b[j][:, None], at[j][None, :], out=tmp)
-            acc += tmp
-        out[lo:lo + _BLOCK] = acc.T
-    return out
+def matmul_columns(at: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(at.T @ b).T`` for at (m, n) holding n rows' terms by column and b (m, k): (k, n), each
+    row's sum taken left to right starting from 0.0 (term j of all n rows at once)."""
+    acc = np.zeros((b.shape[1], at.shape[1]))
+    tmp = np.empty_like(acc)
+    for j in range(at.shape[0]):
+        np.multiply(b[j][:, None], at[j][None, :], out=tmp)
+        acc += tmp
+    return acc
 
 
 _CACHE: dict = {}
@@ -89,4 +79,4 @@ def sum_rows(a: np.ndarray) -> np.ndarray:
     return _kernel("sum_rows")(np.ascontiguousarray(a, np.float64))
 
 
-__all__ = ["matmul_rows", "sqdist_rows", "sum_rows"]
+__all__ = ["matmul_columns", "sqdist_rows", "sum_rows"]

@@ -217,16 +217,25 @@ def raw_statistics(x: np.ndarray, proj: Projection) -> np.ndarray:
     ndarray, shape (n, 3)
         Columns T², SPE, scaled residual.
     """
-    out = np.empty((x.shape[0], 3))
-    from ..compile.rowwise import matmul_rows
+    from ..compile.rowwise import matmul_columns
 
+    out = np.empty((x.shape[0], 3))
+    # each statistic sums its own directions only (eq 2-13: T² over j < a, SPE over j >= a), so the
+    # zero weights of the others are never multiplied in
+    terms = [(c, np.flatnonzero(proj.weights[:, c])) for c in range(proj.weights.shape[1])]
     # row-wise kernels, not BLAS: a row's result does not depend on how many rows come with it
     # (BLAS picks kernels by shape), so a stream cut into chunks gives the single pass bit for bit
     for lo in range(0, x.shape[0], _BLOCK):  # blocks that stay in cache, not a loop over samples
-        s = matmul_rows(x[lo:lo + _BLOCK], proj.rotation)
-        s -= proj.offset
+        s = matmul_columns(np.ascontiguousarray(x[lo:lo + _BLOCK].T), proj.rotation)  # (w, rows)
+        s -= proj.offset[:, None]
         np.square(s, out=s)
-        out[lo:lo + _BLOCK] = matmul_rows(s, proj.weights)
+        acc, tmp = np.empty(s.shape[1]), np.empty(s.shape[1])
+        for c, js in terms:
+            acc[:] = 0.0
+            for j in js:
+                np.multiply(s[j], proj.weights[j, c], out=tmp)
+                acc += tmp
+            out[lo:lo + _BLOCK, c] = acc
     return out
 
 
