@@ -7,7 +7,8 @@ specs/motor_winding.yaml DIR/ -o OUT/ --json`` with ``--workers 1`` and ``--work
 fleet size of ``--assets`` and prints wall time, CPU time (the fdd process and its workers,
 ``RUSAGE_CHILDREN``) and the speed-up. On a shared machine the wall ratio is what the other
 jobs left over; the CPU ratio ``2 * cpu1 / cpu2`` is what two idle cores would give at best
-(every CPU-second of the 2-worker run spread evenly over both cores).
+(every CPU-second of the 2-worker run spread evenly over both cores), and ``2 * wall1 / cpu2``
+the wall speed-up they allow, since the 1-worker run already keeps more than one core busy.
 
 The overhead per asset is measured on ``--tiny`` one-row assets in one in-process fleet, against
 the baseline of the same run: one ``python -m fddcli diagnose`` process per file (what a shell
@@ -66,6 +67,8 @@ def _long_series(src: Path, out: Path, rows: int) -> int:
     return n
 
 
+#: fdd runs as an installation does: with its modules' bytecode cached (see bench_io.py)
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 CPU: list[float] = []  # CPU seconds (user + system) of each _fdd run, its worker processes included
 
 
@@ -73,7 +76,8 @@ def _fdd(*args: str) -> float:
     """Wall seconds of one ``fdd`` process; its CPU seconds (children and grandchildren) go to CPU."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    run = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args], capture_output=True, text=True, env=ENV,
+                         cwd=REPO)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
@@ -112,6 +116,10 @@ def main() -> None:
                   f"({total / t1:,.0f} rows/s, {total / c1:,.0f} rows per CPU-s)")
             print(f"{n} assets x {args.rows} rows, --workers 2: {t2:.2f} s wall, {c2:.2f} s CPU; "
                   f"speed-up {t1 / t2:.2f}x wall, {2 * c1 / c2:.2f}x by CPU time (2 idle cores at best); {_load()}")
+            # the 1-worker run is not one core: polars' reader threads and the data layer's read-ahead and
+            # write-behind threads overlap; two cores cannot finish the 2-worker run's CPU-s faster than c2 / 2
+            print(f"  --workers 1 keeps {c1 / t1:.2f} cores busy; the wall speed-up two cores allow for the "
+                  f"2-worker run's CPU time is 2 x {t1:.2f} / {c2:.2f} = {2 * t1 / c2:.2f}x")
         _write_assets(tmp / "tiny", args.tiny, 1)
         t_small = _fdd("diagnose", "--rules", RULES, str(tmp / "tiny" / "asset0000.csv"), "--json")
         t_fleet = _fdd("diagnose", "--rules", RULES, str(tmp / "tiny"), "--json", "--workers", "1")

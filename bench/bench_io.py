@@ -9,7 +9,9 @@ Prints, in one run:
   fdd's output, in this process, and the ratio fdd / floor (the issue's goal: within 2x);
 * the same three commands on Parquet in and out (the formats' cost beside CSV);
 * peak RSS of ``fdd observability`` (10 places), ``fdd eval`` and ``fdd detect`` at each of MEM_ROWS rows
-  (the goal: flat in the input length, under 300 MB);
+  (the goal: flat in the input length, under 300 MB), and the same runs against the floor of the
+  same file (fdd's start-up a small share there; polars' floor holds the whole table in memory,
+  and costs more per row at 10 M rows than at 1 M);
 * ``--follow`` latency: a producer writes one row at a time to ``fdd eval - --follow``; the
   time from writing a row to reading its result, median and worst of LATENCY_ROWS rows.
 
@@ -40,7 +42,9 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-ENV = {**os.environ, "PYTHONPATH": str(REPO)}
+#: fdd runs as an installation does: with its modules' bytecode cached (PYTHONDONTWRITEBYTECODE would
+#: have every run compile the modules changed since the last cache from source, ~0.1-0.3 CPU-s)
+ENV = {**{k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}, "PYTHONPATH": str(REPO)}
 FDD = [sys.executable, "-m", "fddcli", "-q"]
 
 
@@ -146,12 +150,18 @@ def bench_memory(tmp: str, sizes: list[int]) -> None:
     rules = str(REPO / "specs" / "motor_bearing.yaml")
     for rows in sizes:
         p = inputs(tmp, rows, ".csv")
-        t_fo, _, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")])
-        t_ev, _, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")])
-        t_de, _, rss_de = run_fdd(["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o",
-                                   os.path.join(tmp, "de_out.csv")])
+        t_fo, c_fo, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")])
+        t_ev, c_ev, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")])
+        t_de, c_de, rss_de = run_fdd(["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o",
+                                      os.path.join(tmp, "de_out.csv")])
         print(f"peak RSS  {rows:>12,} rows   observability (10 places) {rss_fo:6.0f} MB ({t_fo:5.1f} s)   "
               f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)   detect {rss_de:6.0f} MB ({t_de:5.1f} s)")
+        # the same runs against the floor of the same file: fdd's start-up is then a small share
+        for name, key, out_cols, (wall, cpu) in (("detect", "detect", 6, (t_de, c_de)), ("eval", "eval", 6, (t_ev, c_ev)),
+                                                 ("observability", "fo", 2, (t_fo, c_fo))):
+            flo = floor(p[key], out_cols, os.path.join(tmp, "floor.csv"))
+            print(f"  {name:14s} {rows:>12,} rows   fdd {rows / wall:10,.0f} rows/s wall ({cpu:6.2f} CPU-s)   "
+                  f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, wall {wall / flo[0]:.2f}x")
         for name in ("fo", "eval", "detect"):
             os.unlink(p[name])
 
