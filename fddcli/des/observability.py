@@ -55,6 +55,26 @@ def fo_reference(q: np.ndarray, composition: str = "max-min") -> np.ndarray:
         return np.where(den > 0, 1.0 - num / np.where(den > 0, den, 1.0), np.nan)
 
 
+#: rows per block of :func:`_top_two` (a block's columns stay in the CPU cache)
+_BLOCK = 32768
+
+
+def _top_two(q: np.ndarray, top: np.ndarray, second: np.ndarray) -> None:
+    """The largest and second-largest of each row of q (n, >= 2) into ``top`` and ``second``.
+
+    One sweep over the places, a contiguous column at a time; picks, not arithmetic, so
+    exactly the values a sort of the row would give (np.partition is 2.5x slower here).
+    """
+    cols = np.ascontiguousarray(q.T)
+    np.maximum(cols[0], cols[1], out=top)
+    np.minimum(cols[0], cols[1], out=second)
+    low = np.empty_like(top)
+    for c in cols[2:]:
+        np.minimum(top, c, out=low)
+        np.maximum(second, low, out=second)
+        np.maximum(top, c, out=top)
+
+
 def fuzzy_observability(q: np.ndarray, composition: str = "max-min") -> np.ndarray:
     """Fuzzy observability degree FO(q, W(q)) (eq 4-31), vectorised over rows.
 
@@ -81,8 +101,9 @@ def fuzzy_observability(q: np.ndarray, composition: str = "max-min") -> np.ndarr
     if q.shape[1] == 1:
         top, second = q[:, 0], np.zeros(len(q))
     else:
-        part = np.partition(q, q.shape[1] - 2, axis=1)
-        top, second = part[:, -1], part[:, -2]
+        top, second = np.empty(len(q)), np.empty(len(q))
+        for lo in range(0, len(q), _BLOCK):
+            _top_two(q[lo:lo + _BLOCK], top[lo:lo + _BLOCK], second[lo:lo + _BLOCK])
     with np.errstate(invalid="ignore", divide="ignore"):
         if composition == "max-min":
             fo = 1.0 - second / top
@@ -230,7 +251,7 @@ def observability_stream(state: str, places: list[str] | None, composition: str,
                 names = places or [c for c in chunk.columns if c not in ("time", "step")]
                 has_time = "time" in chunk.columns
             q = chunk.select(names)
-            bad = np.argwhere((q < 0) | (q > 1))
+            bad = np.argwhere((q < 0) | (q > 1)) if q.size and (q.min() < 0 or q.max() > 1) else ()
             if len(bad):
                 r, c = bad[0]
                 raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", chunk.file,
