@@ -189,7 +189,9 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
         if not (T >= 0 and h > 0):
             raise UsageError(f"duration must be >= 0 and dt positive, but found '{T}' and '{h}'")
         t_eval = np.arange(int(round(T / h)) + 1) * h
-    t_eval = np.asarray(t_eval, dtype=float)
+    # contiguous: np.interp copies a strided sample array (a CSV column's view) on every call, which made
+    # driving a model with sampled inputs (fdd residuals) quadratic in the number of samples
+    t_eval = np.ascontiguousarray(t_eval, dtype=float)
     t_end = float(t_eval[-1])
     profiles: dict[int, Profile] = {}
     positions: dict[int, float] = {}
@@ -211,7 +213,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
     u_nom = [sc.nominal_inputs.get(name, float(plant.u0[i])) for i, name in enumerate(plant.inputs)]
     for i, name in enumerate(plant.inputs):
         if inputs is not None:
-            sig.append(Samples(t_eval, np.asarray(inputs[i], dtype=float)))
+            sig.append(Samples(t_eval, np.ascontiguousarray(inputs[i], dtype=float)))
             continue
         s = sc.inputs.get(name)
         if s is None:

@@ -222,3 +222,26 @@ def test_residuals_errors(tmp_path, capsys):
     assert main(["residuals", str(nl), str(f), "--method", "parity"]) == 4
     assert capsys.readouterr().err == (f"{f}: error: the parity space method needs a state_space plant, but "
                                        "'tank' is 'ode'; use --method model or luenberger\n")
+
+
+def test_sampled_inputs_from_a_table_view_are_held_contiguous_and_give_the_same_run():
+    """A CSV table's columns are strided views; np.interp copies a strided array on every call,
+    which made ``fdd residuals`` quadratic in the number of samples (20,000 rows: 28.5 s, now 8.7 s).
+    Held contiguous, the run is the one of contiguous copies, bit for bit."""
+    from fddcli.simulate import Samples, resolve
+
+    plant = plant_from_text(NONLIN)
+    table = np.empty((121, 3))
+    table[:, 0] = np.arange(121) * 0.05
+    table[:, 1] = 1.0 + 0.3 * np.sin(table[:, 0])
+    t, u = table[:, 0], table[:, 1][None, :]  # views with a stride of 3 floats, like Table.column
+    assert not t.flags["C_CONTIGUOUS"]
+    run = resolve(plant, None, t, inputs=u)[0]
+    held = [s for s in run.inputs if isinstance(s, Samples)]
+    assert held and all(s.t.flags["C_CONTIGUOUS"] and s.values.flags["C_CONTIGUOUS"] for s in held)
+    assert run.t_eval.flags["C_CONTIGUOUS"]
+    strided = simulate(plant, None, t, inputs=u, noise=False).y
+    copied = simulate(plant, None, t.copy(), inputs=u.copy(), noise=False).y
+    assert strided.tobytes() == copied.tobytes()
+    # one step of dh/dt = q - k sqrt(h) + 0.2 v from h = 1, v = 0, q = 1: h(0.05) is about 1 + 0.05 * 0.2
+    assert strided[0, 0] == 1.0 and abs(strided[0, 1] - 1.01) < 1e-3
