@@ -548,6 +548,20 @@ def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
     inj = FaultInjection.of(plant.faults)
     F = fault_matrix(run.profiles, inj.n, t)
     block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops))
+    U, X, Y = sampled_outputs(plant, run, Z, t, block, F, held, inj)
+    Ym = Y[plant.measured_index]
+    if noise:
+        U = U + run.noise_u[:, None] * _normal(rng, run.noise_u, t.size)
+        Ym = Ym + run.noise_y[:, None] * _normal(rng, run.noise_y, t.size)
+        X = X + run.noise_x[:, None] * _normal(rng, run.noise_x, t.size)
+    return Trajectory(t, U, Ym, X, F, plant.inputs, plant.measured, plant.states, tuple(plant.faults))
+
+
+def sampled_outputs(plant, run, Z, t, block: PIBlock, F, held, inj: FaultInjection):
+    """(U, X, Y) at the sample times t from the states Z (n + loops, T): the applied inputs, the
+    states within their limits, and every output with its faults (eqs 1-5, 1-9). Column by column,
+    so any split of the samples gives the same values."""
+    n = len(plant.states)
     U = _applied_inputs(plant, run, Z, t, block, F, held, inj)
     X = Z[:n]
     if plant.x_min is not None:
@@ -559,13 +573,7 @@ def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
         raise not_finite(plant, "output", Y[:, j], t[j])
     # additive output faults belong to y = Cx + Du + Ef (eq 1-9); multiplicative sensor
     # faults (eq 1-5) then act on the whole signal the sensor sees
-    Y = inj.outputs(Y, F)
-    Ym = Y[plant.measured_index]
-    if noise:
-        U = U + run.noise_u[:, None] * _normal(rng, run.noise_u, t.size)
-        Ym = Ym + run.noise_y[:, None] * _normal(rng, run.noise_y, t.size)
-        X = X + run.noise_x[:, None] * _normal(rng, run.noise_x, t.size)
-    return Trajectory(t, U, Ym, X, F, plant.inputs, plant.measured, plant.states, tuple(plant.faults))
+    return U, X, inj.outputs(Y, F)
 
 
 def _normal(rng, sigma, T):

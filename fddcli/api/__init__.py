@@ -29,7 +29,7 @@ __all__ = [
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
     "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "extraction",
-    "reproduce", "reproduction_document", "read_table",
+    "reproduce", "reproduction_document", "read_table", "write_residuals",
 ]
 
 COMPOSITIONS = ("max-min", "max-product")
@@ -335,6 +335,50 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
             r = normalise(r, plant)
         names = [f"r.{m}" for m in plant.measured]
     return Table(("time", *names), np.vstack([sig.t[None, :], r]).T, table.file)
+
+
+def write_residuals(plant, data, output=None, *, raw: bool = False, fmt: str | None = None,
+                    chunk_rows: int = 65536):
+    """Open-loop residuals (``fdd residuals --method model``) of ``data``, written to ``output``
+    (a path, or ``None``/``-`` for stdout) as they are computed.
+
+    A CSV or TSV file of a continuous plant's nominal run is streamed in bounded memory
+    (:mod:`fddcli.detect.open_loop`, the one pass's numbers bit for bit); any other input is
+    computed in one pass (:func:`residuals`) and then written.
+
+    Returns
+    -------
+    fddcli.detect.open_loop.ResidualRun
+        The columns written, the number of samples and the largest |r| of each residual.
+    """
+    import contextlib
+
+    import numpy as np
+
+    from ..data import iter_table_chunks, open_table, write_table
+    from ..detect.open_loop import ResidualRun, stream_open_loop, streamable
+
+    loaded = load_plant(plant)
+    names = ("time", *(f"r.{m}" for m in loaded.measured))
+    ready = None if not isinstance(data, (str, os.PathLike)) else streamable(loaded, os.fspath(data), fmt)
+    if ready is None:
+        table = residuals(loaded, data, "model", raw=raw)
+        write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
+        r = table.data[:, 1:].T
+        peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
+        return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak)
+    run, at_point, t_end = ready
+    with contextlib.ExitStack() as stack:
+        out = []
+
+        def write(block):  # opened with the first block: a table failing in its first chunk writes nothing
+            if not out:
+                out.append(stack.enter_context(open_table(output, list(names), fmt)))
+            out[0].write(block)
+
+        samples, peak = stream_open_loop(at_point, run, t_end, iter(iter_table_chunks(os.fspath(data), chunk_rows)),
+                                         os.fspath(data), raw, write, chunk_rows)
+    return ResidualRun(names, samples, peak)
 
 
 def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):

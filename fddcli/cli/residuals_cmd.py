@@ -73,13 +73,21 @@ def residuals(
         return run_fleet("residuals", ctx, data, output, True, workers, scheduler,
                          head=(spec,))
     data = data[0]
+    if method == "model":  # streamed where the input allows (a CSV file of a nominal run)
+        from ..api import write_residuals
+
+        with options():
+            run = write_residuals(spec, data, output, raw=raw, fmt=fmt, chunk_rows=chunk_rows)
+        write_sidecar(output, "residuals", command="residuals", spec=spec, method=method, normalised=not raw)
+        info(f"{method} residuals of {len(run.columns) - 1} signals over {run.samples} samples; largest |r|: "
+             + ", ".join(f"{n} {v:.3g}" for n, v in zip(run.columns[1:], run.peak)))
+        return
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
     with options():
         table = compute(spec, data, method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
                         measured=names, states=states)
-    # the residuals come from one pass of the model over the whole horizon (an adaptive ODE solve
-    # that chunks would cut); the table is then written a chunk at a time
+    # observers and parity relations: one pass over the whole table, then written a chunk at a time
     write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
     if method == "fdeds":
         model, obs, meas, r = table.model, table.observer, table.measured, table.residuals

@@ -1,0 +1,255 @@
+"""Open-loop residuals (section 2.2.1) of a table of any length, chunk by chunk, in bounded memory.
+
+The one-pass run (:func:`fddcli.detect.residuals.open_loop`) integrates the model over the
+whole horizon with one ``solve_ivp`` call, driven by the measured inputs linearly interpolated.
+Here the same solver is created as ``solve_ivp`` creates it and stepped by hand, the very loop
+of ``solve_ivp`` with ``t_eval``: after each step, the states at the samples it passed come from
+the step's dense output. Input rows are read when a right-hand-side call reaches their time and
+dropped once the solver is past them. So the numbers are the one-pass run's bit for bit
+(``tests/test_data_stream.py`` compares chunk sizes 1, 7 and all rows), and memory holds a few
+chunks whatever the length.
+
+The solver's last step is clipped at the horizon's end, and its first step is capped by the
+horizon's length, so the end must be known before the first step: it is the time of the file's
+last row, read from the file's tail. Standard input, compressed and binary tables, plants that
+are not continuous ODE or state-space models, and scenarios with faults, disturbances or
+breakpoints take the one-pass path (:func:`streamable` says which).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import DataError, NumericalError
+
+
+@dataclass(frozen=True)
+class ResidualRun:
+    """What a streamed residual run wrote: its columns, samples and largest |r| per residual."""
+
+    columns: tuple[str, ...]
+    samples: int
+    peak: tuple[float, ...]
+
+
+def last_time(path: str, column: int, sep: str = ",") -> float | None:
+    """The value of column ``column`` in the last row of a CSV or TSV file, from its tail; None
+    when it cannot be read plainly (no such file, a quoted or short row, a bad number)."""
+    try:
+        with open(path, "rb") as fh:
+            size = fh.seek(0, os.SEEK_END)
+            fh.seek(max(0, size - 65536))
+            tail = fh.read()
+    except OSError:
+        return None
+    lines = [ln for ln in tail.split(b"\n") if ln.strip()]
+    if len(lines) < 2 or b'"' in lines[-1]:
+        return None
+    cells = lines[-1].rstrip(b"\r").split(sep.encode())
+    try:
+        value = float(cells[column])
+    except (IndexError, ValueError):
+        return None
+    return value if np.isfinite(value) else None
+
+
+class _Window:
+    """The input rows between the solver's time and the rows read so far; ``at`` for each input."""
+
+    def __init__(self, chunks, plant, file: str):
+        self._chunks = chunks
+        self._inputs, self._measured = list(plant.inputs), list(plant.measured)
+        self.file = file
+        self.t = np.empty(0)
+        self.u = np.empty((len(self._inputs), 0))
+        self.y = np.empty((len(self._measured), 0))
+        self.start = 0  # global index of t[0]
+        self.done = False
+
+    def pull(self) -> bool:
+        """Read one more chunk; False at the end of the table."""
+        if self.done:
+            return False
+        chunk = next(self._chunks, None)
+        if chunk is None:
+            self.done = True
+            return False
+        t = chunk.column("time")
+        first = np.concatenate([self.t[-1:], t])
+        d = np.diff(first)
+        if d.size and not np.all(d > 0):  # the one-pass message and row (index + 3)
+            k = self.start + self.t.size - (1 if self.t.size else 0) + int(np.argmax(d <= 0))
+            raise DataError("'time' must increase from row to row", self.file, k + 3)
+        self.t = np.concatenate([self.t, t])
+        self.u = np.concatenate([self.u, chunk.select(self._inputs).T], axis=1)
+        self.y = np.concatenate([self.y, chunk.select(self._measured).T], axis=1)
+        return True
+
+    def cover(self, t: float) -> None:
+        """Read rows until the window reaches time t (or the table ends)."""
+        while (not self.t.size or self.t[-1] < t) and self.pull():
+            pass
+
+    def drop_before(self, t: float) -> None:
+        """Forget the rows no interpolation at a time >= t needs (all but the last row at or before t)."""
+        k = max(0, int(np.searchsorted(self.t, t, side="right")) - 1)
+        if k:
+            self.t, self.u, self.y = self.t[k:], self.u[:, k:], self.y[:, k:]
+            self.start += k
+
+
+@dataclass(frozen=True)
+class _Input:
+    """Input ``i`` of the window, linearly interpolated (:class:`fddcli.simulate.Samples` on a window)."""
+
+    window: _Window
+    i: int
+    piecewise_constant = False
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        w = self.window
+        lo, hi = (t[0], t[0]) if t.size == 1 else (t.min(), t.max())  # the solver asks one time a call
+        if hi > w.t[-1] and not w.done:
+            w.cover(hi)
+        if w.t[0] > lo:
+            raise RuntimeError("the solver asked for an input row already dropped")
+        return np.interp(t, w.t, w.u[self.i])
+
+    def breakpoints(self) -> tuple:
+        return ()
+
+
+def streamable(plant, data: str, fmt: str | None) -> tuple | None:
+    """``(run, plant, t_end)`` when the open-loop residuals of ``data`` can be streamed, else None."""
+    from ..data.formats import format_of, is_text, separator
+    from ..data.read import parse_header
+    from ..simulate import _breakpoints, operating_point, resolve
+
+    if data == "-" or plant.type == "network" or plant.dt is not None or not os.path.isfile(data):
+        return None
+    found = fmt or format_of(data)
+    if not is_text(found) or data.lower().endswith(".gz"):
+        return None
+    sep = separator(found)
+    try:
+        with open(data, encoding="utf-8") as fh:
+            cols = parse_header(fh.readline(), data, sep)
+    except (OSError, UnicodeDecodeError, DataError):
+        return None
+    if not {"time", *plant.inputs, *plant.measured} <= set(cols):
+        return None  # the one pass names what is missing
+    t_end = last_time(data, cols.index("time"), sep)
+    if t_end is None:
+        return None
+    probe = np.array([t_end - 1.0, t_end]) if t_end > 0 else np.array([t_end, t_end + 1.0])
+    run, _, sc = resolve(plant, None, probe, inputs=np.zeros((len(plant.inputs), 2)))
+    if run.profiles or run.disturbance is not None or len(_breakpoints(run, probe[0], probe[1])) > 2:
+        return None
+    return run, operating_point(plant, sc), t_end
+
+
+#: samples whose states wait for the output stage: each step keeps a few small arrays (~600 bytes
+#: a sample), so a full 65,536-row chunk of them would hold ~40 MB
+_PENDING_ROWS = 4096
+
+
+def _solver_class(method: str):
+    """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names)."""
+    from scipy import integrate
+
+    return getattr(integrate, method)
+
+
+def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, write, block_rows: int = 65536):
+    """Residuals y − ŷ of the open-loop model over ``chunks``; ``write(block)`` gets blocks of rows
+    ``[time, r...]`` (normalised unless ``raw``, as :func:`fddcli.detect.residuals.normalise`).
+
+    Returns ``(samples, peak |r| per residual)``.
+    """
+    from dataclasses import replace
+
+    from ..faults import FaultInjection, fault_matrix
+    from ..simulate import PIBlock, Samples, _NotFinite, _segment_rhs, not_finite, sampled_outputs
+    from .residuals import nominal_scale
+
+    window = _Window(chunks, plant, file)
+    while window.t.size < 2 and window.pull():
+        pass
+    if window.t.size < 2:
+        raise DataError("expected at least 2 rows of data", file, 2)
+    t0 = float(window.t[0])
+    inj = FaultInjection.of(plant.faults)
+    block = PIBlock((), ())
+    nf = len(plant.faults)
+    spec = plant.solver
+    opts = {"rtol": spec.rtol, "atol": spec.atol}
+    if spec.max_step is not None:
+        opts["max_step"] = spec.max_step
+    fn = _segment_rhs(plant, replace(run, inputs=tuple(_Input(window, i) for i in range(len(plant.inputs)))),
+                      block, inj, {}, None, np.zeros(nf), np.zeros(nf))
+    scale = nominal_scale(plant)
+    peak = np.full(len(plant.measured), -np.inf)
+    pending: list = []  # (times, states, inputs, measured outputs) of samples not yet written
+    done = {"emitted": 0, "pending": 0, "reached": t0}
+
+    def flush() -> None:
+        if not pending:
+            return
+        ts, Z, u, y = (np.concatenate([p[k] for p in pending], axis=-1) for k in range(4))
+        pending.clear()
+        done["pending"] = 0
+        if not np.all(np.isfinite(Z)):
+            bad = ts[np.argmax(~np.all(np.isfinite(Z), axis=0))]
+            raise NumericalError(f"the solution is not finite from t = {bad:.6g}; "
+                                 "check the equations or tighten the solver's max_step")
+        # the one pass's output stage over this block of samples, its inputs the rows themselves
+        here = replace(run, t_eval=ts, inputs=tuple(Samples(ts, u[i]) for i in range(u.shape[0])))
+        F = fault_matrix(here.profiles, inj.n, ts)
+        r = y - sampled_outputs(plant, here, Z, ts, block, F, {}, inj)[2][plant.measured_index]
+        if not raw:
+            r = np.clip(r / scale[:, None], -1.0, 1.0)
+        np.fmax(peak, np.abs(r).max(axis=1), out=peak)
+        write(np.vstack([ts[None, :], r]).T)
+
+    def passed(t: float, states) -> None:
+        """Keep the samples in (last, t] with their states (``states(times)``, the step's dense output)."""
+        lo = done["emitted"] - window.start
+        hi = int(np.searchsorted(window.t, t, side="right"))
+        if hi <= lo:
+            return
+        ts = window.t[lo:hi].copy()
+        pending.append((ts, states(ts), window.u[:, lo:hi].copy(), window.y[:, lo:hi].copy()))
+        done["emitted"] += hi - lo
+        done["pending"] += hi - lo
+        done["reached"] = float(ts[-1])
+        if done["pending"] >= min(block_rows, _PENDING_ROWS):
+            flush()
+
+    if t_end - t0 <= 1e-9 * max(1.0, abs(t_end)):
+        window.cover(t_end)  # the one pass holds the state over so short a horizon
+        z = np.asarray(plant.x0, dtype=float)
+        passed(t_end, lambda ts: np.repeat(z[:, None], ts.size, axis=1))
+    else:
+        method = spec.method
+        try:
+            solver = _solver_class(method)(fn, t0, np.asarray(plant.x0, dtype=float), float(t_end),
+                                           vectorized=False, **opts)
+            while True:  # solve_ivp's loop with t_eval
+                message = solver.step()
+                if solver.status == "failed":
+                    raise NumericalError(f"the solver '{method}' failed at t = {done['reached']:.6g}: {message}")
+                window.cover(solver.t)
+                passed(solver.t, lambda ts: solver.dense_output()(ts))
+                window.drop_before(solver.t)
+                if solver.status == "finished":
+                    break
+        except _NotFinite as exc:
+            raise not_finite(plant, "equation", exc.values, exc.t) from None
+    flush()
+    while window.pull():  # rows past the end read from the tail: the file grew while it was read
+        pass
+    if window.t[-1] != t_end or done["emitted"] != window.start + window.t.size:
+        raise RuntimeError(f"the table's last time changed while it was read (expected {t_end!r})")
+    return done["emitted"], tuple(float(p) for p in peak)

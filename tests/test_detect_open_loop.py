@@ -1,0 +1,124 @@
+"""Streamed open-loop residuals (fddcli.detect.open_loop): the one pass's bytes, in bounded memory."""
+from __future__ import annotations
+
+import gzip
+import io
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fddcli import api
+from fddcli.data import write_table
+from fddcli.detect import open_loop
+from fddcli.errors import DataError
+
+SPECS = Path(__file__).resolve().parents[1] / "specs"
+
+
+def _one_pass(spec: str, data: str, tmp_path: Path, raw: bool = False) -> str:
+    table = api.residuals(spec, data, "model", raw=raw)
+    write_table(list(table.columns), table.data, str(tmp_path / "one_pass.csv"))
+    return (tmp_path / "one_pass.csv").read_text()
+
+
+def _streamed(spec: str, data: str, tmp_path: Path, chunk_rows: int, raw: bool = False) -> tuple[str, object]:
+    out = tmp_path / f"streamed_{chunk_rows}.csv"
+    run = api.write_residuals(spec, data, str(out), raw=raw, chunk_rows=chunk_rows)
+    return out.read_text(), run
+
+
+def _simulated(tmp_path: Path, spec: str, **kw) -> str:
+    path = tmp_path / "sim.csv"
+    path.write_text(api.simulate(api.load_plant(spec), **kw).to_csv())
+    return str(path)
+
+
+@pytest.mark.parametrize("spec,kw,chunks", [
+    ("induction_motor.yaml", {"scenario": "diag_winding", "duration": 1.5}, (7, 65536)),  # LSODA, the README pipeline
+    ("helicopter.yaml", {"duration": 0.5}, (1, 7, 65536)),  # a state-space model, RK45
+    ("quadruple_tank.yaml", {"scenario": "leak_tank1", "duration": 300}, (1, 7, 65536)),
+])
+def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw, chunks):
+    spec = str(SPECS / spec)
+    data = _simulated(tmp_path, spec, **kw)
+    assert open_loop.streamable(api.load_plant(spec), data, None) is not None  # this input is streamed
+    want = _one_pass(spec, data, tmp_path)
+    rows = len(want.splitlines()) - 1
+    for n in chunks:
+        got, run = _streamed(spec, data, tmp_path, n)
+        assert got == want, n
+        assert run.samples == rows and run.columns == tuple(want.splitlines()[0].split(","))
+        r = np.loadtxt(io.StringIO(want), delimiter=",", skiprows=1)[:, 1:]
+        assert run.peak == tuple(np.abs(r).max(axis=0))
+    raw, _ = _streamed(spec, data, tmp_path, 7, raw=True)
+    assert raw == _one_pass(spec, data, tmp_path, raw=True)
+
+
+def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
+    spec = str(SPECS / "quadruple_tank.yaml")
+    data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=1500)
+    held = []
+    pull = open_loop._Window.pull
+
+    def watched(self):
+        more = pull(self)
+        held.append(self.t.size)
+        return more
+
+    monkeypatch.setattr(open_loop._Window, "pull", watched)
+    got, run = _streamed(spec, data, tmp_path, 50)
+    assert run.samples == 1501 and len(held) > 25
+    assert max(held) <= 150  # three chunks of 50 at most, against 1,501 rows
+    monkeypatch.undo()
+    assert got == _one_pass(spec, data, tmp_path)
+
+
+def test_inputs_the_stream_cannot_take_run_in_one_pass_with_the_same_bytes(tmp_path, cli):
+    spec = str(SPECS / "two_tank.yaml")
+    data = _simulated(tmp_path, spec, duration=20.0)
+    plant = api.load_plant(spec)
+    want = _one_pass(spec, data, tmp_path)
+    gz = tmp_path / "sim.csv.gz"
+    gz.write_bytes(gzip.compress(Path(data).read_bytes()))
+    assert open_loop.streamable(plant, str(gz), None) is None
+    assert open_loop.streamable(plant, "-", None) is None
+    assert _streamed(spec, str(gz), tmp_path, 7)[0] == want
+    res = cli("residuals", spec, "-", stdin=Path(data).read_text())
+    assert res.code == 0 and res.out == want
+
+
+def test_bad_tables_get_the_one_pass_messages(tmp_path, cli):
+    spec = str(SPECS / "two_tank.yaml")
+    data = Path(_simulated(tmp_path, spec, duration=20.0))
+    lines = data.read_text().splitlines()
+    one = tmp_path / "one.csv"
+    one.write_text("\n".join(lines[:2]) + "\n")
+    back = tmp_path / "back.csv"
+    back.write_text("\n".join(lines[:120] + [lines[60]] + lines[120:]) + "\n")  # time goes back at row 121
+    short = tmp_path / "short.csv"
+    short.write_text("\n".join([lines[0].replace(",y2,", ",level2,")] + lines[1:]) + "\n")  # no measured y2
+    for bad in (one, back, short):
+        with pytest.raises(DataError) as want:
+            api.residuals(spec, str(bad), "model")
+        res = cli("residuals", spec, str(bad), "--chunk-rows", "7", "-o", str(tmp_path / "out.csv"))
+        assert res.code == 4 and want.value.render() in res.err
+        assert not (tmp_path / "out.csv").exists()
+    res = cli("residuals", spec, str(back))  # on stdout: the first chunk fails, so not even the header
+    assert res.out == "" and "back.csv:121: error: 'time' must increase from row to row" in res.err
+
+
+def test_last_time_reads_the_tail():
+    def last(text: str, column: int = 0):
+        path = Path(__file__).parent / ".last_time.csv"
+        try:
+            path.write_bytes(text.encode())
+            return open_loop.last_time(str(path), column)
+        finally:
+            path.unlink()
+
+    assert last("time,x\n0,1\n2.5,3\n") == 2.5
+    assert last("time,x\r\n0,1\r\n2.5,3\r\n\r\n\n") == 2.5
+    assert last("x,time\n1,0\n3,7e-1\n", 1) == 0.7
+    assert last('time,x\n0,1\n"2.5",3\n') is None  # quoted: the reader decides
+    assert last("time,x\n") is None and last("time,x\n0,1\n1,\n", 1) is None
