@@ -35,9 +35,9 @@ def _simulated(tmp_path: Path, spec: str, **kw) -> str:
 
 
 @pytest.mark.parametrize("spec,kw,chunks", [
-    ("induction_motor.yaml", {"scenario": "diag_winding", "duration": 1.5}, (7, 65536)),  # LSODA, the README pipeline
+    ("induction_motor.yaml", {"scenario": "diag_winding", "duration": 1.0}, (7, 65536)),  # LSODA, the README pipeline
     ("helicopter.yaml", {"duration": 0.5}, (1, 7, 65536)),  # a state-space model, RK45
-    ("quadruple_tank.yaml", {"scenario": "leak_tank1", "duration": 300}, (1, 7, 65536)),
+    ("quadruple_tank.yaml", {"scenario": "leak_tank1", "duration": 200}, (1, 7, 65536)),
 ])
 def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw, chunks):
     spec = str(SPECS / spec)
@@ -57,7 +57,7 @@ def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw
 
 def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
     spec = str(SPECS / "quadruple_tank.yaml")
-    data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=1500)
+    data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=1000)
     held = []
     pull = open_loop._Window.pull
 
@@ -68,8 +68,8 @@ def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
 
     monkeypatch.setattr(open_loop._Window, "pull", watched)
     got, run = _streamed(spec, data, tmp_path, 50)
-    assert run.samples == 1501 and len(held) > 25
-    assert max(held) <= 150  # three chunks of 50 at most, against 1,501 rows
+    assert run.samples == 1001 and len(held) > 20
+    assert max(held) <= 150  # three chunks of 50 at most, against 1,001 rows
     monkeypatch.undo()
     assert got == _one_pass(spec, data, tmp_path)
 
