@@ -122,3 +122,13 @@ def test_last_time_reads_the_tail():
     assert last("x,time\n1,0\n3,7e-1\n", 1) == 0.7
     assert last('time,x\n0,1\n"2.5",3\n') is None  # quoted: the reader decides
     assert last("time,x\n") is None and last("time,x\n0,1\n1,\n", 1) is None
+
+
+def test_a_file_whose_end_moved_while_it_was_read_is_a_data_error(tmp_path, cli, monkeypatch):
+    spec = str(SPECS / "two_tank.yaml")
+    data = _simulated(tmp_path, spec, duration=20.0)
+    real = open_loop.last_time
+    monkeypatch.setattr(open_loop, "last_time", lambda *a: real(*a) - 5.0)  # as if 50 rows came after the tail was read
+    res = cli("residuals", spec, data, "-o", str(tmp_path / "out.csv"))
+    assert res.code == 4 and "the file changed while it was read: its last time was 15.0" in res.err
+    assert not (tmp_path / "out.csv").exists()

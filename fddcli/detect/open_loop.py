@@ -6,8 +6,8 @@ Here the same solver is created as ``solve_ivp`` creates it and stepped by hand,
 of ``solve_ivp`` with ``t_eval``: after each step, the states at the samples it passed come from
 the step's dense output. Input rows are read when a right-hand-side call reaches their time and
 dropped once the solver is past them. So the numbers are the one-pass run's bit for bit
-(``tests/test_data_stream.py`` compares chunk sizes 1, 7 and all rows), and memory holds a few
-chunks whatever the length.
+(``tests/test_detect_open_loop.py`` and ``tests/test_data_stream.py`` compare chunk sizes 1, 7
+and all rows), and memory holds a few chunks whatever the length.
 
 The solver's last step is clipped at the horizon's end, and its first step is capped by the
 horizon's length, so the end must be known before the first step: it is the time of the file's
@@ -27,7 +27,7 @@ from ..errors import DataError, NumericalError
 
 @dataclass(frozen=True)
 class ResidualRun:
-    """What a streamed residual run wrote: its columns, samples and largest |r| per residual."""
+    """What a residual run wrote (streamed or in one pass): its columns, samples and largest |r| per residual."""
 
     columns: tuple[str, ...]
     samples: int
@@ -251,5 +251,6 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     while window.pull():  # rows past the end read from the tail: the file grew while it was read
         pass
     if window.t[-1] != t_end or done["emitted"] != window.start + window.t.size:
-        raise RuntimeError(f"the table's last time changed while it was read (expected {t_end!r})")
+        raise DataError(f"the file changed while it was read: its last time was {t_end!r} when the run began, "
+                        f"{float(window.t[-1])!r} at its end; run again on a file that is complete", file)
     return done["emitted"], tuple(float(p) for p in peak)
