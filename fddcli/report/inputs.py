@@ -285,20 +285,10 @@ def diagnoser_input(path: str) -> Input:
 
 
 def _monitor(path: str, meta: dict | None) -> Input:
+    """A PCA monitor (kind: monitor, from 'fdd pca fit'); :func:`_yaml` has checked the file and its kind."""
     from ..detect.pca import model_from_spec
     from ..spec.monitor import load_monitor
 
-    from ..spec.loader import load_file
-
-    if not Path(path).is_file():
-        raise no_such_file(path)
-    if not Path(path).read_bytes().strip():
-        raise DataError("the file is empty; expected a PCA monitor", path, 1)
-    tree, _ = load_file(path)
-    if not isinstance(tree, dict) or tree.get("kind") != "monitor":
-        found = tree.get("kind") if isinstance(tree, dict) else None
-        raise DataError(f"unknown kind of YAML input '{found}'; expected a PCA monitor (kind: monitor) "
-                        "written by 'fdd pca fit'", path)
     model = model_from_spec(load_monitor(path))
     doc = {"columns": list(model.columns), "lags": model.lags, "samples": model.samples,
            "components": model.components, "confidence": model.confidence, "t2_limit": model.t2_limit,
