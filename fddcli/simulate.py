@@ -350,12 +350,7 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
 
     nf = len(plant.faults)
     inj = FaultInjection.of(plant.faults)
-    solver = plant.solver
-    method = method or solver.method
-    opts = {"rtol": rtol or solver.rtol, "atol": atol or solver.atol}
-    ms = max_step if max_step is not None else solver.max_step
-    if ms is not None:
-        opts["max_step"] = ms
+    method, opts = solver_options(plant, method, rtol, atol, max_step)
     t_eval = run.t_eval
     t0, t1 = float(t_eval[0]), float(t_eval[-1])
     bps = _breakpoints(run, t0, t1)
@@ -395,17 +390,36 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         except _NotFinite as exc:
             raise not_finite(plant, "equation", exc.values, exc.t) from None
         if sol.status < 0 or sol.t.size != ts.size:
-            reached = sol.t[-1] if len(sol.t) else lo  # a failed first step leaves a list
-            raise NumericalError(f"the solver '{method}' failed at t = {reached:.6g}: {sol.message}")
-        if not np.all(np.isfinite(sol.y)):
-            bad = sol.t[np.argmax(~np.all(np.isfinite(sol.y), axis=0))]
-            raise NumericalError(f"the solution is not finite from t = {bad:.6g}; "
-                                 "check the equations or tighten the solver's max_step")
+            raise solver_failed(method, sol.t[-1] if len(sol.t) else lo, sol.message)  # a failed first step: a list
+        check_solution(sol.t, sol.y)
         Z[:, mask] = sol.y[:, :-1] if extra else sol.y
         z = sol.y[:, -1]
         if progress is not None:
             progress(hi, t1)
     return Z, held
+
+
+def solver_options(plant, method=None, rtol=None, atol=None, max_step=None) -> tuple[str, dict]:
+    """The solver and the ``solve_ivp`` options of a plant's spec, each overridden where given."""
+    spec = plant.solver
+    opts = {"rtol": rtol or spec.rtol, "atol": atol or spec.atol}
+    ms = max_step if max_step is not None else spec.max_step
+    if ms is not None:
+        opts["max_step"] = ms
+    return method or spec.method, opts
+
+
+def solver_failed(method: str, reached: float, message: str) -> NumericalError:
+    """The error of a solver that stopped at sample time ``reached`` (the last it passed)."""
+    return NumericalError(f"the solver '{method}' failed at t = {reached:.6g}: {message}")
+
+
+def check_solution(t: np.ndarray, Z: np.ndarray) -> None:
+    """Exit 5 naming the first sample time whose solution (states by column) is not finite."""
+    if not np.all(np.isfinite(Z)):
+        bad = t[np.argmax(~np.all(np.isfinite(Z), axis=0))]
+        raise NumericalError(f"the solution is not finite from t = {bad:.6g}; "
+                             "check the equations or tighten the solver's max_step")
 
 
 class _NotFinite(Exception):

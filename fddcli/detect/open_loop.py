@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError, NumericalError
+from ..errors import DataError
 
 
 @dataclass(frozen=True)
@@ -171,7 +171,8 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     from dataclasses import replace
 
     from ..faults import FaultInjection, fault_matrix
-    from ..simulate import PIBlock, Samples, _NotFinite, _segment_rhs, not_finite, sampled_outputs
+    from ..simulate import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
+                            solver_failed, solver_options)
     from .residuals import nominal_scale
 
     window = _Window(chunks, plant, file)
@@ -183,10 +184,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     inj = FaultInjection.of(plant.faults)
     block = PIBlock((), ())
     nf = len(plant.faults)
-    spec = plant.solver
-    opts = {"rtol": spec.rtol, "atol": spec.atol}
-    if spec.max_step is not None:
-        opts["max_step"] = spec.max_step
+    method, opts = solver_options(plant)
     fn = _segment_rhs(plant, replace(run, inputs=tuple(_Input(window, i) for i in range(len(plant.inputs)))),
                       block, inj, {}, None, np.zeros(nf), np.zeros(nf))
     scale = nominal_scale(plant)
@@ -200,10 +198,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
         ts, Z, u, y = (np.concatenate([p[k] for p in pending], axis=-1) for k in range(4))
         pending.clear()
         done["pending"] = 0
-        if not np.all(np.isfinite(Z)):
-            bad = ts[np.argmax(~np.all(np.isfinite(Z), axis=0))]
-            raise NumericalError(f"the solution is not finite from t = {bad:.6g}; "
-                                 "check the equations or tighten the solver's max_step")
+        check_solution(ts, Z)
         # the one pass's output stage over this block of samples, its inputs the rows themselves
         here = replace(run, t_eval=ts, inputs=tuple(Samples(ts, u[i]) for i in range(u.shape[0])))
         F = fault_matrix(here.profiles, inj.n, ts)
@@ -232,14 +227,13 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
         z = np.asarray(plant.x0, dtype=float)
         passed(t_end, lambda ts: np.repeat(z[:, None], ts.size, axis=1))
     else:
-        method = spec.method
         try:
             solver = _solver_class(method)(fn, t0, np.asarray(plant.x0, dtype=float), float(t_end),
                                            vectorized=False, **opts)
             while True:  # solve_ivp's loop with t_eval
                 message = solver.step()
                 if solver.status == "failed":
-                    raise NumericalError(f"the solver '{method}' failed at t = {done['reached']:.6g}: {message}")
+                    raise solver_failed(method, done["reached"], message)
                 window.cover(solver.t)
                 passed(solver.t, lambda ts: solver.dense_output()(ts))
                 window.drop_before(solver.t)
