@@ -65,6 +65,27 @@ def number_expr(x):
 _PYTHON_CELLS = 4096
 
 
+def _fast_series(v, style: str):
+    """(Series, fix) for column ``v``: the Series polars writes fast (Float64, or Int64 when every
+    value is whole in ``number`` style) and the mask of the rows whose text it gets wrong
+    (``None`` when there are none); see :func:`column_series` for the rules."""
+    import numpy as np
+    import polars as pl
+
+    with np.errstate(invalid="ignore"):
+        a = np.abs(v)
+        fix = (a < 1e-4) & (v != 0)  # polars lays out 1e-5 <= |v| < 1e-4 and the exponent differently
+        if style == "number":
+            whole = (a < 1e15) & (np.floor(v) == v)
+            if whole.all():
+                return pl.Series(v.astype(np.int64)), None
+            fix |= whole
+    s = pl.Series(v, dtype=pl.Float64)
+    if np.isnan(v).any():
+        s = s.fill_nan(None)
+    return s, (fix if fix.any() else None)
+
+
 def column_series(v, style: str):
     """A polars Series whose CSV text is the ``style`` text of each value of ``v`` (float64).
 
@@ -77,18 +98,9 @@ def column_series(v, style: str):
     import polars as pl
 
     v = np.ascontiguousarray(v, dtype=np.float64)
-    with np.errstate(invalid="ignore"):
-        a = np.abs(v)
-        fix = (a < 1e-4) & (v != 0)  # polars lays out 1e-5 <= |v| < 1e-4 and the exponent differently
-        if style == "number":
-            whole = (a < 1e15) & (np.floor(v) == v)
-            if whole.all():
-                return pl.Series(v.astype(np.int64))
-            fix |= whole
-    nan = np.isnan(v)
-    s = pl.Series(v, dtype=pl.Float64)
-    if not fix.any():
-        return s.fill_nan(None) if nan.any() else s
+    s, fix = _fast_series(v, style)
+    if fix is None:
+        return s
     idx = np.flatnonzero(fix)
     if idx.size <= _PYTHON_CELLS:  # a few cells: Python's own text (polars would compile its regexes)
         one = format_number if style == "number" else format_repr
@@ -96,31 +108,7 @@ def column_series(v, style: str):
     else:
         expr = number_expr if style == "number" else repr_expr
         texts = pl.DataFrame({"x": v[idx]}).select(expr(pl.col("x"))).to_series()
-    s = s.cast(pl.Utf8).scatter(idx, texts)
-    if nan.any():
-        s = s.scatter(np.flatnonzero(nan), None)
-    return s
-
-
-def _fast_series(v, style: str):
-    """(Series, fix) for column ``v``: the Series polars writes fast (Float64, or Int64 when every
-    value is whole in ``number`` style) and the mask of the rows whose text it gets wrong
-    (``None`` when there are none); see :func:`column_series` for the rules."""
-    import numpy as np
-    import polars as pl
-
-    with np.errstate(invalid="ignore"):
-        a = np.abs(v)
-        fix = (a < 1e-4) & (v != 0)
-        if style == "number":
-            whole = (a < 1e15) & (np.floor(v) == v)
-            if whole.all():
-                return pl.Series(v.astype(np.int64)), None
-            fix |= whole
-    s = pl.Series(v, dtype=pl.Float64)
-    if np.isnan(v).any():
-        s = s.fill_nan(None)
-    return s, (fix if fix.any() else None)
+    return s.cast(pl.Utf8).scatter(idx, texts)  # NaN cells are null already, and never a fix
 
 
 def _write_frame(columns, sep: str) -> bytes:
