@@ -20,6 +20,7 @@ and ``--workers N`` in a spawned local worker, the state pickled between tasks a
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import socket
 import time
@@ -149,19 +150,18 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
                   iter_text_span(job.data, span.start, span.end, row, job.chunk_rows))
         part = job.part(span.index) if job.output else None
         wrote = False
-        with open_table(part, columns, job.fmt) if part else _nothing() as out:
+        with open_table(part, columns, job.fmt) if part else contextlib.nullcontext() as out:
+            def emit(done) -> None:
+                nonlocal wrote
+                if done is not None and out is not None:
+                    t, q, alarms = done
+                    out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
+                    wrote = True
+
             for chunk in chunks:
-                done = stream.push(chunk)
-                if done is not None and out is not None:
-                    t, q, alarms = done
-                    out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
-                    wrote = True
+                emit(stream.push(chunk))
             if span.last:
-                done = stream.close()
-                if done is not None and out is not None:
-                    t, q, alarms = done
-                    out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
-                    wrote = True
+                emit(stream.close())
                 if stream.samples == 0:
                     raise DataError("the file has a header but no data rows", job.data, 1)
         parts = list(before["parts"]) if before else []
@@ -174,14 +174,6 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
         return {"state": stream.state(), "next_row": next_row, "parts": parts, "error": None}
     except FddError as exc:
         return {"state": None, "next_row": None, "parts": list(before["parts"]) if before else [], "error": exc}
-
-
-class _nothing:
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
 
 
 def _remove(paths) -> None:
