@@ -56,14 +56,14 @@ def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
     return product_alphabet(mus, diag.tnorm)
 
 
-def too_short(diag: Diagnoser) -> str:
-    """The start of the error for data shorter than a super event's span (6.3.2.2)."""
+def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
+    """The error for data of ``rows`` rows, shorter than a super event's span (6.3.2.2)."""
     se = diag.super_events
     n = se.sequences.shape[1]
-    if se.spacing == 1:
-        return f"the super events of '{diag.name}' are sequences of {n} sub-events"
-    return (f"the super events of '{diag.name}' are sequences of {n} sub-events {se.spacing} samples apart "
-            f"({se.span} rows)")
+    what = f"the super events of '{diag.name}' are sequences of {n} sub-events"
+    if se.spacing != 1:
+        what += f" {se.spacing} samples apart ({se.span} rows)"
+    return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
 
 
 def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
@@ -72,8 +72,7 @@ def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
     se = diag.super_events
     if se is not None:
         if r.shape[0] < se.span:
-            raise DataError(f"{too_short(diag)}, but the data has only {r.shape[0]} row{'s' if r.shape[0] != 1 else ''}",
-                            file, r.shape[0] + 1)
+            raise too_short(diag, r.shape[0], file)
         sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
         blocks.append(super_event_memberships(sub, se.sequences, se.cut, spacing=se.spacing))
     return np.concatenate(blocks, axis=1)

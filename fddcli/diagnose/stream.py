@@ -177,8 +177,7 @@ class DiagnoserStream:
         out = self._flush_pending() if self._pending else None
         se = self.diag.super_events
         if se is not None and self.samples < se.span:
-            raise DataError(f"{too_short(self.diag)}, but the data has only {self.samples} "
-                            f"row{'s' if self.samples != 1 else ''}", self.file, self.samples + 1)
+            raise too_short(self.diag, self.samples, self.file)
         return out
 
     #: what :meth:`state` leaves out: the diagnoser and its form, which :meth:`resume` is given again

@@ -25,8 +25,6 @@ class FlSystem(RuleEngine):
 
     def evaluate_counted(self, X) -> tuple[np.ndarray, int]:
         """Outputs and the number of samples with an undefined (NaN) output."""
-        from .kernel import process
-
         return self.run()(X)
 
     def run(self):
