@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import gzip
 import io
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -42,7 +43,7 @@ def _simulated(tmp_path: Path, spec: str, **kw) -> str:
 def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw, chunks):
     spec = str(SPECS / spec)
     data = _simulated(tmp_path, spec, **kw)
-    assert open_loop.streamable(api.load_plant(spec), data, None) is not None  # this input is streamed
+    assert open_loop.streamable(api.load_plant(spec), data) is not None  # this input is streamed
     want = _one_pass(spec, data, tmp_path)
     rows = len(want.splitlines()) - 1
     for n in chunks:
@@ -74,18 +75,45 @@ def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
     assert got == _one_pass(spec, data, tmp_path)
 
 
-def test_inputs_the_stream_cannot_take_run_in_one_pass_with_the_same_bytes(tmp_path, cli):
+def test_stdin_gzip_and_parquet_are_spooled_then_streamed_with_the_same_bytes(tmp_path, cli, monkeypatch):
     spec = str(SPECS / "two_tank.yaml")
     data = _simulated(tmp_path, spec, duration=20.0)
     plant = api.load_plant(spec)
     want = _one_pass(spec, data, tmp_path)
     gz = tmp_path / "sim.csv.gz"
     gz.write_bytes(gzip.compress(Path(data).read_bytes()))
-    assert open_loop.streamable(plant, str(gz), None) is None
-    assert open_loop.streamable(plant, "-", None) is None
-    assert _streamed(spec, str(gz), tmp_path, 7)[0] == want
-    res = cli("residuals", spec, "-", stdin=Path(data).read_text())
+    pq = tmp_path / "sim.parquet"
+    table = api.read_table(data)
+    write_table(list(table.columns), table.data, str(pq))
+    for path in (str(gz), str(pq), "-"):
+        assert not open_loop.plain_text(path) and open_loop.streamable(plant, path) is None
+    streamed = []
+    real = open_loop.stream_open_loop
+    monkeypatch.setattr(open_loop, "stream_open_loop", lambda *a: streamed.append(a[4]) or real(*a))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "spools"))
+    (tmp_path / "spools").mkdir()
+    for path in (gz, pq):
+        assert _streamed(spec, str(path), tmp_path, 7)[0] == want
+    res = cli("residuals", spec, "-", "--chunk-rows", "7", stdin=Path(data).read_text())
     assert res.code == 0 and res.out == want
+    assert streamed == [str(gz), str(pq), "<stdin>"]  # streamed, and stdin's messages name it
+    assert list((tmp_path / "spools").iterdir()) == []  # each spool is removed
+    bad = Path(data).read_text().replace("\n10,", "\n10,x", 1)
+    res = cli("residuals", spec, "-", stdin=bad)  # a bad cell is found while spooling: nothing written
+    assert res.code == 4 and res.out == "" and "<stdin>:" in res.err and "column 'u1'" in res.err
+    assert list((tmp_path / "spools").iterdir()) == []
+
+
+def test_runs_the_stream_cannot_take_are_one_pass_also_from_stdin(tmp_path, cli):
+    spec = str(SPECS / "gas_pipeline.yaml")  # a network plant: never streamed, stdin read as it is
+    data = _simulated(tmp_path, spec, duration=20.0)
+    assert not open_loop.spoolable(api.load_plant(spec))
+    res = cli("residuals", spec, "-", stdin=Path(data).read_text())
+    assert res.code == 0 and res.out == _one_pass(spec, data, tmp_path)
+    spec = str(SPECS / "two_tank.yaml")
+    missing = Path(_simulated(tmp_path, spec, duration=2.0)).read_text().replace("time,", "t,", 1)
+    res = cli("residuals", spec, "-", stdin=missing)  # spooled, then the one pass names what is missing
+    assert res.code == 4 and res.out == "" and "<stdin>:1: error: missing column 'time'" in res.err
 
 
 def test_bad_tables_get_the_one_pass_messages(tmp_path, cli):

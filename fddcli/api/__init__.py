@@ -340,33 +340,61 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
 def write_residuals(plant, data, output=None, *, raw: bool = False, fmt: str | None = None,
                     chunk_rows: int = 65536):
     """Open-loop residuals (``fdd residuals --method model``) of ``data``, written to ``output``
-    (a path, or ``None``/``-`` for stdout) as they are computed.
+    (a path, or ``None``/``-`` for stdout, in format ``fmt``) as they are computed.
 
-    A CSV or TSV file of a continuous plant's nominal run is streamed in bounded memory
-    (:mod:`fddcli.detect.open_loop`, the one pass's numbers bit for bit); any other input is
-    computed in one pass (:func:`residuals`) and then written.
+    A continuous plant's nominal run is streamed in bounded memory
+    (:mod:`fddcli.detect.open_loop`, the one pass's numbers bit for bit): a CSV or TSV file
+    directly, standard input and compressed or binary tables after spooling them to disk
+    (:mod:`fddcli.data.spool`). Any other run is computed in one pass (:func:`residuals`) and
+    then written.
 
     Returns
     -------
     fddcli.detect.open_loop.ResidualRun
         The columns written, the number of samples and the largest |r| of each residual.
     """
-    import contextlib
-
-    import numpy as np
-
-    from ..data import iter_table_chunks, open_table, write_table
-    from ..detect.open_loop import ResidualRun, stream_open_loop, streamable
+    from ..data import iter_table_chunks
+    from ..data.spool import Spool
+    from ..detect.open_loop import plain_text, plan, spoolable, streamable
 
     loaded = load_plant(plant)
+    if not isinstance(data, (str, os.PathLike)):
+        return _one_pass_residuals(loaded, data, output, raw, fmt, chunk_rows)
+    path = os.fspath(data)
+    if plain_text(path) or not spoolable(loaded):
+        ready = streamable(loaded, path)
+        if ready is None:
+            return _one_pass_residuals(loaded, path, output, raw, fmt, chunk_rows)
+        return _stream_residuals(loaded, ready, iter_table_chunks(path, chunk_rows), path, output, raw, fmt,
+                                 chunk_rows)
+    with Spool(path, chunk_rows) as spool:  # its last row gives the horizon's end
+        ready = plan(loaded, spool.columns, float(spool.last[spool.columns.index("time")])) if (
+            "time" in spool.columns) else None
+        if ready is None:
+            return _one_pass_residuals(loaded, spool.table(), output, raw, fmt, chunk_rows)
+        return _stream_residuals(loaded, ready, spool.chunks(chunk_rows), spool.file, output, raw, fmt, chunk_rows)
+
+
+def _one_pass_residuals(loaded, data, output, raw, fmt, chunk_rows):
+    import numpy as np
+
+    from ..data import write_table
+    from ..detect.open_loop import ResidualRun
+
+    table = residuals(loaded, data, "model", raw=raw)
+    write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
+    r = table.data[:, 1:].T
+    peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
+    return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak)
+
+
+def _stream_residuals(loaded, ready, chunks, file, output, raw, fmt, chunk_rows):
+    import contextlib
+
+    from ..data import open_table
+    from ..detect.open_loop import ResidualRun, stream_open_loop
+
     names = ("time", *(f"r.{m}" for m in loaded.measured))
-    ready = None if not isinstance(data, (str, os.PathLike)) else streamable(loaded, os.fspath(data), fmt)
-    if ready is None:
-        table = residuals(loaded, data, "model", raw=raw)
-        write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
-        r = table.data[:, 1:].T
-        peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
-        return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak)
     run, at_point, t_end = ready
     with contextlib.ExitStack() as stack:
         out = []
@@ -376,8 +404,7 @@ def write_residuals(plant, data, output=None, *, raw: bool = False, fmt: str | N
                 out.append(stack.enter_context(open_table(output, list(names), fmt)))
             out[0].write(block)
 
-        samples, peak = stream_open_loop(at_point, run, t_end, iter(iter_table_chunks(os.fspath(data), chunk_rows)),
-                                         os.fspath(data), raw, write, chunk_rows)
+        samples, peak = stream_open_loop(at_point, run, t_end, iter(chunks), file, raw, write, chunk_rows)
     return ResidualRun(names, samples, peak)
 
 

@@ -11,9 +11,10 @@ and all rows), and memory holds a few chunks whatever the length.
 
 The solver's last step is clipped at the horizon's end, and its first step is capped by the
 horizon's length, so the end must be known before the first step: it is the time of the file's
-last row, read from the file's tail. Standard input, compressed and binary tables, plants that
-are not continuous ODE or state-space models, and scenarios with faults, disturbances or
-breakpoints take the one-pass path (:func:`streamable` says which).
+last row, read from the file's tail. Standard input, compressed and binary tables are first
+spooled to disk (:mod:`fddcli.data.spool`), which gives their last row. Plants that are not
+continuous ODE or state-space models, and scenarios with faults, disturbances or breakpoints,
+take the one-pass path (:func:`plan` says which).
 """
 from __future__ import annotations
 
@@ -121,33 +122,54 @@ class _Input:
         return ()
 
 
-def streamable(plant, data: str, fmt: str | None) -> tuple | None:
-    """``(run, plant, t_end)`` when the open-loop residuals of ``data`` can be streamed, else None."""
-    from ..data.formats import format_of, is_text, separator
-    from ..data.read import parse_header
+def plan(plant, columns, t_end: float):
+    """``(run, plant at its operating point, t_end)`` when the open-loop residuals of a table with
+    these ``columns``, ending at time ``t_end``, can be streamed; else None (the one pass runs:
+    a plant that is not a continuous ODE or state-space model, a scenario with faults,
+    disturbances or breakpoints, or columns missing, which the one pass names)."""
     from ..simulate import _breakpoints, operating_point, resolve
 
-    if data == "-" or plant.type == "network" or plant.dt is not None or not os.path.isfile(data):
-        return None
-    found = fmt or format_of(data)
-    if not is_text(found) or data.lower().endswith(".gz"):
-        return None
-    sep = separator(found)
-    try:
-        with open(data, encoding="utf-8") as fh:
-            cols = parse_header(fh.readline(), data, sep)
-    except (OSError, UnicodeDecodeError, DataError):
-        return None
-    if not {"time", *plant.inputs, *plant.measured} <= set(cols):
-        return None  # the one pass names what is missing
-    t_end = last_time(data, cols.index("time"), sep)
-    if t_end is None:
+    if not spoolable(plant) or not {"time", *plant.inputs, *plant.measured} <= set(columns):
         return None
     probe = np.array([t_end - 1.0, t_end]) if t_end > 0 else np.array([t_end, t_end + 1.0])
     run, _, sc = resolve(plant, None, probe, inputs=np.zeros((len(plant.inputs), 2)))
     if run.profiles or run.disturbance is not None or len(_breakpoints(run, probe[0], probe[1])) > 2:
         return None
     return run, operating_point(plant, sc), t_end
+
+
+def spoolable(plant) -> bool:
+    """Whether the plant's open-loop residuals can stream at all (a continuous, non-network model)."""
+    return plant.type != "network" and plant.dt is None
+
+
+def plain_text(path: str) -> bool:
+    """Whether ``path`` names a plain CSV or TSV file (not stdin, not compressed, not binary),
+    whose last row can be read from its tail."""
+    from ..data.formats import format_of, is_text
+
+    return path != "-" and os.path.isfile(path) and is_text(format_of(path)) and not path.lower().endswith(".gz")
+
+
+def streamable(plant, data: str) -> tuple | None:
+    """:func:`plan` for a plain CSV or TSV file (:func:`plain_text`), its end read from its tail
+    (:func:`last_time`); None for any other input (standard input, a compressed or binary table
+    are spooled first: see :mod:`fddcli.data.spool`)."""
+    from ..data.formats import format_of, separator
+    from ..data.read import parse_header
+
+    if not plain_text(data) or not spoolable(plant):
+        return None
+    sep = separator(format_of(data))
+    try:
+        with open(data, encoding="utf-8") as fh:
+            cols = parse_header(fh.readline(), data, sep)
+    except (OSError, UnicodeDecodeError, DataError):
+        return None
+    if "time" not in cols:
+        return None  # the one pass names what is missing
+    t_end = last_time(data, cols.index("time"), sep)
+    return None if t_end is None else plan(plant, cols, t_end)
 
 
 #: samples whose states wait for the output stage: each step keeps a few small arrays (~600 bytes
