@@ -43,7 +43,7 @@ def _simulated(tmp_path: Path, spec: str, **kw) -> str:
 def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw, chunks):
     spec = str(SPECS / spec)
     data = _simulated(tmp_path, spec, **kw)
-    assert open_loop.streamable(api.load_plant(spec), data) is not None  # this input is streamed
+    assert open_loop.plan(api.load_plant(spec), *open_loop.plain_end(data)) is not None  # streamed
     want = _one_pass(spec, data, tmp_path)
     rows = len(want.splitlines()) - 1
     for n in chunks:
@@ -60,14 +60,14 @@ def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
     spec = str(SPECS / "quadruple_tank.yaml")
     data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=1000)
     held = []
-    pull = open_loop._Window.pull
+    pull = open_loop.Window.pull
 
     def watched(self):
         more = pull(self)
         held.append(self.t.size)
         return more
 
-    monkeypatch.setattr(open_loop._Window, "pull", watched)
+    monkeypatch.setattr(open_loop.Window, "pull", watched)
     got, run = _streamed(spec, data, tmp_path, 50)
     assert run.samples == 1001 and len(held) > 20
     assert max(held) <= 150  # three chunks of 50 at most, against 1,001 rows
@@ -86,7 +86,7 @@ def test_stdin_gzip_and_parquet_are_spooled_then_streamed_with_the_same_bytes(tm
     table = api.read_table(data)
     write_table(list(table.columns), table.data, str(pq))
     for path in (str(gz), str(pq), "-"):
-        assert not open_loop.plain_text(path) and open_loop.streamable(plant, path) is None
+        assert not open_loop.plain_text(path)
     streamed = []
     real = open_loop.stream_open_loop
     monkeypatch.setattr(open_loop, "stream_open_loop", lambda *a: streamed.append(a[4]) or real(*a))

@@ -301,19 +301,14 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
     """
     import numpy as np
 
-    from ..detect.observers import GAIN_METHODS, design_gain, run_observer
+    from ..detect.observers import run_observer
     from ..detect.residuals import normalise, open_loop, parity_residuals, signals_from_table
 
-    if method not in RESIDUAL_METHODS:
-        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "--method")
-    if gain not in GAIN_METHODS:
-        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "--gain")
+    _check_residual_options(method, gain)
     if method == "fdeds":
         return _fdeds_residuals(plant, data, observer, gain, poles, measured, states)
     plant = load_plant(plant)
-    if method == "luenberger" and observer is None and gain == "place" and (
-            poles is None or len(poles) != len(plant.states)):
-        raise OptionError(f"--gain place needs --poles with {len(plant.states)} values, one per state", "--poles")
+    _check_poles(plant, method, observer, gain, poles)
     table = _table(data)
     sig = signals_from_table(plant, table)
     if method == "parity":
@@ -323,13 +318,7 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
         if method == "model":
             y_hat = open_loop(plant, sig)
         else:
-            if observer is not None:
-                from ..spec.observer import load_observer
-
-                L = np.asarray(load_observer(observer, plant).gain, dtype=np.float64)
-            else:
-                L = design_gain(plant, gain, poles)
-            _, y_hat = run_observer(plant, sig, L)
+            _, y_hat = run_observer(plant, sig, _luenberger_gain(plant, observer, gain, poles))
         r = sig.y - y_hat
         if not raw:
             r = normalise(r, plant)
@@ -337,16 +326,51 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
     return Table(("time", *names), np.vstack([sig.t[None, :], r]).T, table.file)
 
 
-def write_residuals(plant, data, output=None, *, raw: bool = False, fmt: str | None = None,
-                    chunk_rows: int = 65536):
-    """Open-loop residuals (``fdd residuals --method model``) of ``data``, written to ``output``
-    (a path, or ``None``/``-`` for stdout, in format ``fmt``) as they are computed.
+def _check_residual_options(method: str, gain: str) -> None:
+    from ..detect.observers import GAIN_METHODS
 
-    A continuous plant's nominal run is streamed in bounded memory
-    (:mod:`fddcli.detect.open_loop`, the one pass's numbers bit for bit): a CSV or TSV file
-    directly, standard input and compressed or binary tables after spooling them to disk
-    (:mod:`fddcli.data.spool`). Any other run is computed in one pass (:func:`residuals`) and
-    then written.
+    if method not in RESIDUAL_METHODS:
+        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "--method")
+    if gain not in GAIN_METHODS:
+        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "--gain")
+
+
+def _check_poles(plant, method, observer, gain, poles) -> None:
+    if method == "luenberger" and observer is None and gain == "place" and (
+            poles is None or len(poles) != len(plant.states)):
+        raise OptionError(f"--gain place needs --poles with {len(plant.states)} values, one per state", "--poles")
+
+
+def _luenberger_gain(plant, observer, gain, poles):
+    """The observer gain L (n, q): from an observer file (``fdd observer train``), else designed."""
+    import numpy as np
+
+    from ..detect.observers import design_gain
+
+    if observer is not None:
+        from ..spec.observer import load_observer
+
+        return np.asarray(load_observer(observer, plant).gain, dtype=np.float64)
+    return design_gain(plant, gain, poles)
+
+
+#: the methods :func:`write_residuals` streams
+STREAMED_RESIDUALS = ("model", "luenberger")
+
+
+def write_residuals(plant, data, output=None, *, method: str = "model", observer: str | None = None,
+                    gain: str = "kalman", poles: Sequence[complex] | None = None, raw: bool = False,
+                    fmt: str | None = None, chunk_rows: int = 65536):
+    """Residuals by the open-loop model or the Luenberger observer (``fdd residuals --method
+    model|luenberger``) of ``data``, written to ``output`` (a path, or ``None``/``-`` for stdout,
+    in format ``fmt``) as they are computed; the options are :func:`residuals`' own.
+
+    A continuous plant is streamed in bounded memory, the one pass's numbers bit for bit
+    (:mod:`fddcli.detect.open_loop`; the observer: :func:`fddcli.detect.observers.stream_observer`):
+    a CSV or TSV file directly, standard input and compressed or binary tables after spooling
+    them to disk (:mod:`fddcli.data.spool`). The open loop of a scenario with faults,
+    disturbances or breakpoints, and discrete or network plants, are computed in one pass
+    (:func:`residuals`) and then written.
 
     Returns
     -------
@@ -355,47 +379,68 @@ def write_residuals(plant, data, output=None, *, raw: bool = False, fmt: str | N
     """
     from ..data import iter_table_chunks
     from ..data.spool import Spool
-    from ..detect.open_loop import plain_text, plan, spoolable, streamable
+    from ..detect.open_loop import plain_end, plain_text, plan, spoolable
 
+    if method not in STREAMED_RESIDUALS:
+        raise OptionError(f"expected 'model' or 'luenberger', but found '{method}'", "--method")
+    _check_residual_options(method, gain)
     loaded = load_plant(plant)
+    _check_poles(loaded, method, observer, gain, poles)
+
+    def one_pass(d):
+        return _one_pass_residuals(loaded, d, output, method, observer, gain, poles, raw, fmt, chunk_rows)
+
+    if method == "model":
+        def ready(columns, t_end):
+            return plan(loaded, columns, t_end)
+    else:
+        if not spoolable(loaded):
+            return one_pass(data)
+        L = _luenberger_gain(loaded, observer, gain, poles)
+        need = {"time", *loaded.inputs, *loaded.measured}
+
+        def ready(columns, t_end):  # missing columns: the one pass names them
+            return (L, t_end) if need <= set(columns) else None
+
+    def stream(how, chunks, file):
+        return _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows)
+
     if not isinstance(data, (str, os.PathLike)):
-        return _one_pass_residuals(loaded, data, output, raw, fmt, chunk_rows)
+        return one_pass(data)
     path = os.fspath(data)
-    if plain_text(path) or not spoolable(loaded):
-        ready = streamable(loaded, path)
-        if ready is None:
-            return _one_pass_residuals(loaded, path, output, raw, fmt, chunk_rows)
-        return _stream_residuals(loaded, ready, iter_table_chunks(path, chunk_rows), path, output, raw, fmt,
-                                 chunk_rows)
+    if not spoolable(loaded):
+        return one_pass(path)
+    if plain_text(path):  # its end is read from its tail
+        end = plain_end(path)
+        how = None if end is None else ready(*end)
+        return one_pass(path) if how is None else stream(how, iter_table_chunks(path, chunk_rows), path)
     with Spool(path, chunk_rows) as spool:  # its last row gives the horizon's end
-        ready = plan(loaded, spool.columns, float(spool.last[spool.columns.index("time")])) if (
+        how = ready(spool.columns, float(spool.last[spool.columns.index("time")])) if (
             "time" in spool.columns) else None
-        if ready is None:
-            return _one_pass_residuals(loaded, spool.table(), output, raw, fmt, chunk_rows)
-        return _stream_residuals(loaded, ready, spool.chunks(chunk_rows), spool.file, output, raw, fmt, chunk_rows)
+        return one_pass(spool.table()) if how is None else stream(how, spool.chunks(chunk_rows), spool.file)
 
 
-def _one_pass_residuals(loaded, data, output, raw, fmt, chunk_rows):
+def _one_pass_residuals(loaded, data, output, method, observer, gain, poles, raw, fmt, chunk_rows):
     import numpy as np
 
     from ..data import write_table
     from ..detect.open_loop import ResidualRun
 
-    table = residuals(loaded, data, "model", raw=raw)
+    table = residuals(loaded, data, method, observer=observer, gain=gain, poles=poles, raw=raw)
     write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
     r = table.data[:, 1:].T
     peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
     return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak)
 
 
-def _stream_residuals(loaded, ready, chunks, file, output, raw, fmt, chunk_rows):
+def _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows):
     import contextlib
 
     from ..data import open_table
+    from ..detect.observers import stream_observer
     from ..detect.open_loop import ResidualRun, stream_open_loop
 
     names = ("time", *(f"r.{m}" for m in loaded.measured))
-    run, at_point, t_end = ready
     with contextlib.ExitStack() as stack:
         out = []
 
@@ -404,7 +449,12 @@ def _stream_residuals(loaded, ready, chunks, file, output, raw, fmt, chunk_rows)
                 out.append(stack.enter_context(open_table(output, list(names), fmt)))
             out[0].write(block)
 
-        samples, peak = stream_open_loop(at_point, run, t_end, iter(chunks), file, raw, write, chunk_rows)
+        if method == "model":
+            run, at_point, t_end = how
+            samples, peak = stream_open_loop(at_point, run, t_end, iter(chunks), file, raw, write, chunk_rows)
+        else:
+            gain, t_end = how
+            samples, peak = stream_observer(loaded, gain, t_end, iter(chunks), file, raw, write, chunk_rows)
     return ResidualRun(names, samples, peak)
 
 

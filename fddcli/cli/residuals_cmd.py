@@ -73,21 +73,22 @@ def residuals(
         return run_fleet("residuals", ctx, data, output, True, workers, scheduler,
                          head=(spec,))
     data = data[0]
-    if method == "model":  # streamed where the input allows (a CSV file of a nominal run)
+    pole_list = _poles(poles)
+    if method in ("model", "luenberger"):  # streamed where the plant allows (a continuous model)
         from ..api import write_residuals
 
         with options():
-            run = write_residuals(spec, data, output, raw=raw, fmt=fmt, chunk_rows=chunk_rows)
+            run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
+                                  raw=raw, fmt=fmt, chunk_rows=chunk_rows)
         write_sidecar(output, "residuals", command="residuals", spec=spec, method=method, normalised=not raw)
         info(f"{method} residuals of {len(run.columns) - 1} signals over {run.samples} samples; largest |r|: "
              + ", ".join(f"{n} {v:.3g}" for n, v in zip(run.columns[1:], run.peak)))
         return
-    pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
     with options():
         table = compute(spec, data, method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
                         measured=names, states=states)
-    # observers and parity relations: one pass over the whole table, then written a chunk at a time
+    # parity relations and the FDEDS observer: one pass over the whole table, then written a chunk at a time
     write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
     if method == "fdeds":
         model, obs, meas, r = table.model, table.observer, table.measured, table.residuals

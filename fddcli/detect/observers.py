@@ -93,13 +93,6 @@ def _interpolator(t: np.ndarray, v: np.ndarray) -> Callable[[float], np.ndarray]
     return at
 
 
-def _solver_options(plant) -> dict:
-    opts = {"method": plant.solver.method, "rtol": plant.solver.rtol, "atol": plant.solver.atol}
-    if plant.solver.max_step is not None:
-        opts["max_step"] = plant.solver.max_step
-    return opts
-
-
 def run_observer(plant, sig: Signals, gain: np.ndarray, x0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Run the Luenberger observer (eq. 5-5 linear, 5-7 nonlinear) over measured signals.
 
@@ -115,18 +108,96 @@ def run_observer(plant, sig: Signals, gain: np.ndarray, x0: np.ndarray | None = 
         return _run_discrete(plant, sig, gain, x0)
     from scipy.integrate import solve_ivp
 
-    u_at, y_at = _interpolator(sig.t, sig.u), _interpolator(sig.t, sig.y)
+    from ..simulate import solver_options
+
+    method, opts = solver_options(plant)
+    sol = solve_ivp(_observer_rhs(plant, gain, _interpolator(sig.t, sig.u), _interpolator(sig.t, sig.y)),
+                    (sig.t[0], sig.t[-1]), x0, t_eval=sig.t, method=method, **opts)
+    if sol.status < 0 or sol.t.size != sig.t.size:
+        reached = sol.t[-1] if sol.t.size else sig.t[0]
+        raise observer_failed(reached, sol.message)
+    check_estimate(sig.t, sol.y)
+    return sol.y, output_estimate(plant, sig.t, sol.y, sig.u)
+
+
+def _observer_rhs(plant, gain, u_at, y_at):
+    """dx̃/dt = f(x̃, u) + L (y − h(x̃, u)) of eq. 5-7, u and y interpolated at the time."""
+    p, meas = plant.params, plant.measured_index
     rhs, output = plant.rhs, plant.output
 
     def fn(tt, x):
         u = u_at(tt)
         return rhs(tt, x, u, p) + gain @ (y_at(tt) - output(tt, x, u, p)[meas])
+    return fn
 
-    sol = solve_ivp(fn, (sig.t[0], sig.t[-1]), x0, t_eval=sig.t, **_solver_options(plant))
-    if sol.status < 0 or sol.t.size != sig.t.size or not np.all(np.isfinite(sol.y)):
-        reached = sol.t[-1] if sol.t.size else sig.t[0]
-        raise NumericalError(f"the observer diverged or its solver failed at t = {reached:.6g}: {sol.message}")
-    return sol.y, output(sig.t, sol.y, sig.u, p)[meas]
+
+def output_estimate(plant, t, x_hat, u) -> np.ndarray:
+    """ỹ = h(x̃, u) of the measured outputs at the samples (q, T), sample by sample."""
+    return plant.output(t, x_hat, u, plant.params)[plant.measured_index]
+
+
+def observer_failed(reached: float, message: str) -> NumericalError:
+    """The error of an observer whose solver stopped at sample time ``reached``."""
+    return NumericalError(f"the observer diverged or its solver failed at t = {reached:.6g}: {message}")
+
+
+def check_estimate(t: np.ndarray, x_hat: np.ndarray) -> None:
+    """Exit 5 naming the first sample time whose state estimate (by column) is not finite."""
+    if not np.all(np.isfinite(x_hat)):
+        bad = t[np.argmax(~np.all(np.isfinite(x_hat), axis=0))]
+        raise NumericalError(f"the observer diverged: its state estimate is not finite from t = {bad:.6g}")
+
+
+def _window_interpolator(window, rows: str) -> Callable[[float], np.ndarray]:
+    """:func:`_interpolator` over the rows of a :class:`fddcli.detect.open_loop.Window` (``'u'`` or
+    ``'y'``): rows are read until the window passes the time, so the interval and the weights are
+    those of the whole table."""
+    def at(tt: float) -> np.ndarray:
+        w = window
+        while not w.done and w.t[-1] <= tt:
+            w.pull()
+        t, v = w.t, getattr(w, rows)
+        if tt < t[0] and w.start:
+            raise RuntimeError("the solver asked for a row already dropped")
+        i = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), t.size - 2)
+        wt = min(max((tt - t[i]) / (t[i + 1] - t[i]), 0.0), 1.0)
+        return v[:, i] * (1.0 - wt) + v[:, i + 1] * wt
+    return at
+
+
+def stream_observer(plant, gain: np.ndarray, t_end: float, chunks, file: str, raw: bool, write,
+                    block_rows: int = 65536) -> tuple[int, tuple[float, ...]]:
+    """The residuals y − ỹ of the continuous observer (eq. 5-7) over ``chunks`` of a table that
+    ends at ``t_end``, chunk by chunk: :func:`run_observer`'s numbers bit for bit, its solver
+    stepped by hand in ``solve_ivp``'s loop (:func:`fddcli.detect.open_loop.step_through`).
+    ``write(block)`` gets rows ``[time, r...]`` (normalised unless ``raw``).
+
+    Returns ``(samples, peak |r| per residual)``.
+    """
+    from ..simulate import solver_options
+    from .open_loop import SampleBuffer, Window, solver_class, step_through
+
+    window = Window(chunks, plant, file)
+    t0 = window.begin()
+    fn = _observer_rhs(plant, gain, _window_interpolator(window, "u"), _window_interpolator(window, "y"))
+    scale = nominal_scale(plant)
+    peak = np.full(len(plant.measured), -np.inf)
+
+    def emit(ts, x_hat, u, y) -> None:
+        check_estimate(ts, x_hat)
+        r = y - output_estimate(plant, ts, x_hat, u)
+        if not raw:
+            r = np.clip(r / scale[:, None], -1.0, 1.0)
+        np.fmax(peak, np.abs(r).max(axis=1), out=peak)
+        write(np.vstack([ts[None, :], r]).T)
+
+    buffer = SampleBuffer(window, block_rows, emit)
+    method, opts = solver_options(plant)
+    solver = solver_class(method)(fn, t0, plant.x0, float(t_end), vectorized=False, **opts)
+    step_through(solver, window, buffer, lambda message: observer_failed(buffer.reached, message))
+    buffer.flush()
+    window.check_end(t_end, buffer.emitted)
+    return buffer.emitted, tuple(float(v) for v in peak)
 
 
 def _run_discrete(plant, sig, gain, x0):
@@ -185,6 +256,8 @@ def _loss_and_gradient(plant, sig: Signals, gain: np.ndarray) -> tuple[float, np
     """
     from scipy.integrate import solve_ivp
 
+    from ..simulate import solver_options
+
     p, meas = plant.params, plant.measured_index
     n, q = gain.shape
     nl = n * q
@@ -207,7 +280,8 @@ def _loss_and_gradient(plant, sig: Signals, gain: np.ndarray) -> tuple[float, np
         return np.concatenate([rhs(tt, x, u, p) + gain @ e, ds.ravel()])
 
     z0 = np.concatenate([plant.x0, np.zeros(n * nl)])
-    sol = solve_ivp(fn, (sig.t[0], sig.t[-1]), z0, t_eval=sig.t, **_solver_options(plant))
+    method, opts = solver_options(plant)
+    sol = solve_ivp(fn, (sig.t[0], sig.t[-1]), z0, t_eval=sig.t, method=method, **opts)
     if sol.status < 0 or sol.t.size != sig.t.size or not np.all(np.isfinite(sol.y)):
         return float("inf"), np.zeros_like(gain)
     x, s = sol.y[:n], sol.y[n:].reshape(n, nl, -1)

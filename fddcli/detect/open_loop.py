@@ -56,8 +56,9 @@ def last_time(path: str, column: int, sep: str = ",") -> float | None:
     return value if np.isfinite(value) else None
 
 
-class _Window:
-    """The input rows between the solver's time and the rows read so far; ``at`` for each input."""
+class Window:
+    """The input rows between the solver's time and the rows read so far (``t``, the plant's
+    inputs ``u`` and measured outputs ``y``, time on the last axis)."""
 
     def __init__(self, chunks, plant, file: str):
         self._chunks = chunks
@@ -88,6 +89,14 @@ class _Window:
         self.y = np.concatenate([self.y, chunk.select(self._measured).T], axis=1)
         return True
 
+    def begin(self) -> float:
+        """Read the first two rows; the first time (the one pass's message for fewer rows)."""
+        while self.t.size < 2 and self.pull():
+            pass
+        if self.t.size < 2:
+            raise DataError("expected at least 2 rows of data", self.file, 2)
+        return float(self.t[0])
+
     def cover(self, t: float) -> None:
         """Read rows until the window reaches time t (or the table ends)."""
         while (not self.t.size or self.t[-1] < t) and self.pull():
@@ -100,12 +109,85 @@ class _Window:
             self.t, self.u, self.y = self.t[k:], self.u[:, k:], self.y[:, k:]
             self.start += k
 
+    def check_end(self, t_end: float, emitted: int) -> None:
+        """After the run: the table ended at ``t_end``, as its tail said, and every row was emitted."""
+        while self.pull():  # rows past the end read from the tail: the file grew while it was read
+            pass
+        if self.t[-1] != t_end or emitted != self.start + self.t.size:
+            raise DataError(f"the file changed while it was read: its last time was {t_end!r} when the run "
+                            f"began, {float(self.t[-1])!r} at its end; run again on a file that is complete",
+                            self.file)
+
+
+#: samples whose states wait for the output stage: each step keeps a few small arrays (~600 bytes
+#: a sample), so a full 65,536-row chunk of them would hold ~40 MB
+_PENDING_ROWS = 4096
+
+
+class SampleBuffer:
+    """The samples the solver has passed, with their states, handed on in blocks.
+
+    ``emit(t, Z, u, y)`` gets the sample times (T,), the states there (n, T) and the rows'
+    inputs (m, T) and measured outputs (q, T), at most ``rows`` samples at a time.
+    """
+
+    def __init__(self, window: Window, rows: int, emit):
+        self.window, self.rows, self.emit = window, min(rows, _PENDING_ROWS), emit
+        self.emitted, self.reached = 0, float(window.t[0])
+        self._pending: list = []
+        self._count = 0
+
+    def passed(self, t: float, states) -> None:
+        """Keep the samples in (last, t] with their states (``states(times)``, the step's dense output)."""
+        w = self.window
+        lo = self.emitted - w.start
+        hi = int(np.searchsorted(w.t, t, side="right"))
+        if hi <= lo:
+            return
+        ts = w.t[lo:hi].copy()
+        self._pending.append((ts, states(ts), w.u[:, lo:hi].copy(), w.y[:, lo:hi].copy()))
+        self.emitted += hi - lo
+        self._count += hi - lo
+        self.reached = float(ts[-1])
+        if self._count >= self.rows:
+            self.flush()
+
+    def flush(self) -> None:
+        if not self._pending:
+            return
+        parts = [np.concatenate([p[k] for p in self._pending], axis=-1) for k in range(4)]
+        self._pending.clear()
+        self._count = 0
+        self.emit(*parts)
+
+
+def step_through(solver, window: Window, buffer: SampleBuffer, failed) -> None:
+    """``solve_ivp``'s loop with ``t_eval``, by hand: step ``solver`` to its end, reading the rows
+    each step reaches and handing the samples it passed to ``buffer``; ``failed(message)`` is the
+    error of a failed step."""
+    while True:
+        message = solver.step()
+        if solver.status == "failed":
+            raise failed(message)
+        window.cover(solver.t)
+        buffer.passed(solver.t, lambda ts: solver.dense_output()(ts))
+        window.drop_before(solver.t)
+        if solver.status == "finished":
+            return
+
+
+def solver_class(method: str):
+    """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names)."""
+    from scipy import integrate
+
+    return getattr(integrate, method)
+
 
 @dataclass(frozen=True)
 class _Input:
     """Input ``i`` of the window, linearly interpolated (:class:`fddcli.simulate.Samples` on a window)."""
 
-    window: _Window
+    window: Window
     i: int
     piecewise_constant = False
 
@@ -139,7 +221,8 @@ def plan(plant, columns, t_end: float):
 
 
 def spoolable(plant) -> bool:
-    """Whether the plant's open-loop residuals can stream at all (a continuous, non-network model)."""
+    """Whether the plant's residuals can stream at all, by the open loop or the observer (a
+    continuous, non-network model)."""
     return plant.type != "network" and plant.dt is None
 
 
@@ -151,37 +234,23 @@ def plain_text(path: str) -> bool:
     return path != "-" and os.path.isfile(path) and is_text(format_of(path)) and not path.lower().endswith(".gz")
 
 
-def streamable(plant, data: str) -> tuple | None:
-    """:func:`plan` for a plain CSV or TSV file (:func:`plain_text`), its end read from its tail
-    (:func:`last_time`); None for any other input (standard input, a compressed or binary table
-    are spooled first: see :mod:`fddcli.data.spool`)."""
+def plain_end(path: str) -> tuple[tuple[str, ...], float] | None:
+    """The columns and the last time of a plain CSV or TSV file (:func:`plain_text`), from its
+    header and its tail (:func:`last_time`); None when either cannot be read plainly (the one
+    pass then reads the file, and names what is wrong)."""
     from ..data.formats import format_of, separator
     from ..data.read import parse_header
 
-    if not plain_text(data) or not spoolable(plant):
-        return None
-    sep = separator(format_of(data))
+    sep = separator(format_of(path))
     try:
-        with open(data, encoding="utf-8") as fh:
-            cols = parse_header(fh.readline(), data, sep)
+        with open(path, encoding="utf-8") as fh:
+            cols = parse_header(fh.readline(), path, sep)
     except (OSError, UnicodeDecodeError, DataError):
         return None
     if "time" not in cols:
-        return None  # the one pass names what is missing
-    t_end = last_time(data, cols.index("time"), sep)
-    return None if t_end is None else plan(plant, cols, t_end)
-
-
-#: samples whose states wait for the output stage: each step keeps a few small arrays (~600 bytes
-#: a sample), so a full 65,536-row chunk of them would hold ~40 MB
-_PENDING_ROWS = 4096
-
-
-def _solver_class(method: str):
-    """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names)."""
-    from scipy import integrate
-
-    return getattr(integrate, method)
+        return None
+    t_end = last_time(path, cols.index("time"), sep)
+    return None if t_end is None else (cols, t_end)
 
 
 def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, write, block_rows: int = 65536):
@@ -197,12 +266,8 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
                             solver_failed, solver_options)
     from .residuals import nominal_scale
 
-    window = _Window(chunks, plant, file)
-    while window.t.size < 2 and window.pull():
-        pass
-    if window.t.size < 2:
-        raise DataError("expected at least 2 rows of data", file, 2)
-    t0 = float(window.t[0])
+    window = Window(chunks, plant, file)
+    t0 = window.begin()
     inj = FaultInjection.of(plant.faults)
     block = PIBlock((), ())
     nf = len(plant.faults)
@@ -211,15 +276,8 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
                       block, inj, {}, None, np.zeros(nf), np.zeros(nf))
     scale = nominal_scale(plant)
     peak = np.full(len(plant.measured), -np.inf)
-    pending: list = []  # (times, states, inputs, measured outputs) of samples not yet written
-    done = {"emitted": 0, "pending": 0, "reached": t0}
 
-    def flush() -> None:
-        if not pending:
-            return
-        ts, Z, u, y = (np.concatenate([p[k] for p in pending], axis=-1) for k in range(4))
-        pending.clear()
-        done["pending"] = 0
+    def emit(ts, Z, u, y) -> None:
         check_solution(ts, Z)
         # the one pass's output stage over this block of samples, its inputs the rows themselves
         here = replace(run, t_eval=ts, inputs=tuple(Samples(ts, u[i]) for i in range(u.shape[0])))
@@ -230,43 +288,18 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
         np.fmax(peak, np.abs(r).max(axis=1), out=peak)
         write(np.vstack([ts[None, :], r]).T)
 
-    def passed(t: float, states) -> None:
-        """Keep the samples in (last, t] with their states (``states(times)``, the step's dense output)."""
-        lo = done["emitted"] - window.start
-        hi = int(np.searchsorted(window.t, t, side="right"))
-        if hi <= lo:
-            return
-        ts = window.t[lo:hi].copy()
-        pending.append((ts, states(ts), window.u[:, lo:hi].copy(), window.y[:, lo:hi].copy()))
-        done["emitted"] += hi - lo
-        done["pending"] += hi - lo
-        done["reached"] = float(ts[-1])
-        if done["pending"] >= min(block_rows, _PENDING_ROWS):
-            flush()
-
+    buffer = SampleBuffer(window, block_rows, emit)
     if t_end - t0 <= 1e-9 * max(1.0, abs(t_end)):
         window.cover(t_end)  # the one pass holds the state over so short a horizon
         z = np.asarray(plant.x0, dtype=float)
-        passed(t_end, lambda ts: np.repeat(z[:, None], ts.size, axis=1))
+        buffer.passed(t_end, lambda ts: np.repeat(z[:, None], ts.size, axis=1))
     else:
         try:
-            solver = _solver_class(method)(fn, t0, np.asarray(plant.x0, dtype=float), float(t_end),
-                                           vectorized=False, **opts)
-            while True:  # solve_ivp's loop with t_eval
-                message = solver.step()
-                if solver.status == "failed":
-                    raise solver_failed(method, done["reached"], message)
-                window.cover(solver.t)
-                passed(solver.t, lambda ts: solver.dense_output()(ts))
-                window.drop_before(solver.t)
-                if solver.status == "finished":
-                    break
+            solver = solver_class(method)(fn, t0, np.asarray(plant.x0, dtype=float), float(t_end),
+                                          vectorized=False, **opts)
+            step_through(solver, window, buffer, lambda message: solver_failed(method, buffer.reached, message))
         except _NotFinite as exc:
             raise not_finite(plant, "equation", exc.values, exc.t) from None
-    flush()
-    while window.pull():  # rows past the end read from the tail: the file grew while it was read
-        pass
-    if window.t[-1] != t_end or done["emitted"] != window.start + window.t.size:
-        raise DataError(f"the file changed while it was read: its last time was {t_end!r} when the run began, "
-                        f"{float(window.t[-1])!r} at its end; run again on a file that is complete", file)
-    return done["emitted"], tuple(float(p) for p in peak)
+    buffer.flush()
+    window.check_end(t_end, buffer.emitted)
+    return buffer.emitted, tuple(float(p) for p in peak)
