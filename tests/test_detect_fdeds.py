@@ -1,10 +1,13 @@
 """The event-based (FDEDS) Luenberger observer of eq 5-11 and ``fdd residuals --method fdeds``."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_are
 
+from fddcli import api
 from fddcli.des.model import load_model
 from fddcli.des.run import simulate
 from fddcli.detect.fdeds_observer import (
@@ -16,7 +19,7 @@ from fddcli.detect.fdeds_observer import (
     run_fdeds_observer,
     train_fdeds_gain,
 )
-from fddcli.errors import NumericalError
+from fddcli.errors import DataError, NumericalError
 from fddcli.io import read_table
 
 MODEL = "specs/examples/actuator_fdeds.yaml"
@@ -300,3 +303,43 @@ def test_cli_fdeds_training_from_the_kalman_gain_to_stdout(cli, model, tmp_path)
     assert "epoch 1: loss 0.011066" in res.err
     rows = [ln for ln in res.out.splitlines() if ln.startswith("  - [")]
     np.testing.assert_array_equal([[float(ln[5:-1])] for ln in rows], kalman)   # one epoch: the start gain
+
+
+@pytest.mark.parametrize("integrator", ["euler", "solve_ivp"])
+def test_the_streamed_observer_gives_the_one_pass_bytes_in_any_chunking(tmp_path, cli, integrator):
+    from fddcli.data import write_table
+
+    spec = tmp_path / "model.yaml"
+    text = Path(MODEL).read_text()
+    spec.write_text(text.replace("\ndt: 0.05", f"\ndt: 0.05\nintegrator: {integrator}") if integrator != "euler"
+                    else text)
+    for folder in ("actuator_fdeds_rules.yaml",):
+        (tmp_path / folder).write_text((Path(MODEL).parent / folder).read_text())
+    for kw, flags in (({"measured": ["P"], "states": True}, ["--measured", "P", "--states"]), ({}, [])):
+        table = api.residuals(str(spec), WEAR, "fdeds", **kw)
+        write_table(list(table.columns), table.data, str(tmp_path / "one.csv"))
+        want = (tmp_path / "one.csv").read_text()
+        for n in ("1", "7", "65536"):
+            res = cli("residuals", str(spec), WEAR, "--method", "fdeds", "--chunk-rows", n, *flags)
+            assert res.code == 0 and res.out == want, n
+        res = cli("residuals", str(spec), "-", "--method", "fdeds", "--chunk-rows", "7", *flags,
+                  stdin=Path(WEAR).read_text())
+        assert res.code == 0 and res.out == want
+
+
+@pytest.mark.parametrize("row,edit,message", [
+    (50, lambda c: [str(float(c[0]) + 0.01)] + c[1:], "the fdeds observer needs 'time' to increase by a constant "
+                                                     "step (its integration step), but the step changes here"),
+    (40, lambda c: c[:2] + ["1.5"] + c[3:], "membership '1.5' of event 'beta' is outside [0, 1]"),
+    (9, lambda c: c[:4] + ["-0.25"], "membership '-0.25' of place 'P' is outside [0, 1]"),
+])
+def test_the_streamed_observer_finds_a_bad_row_in_a_later_chunk(cli, tmp_path, row, edit, message):
+    lines = Path(WEAR).read_text().splitlines()
+    lines[row - 1] = ",".join(edit(lines[row - 1].split(",")))
+    path = _bad(tmp_path, "\n".join(lines) + "\n")
+    with pytest.raises(DataError) as one_pass:
+        api.residuals(MODEL, path, "fdeds")
+    assert one_pass.value.render() == f"{path}:{row}: error: {message}"
+    res = cli("residuals", MODEL, path, "--method", "fdeds", "--chunk-rows", "7", "-o", str(tmp_path / "out.csv"))
+    assert res.code == 4 and res.err.strip() == one_pass.value.render()
+    assert not (tmp_path / "out.csv").exists()

@@ -354,48 +354,49 @@ def _luenberger_gain(plant, observer, gain, poles):
     return design_gain(plant, gain, poles)
 
 
-#: the methods :func:`write_residuals` streams
-STREAMED_RESIDUALS = ("model", "luenberger")
-
-
 def write_residuals(plant, data, output=None, *, method: str = "model", observer: str | None = None,
-                    gain: str = "kalman", poles: Sequence[complex] | None = None, raw: bool = False,
-                    fmt: str | None = None, chunk_rows: int = 65536):
-    """Residuals by the open-loop model or the Luenberger observer (``fdd residuals --method
-    model|luenberger``) of ``data``, written to ``output`` (a path, or ``None``/``-`` for stdout,
-    in format ``fmt``) as they are computed; the options are :func:`residuals`' own.
+                    gain: str = "kalman", poles: Sequence[complex] | None = None, order: int = 2, raw: bool = False,
+                    measured: Sequence[str] | None = None, states: bool = False, fmt: str | None = None,
+                    chunk_rows: int = 65536):
+    """Residuals (``fdd residuals``) of ``data`` written to ``output`` (a path, or ``None``/``-``
+    for stdout, in format ``fmt``) as they are computed; the options are :func:`residuals`' own.
 
-    A continuous plant is streamed in bounded memory, the one pass's numbers bit for bit
-    (:mod:`fddcli.detect.open_loop`; the observer: :func:`fddcli.detect.observers.stream_observer`):
-    a CSV or TSV file directly, standard input and compressed or binary tables after spooling
-    them to disk (:mod:`fddcli.data.spool`). The open loop of a scenario with faults,
-    disturbances or breakpoints, and discrete or network plants, are computed in one pass
-    (:func:`residuals`) and then written.
+    Streamed in bounded memory, the one pass's numbers bit for bit:
+
+    * ``model`` and ``luenberger`` of a continuous plant (:mod:`fddcli.detect.open_loop`,
+      :func:`fddcli.detect.observers.stream_observer`): a CSV or TSV file directly, standard
+      input and compressed or binary tables after spooling them to disk
+      (:mod:`fddcli.data.spool`), since the solver needs the horizon's end first;
+    * ``fdeds`` (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), from any input.
+
+    Computed in one pass (:func:`residuals`) and then written: ``parity``, the open loop of a
+    scenario with faults, disturbances or breakpoints, and discrete or network plants.
 
     Returns
     -------
-    fddcli.detect.open_loop.ResidualRun
-        The columns written, the number of samples and the largest |r| of each residual.
+    fddcli.detect.residuals.ResidualRun
+        The columns written, the number of samples, the largest |r| of each residual, the
+        plant's name (and the FDEDS observer's step).
     """
     from ..data import iter_table_chunks
     from ..data.spool import Spool
     from ..detect.open_loop import plain_end, plain_text, plan, spoolable
 
-    if method not in STREAMED_RESIDUALS:
-        raise OptionError(f"expected 'model' or 'luenberger', but found '{method}'", "--method")
     _check_residual_options(method, gain)
+    if method == "fdeds":
+        return _write_fdeds_residuals(plant, data, output, observer, gain, poles, measured, states, fmt, chunk_rows)
     loaded = load_plant(plant)
     _check_poles(loaded, method, observer, gain, poles)
 
     def one_pass(d):
-        return _one_pass_residuals(loaded, d, output, method, observer, gain, poles, raw, fmt, chunk_rows)
+        return _one_pass_residuals(loaded, d, output, method, observer, gain, poles, order, raw, fmt, chunk_rows)
 
+    if method == "parity" or not spoolable(loaded) or not isinstance(data, (str, os.PathLike)):
+        return one_pass(data)
     if method == "model":
         def ready(columns, t_end):
             return plan(loaded, columns, t_end)
     else:
-        if not spoolable(loaded):
-            return one_pass(data)
         L = _luenberger_gain(loaded, observer, gain, poles)
         need = {"time", *loaded.inputs, *loaded.measured}
 
@@ -405,11 +406,7 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
     def stream(how, chunks, file):
         return _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows)
 
-    if not isinstance(data, (str, os.PathLike)):
-        return one_pass(data)
     path = os.fspath(data)
-    if not spoolable(loaded):
-        return one_pass(path)
     if plain_text(path):  # its end is read from its tail
         end = plain_end(path)
         how = None if end is None else ready(*end)
@@ -420,34 +417,46 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
         return one_pass(spool.table()) if how is None else stream(how, spool.chunks(chunk_rows), spool.file)
 
 
-def _one_pass_residuals(loaded, data, output, method, observer, gain, poles, raw, fmt, chunk_rows):
+def _one_pass_residuals(loaded, data, output, method, observer, gain, poles, order, raw, fmt, chunk_rows):
     import numpy as np
 
     from ..data import write_table
-    from ..detect.open_loop import ResidualRun
+    from ..detect.residuals import ResidualRun
 
-    table = residuals(loaded, data, method, observer=observer, gain=gain, poles=poles, raw=raw)
+    table = residuals(loaded, data, method, observer=observer, gain=gain, poles=poles, order=order, raw=raw)
     write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
     r = table.data[:, 1:].T
     peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
-    return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak)
+    return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak, loaded.name)
+
+
+def _first_block_opens(stack, output, fmt):
+    """``write(columns, block)``: the output table is opened with the first block, so a table
+    failing in its first chunk writes nothing."""
+    from ..data import open_table
+
+    out = []
+
+    def write(columns, block):
+        if not out:
+            out.append(stack.enter_context(open_table(output, list(columns), fmt)))
+        out[0].write(block)
+    return write
 
 
 def _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows):
     import contextlib
 
-    from ..data import open_table
     from ..detect.observers import stream_observer
-    from ..detect.open_loop import ResidualRun, stream_open_loop
+    from ..detect.open_loop import stream_open_loop
+    from ..detect.residuals import ResidualRun
 
     names = ("time", *(f"r.{m}" for m in loaded.measured))
     with contextlib.ExitStack() as stack:
-        out = []
+        opened = _first_block_opens(stack, output, fmt)
 
-        def write(block):  # opened with the first block: a table failing in its first chunk writes nothing
-            if not out:
-                out.append(stack.enter_context(open_table(output, list(names), fmt)))
-            out[0].write(block)
+        def write(block):
+            opened(names, block)
 
         if method == "model":
             run, at_point, t_end = how
@@ -455,36 +464,68 @@ def _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk
         else:
             gain, t_end = how
             samples, peak = stream_observer(loaded, gain, t_end, iter(chunks), file, raw, write, chunk_rows)
-    return ResidualRun(names, samples, peak)
+    return ResidualRun(names, samples, peak, loaded.name)
 
 
-def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
-    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model."""
-    import numpy as np
-
-    from ..detect.fdeds_observer import check_measured, design_fdeds_gain, fdeds_data, run_fdeds_observer
-
+def _fdeds_options(spec, observer, gain, poles, measured):
+    """The FDEDS model and the ``--measured`` places, checked before any data is read."""
     model = load_model(spec, kinds=("fdeds",))
     names = None
     if measured is not None:
+        from ..detect.fdeds_observer import check_measured
+
         try:
             names = check_measured(model, list(measured))
         except ValueError as exc:
             raise OptionError(str(exc), "--measured") from None
     if observer is None and gain == "place" and (poles is None or len(poles) != model.n_places):
         raise OptionError(f"--gain place needs --poles with {model.n_places} values, one per place", "--poles")
+    return model, names
+
+
+def _fdeds_gain(model, observer, gain, poles):
+    """``gain_of(measured names, measured indices, mu0)``: L from an observer file, else designed
+    on the linearised rule base at the first row's events."""
+    import numpy as np
+
+    from ..detect.fdeds_observer import design_fdeds_gain
+
+    def gain_of(meas, idx, mu0):
+        if observer is not None:
+            from types import SimpleNamespace
+
+            from ..spec.observer import load_observer
+
+            target = SimpleNamespace(name=model.name, states=model.places, measured=tuple(meas))
+            return np.asarray(load_observer(observer, target).gain, dtype=np.float64)
+        return design_fdeds_gain(model, idx, mu0, gain, poles)
+    return gain_of
+
+
+def _write_fdeds_residuals(spec, data, output, observer, gain, poles, measured, states, fmt, chunk_rows):
+    import contextlib
+
+    from ..data import iter_table_chunks
+    from ..detect.fdeds_observer import stream_fdeds_observer
+
+    model, names = _fdeds_options(spec, observer, gain, poles, measured)
+    chunks = iter_table_chunks(str(data), chunk_rows) if isinstance(data, (str, os.PathLike)) else [_table(data)]
+    with contextlib.ExitStack() as stack:
+        return stream_fdeds_observer(model, iter(chunks), _fdeds_gain(model, observer, gain, poles),
+                                     _first_block_opens(stack, output, fmt), names, states)
+
+
+def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
+    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model."""
+    import numpy as np
+
+    from ..detect.fdeds_observer import fdeds_data, run_fdeds_observer
+
+    model, names = _fdeds_options(spec, observer, gain, poles, measured)
     table = _table(data)
     obs = fdeds_data(model, table, names)
     meas = [model.places[i] for i in obs.measured]
-    if observer is not None:
-        from types import SimpleNamespace
-
-        from ..spec.observer import load_observer
-
-        target = SimpleNamespace(name=model.name, states=model.places, measured=tuple(meas))
-        L = np.asarray(load_observer(observer, target).gain, dtype=np.float64)
-    else:
-        L = design_fdeds_gain(model, obs.measured, obs.mu[0], gain, poles)
+    L = _fdeds_gain(model, observer, gain, poles)(meas, obs.measured, obs.mu[0])
     q_hat, y_hat = run_fdeds_observer(model, obs, L)
     r = obs.y - y_hat
     cols = ["time", *(f"r.{m}" for m in meas)]

@@ -58,10 +58,8 @@ def residuals(
     scheduler: Optional[str] = scheduler_option(),
 ) -> None:
     """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value."""
-    import numpy as np
-
-    from ..api import residuals as compute
-    from ..data import check_format, write_table
+    from ..api import write_residuals
+    from ..data import check_format
     from ..sidecar import write_sidecar
     from .output import options
 
@@ -74,34 +72,19 @@ def residuals(
                          head=(spec,))
     data = data[0]
     pole_list = _poles(poles)
-    if method in ("model", "luenberger"):  # streamed where the plant allows (a continuous model)
-        from ..api import write_residuals
-
-        with options():
-            run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
-                                  raw=raw, fmt=fmt, chunk_rows=chunk_rows)
-        write_sidecar(output, "residuals", command="residuals", spec=spec, method=method, normalised=not raw)
-        info(f"{method} residuals of {len(run.columns) - 1} signals over {run.samples} samples; largest |r|: "
-             + ", ".join(f"{n} {v:.3g}" for n, v in zip(run.columns[1:], run.peak)))
-        return
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
     with options():
-        table = compute(spec, data, method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
-                        measured=names, states=states)
-    # parity relations and the FDEDS observer: one pass over the whole table, then written a chunk at a time
-    write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
+        run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
+                              order=order, raw=raw, measured=names, states=states, fmt=fmt, chunk_rows=chunk_rows)
+    residual = [c for c in run.columns if c.startswith("r.")]
+    peaks = ", ".join(f"{n} {v:.3g}" for n, v in zip(residual, run.peak))
     if method == "fdeds":
-        model, obs, meas, r = table.model, table.observer, table.measured, table.residuals
         write_sidecar(output, "residuals", command="residuals", spec=spec, method="fdeds")
-        info(f"fdeds observer of '{model.name}' over {obs.t.size} samples (dt {obs.dt:g}), measured "
-             f"{', '.join(meas)}; largest |r|: "
-             + ", ".join(f"r.{m} {v:.3g}" for m, v in zip(meas, np.abs(r).max(axis=0))))
+        info(f"fdeds observer of '{run.name}' over {run.samples} samples (dt {run.dt:g}), measured "
+             f"{', '.join(c[2:] for c in residual)}; largest |r|: {peaks}")
         return
     write_sidecar(output, "residuals", command="residuals", spec=spec, method=method, normalised=not raw)
-    r = table.data[:, 1:].T
-    peak = np.nanmax(np.abs(r), axis=1) if r.size else []
-    info(f"{method} residuals of {len(table.columns) - 1} signals over {table.data.shape[0]} samples; largest |r|: "
-         + ", ".join(f"{n} {v:.3g}" for n, v in zip(table.columns[1:], peak)))
+    info(f"{method} residuals of {len(run.columns) - 1} signals over {run.samples} samples; largest |r|: {peaks}")
 
 
 def register(app: typer.Typer) -> None:

@@ -111,7 +111,8 @@ def bind_rules(loaded, auto) -> BoundRules:
     return BoundRules(program, kind, index, target, str(path), name)
 
 
-def integrate(rules: BoundRules, q0: np.ndarray, mu: np.ndarray, dt: float, method: str = "euler") -> np.ndarray:
+def integrate(rules: BoundRules, q0: np.ndarray, mu: np.ndarray, dt: float, method: str = "euler",
+              first: int = 0) -> np.ndarray:
     """Integrate an FDEDS over piecewise-constant event memberships (eqs 4-17, 4-20).
 
     Parameters
@@ -122,6 +123,8 @@ def integrate(rules: BoundRules, q0: np.ndarray, mu: np.ndarray, dt: float, meth
         Event memberships, held constant over each step of length ``dt``.
     method : {'euler', 'solve_ivp'}
         Forward Euler (eq 4-17) or scipy's RK45 over each step (eq 4-20).
+    first : int
+        The number of the steps before ``mu[:, 0]`` (a stream's chunk), for messages.
 
     Returns
     -------
@@ -148,6 +151,6 @@ def integrate(rules: BoundRules, q0: np.ndarray, mu: np.ndarray, dt: float, meth
 
         sol = solve_ivp(f, (0.0, dt), out[:, k].ravel(), rtol=1e-6, atol=1e-9)
         if not sol.success:
-            raise NumericalError(f"solve_ivp failed at step {k + 1}: {sol.message}")
+            raise NumericalError(f"solve_ivp failed at step {first + k + 1}: {sol.message}")
         out[:, k + 1] = np.clip(sol.y[:, -1].reshape(b, n), 0.0, 1.0)
     return out

@@ -108,17 +108,18 @@ def _number(s: str, col: str, name: str, row: int, j: int | None = None) -> floa
 
 
 def simulate(auto: Automaton, q0: np.ndarray, mu: np.ndarray, integrator: str | None = None,
-             dt: float | None = None) -> np.ndarray:
+             dt: float | None = None, first: int = 0) -> np.ndarray:
     """Trajectories of a model: q0 (B, n), mu (B, T, m) -> (B, T + 1, n).
 
     DES and FDES evolve by max-min/max-product composition (eq 4-1, Example 4.5);
-    an FDEDS integrates its rule base (eq 4-17 or 4-20).
+    an FDEDS integrates its rule base (eq 4-17 or 4-20). ``first`` is the number of the
+    steps before ``mu``'s first (a stream's chunk), for messages.
     """
     if auto.kind == "fdeds":
         from .fdeds import integrate
 
         return integrate(auto.extra["rules"], q0, mu, dt or auto.extra.get("dt", 0.1),
-                         integrator or auto.extra.get("integrator", "euler"))
+                         integrator or auto.extra.get("integrator", "euler"), first)
     from .evolve import evolve
 
     return evolve(auto.structure, q0, mu, auto.composition)
@@ -148,7 +149,7 @@ def run_stream(auto: Automaton, events: str, output: str | None, integrator: str
     with contextlib.ExitStack() as stack:
         out = None
         for mu, time, _ in iter_events(events, auto, chunk_rows, follow):
-            traj = simulate(auto, q[None], mu[None], integrator, dt)[0]
+            traj = simulate(auto, q[None], mu[None], integrator, dt, step)[0]
             if out is None:
                 cols = ["step"] + (["time"] if time is not None else []) + list(auto.places)
                 out = stack.enter_context(open_table(output, cols, fmt, follow=follow))

@@ -103,28 +103,46 @@ def fdeds_data(model, table, measured: list[str] | None = None) -> FdedsData:
     value read must be a membership in [0, 1]; ``time`` must increase by a
     constant step (the integrator's Δt).
     """
-    places, events = list(model.places), list(model.events)
-    if measured is None:
-        measured = [p for p in places if p in table.columns]
-        if not measured:
-            raise DataError(f"no measured place: the data has no column named after a place of model "
-                            f"'{model.name}' ({', '.join(repr(p) for p in places)})", table.file, 1)
-    known = known_events(model)
-    need = ["time", *(e for e, k in zip(events, known) if k), *measured]
-    missing = [c for c in need if c not in table.columns]
-    if missing:
-        raise DataError(f"missing column{'s' if len(missing) > 1 else ''} {', '.join(repr(c) for c in missing)} "
-                        f"that the observer of model '{model.name}' needs (time, its observable events and "
-                        "the measured places)", table.file, 1)
+    measured = observer_columns(model, table.columns, table.file, measured)
     t = table.column("time")
     if t.size < 2:
         raise DataError("expected at least 2 rows of data", table.file, 2)
-    steps = np.diff(t)
-    dt = float(steps[0])
-    if not dt > 0 or not np.allclose(steps, dt, rtol=1e-6, atol=0):
-        bad = int(np.argmax(~np.isclose(steps, dt, rtol=1e-6, atol=0))) + 3
+    dt = float(t[1] - t[0])
+    mu, y = observer_block(model, table, measured, None, dt, 0)
+    return FdedsData(t, mu, y, np.array([list(model.places).index(p) for p in measured], np.int64), dt)
+
+
+def observer_columns(model, columns, file: str, measured: list[str] | None = None) -> list[str]:
+    """The measured places, ``measured`` or by default every place with a column; exit 4 naming
+    the columns missing (time, the observable events, the measured places)."""
+    places, events = list(model.places), list(model.events)
+    if measured is None:
+        measured = [p for p in places if p in columns]
+        if not measured:
+            raise DataError(f"no measured place: the data has no column named after a place of model "
+                            f"'{model.name}' ({', '.join(repr(p) for p in places)})", file, 1)
+    need = ["time", *(e for e, k in zip(events, known_events(model)) if k), *measured]
+    missing = [c for c in need if c not in columns]
+    if missing:
+        raise DataError(f"missing column{'s' if len(missing) > 1 else ''} {', '.join(repr(c) for c in missing)} "
+                        f"that the observer of model '{model.name}' needs (time, its observable events and "
+                        "the measured places)", file, 1)
+    return measured
+
+
+def observer_block(model, table, measured: list[str], t_prev: float | None, dt: float, start: int):
+    """The events ``mu`` (T, m, unknown ones 0) and measured places ``y`` (T, p) of rows ``start``…
+    of a table (``table`` holds them), checked: each time step equal to ``dt`` (relative 1e-6;
+    ``t_prev`` is the time of the row before, None for the first), each value a membership."""
+    t = table.column("time")
+    steps = np.diff(t) if t_prev is None else np.diff(np.concatenate([[t_prev], t]))
+    first = start if t_prev is None else start - 1  # global index of the row each step starts from
+    close = np.isclose(steps, dt, rtol=1e-6, atol=0)
+    if not dt > 0 or not close.all():
+        bad = 3 if not dt > 0 else first + int(np.argmax(~close)) + 3
         raise DataError("the fdeds observer needs 'time' to increase by a constant step (its integration "
                         "step), but the step changes here", table.file, bad)
+    events, known = list(model.events), known_events(model)
     mu = np.zeros((t.size, len(events)))
     for j, e in enumerate(events):
         if known[j]:
@@ -136,8 +154,8 @@ def fdeds_data(model, table, measured: list[str] | None = None) -> FdedsData:
             r, c = np.argwhere(outside)[0]
             col = (events if name == "event" else measured)[c]
             raise DataError(f"membership '{block[r, c]:g}' of {name} '{col}' is outside [0, 1]", table.file,
-                            int(r) + 2)
-    return FdedsData(t, mu, y, np.array([places.index(p) for p in measured], np.int64), dt)
+                            start + int(r) + 2)
+    return mu, y
 
 
 def check_measured(model, names: list[str]) -> list[str]:
@@ -171,13 +189,74 @@ def run_fdeds_observer(model, data: FdedsData, gain: np.ndarray, q0: np.ndarray 
     y_hat : ndarray, shape (T, p)
         ỹ = q̃[measured]; the residual is ``data.y - y_hat``.
     """
+    rhs = CorrectedRules(model.extra["rules"], model.n_events, data.measured, np.asarray(gain, np.float64))
+    start = np.asarray(model.initial if q0 is None else q0, np.float64)
+    q_hat, _ = _observe(rhs, start, data.mu, data.y, data.dt, integrator or model.extra.get("integrator", "euler"))
+    return q_hat, q_hat[:, data.measured]
+
+
+def _observe(rhs: CorrectedRules, q0: np.ndarray, mu: np.ndarray, y: np.ndarray, dt: float, integrator: str,
+             first: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The estimates before each sample's correction (T, n) and the state after the last (n,),
+    from state ``q0`` (n,) over samples ``first``… (eq. 5-11); each step depends only on the state
+    before it, so a table cut into blocks gives the one pass's estimates."""
     from ..des.fdeds import integrate
 
-    rhs = CorrectedRules(model.extra["rules"], model.n_events, data.measured, np.asarray(gain, np.float64))
-    start = np.asarray(model.initial if q0 is None else q0, np.float64)[None, :]
-    z = np.hstack([data.mu, data.y])[None]
-    q_hat = integrate(rhs, start, z, data.dt, integrator or model.extra.get("integrator", "euler"))[0, :-1]
-    return q_hat, q_hat[:, data.measured]
+    out = integrate(rhs, q0[None, :], np.hstack([mu, y])[None], dt, integrator, first)[0]
+    return out[:-1], out[-1]
+
+
+def stream_fdeds_observer(model, chunks, gain_of, write, measured: list[str] | None = None, states: bool = False,
+                          integrator: str | None = None):
+    """The observer of eq. 5-11 over ``chunks`` (tables), chunk by chunk: :func:`fdeds_data` and
+    :func:`run_fdeds_observer`'s numbers and messages, the state carried from chunk to chunk.
+
+    ``gain_of(measured names, measured indices, mu0)`` gives L (n, p) once the first rows are read
+    (``mu0``: the first row's events); ``write(columns, block)`` gets the rows
+    ``[time, r.<place>..., (q.<place>...)]``.
+
+    Returns
+    -------
+    fddcli.detect.residuals.ResidualRun
+    """
+    from .residuals import ResidualRun
+
+    rows = 0
+    t_prev = dt = rhs = q = peak = None
+    columns: tuple[str, ...] = ()
+    integ = integrator or model.extra.get("integrator", "euler")
+    pending = None  # a first chunk of one row waits for the second row, which gives dt
+    for table in chunks:
+        if pending is not None:
+            table = type(table)(table.columns, np.concatenate([pending.data, table.data]), table.file, 2)
+            pending = None
+        if rhs is None:
+            measured = observer_columns(model, table.columns, table.file, measured)
+            if table.data.shape[0] < 2:
+                pending = table
+                continue
+            idx = np.array([list(model.places).index(p) for p in measured], np.int64)
+            t = table.column("time")
+            dt = float(t[1] - t[0])
+            mu, y = observer_block(model, table, measured, None, dt, 0)
+            gain = np.asarray(gain_of(measured, idx, mu[0]), np.float64)
+            rhs = CorrectedRules(model.extra["rules"], model.n_events, idx, gain)
+            q = np.asarray(model.initial, np.float64)
+            columns = ("time", *(f"r.{m}" for m in measured)) + (
+                tuple(f"q.{p}" for p in model.places) if states else ())
+            peak = np.zeros(len(measured))
+        else:
+            t = table.column("time")
+            mu, y = observer_block(model, table, measured, t_prev, dt, rows)
+        q_hat, q = _observe(rhs, q, mu, y, dt, integ, rows)
+        r = y - q_hat[:, rhs.measured]
+        np.maximum(peak, np.abs(r).max(axis=0), out=peak)
+        write(columns, np.hstack([t[:, None], r] + ([q_hat] if states else [])))
+        rows += t.size
+        t_prev = float(t[-1])
+    if rhs is None:
+        raise DataError("expected at least 2 rows of data", pending.file if pending is not None else "", 2)
+    return ResidualRun(columns, rows, tuple(float(v) for v in peak), model.name, dt)
 
 
 def _rate_and_jacobian(rules, q: np.ndarray, mu: np.ndarray, h: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:

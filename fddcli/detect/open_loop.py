@@ -26,15 +26,6 @@ import numpy as np
 from ..errors import DataError
 
 
-@dataclass(frozen=True)
-class ResidualRun:
-    """What a residual run wrote (streamed or in one pass): its columns, samples and largest |r| per residual."""
-
-    columns: tuple[str, ...]
-    samples: int
-    peak: tuple[float, ...]
-
-
 def last_time(path: str, column: int, sep: str = ",") -> float | None:
     """The value of column ``column`` in the last row of a CSV or TSV file, from its tail; None
     when it cannot be read plainly (no such file, a quoted or short row, a bad number)."""

@@ -19,6 +19,19 @@ from ..errors import DataError
 
 
 @dataclass(frozen=True)
+class ResidualRun:
+    """What a residual run wrote, streamed or in one pass: its columns, samples, the largest |r| of
+    each residual column (``r.…``), the plant's (or FDEDS model's) name and, for the FDEDS
+    observer, its integration step."""
+
+    columns: tuple[str, ...]
+    samples: int
+    peak: tuple[float, ...]
+    name: str
+    dt: float | None = None
+
+
+@dataclass(frozen=True)
 class Signals:
     """Measured inputs and outputs of a plant: ``t`` (T,), ``u`` (m, T), ``y`` (q, T)."""
 
