@@ -367,10 +367,12 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
       :func:`fddcli.detect.observers.stream_observer`): a CSV or TSV file directly, standard
       input and compressed or binary tables after spooling them to disk
       (:mod:`fddcli.data.spool`), since the solver needs the horizon's end first;
-    * ``fdeds`` (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), from any input.
+    * ``fdeds`` (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), from any input;
+    * ``parity``, from a spool read twice: its times first (the sampling step is their median).
 
-    Computed in one pass (:func:`residuals`) and then written: ``parity``, the open loop of a
-    scenario with faults, disturbances or breakpoints, and discrete or network plants.
+    Computed in one pass (:func:`residuals`) and then written: the open loop of a scenario with
+    faults, disturbances or breakpoints, and the open loop or observer of a discrete or network
+    plant.
 
     Returns
     -------
@@ -391,7 +393,11 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
     def one_pass(d):
         return _one_pass_residuals(loaded, d, output, method, observer, gain, poles, order, raw, fmt, chunk_rows)
 
-    if method == "parity" or not spoolable(loaded) or not isinstance(data, (str, os.PathLike)):
+    if not isinstance(data, (str, os.PathLike)):
+        return one_pass(data)
+    if method == "parity":
+        return _write_parity(loaded, os.fspath(data), output, order, one_pass, fmt, chunk_rows)
+    if not spoolable(loaded):
         return one_pass(data)
     if method == "model":
         def ready(columns, t_end):
@@ -415,6 +421,37 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
         how = ready(spool.columns, float(spool.last[spool.columns.index("time")])) if (
             "time" in spool.columns) else None
         return one_pass(spool.table()) if how is None else stream(how, spool.chunks(chunk_rows), spool.file)
+
+
+def _write_parity(loaded, path, output, order, one_pass, fmt, chunk_rows):
+    """Parity residuals (eq. 2-3) streamed from a spool: a first pass over its times gives the
+    sampling step (their median, as in the one pass), the second computes and writes."""
+    import contextlib
+
+    import numpy as np
+
+    from ..data.spool import Spool
+    from ..detect.residuals import ParityStream, ResidualRun, check_parity_plant, time_steps, uniform_step
+
+    with Spool(path, chunk_rows) as spool:
+        if not {"time", *loaded.inputs, *loaded.measured} <= set(spool.columns):
+            return one_pass(spool.table())  # it names what is missing
+        rows, counts = time_steps(spool.chunks(chunk_rows), spool.file)
+        check_parity_plant(loaded, spool.file)
+        if loaded.dt is None and counts is None:
+            return one_pass(spool.table())  # too many distinct steps to take their median in bounded memory
+        dt = loaded.dt if loaded.dt is not None else uniform_step(counts, spool.file)
+        stream = ParityStream(loaded, dt, order, rows, spool.file)
+        names = ("time", *(f"r.parity{i + 1}" for i in range(stream.relations)))
+        peak = np.full(stream.relations, -np.inf)
+        with contextlib.ExitStack() as stack:
+            write = _first_block_opens(stack, output, fmt)
+            for chunk in spool.chunks(chunk_rows):
+                r = stream.push(chunk.select(list(loaded.inputs)).T, chunk.select(list(loaded.measured)).T)
+                if np.isfinite(r).any():
+                    np.fmax(peak, np.nanmax(np.abs(r), axis=1), out=peak)
+                write(names, np.vstack([chunk.column("time")[None, :], r]).T)
+    return ResidualRun(names, rows, tuple(float(v) for v in peak), loaded.name)
 
 
 def _one_pass_residuals(loaded, data, output, method, observer, gain, poles, order, raw, fmt, chunk_rows):

@@ -134,25 +134,109 @@ def parity_residuals(plant, sig: Signals, order: int, file: str = "") -> np.ndar
     ndarray, shape (k, T)
         NaN for the first ``order - 1`` samples.
     """
-    from .pca import lagged_matrix
-
-    if plant.matrices is None:
-        raise DataError(f"the parity space method needs a state_space plant, but '{plant.name}' is "
-                        f"'{plant.type}'; use --method model or luenberger", file)
+    check_parity_plant(plant, file)
     steps = np.diff(sig.t)
     dt = plant.dt if plant.dt is not None else float(np.median(steps))
     if plant.dt is None and not np.allclose(steps, dt, rtol=1e-6, atol=0):
         raise DataError("the parity space method needs uniformly sampled data; 'time' steps vary", file)
-    if order > sig.t.size:
-        raise DataError(f"parity order '{order}' needs at least {order} rows, but the data has {sig.t.size}", file)
-    a, b, c, d = discrete_matrices(plant, dt)
-    w, h = parity_matrices(a, b, c, d, order)
-    if w.shape[1] == 0:
-        raise DataError(f"parity order '{order}' gives no parity relation for plant '{plant.name}' "
-                        f"(Γ has full row rank); increase --order", file)
-    yk = lagged_matrix(sig.y.T, order)            # (T-s+1, s q)
-    uk = lagged_matrix(sig.u.T, order)            # (T-s+1, s m)
-    r = (yk - uk @ h.T) @ w                       # (T-s+1, k)
-    out = np.full((w.shape[1], sig.t.size), np.nan)
-    out[:, order - 1:] = r.T
-    return out
+    stream = ParityStream(plant, dt, order, sig.t.size, file)
+    return stream.push(sig.u, sig.y)
+
+
+def check_parity_plant(plant, file: str) -> None:
+    """Exit 4 unless the plant is a state-space model (the parity relations need its matrices)."""
+    if plant.matrices is None:
+        raise DataError(f"the parity space method needs a state_space plant, but '{plant.name}' is "
+                        f"'{plant.type}'; use --method model or luenberger", file)
+
+
+class ParityStream:
+    """The parity residuals of eq. 2-3 over samples pushed in blocks; the last ``order - 1``
+    samples are carried into the next block, and each row's products are summed left to right
+    (:func:`fddcli.compile.rowwise.matmul_columns`, not BLAS), so any cut of the samples gives
+    the same residuals bit for bit.
+
+    Raises the one pass's errors for a table of ``samples`` samples: too few for the order, or
+    no parity relation at this order.
+    """
+
+    def __init__(self, plant, dt: float, order: int, samples: int, file: str = ""):
+        if order > samples:
+            raise DataError(f"parity order '{order}' needs at least {order} rows, but the data has {samples}", file)
+        a, b, c, d = discrete_matrices(plant, dt)
+        self.w, h = parity_matrices(a, b, c, d, order)
+        if self.w.shape[1] == 0:
+            raise DataError(f"parity order '{order}' gives no parity relation for plant '{plant.name}' "
+                            f"(Γ has full row rank); increase --order", file)
+        self.ht = np.ascontiguousarray(h.T)
+        self.order = order
+        self._u = np.empty((b.shape[1], 0))
+        self._y = np.empty((c.shape[0], 0))
+
+    @property
+    def relations(self) -> int:
+        return self.w.shape[1]
+
+    def push(self, u: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Residuals (k, T) of the next samples ``u`` (m, T), ``y`` (q, T); NaN where the window
+        is not yet full (the first ``order - 1`` samples of the table)."""
+        from ..compile.rowwise import matmul_columns
+        from .pca import lagged_matrix
+
+        s = self.order
+        ub, yb = np.concatenate([self._u, u], axis=1), np.concatenate([self._y, y], axis=1)
+        n = u.shape[1]
+        out = np.full((self.relations, n), np.nan)
+        full = ub.shape[1] - s + 1
+        if full > 0:
+            yk = lagged_matrix(yb.T, s)                  # (full, s q)
+            uk = lagged_matrix(ub.T, s)                  # (full, s m)
+            e = yk.T - matmul_columns(np.ascontiguousarray(uk.T), self.ht)  # (s q, full): Y_k − H U_k
+            out[:, n - full:] = matmul_columns(np.ascontiguousarray(e), self.w)
+        if s > 1:
+            self._u, self._y = ub[:, -(s - 1):].copy(), yb[:, -(s - 1):].copy()
+        return out
+
+
+def uniform_step(counts: dict, file: str) -> float:
+    """The median time step of a table from ``{step: count}`` (:func:`numpy.median`'s value),
+    checked as the one pass checks it: every step within 1e-6 of it, relatively."""
+    keys = np.array(sorted(counts))
+    cum = np.cumsum([counts[k] for k in keys])
+    total = int(cum[-1])
+
+    def nth(i: int) -> float:
+        return float(keys[int(np.searchsorted(cum, i, side="right"))])
+
+    dt = nth(total // 2) if total % 2 else float(np.mean(np.array([nth(total // 2 - 1), nth(total // 2)])))
+    if not np.allclose(keys, dt, rtol=1e-6, atol=0):
+        raise DataError("the parity space method needs uniformly sampled data; 'time' steps vary", file)
+    return dt
+
+
+#: distinct time steps counted for :func:`uniform_step` before a stream gives up (and the one pass runs)
+MAX_STEP_VALUES = 1 << 16
+
+
+def time_steps(chunks, file: str) -> tuple[int, dict | None]:
+    """The rows of a table given in chunks and ``{step: count}`` of its time steps (None when
+    they take more than :data:`MAX_STEP_VALUES` values); 'time' checked to increase, with the
+    one pass's message and row (:func:`signals_from_table`)."""
+    rows, counts, last = 0, {}, None
+    for chunk in chunks:
+        t = chunk.column("time")
+        steps = np.diff(t) if last is None else np.diff(np.concatenate([[last], t]))
+        if steps.size and not np.all(steps > 0):
+            first = rows if last is None else rows - 1  # the row each step starts from
+            raise DataError("'time' must increase from row to row", file, first + int(np.argmax(steps <= 0)) + 3)
+        if counts is not None and steps.size:
+            values, n = np.unique(steps, return_counts=True)
+            for v, k in zip(values.tolist(), n.tolist()):
+                counts[v] = counts.get(v, 0) + k
+            if len(counts) > MAX_STEP_VALUES:
+                counts = None
+        rows += t.size
+        last = float(t[-1])
+    if rows < 2:
+        raise DataError("expected at least 2 rows of data", file, 2)
+    return rows, counts
