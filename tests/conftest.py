@@ -46,3 +46,21 @@ def cli(capsys, monkeypatch):
         return Result(code, captured.out, captured.err)
 
     return run
+
+
+@pytest.fixture
+def window_rows(monkeypatch) -> list:
+    """The rows the streamed residuals' input window (fddcli.detect.open_loop.Window) holds after
+    each read, appended as the run goes."""
+    from fddcli.detect import open_loop
+
+    held: list = []
+    pull = open_loop.Window.pull
+
+    def watched(self):
+        more = pull(self)
+        held.append(self.t.size)
+        return more
+
+    monkeypatch.setattr(open_loop.Window, "pull", watched)
+    return held

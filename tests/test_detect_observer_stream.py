@@ -8,7 +8,7 @@ import pytest
 
 from fddcli import api
 from fddcli.data import write_table
-from fddcli.detect import observers, open_loop
+from fddcli.detect import observers
 from fddcli.spec.observer import observer_yaml
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
@@ -61,25 +61,16 @@ def test_the_observer_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path,
     assert streamed == [data] * len(chunks)
 
 
-def test_the_observer_window_holds_a_few_chunks_and_stdin_is_spooled(tmp_path, monkeypatch, cli):
+def test_the_observer_window_holds_a_few_chunks_and_stdin_is_spooled(tmp_path, window_rows, cli):
     spec = str(SPECS / "quadruple_tank.yaml")
     data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=800)
     want = _one_pass(tmp_path, spec, data)
-    held = []
-    pull = open_loop.Window.pull
-
-    def watched(self):
-        more = pull(self)
-        held.append(self.t.size)
-        return more
-
-    monkeypatch.setattr(open_loop.Window, "pull", watched)
     got, run = _streamed(tmp_path, spec, data, 40)
-    assert got == want and run.samples == 801 and len(held) > 20
-    assert max(held) <= 120  # three chunks of 40 at most, against 801 rows
-    held.clear()
+    assert got == want and run.samples == 801 and len(window_rows) > 20
+    assert max(window_rows) <= 120  # three chunks of 40 at most, against 801 rows
+    window_rows.clear()
     res = cli("residuals", spec, "-", "--method", "luenberger", "--chunk-rows", "40", stdin=Path(data).read_text())
-    assert res.code == 0 and res.out == want and 0 < max(held) <= 120
+    assert res.code == 0 and res.out == want and 0 < max(window_rows) <= 120
 
 
 def test_observer_errors_are_the_one_pass_ones(tmp_path, cli):

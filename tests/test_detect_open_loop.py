@@ -56,22 +56,12 @@ def test_the_stream_writes_the_one_pass_bytes_in_any_chunking(tmp_path, spec, kw
     assert raw == _one_pass(spec, data, tmp_path, raw=True)
 
 
-def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, monkeypatch):
+def test_the_window_holds_a_few_chunks_not_the_table(tmp_path, window_rows):
     spec = str(SPECS / "quadruple_tank.yaml")
     data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=1000)
-    held = []
-    pull = open_loop.Window.pull
-
-    def watched(self):
-        more = pull(self)
-        held.append(self.t.size)
-        return more
-
-    monkeypatch.setattr(open_loop.Window, "pull", watched)
     got, run = _streamed(spec, data, tmp_path, 50)
-    assert run.samples == 1001 and len(held) > 20
-    assert max(held) <= 150  # three chunks of 50 at most, against 1,001 rows
-    monkeypatch.undo()
+    assert run.samples == 1001 and len(window_rows) > 20
+    assert max(window_rows) <= 150  # three chunks of 50 at most, against 1,001 rows
     assert got == _one_pass(spec, data, tmp_path)
 
 
