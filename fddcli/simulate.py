@@ -348,38 +348,16 @@ def _setpoint(plant: Plant, run: Run, lp, x_init) -> float:
 def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progress):
     from scipy.integrate import solve_ivp
 
-    nf = len(plant.faults)
-    inj = FaultInjection.of(plant.faults)
-    method, opts = solver_options(plant, method, rtol, atol, max_step)
+    inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
     t_eval = run.t_eval
-    t0, t1 = float(t_eval[0]), float(t_eval[-1])
-    bps = _breakpoints(run, t0, t1)
-    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, x_init) for lp in loops))
-    # controller integrators start at the nominal input (bumpless at the initial state)
-    z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
+    t1 = float(t_eval[-1])
     Z = np.empty((z.size, t_eval.size))
     held: dict[int, float] = {}
-    u_const = all(s.piecewise_constant for s in run.inputs) and run.disturbance is None
     for seg in range(len(bps) - 1):
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:
             continue
-        fa = np.zeros(nf)
-        fb = np.zeros(nf)
-        for k, prof in run.profiles.items():
-            fa[k], fb[k] = prof.affine(lo, hi)
-        u_seg = _input_matrix(run, np.array([0.5 * (lo + hi)]))[:, 0] if u_const else None
-        for ii, k in inj.stuck:
-            if k in run.profiles and run.profiles[k].start <= lo and ii not in held:
-                held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), block,
-                                                 np.zeros((nf, 1)), {}, inj)[ii, 0])
-        fn = _segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
-        last = seg == len(bps) - 2
-        mask = (t_eval >= lo) & ((t_eval < hi) | (last & (t_eval <= hi)))
-        ts = t_eval[mask]
-        extra = not (ts.size and ts[-1] == hi)
-        if extra:
-            ts = np.append(ts, hi)
+        fn, mask, ts, extra = segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
         if hi - lo <= 1e-9 * max(1.0, abs(hi)):
             # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
             # step, and the state cannot move in it
@@ -399,6 +377,43 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     return Z, held
 
 
+def integration_start(plant, run, x_init, loops, method=None, rtol=None, atol=None, max_step=None):
+    """``(faults, solver, options, breakpoints, control block, z0)`` of a continuous run: the
+    state z0 is ``x_init`` and the controllers' integrators, which start at the nominal input
+    (bumpless at the initial state)."""
+    inj = FaultInjection.of(plant.faults)
+    method, opts = solver_options(plant, method, rtol, atol, max_step)
+    bps = _breakpoints(run, float(run.t_eval[0]), float(run.t_eval[-1]))
+    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, x_init) for lp in loops))
+    z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
+    return inj, method, opts, bps, block, z
+
+
+def segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.ndarray, lo: float, hi: float,
+            last: bool):
+    """The run between breakpoints ``lo < hi``: ``(rhs, mask, times, extra)``. The right-hand
+    side holds the faults' values over it (``fa + fb·t``, each profile affine between
+    breakpoints) and a stuck input's value taken from state ``z`` when its fault begins (added to
+    ``held``); ``mask`` selects its samples of ``t_eval`` (the last segment keeps ``hi``), and
+    ``times`` are those samples with ``hi`` appended when none falls on it (``extra``)."""
+    nf = len(plant.faults)
+    fa, fb = np.zeros(nf), np.zeros(nf)
+    for k, prof in run.profiles.items():
+        fa[k], fb[k] = prof.affine(lo, hi)
+    u_const = all(s.piecewise_constant for s in run.inputs) and run.disturbance is None
+    u_seg = _input_matrix(run, np.array([0.5 * (lo + hi)]))[:, 0] if u_const else None
+    for ii, k in inj.stuck:
+        if k in run.profiles and run.profiles[k].start <= lo and ii not in held:
+            held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), block,
+                                             np.zeros((nf, 1)), {}, inj)[ii, 0])
+    fn = _segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
+    t_eval = run.t_eval
+    mask = (t_eval >= lo) & ((t_eval < hi) | (last & (t_eval <= hi)))
+    ts = t_eval[mask]
+    extra = not (ts.size and ts[-1] == hi)
+    return fn, mask, (np.append(ts, hi) if extra else ts), extra
+
+
 def solver_options(plant, method=None, rtol=None, atol=None, max_step=None) -> tuple[str, dict]:
     """The solver and the ``solve_ivp`` options of a plant's spec, each overridden where given."""
     spec = plant.solver
@@ -407,6 +422,14 @@ def solver_options(plant, method=None, rtol=None, atol=None, max_step=None) -> t
     if ms is not None:
         opts["max_step"] = ms
     return method or spec.method, opts
+
+
+def solver_class(method: str):
+    """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names),
+    for the streams that step it by hand in ``solve_ivp``'s loop."""
+    from scipy import integrate
+
+    return getattr(integrate, method)
 
 
 def solver_failed(method: str, reached: float, message: str) -> NumericalError:

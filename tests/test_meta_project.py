@@ -37,7 +37,7 @@ LAYERS: dict[str, float] = {
     # so it sits above plants; compile_any dispatches to compile (MATLAB) or to it
     "fl": 4.5,
     "des": 4, "plants": 4,
-    "simulate": 5,
+    "simulate": 5, "simulate_stream": 5,
     "detect": 6, "estimate": 6,
     "diagnose": 7,
     "validate": 7.5,  # fdd check: every file kind checked as the command that reads it would

@@ -29,7 +29,7 @@ __all__ = [
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
     "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "diagnose", "extraction",
-    "reproduce", "reproduction_document", "read_table", "write_residuals",
+    "reproduce", "reproduction_document", "read_table", "write_residuals", "write_simulation",
 ]
 
 COMPOSITIONS = ("max-min", "max-product")
@@ -197,10 +197,6 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     ``no_rule_fired`` then counts samples with a NaN output, and the ranges
     are over the defined values.
     """
-    import warnings
-
-    import numpy as np
-
     name = _name(rules, "<rules>")
     program = load_rules(rules, kind)
     table = _table(data)
@@ -268,6 +264,42 @@ def simulate(plant, scenario: str | None = None, seed: int = 0, duration: float 
     from ..simulate import simulate as _simulate
 
     plant = load_plant(plant)
+    scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)
+    kw = {} if progress is None else {"progress": progress}
+    return _simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=noise, method=method, rtol=rtol,
+                     atol=atol, max_step=max_step, **kw)
+
+
+def write_simulation(plant, scenario: str | None = None, output=None, *, seed: int = 0,
+                     duration: float | None = None, dt: float | None = None, noise: bool = True,
+                     method: str | None = None, rtol: float | None = None, atol: float | None = None,
+                     max_step: float | None = None, fmt: str | None = None, chunk_rows: int = 65536,
+                     progress: Callable | None = None):
+    """:func:`simulate`, its rows written to ``output`` (a path, or ``None``/``-`` for stdout, in
+    format ``fmt``) a block at a time (``fdd simulate``). A continuous plant is stepped and
+    written in memory bounded by the block, the one pass's rows bit for bit
+    (:mod:`fddcli.simulate_stream`); discrete and network plants and scenarios with input
+    disturbances are simulated in one pass, then written.
+
+    Returns
+    -------
+    fddcli.simulate_stream.SimulationRun
+        The columns and the number of samples written.
+    """
+    import contextlib
+
+    from ..simulate_stream import BLOCK_ROWS, run_simulation
+
+    plant = load_plant(plant)
+    scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)
+    with contextlib.ExitStack() as stack:
+        return run_simulation(plant, scenario, _first_block_opens(stack, output, fmt), seed=seed, duration=duration,
+                              dt=dt, noise=noise, method=method, rtol=rtol, atol=atol, max_step=max_step,
+                              progress=progress, block_rows=min(chunk_rows, BLOCK_ROWS))
+
+
+def _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step) -> str:
+    """The scenario's name (``nominal`` by default), the options checked (exit 2)."""
     scenario = "nominal" if scenario is None else scenario
     if method is not None and method not in SOLVERS:
         raise UsageError(f"unknown solver '{method}'; expected one of {', '.join(SOLVERS)}")
@@ -278,9 +310,7 @@ def simulate(plant, scenario: str | None = None, seed: int = 0, duration: float 
     if scenario not in plant.scenarios:
         raise UsageError(f"unknown scenario '{scenario}'{did_you_mean(scenario, plant.scenarios)}; "
                          f"the spec has {', '.join(repr(s) for s in plant.scenarios)}")
-    kw = {} if progress is None else {"progress": progress}
-    return _simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=noise, method=method, rtol=rtol,
-                     atol=atol, max_step=max_step, **kw)
+    return scenario
 
 
 RESIDUAL_METHODS = ("model", "luenberger", "parity", "fdeds")

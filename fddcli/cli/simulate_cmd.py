@@ -36,7 +36,7 @@ def simulate_cmd(
     chunk_rows: int = CHUNK_OPTION,
 ) -> None:
     from .. import api
-    from ..data import check_format, write_table
+    from ..data import check_format
     from ..sidecar import write_sidecar
 
     plant = api.load_plant(spec)
@@ -46,7 +46,7 @@ def simulate_cmd(
         sys.stdout.write("".join(f"{name}\n" for name in plant.scenarios))
         return
     kw = dict(duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method, rtol=rtol, atol=atol,
-              max_step=max_step)
+              max_step=max_step, fmt=check_format(fmt), chunk_rows=chunk_rows)
     bar = None
     if not SETTINGS.quiet:
         from .console import progress
@@ -55,12 +55,10 @@ def simulate_cmd(
     if bar is not None:
         with bar:
             task = bar.add_task(f"simulating {plant.name}/{scenario}", total=1.0)
-            traj = api.simulate(plant, scenario, **kw,
-                                progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
+            api.write_simulation(plant, scenario, output, **kw,
+                                 progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
     else:
-        traj = api.simulate(plant, scenario, **kw)
-    names, data = traj.columns()
-    write_table(names, data, output, check_format(fmt), chunk_rows=chunk_rows)  # formatted a chunk at a time
+        api.write_simulation(plant, scenario, output, **kw)  # written a block at a time
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
 
 

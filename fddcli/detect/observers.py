@@ -174,8 +174,8 @@ def stream_observer(plant, gain: np.ndarray, t_end: float, chunks, file: str, ra
 
     Returns ``(samples, peak |r| per residual)``.
     """
-    from ..simulate import solver_options
-    from .open_loop import SampleBuffer, Window, solver_class, step_through
+    from ..simulate import solver_class, solver_options
+    from .open_loop import SampleBuffer, Window, step_through
 
     window = Window(chunks, plant, file)
     t0 = window.begin()

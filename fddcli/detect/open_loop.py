@@ -167,13 +167,6 @@ def step_through(solver, window: Window, buffer: SampleBuffer, failed) -> None:
             return
 
 
-def solver_class(method: str):
-    """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names)."""
-    from scipy import integrate
-
-    return getattr(integrate, method)
-
-
 @dataclass(frozen=True)
 class _Input:
     """Input ``i`` of the window, linearly interpolated (:class:`fddcli.simulate.Samples` on a window)."""
@@ -254,7 +247,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
 
     from ..faults import FaultInjection, fault_matrix
     from ..simulate import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
-                            solver_failed, solver_options)
+                            solver_class, solver_failed, solver_options)
     from .residuals import nominal_scale
 
     window = Window(chunks, plant, file)

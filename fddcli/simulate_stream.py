@@ -1,0 +1,176 @@
+"""A continuous plant's simulation written block by block, in memory bounded by the block.
+
+:func:`fddcli.simulate.simulate` integrates each segment between breakpoints with one
+``solve_ivp`` call, records the whole run, then adds the measurement noise, each noisy signal's
+draws over the whole horizon in turn. Here the same solvers are created as ``solve_ivp``
+creates them and stepped by hand in ``solve_ivp``'s own loop with ``t_eval``; the states at the
+samples a step passed come from the step's dense output. Each block of samples then goes
+through the simulator's own output stage (:func:`fddcli.simulate.sampled_outputs`) and gets
+its noise from a generator per noisy signal, positioned where the one pass's draws for that
+signal begin: the draws of one signal in blocks are its draws in one call. So the rows are the
+one pass's bit for bit (``tests/test_simulate_stream.py``), and memory holds the sample times
+and a block.
+
+A stuck actuator holds the input it had when its fault began; samples wait until every such
+value is known, since the one pass applies it to the whole record (a fault value 0 before the
+start, but ``u + 0·(held − u)`` is not always ``u``'s bits). Discrete-time and network plants
+and scenarios with input disturbances (drawn over the whole horizon and interpolated inside
+the right-hand side) are simulated in one pass.
+"""
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+
+#: samples formatted and written at a time (at most)
+BLOCK_ROWS = 4096
+
+
+def streamable(plant, run) -> bool:
+    """Whether :func:`stream_simulation` takes this run (else :func:`fddcli.simulate.simulate`)."""
+    return plant.type != "network" and plant.dt is None and run.disturbance is None
+
+
+class _Noise:
+    """Each noisy signal's normal draws, block by block: generators copied from ``rng`` where the
+    one pass's ``rng.standard_normal(T)`` for that signal starts (inputs, outputs, states in turn)."""
+
+    def __init__(self, rng, run, samples: int):
+        self.groups = []
+        for sigma in (run.noise_u, run.noise_y, run.noise_x):
+            gens = {}
+            for i in np.flatnonzero(sigma > 0):
+                gens[int(i)] = copy.deepcopy(rng)
+                for s in range(0, samples, 1 << 16):  # move rng past this signal's draws
+                    rng.standard_normal(min(1 << 16, samples - s))
+            self.groups.append((sigma, gens))
+
+    def add(self, group: int, values: np.ndarray) -> np.ndarray:
+        """``values`` (k, n) plus the next n draws of each noisy signal of the group, scaled."""
+        sigma, gens = self.groups[group]
+        draws = np.zeros(values.shape)
+        for i, g in gens.items():
+            draws[i] = g.standard_normal(values.shape[1])
+        return values + sigma[:, None] * draws
+
+
+def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method=None, rtol=None, atol=None,
+                      max_step=None, progress=None, block_rows: int = BLOCK_ROWS) -> int:
+    """Simulate ``run`` (:func:`fddcli.simulate.resolve`'s) of a continuous plant at its operating
+    point; ``write(block)`` gets the rows ``[time, inputs, measured outputs, states, faults]``
+    (:meth:`fddcli.simulate.Trajectory.columns`). Returns the number of samples."""
+    from .faults import fault_matrix
+    from .simulate import PIBlock, _setpoint, integration_start, sampled_outputs, segment
+
+    inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
+    t_eval = run.t_eval
+    t1 = float(t_eval[-1])
+    held: dict[int, float] = {}
+    awaited = {ii for ii, k in inj.stuck if k in run.profiles}  # stuck inputs whose held value is to come
+    shots = _Noise(rng, run, t_eval.size) if noise else None
+    pending: list = []  # (times, states) of samples not yet written
+    state = {"count": 0, "record": None}
+
+    def flush() -> None:
+        if not pending:
+            return
+        ts = np.concatenate([p[0] for p in pending])
+        Z = np.concatenate([p[1] for p in pending], axis=1)
+        pending.clear()
+        state["count"] = 0
+        if state["record"] is None:  # the one pass's output block: set points from the first sample's state
+            state["record"] = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, Z[:len(plant.states), 0])
+                                                          for lp in loops))
+        F = fault_matrix(run.profiles, inj.n, ts)
+        U, X, Y = sampled_outputs(plant, run, Z, ts, state["record"], F, held, inj)
+        Ym = Y[plant.measured_index]
+        if shots is not None:
+            U, Ym, X = shots.add(0, U), shots.add(1, Ym), shots.add(2, X)
+        write(np.vstack([ts[None, :], U, Ym, X, F]).T)
+
+    def keep(ts: np.ndarray, Z: np.ndarray) -> None:
+        pending.append((ts, Z))
+        state["count"] += ts.size
+        if state["count"] >= block_rows and not (awaited - held.keys()):
+            flush()
+
+    for seg in range(len(bps) - 1):
+        lo, hi = float(bps[seg]), float(bps[seg + 1])
+        if hi <= lo:
+            continue
+        fn, mask, ts, extra = segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
+        if hi - lo <= 1e-9 * max(1.0, abs(hi)):
+            # breakpoints a rounding error apart: the state cannot move (as in the one pass)
+            n_mask = int(mask.sum())
+            if n_mask:
+                keep(t_eval[mask], np.repeat(z[:, None], n_mask, axis=1))
+            continue
+        z = _segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
+        if progress is not None:
+            progress(hi, t1)
+    flush()
+    return int(t_eval.size)
+
+
+def _segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
+    """One segment, ``solve_ivp(fn, (lo, hi), z, t_eval=ts)``'s loop by hand: the samples of
+    ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
+    state at ``hi``. The one pass's errors, except that a non-finite state is reported at the
+    step that reaches it, before a failure later in the same segment."""
+    from .simulate import _NotFinite, check_solution, not_finite, solver_class, solver_failed
+
+    n_out = ts.size - 1 if extra else ts.size
+    done, reached = 0, lo
+    try:
+        solver = solver_class(method)(fn, lo, z, hi, vectorized=False, **opts)
+        while True:
+            message = solver.step()
+            if solver.status == "failed":
+                raise solver_failed(method, reached, message)
+            upto = int(np.searchsorted(ts, solver.t, side="right"))
+            if upto > done:
+                part = ts[done:upto]
+                Z = solver.dense_output()(part)
+                check_solution(part, Z)
+                reached = float(part[-1])
+                if min(upto, n_out) > done:
+                    keep(part[:min(upto, n_out) - done].copy(), Z[:, :min(upto, n_out) - done])
+                done = upto
+            if solver.status == "finished":
+                return Z[:, -1]  # the last step passes ts[-1] = hi
+    except _NotFinite as exc:
+        raise not_finite(plant, "equation", exc.values, exc.t) from None
+
+
+@dataclass(frozen=True)
+class SimulationRun:
+    """What :func:`run_simulation` wrote: the columns and the number of samples."""
+
+    columns: tuple[str, ...]
+    samples: int
+
+
+def run_simulation(plant, scenario, write, *, seed: int = 0, duration=None, dt=None, noise: bool = True,
+                   method=None, rtol=None, atol=None, max_step=None, progress=None,
+                   block_rows: int = BLOCK_ROWS) -> SimulationRun:
+    """:func:`fddcli.simulate.simulate`'s run handed to ``write(columns, block)`` a block of rows at
+    a time (the columns of :meth:`fddcli.simulate.Trajectory.columns`): streamed
+    (:func:`stream_simulation`) where it can be, else simulated in one pass and handed on in blocks."""
+    from .faults import fault_column
+    from .simulate import operating_point, resolve, simulate
+
+    run, rng, sc = resolve(plant, scenario, None, duration=duration, dt=dt, seed=seed)
+    point = operating_point(plant, sc)
+    if not streamable(point, run):
+        names, data = simulate(plant, scenario, seed=seed, duration=duration, dt=dt, noise=noise, method=method,
+                               rtol=rtol, atol=atol, max_step=max_step, progress=progress).columns()
+        for s in range(0, data.shape[0], block_rows):
+            write(names, data[s:s + block_rows])
+        return SimulationRun(tuple(names), int(data.shape[0]))
+    names = ("time", *point.inputs, *point.measured, *point.states, *(fault_column(f) for f in point.faults))
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # as the one pass: exit 5, not warnings
+        samples = stream_simulation(point, run, rng, point.x0, point.loops, noise, lambda block: write(names, block),
+                                    method, rtol, atol, max_step, progress, block_rows)
+    return SimulationRun(names, samples)
