@@ -353,6 +353,8 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     t1 = float(t_eval[-1])
     Z = np.empty((z.size, t_eval.size))
     held: dict[int, float] = {}
+    if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
+        Z[:] = z[:, None]
     for seg in range(len(bps) - 1):
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:

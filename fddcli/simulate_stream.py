@@ -96,6 +96,8 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
         if state["count"] >= block_rows and not (awaited - held.keys()):
             flush()
 
+    if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
+        keep(t_eval.copy(), np.repeat(z[:, None], t_eval.size, axis=1))
     for seg in range(len(bps) - 1):
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:

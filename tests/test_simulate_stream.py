@@ -91,3 +91,10 @@ def test_the_noise_of_a_signal_drawn_in_blocks_is_its_draws_in_one_call():
     ys = [noise.add(1, np.zeros((1, n))) for n in (500, 500)]
     assert np.array_equal(np.hstack(parts), np.vstack([np.zeros(1000), 2.0 * u1]))
     assert np.array_equal(np.hstack(ys)[0], y0)
+
+
+def test_a_horizon_shorter_than_the_step_is_the_initial_state(tmp_path):
+    spec = str(SPECS / "two_tank.yaml")
+    want = api.simulate(spec, duration=0.05, dt=0.1, noise=False)
+    assert want.t.tolist() == [0.0] and want.x[:, 0].tolist() == [4.5, 4.5]  # h1, h2 start at 4.5 m
+    assert _streamed(tmp_path, spec, "nominal", 7, duration=0.05, dt=0.1, noise=False) == want.to_csv()
