@@ -433,8 +433,10 @@ def write_residuals(plant, data, output=None, *, method: str = "model", observer
         def ready(columns, t_end):
             return plan(loaded, columns, t_end)
     else:
+        from ..detect.residuals import signal_columns
+
         L = _luenberger_gain(loaded, observer, gain, poles)
-        need = {"time", *loaded.inputs, *loaded.measured}
+        need = set(signal_columns(loaded))
 
         def ready(columns, t_end):  # missing columns: the one pass names them
             return (L, t_end) if need <= set(columns) else None
@@ -461,10 +463,11 @@ def _write_parity(loaded, path, output, order, one_pass, fmt, chunk_rows):
     import numpy as np
 
     from ..data.spool import Spool
-    from ..detect.residuals import ParityStream, ResidualRun, check_parity_plant, time_steps, uniform_step
+    from ..detect.residuals import (ParityStream, ResidualRun, check_parity_plant, signal_columns, time_steps,
+                                    uniform_step)
 
     with Spool(path, chunk_rows) as spool:
-        if not {"time", *loaded.inputs, *loaded.measured} <= set(spool.columns):
+        if not set(signal_columns(loaded)) <= set(spool.columns):
             return one_pass(spool.table())  # it names what is missing
         rows, counts = time_steps(spool.chunks(chunk_rows), spool.file)
         check_parity_plant(loaded, spool.file)

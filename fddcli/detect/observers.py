@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import NumericalError
-from .residuals import Signals, nominal_scale
+from .residuals import Signals, nominal_scale, normalise
 
 #: ``--gain`` choices for a designed (untrained) observer
 GAIN_METHODS = ("kalman", "place")
@@ -180,14 +180,13 @@ def stream_observer(plant, gain: np.ndarray, t_end: float, chunks, file: str, ra
     window = Window(chunks, plant, file)
     t0 = window.begin()
     fn = _observer_rhs(plant, gain, _window_interpolator(window, "u"), _window_interpolator(window, "y"))
-    scale = nominal_scale(plant)
     peak = np.full(len(plant.measured), -np.inf)
 
     def emit(ts, x_hat, u, y) -> None:
         check_estimate(ts, x_hat)
         r = y - output_estimate(plant, ts, x_hat, u)
         if not raw:
-            r = np.clip(r / scale[:, None], -1.0, 1.0)
+            r = normalise(r, plant)
         np.fmax(peak, np.abs(r).max(axis=1), out=peak)
         write(np.vstack([ts[None, :], r]).T)
 

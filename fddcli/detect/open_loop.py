@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import DataError
+from .residuals import increasing_steps
 
 
 def last_time(path: str, column: int, sep: str = ",") -> float | None:
@@ -70,11 +71,7 @@ class Window:
             self.done = True
             return False
         t = chunk.column("time")
-        first = np.concatenate([self.t[-1:], t])
-        d = np.diff(first)
-        if d.size and not np.all(d > 0):  # the one-pass message and row (index + 3)
-            k = self.start + self.t.size - (1 if self.t.size else 0) + int(np.argmax(d <= 0))
-            raise DataError("'time' must increase from row to row", self.file, k + 3)
+        increasing_steps(t, float(self.t[-1]) if self.t.size else None, self.start + self.t.size, self.file)
         self.t = np.concatenate([self.t, t])
         self.u = np.concatenate([self.u, chunk.select(self._inputs).T], axis=1)
         self.y = np.concatenate([self.y, chunk.select(self._measured).T], axis=1)
@@ -194,8 +191,9 @@ def plan(plant, columns, t_end: float):
     a plant that is not a continuous ODE or state-space model, a scenario with faults,
     disturbances or breakpoints, or columns missing, which the one pass names)."""
     from ..simulate import _breakpoints, operating_point, resolve
+    from .residuals import signal_columns
 
-    if not spoolable(plant) or not {"time", *plant.inputs, *plant.measured} <= set(columns):
+    if not spoolable(plant) or not set(signal_columns(plant)) <= set(columns):
         return None
     probe = np.array([t_end - 1.0, t_end]) if t_end > 0 else np.array([t_end, t_end + 1.0])
     run, _, sc = resolve(plant, None, probe, inputs=np.zeros((len(plant.inputs), 2)))
@@ -248,7 +246,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     from ..faults import FaultInjection, fault_matrix
     from ..simulate import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
                             solver_class, solver_failed, solver_options)
-    from .residuals import nominal_scale
+    from .residuals import normalise
 
     window = Window(chunks, plant, file)
     t0 = window.begin()
@@ -258,7 +256,6 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     method, opts = solver_options(plant)
     fn = _segment_rhs(plant, replace(run, inputs=tuple(_Input(window, i) for i in range(len(plant.inputs)))),
                       block, inj, {}, None, np.zeros(nf), np.zeros(nf))
-    scale = nominal_scale(plant)
     peak = np.full(len(plant.measured), -np.inf)
 
     def emit(ts, Z, u, y) -> None:
@@ -268,7 +265,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
         F = fault_matrix(here.profiles, inj.n, ts)
         r = y - sampled_outputs(plant, here, Z, ts, block, F, {}, inj)[2][plant.measured_index]
         if not raw:
-            r = np.clip(r / scale[:, None], -1.0, 1.0)
+            r = normalise(r, plant)
         np.fmax(peak, np.abs(r).max(axis=1), out=peak)
         write(np.vstack([ts[None, :], r]).T)
 

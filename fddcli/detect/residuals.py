@@ -40,19 +40,33 @@ class Signals:
     y: np.ndarray
 
 
+def signal_columns(plant) -> tuple[str, ...]:
+    """The columns a plant's residuals read: ``time``, its inputs and its measured outputs."""
+    return ("time", *plant.inputs, *plant.measured)
+
+
+def increasing_steps(t: np.ndarray, before: float | None, start: int, file: str) -> np.ndarray:
+    """The time steps into rows ``start``… of a table (times ``t``), the first from the row before
+    them (time ``before``; None at the table's first row); exit 4 at the first step that does not
+    increase, naming its row."""
+    steps = np.diff(t) if before is None else np.diff(np.concatenate([[before], t]))
+    if steps.size and not np.all(steps > 0):
+        first = start if before is None else start - 1  # the index of the row each step starts from
+        raise DataError("'time' must increase from row to row", file, first + int(np.argmax(steps <= 0)) + 3)
+    return steps
+
+
 def signals_from_table(plant, table) -> Signals:
     """The plant's ``time``, inputs and measured outputs from a CSV table (exit 4 naming missing columns)."""
-    need = ["time", *plant.inputs, *plant.measured]
-    missing = [c for c in need if c not in table.columns]
+    missing = [c for c in signal_columns(plant) if c not in table.columns]
     if missing:
         raise DataError(f"missing column{'s' if len(missing) > 1 else ''} {', '.join(repr(c) for c in missing)} "
                         f"that plant '{plant.name}' needs (time, its inputs and its measured outputs)",
                         table.file, 1)
     t = table.column("time")
-    if t.size < 2 or not np.all(np.diff(t) > 0):
-        bad = int(np.argmax(np.diff(t) <= 0)) + 3 if t.size >= 2 else 2
-        raise DataError("'time' must increase from row to row" if t.size >= 2
-                        else "expected at least 2 rows of data", table.file, bad)
+    if t.size < 2:
+        raise DataError("expected at least 2 rows of data", table.file, 2)
+    increasing_steps(t, None, 0, table.file)
     return Signals(t, table.select(list(plant.inputs)).T.copy(), table.select(list(plant.measured)).T.copy())
 
 
@@ -225,10 +239,7 @@ def time_steps(chunks, file: str) -> tuple[int, dict | None]:
     rows, counts, last = 0, {}, None
     for chunk in chunks:
         t = chunk.column("time")
-        steps = np.diff(t) if last is None else np.diff(np.concatenate([[last], t]))
-        if steps.size and not np.all(steps > 0):
-            first = rows if last is None else rows - 1  # the row each step starts from
-            raise DataError("'time' must increase from row to row", file, first + int(np.argmax(steps <= 0)) + 3)
+        steps = increasing_steps(t, last, rows, file)
         if counts is not None and steps.size:
             values, n = np.unique(steps, return_counts=True)
             for v, k in zip(values.tolist(), n.tolist()):
