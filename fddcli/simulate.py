@@ -50,10 +50,8 @@ class Trajectory:
     faults: tuple[str, ...]
 
     def columns(self) -> tuple[list[str], np.ndarray]:
-        """CSV columns: time, inputs, measured outputs, states, fault.<name>; data (T, k)."""
-        from .faults import fault_column
-
-        names = ["time", *self.inputs, *self.outputs, *self.states, *(fault_column(f) for f in self.faults)]
+        """CSV columns (:func:`trajectory_columns`); data (T, k)."""
+        names = trajectory_columns(self.inputs, self.outputs, self.states, self.faults)
         data = np.vstack([self.t[None, :], self.u, self.y, self.x, self.f]).T
         return names, data
 
@@ -62,6 +60,13 @@ class Trajectory:
         from .io import table_text
 
         return table_text(*self.columns())
+
+
+def trajectory_columns(inputs, outputs, states, faults) -> list[str]:
+    """The columns of a simulation's table: time, inputs, measured outputs, states, fault.<name>."""
+    from .faults import fault_column
+
+    return ["time", *inputs, *outputs, *states, *(fault_column(f) for f in faults)]
 
 
 @dataclass(frozen=True)
@@ -320,10 +325,17 @@ def simulate(plant: Plant, scenario=None, t_eval=None, *, x0: np.ndarray | None 
     """
     run, rng, sc = resolve(plant, scenario, t_eval, duration=duration, dt=dt, seed=seed, inputs=inputs)
     plant = operating_point(plant, sc)
-    if plant.type == "network":
-        return _simulate_network(plant, run, rng, noise)
     loops = () if inputs is not None else plant.loops
     x_init = plant.x0 if x0 is None else np.asarray(x0, dtype=float)
+    return simulate_resolved(plant, run, rng, x_init, loops, noise, method, rtol, atol, max_step, progress)
+
+
+def simulate_resolved(plant: Plant, run: Run, rng, x_init: np.ndarray, loops, noise: bool = True, method=None,
+                      rtol=None, atol=None, max_step=None, progress=None) -> Trajectory:
+    """:func:`simulate` of a run already resolved (:func:`resolve`), ``plant`` at the scenario's
+    operating point, from state ``x_init`` with the control ``loops``."""
+    if plant.type == "network":
+        return _simulate_network(plant, run, rng, noise)
     # numpy's domain warnings are not printed: a non-finite solution is a NumericalError instead
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         if plant.dt is not None:
@@ -349,22 +361,13 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     from scipy.integrate import solve_ivp
 
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
-    t_eval = run.t_eval
-    t1 = float(t_eval[-1])
-    Z = np.empty((z.size, t_eval.size))
+    Z = np.empty((z.size, run.t_eval.size))
     held: dict[int, float] = {}
-    if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
-        Z[:] = z[:, None]
-    for seg in range(len(bps) - 1):
-        lo, hi = float(bps[seg]), float(bps[seg + 1])
-        if hi <= lo:
-            continue
-        fn, mask, ts, extra = segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
-        if hi - lo <= 1e-9 * max(1.0, abs(hi)):
-            # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
-            # step, and the state cannot move in it
-            Z[:, mask] = z[:, None]
-            continue
+
+    def hold(mask, z) -> None:
+        Z[:, mask] = z[:, None]
+
+    def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
         try:
             sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
         except _NotFinite as exc:
@@ -373,10 +376,37 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
             raise solver_failed(method, sol.t[-1] if len(sol.t) else lo, sol.message)  # a failed first step: a list
         check_solution(sol.t, sol.y)
         Z[:, mask] = sol.y[:, :-1] if extra else sol.y
-        z = sol.y[:, -1]
-        if progress is not None:
-            progress(hi, t1)
+        return sol.y[:, -1]
+
+    integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress)
     return Z, held
+
+
+def integrate_segments(plant, run, block: PIBlock, inj: FaultInjection, held: dict, bps, z, solve, hold,
+                       progress=None) -> None:
+    """The run between its breakpoints ``bps``, a segment at a time from state ``z``.
+
+    ``solve(rhs, lo, hi, z, times, extra, mask)`` integrates a segment (:func:`_segment`'s
+    right-hand side, times and mask) and returns the state at ``hi``; ``hold(mask, z)`` records
+    state ``z`` at the samples where it cannot move: a one-sample run, and segments between
+    breakpoints a rounding error apart. ``progress(t_reached, t_end)`` after each segment.
+    """
+    t_eval = run.t_eval
+    if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
+        hold(np.ones(t_eval.size, dtype=bool), z)
+    for seg in range(len(bps) - 1):
+        lo, hi = float(bps[seg]), float(bps[seg + 1])
+        if hi <= lo:
+            continue
+        fn, mask, ts, extra = _segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
+        if hi - lo <= 1e-9 * max(1.0, abs(hi)):
+            # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
+            # step, and the state cannot move in it
+            hold(mask, z)
+            continue
+        z = solve(fn, lo, hi, z, ts, extra, mask)
+        if progress is not None:
+            progress(hi, float(t_eval[-1]))
 
 
 def integration_start(plant, run, x_init, loops, method=None, rtol=None, atol=None, max_step=None):
@@ -391,8 +421,8 @@ def integration_start(plant, run, x_init, loops, method=None, rtol=None, atol=No
     return inj, method, opts, bps, block, z
 
 
-def segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.ndarray, lo: float, hi: float,
-            last: bool):
+def _segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.ndarray, lo: float, hi: float,
+             last: bool):
     """The run between breakpoints ``lo < hi``: ``(rhs, mask, times, extra)``. The right-hand
     side holds the faults' values over it (``fa + fb·t``, each profile affine between
     breakpoints) and a stuck input's value taken from state ``z`` when its fault begins (added to

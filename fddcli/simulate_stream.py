@@ -62,11 +62,10 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
     point; ``write(block)`` gets the rows ``[time, inputs, measured outputs, states, faults]``
     (:meth:`fddcli.simulate.Trajectory.columns`). Returns the number of samples."""
     from .faults import fault_matrix
-    from .simulate import PIBlock, _setpoint, integration_start, sampled_outputs, segment
+    from .simulate import PIBlock, _setpoint, integrate_segments, integration_start, sampled_outputs
 
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
     t_eval = run.t_eval
-    t1 = float(t_eval[-1])
     held: dict[int, float] = {}
     awaited = {ii for ii, k in inj.stuck if k in run.profiles}  # stuck inputs whose held value is to come
     shots = _Noise(rng, run, t_eval.size) if noise else None
@@ -96,27 +95,20 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
         if state["count"] >= block_rows and not (awaited - held.keys()):
             flush()
 
-    if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
-        keep(t_eval.copy(), np.repeat(z[:, None], t_eval.size, axis=1))
-    for seg in range(len(bps) - 1):
-        lo, hi = float(bps[seg]), float(bps[seg + 1])
-        if hi <= lo:
-            continue
-        fn, mask, ts, extra = segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
-        if hi - lo <= 1e-9 * max(1.0, abs(hi)):
-            # breakpoints a rounding error apart: the state cannot move (as in the one pass)
-            n_mask = int(mask.sum())
-            if n_mask:
-                keep(t_eval[mask], np.repeat(z[:, None], n_mask, axis=1))
-            continue
-        z = _segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
-        if progress is not None:
-            progress(hi, t1)
+    def hold(mask, z) -> None:
+        n = int(mask.sum())
+        if n:
+            keep(t_eval[mask], np.repeat(z[:, None], n, axis=1))
+
+    def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
+        return _step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
+
+    integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress)
     flush()
     return int(t_eval.size)
 
 
-def _segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
+def _step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
     """One segment, ``solve_ivp(fn, (lo, hi), z, t_eval=ts)``'s loop by hand: the samples of
     ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
     state at ``hi``. The one pass's errors, except that a non-finite state is reported at the
@@ -137,8 +129,9 @@ def _segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, o
                 Z = solver.dense_output()(part)
                 check_solution(part, Z)
                 reached = float(part[-1])
-                if min(upto, n_out) > done:
-                    keep(part[:min(upto, n_out) - done].copy(), Z[:, :min(upto, n_out) - done])
+                kept = min(upto, n_out) - done
+                if kept > 0:
+                    keep(part[:kept].copy(), Z[:, :kept])
                 done = upto
             if solver.status == "finished":
                 return Z[:, -1]  # the last step passes ts[-1] = hi
@@ -160,18 +153,17 @@ def run_simulation(plant, scenario, write, *, seed: int = 0, duration=None, dt=N
     """:func:`fddcli.simulate.simulate`'s run handed to ``write(columns, block)`` a block of rows at
     a time (the columns of :meth:`fddcli.simulate.Trajectory.columns`): streamed
     (:func:`stream_simulation`) where it can be, else simulated in one pass and handed on in blocks."""
-    from .faults import fault_column
-    from .simulate import operating_point, resolve, simulate
+    from .simulate import operating_point, resolve, simulate_resolved, trajectory_columns
 
     run, rng, sc = resolve(plant, scenario, None, duration=duration, dt=dt, seed=seed)
     point = operating_point(plant, sc)
     if not streamable(point, run):
-        names, data = simulate(plant, scenario, seed=seed, duration=duration, dt=dt, noise=noise, method=method,
-                               rtol=rtol, atol=atol, max_step=max_step, progress=progress).columns()
+        names, data = simulate_resolved(point, run, rng, point.x0, point.loops, noise, method, rtol, atol, max_step,
+                                        progress).columns()
         for s in range(0, data.shape[0], block_rows):
             write(names, data[s:s + block_rows])
         return SimulationRun(tuple(names), int(data.shape[0]))
-    names = ("time", *point.inputs, *point.measured, *point.states, *(fault_column(f) for f in point.faults))
+    names = tuple(trajectory_columns(point.inputs, point.measured, point.states, point.faults))
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # as the one pass: exit 5, not warnings
         samples = stream_simulation(point, run, rng, point.x0, point.loops, noise, lambda block: write(names, block),
                                     method, rtol, atol, max_step, progress, block_rows)
