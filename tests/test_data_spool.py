@@ -38,5 +38,5 @@ def test_a_bad_table_raises_while_spooling_and_leaves_no_spool(tmp_path, monkeyp
     src.write_text("time,x\n" + "".join(f"{k},{k}\n" for k in range(100)) + "100,oops\n")
     with pytest.raises(DataError) as err:
         Spool(str(src), 16)
-    assert err.value.render().startswith(f"{src}:102:2: error:") and "column 'x'" in err.value.render()
+    assert err.value.render() == f"{src}:102:2: error: non-numeric value 'oops' in column 'x'"
     assert list(tmp_path.glob(".fdd-spool.*")) == []

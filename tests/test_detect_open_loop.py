@@ -90,7 +90,8 @@ def test_stdin_gzip_and_parquet_are_spooled_then_streamed_with_the_same_bytes(tm
     assert list((tmp_path / "spools").iterdir()) == []  # each spool is removed
     bad = Path(data).read_text().replace("\n10,", "\n10,x", 1)
     res = cli("residuals", spec, "-", stdin=bad)  # a bad cell is found while spooling: nothing written
-    assert res.code == 4 and res.out == "" and "<stdin>:" in res.err and "column 'u1'" in res.err
+    assert res.code == 4 and res.out == ""
+    assert res.err.strip() == "<stdin>:102:2: error: non-numeric value 'x1' in column 'u1'"
     assert list((tmp_path / "spools").iterdir()) == []
 
 

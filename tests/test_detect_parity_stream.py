@@ -65,9 +65,9 @@ def test_parity_errors_are_the_one_pass_ones(tmp_path, cli, heli):
     lines = Path(heli).read_text().splitlines()
     t30 = lines[30].split(",")[0]
     cases = {  # name: (text, order, the message)
-        "back.csv": ("\n".join(lines[:60] + [lines[20]] + lines[60:]), 2, ":61: error: 'time' must increase"),
+        "back.csv": ("\n".join(lines[:60] + [lines[20]] + lines[60:]), 2, ":61: error: 'time' must increase from row to row"),
         "jitter.csv": ("\n".join(lines[:30] + [lines[30].replace(t30, str(float(t30) + 1e-4), 1)] + lines[31:]), 2,
-                       ": error: the parity space method needs uniformly sampled data"),
+                       ": error: the parity space method needs uniformly sampled data; 'time' steps vary"),
         "short.csv": ("\n".join(lines[:3]), 4, ": error: parity order '4' needs at least 4 rows, but the data has 2"),
     }
     for name, (text, order, message) in cases.items():
@@ -75,7 +75,7 @@ def test_parity_errors_are_the_one_pass_ones(tmp_path, cli, heli):
         path.write_text(text + "\n")
         with pytest.raises(DataError) as one:
             api.residuals(HELI, str(path), "parity", order=order)
-        assert one.value.render().startswith(f"{path}{message}"), name
+        assert one.value.render() == f"{path}{message}", name
         res = cli("residuals", HELI, str(path), "--method", "parity", "--chunk-rows", "7", "--order", str(order),
                   "-o", str(tmp_path / "out.csv"))
         assert res.code == 4 and res.err.strip() == one.value.render(), name
