@@ -24,7 +24,6 @@ LAYERS: dict[str, float] = {
     "data": 0,  # the data layer (formats, chunked columnar read/write); io.py re-exports it
     "source": 0,  # SourceMap: value paths -> spans, shared by spec/ and the .fis/.fll readers in rules/
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
-    "sidecar": 0,  # the JSON sidecar beside every output file (stdlib, errors)
     "files": 0,  # what an input path is (directory, device, FIFO, size) before reading it (stdlib)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
     "spec": 1, "rules": 1,
@@ -46,6 +45,8 @@ LAYERS: dict[str, float] = {
     "report": 8,
     # the library API: one function per command with typed results; reproduce() sits over report
     "api": 8.5,
+    # where the API's commands run: fleets of assets (local workers, dask) and chained series; it calls the API
+    "runtime": 8.75,
     "cli": 9,
     "__main__": 10,
 }
@@ -174,6 +175,29 @@ def test_nothing_outside_cli_imports_cli():
            if _component(p) not in ("cli", "__main__")
            for line, name in _imports(p) if name == "fddcli.cli" or name.startswith("fddcli.cli.")]
     assert not bad, "\n".join(bad)
+
+
+#: what the command line may import besides itself (issue 30): the front door, the error types, the data
+#: layer (tables, atomic output, sidecars), the report renderers; the package root (its version) and
+#: ``resources`` (where the man pages are, for the man-page generator)
+CLI_MAY_IMPORT = ("fddcli.api", "fddcli.errors", "fddcli.data", "fddcli.report", "fddcli.cli", "fddcli.resources",
+                  "fddcli.runtime")  # runtime: fleets and chained series over the API (their option objects)
+#: cli modules that still hold domain logic, with the domain modules they import, while it moves behind the API
+CLI_DOMAIN_PENDING: dict[str, set[str]] = {
+    "extract_cmd.py": {"fddcli.diagnose.extract", "fddcli.diagnose.ga"},
+}
+
+
+def test_cli_imports_only_the_front_door():
+    found = {}
+    for path in sorted((PACKAGE / "cli").glob("*.py")):
+        for line, name in _imports(path):
+            if not name.startswith("fddcli") or name == "fddcli" or name.startswith(CLI_MAY_IMPORT):
+                continue
+            if name in CLI_DOMAIN_PENDING.get(path.name, ()):
+                continue
+            found.setdefault(f"{path.relative_to(REPO)}:{line}", name)
+    assert not found, f"cli/ imports domain modules instead of fddcli.api: {found}"
 
 
 def test_cli_and_spec_import_no_heavy_module_at_module_level():

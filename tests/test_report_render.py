@@ -13,7 +13,7 @@ import pytest
 from fddcli.cli.app import main
 from fddcli.report import plots
 from fddcli.report.inputs import kind_of_columns
-from fddcli.sidecar import write_sidecar
+from fddcli.data.sidecar import write_sidecar
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
 

@@ -153,6 +153,44 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     return out
 
 
+def abstraction_spec(doc: Abstraction) -> str:
+    """The text of the spec ``doc`` was built from with its ``abstraction.computed`` block holding the
+    simulated result (``fdd des abstract --write``): only that block changes, so later loads skip eq 4-22."""
+    from ..des.two_tank import store_computed
+
+    loaded, _, abst = doc.loaded
+    return store_computed(loaded.text, loaded.smap, abst)
+
+
+#: the formats an automaton is written in (``fdd des convert --to``): libFAUDES .gen, UMDES .fsm,
+#: fdd's YAML spec and Graphviz DOT
+MODEL_FORMATS = ("gen", "fsm", "yaml", "dot")
+
+
+def model_text(auto, fmt: str) -> str:
+    """A loaded automaton as the text of one of :data:`MODEL_FORMATS` (``fdd des convert``, ``des dot``,
+    ``des abstract --write-spec``); .gen and .fsm refuse fuzzy transition degrees."""
+    from ..des import formats
+
+    writers = {"gen": formats.to_gen, "fsm": formats.to_fsm, "yaml": formats.to_yaml, "dot": formats.to_dot}
+    return writers[fmt](auto)
+
+
+def build_diagnoser(auto, max_states: int = 100_000):
+    """The Sampath diagnoser of a crisp automaton (``fdd diagnoser build``): the observer of (place,
+    fault label) pairs over the observable events; more than ``max_states`` states is refused."""
+    from ..des.diagnoser import build_diagnoser as _build
+
+    return _build(auto, max_states)
+
+
+def diagnoser_dot(diag) -> str:
+    """A diagnoser as Graphviz DOT (``fdd diagnoser build --format dot``, ``fdd des dot --diagnoser``)."""
+    from ..des.formats import diagnoser_dot as _dot
+
+    return _dot(diag)
+
+
 def observability(q, composition: str = "max-min", *, places: Sequence[str] | None = None, threshold: float = 0.5,
                   empty: str = "error") -> Observability:
     """Fuzzy observability degree per row (eq 4-31) of place memberships and its summary.

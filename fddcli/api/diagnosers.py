@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
+# re-exported: the gate of a replay job (``fdd diagnose --fail-on/--max-degree``), a stdlib-only leaf
+from ..diagnose.gate import Gate, failing, parse_gate  # noqa: F401
 from ..errors import UsageError
 from ..resources import spec_path
 from .common import as_table, is_loaded, memo

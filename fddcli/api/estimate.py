@@ -11,6 +11,13 @@ from .results import (
 )
 
 
+def not_estimated(plant) -> list[str]:
+    """Why each fault ``fdd identify`` leaves out by default cannot be estimated (one line each)."""
+    from ..estimate.identify import left_out
+
+    return left_out(load_plant(plant))
+
+
 def _estimated(res, idx, a, extra: bool) -> EstimatedFault:
     from ..faults import fault_column
 

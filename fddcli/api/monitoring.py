@@ -10,6 +10,21 @@ from .common import as_table, input_name, is_loaded, memo
 from .results import Contribution, Detection, FirstAlarm, MonitorSummary, VarianceRow
 
 
+def monitor_text(model) -> str:
+    """A fitted monitor as the text of its ``kind: monitor`` file (``fdd pca fit``); numbers round-trip exactly."""
+    from ..detect.pca import monitor_yaml
+
+    return monitor_yaml(model)
+
+
+def contribution_leaders(rows) -> list[str]:
+    """The variables sharing the largest reconstruction-based contribution of ``rows`` (a
+    :class:`~fddcli.api.results.Detection`'s ``contributions``): one name, or every name tied with it."""
+    from ..detect.pca import leaders
+
+    return leaders(rows)
+
+
 def fit_monitor(data, columns: Sequence[str] | None = None, lags: int = 1, components: int | None = None,
                 variance: float | None = None, confidence: float = 0.99, spe_limit: str = "jackson-mudholkar"):
     """Fit a PCA monitor on normal operating data (``fdd pca fit``, section 2.4.3).

@@ -9,6 +9,15 @@ from .common import is_loaded, open_first_block
 from .results import PlantReport
 
 
+def commanded_inputs(plant) -> tuple[tuple[str, str], ...]:
+    """The inputs an actuator or stuck fault of ``plant`` acts on, as (command column, applied column):
+    a simulation records each twice, the command under the input's name and what reached the plant
+    under ``applied.<input>``."""
+    from ..simulate import APPLIED_PREFIX, applied_inputs
+
+    return tuple((name, APPLIED_PREFIX + name) for name in applied_inputs(plant))
+
+
 def load_plant(path_or_name):
     """Load, check and compile a plant spec: a path or a shipped spec's name (``"quadruple_tank"``)."""
     from ..plants import load_plant as _load

@@ -6,7 +6,7 @@ from typing import List, Optional
 
 import typer
 
-from ..errors import ExitCode, UsageError
+from ..errors import UsageError
 
 #: ``--output-format`` values of ``fdd check`` and ``fdd rules check``
 OUTPUT_FORMATS = ("text", "json", "github", "junit", "sarif")
@@ -25,7 +25,7 @@ def emit_issues(fmt: str, suite: str, files: list[tuple[str, list]], document: d
     ``files`` holds ``(path, issues)`` per file; ``document`` is the JSON form.
     """
     from .. import __version__
-    from ..io import atomic_output
+    from ..data import atomic_output
     from ..report.ci import Annotation, github, junit, sarif
     from .output import json_text
 
@@ -62,14 +62,14 @@ def register(app: typer.Typer) -> None:
         FILE:LINE:COL: error[CODE]: message on stderr, and one summary line
         per file on stdout; the other formats print only their report.
         """
-        from ..validate import DATA_CODE, check_file
+        from ..api.check import check_files, check_status
 
         if output_format not in OUTPUT_FORMATS:
             raise UsageError(f"--output-format must be one of {', '.join(repr(f) for f in OUTPUT_FORMATS)}, "
                              f"but found '{output_format}'")
         if output and output_format == "text":
             raise UsageError("-o takes the report of --output-format json, junit or sarif; text goes to the terminal")
-        checks = [check_file(path) for path in files]
+        checks = check_files(files)
         if output_format == "text":
             for c in checks:
                 for issue in c.issues:
@@ -86,8 +86,6 @@ def register(app: typer.Typer) -> None:
         else:
             emit_issues(output_format, "fdd check", [(c.path, list(c.issues)) for c in checks],
                         {"version": 1, "files": [c.to_dict() for c in checks]}, output)
-        bad = [i for c in checks for i in c.issues if i.severity == "error"]
-        if any(i.code != DATA_CODE for i in bad):
-            raise typer.Exit(int(ExitCode.SPEC))
-        if bad:
-            raise typer.Exit(int(ExitCode.DATA))
+        status = check_status(checks)
+        if status:
+            raise typer.Exit(int(status))

@@ -53,7 +53,7 @@ def _composition(value: Optional[str]) -> Optional[str]:
 
 
 def _write_text(text: str, output: Optional[str]) -> None:
-    from ..io import atomic_output
+    from ..data import atomic_output
 
     with atomic_output(output) as fh:
         fh.write(text)
@@ -87,7 +87,7 @@ def run(
     """
     from ..api import evolve_stream
     from ..data import check_format
-    from ..sidecar import write_sidecar
+    from ..data.sidecar import write_sidecar
     from .output import options
 
     with options():
@@ -128,18 +128,17 @@ def abstract(
     '--method qualitative' builds the sign abstraction instead (nothing is simulated or stored).
     """
     from ..api import abstract as build_abstraction
-    from ..des.formats import to_yaml
-    from ..des.two_tank import store_computed
+    from ..api.des import abstraction_spec, model_text
 
     doc = build_abstraction(model, rebuild=rebuild or write, method=method, write=write)
     loaded, auto, abst = doc.loaded
     if method == "simulated":
         _warn_stale(auto, model)
     if write:
-        _write_text(store_computed(loaded.text, loaded.smap, abst), model)
+        _write_text(abstraction_spec(doc), model)
         info(f"stored the abstraction in '{model}' (key {abst.key})")
     if spec_out:
-        _write_text(to_yaml(auto), spec_out)
+        _write_text(model_text(auto, "yaml"), spec_out)
     if as_json:
         _json(doc)
         return
@@ -164,11 +163,10 @@ def dot(
                                                help="Unobservable events (override the file)."),
 ) -> None:
     """Export an automaton (or its diagnoser) to Graphviz DOT."""
-    from ..des.diagnoser import build_diagnoser
-    from ..des.formats import diagnoser_dot, to_dot
+    from ..api.des import build_diagnoser, diagnoser_dot, model_text
 
     auto = _model(model, faults, unobservable)
-    _write_text(diagnoser_dot(build_diagnoser(auto)) if diagnoser else to_dot(auto), output)
+    _write_text(diagnoser_dot(build_diagnoser(auto)) if diagnoser else model_text(auto, "dot"), output)
 
 
 def convert(
@@ -183,14 +181,12 @@ def convert(
                                                help="Unobservable events (override the file)."),
 ) -> None:
     """Convert an automaton between fdd YAML, libFAUDES .gen, UMDES .fsm and DOT."""
-    from ..des.formats import to_dot, to_fsm, to_gen, to_yaml
-
+    from ..api.des import MODEL_FORMATS, model_text
     from .rules_cmd import output_format
 
-    writers = {"gen": to_gen, "fsm": to_fsm, "yaml": to_yaml, "dot": to_dot}
-    fmt = output_format(to, None if output == "-" else output, tuple(writers), {"yml": "yaml"})
+    fmt = output_format(to, None if output == "-" else output, MODEL_FORMATS, {"yml": "yaml"})
     auto = _model(model, faults, unobservable)
-    _write_text(writers[fmt](auto), None if output == "-" else output)
+    _write_text(model_text(auto, fmt), None if output == "-" else output)
 
 
 def observability(
@@ -245,7 +241,7 @@ def observability(
         raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
     from ..api import observability_stream
     from ..data import check_format
-    from ..sidecar import write_sidecar
+    from ..data.sidecar import write_sidecar
     from .output import options
 
     comp = comp or "max-min"
@@ -409,8 +405,7 @@ def diagnoser_build(
     With --site, the diagnoser of that site alone (one per fault class, or one for --spec): an observer
     of (place, failed) pairs over the site's events, as libFAUDES' DecentralizedDiagnoser builds it.
     """
-    from ..des.diagnoser import build_diagnoser
-    from ..des.formats import diagnoser_dot
+    from ..api.des import build_diagnoser, diagnoser_dot
 
     if fmt not in ("json", "dot"):
         raise typer.BadParameter(f"expected 'json' or 'dot', but found '{fmt}'", param_hint="--format")
@@ -484,7 +479,7 @@ def des_diagnose(
     auto = _model(model, faults)
     with _options():
         fusion = fuse_sites(auto, events, _sites(site), spec)
-    from ..io import atomic_output
+    from ..data import atomic_output
 
     with atomic_output(output) as fh:
         fh.write(",".join(("step", "event") + fusion.sites) + "\n")

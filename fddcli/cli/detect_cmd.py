@@ -33,7 +33,7 @@ def detect(
     """Per-sample Hotelling T², SPE, their limits and an alarm; exit 1 when an alarm is raised."""
     from ..api import monitor as run_monitor
     from ..data import check_format
-    from ..sidecar import write_sidecar
+    from ..data.sidecar import write_sidecar
     from .output import emit_json, options
 
     if fleet_mode(data):
@@ -67,9 +67,9 @@ def detect(
 
 def _largest(rows) -> str:
     """The variable with the largest contribution, or the variables tied for it."""
-    from ..detect.pca import leaders
+    from ..api.monitoring import contribution_leaders
 
-    names = leaders(rows)
+    names = contribution_leaders(rows)
     if len(names) == 1:
         return f"'{names[0]}'"
     return f"a tie of {', '.join(repr(n) for n in names)} (no variable stands out)"

@@ -52,8 +52,8 @@ def register(app: typer.Typer) -> None:
 
         from ..api import diagnose_options, diagnose_stream, load_diagnoser
         from ..data import check_format
-        from ..diagnose.gate import failing, parse_gate
-        from ..sidecar import write_sidecar
+        from ..api.diagnosers import failing, parse_gate
+        from ..data.sidecar import write_sidecar
         from .output import emit_json, emit_table
 
         diagnose_options(kind, form)

@@ -5,7 +5,7 @@ from typing import List, Optional
 
 import typer
 
-from ..sidecar import write_sidecar
+from ..data.sidecar import write_sidecar
 from .console import tracked, warn
 from .output import emit_json, emit_table
 
@@ -57,14 +57,13 @@ def identify_cmd(
 ) -> None:
     from .. import api
     from ..errors import NumericalError
-    from ..estimate.identify import left_out
     from .commanded import commanded_note
     from .console import info
 
     plant = api.load_plant(spec)
     commanded_note(plant, "identification")
     if not _split(faults):
-        for line in left_out(plant):
+        for line in api.estimate.not_estimated(plant):
             info(f"note: {line}")
     with tracked(f"identifying {', '.join(_split(faults)) or 'the faults'} from {starts} starts") as advance:
         def each(done, total, detail=""):  # a line as the optimisation begins, then one per start
@@ -120,7 +119,7 @@ def identify_cmd(
 def _segments_csv(res, output: str) -> None:
     import numpy as np
 
-    from ..io import write_table
+    from ..data import write_table
 
     cols = ["t_start", "t_end", *res.names]
     write_table(cols, np.column_stack([res.seg_times, res.values.T]), output)
@@ -153,7 +152,7 @@ def invert_cmd(
     if output is not None:
         import numpy as np
 
-        from ..io import write_table
+        from ..data import write_table
 
         table = doc.table
         t = table.column("time") if "time" in table.columns else np.arange(res.values.shape[0], dtype=float)

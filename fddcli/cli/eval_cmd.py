@@ -35,7 +35,7 @@ def register(app: typer.Typer) -> None:
         """
         from ..api import evaluate_stream
         from ..data import check_format
-        from ..sidecar import write_sidecar
+        from ..data.sidecar import write_sidecar
         from .console import warn
         from .output import emit_json, emit_table
 

@@ -60,7 +60,7 @@ def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, s
 
 def _write(ex, output: str, diagnoser: Optional[str]) -> str:
     from ..diagnose.extract import diagnoser_text, rules_text
-    from ..io import atomic_output
+    from ..data import atomic_output
 
     with atomic_output(output) as fh:
         fh.write(rules_text(ex))

@@ -31,7 +31,7 @@ def train(
 ) -> None:
     """Train the constant gain L of the observer of eq. 5-7 (eq. 5-11 for an FDEDS) by steepest descent on the squared output error."""
     from ..api import train_observer
-    from ..io import atomic_output
+    from ..data import atomic_output
     from .output import options
 
     def report(k: int, loss: float) -> None:

@@ -42,9 +42,9 @@ def fit(
 ) -> None:
     """Fit a PCA monitor on normal operating data (autoscaling, covariance eigendecomposition, limits)."""
     from ..api import fit_monitor
-    from ..detect.pca import monitor_yaml
-    from ..io import atomic_output
-    from ..sidecar import write_sidecar
+    from ..api.monitoring import monitor_text
+    from ..data import atomic_output
+    from ..data.sidecar import write_sidecar
     from .output import options
 
     with options():
@@ -57,7 +57,7 @@ def fit(
         warn("the Jackson-Mudholkar SPE limit is undefined for these residual eigenvalues (h0 <= 0); "
              "using Box's approximation")
     with atomic_output(output) as fh:
-        fh.write(monitor_yaml(model))
+        fh.write(monitor_text(model))
     write_sidecar(output, "monitor", command="pca fit", lags=lags)
     info(f"fitted {model.components} of {model.width} principal components on {model.samples} rows "
          f"({100 * model.eigenvalues[:model.components].sum() / model.eigenvalues.sum():.2f} % of the variance); "

@@ -21,7 +21,7 @@ def _load_all(inputs: list[str]):
 
 
 def _write_bytes(path: Path, data: bytes) -> None:
-    from ..io import atomic_output
+    from ..data import atomic_output
 
     with atomic_output(str(path), "wb") as fh:
         fh.write(data)
@@ -33,7 +33,7 @@ def write_page(report, output: str | None, fmt: str = "png") -> list[Path]:
     Everything is rendered in memory first, so an error leaves no page behind;
     the page is renamed into place last, after its images.
     """
-    from ..io import atomic_output
+    from ..data import atomic_output
     from ..report.document import to_html, to_markdown
 
     suffix = Path(output).suffix.lower() if output not in (None, "-") else ".html"
@@ -176,7 +176,7 @@ def reproduce(
 
 
 def _write_reproduction(sections, out: Path, markdown: str | None) -> None:
-    from ..io import atomic_output
+    from ..data import atomic_output
     from ..report.document import Report, to_markdown
     from ..report.reproduce import INTRO, TITLE
 

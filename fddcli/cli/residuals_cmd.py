@@ -78,7 +78,7 @@ def residuals(
     """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value."""
     from ..api import write_residuals
     from ..data import check_format
-    from ..sidecar import write_sidecar
+    from ..data.sidecar import write_sidecar
     from .output import options
 
     if method not in METHODS:

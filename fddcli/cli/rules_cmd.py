@@ -143,7 +143,7 @@ def register(app: typer.Typer) -> None:
         firing, implication, the aggregate and the defuzzified value (ruleview).
         """
         from ..api import plot_rules
-        from ..io import atomic_output
+        from ..data import atomic_output
         from .output import options
 
         fmt = to.rsplit(".", 1)[-1].lower() if "." in to else ""
@@ -176,7 +176,7 @@ def register(app: typer.Typer) -> None:
         """
         from ..api import convert_rules
         from ..api.rules import CONVERSIONS
-        from ..io import atomic_output
+        from ..data import atomic_output
 
         kind = system_name(system, kind)
         text = convert_rules(file, output_format(to, output, CONVERSIONS, {"yml": "yaml"}), kind)

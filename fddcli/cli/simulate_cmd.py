@@ -37,7 +37,7 @@ def simulate_cmd(
 ) -> None:
     from .. import api
     from ..data import check_format
-    from ..sidecar import write_sidecar
+    from ..data.sidecar import write_sidecar
 
     plant = api.load_plant(spec)
     if list_:

@@ -66,7 +66,7 @@ def register(app: typer.Typer) -> None:
         .fll.
         """
         from ..api.tune import tune as run
-        from ..io import atomic_output
+        from ..data import atomic_output
         from .console import info
         from .output import emit_json
         from .rules_cmd import output_format

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import DataError, no_such_file
-from ..sidecar import read_sidecar
+from ..data.sidecar import read_sidecar
 
 #: kinds a CSV can hold, recognised from its header when there is no sidecar; "table" is any other CSV
 TABLE_KINDS = ("simulation", "residuals", "detect", "diagnosis", "des-run", "observability", "evaluation", "table")

@@ -233,7 +233,7 @@ def _same_file(path: str, spec: str | None, sha: str | None) -> bool:
     """True when ``spec`` (as a sidecar names it, relative to where fdd ran) or its SHA-256 ``sha`` is ``path``."""
     import os
 
-    from ..sidecar import spec_hash
+    from ..data.sidecar import spec_hash
 
     if spec and os.path.exists(spec) and os.path.realpath(spec) == os.path.realpath(path):
         return True

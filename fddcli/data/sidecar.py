@@ -21,10 +21,10 @@ import os
 import re
 from pathlib import Path
 
-from . import __version__
-from .errors import DataError
-from .data.formats import format_of
-from .data.write import atomic_output
+from .. import __version__
+from ..errors import DataError
+from .formats import format_of
+from .write import atomic_output
 
 #: version of the sidecar layout
 FORMAT = 1
