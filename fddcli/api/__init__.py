@@ -5,25 +5,49 @@ objects, raises :class:`~fddcli.errors.FddError` subclasses like the command
 line does, and returns a frozen model whose ``to_dict()`` is exactly what the
 matching command prints with ``--json`` (:mod:`fddcli.api.results`). The
 commands in :mod:`fddcli.cli` parse their options, call one of these and emit
-the result. ``import fddcli`` re-exports them lazily (docs/api.md).
+the result. ``import fddcli`` re-exports them lazily (docs/api.md), and this
+package imports each area module on first use of one of its functions.
 
 One module per area, in pipeline order: :mod:`.rules`, :mod:`.plants`,
 :mod:`.detection`, :mod:`.monitoring`, :mod:`.estimate`, :mod:`.des`,
 :mod:`.diagnosers`, :mod:`.experiments`; :mod:`.common` holds what they share.
 """
-from .codiag import fuse_sites, site_diagnosers
-from .common import keep_loaded, read_table
-from .des import (abstract, alpha_beta, diagnosability, evolve, evolve_stream, load_model, observability,
-                  observability_stream)
-from .detection import residuals, train_observer, write_residuals
-from .diagnosers import diagnose, diagnose_options, diagnose_stream, extraction, load_diagnoser
-from .estimate import identification_result, identify, invert
-from .experiments import reproduce, reproduction_document
-from .monitoring import fit_monitor, load_monitor, monitor, monitor_summary
-from .plants import describe_plant, load_plant, simulate, write_simulation
-from .rules import check_rules, convert_rules, evaluate, evaluate_stream, load_rules, pick_system, plot_rules, show_rules
 from . import structure  # fdd structure: api.structure.show, .isolability, .sets, .sensors, .resgen
-from .tune import tune, tune_diagnoser
+from .tune import tune, tune_diagnoser  # loaded eagerly: 'tune' names its own module, which binds on import
+
+#: the area module of each re-exported function, imported on first use (PEP 562): a command pays
+#: only for its own areas (``fdd eval`` loads api/rules.py, not the DES, detection or tuning code)
+_AREAS = {
+    "codiag": ("fuse_sites", "site_diagnosers"),
+    "common": ("keep_loaded", "read_table"),
+    "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "evolve_stream", "load_model", "observability",
+            "observability_stream"),
+    "detection": ("residuals", "train_observer", "write_residuals"),
+    "diagnosers": ("diagnose", "diagnose_options", "diagnose_stream", "extraction", "load_diagnoser"),
+    "estimate": ("identification_result", "identify", "invert"),
+    "experiments": ("reproduce", "reproduction_document"),
+    "monitoring": ("fit_monitor", "load_monitor", "monitor", "monitor_summary"),
+    "plants": ("describe_plant", "load_plant", "simulate", "write_simulation"),
+    "rules": ("check_rules", "convert_rules", "evaluate", "evaluate_stream", "load_rules", "pick_system",
+              "plot_rules", "show_rules"),
+}
+_AREA_OF = {name: area for area, names in _AREAS.items() for name in names}
+
+
+def __getattr__(name: str):
+    area = _AREA_OF.get(name)
+    if area is None:
+        raise AttributeError(f"module 'fddcli.api' has no attribute '{name}'")
+    import importlib
+
+    value = getattr(importlib.import_module(f"{__name__}.{area}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted({*globals(), *_AREA_OF})
+
 
 __all__ = [
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "simulate", "residuals",
