@@ -148,8 +148,8 @@ class _Found:
 def _path(args, starts, target, max_slots, table=None) -> np.ndarray:
     from .coverifier import bfs_path
 
-    keys, idx = table if table is not None else (np.zeros(0, np.int64), np.zeros(0, np.int32))
-    return bfs_path(*args, np.asarray(starts, np.int64), np.int64(target), max_slots, keys, idx)
+    tab = table if table is not None else np.zeros(0, np.int64)
+    return bfs_path(*args, np.asarray(starts, np.int64), np.int64(target), max_slots, tab)
 
 
 def _steps(rows) -> list:
@@ -165,8 +165,11 @@ def _stack_steps(args, codes, cursors) -> list:
 
 def _short_prefix(args, starts, target, states, stack) -> list:
     """A shortest path to ``target`` if a breadth-first search finds it within a few times the states the
-    search reached (the witness reads better), else the search's own path (``stack()``)."""
-    budget = 1 << max(16, (4 * states).bit_length())
+    search reached (the witness reads better) and in the memory bound, else the search's own path
+    (``stack()``)."""
+    from .coverifier import MAX_TABLE_BYTES
+
+    budget = min(1 << max(16, (4 * states).bit_length()), MAX_TABLE_BYTES // 48)
     rows = _path(args, starts, target, budget)
     return _steps(rows) if len(rows) or target in set(np.asarray(starts).tolist()) else stack()
 
@@ -174,18 +177,21 @@ def _short_prefix(args, starts, target, states, stack) -> list:
 def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want_delay: bool,
                    want_witness: bool = True) -> _Found:
     """One verifier search: the verdict's evidence for failure class ``p`` and the sites in ``bits``."""
-    from .coverifier import CYCLE, DEADLOCK, DONE, MAX_TABLE_BYTES, SLOT_BYTES, TOO_BIG, best_of, search, \
-        successor_rows
+    from .coverifier import CYCLE, DEADLOCK, DONE, MAX_TABLE_BYTES, TOO_BIG, best_of, search, successor_rows
 
     _check_bound(p, k, what)
     args = _args(p, k, m, bits)
     starts = _starts(p, k)
-    max_slots = MAX_TABLE_BYTES // SLOT_BYTES
-    (status, pcodes, pcurs, last, states, dmax, dsrc, dtgt, keys, idx, best,
-     peak) = search(*args, starts, max_slots)
+    # a breadth-first path search keeps 48 bytes a slot (code, parent row, queue entry)
+    max_slots = MAX_TABLE_BYTES // 48
+    # 4-byte codes when they all fit (8 bytes a table slot), else 8-byte ones
+    tab = np.full(2048, -1, np.int32 if code_bound(p, k) < 2**31 else np.int64)
+    (status, pcodes, pcurs, last, states, dmax, dsrc, dtgt, dcodes, dcurs, tab,
+     peak) = search(*args, starts, MAX_TABLE_BYTES, tab)
     if status == TOO_BIG:
-        raise DataError(f"the co-diagnosability verifier of {what} reached {states:,} states, whose table would "
-                        f"exceed {MAX_TABLE_BYTES / 2**30:.0f} GiB (it has up to {code_bound(p, k):,} states: "
+        raise DataError(f"the co-diagnosability verifier of {what} reached {states:,} states, whose table and "
+                        f"search path would exceed {MAX_TABLE_BYTES / 2**30:.0f} GiB (it has up to "
+                        f"{code_bound(p, k):,} states: "
                         f"{p.nN:,}^{k} normal copies × {p.nT:,} × {p.nG:,} × 2); use fewer sites or a smaller model")
     if status != DONE and not want_witness:
         return _Found(status, int(states), int(peak), [], [], -1, [])
@@ -194,14 +200,15 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
         return _Found(status, int(states), int(peak), prefix, [], -1, [])
     if status == CYCLE:
         v = int(pcodes[-1])
-        back = [] if int(last) == v else _steps(_path(args, [int(last)], v, max_slots, (keys, idx)))
+        back = [] if int(last) == v else _steps(_path(args, [int(last)], v, max_slots, tab))
         prefix = _short_prefix(args, starts, v, states, lambda: _stack_steps(args, pcodes[:-1], pcurs[:-1]))
         return _Found(status, int(states), int(peak), prefix, _stack_steps(args, pcodes[-1:], pcurs[-1:]) + back,
                       -1, [])
     # status is DONE: the whole reachable verifier was searched
     delay_steps: list = []
     if want_delay and dmax >= 0:
-        delay_steps = _steps(_path(args, starts, int(dsrc), max_slots))
+        delay_steps = _short_prefix(args, starts, int(dsrc), states, lambda: _stack_steps(args, dcodes[:-1],
+                                                                                          dcurs[:-1]))
         enter = [r for r in successor_rows(np.int64(dsrc), *args) if r[0] == dtgt and r[2] == -1][0]
         delay_steps.append((-1, int(enter[3])))
         u, b = int(dtgt), int(dmax)
@@ -213,7 +220,7 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
                 for c in frontier:
                     for r in successor_rows(np.int64(c), *args):
                         w, wt = int(r[0]), int(r[1])
-                        bw = int(best_of(keys, best, np.int64(w)))
+                        bw = int(best_of(tab, np.int64(w)))
                         if wt == 1 and bw == b - 1:
                             hit = (c, w, int(r[2]), int(r[3]))
                             break

@@ -35,10 +35,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-#: the most memory the verifier's hash table may take (33 million states at load 1/2)
+#: the most memory the verifier's hash table and search path may take together (with 8-byte slots
+#: at load 1/2, up to 67 million states)
 MAX_TABLE_BYTES = 2**30
-#: bytes per hash slot: the code (8), the Tarjan index (4) and the delay count (4)
-SLOT_BYTES = 16
 
 #: search outcomes
 DONE, CYCLE, DEADLOCK, TOO_BIG = 0, 1, 2, 3
@@ -185,17 +184,46 @@ def successor_rows(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits):
 
 
 @numba.njit(cache=True, nogil=True)
-def _grow(keys, idx, best):
-    nk = np.full(2 * len(keys), -1, np.int64)
-    ni = np.empty(2 * len(keys), np.int32)
-    nb = np.zeros(2 * len(keys), np.int32)
-    for s in range(len(keys)):
-        if keys[s] != -1:
-            h = _find(nk, keys[s])
-            nk[h] = keys[s]
-            ni[h] = idx[s]
-            nb[h] = best[s]
-    return nk, ni, nb
+def _slot(tab, c):
+    """The slot of code c in the table (slot h: key tab[2h], value tab[2h + 1]), or of the empty slot
+    where it would go."""
+    mask = np.uint64((len(tab) >> 1) - 1)
+    h = _mix(c) & mask
+    while True:
+        k = tab[2 * h]
+        if k == c or k == -1:
+            return np.int64(h)
+        h = (h + np.uint64(1)) & mask
+
+
+@numba.njit(cache=True, nogil=True)
+def _regrow(tab, a, na, b, nb):
+    """The table at twice the slots; the first na slots in ``a`` and nb in ``b`` move to their new slots."""
+    nt = np.empty(2 * len(tab), tab.dtype)
+    nt[:] = -1
+    for s in range(len(tab) >> 1):
+        if tab[2 * s] != -1:
+            h = _slot(nt, tab[2 * s])
+            nt[2 * h] = tab[2 * s]
+            nt[2 * h + 1] = tab[2 * s + 1]
+    for j in range(na):
+        a[j] = _slot(nt, tab[2 * a[j]])
+    for j in range(nb):
+        b[j] = _slot(nt, tab[2 * b[j]])
+    return nt
+
+
+@numba.njit(cache=True, nogil=True)
+def _room(a, need):
+    """``a`` with at least ``need`` entries (doubled as often as needed, the old ones kept)."""
+    if need <= len(a):
+        return a
+    size = len(a)
+    while size < need:
+        size *= 2
+    b = np.empty(size, a.dtype)
+    b[:len(a)] = a
+    return b
 
 
 @numba.njit(cache=True, nogil=True)
@@ -209,138 +237,163 @@ def _expand(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, 
 
 
 @numba.njit(cache=True, nogil=True)
-def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_slots):
+def _path_of(tab, fslot, fcur, fstart, depth):
+    """The search path's codes and cursors (cursor j: the level left by its successor row j - 1)."""
+    codes = np.empty(depth, np.int64)
+    cursors = np.empty(depth, np.int32)
+    for j in range(depth):
+        codes[j] = tab[2 * fslot[j]]
+        cursors[j] = fcur[j] - fstart[j]
+    return codes, cursors
+
+
+@numba.njit(cache=True, nogil=True)
+def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, tab):
     """Tarjan's search of the verifier from ``starts``.
 
+    ``tab`` is the empty table to start from (1024 slots of -1 pairs; int32 when every code is below
+    2^31, else int64): slot h holds a reached state's code in tab[2h] and in tab[2h + 1] its
+    Tarjan index while the state is on Tarjan's stack, -(1 + its delay count) once its component
+    is complete.  The successors of the states on the search path sit in one arena, each as
+    code · 2 + (1 for a plant step), generated once when the state is entered; a level keeps its
+    slot, arena span and cursor, low link and delay count.  Table, arena and levels together stay
+    within ``max_bytes``.
+
     Returns (status, path codes, path cursors, last code, states, delay, delay source, delay target,
-    keys, idx, best, peak bytes): for CYCLE the search path from a start to the state v that has a
-    weight-1 edge to ``last`` inside its component (cursor j of a level: it left by the successor
-    row j - 1); for DEADLOCK the path to the deadlocking state ``last``; for DONE the longest
-    weight-1 count after an entering step (delay, -1 when no state with ℓ = 1 is reachable) with
-    that step's source and target.  A level keeps only its code and a cursor: its successor rows
-    are generated again when it is back on top after a child, so the memory is the table and four
-numbers a level.
+    delay path codes, delay path cursors, table, peak bytes): for CYCLE the search path from a start
+    to the state v that has a weight-1 edge to ``last`` inside its component; for DEADLOCK the path
+    to the deadlocking state ``last``; for TOO_BIG the path when the memory would exceed
+    ``max_bytes``; for DONE the longest weight-1 count after an entering step (delay, -1 when no
+    state with ℓ = 1 is reachable), that step's source and target and the search path to its
+    source as it was when found.
     """
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
     out = np.empty((64, 4), np.int64)
-    keys = np.full(1024, -1, np.int64)
-    idx = np.empty(1024, np.int32)
-    best = np.zeros(1024, np.int32)
     count = 0
-    fcode = np.empty(256, np.int64)
+    fslot = np.empty(256, np.int32)
+    fstart = np.empty(256, np.int32)
+    fend = np.empty(256, np.int32)
     fcur = np.empty(256, np.int32)
     flow = np.empty(256, np.int32)
     fbest = np.empty(256, np.int32)
-    tstack = np.empty(256, np.int64)
+    tstack = np.empty(256, np.int32)           # slots of the states on Tarjan's stack
+    arena = np.empty(1024, np.int64)
     ntst = 0
     counter = 0
     dmax = -1
-    dsrc = -1
-    dtgt = -1
-    peak = 0
-    out_for = np.int64(-1)
-    n = 0
+    dsrc = np.int64(-1)
+    dtgt = np.int64(-1)
+    dcodes, dcurs = _path_of(tab, fslot, fcur, fstart, 0)
+    peak = len(tab) * tab.itemsize + len(arena) * 8 + 24 * len(fslot) + 4 * len(tstack)
     for s0 in starts:
-        h = _find(keys, s0)
-        if keys[h] != -1:
+        if tab[2 * _slot(tab, s0)] != -1:
             continue
         depth = 0
         pending = s0
         pending_new = True
         while True:
             if pending_new:
-                if 2 * (count + 1) > len(keys):
-                    if 2 * len(keys) > max_slots:
-                        return (TOO_BIG, fcode[:depth], fcur[:depth], pending, count, dmax, dsrc, dtgt, keys, idx,
-                                best, peak)
-                    keys, idx, best = _grow(keys, idx, best)
-                h = _find(keys, pending)
-                keys[h] = pending
-                idx[h] = counter
-                best[h] = 0
+                n, out = _expand(pending, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
+                a0 = fend[depth - 1] if depth > 0 else 0
+                grow_t = 2 * (count + 1) > (len(tab) >> 1)
+                grow_f = depth == len(fslot)
+                grow_a = a0 + n > len(arena)
+                grow_s = ntst == len(tstack)
+                if grow_t or grow_f or grow_a or grow_s:
+                    # the memory after growing (a table grows by rehashing into one twice its size)
+                    used = (len(tab) * tab.itemsize * (3 if grow_t else 1) + len(arena) * 8 * (2 if grow_a else 1)
+                            + 24 * len(fslot) * (2 if grow_f else 1) + 4 * len(tstack) * (2 if grow_s else 1))
+                    if used > max_bytes:
+                        pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
+                        return TOO_BIG, pc, pu, pending, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
+                    if grow_t:
+                        tab = _regrow(tab, tstack, ntst, fslot, depth)
+                    if grow_f:
+                        fslot = _room(fslot, depth + 1)
+                        fstart = _room(fstart, depth + 1)
+                        fend = _room(fend, depth + 1)
+                        fcur = _room(fcur, depth + 1)
+                        flow = _room(flow, depth + 1)
+                        fbest = _room(fbest, depth + 1)
+                    arena = _room(arena, a0 + n)
+                    tstack = _room(tstack, ntst + 1)
+                    if used > peak:
+                        peak = used
+                h = _slot(tab, pending)
+                tab[2 * h] = pending
+                tab[2 * h + 1] = counter
                 count += 1
-                lab = _decode(pending, k, nN, nT, nG, comp)
-                if lab == 1:
+                if (pending & 1) == 1:
                     x = comp[k + 1]
                     if spG[x * m + m] == spG[x * m]:
-                        return (DEADLOCK, fcode[:depth], fcur[:depth], pending, count, dmax, dsrc, dtgt, keys,
-                                idx, best, peak)
-                if depth == len(fcode):
-                    fcode = np.concatenate((fcode, np.empty(depth, np.int64)))
-                    fcur = np.concatenate((fcur, np.empty(depth, np.int32)))
-                    flow = np.concatenate((flow, np.empty(depth, np.int32)))
-                    fbest = np.concatenate((fbest, np.empty(depth, np.int32)))
-                if ntst == len(tstack):
-                    tstack = np.concatenate((tstack, np.empty(ntst, np.int64)))
-                tstack[ntst] = pending
+                        pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
+                        return DEADLOCK, pc, pu, pending, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
+                tstack[ntst] = h
                 ntst += 1
-                fcode[depth] = pending
-                fcur[depth] = 0
+                for r in range(n):
+                    arena[a0 + r] = out[r, 0] * 2 + (1 if out[r, 2] == -1 else 0)
+                fslot[depth] = h
+                fstart[depth] = a0
+                fend[depth] = a0 + n
+                fcur[depth] = a0
                 flow[depth] = counter
                 fbest[depth] = 0
                 counter += 1
                 depth += 1
-                used = len(keys) * SLOT_BYTES + len(fcode) * 20 + len(tstack) * 8 + out.shape[0] * 32
-                if used > peak:
-                    peak = used
                 pending_new = False
             top = depth - 1
-            if out_for != fcode[top]:             # the rows in `out` are of another level: generate them again
-                n, out = _expand(fcode[top], k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo,
-                                 out)
-                out_for = fcode[top]
-            if fcur[top] < n:
-                row = fcur[top]
+            ctop = np.int64(tab[2 * fslot[top]])
+            if fcur[top] < fend[top]:
+                e = arena[fcur[top]]
                 fcur[top] += 1
-                w = out[row, 0]
-                wt = out[row, 1]
-                hw = _find(keys, w)
-                if keys[hw] == -1:
+                w = e >> 1
+                wt = e & 1 & ctop
+                hw = _slot(tab, w)
+                if tab[2 * hw] == -1:
                     pending = w
                     pending_new = True
                     continue
-                iw = idx[hw]
+                iw = tab[2 * hw + 1]
                 if iw >= 0:                       # on Tarjan's stack: inside the component
                     if wt == 1:
-                        return (CYCLE, fcode[:depth], fcur[:depth], w, count, dmax, dsrc, dtgt, keys, idx, best,
-                                peak)
+                        pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
+                        return CYCLE, pc, pu, w, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
                     if iw < flow[top]:
                         flow[top] = iw
                 else:                             # a completed component
-                    b = wt + best[hw]
+                    bw = -1 - iw
+                    b = wt + bw
                     if b > fbest[top]:
                         fbest[top] = b
-                    if out[row, 2] == -1 and (fcode[top] & 1) == 0 and (w & 1) == 1 and best[hw] > dmax:
-                        dmax = best[hw]
-                        dsrc = fcode[top]
+                    # ℓ rises only on a plant step: this one enters the failure
+                    if (ctop & 1) == 0 and (w & 1) == 1 and bw > dmax:
+                        dmax = bw
+                        dsrc = ctop
                         dtgt = w
+                        dcodes, dcurs = _path_of(tab, fslot, fcur, fstart, depth)
                 continue
             # the state at the top is finished
-            v = fcode[top]
-            hv = _find(keys, v)
-            root = flow[top] == idx[hv]
+            hv = fslot[top]
+            root = flow[top] == tab[2 * hv + 1]
             if root:
                 while True:
                     ntst -= 1
-                    u = tstack[ntst]
-                    hu = _find(keys, u)
-                    idx[hu] = -1
-                    best[hu] = fbest[top]
-                    if u == v:
+                    hu = tstack[ntst]
+                    tab[2 * hu + 1] = -1 - fbest[top]
+                    if hu == hv:
                         break
             depth -= 1
             if depth == 0:
                 break
             p = depth - 1
-            n, out = _expand(fcode[p], k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
-            out_for = fcode[p]
-            row = fcur[p] - 1
-            wt = out[row, 1]
+            cp = np.int64(tab[2 * fslot[p]])
+            wt = arena[fcur[p] - 1] & 1 & cp
             if not root:                          # a tree edge inside the component
                 if wt == 1:
-                    return (CYCLE, fcode[:depth], fcur[:depth], v, count, dmax, dsrc, dtgt, keys, idx, best, peak)
+                    pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
+                    return CYCLE, pc, pu, ctop, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
                 if flow[top] < flow[p]:
                     flow[p] = flow[top]
                 if fbest[top] > fbest[p]:
@@ -349,27 +402,29 @@ numbers a level.
                 b = wt + fbest[top]
                 if b > fbest[p]:
                     fbest[p] = b
-                if out[row, 2] == -1 and (fcode[p] & 1) == 0 and (v & 1) == 1 and fbest[top] > dmax:
+                if (cp & 1) == 0 and (ctop & 1) == 1 and fbest[top] > dmax:
                     dmax = fbest[top]
-                    dsrc = fcode[p]
-                    dtgt = v
-    return DONE, fcode[:0], fcur[:0], -1, count, dmax, dsrc, dtgt, keys, idx, best, peak
+                    dsrc = cp
+                    dtgt = ctop
+                    dcodes, dcurs = _path_of(tab, fslot, fcur, fstart, depth)
+    pc, pu = _path_of(tab, fslot, fcur, fstart, 0)
+    return DONE, pc, pu, -1, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
 
 
 @numba.njit(cache=True, nogil=True)
-def best_of(keys, best, c):
+def best_of(tab, c):
     """The delay count stored for code c (after a DONE search), or -1 when c was not reached."""
-    h = _find(keys, c)
-    if keys[h] == -1:
+    h = _slot(tab, c)
+    if tab[2 * h] == -1:
         return -1
-    return best[h]
+    return -1 - np.int64(tab[2 * h + 1])
 
 
 @numba.njit(cache=True, nogil=True)
-def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, max_slots, skeys, sidx):
+def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, max_slots, stab):
     """Rows (code, weight, who, event) of a shortest path from one of ``starts`` to ``target``.
 
-    With a non-empty ``skeys`` (a search's table) only states still on its Tarjan stack (``sidx`` ≥ 0)
+    With a non-empty ``stab`` (a search's table) only states still on its Tarjan stack (index ≥ 0)
     are entered: a cycle's way back stays inside its component.  Returns an empty array when
     ``target`` is unreachable or the search would outgrow ``max_slots``.
     """
@@ -406,9 +461,9 @@ def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, m
             out = np.empty((-n, 4), np.int64)
         for r in range(n):
             w = out[r, 0]
-            if len(skeys) > 0:
-                hs = _find(skeys, w)
-                if skeys[hs] == -1 or sidx[hs] < 0:
+            if len(stab) > 0:
+                hs = _slot(stab, w)
+                if stab[2 * hs] == -1 or stab[2 * hs + 1] < 0:
                     continue
             if 2 * (count + 1) > len(keys):
                 if 2 * len(keys) > max_slots:
