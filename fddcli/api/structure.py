@@ -501,4 +501,242 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
 __all__ = ["BlockDoc", "DMDoc", "EquationDoc", "IsolabilityReport", "RequirementDoc", "Requirements", "SensorReport",
            "SetDoc", "SetsReport", "fault_summary", "StructureReport", "GeneratorDoc", "ResgenReport", "StepDoc", "generator",
            "isolability", "resgen", "load_requirements", "sensors", "sets", "show",
-           "structure", "with_unknown_inputs"]
+           "structure", "with_unknown_inputs", "StructuralResidualDoc", "StructuralResiduals", "residual_bank",
+           "structural_report", "write_structural_residuals", "ConsistencyDiagnosis", "ConsistencyResidualDoc",
+           "diagnose_consistency"]
+
+
+@result
+class StructuralResidualDoc(Result):
+    """One structural residual: the MSO set it comes from, its residual equation and its fault signature."""
+
+    name: str = meta(description="the residual's column, r.<MSO name> ('fdd structure mso' numbering)")
+    mso: str
+    equation: str = meta(description="the equation evaluated as the residual")
+    faults: list[str] = meta(description="the faults the residual is structurally sensitive to (its FSM row)")
+    scale: float = meta(description="the residual is divided by this (its output's nominal; 1 without one)")
+    threshold: float = meta(description="default alarm level of |r| normalised (of r/scale): 6 sigma of the "
+                                        "residual equation's sensor noise in the nominal scenario, at least "
+                                        "100 x the solver's rtol")
+    peak: float | None = meta(description="largest |r| written (normalised unless --raw); null without samples")
+
+
+@result
+class StructuralResiduals(Result):
+    """Residuals of MSO-set generators (``fdd residuals --method structural``) and their fault signature matrix."""
+
+    version: Literal[1] = 1
+    plant: str
+    method: Literal["structural"] = "structural"
+    causality: Literal["int"] = meta(default="int", description="integral causality: states are integrated")
+    samples: int = meta(minimum=0)
+    normalised: bool
+    faults: list[str]
+    residuals: list[StructuralResidualDoc]
+    fsm: list[list[bool]] = meta(description="fault signature matrix: [k][f] true iff residual k is sensitive "
+                                             "to fault f")
+
+
+def residual_bank(spec, mso: list[str] = ()):
+    """The numerical residual generators of MSO sets (:class:`fddcli.structure.residuals.Bank`).
+
+    ``mso`` names the sets (``fdd structure mso`` numbering); by default the
+    first minimal selection that keeps the isolability the sets with an
+    integral-causality generator give (:func:`resgen`). A set without such a
+    generator, or whose residual equation is a differential constraint (it
+    would differentiate a measured signal), is refused (exit 2).
+    """
+    from ..plants.build import build
+    from ..resources import spec_path
+    from ..spec.document import load_spec
+    from ..structure.model import structure_of
+    from ..structure.residuals import Bank, plans_from
+
+    loaded = load_spec(spec_path(spec), expected=("plant",))
+    plant = build(loaded.model, loaded.smap)
+    if plant.type not in ("ode", "state_space") or plant.dt is not None:
+        raise OptionError(f"structural residuals integrate a continuous 'ode' or 'state_space' plant, but "
+                          f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
+                          "--method model", "--method")
+    s = structure_of(loaded.model, plant, loaded.smap)
+    rep = resgen(s, list(mso), "int")
+    for g in rep.generators:
+        if g.residual is None or g.residual.startswith("diff:"):
+            raise OptionError(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under integral "
+                              "causality (" + ("its residual would differentiate a measured signal" if g.residual
+                                               else "no computation order integrates its states") +
+                              "); name other sets with --mso", "--mso")
+    if not rep.generators:
+        raise OptionError(f"plant '{s.name}' has no MSO set with a residual generator under integral causality",
+                          "--method")
+    return Bank(loaded.model, plant, s, plans_from(rep)), s
+
+
+def structural_report(bank, s, samples: int, peak, raw: bool) -> StructuralResiduals:
+    """The ``--json`` document (and sidecar content) of structural residuals written."""
+    import math
+
+    rows = [[f in p.faults for f in s.faults] for p in bank.plans]
+    docs = [StructuralResidualDoc(name=n, mso=p.name, equation=p.residual, faults=list(p.faults),
+                                  scale=float(sc), threshold=float(th),
+                                  peak=(float(pk) if math.isfinite(pk) else None))
+            for n, p, sc, th, pk in zip(bank.names, bank.plans, bank.scale, bank.threshold, peak)]
+    return StructuralResiduals(plant=s.name, samples=samples, normalised=not raw, faults=list(s.faults),
+                               residuals=docs, fsm=rows)
+
+
+def write_structural_residuals(spec, data, output=None, *, mso: list[str] = (), raw: bool = False,
+                               fmt: str | None = None, chunk_rows: int = 65536) -> StructuralResiduals:
+    """Structural residuals (``fdd residuals --method structural``) of ``data`` written to ``output``.
+
+    Streamed chunk by chunk in bounded memory from a plain CSV or TSV file (its
+    last time read from its tail), or from a spool of standard input or a
+    compressed or binary table; a :class:`fddcli.io.Table` is one chunk.
+    Columns ``time`` and ``r.<MSO>``, each divided by its scale and clipped
+    into [−1, 1] unless ``raw``; ``output`` a path, None or '-' for stdout,
+    False for nothing.
+    """
+    import contextlib
+    import os
+
+    from ..data import iter_table_chunks
+    from ..data.spool import Spool
+    from ..detect.open_loop import plain_end, plain_text
+    from ..detect.residuals import signal_columns
+    from ..errors import DataError, NumericalError
+    from ..structure.residuals import SolveFailed, stream_bank
+    from .common import as_table, open_first_block
+
+    bank, s = residual_bank(spec, mso)
+    names = ("time", *bank.names)
+
+    def run(columns, t_end, chunks, file):
+        missing = [c for c in signal_columns(bank.plant) if c not in columns]
+        if missing:
+            raise DataError(f"missing column{'s' if len(missing) > 1 else ''} "
+                            f"{', '.join(repr(c) for c in missing)} that plant '{bank.plant.name}' needs (time, "
+                            "its inputs and its measured outputs)", file, 1)
+        with contextlib.ExitStack() as stack:
+            opened = (lambda columns, block: None) if output is False else open_first_block(stack, output, fmt)
+            try:
+                samples, peak = stream_bank(bank, t_end, iter(chunks), file, raw, lambda b: opened(names, b),
+                                            chunk_rows)
+            except SolveFailed as exc:
+                raise NumericalError(str(exc)) from None
+        return structural_report(bank, s, samples, peak, raw)
+
+    if not isinstance(data, (str, os.PathLike)):
+        table = as_table(data)
+        t = table.column("time") if "time" in table.columns else None
+        return run(table.columns, float(t[-1]) if t is not None and t.size else 0.0, [table], table.file)
+    path = os.fspath(data)
+    if plain_text(path):
+        end = plain_end(path)
+        if end is not None:
+            return run(end[0], end[1], iter_table_chunks(path, chunk_rows), path)
+        table = as_table(path)
+        return run(table.columns, float(table.column("time")[-1]) if "time" in table.columns else 0.0, [table],
+                   table.file)
+    with Spool(path, chunk_rows) as spool:
+        last = float(spool.last[spool.columns.index("time")]) if "time" in spool.columns else 0.0
+        return run(spool.columns, last, spool.chunks(chunk_rows), spool.file)
+
+
+@result
+class ConsistencyResidualDoc(Result):
+    """One structured residual in a diagnosis by consistency: its threshold and when it first alarmed."""
+
+    name: str
+    threshold: float
+    faults: list[str] = meta(description="its fault signature (the faults it is sensitive to)")
+    first_alarm: float | None = meta(description="time of its first alarm; null when it never alarmed")
+
+
+@result
+class ConsistencyDiagnosis(Result):
+    """Fault isolation by consistency with structured residuals (``fdd diagnose`` with fault signatures)."""
+
+    version: Literal[1] = 1
+    method: Literal["consistency"] = "consistency"
+    rule: Literal["consistent", "exact"] = meta(
+        description="consistent: a fault explains every alarmed residual (its signature holds each one); exact: "
+                    "the alarmed residuals are exactly its signature")
+    samples: int = meta(minimum=0)
+    residuals: list[ConsistencyResidualDoc]
+    alarmed: list[str] = meta(description="the residuals that alarmed during the run, in the signatures' order")
+    faults: list[str] = meta(description="the faults consistent with the alarmed residuals at the end of the run; "
+                                         "empty when none alarmed")
+    consistent_since: list[float] = meta(description="for each of 'faults', the time from which it has been "
+                                                     "consistent without interruption")
+
+    @property
+    def fault_found(self) -> bool:
+        return bool(self.alarmed)
+
+
+def diagnose_consistency(signatures, data, output=None, *, threshold: float | None = None, persistence: int = 1,
+                         rule: str = "consistent", fmt: str | None = None,
+                         chunk_rows: int = 65536) -> ConsistencyDiagnosis:
+    """Isolate faults by consistency of structured residuals with their fault signature matrix.
+
+    ``signatures``: a :class:`fddcli.diagnose.consistency.Signatures`, a JSON
+    path (sidecar or ``--json`` of ``fdd residuals --method structural``) or
+    such a document. ``threshold`` replaces every residual's own. Writes
+    ``time``, ``alarm.<residual>`` (0/1) and ``consistent.<fault>`` (0/1) per
+    row to ``output`` (False: nothing), chunk by chunk.
+    """
+    import contextlib
+    import os
+
+    import numpy as np
+
+    from ..data import iter_table_chunks
+    from ..diagnose.consistency import RULES, ConsistencyStream, Signatures, load_signatures, signatures_from
+    from ..errors import DataError
+    from .common import as_table, open_first_block
+
+    if rule not in RULES:
+        raise OptionError(f"expected 'consistent' or 'exact', but found '{rule}'", "--match")
+    if threshold is not None and not threshold > 0:
+        raise OptionError(f"expected a positive threshold, but found '{threshold}'", "--threshold")
+    if persistence < 1:
+        raise OptionError(f"expected at least 1 sample, but found '{persistence}'", "--persistence")
+    sig = signatures if isinstance(signatures, Signatures) else (
+        load_signatures(os.fspath(signatures)) if isinstance(signatures, (str, os.PathLike))
+        else signatures_from(signatures, "<signatures>"))
+    tau = sig.thresholds if threshold is None else np.full(len(sig.residuals), float(threshold))
+    stream = ConsistencyStream(sig, tau, persistence, rule)
+    chunks = iter_table_chunks(os.fspath(data), chunk_rows) if isinstance(data, (str, os.PathLike)) \
+        else [as_table(data)]
+    names = ("time", *(f"alarm.{r}" for r in sig.residuals), *(f"consistent.{f}" for f in sig.faults))
+    since = np.full(len(sig.faults), np.nan)
+    last = np.zeros(len(sig.faults), dtype=bool)
+    with contextlib.ExitStack() as stack:
+        write = (lambda columns, block: None) if output is False else open_first_block(stack, output, fmt)
+        idx = None
+        for chunk in chunks:
+            if idx is None:
+                missing = [r for r in ("time", *sig.residuals) if r not in chunk.columns]
+                if missing:
+                    raise DataError(f"missing residual column{'s' if len(missing) > 1 else ''} "
+                                    f"{', '.join(repr(c) for c in missing)} named by the fault signatures",
+                                    chunk.file, 1)
+                idx = [chunk.columns.index(r) for r in sig.residuals]
+            t = chunk.column("time")
+            alarms, cons = stream.push(t, chunk.data[:, idx])
+            for j in range(len(sig.faults)):
+                col = np.concatenate([[last[j]], cons[:, j]])
+                starts = np.flatnonzero(col[1:] & ~col[:-1])  # the last rising edge starts the current run
+                if starts.size:
+                    since[j] = t[starts[-1]]
+            if cons.shape[0]:
+                last = cons[-1].copy()
+            write(names, np.column_stack([t, alarms.astype(np.float64), cons.astype(np.float64)]))
+    docs = [ConsistencyResidualDoc(name=r, threshold=float(tau[k]),
+                                   faults=[f for f, on in zip(sig.faults, sig.fsm[k]) if on],
+                                   first_alarm=stream.first[k]) for k, r in enumerate(sig.residuals)]
+    found = [j for j in range(len(sig.faults)) if last[j]]
+    return ConsistencyDiagnosis(rule=rule, samples=stream.samples, residuals=docs,
+                                alarmed=[r for r, a in zip(sig.residuals, stream.latched) if a],
+                                faults=[sig.faults[j] for j in found],
+                                consistent_since=[float(since[j]) for j in found])

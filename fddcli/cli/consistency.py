@@ -1,0 +1,49 @@
+"""``fdd diagnose`` over structural residuals: isolation by consistency with their fault signature matrix."""
+from __future__ import annotations
+
+import typer
+
+from ..errors import ExitCode, UsageError
+
+
+def signatures_of(data: str, signatures: str | None):
+    """The fault signatures for ``fdd diagnose DATA`` without --rules: --signatures FILE, else DATA's sidecar
+    when 'fdd residuals --method structural' wrote it; None when neither holds them."""
+    from ..data.sidecar import read_sidecar, sidecar_path
+    from ..diagnose.consistency import load_signatures, signatures_from
+
+    if signatures is not None:
+        return load_signatures(signatures)
+    doc = read_sidecar(data) if data != "-" else None
+    if doc is not None and doc.get("method") == "structural":
+        return signatures_from(doc, str(sidecar_path(data)))
+    return None
+
+
+def run_consistency(sig, data: str, output, as_json: bool, threshold, persistence: int, rule: str, fmt,
+                    chunk_rows: int, exit_zero: bool) -> None:
+    """Diagnose by consistency, print the result (a table on stderr, or --json) and exit 1 on an alarm."""
+    from ..api.structure import diagnose_consistency
+    from .output import emit_json, emit_table
+
+    write = output if (output or not as_json) else False
+    d = diagnose_consistency(sig, data, write, threshold=threshold, persistence=persistence, rule=rule, fmt=fmt,
+                             chunk_rows=chunk_rows)
+    if as_json:
+        emit_json(d)
+    else:
+        rows = [(r.name, f"{r.threshold:.4g}", ", ".join(r.faults) or "none",
+                 "-" if r.first_alarm is None else f"{r.first_alarm:g}") for r in d.residuals]
+        emit_table(f"structured residuals ({d.samples} samples, rule '{d.rule}')",
+                   ("residual", "threshold", "signature", "first alarm"), rows)
+        found = [(f, f"{t:g}") for f, t in zip(d.faults, d.consistent_since)]
+        emit_table("faults consistent with the alarmed residuals: " + (", ".join(d.alarmed) or "none alarmed"),
+                   ("fault", "consistent since"),
+                   found or [("-", "no alarm" if not d.alarmed else "no single fault explains them")])
+    if d.fault_found and not exit_zero:
+        raise typer.Exit(int(ExitCode.FAULT))
+
+
+def missing_rules() -> UsageError:
+    return UsageError("missing option '--rules' (a diagnoser), or fault signatures: '--signatures FILE' or a "
+                      "residual file from 'fdd residuals --method structural -o FILE' with its sidecar")

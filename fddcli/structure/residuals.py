@@ -1,0 +1,391 @@
+"""Numerical residual generators from MSO sets: the sequential plans of ``fdd structure resgen``, evaluated.
+
+An MSO set has one equation more than unknowns. Its sequential residual
+generator (Frisk, Krysander and Åslund, faultdiagnosistoolbox's
+``SeqResGen``; Blanke et al., *Diagnosis and Fault-Tolerant Control*,
+section 5.5) computes the unknowns from the known signals with every
+equation but one, in the order of the Hall blocks of the just-determined
+rest, and evaluates the remaining equation as the residual, r = g(z, x),
+which is zero on fault-free data (the consistency relation of eq 2-1).
+
+Integral causality only. A block ``integrate x from diff:x`` makes x a state
+of the generator: the generators of the selected sets are one ODE whose
+right-hand side runs the other blocks in order and returns the derivatives
+the ``dyn:x`` blocks computed; it is integrated with the plant's own solver
+and tolerances, stepped by hand as ``solve_ivp`` steps it
+(:mod:`fddcli.detect.open_loop`), so the residuals stream in bounded memory.
+A block of one equation whose unknown is the one it defines (ẋ of ``dyn:x``,
+d of ``def:d``, the applied input of ``act:u``) is evaluated; any other
+block (an output equation solved for a state, an algebraic loop of several
+equations) is solved by Newton's method with the Jacobian of the symbolic
+derivatives of :func:`fddcli.estimate.symbolic.diff`, started at the
+operating point. Derivative causality (a block that differentiates a
+measured signal) is not done: a set whose generator needs it is refused.
+
+Equations are the spec's own expression trees (never ``eval``), read
+fault-free: every fault at 0 (component and parameter faults at 0, applied
+inputs equal to their commands, additive and sensor faults absent). The
+state limits of a spec (``min``/``max``) are not part of the structure and
+are not applied.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Newton iterations per solved block before the solve counts as failed
+NEWTON_STEPS = 50
+
+
+class SolveFailed(ArithmeticError):
+    """Newton's method did not converge on a block (``equations``) at time ``t``."""
+
+    def __init__(self, equations: tuple[str, ...], t: float):
+        self.equations, self.t = equations, t
+        super().__init__(f"Newton's method did not converge on {', '.join(equations)} at t = {t:.6g}")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """One MSO set's sequential generator as ``fdd structure resgen`` prints it.
+
+    ``steps`` are ``(how, unknowns, equations)`` in computation order, ``how``
+    one of ``integrate`` and ``solve``; ``residual`` the equation evaluated.
+    """
+
+    name: str
+    faults: tuple[str, ...]
+    residual: str
+    steps: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...]
+
+
+def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object, object]]:
+    """The fault-free numerical form of every equation of a structure: name -> (defined, lhs, rhs).
+
+    Each equation is ``lhs - rhs = 0`` over expression trees whose names are
+    the structure's unknowns and known signals, the parameters and the
+    constant definitions; ``defined`` is the unknown the equation defines
+    explicitly (``lhs`` is that name), or None (a measured output, solved for
+    what it contains). Differential constraints are left out: they are
+    integrated, never evaluated.
+    """
+    from ..plants import expr as E
+
+    zero = E.Num(0.0, 0)
+    faults = {f: zero for f in spec.faults}
+    states = list(plant.states)
+    dname = {s: f"{s}+" if plant.dt is not None else f"{s}'" for s in states}
+    signal = {u: (f"applied:{u}" if f"applied:{u}" in structure.unknowns else u) for u in plant.inputs}
+    out: dict[str, tuple] = {}
+    if spec.type == "ode":
+        def tree(text):
+            return _substitute(E.parse(text), {**faults, **{u: E.Name(v, 0) for u, v in signal.items() if u != v}})
+
+        for s in states:
+            out[f"dyn:{s}"] = (dname[s], E.Name(dname[s], 0), tree(spec.equations[s]))
+        for o, d in spec.outputs.items():
+            measured = o in plant.measured
+            out[f"out:{o}"] = (None if measured else o, E.Name(o, 0), tree(d.expr))
+        for n, text in spec.definitions.items():
+            if n in structure.unknowns:
+                out[f"def:{n}"] = (n, E.Name(n, 0), tree(text))
+    elif spec.type == "state_space":
+        M = plant.matrices
+        names = [E.Name(s, 0) for s in states]
+        ins = [E.Name(signal[u], 0) for u in plant.inputs]
+        for r, s in enumerate(states):
+            out[f"dyn:{s}"] = (dname[s], E.Name(dname[s], 0), _linear(M["A"][r], names, M["B"][r], ins))
+        for r, o in enumerate(plant.outputs):
+            out[f"out:{o}"] = (None if o in plant.measured else o, E.Name(o, 0),
+                               _linear(M["C"][r], names, M["D"][r], ins))
+    else:
+        raise ValueError(f"structural residuals need an 'ode' or 'state_space' plant, but '{plant.name}' is "
+                         f"'{spec.type}'")
+    for u, v in signal.items():
+        if u != v:
+            out[f"act:{u}"] = (v, E.Name(v, 0), E.Name(u, 0))
+    for f in spec.faults:
+        if f"effect:{f}" in structure.unknowns:
+            out[f"fault:{f}"] = (f"effect:{f}", E.Name(f"effect:{f}", 0), zero)
+    return out
+
+
+def _substitute(node, table: dict):
+    from ..plants import expr as E
+
+    if isinstance(node, E.Name) and node.id in table:
+        return table[node.id]
+    return E.map_children(node, lambda child: _substitute(child, table))
+
+
+def _linear(row_x, names, row_u, ins):
+    """The tree of Σ a_c x_c + Σ b_c u_c over the nonzero entries of a state-space row."""
+    from ..plants import expr as E
+    from ..plants.expr.nodes import add, mul
+
+    acc = E.Num(0.0, 0)
+    for coef, name in list(zip(row_x, names)) + list(zip(row_u, ins)):
+        if coef != 0:
+            acc = add(acc, mul(E.Num(float(coef), 0), name))
+    return acc
+
+
+class _Block:
+    """One solve step: explicit (``fn`` gives the unknowns) or implicit (``fn`` the residual, ``jac`` its
+    Jacobian; ``linear`` when the Jacobian does not depend on the unknowns, so one Newton step is exact)."""
+
+    def __init__(self, idx, names, fn, jac=None, linear=False):
+        self.idx, self.names, self.fn, self.jac, self.linear = idx, names, fn, jac, linear
+
+
+class Bank:
+    """The residual generators of several MSO sets, stacked into one ODE.
+
+    Attributes
+    ----------
+    names : the residual columns, ``r.<MSO name>``.
+    known : the known signals the generators read (the plant's inputs, then its measured outputs).
+    states : the generators' integrated unknowns, ``<MSO name>:<state>``.
+    z0 : their initial values (the plant's initial state, its operating point).
+    scale : each residual's normalisation (the nominal of its residual equation's output).
+    """
+
+    def __init__(self, spec, plant, structure, plans: list[Plan]):
+        from ..plants import expr as E
+
+        trees = equation_trees(spec, plant, structure)
+        self.plant, self.plans = plant, plans
+        self.names = tuple(f"r.{p.name}" for p in plans)
+        self.known = tuple(plant.inputs) + tuple(plant.measured)
+        variables = list(structure.unknowns) + list(self.known)
+        self._vi = {v: i for i, v in enumerate(variables)}
+        self._ki = np.array([self._vi[k] for k in self.known], dtype=np.intp)
+        symbols = {v: E.Symbol("v", i) for i, v in enumerate(variables)}
+        symbols["t"] = E.Symbol("t")
+        pnames = [n for n in spec.parameters]
+        symbols.update({n: E.Symbol("p", i) for i, n in enumerate(pnames)})
+        self._p = np.array([float(spec.parameters[n]) for n in pnames])
+        consts = []
+        if spec.type == "ode":
+            consts = [(n, _substitute(E.parse(t), {f: E.Num(0.0, 0) for f in spec.faults}))
+                      for n, t in spec.definitions.items() if n not in structure.unknowns]
+        self._compile = lambda exprs, label, chain=(): E.compile_vector(
+            exprs, symbols, ("t", "v", "p"), list(consts) + list(chain), shape_from="v", name=label)
+        self._v0 = self._operating_point(structure, trees)
+        self._gens = []
+        states, z0 = [], []
+        x0 = dict(zip(plant.states, plant.x0))
+        for plan in plans:
+            integ = [u for how, us, _ in plan.steps if how == "integrate" for u in us]
+            dvars = [self._vi[f"{x}'"] for x in integ]
+            blocks = self._blocks(trees, [(us, eqs) for how, us, eqs in plan.steps if how == "solve"])
+            _, lhs, rhs = trees[plan.residual]
+            res = self._compile([E.Binary("-", lhs, rhs, 0)], "residual")
+            self._gens.append((len(states), [self._vi[x] for x in integ], dvars, blocks, res))
+            states += [f"{plan.name}:{x}" for x in integ]
+            z0 += [x0[x] for x in integ]
+        self.states = tuple(states)
+        self.z0 = np.array(z0, dtype=np.float64)
+        # the spec's state limits, as the plant applies them (fddcli.plants.build._with_limits)
+        names = [st.split(":", 1)[1] for st in states]
+        lo = plant.x_min if plant.x_min is not None else np.full(len(plant.states), -np.inf)
+        hi = plant.x_max if plant.x_max is not None else np.full(len(plant.states), np.inf)
+        self._lo = np.array([lo[plant.states.index(x)] for x in names], dtype=np.float64)
+        self._hi = np.array([hi[plant.states.index(x)] for x in names], dtype=np.float64)
+        self.scale = np.array([self._scale(p) for p in plans], dtype=np.float64)
+        self.threshold = self._thresholds()
+
+    def _blocks(self, trees, steps) -> list[_Block]:
+        """The solve steps compiled: each run of explicit blocks into one function (the chain of its
+        definitions, in order), each implicit block into its residual and Jacobian."""
+        from ..estimate.symbolic import diff
+        from ..plants import expr as E
+        from ..plants.expr.nodes import is_zero
+
+        out: list[_Block] = []
+        run: list[tuple[str, str]] = []
+
+        def close():
+            if run:
+                chain = [(u, trees[e][2]) for u, e in run]
+                fn = self._compile([E.Name(u, 0) for u, _ in run], "chain", chain)
+                out.append(_Block([self._vi[u] for u, _ in run], tuple(e for _, e in run), fn))
+                run.clear()
+
+        for unknowns, eqs in steps:
+            if len(eqs) == 1 and trees[eqs[0]][0] == unknowns[0]:
+                run.append((unknowns[0], eqs[0]))
+                continue
+            close()
+            g = [E.Binary("-", trees[e][1], trees[e][2], 0) for e in eqs]
+            jac = [diff(gi, u, {}) for gi in g for u in unknowns]
+            linear = all(is_zero(diff(j, u, {})) for j in jac for u in unknowns)
+            out.append(_Block([self._vi[u] for u in unknowns], tuple(eqs), self._compile(g, "block"),
+                              self._compile(jac, "jacobian"), linear))
+        close()
+        return out
+
+    def _operating_point(self, structure, trees) -> np.ndarray:
+        """Every variable at the plant's operating point: the start of each Newton solve and the value of an
+        unknown an equation names but does not depend on (an edge left out of the structure)."""
+        plant = self.plant
+        v = np.zeros(len(self._vi))
+        for s, x in zip(plant.states, plant.x0):
+            v[self._vi[s]] = x
+        for u, x in zip(plant.inputs, plant.u0):
+            v[self._vi[u]] = x
+            if f"applied:{u}" in self._vi:
+                v[self._vi[f"applied:{u}"]] = x
+        with np.errstate(all="ignore"):
+            y0 = plant.output(0.0, plant.x0, plant.u0, plant.params)
+        for o, y in zip(plant.outputs, y0):
+            if o in self._vi:
+                v[self._vi[o]] = y
+        # definitions in the order written (each may use the earlier ones)
+        for e, (defined, _, rhs) in trees.items():
+            if e.startswith("def:"):
+                with np.errstate(all="ignore"):
+                    val = float(self._compile([rhs], e)(0.0, v[:, None], self._p)[0, 0])
+                v[self._vi[defined]] = val if np.isfinite(val) else 0.0
+        return v
+
+    def _scale(self, plan: Plan) -> float:
+        eq = plan.residual
+        if eq.startswith("out:"):
+            nominal = self.plant.output_nominal.get(eq[4:])
+            return abs(nominal) if nominal else 1.0
+        return 1.0
+
+    def _thresholds(self) -> np.ndarray:
+        """Default alarm threshold of each normalised residual: 6 σ of its residual equation's sensor noise
+        in the plant's nominal scenario over the residual's scale, and at least 100 × the solver's rtol
+        (the noise of the other sensors a generator reads is not counted)."""
+        from ..simulate import resolve
+
+        plant = self.plant
+        try:
+            noise = dict(zip(plant.measured, resolve(plant, None, np.array([0.0, 1.0]))[0].noise_y))
+        except (KeyError, ValueError):  # no nominal scenario: no declared noise
+            noise = {}
+        floor = 100.0 * float(plant.solver.rtol)
+        out = []
+        for p, sc in zip(self.plans, self.scale):
+            sigma = noise.get(p.residual[4:], 0.0) if p.residual.startswith("out:") else 0.0
+            out.append(max(6.0 * float(sigma) / sc, floor))
+        return np.array(out, dtype=np.float64)
+
+    def _fill(self, t, v: np.ndarray, blocks) -> None:
+        """Run the solve blocks in order over v, (variables,) or (variables, B), in place."""
+        for b in blocks:
+            if b.jac is None:
+                v[b.idx] = b.fn(t, v, self._p)
+                continue
+            k = len(b.idx)
+            for _ in range(NEWTON_STEPS):
+                g = b.fn(t, v, self._p).reshape(k, -1)
+                J = b.jac(t, v, self._p).reshape(k, k, -1)
+                if k == 1:
+                    dx = g / J[0]
+                else:
+                    dx = np.linalg.solve(np.moveaxis(J, -1, 0), np.moveaxis(g, -1, 0)[..., None])[..., 0].T
+                v[b.idx] -= dx.reshape(v[b.idx].shape)
+                if b.linear or np.all(np.abs(dx) <= 1e-10 * (1.0 + np.abs(v[b.idx]))):
+                    break
+            else:
+                raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
+
+    def _variables(self, known) -> np.ndarray:
+        """The variables, (variables,) for known (k,) or (variables, B) for known (k, B), knowns set."""
+        v = self._v0.copy() if known.ndim == 1 else np.repeat(self._v0[:, None], known.shape[1], axis=1)
+        v[self._ki] = known
+        return v
+
+    def rhs(self, t: float, z: np.ndarray, known: np.ndarray) -> np.ndarray:
+        """The generators' state derivatives at time t, states z (n,), known signals (k,)."""
+        out = np.empty_like(z)
+        v = self._variables(known)  # 1-D: the compiled equations take their float fast path
+        zc = np.minimum(np.maximum(z, self._lo), self._hi)
+        for start, sidx, dvars, blocks, _ in self._gens:
+            n = len(sidx)
+            v[sidx] = zc[start:start + n]
+            self._fill(t, v, blocks)
+            out[start:start + n] = v[dvars]
+        # a limited state does not move further out of its limits
+        out[((zc >= self._hi) & (out > 0)) | ((zc <= self._lo) & (out < 0))] = 0.0
+        return out
+
+    def residuals(self, t: np.ndarray, Z: np.ndarray, known: np.ndarray) -> np.ndarray:
+        """The raw residuals (generators, T) at sample times t (T,), states Z (n, T), known signals (k, T)."""
+        out = np.empty((len(self._gens), t.size))
+        Z = np.minimum(np.maximum(Z, self._lo[:, None]), self._hi[:, None])
+        for g, (start, sidx, _, blocks, res) in enumerate(self._gens):
+            v = self._variables(known)
+            v[sidx] = Z[start:start + len(sidx)]
+            self._fill(t, v, blocks)
+            out[g] = res(t, v, self._p)[0]
+        return out
+
+
+def plans_from(report) -> list[Plan]:
+    """The plans of a ``fdd structure resgen`` report (:class:`fddcli.api.structure.ResgenReport`)."""
+    return [Plan(g.mso, tuple(g.faults), g.residual, tuple((s.how, tuple(s.unknowns), tuple(s.equations))
+                                                          for s in g.steps)) for g in report.generators]
+
+
+def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, block_rows: int = 65536):
+    """The residuals of ``bank`` over a table given in ``chunks`` (ending at time ``t_end``); ``write(block)``
+    gets blocks of rows ``[time, r...]``, each residual divided by its scale and clipped into [−1, 1] unless
+    ``raw``. The one loop of :func:`fddcli.detect.open_loop.step_through`, with the plant's solver.
+
+    Returns ``(samples, peak |r| per residual)``.
+    """
+    from ..detect.open_loop import SampleBuffer, Window, step_through
+    from ..simulate import check_solution, solver_class, solver_failed, solver_options
+
+    plant = bank.plant
+    window = Window(chunks, plant, file)
+    t0 = window.begin()
+    method, opts = solver_options(plant)
+    peak = np.full(len(bank.names), -np.inf)
+
+    def known_at(t: float) -> np.ndarray:
+        """The known signals at time t, linearly interpolated between the rows (held past the ends)."""
+        if t > window.t[-1] and not window.done:
+            window.cover(t)
+        ts = window.t
+        i = min(max(int(np.searchsorted(ts, t, side="right")) - 1, 0), ts.size - 2)
+        w = min(max((t - ts[i]) / (ts[i + 1] - ts[i]), 0.0), 1.0)
+        a = np.concatenate([window.u[:, i], window.y[:, i]])
+        b = np.concatenate([window.u[:, i + 1], window.y[:, i + 1]])
+        return a + w * (b - a)
+
+    def fn(t, z):
+        return bank.rhs(t, z, known_at(t))
+
+    def emit(ts, Z, u, y) -> None:
+        check_solution(ts, Z)
+        r = bank.residuals(ts, Z, np.vstack([u, y]))
+        if not raw:
+            r = np.clip(r / bank.scale[:, None], -1.0, 1.0)
+        if r.size:
+            np.fmax(peak, np.abs(r).max(axis=1), out=peak)
+        write(np.vstack([ts[None, :], r]).T)
+
+    buffer = SampleBuffer(window, block_rows, emit)
+    z = bank.z0
+    if not z.size:  # algebraic generators only: each chunk as it comes
+        while True:
+            buffer.passed(float(window.t[-1]), lambda ts: np.zeros((0, ts.size)))
+            window.drop_before(float(window.t[-1]))
+            if not window.pull():
+                break
+    elif t_end - t0 <= 1e-9 * max(1.0, abs(t_end)):
+        window.cover(t_end)  # no horizon to integrate over: the states hold their initial values
+        buffer.passed(t_end, lambda ts: np.repeat(z[:, None], ts.size, axis=1))
+    else:
+        solver = solver_class(method)(fn, t0, bank.z0.copy(), float(t_end), vectorized=False, **opts)
+        step_through(solver, window, buffer, lambda message: solver_failed(method, buffer.reached, message))
+    buffer.flush()
+    window.check_end(t_end, buffer.emitted)
+    return buffer.emitted, tuple(float(p) for p in peak)
