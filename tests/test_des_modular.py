@@ -189,9 +189,60 @@ def test_components_and_specifications_are_checked():
     b = _comp("B", ("b", "s"), [("0", "b", "0")])
     with pytest.raises(Exception, match="at least two components"):
         modular_diagnosability([a])
-    with pytest.raises(Exception, match="component 'B' marks no fault event"):
+    with pytest.raises(Exception, match="component .B. marks no fault event"):
         modular_diagnosability([a, b])
     with pytest.raises(Exception, match="one local specification per component"):
         modular_diagnosability([a, b], [a])
     with pytest.raises(Exception, match="which the component does not declare"):
         modular_diagnosability([a, b], [a, a])
+
+
+BELT, SORTER, QUIET = (f"specs/examples/modular_{n}.yaml" for n in ("belt", "sorter", "sorter_quiet"))
+
+
+def _json(capsys, argv, code=0):
+    import json
+
+    from fddcli.cli.app import main
+
+    assert main(argv) == code, capsys.readouterr().err
+    return json.loads(capsys.readouterr().out)
+
+
+def test_cli_modular_document_validates_and_names_the_failing_component(capsys):
+    from fddcli.api.model import schema_errors
+    from fddcli.api.results import SCHEMAS
+
+    doc = _json(capsys, ["diagnosability", "--component", BELT, "--component", SORTER, "--json"])
+    assert schema_errors(doc, SCHEMAS["diagnosability"]) == []
+    assert doc["verdict"] == "modular-diagnosable" and doc["diagnosable"] is True
+    assert [(c["name"], c["verdict"], c["abstraction"]) for c in doc["components"]] == [
+        ("modular_belt", "diagnosable", ["pass", "jam"]), ("modular_sorter", "diagnosable", ["pass"])]
+    doc = _json(capsys, ["diagnosability", "--component", BELT, "--component", QUIET, "--json"])
+    assert schema_errors(doc, SCHEMAS["diagnosability"]) == []
+    assert doc["verdict"] == "not-modular-diagnosable"
+    w = doc["components"][1]["witness"]
+    assert w["faulty"]["prefix"][:2] == ["pass", "misroute"] and "misroute" not in w["normal"]["prefix"]
+    assert w["observation"] == {"prefix": ["pass", "sort"], "cycle": []}
+
+
+def test_cli_local_specifications_and_bad_command_lines(capsys, tmp_path):
+    from fddcli.cli.app import main
+
+    # K_belt forbids a second start: the belt's diagnoser sees it, so that component stays diagnosable
+    k = tmp_path / "k_belt.yaml"
+    k.write_text("fdd: 1\nkind: des\nname: once\nplaces: [a, b]\nevents: [start]\ninitial: a\n"
+                 "transitions:\n  - {from: a, to: b, event: start}\n")
+    ks = tmp_path / "k_sorter.yaml"
+    ks.write_text("fdd: 1\nkind: des\nname: any\nplaces: [a]\nevents: [pass]\ninitial: a\n"
+                  "transitions:\n  - {from: a, to: a, event: pass}\n")
+    doc = _json(capsys, ["diagnosability", "--component", BELT, "--component", SORTER, "--spec-component", str(k),
+                         "--spec-component", str(ks), "--json"])
+    assert [c["verdict"] for c in doc["components"]] == ["diagnosable", "diagnosable"]
+    assert main(["diagnosability", "--component", BELT]) == 2
+    assert "at least two components" in capsys.readouterr().err
+    assert main(["diagnosability", "--component", BELT, "--component", SORTER, "--spec-component", str(k)]) == 2
+    assert "one local specification per component" in capsys.readouterr().err
+    assert main(["diagnosability", BELT, "--component", SORTER, "--component", SORTER]) == 2
+    assert main(["diagnosability"]) == 2
+    assert main(["diagnosability", BELT, "--spec-component", str(k)]) == 2

@@ -18,7 +18,7 @@ from .tune import tune, tune_diagnoser  # loaded eagerly: 'tune' names its own m
 #: the area module of each re-exported function, imported on first use (PEP 562): a command pays
 #: only for its own areas (``fdd eval`` loads api/rules.py, not the DES, detection or tuning code)
 _AREAS = {
-    "codiag": ("fuse_sites", "site_diagnosers"),
+    "codiag": ("fuse_sites", "modular_diagnosability", "site_diagnosers"),
     "common": ("keep_loaded", "read_table"),
     "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "evolve_stream", "load_model", "observability",
             "observability_stream"),
@@ -56,5 +56,6 @@ __all__ = [
     "reproduce", "reproduction_document", "read_table", "write_residuals", "write_simulation",
     "evaluate_stream", "diagnose_stream", "evolve_stream", "observability_stream", "pick_system", "keep_loaded",
     "diagnose_options", "identification_result", "show_rules", "convert_rules", "plot_rules", "train_observer", "site_diagnosers", "fuse_sites",
+    "modular_diagnosability",
     "structure", "tune", "tune_diagnoser",
 ]

@@ -71,3 +71,51 @@ def fuse_sites(model, events, sites: Mapping[str, Sequence[str]] | None = None, 
         raise DataError("expected exactly one event per row (an 'event' column, or 0/1 columns)", name,
                         int(bad[0]) + 2)
     return fuse(auto, _spec(auto, spec), sites, np.argmax(ones, axis=1).tolist())
+
+
+def modular_diagnosability(components: Sequence, specs: Sequence | None = None, faults: Sequence[str] | None = None,
+                           unobservable: Sequence[str] | None = None):
+    """Modular diagnosability of a plant given as components (``fdd diagnosability --component``), without
+    their product: each component against its local specification, the others replaced by their
+    loop-preserving observer abstractions (:mod:`fddcli.des.modular`).
+
+    Parameters
+    ----------
+    components : sequence of paths or automata
+        The crisp components (.yaml, .gen, .fsm).
+    specs : sequence of paths or automata, optional
+        One local specification per component (default: each component's fault-free behaviour).
+    faults, unobservable : sequence of str, optional
+        Override each component's fault / unobservable events (the names it declares).
+
+    Returns
+    -------
+    fddcli.api.results.ModularVerdict
+    """
+    from ..des.modular import modular_diagnosability as decide
+    from .results import ComponentVerdict, Lasso, ModularVerdict, Witness
+
+    autos, names = [], []
+    for c in components:
+        a = load_model(c)
+        if faults is not None or unobservable is not None:
+            a = a.with_overrides(None if faults is None else [e for e in faults if e in a.events],
+                                 None if unobservable is None else [e for e in unobservable if e in a.events])
+        if not a.is_crisp():
+            raise UsageError(f"component '{a.name}' is fuzzy; modular diagnosability needs crisp components")
+        autos.append(a)
+        names.append(a.name if is_loaded(c) else Path(str(c)).stem)
+    if len(set(names)) < len(names):
+        names = [f"{n}#{i + 1}" for i, n in enumerate(names)]
+    ks = None if not specs else [load_model(k) for k in specs]
+    v = decide(autos, ks, names)
+    rows = []
+    for r in v.components:
+        w = r["witness"]
+        rows.append(ComponentVerdict(
+            name=r["name"], verdict=r["verdict"], abstraction=r["abstraction"], component_states=r["component_states"],
+            abstraction_states=r["abstraction_states"], verification_states=r["verification_states"],
+            witness=None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
+                                                                          for k in ("faulty", "normal", "observation")})))
+    return ModularVerdict(verdict=v.verdict, diagnosable=v.diagnosable, reason=v.reason, components=rows,
+                          verifier_states=v.verifier_states, memory_bytes=v.memory_bytes)

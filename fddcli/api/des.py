@@ -267,19 +267,34 @@ def alpha_beta(model, composition: str | None = None, horizon: int = 10,
 
 def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
                    horizon: int = 10, gammas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000,
-                   seed: int = 0, sites: Mapping[str, Sequence[str]] | None = None, spec=None) -> Verdict | GammaDelta:
+                   seed: int = 0, sites: Mapping[str, Sequence[str]] | None = None, spec=None,
+                   indicators: Sequence[str] | None = None) -> Verdict | GammaDelta:
     """Diagnosability: the verifier verdict for a crisp model, the γ → δ table for a fuzzy one (Definition 5.5).
 
     ``sites`` (site name -> observed events; default: the model's ``sites:`` section) asks for
     co-diagnosability (Moreira, Jesus & Basilio 2011): the verdict, each site alone, the detection
     delay and witnesses. ``spec`` (a model path or automaton) makes a failure any string that leaves
-    that specification, instead of a fault event.
+    that specification, instead of a fault event. ``indicators`` asks for I-diagnosability
+    (:mod:`fddcli.des.indicator`): a failure need be diagnosed only once one of these events has followed it.
     """
     auto = load_model(model, faults, unobservable)
     if sites is None:
         sites = auto.extra.get("sites")
     if auto.kind in ("fdes", "fdeds"):
+        if indicators:
+            raise UsageError("indicator events need a crisp (des) model; a fuzzy model gets the γ → δ table")
         return _gamma_delta(auto, horizon, list(gammas), samples, seed, sites)
+    if indicators:
+        if spec is not None:
+            raise UsageError("give either a specification or indicator events, not both")
+        from ..des.diagnosability import check_assumptions
+
+        if not auto.fault_classes():
+            raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+        if (why := check_assumptions(auto)) is not None:
+            return Verdict(verdict="assumption-violated", diagnosable=None, witness=None, reason=why, faults={},
+                           verifier_states=0, indicators=list(indicators))
+        return _codiagnosability(auto, sites, None, tuple(indicators))
     if spec is not None or sites:
         return _codiagnosability(auto, sites, spec)
     from ..des.diagnosability import diagnosability as verify
@@ -294,12 +309,17 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
                    faults=v.per_fault, verifier_states=v.verifier_states, memory_bytes=v.memory_bytes)
 
 
-def _codiagnosability(auto, sites, spec) -> Verdict:
-    """Co-diagnosability for sites, or central diagnosability against a specification (one site seeing all)."""
+def _codiagnosability(auto, sites, spec, indicators: tuple = ()) -> Verdict:
+    """Co-diagnosability for sites, or central diagnosability against a specification or with indicator
+    events (one site seeing all)."""
     from ..des.codiagnosability import codiagnosability
     from ..des.language import spec_problem
 
     problems, spec_name = None, None
+    if indicators:
+        from ..des.indicator import indicator_problems
+
+        problems = indicator_problems(auto, indicators)
     if spec is not None:
         from pathlib import Path
 
@@ -316,6 +336,8 @@ def _codiagnosability(auto, sites, spec) -> Verdict:
     w = v.witness
     rename = {"co-diagnosable": "diagnosable", "not-co-diagnosable": "not-diagnosable"} if central else {}
     extra: dict = {} if spec_name is None else {"spec": spec_name}
+    if indicators:
+        extra["indicators"] = list(indicators)
     if central:
         witness = None if w is None else Witness(
             fault=w["fault"], faulty=Lasso(**w["faulty"]), normal=Lasso(**w["sites"]["observer"]["normal"]),

@@ -400,6 +400,34 @@ class Verdict(Result):
     delay: int = meta(required=False, minimum=0,
                       description="co-diagnosable: every failure is diagnosed by some site within this many events")
     delay_witness: DelayWitness | None = meta(required=False, description="a failure that needs the whole delay")
+    indicators: list[str] = meta(required=False, description="--indicator: a failure counts once one of these "
+                                                            "events has followed the fault (I-diagnosability)")
+
+
+@result
+class ComponentVerdict(Result):
+    """One component of a modular plant: its diagnoser's verdict on its verification plant."""
+
+    name: str
+    verdict: Literal["diagnosable", "not-diagnosable"]
+    abstraction: list[str] = meta(description="the events its projection keeps for the other components")
+    component_states: int = meta(minimum=0)
+    abstraction_states: int = meta(minimum=0)
+    verification_states: int = meta(minimum=0, description="states of the component with the others' abstractions")
+    witness: Witness | None = meta(description="not diagnosable: a faulty and a normal lasso it cannot tell apart")
+
+
+@result
+class ModularVerdict(Result):
+    """Modular diagnosability of a plant given as components (--component), each against its local specification."""
+
+    version: Literal[1] = 1
+    verdict: Literal["modular-diagnosable", "not-modular-diagnosable"]
+    diagnosable: bool
+    reason: str
+    components: list[ComponentVerdict]
+    verifier_states: int = meta(minimum=0)
+    memory_bytes: int = meta(json=False, default=0)
 
 
 @result
@@ -721,7 +749,7 @@ MODELS: dict[str, tuple[type, ...]] = {
     "eval": (Evaluation,),
     "des abstract": (Abstraction,),
     "observability": (Observability, AlphaBeta),
-    "diagnosability": (Verdict, GammaDelta),
+    "diagnosability": (Verdict, GammaDelta, ModularVerdict),
     "plant check": (PlantReport,),
     "structure show": (_st.StructureReport,),
     "structure isolability": (_st.IsolabilityReport,),
@@ -738,8 +766,9 @@ MODELS: dict[str, tuple[type, ...]] = {
 _ONE_OF = {
     "observability": "Either the FO summary of a state CSV (eq 4-31) or, with --model, the sampled alpha-beta "
                      "table (Definition 4.7).",
-    "diagnosability": "A crisp model's verifier verdict (with a witness), or a fuzzy model's sampled gamma-delta "
-                      "table (Definition 5.5). The exit code is 0 for every verdict.",
+    "diagnosability": "A crisp model's verifier verdict (with a witness), a fuzzy model's sampled gamma-delta "
+                      "table (Definition 5.5), or with --component the modular verdict per component. The exit "
+                      "code is 0 for every verdict.",
 }
 
 

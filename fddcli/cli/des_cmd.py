@@ -291,7 +291,9 @@ def _sites(values: Optional[list[str]]) -> Optional[dict[str, list[str]]]:
 
 
 def diagnosability(
-    model: str = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file."),
+    model: Optional[str] = typer.Argument(None, metavar="MODEL",
+                                          help="A .yaml spec, libFAUDES .gen or UMDES .fsm file (omit it with "
+                                               "--component)."),
     faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
     unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
                                                help="Unobservable events (override the file)."),
@@ -300,7 +302,9 @@ def diagnosability(
                                       "(true, false, or null when an assumption is violated), 'witness' (faulty "
                                       "and normal traces and their observation, each a prefix and a repeated "
                                       "cycle; null unless not diagnosable), 'reason', 'faults' (verdict per "
-                                      "fault class) and 'verifier_states'; for a fuzzy model the γ → δ table and "
+                                      "fault class) and 'verifier_states' ('indicators' with --indicator); with "
+                                      "--component 'components' (per component its verdict, abstraction alphabet, "
+                                      "state counts and witness); for a fuzzy model the γ → δ table and "
                                       "'degree'. Schema: 'fdd schema diagnosability'."),
     horizon: int = typer.Option(10, "--horizon", min=1, metavar="T",
                                 help="Fuzzy models: steps per sampled trajectory (Definition 5.5)."),
@@ -316,6 +320,19 @@ def diagnosability(
     spec: Optional[str] = typer.Option(None, "--spec", metavar="K.gen|K.yaml",
                                        help="A specification automaton: a failure is a string that leaves it "
                                             "(language diagnosability) instead of a fault event."),
+    indicator: Optional[str] = typer.Option(None, "--indicator", metavar="E1,E2",
+                                            help="Indicator events: a fault need be diagnosed only once one of "
+                                                 "these has followed it, and then within a bounded number of "
+                                                 "events (I-diagnosability, libFAUDES' IsIndicatorEventDiagnosable "
+                                                 "with a report string)."),
+    component: Optional[list[str]] = typer.Option(None, "--component", metavar="G.gen|G.yaml",
+                                                  help="A component of a modular plant (repeat, at least two; "
+                                                       "no MODEL): test modular diagnosability without their "
+                                                       "product, each component against its local specification."),
+    spec_component: Optional[list[str]] = typer.Option(None, "--spec-component", metavar="K.gen|K.yaml",
+                                                       help="The local specification of each --component, in "
+                                                            "order (default: each component's fault-free "
+                                                            "behaviour, its fault events the failures)."),
 ) -> None:
     """Decide diagnosability: the verifier test for a crisp model, the γδ table for a fuzzy one.
 
@@ -337,12 +354,31 @@ def diagnosability(
     --json); 2 for a bad command line or a model without fault events; 3 for an
     invalid .yaml spec; 4 for an unreadable .gen/.fsm file or a verifier beyond
     its bound (the message gives the bound).
+
+    With --indicator the failures that count are faults followed by an
+    indicator event (I-diagnosability). With --component (two or more, no
+    MODEL) the verdict is 'modular-diagnosable' or 'not-modular-diagnosable':
+    does each component's diagnoser, seeing only its own observable events,
+    detect every violation of its local specification (--spec-component)?
+    The other components enter each check as their projection onto a
+    loop-preserving observer alphabet of their shared events, not as their
+    product.
     """
+    if component:
+        if model is not None or site or spec is not None or indicator is not None:
+            raise typer.BadParameter("--component replaces MODEL, --site, --spec and --indicator",
+                                     param_hint="--component")
+        _modular(component, spec_component, faults, unobservable, as_json)
+        return
+    if spec_component:
+        raise typer.BadParameter("--spec-component needs --component", param_hint="--spec-component")
+    if model is None:
+        raise typer.BadParameter("expected MODEL (or --component twice or more)", param_hint="MODEL")
     from ..api import diagnosability as decide
 
     auto = _model(model, faults, unobservable)
     doc = decide(auto, horizon=horizon, gammas=_floats(gammas, "--gammas") if auto.kind in ("fdes", "fdeds") else (),
-                 samples=samples, seed=seed, sites=_sites(site), spec=spec)
+                 samples=samples, seed=seed, sites=_sites(site), spec=spec, indicators=_split(indicator))
     if as_json:
         _json(doc)
         return
@@ -383,6 +419,25 @@ def diagnosability(
         for k in ("faulty", "normal", "observation"):
             lasso = getattr(w, k)
             info(f"{k:12s} {' '.join(lasso.prefix)} ({' '.join(lasso.cycle)})*")
+
+
+def _modular(components, specs, faults, unobservable, as_json) -> None:
+    from ..api import modular_diagnosability
+
+    with _options():
+        doc = modular_diagnosability(components, specs or None, _split(faults), _split(unobservable))
+    if as_json:
+        _json(doc)
+        return
+    sys.stdout.write(f"{doc.verdict}\n")
+    info(doc.reason)
+    for c in doc.components:
+        info(f"component {c.name}: {c.verdict}; abstraction {{{', '.join(c.abstraction)}}} "
+             f"({c.component_states} -> {c.abstraction_states} states), verified on {c.verification_states} states")
+        if c.witness is not None:
+            for k in ("faulty", "normal", "observation"):
+                lasso = getattr(c.witness, k)
+                info(f"  {k:12s} {' '.join(lasso.prefix)} ({' '.join(lasso.cycle)})*")
 
 
 def diagnoser_build(

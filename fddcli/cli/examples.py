@@ -48,7 +48,10 @@ EXAMPLES: dict[str, list[str]] = {
     "des dot": ["fdd des dot specs/examples/valve_des.yaml -o valve.dot"],
     "observability": ["fdd observability states.csv --summary"],
     "diagnosability": ["fdd diagnosability model.gen --faults stick",
-                       "fdd diagnosability specs/examples/tank_sensor_sites.yaml --site level=ok,high"],
+                       "fdd diagnosability specs/examples/tank_sensor_sites.yaml --site level=ok,high",
+                       "fdd diagnosability specs/examples/pump_indicator.yaml --indicator demand",
+                       "fdd diagnosability --component specs/examples/modular_belt.yaml "
+                       "--component specs/examples/modular_sorter.yaml"],
     "des diagnose": ["fdd des diagnose specs/examples/tank_sensor_sites.yaml run.csv  # exit 1: the clog"],
     "report": ["fdd report motor.csv res.csv faults.json -o report.html",
                "fdd report specs/motor_winding.yaml -o rules.html"],

@@ -272,7 +272,7 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
         for name, c in zip(names, components):
             if not c.fault_classes():
                 raise UsageError(f"component '{name}' marks no fault event; mark events with 'fault: true', "
-                                 "pass --faults or give one --spec-component per component")
+                                 "override its faults or give one local specification per component")
         specs = [fault_free_spec(c) for c in components]
     if len(specs) != len(components):
         raise UsageError(f"expected one local specification per component, but found {len(specs)} for "
@@ -319,4 +319,4 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
 def _witness(w: dict, name: str) -> dict:
     """The faulty lasso on the component's verification plant and the normal lasso its diagnoser confuses it with."""
     s = w["sites"][name]
-    return {"faulty": w["faulty"], "normal": s["normal"], "observation": s["observation"]}
+    return {"fault": name, "faulty": w["faulty"], "normal": s["normal"], "observation": s["observation"]}
