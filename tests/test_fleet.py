@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fddcli.cli.fleet import Asset, expand, fleet_mode
+from fddcli.runtime.fleet import Asset, expand, fleet_mode
 from fddcli.errors import UsageError
 
 REPO = Path(__file__).resolve().parents[1]
@@ -121,7 +121,7 @@ def test_fleet_output_must_be_a_folder(cli, fleet, tmp_path):
 
 
 def test_workers_get_their_share_of_the_cores_and_this_process_keeps_its_environment(monkeypatch):
-    from fddcli.cli.fleet import THREAD_VARIABLES, worker_pool
+    from fddcli.runtime.workers import THREAD_VARIABLES, worker_pool
 
     for name in ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS"):
         monkeypatch.delenv(name, raising=False)
@@ -222,7 +222,7 @@ def _series(cli, spec, data, out, *extra):
 
 
 def test_plan_spans_cut_the_file_after_newlines(tmp_path):
-    from fddcli.cli.series import plan_spans
+    from fddcli.runtime.series import plan_spans
 
     data = _heli(tmp_path / "r.csv", n=1000)
     raw = data.read_bytes()

@@ -37,7 +37,10 @@ def detect(
     from .output import emit_json, options
 
     if fleet_mode(data):
-        return run_fleet("detect", ctx, data, output, exit_zero, workers, scheduler)
+        from ..runtime.tasks import DetectOptions
+
+        opts = DetectOptions(monitor, statistic, persist, exit_zero, check_format(fmt), chunk_rows, follow)
+        return run_fleet(opts, data, output, exit_zero, workers, scheduler, as_json)
     data = data[0]
     write_csv = output is not None or not as_json
     with options():

@@ -8,7 +8,6 @@ import typer
 from ..errors import ExitCode, UsageError
 from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
-from .series import series_runner
 
 
 def register(app: typer.Typer) -> None:
@@ -16,11 +15,7 @@ def register(app: typer.Typer) -> None:
     def diagnose(
         ctx: typer.Context,
         data: List[str] = typer.Argument(..., help="Residual CSV with a header row ('-' reads stdin), e.g. the output of 'fdd residuals'; several files, a folder or a glob run a fleet (one asset each)."),
-        rules: Optional[str] = typer.Option(None, "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser; without it, structural residuals are diagnosed by consistency with their fault signatures (--signatures, or the residual file's sidecar)."),
-        signatures: Optional[str] = typer.Option(None, "--signatures", metavar="FSM.json", help="Without --rules: the fault signature matrix and thresholds of structural residuals, the sidecar or --json of 'fdd residuals --method structural' (default: DATA's own sidecar)."),
-        threshold: Optional[float] = typer.Option(None, "--threshold", metavar="TAU", help="Signatures: alarm when |r| exceeds TAU, for every residual (default: each residual's own threshold from the signatures)."),
-        persistence: int = typer.Option(1, "--persistence", min=1, metavar="N", help="Signatures: a residual alarms after N consecutive samples over its threshold."),
-        match: str = typer.Option("consistent", "--match", help="Signatures: 'consistent' (a fault explains every alarmed residual) or 'exact' (the alarmed residuals are exactly its signature)."),
+        rules: str = typer.Option(..., "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser."),
         kind: str = typer.Option("fdes", "--kind", help="Diagnoser kind: 'fdes' (rules give the fault degree) or 'fdeds' (rules give its change, integrated over the sample time)."),
         form: Optional[str] = typer.Option(None, "--form", help="FDES form: 'rules' (recurrent rule base) or 'transitions' (event transition matrices); default: rules when the spec has them."),
         bind: Optional[list[str]] = typer.Option(None, "--bind", metavar="INPUT=COLUMN[:SCALE]",
@@ -51,13 +46,6 @@ def register(app: typer.Typer) -> None:
         and one 'alarm.<place>' column (0 or 1) per place with a threshold.
         The isolated faults, ranked by degree, go to stderr (or to stdout
         with --json). Exits 1 when any fault place crosses its threshold.
-
-        Without --rules, structural residuals ('fdd residuals --method
-        structural') are diagnosed by consistency with their fault signature
-        matrix: writes 'time', 'alarm.<residual>' and 'consistent.<fault>'
-        (0 or 1) and reports the faults that explain every alarmed residual
-        (--match exact: whose signature is exactly the alarmed residuals).
-        Exits 1 when any residual alarms.
         """
         import numpy as np
 
@@ -65,27 +53,21 @@ def register(app: typer.Typer) -> None:
         from ..data import check_format
         from ..api.diagnosers import failing, parse_gate
         from ..data.sidecar import write_sidecar
+        from ..runtime.series import series_runner
+        from .console import tracked
         from .output import emit_json, emit_table
 
         diagnose_options(kind, form)
-        if rules is None and len(data) == 1:
-            from .consistency import missing_rules, run_consistency, signatures_of
-
-            sig = signatures_of(data[0], signatures)
-            if sig is None:
-                raise missing_rules()
-            return run_consistency(sig, data[0], output, as_json, threshold, persistence, match,
-                                   check_format(fmt), chunk_rows, exit_zero)
-        if rules is None:
-            from .consistency import missing_rules
-
-            raise missing_rules()
-        if fleet_mode(data):
-            return run_fleet("diagnose", ctx, data, output, exit_zero, workers, scheduler)
-        runner = series_runner(rules, bind, task_rows, data, workers, scheduler, follow)
-        data = data[0]
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
+        if fleet_mode(data):
+            from ..runtime.tasks import DiagnoseOptions
+
+            opts = DiagnoseOptions(rules, kind, form, tuple(bind) if bind else None, exit_zero, fail_on, max_degree,
+                                   check_format(fmt), chunk_rows, follow, task_rows)
+            return run_fleet(opts, data, output, exit_zero, workers, scheduler, as_json)
+        runner = series_runner(rules, bind, task_rows, data, workers, scheduler, follow, tracked)
+        data = data[0]
         diag = load_diagnoser(rules, bind)
         gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
         write = bool(output) or not (as_json or output_format)

@@ -40,7 +40,10 @@ def register(app: typer.Typer) -> None:
         from .output import emit_json, emit_table
 
         if fleet_mode(data):
-            return run_fleet("eval", ctx, data, output, True, workers, scheduler)
+            from ..runtime.tasks import EvalOptions
+
+            opts = EvalOptions(rules, system_name(system, kind), check_format(fmt), chunk_rows, follow)
+            return run_fleet(opts, data, output, True, workers, scheduler, as_json)
         write = bool(output) or not as_json
         res = evaluate_stream(rules, data[0], output, write, kind=system_name(system, kind), fmt=check_format(fmt),
                               chunk_rows=chunk_rows, follow=follow)

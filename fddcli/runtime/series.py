@@ -22,12 +22,11 @@ from __future__ import annotations
 
 import contextlib
 import os
-import socket
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import DataError, FddError, UsageError
+from .workers import run_id
 
 #: bytes read from the start of a file to estimate its bytes per row
 _SAMPLE_BYTES = 1 << 16
@@ -137,9 +136,9 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
     try:
         if diag is None:
             from ..api import load_diagnoser
-            from .fleet import _warm
+            from .workers import warm
 
-            _warm(job)
+            warm(job)
             diag = load_diagnoser(job.rules, job.bind)
         stream = (DiagnoserStream(diag, job.kind, job.form) if before is None else
                   DiagnoserStream.resume(diag, job.kind, job.form, before["state"]))
@@ -209,11 +208,11 @@ def _chain_local(job: SeriesJob, spans: list[Span], diag, workers: int, tick) ->
             result = run_span(job, span, result, diag)
             tick(k + 1, len(spans))
         return join_parts(job, result)
-    from .fleet import worker_pool
+    from .workers import worker_pool
+    from .signals import run_terminable
 
     # one spawned worker runs the tasks one after another: the state is pickled from task to task,
     # as between the workers of a cluster
-    from .entry import run_terminable
 
     with worker_pool(1) as pool:
         for k, span in enumerate(spans):
@@ -223,7 +222,7 @@ def _chain_local(job: SeriesJob, spans: list[Span], diag, workers: int, tick) ->
 
 
 def _chain_dask(job: SeriesJob, spans: list[Span], scheduler: str, tick) -> dict:
-    from .fleet import dask_client
+    from .workers import dask_client
 
     with dask_client(scheduler) as client:
         name = Path(job.data).name
@@ -241,25 +240,30 @@ def _chain_dask(job: SeriesJob, spans: list[Span], scheduler: str, tick) -> dict
         return joined.result()
 
 
+@contextlib.contextmanager
+def _no_progress(title: str):
+    yield lambda done, total: None
+
+
 def series_runner(rules: str, bind, task_rows: int | None, data: list[str], workers: int | None,
-                  scheduler: str | None, follow: bool):
+                  scheduler: str | None, follow: bool, progress=_no_progress):
     """The runner of ``fdd diagnose`` for one series split into tasks (None: the ordinary run).
 
     A runner is called like :func:`fddcli.diagnose.stream.diagnose_stream` and returns its
     :class:`Summary`: the summary of the chain's last state, which is the single-pass one.
+    ``progress(title)`` is a context manager giving ``tick(done, total)``, called as tasks end.
     """
     if task_rows is None:
         return None
     if data == ["-"] or follow:
         raise UsageError("--task-rows splits a file into tasks; standard input and --follow are read in one pass")
-    from .fleet import SCHEDULER_ENV
+    from .workers import scheduler_address
 
-    scheduler = scheduler or os.environ.get(SCHEDULER_ENV) or None
+    scheduler = scheduler_address(scheduler)
 
     def run(diag, path, output, kind, form, *, fmt=None, chunk_rows=65536, follow=False):
         from ..data import format_of
         from ..diagnose.stream import DiagnoserStream
-        from .console import tracked
 
         if output is None:
             raise UsageError("--task-rows writes the output in parts beside its file: give -o FILE (or --json "
@@ -268,15 +272,14 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
         out_fmt = format_of(out, fmt) if out else None
         if out and out_fmt not in ("csv", "tsv"):
             raise UsageError(f"--task-rows joins CSV or TSV outputs, but '{output}' is {out_fmt}")
-        job = SeriesJob(rules, tuple(bind) if bind else None, kind, form, path, out, out_fmt, chunk_rows,
-                        f"{socket.gethostname()}-{os.getpid()}-{time.time_ns()}")
+        job = SeriesJob(rules, tuple(bind) if bind else None, kind, form, path, out, out_fmt, chunk_rows, run_id())
         if not Path(path).is_file():
             from ..data import iter_table_chunks
 
             next(iter_table_chunks(path))  # the reader's own message for a missing or unreadable file
         spans = plan_spans(path, task_rows)
         try:
-            with tracked(f"diagnose: {len(spans)} tasks") as tick:
+            with progress(f"diagnose: {len(spans)} tasks") as tick:
                 last = (_chain_dask(job, spans, scheduler, tick) if scheduler else
                         _chain_local(job, spans, diag, workers or 1, tick))
         finally:

@@ -1,0 +1,201 @@
+"""What one asset of a fleet runs: one frozen option object per command, and its API call.
+
+Each ``*Options`` holds what the command line gave besides the inputs, the output and the fleet
+options, validated at the edge (the command parses it once for the whole fleet). Its task runs
+the command's API function on one asset, writes the output and its sidecar as the single
+command does, and returns an :class:`Outcome`: the exit code the single command would give, the
+rows (for commands with ``--json``) and the faults. So a fleet asset is the single run by
+construction, without rebuilding a command line or reading a JSON document back.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from ..errors import ExitCode
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One asset's run: the exit code of the single command, its rows and its faults."""
+
+    code: int
+    rows: int | None = None
+    faults: tuple[dict, ...] = field(default_factory=tuple)
+
+
+@dataclass(frozen=True)
+class EvalOptions:
+    """``fdd eval``: the rule base, the rule set and how the data is read and written."""
+
+    command: ClassVar[str] = "eval"
+    reports_rows: ClassVar[bool] = True
+    #: a library OptionError reaches the command line as an fdd error line (no usage bridge)
+    bridges_options: ClassVar[bool] = False
+
+    rules: str
+    system: str | None = None
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def run(self, path: str, out: str | None) -> Outcome:
+        from ..api import evaluate_stream
+        from ..data.sidecar import write_sidecar
+
+        res = evaluate_stream(self.rules, path, out, bool(out), kind=self.system, fmt=self.fmt,
+                              chunk_rows=self.chunk_rows, follow=self.follow)
+        if out:
+            write_sidecar(out, "evaluation", command="eval", spec=self.rules, system=res.kind)
+        return Outcome(int(ExitCode.OK), res.samples)
+
+
+@dataclass(frozen=True)
+class ResidualsOptions:
+    """``fdd residuals``: the plant spec, the residual method and its settings."""
+
+    command: ClassVar[str] = "residuals"
+    reports_rows: ClassVar[bool] = False  # the command has no --json summary
+    bridges_options: ClassVar[bool] = True
+
+    spec: str
+    method: str = "model"
+    observer: str | None = None
+    gain: str = "kalman"
+    poles: tuple[complex, ...] | None = None
+    order: int = 2
+    raw: bool = False
+    measured: tuple[str, ...] | None = None
+    states: bool = False
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    q: tuple[float, ...] | None = None
+    r: tuple[float, ...] | None = None
+
+    def run(self, path: str, out: str | None) -> Outcome:
+        from ..api import write_residuals
+        from ..data.sidecar import write_sidecar
+
+        write_residuals(self.spec, path, out, method=self.method, observer=self.observer, gain=self.gain,
+                        poles=list(self.poles) if self.poles is not None else None, order=self.order, raw=self.raw,
+                        measured=list(self.measured) if self.measured is not None else None, states=self.states,
+                        fmt=self.fmt, chunk_rows=self.chunk_rows, q=_listed(self.q), r=_listed(self.r))
+        if self.method == "fdeds":
+            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method="fdeds")
+        else:
+            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method=self.method,
+                          normalised=not self.raw)
+        return Outcome(int(ExitCode.OK))
+
+
+def _listed(values):
+    return list(values) if values is not None else None
+
+
+@dataclass(frozen=True)
+class DetectOptions:
+    """``fdd detect``: the PCA monitor, the alarm statistic and persistence, and the data options."""
+
+    command: ClassVar[str] = "detect"
+    reports_rows: ClassVar[bool] = True
+    bridges_options: ClassVar[bool] = True
+
+    monitor: str
+    statistic: str = "either"
+    persist: int = 1
+    exit_zero: bool = False
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def run(self, path: str, out: str | None) -> Outcome:
+        from ..api import monitor
+        from ..data.sidecar import write_sidecar
+
+        res = monitor(self.monitor, path, self.statistic, self.persist, chunk_rows=self.chunk_rows,
+                      output=out if out else False, fmt=self.fmt, follow=self.follow)
+        if out:
+            write_sidecar(out, "detect", command="detect", monitor=self.monitor, statistic=self.statistic,
+                          persist=self.persist)
+        faults = ()
+        if res.first_alarm is not None:
+            faults = ({"name": "pca-alarm", "degree": None, "first_time": _finite(res.first_alarm.time), "rank": 1},)
+        code = ExitCode.FAULT if res.first_alarm is not None and not self.exit_zero else ExitCode.OK
+        return Outcome(int(code), res.samples, faults)
+
+
+@dataclass(frozen=True)
+class DiagnoseOptions:
+    """``fdd diagnose``: the diagnoser, its kind and form, the bindings, the exit gate, the data options."""
+
+    command: ClassVar[str] = "diagnose"
+    reports_rows: ClassVar[bool] = True
+    bridges_options: ClassVar[bool] = False
+
+    rules: str
+    kind: str = "fdes"
+    form: str | None = None
+    bind: tuple[str, ...] | None = None
+    exit_zero: bool = False
+    fail_on: str = "any"
+    max_degree: float | None = None
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+    task_rows: int | None = None  # each asset a chain of tasks (fddcli.runtime.series), in its worker
+
+    def run(self, path: str, out: str | None) -> Outcome:
+        import numpy as np
+
+        from ..api import diagnose_stream, load_diagnoser
+        from ..diagnose.gate import failing, parse_gate
+        from ..data.sidecar import write_sidecar
+        from .series import series_runner
+
+        runner = series_runner(self.rules, self.bind, self.task_rows, [path], None, None, self.follow)
+        diag = load_diagnoser(self.rules, list(self.bind) if self.bind else None)
+        gate = parse_gate(self.fail_on, self.max_degree, tuple(diag.place_names))
+        d = diagnose_stream(diag, path, out if out else False, self.kind, self.form, fmt=self.fmt,
+                            chunk_rows=self.chunk_rows, follow=self.follow, runner=runner)
+        res = d.run
+        if out:
+            with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
+            write_sidecar(out, "diagnosis", command="diagnose", spec=self.rules, diagnoser_kind=self.kind,
+                          form=res.form, thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
+        failed = failing(res.faults, gate)
+        faults = tuple({"name": f.name, "degree": _finite(f.degree), "first_time": _finite(f.first_time),
+                        "rank": f.rank} for f in d.faults)
+        return Outcome(int(ExitCode.FAULT if failed and not self.exit_zero else ExitCode.OK), d.samples, faults)
+
+
+def _finite(value):
+    """A JSON value as the command's ``--json`` document holds it (NaN and infinities as null)."""
+    from ..api.model import finite
+
+    return finite(value)
+
+
+#: the option object of each fleet command
+OPTIONS = {o.command: o for o in (EvalOptions, ResidualsOptions, DetectOptions, DiagnoseOptions)}
+
+
+def error_line(exc: BaseException, bridges_options: bool) -> tuple[int, str]:
+    """The exit code and the last error line the single command prints for ``exc``.
+
+    A command that bridges the library's :class:`~fddcli.errors.OptionError` prints it in the
+    command line's usage form; any other failure is a bug, reported as the command line does.
+    """
+    from ..errors import FddError, OptionError
+
+    if isinstance(exc, OptionError) and bridges_options:
+        where = f" for {exc.option}" if exc.option else ""
+        return int(ExitCode.USAGE), f"Error: Invalid value{where}: {exc}"
+    if isinstance(exc, FddError):
+        lines = [ln for ln in exc.render().splitlines() if ln.strip()]
+        return int(exc.exit_code), lines[-1] if lines else f"exit {int(exc.exit_code)}"
+    return int(ExitCode.INTERNAL), (f"internal error: {type(exc).__name__}: {exc} "
+                                    "(run with --debug for the traceback)")
+
+
+__all__ = ["DetectOptions", "DiagnoseOptions", "EvalOptions", "OPTIONS", "Outcome", "ResidualsOptions",
+           "error_line"]

@@ -1,0 +1,109 @@
+"""Where a runtime's tasks run: local worker processes, a dask.distributed cluster, warm specs.
+
+Shared by fleets (:mod:`.fleet`) and chained series (:mod:`.series`): the spawned worker pool
+with its thread caps, the dask client, the name of one invocation, and the load cache a worker
+keeps for the tasks of one job.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+import socket
+import time
+
+from ..errors import UsageError
+
+#: environment variable naming the dask scheduler when none is given
+SCHEDULER_ENV = "FDD_SCHEDULER"
+
+
+def run_id() -> str:
+    """A name unique to one fleet or series invocation (host, process, time)."""
+    return f"{socket.gethostname()}-{os.getpid()}-{time.time_ns()}"
+
+
+_WARM: object = None  # the job whose specs this process keeps loaded
+
+
+def warm(job) -> None:
+    """Keep the specs of ``job`` (a fleet's or a series' job) loaded in this process (and forget those of another job)."""
+    global _WARM
+    from ..api import keep_loaded
+
+    if _WARM != job:
+        keep_loaded(False)
+        keep_loaded(True)
+        _WARM = job
+
+
+def cool() -> None:
+    """Stop keeping specs loaded in this process: later single runs load afresh."""
+    global _WARM
+    from ..api import keep_loaded
+
+    keep_loaded(False)
+    _WARM = None
+
+
+#: thread pools of the libraries a worker loads; each worker gets cores // workers threads, so N workers
+#: do not run N times as many threads as there are cores (unless the user set these variables)
+THREAD_VARIABLES = ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                    "MKL_NUM_THREADS")
+
+
+@contextlib.contextmanager
+def worker_pool(workers: int, initializer=None, initargs=()):
+    """``workers`` local worker processes (a :class:`concurrent.futures.ProcessPoolExecutor`), started by spawn.
+
+    Spawn, not fork: polars' reader threads in this process would deadlock a forked child. A
+    worker that dies (killed, out of memory) breaks the pool, and the run stops with an error
+    instead of waiting for it. Each worker's thread pools are capped at ``cores // workers``
+    threads: the variables are read when a library is imported, so they are set in the
+    environment the workers start from while the pool lives (the libraries of this process are
+    loaded already, or load after it, with the user's settings). On leaving, the workers are
+    terminated rather than joined: every task has returned by then and its outputs were renamed
+    into place, and a worker's orderly exit (unloading numba and polars) costs about 0.4 s.
+    """
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    threads = str(max(1, (os.cpu_count() or 1) // workers))
+    saved = {k: os.environ.get(k) for k in THREAD_VARIABLES}
+    for k in THREAD_VARIABLES:
+        os.environ.setdefault(k, threads)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=initializer, initargs=initargs)
+    try:
+        yield pool
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+        procs = list((getattr(pool, "_processes", None) or {}).values())
+        for proc in procs:
+            proc.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+@contextlib.contextmanager
+def dask_client(scheduler: str):
+    """A dask.distributed client of ``scheduler``, or a usage error (exit 2) naming what is missing."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UsageError("--scheduler needs dask.distributed: pip install 'fdd[fleet]'") from None
+    try:
+        client = Client(scheduler, timeout=30)
+    except OSError as exc:
+        raise UsageError(f"cannot reach the dask scheduler '{scheduler}': {exc}") from None
+    with client:
+        yield client
+
+
+def scheduler_address(scheduler: str | None) -> str | None:
+    """The dask scheduler to use: ``scheduler``, else ``$FDD_SCHEDULER``, else None (local workers)."""
+    return scheduler or os.environ.get(SCHEDULER_ENV) or None
+
+
+__all__ = ["SCHEDULER_ENV", "THREAD_VARIABLES", "cool", "dask_client", "run_id", "scheduler_address", "warm",
+           "worker_pool"]
