@@ -90,8 +90,8 @@ def test_site_options_replace_the_spec_sites_and_give_a_witness(capsys):
     assert doc["verdict"] == "not-co-diagnosable" and "delay" not in doc
     assert doc["faults"] == {"clog": "co-diagnosable", "leak": "not-co-diagnosable"}
     w = doc["witness"]
-    assert w["fault"] == "leak" and w["faulty"] == {"prefix": ["leak", "ok"], "cycle": ["drop", "ok"]}
-    assert w["sites"]["level"]["observation"] == {"prefix": ["ok"], "cycle": ["ok"]}
+    assert w["fault"] == "leak" and w["faulty"] == {"prefix": ["leak"], "cycle": ["ok", "drop"]}
+    assert w["sites"]["level"]["observation"] == {"prefix": [], "cycle": ["ok"]}
     assert doc["sites"] == {"level": {"events": ["ok", "high"], "alone": "not-diagnosable"}}
 
 

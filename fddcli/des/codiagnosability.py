@@ -130,8 +130,68 @@ def _starts(p: Problem, k: int) -> np.ndarray:
     return np.unique(codes * 2)
 
 
-def _args(p: Problem, k: int, m: int, bits: np.ndarray):
-    return (k, m, p.nN, p.spN, p.dN, p.nT, p.tT, p.nG, p.spG, p.dG, bits)
+def _args(p: Problem, k: int, m: int, bits: np.ndarray, what: str):
+    """The search's arguments: each copy's moves (:func:`.coverifier.copy_moves`) stacked, then the tracker
+    and the plant.  Raises ``DataError`` when the copy moves alone would exceed the memory bound."""
+    from .coverifier import MAX_TABLE_BYTES, copy_moves
+
+    sps, ds, off = [], [], 0
+    for i in range(k):
+        seen = ((bits >> i) & 1).astype(np.bool_)
+        sp, d = copy_moves(p.nN, m, p.spN, p.dN, ~seen, seen, MAX_TABLE_BYTES // 8 - off)
+        if len(sp) == 0:
+            raise DataError(f"the co-diagnosability verifier of {what} has more than {MAX_TABLE_BYTES // 8:,} "
+                            f"copy moves (a normal state, an observed event and a state it reaches after "
+                            f"unobserved events, over {k} site(s)); use fewer sites or a smaller model")
+        sps.append(sp + off)
+        ds.append(d)
+        off += len(d)
+    return (k, m, p.nN, np.stack(sps), np.concatenate(ds), p.nT, p.tT, p.nG, p.spG, p.dG, bits)
+
+
+def _components(c: int, p: Problem, k: int) -> list:
+    """The copies' N-states of verifier code c (the inverse of the mixed radix, without ℓ, s and x)."""
+    c = (c >> 1) // p.nG // p.nT
+    out = []
+    for _ in range(k):
+        out.append(c % p.nN)
+        c //= p.nN
+    return out[::-1]
+
+
+def _unobserved_run(p: Problem, m: int, bits: np.ndarray, i: int, a: int, ev: int, b: int) -> list:
+    """A shortest run of events site i does not observe from N-state a to one whose ``ev`` reaches b."""
+    parent, frontier = {a: None}, [a]
+    while frontier:
+        nxt = []
+        for q in frontier:
+            if b in p.dN[p.spN[q * m + ev]:p.spN[q * m + ev + 1]].tolist():
+                run = []
+                while parent[q] is not None:
+                    q, e = parent[q]
+                    run.append(e)
+                return run[::-1]
+            for e in range(m):
+                if not (int(bits[e]) >> i) & 1:
+                    for y in p.dN[p.spN[q * m + e]:p.spN[q * m + e + 1]].tolist():
+                        if y not in parent:
+                            parent[y] = (q, e)
+                            nxt.append(y)
+        frontier = nxt
+    raise RuntimeError("a copy move without its run of unobserved events")   # copy_moves found one
+
+
+def _moves(steps: list, p: Problem, k: int, m: int, bits: np.ndarray) -> list:
+    """Verifier steps [(target, source, event)] as moves [(who, event)]: before each plant step (who -1)
+    every copy that observes its event runs the unobserved events of its copy move alone (who i)."""
+    out = []
+    for tgt, src, ev in steps:
+        a, b = _components(src, p, k), _components(tgt, p, k)
+        for i in range(k):
+            if (int(bits[ev]) >> i) & 1:
+                out += [(i, e) for e in _unobserved_run(p, m, bits, i, a[i], ev, b[i])]
+        out.append((-1, ev))
+    return out
 
 
 @dataclass(frozen=True)
@@ -145,15 +205,16 @@ class _Found:
     delay_steps: list
 
 
-def _path(args, starts, target, max_slots, table=None) -> np.ndarray:
+def _path(args, starts, target, max_slots, table=None, goal_best=-1) -> np.ndarray:
     from .coverifier import bfs_path
 
     tab = table if table is not None else np.zeros(0, np.int64)
-    return bfs_path(*args, np.asarray(starts, np.int64), np.int64(target), max_slots, tab)
+    return bfs_path(*args, np.asarray(starts, np.int64), np.int64(target), max_slots, tab, goal_best)
 
 
 def _steps(rows) -> list:
-    return [(int(r[2]), int(r[3])) for r in rows]
+    """Verifier rows as steps (target, source, event)."""
+    return [(int(r[0]), int(r[2]), int(r[3])) for r in rows]
 
 
 def _stack_steps(args, codes, cursors) -> list:
@@ -163,14 +224,14 @@ def _stack_steps(args, codes, cursors) -> list:
     return _steps(path_rows(*args, np.asarray(codes, np.int64), np.asarray(cursors, np.int32)))
 
 
-def _short_prefix(args, starts, target, states, stack) -> list:
-    """A shortest path to ``target`` if a breadth-first search finds it within a few times the states the
-    search reached (the witness reads better) and in the memory bound, else the search's own path
-    (``stack()``)."""
+def _short_prefix(args, starts, target, states, stack, table=None, goal_best=-1) -> list:
+    """A shortest path to ``target`` (see :func:`.coverifier.bfs_path` for ``goal_best``) if a breadth-first
+    search finds it within a few times the states the search reached (the witness reads better) and in
+    the memory bound, else the search's own path (``stack()``)."""
     from .coverifier import MAX_TABLE_BYTES
 
     budget = min(1 << max(16, (4 * states).bit_length()), MAX_TABLE_BYTES // 48)
-    rows = _path(args, starts, target, budget)
+    rows = _path(args, starts, target, budget, table, goal_best)
     return _steps(rows) if len(rows) or target in set(np.asarray(starts).tolist()) else stack()
 
 
@@ -180,7 +241,7 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
     from .coverifier import CYCLE, DEADLOCK, DONE, MAX_TABLE_BYTES, TOO_BIG, best_of, search, successor_rows
 
     _check_bound(p, k, what)
-    args = _args(p, k, m, bits)
+    args = _args(p, k, m, bits, what)
     starts = _starts(p, k)
     # a breadth-first path search keeps 48 bytes a slot (code, parent row, queue entry)
     max_slots = MAX_TABLE_BYTES // 48
@@ -195,50 +256,34 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
                         f"{p.nN:,}^{k} normal copies × {p.nT:,} × {p.nG:,} × 2); use fewer sites or a smaller model")
     if status != DONE and not want_witness:
         return _Found(status, int(states), int(peak), [], [], -1, [])
+
+    def moves(steps):
+        return _moves(steps, p, k, m, bits)
+
     if status == DEADLOCK:
         prefix = _short_prefix(args, starts, int(last), states, lambda: _stack_steps(args, pcodes, pcurs))
-        return _Found(status, int(states), int(peak), prefix, [], -1, [])
+        return _Found(status, int(states), int(peak), moves(prefix), [], -1, [])
     if status == CYCLE:
         v = int(pcodes[-1])
         back = [] if int(last) == v else _steps(_path(args, [int(last)], v, max_slots, tab))
         prefix = _short_prefix(args, starts, v, states, lambda: _stack_steps(args, pcodes[:-1], pcurs[:-1]))
-        return _Found(status, int(states), int(peak), prefix, _stack_steps(args, pcodes[-1:], pcurs[-1:]) + back,
-                      -1, [])
+        cycle = _stack_steps(args, pcodes[-1:], pcurs[-1:]) + back
+        while prefix and prefix[-1] == cycle[-1]:     # the lasso enters its cycle earlier: rotate it
+            cycle = [prefix.pop()] + cycle[:-1]
+        return _Found(status, int(states), int(peak), moves(prefix), moves(cycle), -1, [])
     # status is DONE: the whole reachable verifier was searched
     delay_steps: list = []
     if want_delay and dmax >= 0:
-        delay_steps = _short_prefix(args, starts, int(dsrc), states, lambda: _stack_steps(args, dcodes[:-1],
-                                                                                          dcurs[:-1]))
-        enter = [r for r in successor_rows(np.int64(dsrc), *args) if r[0] == dtgt and r[2] == -1][0]
-        delay_steps.append((-1, int(enter[3])))
-        u, b = int(dtgt), int(dmax)
+        # a shortest string into the failure with the largest count (the search's own one otherwise)
+        delay_steps = _short_prefix(args, starts, -2, states, lambda: _stack_steps(args, dcodes, dcurs), tab,
+                                    int(dmax))
+        u, b = delay_steps[-1][0], int(dmax)
         while b > 0:
-            # a path of weight-0 steps keeping the count b, then a weight-1 step to a state with b - 1
-            seen, frontier, parent, hit = {u}, [u], {}, None
-            while frontier and hit is None:
-                nxt = []
-                for c in frontier:
-                    for r in successor_rows(np.int64(c), *args):
-                        w, wt = int(r[0]), int(r[1])
-                        bw = int(best_of(tab, np.int64(w)))
-                        if wt == 1 and bw == b - 1:
-                            hit = (c, w, int(r[2]), int(r[3]))
-                            break
-                        if wt == 0 and bw == b and w not in seen:
-                            seen.add(w)
-                            parent[w] = (c, int(r[2]), int(r[3]))
-                            nxt.append(w)
-                    if hit is not None:
-                        break
-                frontier = nxt
-            c, w, who, ev = hit
-            chain = []
-            while c != u:
-                c, pw, pe = parent[c]
-                chain.append((pw, pe))
-            delay_steps += chain[::-1] + [(who, ev)]
-            u, b = w, b - 1
-    return _Found(status, int(states), int(peak), [], [], int(dmax), delay_steps)
+            # every step after the failure counts one: a successor whose count is one less
+            r = next(r for r in successor_rows(np.int64(u), *args) if int(best_of(tab, r[0])) == b - 1)
+            delay_steps.append((int(r[0]), u, int(r[3])))
+            u, b = int(r[0]), b - 1
+    return _Found(status, int(states), int(peak), [], [], int(dmax), moves(delay_steps))
 
 
 def traces(steps: list, events: tuple, bits: np.ndarray, k: int):

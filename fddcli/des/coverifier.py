@@ -88,30 +88,72 @@ def _encode(comp, k, nN, nT, nG, lab):
 
 
 @numba.njit(cache=True, nogil=True)
-def _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, n0):
-    """Append the successors of code c to ``out`` (rows: code, weight, who, event) from row n0.
+def copy_moves(nN, m, spN, dN, alone, seen, max_entries):
+    """One site's copy moves: for an N-state c and an event e the site observes, every N-state that e
+    reaches after any run of events the site does not observe (``alone``), sorted.
 
-    ``who`` is -1 for a plant step (with the observing copies), i for copy i alone.
+    Returns CSR row pointers per (c, e) (nN·m + 1) and the targets; empty pointers when there would
+    be more than ``max_entries`` targets.
+    """
+    sp = np.zeros(nN * m + 1, np.int64)
+    d = np.empty(1024, np.int64)
+    nd = 0
+    stamp = np.full(nN, -1, np.int64)     # c when in c's closure
+    mark = np.full(nN, -1, np.int64)      # c·m + e when already a target of (c, e)
+    stack = np.empty(nN, np.int64)
+    cl = np.empty(nN, np.int64)
+    for c in range(nN):
+        ncl = 0
+        stamp[c] = c
+        stack[0] = c
+        top = 1
+        while top > 0:
+            top -= 1
+            q = stack[top]
+            cl[ncl] = q
+            ncl += 1
+            for e in range(m):
+                if alone[e]:
+                    for g in range(spN[q * m + e], spN[q * m + e + 1]):
+                        y = dN[g]
+                        if stamp[y] != c:
+                            stamp[y] = c
+                            stack[top] = y
+                            top += 1
+        for e in range(m):
+            start = nd
+            if seen[e]:
+                key = c * m + e
+                for j in range(ncl):
+                    q = cl[j]
+                    for g in range(spN[q * m + e], spN[q * m + e + 1]):
+                        y = dN[g]
+                        if mark[y] != key:
+                            mark[y] = key
+                            if nd == len(d):
+                                if nd >= max_entries:
+                                    return sp[:0], d[:0]
+                                d2 = np.empty(2 * nd, np.int64)
+                                d2[:nd] = d
+                                d = d2
+                            d[nd] = y
+                            nd += 1
+                d[start:nd] = np.sort(d[start:nd])
+            sp[c * m + e + 1] = nd
+    return sp, d[:nd].copy()
+
+
+@numba.njit(cache=True, nogil=True)
+def _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, n0):
+    """Append the successors of code c to ``out`` (rows: code, weight, source code c, event) from row n0.
+
+    A step is the plant executing an event; each copy whose site observes it takes one of its copy
+    moves on it (``mSP``/``mD``, :func:`copy_moves`), the others stay.
     Returns the new row count, or -(rows needed) when ``out`` is too small.
     """
     lab = _decode(c, k, nN, nT, nG, comp)
     n = n0
     cap = out.shape[0]
-    for i in range(k):
-        ci = comp[i]
-        for ev in range(m):
-            if (sitebits[ev] >> i) & 1:
-                continue
-            for g in range(spN[ci * m + ev], spN[ci * m + ev + 1]):
-                if n < cap:
-                    for j in range(k + 2):
-                        tmp[j] = comp[j]
-                    tmp[i] = dN[g]
-                    out[n, 0] = _encode(tmp, k, nN, nT, nG, lab)
-                    out[n, 1] = 0
-                    out[n, 2] = i
-                    out[n, 3] = ev
-                n += 1
     x = comp[k + 1]
     for ev in range(m):
         r0 = spG[x * m + ev]
@@ -122,8 +164,7 @@ def _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, 
         ok = True
         for i in range(k):
             if (bits >> i) & 1:
-                a = spN[comp[i] * m + ev]
-                if a == spN[comp[i] * m + ev + 1]:
+                if mSP[i, comp[i] * m + ev] == mSP[i, comp[i] * m + ev + 1]:
                     ok = False
                     break
         if not ok:
@@ -140,27 +181,27 @@ def _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, 
                 nlab = 0
                 ns = t
         for g in range(r0, r1):
-            # odometer over the observing copies' choices (one each for a deterministic N)
+            # odometer over the observing copies' moves
             for i in range(k):
-                lo[i] = spN[comp[i] * m + ev] if (bits >> i) & 1 else -1
+                lo[i] = mSP[i, comp[i] * m + ev] if (bits >> i) & 1 else -1
             while True:
                 if n < cap:
                     for j in range(k):
-                        tmp[j] = dN[lo[j]] if lo[j] >= 0 else comp[j]
+                        tmp[j] = mD[lo[j]] if lo[j] >= 0 else comp[j]
                     tmp[k] = ns
                     tmp[k + 1] = dG[g]
                     out[n, 0] = _encode(tmp, k, nN, nT, nG, nlab)
                     out[n, 1] = lab
-                    out[n, 2] = -1
+                    out[n, 2] = c
                     out[n, 3] = ev
                 n += 1
                 j = k - 1
                 while j >= 0:
                     if lo[j] >= 0:
                         lo[j] += 1
-                        if lo[j] < spN[comp[j] * m + ev + 1]:
+                        if lo[j] < mSP[j, comp[j] * m + ev + 1]:
                             break
-                        lo[j] = spN[comp[j] * m + ev]
+                        lo[j] = mSP[j, comp[j] * m + ev]
                     j -= 1
                 if j < 0:
                     break
@@ -170,14 +211,14 @@ def _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, 
 
 
 @numba.njit(cache=True, nogil=True)
-def successor_rows(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits):
-    """Every successor of code c as rows (code, weight, who, event)."""
+def successor_rows(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits):
+    """Every successor of code c as rows (code, weight, source code, event)."""
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
     out = np.empty((16, 4), np.int64)
     while True:
-        n = _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+        n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
         if n >= 0:
             return out[:n].copy()
         out = np.empty((-n, 4), np.int64)
@@ -227,10 +268,10 @@ def _room(a, need):
 
 
 @numba.njit(cache=True, nogil=True)
-def _expand(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out):
+def _expand(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out):
     """The successor rows of c in ``out`` (grown when too small): (rows, out)."""
     while True:
-        n = _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+        n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
         if n >= 0:
             return n, out
         out = np.empty((2 * (-n), 4), np.int64)
@@ -248,7 +289,7 @@ def _path_of(tab, fslot, fcur, fstart, depth):
 
 
 @numba.njit(cache=True, nogil=True)
-def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, tab):
+def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, tab):
     """Tarjan's search of the verifier from ``starts``.
 
     ``tab`` is the empty table to start from (1024 slots of -1 pairs; int32 when every code is below
@@ -295,7 +336,7 @@ def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
         pending_new = True
         while True:
             if pending_new:
-                n, out = _expand(pending, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
+                n, out = _expand(pending, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
                 a0 = fend[depth - 1] if depth > 0 else 0
                 grow_t = 2 * (count + 1) > (len(tab) >> 1)
                 grow_f = depth == len(fslot)
@@ -333,7 +374,7 @@ def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                 tstack[ntst] = h
                 ntst += 1
                 for r in range(n):
-                    arena[a0 + r] = out[r, 0] * 2 + (1 if out[r, 2] == -1 else 0)
+                    arena[a0 + r] = out[r, 0]
                 fslot[depth] = h
                 fstart[depth] = a0
                 fend[depth] = a0 + n
@@ -346,10 +387,9 @@ def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
             top = depth - 1
             ctop = np.int64(tab[2 * fslot[top]])
             if fcur[top] < fend[top]:
-                e = arena[fcur[top]]
+                w = arena[fcur[top]]
                 fcur[top] += 1
-                w = e >> 1
-                wt = e & 1 & ctop
+                wt = ctop & 1
                 hw = _slot(tab, w)
                 if tab[2 * hw] == -1:
                     pending = w
@@ -367,7 +407,6 @@ def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                     b = wt + bw
                     if b > fbest[top]:
                         fbest[top] = b
-                    # ℓ rises only on a plant step: this one enters the failure
                     if (ctop & 1) == 0 and (w & 1) == 1 and bw > dmax:
                         dmax = bw
                         dsrc = ctop
@@ -389,7 +428,7 @@ def search(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                 break
             p = depth - 1
             cp = np.int64(tab[2 * fslot[p]])
-            wt = arena[fcur[p] - 1] & 1 & cp
+            wt = cp & 1
             if not root:                          # a tree edge inside the component
                 if wt == 1:
                     pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
@@ -421,18 +460,20 @@ def best_of(tab, c):
 
 
 @numba.njit(cache=True, nogil=True)
-def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, max_slots, stab):
-    """Rows (code, weight, who, event) of a shortest path from one of ``starts`` to ``target``.
+def bfs_path(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, target, max_slots, stab, goal_best):
+    """Rows (code, weight, source code, event) of a shortest path from one of ``starts`` to ``target``.
 
-    With a non-empty ``stab`` (a search's table) only states still on its Tarjan stack (index ≥ 0)
-    are entered: a cycle's way back stays inside its component.  Returns an empty array when
-    ``target`` is unreachable or the search would outgrow ``max_slots``.
+    With a non-empty ``stab`` (a search's table) and ``goal_best`` < 0, only states still on its
+    Tarjan stack (index ≥ 0) are entered: a cycle's way back stays inside its component.  With
+    ``goal_best`` ≥ 0 (and the table of a completed search) the target is instead the first state
+    entering the failure (ℓ rising) whose delay count is ``goal_best``.  Returns an empty array when
+    no target is reachable or the search would outgrow ``max_slots``.
     """
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
     keys = np.full(1024, -1, np.int64)
-    par = np.empty((1024, 4), np.int64)   # parent code, weight, who, event
+    par = np.empty((1024, 4), np.int64)   # parent code, weight, source code, event
     queue = np.empty(1024, np.int64)
     head = 0
     tail = 0
@@ -455,13 +496,16 @@ def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, m
         c = queue[head]
         head += 1
         while True:
-            n = _successors(c, k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+            n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
             if n >= 0:
                 break
             out = np.empty((-n, 4), np.int64)
         for r in range(n):
             w = out[r, 0]
-            if len(stab) > 0:
+            hit = w == target
+            if goal_best >= 0:
+                hit = (c & 1) == 0 and (w & 1) == 1 and best_of(stab, w) == goal_best
+            elif len(stab) > 0:
                 hs = _slot(stab, w)
                 if stab[2 * hs] == -1 or stab[2 * hs + 1] < 0:
                     continue
@@ -489,8 +533,9 @@ def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, m
                 queue = np.concatenate((queue, np.empty(tail, np.int64)))
             queue[tail] = w
             tail += 1
-            if w == target:
+            if hit:
                 found = True
+                target = w
                 break
     if not found:
         return out[:0].copy()
@@ -513,7 +558,7 @@ def bfs_path(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, starts, target, m
 
 
 @numba.njit(cache=True, nogil=True)
-def path_rows(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, codes, cursors):
+def path_rows(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, codes, cursors):
     """The successor row each search level left by (row cursor - 1 of its state's rows)."""
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
@@ -521,6 +566,6 @@ def path_rows(k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, codes, cursors):
     out = np.empty((64, 4), np.int64)
     res = np.empty((len(codes), 4), np.int64)
     for j in range(len(codes)):
-        n, out = _expand(codes[j], k, m, nN, spN, dN, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
+        n, out = _expand(codes[j], k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
         res[j] = out[cursors[j] - 1]
     return res
