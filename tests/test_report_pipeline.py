@@ -91,6 +91,7 @@ def _invocations(tmp: Path) -> dict[str, list]:
         "structure mso": ["structure", "mso", SPECS / "three_tank.yaml", "--select"],
         "structure sensors": ["structure", "sensors", plant, "--goal", "isolability"],
         "structure resgen": ["structure", "resgen", SPECS / "three_tank.yaml"],
+        "residuals": ["residuals", plant, leak, "--method", "structural"],
         "rules tune": ["rules", "tune", "--init", "grid:2", REPO / "data" / "mackey_glass_train.csv", "--target", "y",
                        "--method", "lse", "--tune", "consequents", "-o", tmp / "mg.fis"],
         "diagnoser tune": ["diagnoser", "tune", SPECS / "two_tank.yaml", "-s", "single:0.5", "-k", "2", "-n", "5",
@@ -111,6 +112,10 @@ def test_every_json_output_validates_against_its_schema(cli, tmp_path):
         assert schema_errors(doc, SCHEMAS[name]) == [], name
     extra = cli("observability", "--model", SPECS / "examples" / "actuator_fdes.yaml", "--samples", "20", "--json")
     assert schema_errors(json.loads(extra.out), SCHEMAS["observability"]) == []
+    structural = tmp_path / "structural.csv"  # diagnose by consistency: the other document of 'diagnose'
+    assert cli(*calls["residuals"], "-o", structural).code == 0
+    extra = cli("diagnose", structural, "--json")
+    assert extra.code == 1 and schema_errors(json.loads(extra.out), SCHEMAS["diagnose"]) == []
 
 
 def test_version_lists_dependencies(cli):
