@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares, root
 
-from fddcli.estimate.identify import identify
+from fddcli.estimate.identify import IdentifyOptions, identify
 from fddcli.estimate.invert import _row_values, _start_point, _System, invert, structure
 from fddcli.estimate.sensitivity import build_model
 from fddcli.io import Table
@@ -70,7 +70,7 @@ def tank():
         return (sol.y - X).ravel()
 
     def run_fdd(jacobian):
-        return identify(plant, model, table, window=(355, 455), starts=1, jacobian=jacobian)
+        return identify(plant, model, table, IdentifyOptions(window=(355, 455), starts=1, jacobian=jacobian))
 
     sub = run_fdd("sensitivity").substeps
 

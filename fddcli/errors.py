@@ -90,6 +90,47 @@ class Issue:
         return d
 
 
+class Named(str):
+    """An error message that names parameters of a library function: ``{name}`` fields in the template.
+
+    Its text (what ``str()`` and a caller of :mod:`fddcli.api` see) names each parameter as the
+    function does (``window``); :meth:`with_flags` names the command line's option instead
+    (``--window``; an underscore becomes a dash, ``flags`` overrides), which is what a command prints,
+    so the library does not speak in flags while command-line messages stay as they were. Only the
+    fields listed in ``names`` are replaced; other braces are text.
+    """
+
+    def __new__(cls, template: str, *names: str, flags: dict[str, str] | None = None):
+        text = template
+        for name in names:
+            text = text.replace("{" + name + "}", name)
+        self = super().__new__(cls, text)
+        self.template, self.names, self.flags = template, names, dict(flags or {})
+        return self
+
+    def with_flags(self) -> str:
+        """The message with each parameter as its command-line option."""
+        text = self.template
+        for name in self.names:
+            text = text.replace("{" + name + "}", self.flags.get(name, "--" + name.replace("_", "-")))
+        return text
+
+
+def command_line_text(text: str) -> str:
+    """``text`` as a command prints it: a :class:`Named` message with its flags, any other as it is."""
+    return text.with_flags() if isinstance(text, Named) else text
+
+
+def command_line_render(exc: "FddError") -> str:
+    """How the command line prints ``exc``: its :meth:`FddError.render` with a :class:`Named`
+    message naming the options (``--window``) instead of the parameters (``window``)."""
+    rendered = exc.render()
+    for arg in exc.args:
+        if isinstance(arg, Named):
+            rendered = rendered.replace(str(arg), arg.with_flags())
+    return rendered
+
+
 class FddError(Exception):
     """Base of every error fdd raises on purpose."""
 

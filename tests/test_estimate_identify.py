@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from fddcli.estimate.identify import identify
+from fddcli.estimate.identify import IdentifyOptions, identify
 from fddcli.estimate.sensitivity import build_model, integrate, segment_index
 from fddcli.estimate.symbolic import diff
 from fddcli.io import Table
@@ -89,7 +89,7 @@ def test_scenario_one_single_leak(tank, tank_runs):
     """Scenario I: a_leak1 = 30 % of a1 from 350 s, sigma 0.1 noise: recovered within 10 %, ranked first."""
     plant, spec = tank
     res = identify(plant, build_model(plant, list(plant.faults), spec), tank_runs["leak_tank1"],
-                   window=(360, 430), starts=2, seed=1)
+                   IdentifyOptions(window=(360, 430), starts=2, seed=1))
     assert res.converged
     first = res.faults[0]
     assert first.name == "a_leak1" and first.rank == 1
@@ -104,7 +104,7 @@ def test_scenario_two_double_leak(tank, tank_runs):
     """Scenario II: a_leak2 = 60 %, a_leak3 = 20 %: both within 10 %, ranked a2 > a3 > others."""
     plant, spec = tank
     res = identify(plant, build_model(plant, list(plant.faults), spec), tank_runs["leak_tanks23"],
-                   window=(360, 430), starts=2, seed=2)
+                   IdentifyOptions(window=(360, 430), starts=2, seed=2))
     got = {f.name: f for f in res.faults}
     assert [f.name for f in res.faults[:2]] == ["a_leak2", "a_leak3"]
     assert 54.0 <= got["a_leak2"].percent <= 66.0
@@ -114,7 +114,8 @@ def test_scenario_two_double_leak(tank, tank_runs):
 
 def test_trigger_opens_the_window_after_the_fault(tank, tank_runs):
     plant, spec = tank
-    res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1"], length=40, starts=1)
+    res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1"],
+                   IdentifyOptions(length=40, starts=1))
     assert 350 < res.trigger["time"] < 362 and res.trigger["threshold"] == 5.0
     assert res.window == (res.trigger["time"], res.trigger["time"] + 40)
     assert res.faults[0].percent == pytest.approx(30.0, abs=3.0)
@@ -123,7 +124,7 @@ def test_trigger_opens_the_window_after_the_fault(tank, tank_runs):
 def test_segments_of_a_constant_fault_agree(tank, tank_runs):
     plant, spec = tank
     res = identify(plant, build_model(plant, ["a_leak1", "a_leak2"], spec), tank_runs["leak_tank1_noiseless"],
-                   window=(360, 420), segments=3, starts=1)
+                   IdentifyOptions(window=(360, 420), segments=3, starts=1))
     assert res.values.shape == (2, 3)
     np.testing.assert_allclose(res.values[0], 0.3 * 0.071, rtol=5e-3)
     np.testing.assert_allclose(res.values[1], 0.0, atol=1e-4)
@@ -133,14 +134,14 @@ def test_segments_of_a_constant_fault_agree(tank, tank_runs):
 def test_multistart_reports_every_start(tank, tank_runs):
     plant, spec = tank
     res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1_noiseless"],
-                   window=(360, 400), starts=3, seed=7)
+                   IdentifyOptions(window=(360, 400), starts=3, seed=7))
     assert len(res.starts) == 3
     assert len({tuple(s.x0) for s in res.starts}) == 3
     assert all(s.converged for s in res.starts)
     lo, hi = res.spread[0, 0]
     assert hi - lo < 1e-6
     again = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1_noiseless"],
-                     window=(360, 400), starts=3, seed=7)
+                     IdentifyOptions(window=(360, 400), starts=3, seed=7))
     assert [tuple(s.x0) for s in again.starts] == [tuple(s.x0) for s in res.starts]
 
 
@@ -151,7 +152,7 @@ def test_outputs_are_fitted_when_states_are_missing(tank, tank_runs):
     out = Table(tuple(tab.columns[i] for i in keep), tab.data[:, keep], "<sim>")
     model = build_model(plant, ["a_leak1", "a_leak3"], spec, plant.measured)
     # the initial state comes from a fault-free run up to t_in: open the window at the fault
-    res = identify(plant, model, out, window=(350, 420), starts=1)
+    res = identify(plant, model, out, IdentifyOptions(window=(350, 420), starts=1))
     assert res.fit == "outputs" and res.signals == ("y1", "y2")
     assert res.faults[0].name == "a_leak1"
     assert res.faults[0].percent == pytest.approx(30.0, abs=1.0)
@@ -181,7 +182,8 @@ def _motor_run(motor, scenario, t_end):
 def test_motor_tables_3_3_to_3_5(motor, scenario, created, first):
     """f_c = [xM, Rs, Tdamp, xLS] over [2.45, 2.47] s: every created fault within 10 %, the others < 0.05 %."""
     plant, model, _ = motor
-    res = identify(plant, model, _motor_run(motor, scenario, 2.47), window=(2.45, 2.47), starts=1, seed=0)
+    res = identify(plant, model, _motor_run(motor, scenario, 2.47),
+                   IdentifyOptions(window=(2.45, 2.47), starts=1, seed=0))
     assert res.converged
     got = {f.name: f.estimate for f in res.faults}
     for name, value in created.items():
@@ -232,7 +234,7 @@ def test_coverage_over_20_noise_seeds(tank, scenario):
     close = dict(covered)
     adequate = 0
     for seed in range(20):
-        res = identify(plant, model, _table(simulate(plant, scenario, t, seed=seed)), starts=1)
+        res = identify(plant, model, _table(simulate(plant, scenario, t, seed=seed)), IdentifyOptions(starts=1))
         assert res.uncertainty["method"] == "newey-west+input-noise" and 350 < res.window[0] < 365
         adequate += res.adequacy.adequate
         for name, true in TRUTH[scenario].items():
@@ -258,7 +260,7 @@ def test_input_noise_interval_matches_the_spread_over_seeds(tank):
     for seed in range(12):
         d = data.copy()
         d[:, iu] += 0.1 * np.random.default_rng(seed).standard_normal((t.size, 2))
-        res = identify(plant, model, Table(tuple(names), d, "<sim>"), window=(360, 500), starts=1)
+        res = identify(plant, model, Table(tuple(names), d, "<sim>"), IdentifyOptions(window=(360, 500), starts=1))
         assert res.uncertainty["input_noise"]["v1"] == pytest.approx(0.1, rel=0.3)
         est.append(res.values[0, -1])
         sd.append((res.interval[0, -1, 1] - res.interval[0, -1, 0]) / (2 * 1.96))
@@ -272,11 +274,11 @@ def test_fit_onset_finds_the_abrupt_leak(tank):
     plant, spec = tank
     model = build_model(plant, ["a_leak1"], spec)
     tab = _table(simulate(plant, "leak_tank1", np.arange(0.0, 481.0), seed=2))
-    res = identify(plant, model, tab, window=(250, 480), fit_onset=True, starts=1)
+    res = identify(plant, model, tab, IdentifyOptions(window=(250, 480), fit_onset=True, starts=1))
     assert abs(res.onset["time"] - 350) <= 5 and res.onset["method"] == "profile-likelihood"
     lo, hi = res.onset["interval"]
     assert lo <= 350 <= hi and hi - lo < 30
     assert res.values[0, -1] == pytest.approx(0.0213, rel=0.05)
     assert res.adequacy.adequate
-    flat = identify(plant, model, tab, window=(250, 480), starts=1)
+    flat = identify(plant, model, tab, IdentifyOptions(window=(250, 480), starts=1))
     assert not flat.adequacy.adequate and flat.adequacy.cost_ratio > 2

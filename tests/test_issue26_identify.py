@@ -61,6 +61,7 @@ def test_the_default_windows_intervals_cover_the_truth_and_the_check_accepts_the
     # 20 seeds of the three-tank's 10 % leak (5e-6 m2), the sensors only (as measured data has them),
     # the exact fault model, the default trigger window
     from fddcli import api
+    from fddcli.estimate.identify import IdentifyOptions
     from fddcli.estimate.pipeline import identify_spec
     from fddcli.simulate import simulate
 
@@ -68,7 +69,7 @@ def test_the_default_windows_intervals_cover_the_truth_and_the_check_accepts_the
     covered, rejected, errors = 0, 0, []
     for seed in range(1, 21):
         table = _outputs_only(plant, simulate(plant, "leak1", seed=seed))
-        _, res = identify_spec(TANK, table, ["a_leak1"], starts=1)
+        _, res = identify_spec(TANK, table, IdentifyOptions(faults=("a_leak1",), starts=1))
         lo, hi = res.interval[0, -1]
         covered += lo <= 5e-6 <= hi
         rejected += not res.adequacy.adequate
@@ -106,11 +107,12 @@ def test_the_open_loop_leak_and_pump_loss_are_named_as_a_pair(tmp_path):
     # h1 moves little: their estimates still correlate at -0.999, which identify says, while the fit
     # puts the size on the leak
     from fddcli import api
+    from fddcli.estimate.identify import IdentifyOptions
     from fddcli.estimate.pipeline import identify_spec
     from fddcli.simulate import simulate
 
     plant = api.load_plant(TANK)
-    _, res = identify_spec(TANK, _outputs_only(plant, simulate(plant, "leak1", seed=4)), [], starts=2)
+    _, res = identify_spec(TANK, _outputs_only(plant, simulate(plant, "leak1", seed=4)), IdentifyOptions(starts=2))
     assert res.faults[0].name == "a_leak1"
     assert res.faults[0].estimate == pytest.approx(5e-6, rel=0.03)
     pair = [(a, b, rho) for a, b, rho in res.collinear if {a, b} == {"a_leak1", "pump1"}]

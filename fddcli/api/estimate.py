@@ -54,25 +54,26 @@ def identification_result(plant: str, res) -> Identification:
         result=res)
 
 
-def identify(plant, data, faults: Sequence[str] = (), *, window: str | tuple | None = None,
-             trigger: float | None = None, length: float | None = None, segments: int = 1, starts: int = 5,
-             seed: int = 0, bounds: Sequence[str] = (), normalize: bool = False, max_nfev: int = 100,
-             progress: Callable | None = None, baseline: str | tuple | None = None, persistence: int = 3,
-             fit_onset: bool = False) -> Identification:
+def identify(plant, data, faults: Sequence[str] = (), *, options=None, progress: Callable | None = None,
+             **fields) -> Identification:
     """Estimate each fault's size by system identification (``fdd identify``, eqs 2-17, 2-18).
 
-    ``window`` and ``baseline`` are 'T0:T1' or (t0, t1); ``bounds`` 'FAULT=LO:HI' overrides.
-    Without a window the trigger opens it: ``trigger`` (default 5) noise levels of the
-    fault-free baseline for ``persistence`` samples; ``fit_onset`` estimates the onset.
-    An unconverged result is returned (``converged`` False), not raised; whether the
+    ``options`` is an :class:`~fddcli.estimate.identify.IdentifyOptions`, or its fields are given
+    as keywords (``window='T0:T1'`` or (t0, t1), ``trigger``, ``length``, ``baseline``,
+    ``persistence``, ``fit_onset``, ``segments``, ``starts``, ``seed``, ``bounds`` as
+    'FAULT=LO:HI' overrides, ``normalize``, ``max_nfev``). Without a window the trigger opens
+    it: ``trigger`` (default 5) noise levels of the fault-free baseline for ``persistence``
+    samples. An unconverged result is returned (``converged`` False), not raised; whether the
     model explains the data is ``adequate``.
     """
+    from ..estimate.identify import IdentifyOptions
     from ..estimate.pipeline import identify_spec
 
-    p, res = identify_spec(spec_path(plant), lambda: as_table(data), faults, window=window, trigger=trigger, length=length,
-                           segments=segments, starts=starts, seed=seed, bounds=bounds, normalize=normalize,
-                           max_nfev=max_nfev, progress=progress, baseline=baseline, persistence=persistence,
-                           fit_onset=fit_onset)
+    if options is None:
+        options = IdentifyOptions(faults=tuple(faults), **fields)
+    elif fields or faults:
+        raise TypeError("give either options or the fields and faults of IdentifyOptions, not both")
+    p, res = identify_spec(spec_path(plant), lambda: as_table(data), options, progress=progress)
     return identification_result(p.name, res)
 
 

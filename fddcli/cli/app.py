@@ -12,7 +12,7 @@ from typing import Optional
 import typer
 from typer.core import TyperGroup
 
-from ..errors import ExitCode, FddError
+from ..errors import ExitCode, FddError, command_line_render
 from .console import SETTINGS
 
 #: commands in the order of the pipeline they form (``fdd --help`` lists them so)
@@ -265,7 +265,7 @@ def main(argv: list[str] | None = None) -> int:
             import traceback
 
             traceback.print_exc()
-        sys.stderr.write(exc.render() + "\n")
+        sys.stderr.write(command_line_render(exc) + "\n")
         return int(exc.exit_code)
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")

@@ -56,6 +56,7 @@ def identify_cmd(
     json_: bool = typer.Option(False, "--json", help="Print the result as one JSON document on stdout."),
 ) -> None:
     from .. import api
+    from ..api.estimate import not_estimated
     from ..errors import NumericalError
     from .commanded import commanded_note
     from .console import info
@@ -63,7 +64,7 @@ def identify_cmd(
     plant = api.load_plant(spec)
     commanded_note(plant, "identification")
     if not _split(faults):
-        for line in api.estimate.not_estimated(plant):
+        for line in not_estimated(plant):
             info(f"note: {line}")
     with tracked(f"identifying {', '.join(_split(faults)) or 'the faults'} from {starts} starts") as advance:
         def each(done, total, detail=""):  # a line as the optimisation begins, then one per start

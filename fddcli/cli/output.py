@@ -50,9 +50,9 @@ def options():
     """Turn the library's :class:`~fddcli.errors.OptionError` into the command line's own error (exit 2)."""
     import typer
 
-    from ..errors import OptionError
+    from ..errors import OptionError, command_line_text
 
     try:
         yield
     except OptionError as exc:
-        raise typer.BadParameter(str(exc), param_hint=exc.option) from None
+        raise typer.BadParameter(command_line_text(exc.args[0]), param_hint=exc.option) from None

@@ -17,11 +17,11 @@ spread of their estimates, the convergence problem section 3.2.2 warns of.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import Literal, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import DataError, UsageError, did_you_mean
+from ..errors import DataError, Named, UsageError, did_you_mean
 from ..plants.core import Plant
 from ..priority import FaultAssessment, rank_faults
 from .sensitivity import (ESTIMABLE, NOT_ESTIMABLE, SensitivityModel, choose_substeps, input_noise_gain, integrate,
@@ -96,30 +96,99 @@ def parse_window(text: str) -> tuple[float, float]:
             raise ValueError
         lo, hi = float(parts[0]), float(parts[1])
     except ValueError:
-        raise UsageError(f"--window expects 'T_IN:T_F' (two numbers), but found '{text}'") from None
+        raise UsageError(Named(f"{{window}} expects 'T_IN:T_F' (two numbers), but found '{text}'", "window")) from None
     if not hi > lo:
-        raise UsageError(f"--window needs T_IN < T_F, but found '{text}'")
+        raise UsageError(Named(f"{{window}} needs T_IN < T_F, but found '{text}'", "window"))
     return lo, hi
 
 
-def parse_bounds(items: Sequence[str], plant: Plant) -> dict[str, tuple[float, float]]:
-    """``NAME=LO:HI`` items → {fault: (lo, hi)}; UsageError for bad names or lo > hi."""
-    out = {}
-    for item in items:
-        name, sep, rng = item.partition("=")
-        lo_s, sep2, hi_s = rng.partition(":")
-        try:
-            if not (sep and sep2):
-                raise ValueError
-            lo, hi = float(lo_s), float(hi_s)
-        except ValueError:
-            raise UsageError(f"--bounds expects 'FAULT=LO:HI', but found '{item}'") from None
-        if name not in plant.faults:
-            raise UsageError(f"unknown fault '{name}' in --bounds{did_you_mean(name, plant.faults)}")
+def parse_bounds(items: Sequence[str] | Mapping[str, tuple[float, float]]) -> tuple[tuple[str, float, float], ...]:
+    """``NAME=LO:HI`` items (or a {fault: (lo, hi)} mapping) → ((fault, lo, hi), ...); UsageError for
+    a bad item or lo > hi. :func:`check_bounds` checks the names against a plant."""
+    pairs = []
+    for item in (items.items() if isinstance(items, Mapping) else items):
+        if isinstance(item, str):
+            name, sep, rng = item.partition("=")
+            lo_s, sep2, hi_s = rng.partition(":")
+            try:
+                if not (sep and sep2):
+                    raise ValueError
+                lo, hi = float(lo_s), float(hi_s)
+            except ValueError:
+                raise UsageError(Named(f"{{bounds}} expects 'FAULT=LO:HI', but found '{item}'", "bounds")) from None
+        else:
+            name, (lo, hi) = item[0], map(float, item[1])
         if lo > hi:
-            raise UsageError(f"--bounds for '{name}': lower bound '{lo:g}' is greater than upper bound '{hi:g}'")
-        out[name] = (lo, hi)
-    return out
+            raise UsageError(Named(f"{{bounds}} for '{name}': lower bound '{lo:g}' is greater than upper bound "
+                                   f"'{hi:g}'", "bounds"))
+        pairs.append((name, lo, hi))
+    return tuple(pairs)
+
+
+def check_bounds(plant: Plant, bounds: tuple[tuple[str, float, float], ...]) -> dict[str, tuple[float, float]]:
+    """The bound overrides as {fault: (lo, hi)}; UsageError for a fault the plant does not declare."""
+    for name, _, _ in bounds:
+        if name not in plant.faults:
+            raise UsageError(Named(f"unknown fault '{name}' in {{bounds}}{did_you_mean(name, plant.faults)}",
+                                   "bounds"))
+    return {name: (lo, hi) for name, lo, hi in bounds}
+
+
+@dataclass(frozen=True, kw_only=True)
+class IdentifyOptions:
+    """How :func:`identify` estimates: ``fdd identify``'s options, checked once, where they are made.
+
+    ``faults`` to estimate (default: every estimable fault, :func:`select_faults`); ``window`` and
+    ``baseline`` are (t0, t1) or 'T0:T1'; without a window the trigger opens it (``trigger`` noise
+    levels, default :data:`DEFAULT_TRIGGER`, for ``persistence`` samples) for ``length`` seconds;
+    ``segments`` piecewise-constant segments of f_c, or ``fit_onset``; ``starts`` seeded by ``seed``;
+    ``bounds`` 'FAULT=LO:HI' overrides (or a mapping); ``normalize`` each signal by its RMS;
+    ``max_nfev`` per start; ``jacobian`` 'sensitivity' (exact) or '2-point' (benchmarks). A bad value
+    raises UsageError naming the parameter (:class:`~fddcli.errors.Named`: a command prints its flag).
+    """
+
+    faults: tuple[str, ...] = ()
+    window: tuple[float, float] | None = None
+    trigger: float | None = None
+    length: float | None = None
+    segments: int = 1
+    starts: int = 5
+    seed: int = 0
+    bounds: tuple[tuple[str, float, float], ...] = ()
+    normalize: bool = False
+    max_nfev: int = 100
+    baseline: tuple[float, float] | None = None
+    persistence: int = DEFAULT_PERSISTENCE
+    fit_onset: bool = False
+    jacobian: Literal["sensitivity", "2-point"] = "sensitivity"
+
+    def __post_init__(self):
+        def set_(name, value):  # normalised values on a frozen dataclass
+            object.__setattr__(self, name, value)
+
+        if self.window is not None and self.trigger is not None:
+            raise UsageError(Named("give either {window} or {trigger}, not both", "window", "trigger"))
+        if self.length is not None and self.window is not None:
+            raise UsageError(Named("{length} goes with the trigger, not with {window}", "length", "window"))
+        if self.length is not None and not self.length > 0:
+            raise UsageError(Named(f"{{length}} must be positive, but found '{self.length}'", "length"))
+        if self.max_nfev < 1:
+            raise UsageError(Named(f"{{max_nfev}} must be at least 1, but found '{self.max_nfev}'", "max_nfev"))
+        for name in ("segments", "starts", "persistence"):
+            if getattr(self, name) < 1:
+                raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(self, name)}'", name))
+        if self.fit_onset and self.segments > 1:
+            raise UsageError(Named("{fit_onset} fits one abrupt fault; it cannot be combined with {segments}",
+                                   "fit_onset", "segments"))
+        if self.trigger is not None and not self.trigger > 0:
+            raise UsageError(Named(f"{{trigger}} must be positive, but found '{self.trigger:g}'", "trigger"))
+        if self.jacobian not in ("sensitivity", "2-point"):
+            raise UsageError(Named(f"{{jacobian}} must be 'sensitivity' or '2-point', but found '{self.jacobian}'",
+                                   "jacobian"))
+        set_("faults", tuple(self.faults))
+        set_("window", parse_window(self.window) if isinstance(self.window, str) else self.window)
+        set_("baseline", parse_baseline(self.baseline) if isinstance(self.baseline, str) else self.baseline)
+        set_("bounds", parse_bounds(self.bounds))
 
 
 def left_out(plant: Plant) -> list[str]:
@@ -147,7 +216,7 @@ def select_faults(plant: Plant, names: Sequence[str] | None) -> tuple[str, ...]:
             raise UsageError(f"unknown fault '{n}'{did_you_mean(n, plant.faults)}; the spec declares "
                              f"{', '.join(repr(f) for f in plant.faults)}")
     if len(set(names)) != len(names):
-        raise UsageError("--faults names a fault twice")
+        raise UsageError(Named("{faults} names a fault twice", "faults"))
     return tuple(names)
 
 
@@ -263,7 +332,8 @@ def parse_baseline(text: str) -> tuple[float, float]:
     try:
         return parse_window(text)
     except UsageError:
-        raise UsageError(f"--baseline expects 'T0:T1' (two numbers, T0 < T1), but found '{text}'") from None
+        raise UsageError(Named(f"{{baseline}} expects 'T0:T1' (two numbers, T0 < T1), but found '{text}'",
+                               "baseline")) from None
 
 
 def baseline_samples(t: np.ndarray, baseline: tuple[float, float] | None,
@@ -349,12 +419,8 @@ def first_run(above: np.ndarray, persistence: int) -> int | None:
     return int(hit[0]) if hit.size else None
 
 
-def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[float, float] | None = None,
-             trigger: float | None = None, length: float | None = None, segments: int = 1, starts: int = 5,
-             seed: int = 0, bounds: dict[str, tuple[float, float]] | None = None, normalize: bool = False,
-             max_nfev: int = 100, jacobian: str = "sensitivity", progress=None,
-             baseline: tuple[float, float] | None = None, persistence: int = DEFAULT_PERSISTENCE,
-             fit_onset: bool = False) -> Identification:
+def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOptions = IdentifyOptions(), *,
+             progress=None) -> Identification:
     """Estimate the fault vector of ``model.faults`` from a measurement table (eq 2-18).
 
     Parameters
@@ -362,26 +428,20 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     plant, model : the plant and its sensitivity model (:func:`~fddcli.estimate.sensitivity.build_model`).
     table : an :class:`fddcli.io.Table` with ``time``, every input, and every
         state (or every measured output).
-    window : (t_in, t_f). Without it the window opens at the trigger: the
-        first of ``persistence`` consecutive samples where the residual against
-        the fault-free simulation, divided per signal by its noise level over
-        the fault-free ``baseline`` (default: the first part of the record),
-        exceeds ``trigger`` (default :data:`DEFAULT_TRIGGER`); it runs for
-        ``length`` (default: to the end of the data). DataError when the trigger
-        fires within the baseline or the first samples (the record is not
-        fault-free there, or the threshold is below the noise).
-    segments : K, the number of piecewise-constant segments of f_c.
-    fit_onset : estimate the onset time t₀ with the sizes (the abrupt model
-        f_c(t) = f_c·1[t ≥ t₀]): by the profile of the cost over the sample
-        times of the window, with a likelihood-ratio interval. With a trigger
-        the window then starts at the baseline's end.
-    starts, seed : multi-start count and the seed of the uniform starting points.
-    bounds : per-fault (lo, hi) overriding the spec's.
+    options : :class:`IdentifyOptions`. Without ``window`` the window opens at the
+        trigger: the first of ``persistence`` consecutive samples where the residual
+        against the fault-free simulation, divided per signal by its noise level over
+        the fault-free ``baseline`` (default: the first part of the record), exceeds
+        ``trigger``; it runs for ``length`` (default: to the end of the data).
+        DataError when the trigger fires within the baseline or the first samples
+        (the record is not fault-free there, or the threshold is below the noise).
+        ``segments`` is K, the number of piecewise-constant segments of f_c;
+        ``fit_onset`` estimates the onset time t₀ with the sizes (the abrupt model
+        f_c(t) = f_c·1[t ≥ t₀]): by the profile of the cost over the sample times
+        of the window, with a likelihood-ratio interval (with a trigger the window
+        then starts at the baseline's end).
     progress : optional callback ``progress(starts_done, starts, detail)`` as the starts begin (0 done,
         ``detail`` the window) and after each start (``detail``: its cost, and whether it converged).
-    normalize : divide each signal's residual by its RMS over the window.
-    max_nfev : evaluation budget of each start.
-    jacobian : ``"sensitivity"`` (exact) or ``"2-point"`` (forward differences; benchmarks).
 
     When every state is measured the window's initial state is estimated with
     the faults (from the measured one): fixing it at a noisy sample biases
@@ -396,16 +456,10 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     q = len(names)
     if q == 0:
         raise UsageError("no fault to estimate")
-    if segments < 1:
-        raise UsageError(f"--segments must be at least 1, but found '{segments}'")
-    if starts < 1:
-        raise UsageError(f"--starts must be at least 1, but found '{starts}'")
-    if persistence < 1:
-        raise UsageError(f"--persistence must be at least 1, but found '{persistence}'")
-    if fit_onset and segments > 1:
-        raise UsageError("--fit-onset fits one abrupt fault; it cannot be combined with --segments")
-    if trigger is not None and not trigger > 0:
-        raise UsageError(f"--trigger must be positive, but found '{trigger:g}'")
+    window, trigger, length, baseline = options.window, options.trigger, options.length, options.baseline
+    segments, starts, seed, persistence = options.segments, options.starts, options.seed, options.persistence
+    normalize, max_nfev, fit_onset, jacobian = options.normalize, options.max_nfev, options.fit_onset, options.jacobian
+    bounds = check_bounds(plant, options.bounds)
     t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(output_only(plant, names)))
     if fit == "states" and output_only(plant, names):
         raise DataError(f"fault{'s' if len(output_only(plant, names)) > 1 else ''} "
@@ -442,8 +496,9 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
     trig = None
     if window is None:
         if noise is None:
-            raise UsageError("the trigger needs a fault-free baseline of at least "
-                             f"{MIN_BASELINE} samples; give it with --baseline T0:T1, or give --window")
+            raise UsageError(Named("the trigger needs a fault-free baseline of at least "
+                                   f"{MIN_BASELINE} samples; give it with {{baseline}} T0:T1, or give {{window}}",
+                                   "baseline", "window"))
         thr = DEFAULT_TRIGGER if trigger is None else float(trigger)
         z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)
         k = first_run(z > thr, persistence)
@@ -461,10 +516,11 @@ def identify(plant: Plant, model: SensitivityModel, table, *, window: tuple[floa
         if k <= b_end or k < persistence:
             where = (f"within the fault-free baseline [{noise.baseline[0]:g}, {noise.baseline[1]:g}]" if k <= b_end
                      else "in the first samples of the record")
-            raise DataError(f"the trigger fires {where}, at t = {t_all[k]:g} (residual {z[k]:.4g} noise levels, "
-                            f"threshold '{thr:g}', {persistence} samples running): the baseline is not fault-free "
-                            "or the threshold is within the noise; give --baseline over a fault-free part, a "
-                            "larger --trigger, or --window", table.file)
+            raise DataError(Named(f"the trigger fires {where}, at t = {t_all[k]:g} (residual {z[k]:.4g} noise "
+                                  f"levels, threshold '{thr:g}', {persistence} samples running): the baseline is "
+                                  "not fault-free or the threshold is within the noise; give {baseline} over a "
+                                  "fault-free part, a larger {trigger}, or {window}", "baseline", "trigger", "window"),
+                            table.file)
         t_in = float(t_all[k])
         t_f = float(t_all[-1]) if length is None else t_in + length
         trig = {"threshold": thr, "time": t_in, "detected": float(t_all[k + persistence - 1]),

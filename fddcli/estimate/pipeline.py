@@ -9,47 +9,30 @@ from __future__ import annotations
 
 from typing import Callable, Sequence
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
+from .identify import IdentifyOptions
 
 
-def identify_spec(spec, table, faults: Sequence[str] = (), *, window=None, trigger: float | None = None,
-                  length: float | None = None, segments: int = 1, starts: int = 5, seed: int = 0,
-                  bounds: Sequence[str] = (), normalize: bool = False, max_nfev: int = 100,
-                  progress: Callable | None = None, baseline=None, persistence: int = 3, fit_onset: bool = False):
+def identify_spec(spec, table, options: IdentifyOptions = IdentifyOptions(), *, progress: Callable | None = None):
     """System identification of a plant spec's faults (eqs 2-17, 2-18): (plant, Identification).
 
-    ``window`` and ``baseline`` are 'T0:T1' or (t0, t1); ``bounds`` are 'FAULT=LO:HI' overrides;
-    ``table`` may be a zero-argument function that reads it (after the spec is checked).
-    Without a window the noise-normalised trigger opens it (``trigger`` noise levels for
-    ``persistence`` samples); ``fit_onset`` estimates the onset with the sizes.
+    ``table`` may be a zero-argument function that reads it (after the spec is checked);
+    ``options`` (:class:`~fddcli.estimate.identify.IdentifyOptions`) were checked where they were made.
     """
     from ..plants.build import build
     from ..spec.document import load_spec
-    from .identify import identify, parse_baseline, parse_bounds, parse_window, select_faults
+    from .identify import check_bounds, identify, select_faults
     from .sensitivity import build_model
 
-    if window is not None and trigger is not None:
-        raise UsageError("give either --window or --trigger, not both")
-    if length is not None and window is not None:
-        raise UsageError("--length goes with the trigger, not with --window")
-    if length is not None and not length > 0:
-        raise UsageError(f"--length must be positive, but found '{length}'")
-    if max_nfev < 1:
-        raise UsageError(f"--max-nfev must be at least 1, but found '{max_nfev}'")
     loaded = load_spec(spec, ("plant",))
     plant = build(loaded.model, loaded.smap)
     if plant.type == "network":
         raise UsageError(f"'{plant.name}' is a static network plant; use 'fdd invert'")
-    names = select_faults(plant, list(faults))
-    over = parse_bounds(list(bounds), plant)
-    win = parse_window(window) if isinstance(window, str) else window
-    base = parse_baseline(baseline) if isinstance(baseline, str) else baseline
+    names = select_faults(plant, list(options.faults))
+    check_bounds(plant, options.bounds)
     table = _value(table)
     model = build_model(plant, names, loaded.model, plant.measured)
-    kw = {} if progress is None else {"progress": progress}
-    return plant, identify(plant, model, table, window=win, trigger=trigger, length=length, segments=segments,
-                           starts=starts, seed=seed, bounds=over, normalize=normalize, max_nfev=max_nfev,
-                           baseline=base, persistence=persistence, fit_onset=fit_onset, **kw)
+    return plant, identify(plant, model, table, options, progress=progress)
 
 
 def invert_plant(plant, table, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
@@ -63,7 +46,7 @@ def invert_plant(plant, table, faults: Sequence[str] = (), *, measure: Sequence[
     from .invert import invert
 
     if method not in (None, "hybr", "lm"):
-        raise UsageError(f"--method must be 'hybr' or 'lm', but found '{method}'")
+        raise UsageError(Named(f"{{method}} must be 'hybr' or 'lm', but found '{method}'", "method"))
     plant = _value(plant)
     names = select_faults(plant, list(faults)) if plant.type == "network" else ()
     table = _value(table)

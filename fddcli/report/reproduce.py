@@ -499,6 +499,7 @@ def _estimate(spec: str, scenario: str, command: list[str], duration: float | No
 
     ``command`` is ``["invert"]`` or ``["identify", "--window", W, "--starts", N]``.
     """
+    from ..estimate.identify import IdentifyOptions
     from ..estimate.pipeline import identify_spec, invert_plant
 
     plant, data = _simulate(spec, scenario, duration)
@@ -506,7 +507,8 @@ def _estimate(spec: str, scenario: str, command: list[str], duration: float | No
         _, _, res = invert_plant(plant, data)
     else:
         opts = dict(zip(command[1::2], command[2::2]))
-        _, res = identify_spec(_spec(spec), data, window=opts.get("--window"), starts=int(opts.get("--starts", 5)))
+        _, res = identify_spec(_spec(spec), data, IdentifyOptions(window=opts.get("--window"),
+                                                                  starts=int(opts.get("--starts", 5))))
     est = {f.name: float(f.percent) for f in res.faults}
     created = {}
     for name in est:
