@@ -15,7 +15,11 @@ def register(app: typer.Typer) -> None:
     def diagnose(
         ctx: typer.Context,
         data: List[str] = typer.Argument(..., help="Residual CSV with a header row ('-' reads stdin), e.g. the output of 'fdd residuals'; several files, a folder or a glob run a fleet (one asset each)."),
-        rules: str = typer.Option(..., "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser."),
+        rules: Optional[str] = typer.Option(None, "--rules", "-r", help="Diagnoser spec (kind: diagnoser) or a rule spec (kind: fuzzy) whose 'fdes'/'fdeds' system is run as a diagnoser; without it, structural residuals are diagnosed by consistency with their fault signatures (--signatures, or the residual file's sidecar)."),
+        signatures: Optional[str] = typer.Option(None, "--signatures", metavar="FSM.json", help="Without --rules: the fault signature matrix and thresholds of structural residuals, the sidecar or --json of 'fdd residuals --method structural' (default: DATA's own sidecar)."),
+        threshold: Optional[float] = typer.Option(None, "--threshold", metavar="TAU", help="Signatures: alarm when |r| exceeds TAU, for every residual (default: each residual's own threshold from the signatures)."),
+        persistence: int = typer.Option(1, "--persistence", min=1, metavar="N", help="Signatures: a residual alarms after N consecutive samples over its threshold."),
+        match: str = typer.Option("consistent", "--match", help="Signatures: 'consistent' (a fault explains every alarmed residual) or 'exact' (the alarmed residuals are exactly its signature)."),
         kind: str = typer.Option("fdes", "--kind", help="Diagnoser kind: 'fdes' (rules give the fault degree) or 'fdeds' (rules give its change, integrated over the sample time)."),
         form: Optional[str] = typer.Option(None, "--form", help="FDES form: 'rules' (recurrent rule base) or 'transitions' (event transition matrices); default: rules when the spec has them."),
         bind: Optional[list[str]] = typer.Option(None, "--bind", metavar="INPUT=COLUMN[:SCALE]",
@@ -46,6 +50,13 @@ def register(app: typer.Typer) -> None:
         and one 'alarm.<place>' column (0 or 1) per place with a threshold.
         The isolated faults, ranked by degree, go to stderr (or to stdout
         with --json). Exits 1 when any fault place crosses its threshold.
+
+        Without --rules, structural residuals ('fdd residuals --method
+        structural') are diagnosed by consistency with their fault signature
+        matrix: writes 'time', 'alarm.<residual>' and 'consistent.<fault>'
+        (0 or 1) and reports the faults that explain every alarmed residual
+        (--match exact: whose signature is exactly the alarmed residuals).
+        Exits 1 when any residual alarms.
         """
         import numpy as np
 
@@ -58,6 +69,18 @@ def register(app: typer.Typer) -> None:
         from .output import emit_json, emit_table
 
         diagnose_options(kind, form)
+        if rules is None and len(data) == 1:
+            from .consistency import missing_rules, run_consistency, signatures_of
+
+            sig = signatures_of(data[0], signatures)
+            if sig is None:
+                raise missing_rules()
+            return run_consistency(sig, data[0], output, as_json, threshold, persistence, match,
+                                   check_format(fmt), chunk_rows, exit_zero)
+        if rules is None:
+            from .consistency import missing_rules
+
+            raise missing_rules()
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
         if fleet_mode(data):
@@ -68,6 +91,9 @@ def register(app: typer.Typer) -> None:
             return run_fleet(opts, data, output, exit_zero, workers, scheduler, as_json)
         runner = series_runner(rules, bind, task_rows, data, workers, scheduler, follow, tracked)
         data = data[0]
+        from .commanded import residuals_note
+
+        residuals_note(data, "the diagnosed")
         diag = load_diagnoser(rules, bind)
         gate = parse_gate(fail_on, max_degree, tuple(diag.place_names))
         write = bool(output) or not (as_json or output_format)

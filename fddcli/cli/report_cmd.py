@@ -92,6 +92,10 @@ def report(
         raise typer.BadParameter(f"expected 'png' or 'svg', but found '{fmt}'", param_hint="--format")
     if threshold is not None and not threshold > 0:
         raise typer.BadParameter(f"expected a positive threshold, but found '{threshold}'", param_hint="--threshold")
+    from .commanded import residuals_note
+
+    for path in inputs:
+        residuals_note(path, "the reported")
     rep = build_report(_load_all(inputs), {"threshold": threshold}, title)
     written = write_page(rep, output, fmt)
     if written:
