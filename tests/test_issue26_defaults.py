@@ -273,7 +273,8 @@ def test_a_flat_loss_stops_the_descent_but_is_no_convergence():
 @pytest.fixture(scope="module")
 def extracted(tmp_path_factory):
     """fdd extract kmeans on the three-tank, every fault at 20 % from 300 s (a shorter centre sweep
-    and fewer restarts than the defaults keep the test fast; the defaults also isolate all four)."""
+    and fewer restarts than the defaults keep the test fast). 'small' without the detector's noise
+    floor (--noise-runs 0: the rules on their noise-free training runs), 'noisy' with it (the default)."""
     import io
     import json
     import sys
@@ -282,8 +283,8 @@ def extracted(tmp_path_factory):
 
     d = tmp_path_factory.mktemp("extract")
     out = {}
-    for name, extra in (("small", ["--scenarios", "single:20%", "--start", "300", "--sweep", "4,8,16",
-                                   "--restarts", "3"]),):
+    small = ["--scenarios", "single:20%", "--start", "300", "--sweep", "4,8,16", "--restarts", "3"]
+    for name, extra in (("small", [*small, "--noise-runs", "0"]), ("noisy", small)):
         old_out, old_err = sys.stdout, sys.stderr
         sys.stdout, sys.stderr = io.StringIO(), io.StringIO()
         try:
@@ -305,6 +306,29 @@ def test_extracted_rules_isolate_every_training_fault_of_the_three_tank(extracte
     # four faulty types, each isolated alone (on main the 20 % faults were never isolated: 0.2 < 0.25)
     assert len(iso) == 4 and all(v == [k.split("=")[0]] for k, v in iso.items()), iso
     assert "(the healthy one included)" in err
+
+
+def test_the_detector_stays_above_the_healthy_noise_and_says_what_it_then_misses(extracted):
+    from fddcli.spec.document import load_spec
+
+    quiet = load_spec(extracted["small"][3], ("diagnoser",)).model.detector.residuals
+    noisy = load_spec(extracted["noisy"][3], ("diagnoser",)).model.detector.residuals
+    # the level sensors' noise is 1 mm (0.00285 of y1's 0.351 m nominal); over three healthy runs of
+    # 1001 samples its largest is about 3.3 sigma, and the threshold twice that: above 6 sigma on every column
+    sources = {s.name: s.nominal for s in load_spec(extracted["noisy"][3], ("diagnoser",)).model.sources}
+    for col, nominal_m in (("r_y1", 0.351), ("r_y2", 0.277), ("r_y3", 0.204)):
+        sigma = 0.001 / nominal_m / sources[col]
+        assert noisy[col].threshold > 6 * sigma, (col, noisy[col].threshold / sigma)
+        assert noisy[col].threshold >= quiet[col].threshold
+    # without the floor the detector opened on y2 at half the 2 mm bias: 1 mm, one sigma of the noise,
+    # which a healthy run exceeds on a third of its samples
+    assert quiet["r_y2"].threshold * sources["r_y2"] * 0.277 == pytest.approx(0.001, rel=1e-3)
+    code, doc, err, _ = extracted["noisy"]
+    assert code == 0
+    iso = {t["type"]: t["isolated"] for t in doc["training_isolation"]}
+    # the 2 mm bias is 2 sigma of the sensor noise: under the detector by design, and the warning names it
+    assert iso == {"a_leak1=1e-05": ["a_leak1"], "clog12=0.2": ["clog12"], "pump1=0.2": ["pump1"], "bias_y2=0.002": []}
+    assert "misses 'bias_y2 20 % (0.002 m)' (isolated: none)" in err
 
 
 def test_place_thresholds_follow_the_trained_size(extracted):

@@ -183,9 +183,7 @@ def test_nothing_outside_cli_imports_cli():
 CLI_MAY_IMPORT = ("fddcli.api", "fddcli.errors", "fddcli.data", "fddcli.report", "fddcli.cli", "fddcli.resources",
                   "fddcli.runtime")  # runtime: fleets and chained series over the API (their option objects)
 #: cli modules that still hold domain logic, with the domain modules they import, while it moves behind the API
-CLI_DOMAIN_PENDING: dict[str, set[str]] = {
-    "extract_cmd.py": {"fddcli.diagnose.extract", "fddcli.diagnose.ga"},
-}
+CLI_DOMAIN_PENDING: dict[str, set[str]] = {}
 
 
 def test_cli_imports_only_the_front_door():

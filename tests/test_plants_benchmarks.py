@@ -322,12 +322,7 @@ def extracted(tmp_path_factory):
     return out
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param("dc_motor", marks=pytest.mark.xfail(strict=True, reason=(
-        "fdd extract writes the detector threshold of r.y_i as 0.000576 (half the friction's noise-free "
-        "effect on the current), below the current sensor's noise (0.002 scaled): the detector opens at the "
-        "first full super event (t = 0.38 s) of every run, healthy ones included"))),
-    "cstr"])
+@pytest.mark.parametrize("name", SPECS)
 def test_the_extracted_detector_stays_closed_on_healthy_runs_and_opens_after_each_fault(plants, extracted, name):
     plant, case = plants[name], CASES[name]
     for scenario in case["healthy"]:

@@ -28,6 +28,7 @@ _AREAS = {
     "experiments": ("reproduce", "reproduction_document"),
     "monitoring": ("fit_monitor", "load_monitor", "monitor", "monitor_summary"),
     "plants": ("describe_plant", "load_plant", "simulate", "write_simulation"),
+    "structure": ("diagnose_consistency", "write_structural_residuals"),
     "rules": ("check_rules", "convert_rules", "evaluate", "evaluate_stream", "load_rules", "pick_system",
               "plot_rules", "show_rules"),
 }
@@ -57,5 +58,5 @@ __all__ = [
     "evaluate_stream", "diagnose_stream", "evolve_stream", "observability_stream", "pick_system", "keep_loaded",
     "diagnose_options", "identification_result", "show_rules", "convert_rules", "plot_rules", "train_observer", "site_diagnosers", "fuse_sites",
     "modular_diagnosability",
-    "structure", "tune", "tune_diagnoser",
+    "structure", "tune", "tune_diagnoser", "write_structural_residuals", "diagnose_consistency",
 ]

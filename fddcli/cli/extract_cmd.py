@@ -1,53 +1,51 @@
 """``fdd extract kmeans|ga``: extract a diagnoser's rule base from a plant's fault model (thesis 5.2.4.3, 6.3.2.1)."""
 from __future__ import annotations
 
-import os
 from typing import List, Optional
 
 import typer
 
-from ..errors import UsageError
 
-#: the training faults without --scenarios: each fault alone at half of its reference size
-DEFAULT_SCENARIOS = "single:50%"
-
-
-def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
-            cut, sweep, stride, ramp=0.0, spacing=1):
-    from ..api import load_plant
-    from ..diagnose.extract import extract_kmeans, parse_scenarios, training_set, with_ramps
-    from .console import info, tracked
-
-    if centres != "auto" and not (centres.isdigit() and int(centres) >= 1):
-        raise UsageError(f"--centres must be a positive whole number or 'auto', but found '{centres}'")
-    if sequence < 1:
-        raise UsageError(f"--sequence must be at least 1, but found '{sequence}'")
-    if not 0.0 <= threshold <= 1.0:
-        raise UsageError(f"--threshold must be in [0, 1], but found '{threshold:g}'")
-    try:
-        ks = [int(k) for k in sweep.split(",")] if sweep else None
-    except ValueError:
-        raise UsageError(f"--sweep expects whole numbers separated by commas, but found '{sweep}'") from None
-    plant = load_plant(spec)
+def _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
+             cut, sweep, stride, strict, ramp, spacing, noise_runs):
+    """The extraction's option object, checked; the commanded-input note once the plant is loaded."""
+    from ..api.diagnosers import DEFAULT_SCENARIOS, ExtractOptions
     from .commanded import commanded_note
 
-    commanded_note(plant, "the training residuals")
-    fault_list = [f.strip() for f in faults.split(",") if f.strip()] if faults else None
-    if ramp < 0:
-        raise UsageError(f"--ramp must be 0 (abrupt only) or a positive number of seconds, but found '{ramp:g}'")
-    types = with_ramps(parse_scenarios(plant, scenarios or [DEFAULT_SCENARIOS], fault_list), ramp)
+    options = ExtractOptions(
+        scenarios=tuple(scenarios or [DEFAULT_SCENARIOS]),
+        faults=tuple(f.strip() for f in faults.split(",") if f.strip()) if faults else None, base=base, start=start,
+        centres=centres, sweep=sweep, sequence=sequence, restarts=restarts, seed=seed, threshold=threshold,
+        detect=detect, sub_cut=sub_cut, cut=cut, stride=stride, ramp=ramp, spacing=spacing, strict=strict,
+        noise_runs=noise_runs)
+    options.check()
+    commanded_note(spec, "the training residuals")
+    return options
+
+
+def _training(spec, options):
+    """Simulate the training runs, a line per fault type on stderr."""
+    from ..api.diagnosers import extraction_training, extraction_types
+    from ..api.plants import load_plant
+    from .console import info, tracked
+
+    plant = load_plant(spec)
+    types = extraction_types(plant, options)
     info(f"simulating {len(types)} fault types of '{plant.name}' (fault model vs healthy model)")
     with tracked(f"simulating {len(types)} fault types") as advance:
         def each(i, n, name):  # a line per training simulation: a long one shows which it is
             info(f"  {i + 1}/{n}: {name}")
             advance(i, n, name)
 
-        data = training_set(plant, types, base, start, progress=each)
-    ex = extract_kmeans(plant, data, centres if centres == "auto" else int(centres), sequence, restarts, seed,
-                        sub_cut=sub_cut, super_cut=cut, threshold=threshold, detect=detect, sweep=ks,
-                        plant_name=plant.name, stride=stride, spacing=spacing)
+        return extraction_training(plant, options, progress=each, types=types)
+
+
+def _costs(ex, restarts: int) -> None:
+    """The k-means cost curve of --centres auto, on stderr."""
     if ex.costs:
         from rich.table import Table
+
+        from .console import info
 
         t = Table(title=f"k-means cost J (eq 5-14), lowest of {restarts} restarts")
         t.add_column("centres")
@@ -55,81 +53,34 @@ def _common(spec, scenarios, faults, base, start, centres, sequence, restarts, s
         for k, j in ex.costs:
             t.add_row(str(k) + (" *" if k == ex.settings["centres"] else ""), f"{j:.6g}")
         info(t)
-    return plant, data, ex
 
 
 def _write(ex, output: str, diagnoser: Optional[str]) -> str:
-    from ..diagnose.extract import diagnoser_text, rules_text
-    from ..data import atomic_output
+    """Write the rule spec and its diagnoser spec (fddcli.api.diagnosers.write_extraction)."""
+    from ..api.diagnosers import write_extraction
 
-    with atomic_output(output) as fh:
-        fh.write(rules_text(ex))
-    diag = diagnoser or os.path.join(os.path.dirname(output), os.path.splitext(os.path.basename(output))[0]
-                                     + "_diagnoser.yaml")
-    rel = os.path.relpath(output, os.path.dirname(os.path.abspath(diag)) or ".")
-    with atomic_output(diag) as fh:
-        fh.write(diagnoser_text(ex, rel))
-    return diag
+    return write_extraction(ex, output, diagnoser)
 
 
-def _isolation(ex, data, diag: str, strict: bool) -> list:
-    """Run the written diagnoser on its training runs; warn (or, with --strict, fail) for every
-    training fault it does not isolate."""
-    from ..diagnose.extract import training_isolation
-    from ..errors import NumericalError
-    from .console import warn
-
-    found = training_isolation(ex, data, diag)
-    label = {t.name: ex.label(i) for i, t in enumerate(ex.types)}
-    missed = [f for f in found if not f.hit]
-    if missed:
-        what = "; ".join(f"'{label[f.type]}' (isolated: " + (", ".join(repr(p) for p in f.isolated) or "none") + ")"
-                         for f in missed)
-        msg = (f"the extracted rules isolate {len(found) - len(missed)} of their {len(found)} training fault"
-               f"{'s' if len(found) > 1 else ''}: '{diag}' run on its own training residuals misses {what}; "
-               "try another --base scenario (one whose inputs make the fault show in the residuals), more "
-               "--centres or a lower --threshold")
-        if strict:
-            raise NumericalError(msg)
-        warn(msg)
-    from ..api.results import TrainingIsolation
-
-    return [TrainingIsolation(type=f.type, injected=list(f.injected), isolated=list(f.isolated), hit=f.hit)
-            for f in found]
-
-
-def _checked(ex, data, output: str, diag: str, strict: bool) -> list:
-    """:func:`_isolation`, removing the written files when --strict fails."""
-    try:
-        return _isolation(ex, data, diag, strict)
-    except Exception:
-        if strict:
-            for path in (output, diag):
-                if os.path.exists(path):
-                    os.remove(path)
-        raise
-
-
-def _report(ex, fitness: float, output: str, diag: str, as_json: bool, extra: dict | None = None) -> None:
-    from .console import info
-
-    from ..api import extraction
+def _report(outcome, restarts: int, as_json: bool) -> None:
+    from .console import info, warn
     from .output import emit_json
 
-    doc = extraction(ex, fitness, output, diag, **(extra or {}))
+    ex, doc = outcome.extraction, outcome.summary
+    _costs(ex, restarts)
+    if outcome.isolation_warning:
+        warn(outcome.isolation_warning)
     if as_json:
         emit_json(doc)
     missing = ex.without_rule()
     if missing:
-        from .console import warn
-
         warn(f"no rule for {', '.join(repr(ex.label(i)) for i in missing)}: every super event of "
              f"{'its' if len(missing) == 1 else 'their'} training runs occurs more often in another fault type's "
              "runs, so the rules never name it; try more --centres or a longer --sequence")
     info(f"{ex.method}: {doc.centres} sub-events, {doc.super_events} super events of {ex.sequence}, "
          f"{doc.rules} rules for {doc.types} fault types (the healthy one included)"
          + (f", none for {', '.join(repr(ex.label(i)) for i in missing)}" if missing else "")
-         + f"; J = {ex.cost:.6g}, fitness (eq 5-13) = {fitness:.6g}; wrote {output} and {diag}")
+         + f"; J = {ex.cost:.6g}, fitness (eq 5-13) = {doc.fitness:.6g}; wrote {doc.rules_file} and {doc.diagnoser_file}")
 
 
 #: the extraction settings' defaults, which fdd diagnoser tune compares its choice with
@@ -142,7 +93,7 @@ def register(app: typer.Typer) -> None:
     app.add_typer(extract_app, name="extract")
 
     spec_arg = typer.Argument(..., metavar="PLANT.yaml", help="Plant spec (kind: plant) whose fault model is simulated.")
-    scen_opt = typer.Option(None, "--scenarios", "-s", help="Fault types to train on, repeatable or comma-separated: a plant scenario name, 'fault=size+fault=size', or 'single:|double:|triple:SIZE/SIZE' (every combination of the --faults); a SIZE is in the fault's unit or 'P%' of its declared nominal (else of its bounds' width), and must lie within its bounds; an item ending in '~SECONDS' ramps its faults in over SECONDS (incipient). Default 'single:50%' (each fault alone at half its reference: its nominal, else its bounds' width).")
+    scen_opt = typer.Option(None, "--scenarios", "-s", help="Fault types to train on, repeatable or comma-separated: a plant scenario name, 'fault=size+fault=size', 'single:|double:|triple:SIZE/SIZE' (every combination of the --faults) or 'spread:N'; a SIZE is in the fault's unit or 'P%' of its declared nominal (else of its bounds' width), and must lie within its bounds; an item ending in '~SECONDS' ramps its faults in over SECONDS (incipient). 'spread:N' trains each fault alone at N sizes spread over its bounds (a tenth to four fifths of the way from the bound nearest 0 to the farthest, in geometric progression). Default 'spread:3' (e.g. bounds [0, 0.9]: 0.09, 0.255, 0.72).")
     faults_opt = typer.Option(None, "--faults", help="Comma-separated faults the single/double/triple generators combine (default: all the plant's faults); 'name=SIZE' gives that fault one size in every generator (e.g. a stuck actuator: stuck or not), in its unit or as 'P%'.")
     base_opt = typer.Option("nominal", "--base", help="Scenario whose inputs every training run uses.")
     start_opt = typer.Option(0.0, "--start", help="Time at which the training faults start (abrupt).")
@@ -160,6 +111,7 @@ def register(app: typer.Typer) -> None:
     ramp_opt = typer.Option(0.0, "--ramp", metavar="SECONDS", help="Also train every faulty type ramped in over SECONDS from --start (incipient faults), as a fault type of its own with the same consequents; 0: abrupt only.")
     stride_opt = typer.Option(1, "--stride", min=1, help="Take every STRIDE-th window of the training runs as a super event (1: all of them).")
     spacing_opt = typer.Option(KMEANS_DEFAULTS["spacing"], "--spacing", min=1, metavar="SAMPLES", help="Samples between consecutive sub-events of a super event (the sub-event period; 1: adjacent samples), so a super event spans (N - 1) x SAMPLES + 1 samples.")
+    noise_opt = typer.Option(3, "--noise-runs", min=0, metavar="RUNS", help="Healthy runs of the --base scenario with its declared noise (seeds 10000 + RUNS x --seed + i): each detector threshold of the written diagnoser is at least twice the largest healthy residual of those runs on its column, so the healthy noise does not open it (0: no floor).")
     json_opt = typer.Option(False, "--json", help="Print a JSON summary (counts, cost curve, fitness) on stdout.")
     strict_opt = typer.Option(False, "--strict", help="Fail (exit 5, nothing kept) when the written diagnoser "
                                                       "misses any of its training faults (else a warning).")
@@ -172,7 +124,7 @@ def register(app: typer.Typer) -> None:
                    sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                    diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt,
                    stride: int = stride_opt, strict: bool = strict_opt, ramp: float = ramp_opt,
-                   spacing: int = spacing_opt) -> None:
+                   spacing: int = spacing_opt, noise_runs: int = noise_opt) -> None:
         """Extract rules by k-means clustering of residuals (thesis 5.2.4.3.2, 6.3.2.1).
 
         Simulates the fault model and the healthy model over the fault types,
@@ -180,14 +132,11 @@ def register(app: typer.Typer) -> None:
         last N sub-events as super events and writes one rule per fault type:
         IF its super events THEN the fault sizes it injected.
         """
-        from ..diagnose.ga import fitness, fitness_data
+        from ..api.diagnosers import extract_kmeans
 
-        plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride, ramp, spacing)
-        diag = _write(ex, output, diagnoser)
-        isolation = _checked(ex, data, output, diag, strict)
-        _report(ex, fitness(fitness_data(ex, data), ex.consequents), output, diag, as_json,
-                {"training_isolation": isolation})
+        options = _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect,
+                           sub_cut, cut, sweep, stride, strict, ramp, spacing, noise_runs)
+        _report(extract_kmeans(_training(spec, options), output, diagnoser), restarts, as_json)
 
     @extract_app.command("ga")
     def ga_cmd(spec: str = spec_arg, scenarios: Optional[List[str]] = scen_opt, faults: Optional[str] = faults_opt,
@@ -197,6 +146,7 @@ def register(app: typer.Typer) -> None:
                sub_cut: float = sub_opt, cut: float = cut_opt, output: str = out_opt,
                diagnoser: Optional[str] = diag_opt, as_json: bool = json_opt, stride: int = stride_opt,
                strict: bool = strict_opt, ramp: float = ramp_opt, spacing: int = spacing_opt,
+               noise_runs: int = noise_opt,
                population: int = typer.Option(30, "--population", min=2, help="Chromosomes per generation."),
                generations: int = typer.Option(40, "--generations", min=1, help="Number of generations."),
                elite: int = typer.Option(2, "--elite", min=0, help="Best chromosomes kept unchanged each generation."),
@@ -209,21 +159,15 @@ def register(app: typer.Typer) -> None:
         each rule's fault labels, the fitness is the squared error between the
         injected and the computed fault vectors over the training runs.
         """
-        from ..diagnose.ga import fitness, fitness_data, genetic, with_consequents
-
+        from ..api.diagnosers import GAOptions, extract_ga
         from .console import tracked
 
-        if elite >= population:
-            raise UsageError(f"--elite must be smaller than --population ({population}), but found '{elite}'")
-        plant, data, ex = _common(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold,
-                                  detect, sub_cut, cut, sweep, stride, ramp, spacing)
-        fd = fitness_data(ex, data, stride=fitness_stride)
+        ga = GAOptions(population=population, generations=generations, elite=elite, crossover=crossover,
+                       mutation=mutation, fitness_stride=fitness_stride)
+        ga.check()
+        options = _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect,
+                           sub_cut, cut, sweep, stride, strict, ramp, spacing, noise_runs)
+        training = _training(spec, options)
         with tracked(f"genetic algorithm, {generations} generations") as advance:
-            res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], population, generations, elite,
-                          crossover, mutation, seed, progress=advance)
-        ga = with_consequents(ex, res.consequents, "ga", {"population": population, "generations": generations})
-        diag = _write(ga, output, diagnoser)
-        isolation = _checked(ga, data, output, diag, strict)
-        known = fitness(fd, ex.consequents)
-        _report(ga, res.fitness, output, diag, as_json,
-                {"history": list(res.history), "kmeans_fitness": known, "training_isolation": isolation})
+            outcome = extract_ga(training, ga, output, diagnoser, progress=advance)
+        _report(outcome, restarts, as_json)

@@ -42,8 +42,12 @@ class KMeansResult:
 
 def squared_distances(x: np.ndarray, c: np.ndarray) -> np.ndarray:
     """``||x_j - c_i||^2`` for every sample and centre: x (m, n), c (k, n) -> (m, k), never negative."""
-    d = (x * x).sum(axis=1)[:, None] - 2.0 * (x @ c.T) + (c * c).sum(axis=1)[None, :]
-    return np.maximum(d, 0.0)
+    # computed as (k, m) and returned transposed: numpy broadcasts a (1, m) row over k rows much
+    # faster than a (m, 1) column over k columns; the same operations, so the same bits
+    d = (x @ c.T).T * -2.0
+    d += (x * x).sum(axis=1)[None, :]
+    d += (c * c).sum(axis=1)[:, None]
+    return np.maximum(d, 0.0, out=d).T
 
 
 def _lloyd(x: np.ndarray, centres: np.ndarray, max_iter: int) -> tuple[np.ndarray, np.ndarray, float, int]:

@@ -52,6 +52,7 @@ class TrainingSet:
     onset: int
     outputs: tuple[str, ...]
     dt: float
+    noise: np.ndarray | None = None  # (q,) largest |r| of healthy noisy runs of the base scenario (None: not run)
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,7 +131,8 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
     ``double:0.5``, ``triple:0.5`` (every combination of 1, 2 or 3 faults of
     ``faults`` — default all the plant's faults — at each listed size; a
     fault given as ``name=size`` in ``faults`` always takes that size, e.g. a
-    stuck actuator, which is either stuck or not).  An item ending in
+    stuck actuator, which is either stuck or not), or ``spread:N`` (each fault
+    alone at ``N`` sizes spread over its bounds, :func:`spread_sizes`).  An item ending in
     ``~SECONDS`` ramps its faults in over that many seconds (incipient)
     instead of stepping them in.  Several items may share one argument,
     separated by commas.
@@ -170,7 +172,13 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                     raise UsageError(f"expected a ramp time in seconds after '~' in --scenarios, such as "
                                      f"'{item}~0.5', but found '{secs}'")
             gen = item.split(":", 1)
-            if len(gen) == 2 and gen[0] in ("single", "double", "triple"):
+            if len(gen) == 2 and gen[0] == "spread":
+                if not (gen[1].strip().isdigit() and int(gen[1]) >= 1):
+                    raise UsageError(f"expected a number of sizes such as 'spread:3' in --scenarios, but found '{item}'")
+                for f in pool:
+                    for v in ((fixed_size[f],) if f in fixed_size else spread_sizes(plant.faults[f], int(gen[1]))):
+                        add({f: v}, ramp=ramp)
+            elif len(gen) == 2 and gen[0] in ("single", "double", "triple"):
                 n = ("single", "double", "triple").index(gen[0]) + 1
                 sizes = gen[1].split("/")
                 for v in sizes:
@@ -196,9 +204,38 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                      for f, ev in sc.faults.items()}, item, ramp)
             else:
                 raise UsageError(f"unknown scenario '{item}' in --scenarios{did_you_mean(item, plant.scenarios)}; "
-                                 "expected a scenario of the plant, 'fault=size+...', or "
-                                 "'single:|double:|triple:SIZES', optionally ending in '~SECONDS'")
+                                 "expected a scenario of the plant, 'fault=size+...', "
+                                 "'single:|double:|triple:SIZES' or 'spread:N', optionally ending in '~SECONDS'")
     return list(out.values())
+
+
+#: the fractions of a fault's span that ``spread:N`` trains at: ``N`` sizes in geometric progression
+#: from SPREAD[0] to SPREAD[1] of the way from the bound nearest 0 to the farthest
+SPREAD = (0.1, 0.8)
+
+
+def spread_sizes(fault, n: int) -> tuple[float, ...]:
+    """``n`` training sizes of ``fault`` spread over its declared bounds (the ``spread:N`` generator).
+
+    From the bound nearest zero (0 when the bounds contain it) towards the farthest bound, at the
+    fractions ``0.1 ... 0.8`` of that span in geometric progression (``n = 3``: 0.1, 0.283, 0.8), so
+    the rule base sees the fault small (incipient) and large, a factor 8 apart, and isolates it at
+    sizes other than one trained size; the far end stays short of the bound, where a fault may
+    saturate the plant. Without bounds, the span is the fault's reference (its ``nominal``).
+    """
+    from ..errors import UsageError
+
+    if fault.bounds is not None and fault.bounds[1] > fault.bounds[0]:
+        lo, hi = fault.bounds
+        near = 0.0 if lo <= 0.0 <= hi else (lo if abs(lo) < abs(hi) else hi)
+        far = hi if abs(hi - near) >= abs(lo - near) else lo
+    elif fault.reference() is not None:
+        near, far = 0.0, fault.reference()[0]
+    else:
+        raise UsageError(f"fault '{fault.name}' declares neither bounds nor a nominal value, so 'spread:{n}' in "
+                         "--scenarios has nothing to spread its sizes over; give its sizes, e.g. 'single:0.1/0.5'")
+    fr = (np.geomspace(SPREAD[0], SPREAD[1], n) if n > 1 else np.asarray([np.sqrt(SPREAD[0] * SPREAD[1])]))
+    return tuple(float(near + (far - near) * v) for v in fr)
 
 
 def with_ramps(types: list[FaultType], ramp: float) -> list[FaultType]:
@@ -211,13 +248,16 @@ def with_ramps(types: list[FaultType], ramp: float) -> list[FaultType]:
 
 
 def training_set(plant, types: list[FaultType], base: str = "nominal", start: float = 0.0,
-                 progress=None) -> TrainingSet:
+                 progress=None, noise_seeds: tuple[int, ...] = ()) -> TrainingSet:
     """Residuals of each fault type: the fault model vs the healthy model with the same commanded inputs
     (Figure 6.9; under controllers, the commands of the faulty run, as ``fdd residuals`` reads them).
 
     Every type injects its faults at ``start`` into the ``base`` scenario's
     inputs, abruptly or ramped over the type's ``ramp``; residuals are normalised by the outputs' nominal
-    values and clipped into [-1, 1], as ``fdd residuals`` writes them.
+    values and clipped into [-1, 1], as ``fdd residuals`` writes them. With ``noise_seeds``, the
+    base scenario is also run healthy with its declared noise under each seed and ``noise`` holds the
+    largest |r| of those runs per residual column (:func:`detector_thresholds` keeps the detector
+    above it).
     """
     from ..detect.residuals import normalise
     from ..simulate import simulate
@@ -250,9 +290,16 @@ def training_set(plant, types: list[FaultType], base: str = "nominal", start: fl
         if closed:  # the healthy model driven by the run's commanded inputs, as fdd residuals computes it
             ref = simulate(plant, open_run, healthy.t, inputs=tr.u, noise=False).y
         res.append(normalise(tr.y - ref, plant).T.copy())
+    floor = None
+    if noise_seeds:  # the healthy residual as fdd residuals computes it of a noisy healthy run
+        floor = np.zeros(len(plant.measured))
+        for s in noise_seeds:
+            tr = simulate(plant, Scenario(**point, noise=sc.noise), healthy.t, seed=int(s), noise=True)
+            ref = simulate(plant, open_run, healthy.t, inputs=tr.u, noise=False).y if closed else healthy.y
+            floor = np.maximum(floor, np.abs(normalise(tr.y - ref, plant)).max(axis=1))
     onset = int(np.searchsorted(healthy.t, start - 1e-12))
     dt = float(healthy.t[1] - healthy.t[0]) if healthy.t.size > 1 else 1.0
-    return TrainingSet(tuple(types), tuple(res), onset, tuple(plant.measured), dt)
+    return TrainingSet(tuple(types), tuple(res), onset, tuple(plant.measured), dt, floor)
 
 
 def windows(labels: np.ndarray, n: int, first: int, stride: int = 1, spacing: int = 1) -> np.ndarray:
@@ -338,16 +385,29 @@ def steady_state_centres(centres: np.ndarray, finals: list[np.ndarray]) -> np.nd
     return out
 
 
-def detector_thresholds(finals: list[np.ndarray], detect: float) -> tuple[float, ...]:
-    """The detector threshold of each residual column: ``detect``, lowered to half the smallest
-    final residual a trained fault leaves on that column (ignoring what is below 1e-3 of the
-    column's largest), so that the smallest trained fault still opens the detector."""
+#: the detector threshold is at least this many times the largest healthy noisy residual of training
+NOISE_MARGIN = 2.0
+
+
+def detector_thresholds(finals: list[np.ndarray], detect: float, noise: np.ndarray | None = None) -> tuple[float, ...]:
+    """The detector threshold of each residual column (section 6.2.1, "to prevent false alarms
+    suitable threshold values are used"): ``detect``, lowered to half the smallest final residual a
+    trained fault leaves on that column (ignoring what is below 1e-3 of the column's largest), so
+    that the smallest trained fault still opens the detector, but never below ``NOISE_MARGIN``
+    times ``noise``, the largest healthy residual of the training's noisy healthy runs (same scale)."""
     f = np.abs(np.asarray(finals, dtype=np.float64)).reshape(len(finals), -1)
     out = []
-    for col in f.T:
+    for c, col in enumerate(f.T):
         seen = col[col >= 1e-3 * col.max()] if col.size and col.max() > 0 else col[:0]
-        out.append(float(min(detect, 0.5 * seen.min())) if seen.size else float(detect))
+        thr = float(min(detect, 0.5 * seen.min())) if seen.size else float(detect)
+        out.append(max(thr, NOISE_MARGIN * float(noise[c])) if noise is not None else thr)
     return tuple(out)
+
+
+#: ``--centres auto`` sweeps its cost curve over every n-th training sample, n the smallest that leaves
+#: at most this many: the knee of J(k) is a property of where the samples lie, which an even subsample
+#: keeps, and the sweep's cost grows with samples x centres x iterations (the final k-means uses all)
+SWEEP_SAMPLES = 2000
 
 
 def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, restarts: int, seed: int,
@@ -361,7 +421,9 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     plant : the plant the training set came from
     data : TrainingSet
     centres : int or "auto"
-        Number of sub-events; "auto" sweeps ``sweep`` and takes the knee of the cost curve.
+        Number of sub-events; "auto" sweeps ``sweep`` and takes the knee of the cost curve (of an
+        even subsample of at most :data:`SWEEP_SAMPLES` samples; ``settings['sweep_every']`` says
+        which, when it thins).
     sequence : int
         Super-event length ``N`` (the thesis uses 20).
     restarts, seed : k-means restarts and seed (the lowest ``J`` of eq 5-14 is kept)
@@ -385,9 +447,11 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     # samples: the healthy run once, the faulty runs from the onset
     x = np.concatenate([data.residuals[0][:1]] + [r[data.onset:] for r in data.residuals[1:]]) / nominal
     curve: tuple[tuple[int, float], ...] = ()
-    if centres == "auto":
-        ks = [k for k in (sweep or [2, 4, 8, 16, 32, 64, 101, 128]) if k <= x.shape[0]]
-        js = cost_curve(x, ks, restarts, seed)
+    thin = 1
+    if centres == "auto":  # the cost curve of an even subsample of at most SWEEP_SAMPLES samples
+        thin = -(-x.shape[0] // SWEEP_SAMPLES)
+        ks = [k for k in (sweep or [2, 4, 8, 16, 32, 64, 101, 128]) if k <= x[::thin].shape[0]]
+        js = cost_curve(x[::thin], ks, restarts, seed)
         curve = tuple((int(k), float(j)) for k, j in zip(ks, js))
         k = elbow(ks, js)
     else:
@@ -412,11 +476,12 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
         sizes=np.asarray([[degree(plant, p, ft.size(p)) for p in places] for ft in types]).reshape(len(types), -1),
         consequents=table[list(rule_types)], rule_types=rule_types,
         cost=km.cost, costs=curve, sub_cut=sub_cut, super_cut=super_cut, threshold=threshold, detect=detect,
-        settings={"centres": k, "sequence": sequence, **({"spacing": spacing} if spacing > 1 else {}),
+        settings={"centres": k, **({"sweep_every": thin} if thin > 1 else {}), "sequence": sequence, **({"spacing": spacing} if spacing > 1 else {}),
                   "stride": stride, "restarts": restarts, "seed": seed, "samples": int(x.shape[0]),
                   "types": len(types)}, spacing=int(spacing),
         labels=tuple(type_label(plant, ft) for ft in types),
-        detects=detector_thresholds([r[-1] / nominal for r in data.residuals[1:]], detect))
+        detects=detector_thresholds([r[-1] / nominal for r in data.residuals[1:]], detect,
+                                    None if data.noise is None else data.noise / nominal))
 
 
 # --- writers -----------------------------------------------------------------------------------------
