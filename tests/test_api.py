@@ -102,7 +102,7 @@ def test_a_result_is_frozen_and_its_schema_lists_its_document_keys(tmp_path):
     d = fdd.diagnose(str(SPECS / "motor_winding.yaml"), str(REPO / "data" / "motor_residuals.csv"))
     with pytest.raises(AttributeError):
         d.samples = 3
-    schema = SCHEMAS["diagnose"]
+    schema = SCHEMAS["diagnose"]["oneOf"][0]  # a diagnoser's document (the other: diagnosis by consistency)
     assert list(d.to_dict()) == schema["required"] == list(schema["properties"])
     assert schema["properties"]["kind"] == {"enum": ["fdes", "fdeds"]}
     assert schema["properties"]["detected_at"]["type"] == ["number", "null"]
