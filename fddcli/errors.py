@@ -155,14 +155,17 @@ class UsageError(FddError, ValueError):
 
 
 class OptionError(UsageError):
-    """A bad value of one command-line option (exit 2); ``option`` names it (``--method``).
+    """A bad value of one parameter (exit 2): ``param`` names it as the library function does
+    (``method``), ``option`` as the command line does (``--method``: ``flag``, else the parameter with
+    dashes; a name given with its dashes is taken as the option itself).
 
     The library raises it for a bad argument; a command turns it into its
     command-line form (the usage line and ``Invalid value for '--method'``).
     """
 
-    def __init__(self, message: str, option: str):
-        self.option = option
+    def __init__(self, message: str, param: str, flag: str | None = None):
+        self.param = param.lstrip("-").replace("-", "_")
+        self.option = flag or (param if param.startswith("--") else "--" + param.replace("_", "-"))
         super().__init__(message)
 
 

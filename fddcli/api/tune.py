@@ -4,9 +4,17 @@ from __future__ import annotations
 import os
 from typing import Any, Callable, Literal, Sequence
 
-from ..errors import DataError, OptionError, UsageError
+from ..errors import DataError, Named, OptionError, UsageError
 from .model import Result, meta
 from .results import MODELS, result
+
+#: the command-line options whose names differ from the parameters of :func:`tune` / :func:`tune_diagnoser`
+FLAGS = {"parts": "--tune", "targets": "--target", "noise": "--train-noise"}
+
+
+def _named(text: str, *names: str) -> Named:
+    """An error message naming parameters of this module's functions (their options on the command line)."""
+    return Named(text, *names, flags=FLAGS)
 
 METHODS = ("lse", "anfis", "de", "anneal", "powell")
 #: epochs (generations, iterations, sweeps) when none are given
@@ -77,7 +85,7 @@ class Tuning(Result):
             return write_fis(self.system, self.tuned_system, self.resolved)
         if fmt == "fll":
             return write_fll(self.system, self.tuned_system, self.resolved)
-        raise OptionError(f"expected yaml, fis or fll, but found '{fmt}'", "--to")
+        raise OptionError(f"expected yaml, fis or fll, but found '{fmt}'", "to")
 
 
 def _finite(table, names: Sequence[str]):
@@ -102,15 +110,16 @@ def _load(rules, init, table, inputs, targets, system, seed):
 
     if init is not None:
         if len(targets) != 1:
-            raise OptionError(f"--init makes a rule base with one output, but {len(targets)} targets were given; "
-                              "give one --target", "--target")
+            raise OptionError(_named(f"{{init}} makes a rule base with one output, but {len(targets)} targets were "
+                                     "given; give one {targets}", "init", "targets"), "targets", FLAGS["targets"])
         names = list(inputs) if inputs else [c for c in table.columns if c not in targets and c != "time"]
         X = _finite(table, names)
         tree = initial_system(init, X, _finite(table, targets)[:, 0], names, targets[0], seed)
         loaded = load_tree(tree, SourceMap("<init>"), ("fuzzy",))
         return loaded.model, check_fuzzy(loaded)["tuned"], f"--init {init}"
     if rules is None:
-        raise UsageError("give a rule file to tune, or --init grid:N or --init clusters:K to make one from the data")
+        raise UsageError(Named("give a rule file to tune, or {init} grid:N or {init} clusters:K to make one from the "
+                               "data", "init"))
     path = spec_path(rules)
     loaded = load_fuzzy(path)
     return loaded.model, pick_system(check_fuzzy(loaded), system, path), os.fspath(rules)
@@ -121,40 +130,42 @@ def _check_options(method, parts, checked, kfold, validation):
     from ..tune.params import PARTS
 
     if method not in METHODS:
-        raise OptionError(f"expected one of {', '.join(METHODS)}, but found '{method}'", "--method")
+        raise OptionError(f"expected one of {', '.join(METHODS)}, but found '{method}'", "method")
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
         raise OptionError(f"expected a comma-separated subset of {', '.join(PARTS)}, but found "
-                          f"'{','.join(parts)}'", "--tune")
+                          f"'{','.join(parts)}'", "parts", FLAGS["parts"])
     sysm = checked.system
     if sysm.semantics != "matlab":
         raise UsageError(f"rule set '{checked.name}' has fuzzylite semantics; fdd tunes MATLAB-semantics rule "
                          "bases (YAML or .fis), and writes the result as .fll if you want one")
     if method in ("lse", "anfis"):
         if sysm.type != "sugeno":
-            raise OptionError(f"--method {method} tunes Sugeno rule bases, but '{checked.name}' is Mamdani; use "
-                              "--method de, anneal or powell", "--method")
+            raise OptionError(_named(f"{{method}} {method} tunes Sugeno rule bases, but '{checked.name}' is Mamdani; "
+                                     "use {method} de, anneal or powell", "method"), "method")
         if "weights" in parts:
-            raise OptionError(f"--method {method} does not tune rule weights; use de, anneal or powell",
-                              "--tune")
+            raise OptionError(_named(f"{{method}} {method} does not tune rule weights; use de, anneal or powell",
+                                     "method"), "parts", FLAGS["parts"])
         if method == "lse" and parts != ["consequents"]:
-            raise OptionError("--method lse solves the consequents only; give --tune consequents, or use "
-                              "--method anfis to tune the membership functions too", "--tune")
+            raise OptionError(_named("{method} lse solves the consequents only; give {parts} consequents, or use "
+                                     "{method} anfis to tune the membership functions too", "method", "parts"),
+                              "parts", FLAGS["parts"])
         if "mf" in parts:
             from ..tune.gradients import DIFFERENTIABLE
 
             for var in sysm.inputs:
                 for t in var.terms:
                     if t.mf not in DIFFERENTIABLE:
-                        raise OptionError(f"input '{var.name}' term '{t.name}' ('{t.mf}') has no derivative; "
-                                          "use --method de, anneal or powell", "--method")
+                        raise OptionError(_named(f"input '{var.name}' term '{t.name}' ('{t.mf}') has no "
+                                                 "derivative; use {method} de, anneal or powell", "method"), "method")
     if len(checked.rules) > MAX_RULES:
-        raise UsageError(f"rule set '{checked.name}' has {len(checked.rules)} rules, more than the {MAX_RULES} fdd "
-                         "tunes; tune a smaller rule base (fewer terms per input, or --init clusters:K)")
+        raise UsageError(_named(f"rule set '{checked.name}' has {len(checked.rules)} rules, more than the {MAX_RULES} "
+                                "fdd tunes; tune a smaller rule base (fewer terms per input, or {init} clusters:K)",
+                                "init"))
     if kfold is not None and validation is not None:
-        raise OptionError("give --validation FILE or --kfold K, not both", "--kfold")
+        raise OptionError(_named("give {validation} FILE or {kfold} K, not both", "validation", "kfold"), "kfold")
     if kfold is not None and kfold < 2:
-        raise OptionError(f"--kfold needs at least 2 folds, but found {kfold}", "--kfold")
+        raise OptionError(_named(f"{{kfold}} needs at least 2 folds, but found {kfold}", "kfold"), "kfold")
 
 
 def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
@@ -167,9 +178,9 @@ def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
         structure = Structure.of(system, rules)
         n_par = sum(len(t.params) for v in system.outputs for t in v.terms)
         if n_par > X.shape[0]:
-            raise UsageError(f"the least-squares step has {n_par} consequent parameters but only {X.shape[0]} "
-                             "training rows; give more data, or a smaller rule base (fewer terms per input, "
-                             "--init clusters:K)")
+            raise UsageError(_named(f"the least-squares step has {n_par} consequent parameters but only {X.shape[0]} "
+                                    "training rows; give more data, or a smaller rule base (fewer terms per input, "
+                                    "{init} clusters:K)", "init"))
         if method == "lse":
             tuned = anfis.with_consequents(system, lse.solve(system, structure, X, Y))
             trn = anfis.rmse(Y, sugeno_outputs(tuned, structure, X))
@@ -184,7 +195,8 @@ def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
         return tuned, tuple(rules), history, chosen
     par = Parametrisation(system, rules, parts)
     if par.size == 0:
-        raise OptionError(f"--tune {','.join(parts)} selects no parameter of '{system}'", "--tune")
+        raise OptionError(_named(f"{{parts}} {','.join(parts)} selects no parameter of '{system}'", "parts"), "parts",
+                          FLAGS["parts"])
     theta, history, chosen = search.optimise(par, X, Y, method, epochs, seed, check=check, progress=progress)
     tuned, new_rules = par.apply(theta)
     return tuned, new_rules, history, chosen
@@ -263,12 +275,12 @@ def tune(rules, data, targets: Sequence[str], *, inputs: Sequence[str] | None = 
     sysm = checked.system
     names = list(inputs) if inputs else [v.name for v in sysm.inputs]
     if len(names) != len(sysm.inputs):
-        raise OptionError(f"rule set '{checked.name}' has {len(sysm.inputs)} inputs, but --inputs names "
-                          f"{len(names)} columns", "--inputs")
+        raise OptionError(_named(f"rule set '{checked.name}' has {len(sysm.inputs)} inputs, but {{inputs}} names "
+                                 f"{len(names)} columns", "inputs"), "inputs")
     if len(targets) != len(sysm.outputs):
-        raise OptionError(f"rule set '{checked.name}' has {len(sysm.outputs)} outputs "
-                          f"({', '.join(v.name for v in sysm.outputs)}), but {len(targets)} --target columns "
-                          "were given", "--target")
+        raise OptionError(_named(f"rule set '{checked.name}' has {len(sysm.outputs)} outputs "
+                                 f"({', '.join(v.name for v in sysm.outputs)}), but {len(targets)} {{targets}} columns "
+                                 "were given", "targets"), "targets", FLAGS["targets"])
     X, Y = _finite(table, names), _finite(table, targets)
     check = None
     if validation is not None:
@@ -276,15 +288,15 @@ def tune(rules, data, targets: Sequence[str], *, inputs: Sequence[str] | None = 
         check = (_finite(vt, names), _finite(vt, targets))
     n_epochs = epochs if epochs is not None else DEFAULT_EPOCHS[method]
     if n_epochs < 1:
-        raise OptionError(f"--epochs must be at least 1, but found {n_epochs}", "--epochs")
+        raise OptionError(_named(f"{{epochs}} must be at least 1, but found {n_epochs}", "epochs"), "epochs")
     from ..tune.anfis import rmse
     from ..tune.search import engine_outputs
 
     curve: list[float] = []
     if kfold is not None:
         if kfold > X.shape[0]:
-            raise OptionError(f"--kfold {kfold} needs at least {kfold} rows, but the data has {X.shape[0]}",
-                              "--kfold")
+            raise OptionError(_named(f"{{kfold}} {kfold} needs at least {kfold} rows, but the data has "
+                                     f"{X.shape[0]}", "kfold"), "kfold")
         folds = np.array_split(np.arange(X.shape[0]), kfold)
         curves = []
         for held in folds:
@@ -391,7 +403,7 @@ def _weights(text: str | dict | None) -> dict[str, float]:
     for key, value in items:
         if key not in out or not (value >= 0):
             raise OptionError(f"expected missed=W, wrong=W and false=W with W >= 0, but found '{key}={value}'",
-                              "--weights")
+                              "weights")
         out[key] = float(value)
     return out
 
@@ -436,9 +448,11 @@ def tune_diagnoser(plant, *, scenarios: Sequence[str] = ("single:0.5",), faults:
         bad = [v for v in grid[key] if v < lo or (hi is not None and v > hi)]
         if bad or not grid[key]:
             rng = f"at least {lo}" if hi is None else f"in [{lo}, {hi}]"
-            raise OptionError(f"every --{key} value must be {rng}, but found '{bad[0] if bad else ''}'", f"--{key}")
+            raise OptionError(_named(f"every {{{key}}} value must be {rng}, but found '{bad[0] if bad else ''}'", key),
+                              key, FLAGS.get(key))
     if select < 1 or held_out < 1:
-        raise OptionError("--select and --held-out need at least one seed each", "--select")
+        raise OptionError(_named("{select} and {held_out} need at least one seed each", "select", "held_out"),
+                          "select")
     types = parse_scenarios(plant, list(scenarios), list(faults) if faults else None)
     if base not in plant.scenarios:
         from ..errors import did_you_mean

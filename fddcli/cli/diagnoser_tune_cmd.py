@@ -6,7 +6,7 @@ from typing import List, Optional
 
 import typer
 
-from ..errors import OptionError
+from ..errors import OptionError, command_line_text
 
 
 def _list(text: str, kind, option: str) -> list:
@@ -110,7 +110,7 @@ def register(app: typer.Typer) -> None:
                     weights=weights, select=select, held_out=held_out, restarts=restarts, seed=seed,
                     progress=advance, default=_extract_defaults())
         except OptionError as exc:
-            raise typer.BadParameter(str(exc), param_hint=exc.option) from None
+            raise typer.BadParameter(command_line_text(exc.args[0]), param_hint=exc.option) from None
         diag = _write(doc.extraction, output, diagnoser)
         doc = dataclasses.replace(doc, rules_file=output, diagnoser_file=diag)
         c = doc.chosen

@@ -6,7 +6,7 @@ from typing import List, Optional
 
 import typer
 
-from ..errors import OptionError, UsageError
+from ..errors import OptionError, UsageError, command_line_text
 
 
 def _names(values: list[str] | None) -> list[str]:
@@ -89,7 +89,7 @@ def register(app: typer.Typer) -> None:
                       parts=_names([parts]), epochs=epochs, validation=validation, kfold=kfold, seed=seed, init=init,
                       system=system, progress=progress)
         except OptionError as exc:
-            raise typer.BadParameter(str(exc), param_hint=exc.option) from None
+            raise typer.BadParameter(command_line_text(exc.args[0]), param_hint=exc.option) from None
         text = res.text(fmt)
         with atomic_output(output) as fh:
             fh.write(text)

@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
 
 #: the settings a tuned diagnoser is compared with when the caller gives none (``fdd diagnoser tune``
 #: passes ``fdd extract kmeans``'s own option defaults); k-means restarts are the grid's
@@ -231,7 +231,8 @@ def tune_extraction(plant, trainings: dict, grid: dict, weights: dict, select_ru
     shapes = [(z, k, n, s) for z, k, n, s in itertools.product(grid["noise"], grid["centres"], grid["sequence"],
                                                                  grid["spacing"]) if (n - 1) * s + 1 <= T]
     if not shapes:
-        raise UsageError(f"every --sequence and --spacing of the grid spans more than the training runs ({T} samples)")
+        raise UsageError(Named(f"every {{sequence}} and {{spacing}} of the grid spans more than the training runs ({T} "
+                               "samples)", "sequence", "spacing"))
     base = {**DEFAULTS, **(default or {})}
     default = Settings(base["centres"], int(base["sequence"]), int(base["spacing"]), float(base["cut"]),
                        float(base["threshold"]))

@@ -20,7 +20,7 @@ import re
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
 
 #: the most rules a grid partition may make
 MAX_RULES = 1024
@@ -32,17 +32,19 @@ def parse_init(text: str) -> tuple[str, int, str]:
     """``grid:N[,SHAPE]`` or ``clusters:K`` as ``(kind, count, shape)``; UsageError otherwise."""
     m = _INIT.match(text.strip())
     if not m:
-        raise UsageError(f"--init: expected 'grid:N[,SHAPE]' or 'clusters:K', but found '{text}'")
+        raise UsageError(Named(f"{{init}}: expected 'grid:N[,SHAPE]' or 'clusters:K', but found '{text}'", "init"))
     if m.group(1):
         n, shape = int(m.group(2)), m.group(3) or "gbellmf"
         if shape not in SHAPES:
-            raise UsageError(f"--init: the grid shape must be one of {', '.join(SHAPES)}, but found '{shape}'")
+            raise UsageError(Named(f"{{init}}: the grid shape must be one of {', '.join(SHAPES)}, but found '{shape}'",
+                                   "init"))
         if n < 2:
-            raise UsageError(f"--init: a grid needs at least 2 membership functions per input, but found {n}")
+            raise UsageError(Named(f"{{init}}: a grid needs at least 2 membership functions per input, but found {n}",
+                                   "init"))
         return "grid", n, shape
     k = int(m.group(5))
     if k < 2:
-        raise UsageError(f"--init: clustering needs at least 2 clusters, but found {k}")
+        raise UsageError(Named(f"{{init}}: clustering needs at least 2 clusters, but found {k}", "init"))
     return "clusters", k, "gaussmf"
 
 
@@ -105,10 +107,10 @@ def initial_system(spec: str, X: np.ndarray, y: np.ndarray, input_names, output_
     if kind == "grid":
         n_rules = count ** N
         if n_rules > MAX_RULES:
-            raise UsageError(f"--init {spec}: a grid of {count} membership functions over {N} inputs makes "
-                             f"{n_rules} rules, more than the {MAX_RULES} fdd tunes; give fewer per input "
-                             f"(grid:{max(2, int(MAX_RULES ** (1.0 / N)))}), fewer --inputs, or --init clusters:K "
-                             "(K rules)")
+            raise UsageError(Named(f"{{init}} {spec}: a grid of {count} membership functions over {N} inputs makes "
+                                   f"{n_rules} rules, more than the {MAX_RULES} fdd tunes; give fewer per input "
+                                   f"(grid:{max(2, int(MAX_RULES ** (1.0 / N)))}), fewer {{inputs}}, or {{init}} "
+                                   "clusters:K (K rules)", "init", "inputs"))
         inputs = [{"name": nm, "range": list(r), "terms": _grid_terms(shape, count, *r)}
                   for nm, r in zip(input_names, ranges)]
         combos = list(itertools.product(range(1, count + 1), repeat=N))
