@@ -503,7 +503,7 @@ __all__ = ["BlockDoc", "DMDoc", "EquationDoc", "IsolabilityReport", "Requirement
            "isolability", "resgen", "load_requirements", "sensors", "sets", "show",
            "structure", "with_unknown_inputs", "StructuralResidualDoc", "StructuralResiduals", "residual_bank",
            "structural_report", "write_structural_residuals", "ConsistencyDiagnosis", "ConsistencyResidualDoc",
-           "diagnose_consistency"]
+           "diagnose_consistency", "signatures_for"]
 
 
 @result
@@ -672,6 +672,20 @@ class ConsistencyDiagnosis(Result):
     @property
     def fault_found(self) -> bool:
         return bool(self.alarmed)
+
+
+def signatures_for(data: str, signatures: str | None = None):
+    """The fault signatures ``fdd diagnose DATA`` reads without --rules: from ``signatures`` (a JSON file), else
+    DATA's sidecar when ``fdd residuals --method structural`` wrote it; None when neither holds them."""
+    from ..data.sidecar import read_sidecar, sidecar_path
+    from ..diagnose.consistency import load_signatures, signatures_from
+
+    if signatures is not None:
+        return load_signatures(signatures)
+    doc = read_sidecar(data) if data != "-" else None
+    if doc is not None and doc.get("method") == "structural":
+        return signatures_from(doc, str(sidecar_path(data)))
+    return None
 
 
 def diagnose_consistency(signatures, data, output=None, *, threshold: float | None = None, persistence: int = 1,

@@ -6,20 +6,6 @@ import typer
 from ..errors import ExitCode, UsageError
 
 
-def signatures_of(data: str, signatures: str | None):
-    """The fault signatures for ``fdd diagnose DATA`` without --rules: --signatures FILE, else DATA's sidecar
-    when 'fdd residuals --method structural' wrote it; None when neither holds them."""
-    from ..data.sidecar import read_sidecar, sidecar_path
-    from ..diagnose.consistency import load_signatures, signatures_from
-
-    if signatures is not None:
-        return load_signatures(signatures)
-    doc = read_sidecar(data) if data != "-" else None
-    if doc is not None and doc.get("method") == "structural":
-        return signatures_from(doc, str(sidecar_path(data)))
-    return None
-
-
 def run_consistency(sig, data: str, output, as_json: bool, threshold, persistence: int, rule: str, fmt,
                     chunk_rows: int, exit_zero: bool) -> None:
     """Diagnose by consistency, print the result (a table on stderr, or --json) and exit 1 on an alarm."""

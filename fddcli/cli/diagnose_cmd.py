@@ -70,9 +70,10 @@ def register(app: typer.Typer) -> None:
 
         diagnose_options(kind, form)
         if rules is None and len(data) == 1:
-            from .consistency import missing_rules, run_consistency, signatures_of
+            from ..api.structure import signatures_for
+            from .consistency import missing_rules, run_consistency
 
-            sig = signatures_of(data[0], signatures)
+            sig = signatures_for(data[0], signatures)
             if sig is None:
                 raise missing_rules()
             return run_consistency(sig, data[0], output, as_json, threshold, persistence, match,
