@@ -1,15 +1,24 @@
 """Structural analysis: fdd against faultdiagnosistoolbox's compiled code in the same run.
 
-1. Every shipped plant: DM, detectability and isolability under the three
-   causalities, MTES and minimal sensor sets, fdd vs the toolbox on the same
-   incidence (ratio = fdd / toolbox; the issue's target is fdd under 100 ms).
-2. MSO enumeration on the helicopter (33 equations, 19,188 sets) and on two
-   disjoint copies of it (66 equations, 38,376 sets), each run in its own
-   process so that its peak resident memory is its own; fdd's sets are
-   checked equal to the toolbox's. (A chain of a few hundred unknowns measured
-   at many points, C(s, 2) MSO sets, was tried first: both fdd's and the
-   toolbox's lumping search visit far more dead-end sub-models than sets
-   there and neither finished in minutes.)
+1. Every shipped plant (specs/*.yaml with ``kind: plant``): building the
+   structure from the spec, and the analyses — DM, detectability and
+   isolability under the three causalities, MTES and minimal sensor sets —
+   fdd vs the toolbox on the same incidence (ratio = fdd / toolbox; the
+   issue's target is fdd's analyses under 100 ms per plant). Times are CPU
+   time (``time.process_time``, best of 5), which holds on a loaded machine
+   where wall time does not.
+2. MSO enumeration, each case in its own process so that its peak resident
+   memory is its own, fdd's sets checked equal to the toolbox's:
+   the helicopter (33 equations, 19,188 sets) and a large generated model,
+   :func:`ring_model` (300 equations, 17,014 sets). ``first`` is the first
+   call in the process, CPU seconds (fdd: numba imported and its cached kernel loaded;
+   the toolbox: its import excluded), ``warm`` the best of two more calls;
+   memory is the peak traced by tracemalloc during a warm call (Python and
+   numpy allocations) and the growth of the peak RSS over the whole child.
+   (A chain of a few hundred unknowns measured at many points, or disjoint
+   copies of the helicopter, are not usable here: with a redundancy of tens
+   the search of both fdd and the toolbox visits far more sub-models than
+   there are MSO sets and neither finishes in minutes.)
 
 Run: python bench/bench_structure.py [--quick]   (needs the [test] extra)
 """
@@ -24,29 +33,61 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
+
+def ring_model(n: int = 300, redundancy: int = 3, seed: int = 0) -> list[list[int]]:
+    """A large sparse structure: ``n`` equations in ``n - redundancy`` unknowns, three unknowns each.
+
+    A ring of tanks: equation i links unknowns i and i+1 (mod k, k = n -
+    redundancy: a pipe between neighbours, the last ``redundancy`` equations
+    a second relation on the first pipes) and one unknown drawn at random (a
+    cross-connection), seeded. Its over-determined part is the whole model;
+    with n = 300 and redundancy 3 it has 17,014 MSO sets.
+    """
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    k = n - redundancy
+    rows = []
+    for i in range(n):
+        r = {i % k, (i + 1) % k}
+        while len(r) < 3:
+            r.add(int(rng.integers(k)))
+        rows.append(sorted(r))
+    return rows
+
+
 CHILD = r"""
-import json, resource, sys, time, warnings
+import json, resource, sys, time, tracemalloc, warnings
 import numpy as np
 warnings.filterwarnings("ignore")
+sys.path.insert(0, "bench")
 which, spec = sys.argv[1], json.loads(sys.argv[2])
-from fddcli.structure import load_structure
-one = [sorted(r) for r in load_structure(spec["path"]).rows]
-width = 1 + max(c for r in one for c in r)
-rows = [[c + k * width for c in r] for k in range(spec["copies"]) for r in one]
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+if spec["kind"] == "plant":
+    from fddcli.structure import load_structure
+    rows = [sorted(r) for r in load_structure(spec["path"]).rows]
+else:
+    from bench_structure import ring_model
+    rows = ring_model(**spec["args"])
 if which == "fdd":
     from fddcli.structure.mso import mso_sets
-    t = time.perf_counter(); sets = mso_sets(rows, max_sets=10**6); dt = time.perf_counter() - t
+    run = lambda: mso_sets(rows, max_sets=10**6)
 else:
     import faultdiagnosistoolbox as fdt
     X = np.zeros((len(rows), 1 + max(c for r in rows for c in r)), dtype=np.int64)
     for e, r in enumerate(rows):
         X[e, r] = 1
     m = fdt.DiagnosisModel({"type": "MatrixStruc", "X": X, "F": [], "Z": []})
-    t = time.perf_counter(); sets = sorted(tuple(sorted(int(v) for v in a)) for a in m.MSO()); dt = time.perf_counter() - t
+    run = lambda: sorted(tuple(sorted(int(v) for v in a)) for a in m.MSO())
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+t = time.process_time(); sets = run(); first = time.process_time() - t
+warm = []
+for _ in range(2):
+    t = time.process_time(); run(); warm.append(time.process_time() - t)
+warm = min(warm)
+tracemalloc.start(); run(); traced = tracemalloc.get_traced_memory()[1]; tracemalloc.stop()
 after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(json.dumps({"n": len(sets), "s": dt, "rss_mb": after / 1024, "grew_mb": (after - before) / 1024,
-                  "eqs": len(rows), "hash": hash(tuple(map(tuple, sets)))}))
+print(json.dumps({"n": len(sets), "first": first, "warm": warm, "traced_mb": traced / 2**20,
+                  "grew_mb": (after - before) / 1024, "eqs": len(rows), "hash": hash(tuple(map(tuple, sets)))}))
 """
 
 
@@ -71,12 +112,15 @@ def plants(repeat: int) -> None:
     from fddcli.structure.sensors import sensors_for_detectability
 
     warnings.filterwarnings("ignore")
-    print(f"{'plant':<16} {'eqs':>4} {'fdd ms':>8} {'toolbox ms':>10} {'ratio':>6}")
+    print(f"{'plant':<16} {'eqs':>4} {'build ms':>8} {'fdd ms':>8} {'toolbox ms':>10} {'ratio':>6}")
     for path in sorted(glob.glob(str(REPO / "specs" / "**" / "*.yaml"), recursive=True)):
         if "kind: plant" not in Path(path).read_text():
             continue
         s = load_structure(path)
         rows = [list(r) for r in s.rows]
+
+        def build():
+            load_structure(path)
 
         def ours():
             dm_parts(rows, range(len(s.unknowns)))
@@ -97,27 +141,31 @@ def plants(repeat: int) -> None:
             m.SensorPlacementDetectability()
 
         times = []
-        for fn in (ours, theirs):
+        for fn in (build, ours, theirs):
             best = np.inf
             for _ in range(repeat):
-                t = time.perf_counter()
+                t = time.process_time()
                 fn()
-                best = min(best, time.perf_counter() - t)
+                best = min(best, time.process_time() - t)
             times.append(best * 1e3)
-        print(f"{Path(path).stem:<16} {len(rows):>4} {times[0]:>8.1f} {times[1]:>10.1f} {times[0] / times[1]:>6.2f}")
+        print(f"{Path(path).stem:<16} {len(rows):>4} {times[0]:>8.1f} {times[1]:>8.1f} {times[2]:>10.1f} "
+              f"{times[1] / times[2]:>6.2f}")
 
 
 def msos(quick: bool) -> None:
-    heli = str(REPO / "specs" / "helicopter.yaml")
-    cases = [("helicopter", {"path": heli, "copies": 1})]
+    cases = [("helicopter", {"kind": "plant", "path": str(REPO / "specs" / "helicopter.yaml")})]
     if not quick:
-        cases.append(("helicopter x2", {"path": heli, "copies": 2}))
-    print(f"\n{'MSO model':<14} {'eqs':>4} {'sets':>7} {'fdd s':>8} {'toolbox s':>9} {'ratio':>6} "
-          f"{'fdd MB':>7} {'toolbox MB':>10} equal")
+        cases.append(("ring 300/3", {"kind": "ring", "args": {"n": 300, "redundancy": 3, "seed": 0}}))
+    print(f"\n{'MSO model':<12} {'eqs':>4} {'sets':>6} {'fdd first':>9} {'warm s':>7} {'toolbox first':>13} "
+          f"{'warm s':>7} {'ratio':>6} {'fdd MB':>14} {'toolbox MB':>14} equal")
+    print(f"{'':<12} {'':>4} {'':>6} {'s':>9} {'':>7} {'s':>13} {'':>7} {'warm':>6} {'traced/RSS+':>14} "
+          f"{'traced/RSS+':>14}")
     for name, spec in cases:
         a, b = child("fdd", spec), child("toolbox", spec)
-        print(f"{name:<14} {a['eqs']:>4} {a['n']:>7} {a['s']:>8.2f} {b['s']:>9.2f} {a['s'] / b['s']:>6.2f} "
-              f"{a['grew_mb']:>7.1f} {b['grew_mb']:>10.1f} {a['hash'] == b['hash'] and a['n'] == b['n']}")
+        print(f"{name:<12} {a['eqs']:>4} {a['n']:>6} {a['first']:>9.3f} {a['warm']:>7.3f} {b['first']:>13.3f} "
+              f"{b['warm']:>7.3f} {a['warm'] / b['warm']:>6.2f} "
+              f"{a['traced_mb']:>6.1f}/{a['grew_mb']:>7.1f} {b['traced_mb']:>6.1f}/{b['grew_mb']:>7.1f} "
+              f"{a['hash'] == b['hash'] and a['n'] == b['n']}")
 
 
 if __name__ == "__main__":

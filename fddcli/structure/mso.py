@@ -59,7 +59,8 @@ def _redundancy(cols: Sequence[Sequence[int]]) -> int:
     return len(cols) - len({c for cs in cols for c in cs})
 
 
-def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS) -> list[tuple[int, ...]]:
+def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS, compiled: bool | None = None
+             ) -> list[tuple[int, ...]]:
     """Every MSO set of a structure, each a sorted tuple of equation indices, in sorted order.
 
     Parameters
@@ -67,6 +68,11 @@ def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS) -> list[tu
     rows : for each equation the unknowns it contains (edge codes do not matter here).
     max_sets : the bound; more MSO sets than this, or more than ``2 × max_sets + 1000``
         subsets visited, raise :class:`SearchLimit`.
+    compiled : run the search compiled (:mod:`fddcli.structure.mso_kernel`,
+        numba) or in Python; by default compiled when |M⁺|^(φ−1), about
+        the number of sub-models the search may visit, passes
+        ``COMPILED_FROM`` (below, the search is over before numba is
+        imported). Both visit the same sub-models and find the same sets.
 
     Notes
     -----
@@ -81,13 +87,68 @@ def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS) -> list[tu
     if not start:
         return out
     row_match, col_match = matching([rows[e] for e in start])
+    budget = max_sets * 2 + 1000
+    redundancy = sum(1 for c in row_match if c < 0)
+    if compiled is None:
+        compiled = len(start) ** (redundancy - 1) > COMPILED_FROM
+    if compiled:
+        return _mso_compiled(rows, start, row_match, col_match, redundancy, max_sets, budget)
     model = {e: _mask(rows[e]) for e in start}
     rm = {e: row_match[i] for i, e in enumerate(start)}
     cm = {c: start[i] for c, i in col_match.items()}
     eqs = {e: 1 << e for e in start}
-    budget = [max_sets * 2 + 1000]
-    _find(model, eqs, rm, cm, list(start), out, max_sets, budget)
+    _find(model, eqs, rm, cm, list(start), out, max_sets, [budget])
     return sorted(out)
+
+
+#: the estimate |M⁺|^(φ−1) of sub-models above which :func:`mso_sets` runs compiled by default
+COMPILED_FROM = 2000
+
+
+def _mso_compiled(rows, start, row_match, col_match, redundancy, max_sets, budget) -> list[tuple[int, ...]]:
+    """:func:`mso_sets` by :func:`fddcli.structure.mso_kernel.search` (bit sets in uint64 words)."""
+    import numpy as np
+
+    from . import mso_kernel
+
+    n = len(rows)
+    ncols = 1 + max((c for r in rows for c in r), default=0)
+    W = (ncols + 63) // 64
+    mask = np.zeros((n, W), dtype=np.uint64)
+    for e, r in enumerate(rows):
+        for c in r:
+            mask[e, c >> 6] |= np.uint64(1 << (c & 63))
+    rm = np.full(n, -1, dtype=np.int64)
+    rm[start] = row_match
+    cm = np.full(64 * W, -1, dtype=np.int64)
+    for c, i in col_match.items():
+        cm[c] = start[i]
+    degree = np.zeros(64 * W + 1, dtype=np.int64)
+    for r in rows:
+        for c in r:
+            degree[c + 1] += 1
+    colptr = np.cumsum(degree)
+    colrows = np.zeros(colptr[-1], dtype=np.int64)
+    fill = colptr[:-1].copy()
+    for e, r in enumerate(rows):
+        for c in r:
+            colrows[fill[c]] = e
+            fill[c] += 1
+    status, sets, _ = mso_kernel.search(mask, np.asarray(start, dtype=np.int64), rm, cm, colptr, colrows,
+                                        redundancy + 1, max_sets, budget)
+    if status != mso_kernel.DONE:
+        raise SearchLimit("MSO", len(sets), max_sets)
+    out: list[tuple[int, ...]] = []
+    ints = list(range(n))  # one int object per equation, shared by every set
+    for lo in range(0, len(sets), 4096):  # decoded in chunks: the bit matrix of all sets at once is large
+        bits = np.unpackbits(sets[lo:lo + 4096].view(np.uint8), axis=1, bitorder="little")[:, :n]
+        members = list(map(ints.__getitem__, np.nonzero(bits)[1].tolist()))
+        i = 0
+        for k in bits.sum(axis=1).tolist():
+            out.append(tuple(members[i:i + k]))
+            i += k
+    out.sort()
+    return out
 
 
 def _mask(cols) -> int:
@@ -217,18 +278,27 @@ def _find(model: dict, eqs: dict, rm: dict, cm: dict, removable: list, out: list
 
 def mtes_sets(rows: Sequence[Sequence[int]], fault_rows: Sequence[frozenset], max_sets: int = MAX_SETS
               ) -> list[tuple[int, ...]]:
-    """Every MTES of a structure (sorted tuples of equation indices, in sorted order)."""
+    """Every MTES of a structure (sorted tuples of equation indices, in sorted order).
+
+    Each support carries a maximum matching to its children: the support of
+    a fault set without f is (T \\ E(f))⁺, reached from T's matching by
+    removing E(f) one equation at a time (one augmenting path each,
+    :func:`_plus_without`; ((T \\ {e})⁺ \\ {e'})⁺ = (T \\ {e, e'})⁺).
+    """
     rows = [sorted({int(c) for c in r}) for r in rows]
-    start = tuple(_plus(rows))
+    start = _plus(rows)
     out: set[tuple[int, ...]] = set()
     seen: set[tuple[int, ...]] = set()
     asked: dict[frozenset, tuple[int, ...]] = {}
     budget = [max_sets * 20 + 1000]
+    row_match, col_match = matching([rows[e] for e in start])
+    state = {tuple(start): ({e: _mask(rows[e]) for e in start}, {e: row_match[i] for i, e in enumerate(start)},
+                            {c: start[i] for c, i in col_match.items()})}
 
     def faults(eqs) -> set:
         return {f for e in eqs for f in fault_rows[e]}
 
-    stack = [start] if faults(start) else []
+    stack = [tuple(start)] if faults(start) else []
     while stack:
         t = stack.pop()
         if t in seen:
@@ -237,19 +307,27 @@ def mtes_sets(rows: Sequence[Sequence[int]], fault_rows: Sequence[frozenset], ma
         budget[0] -= 1
         if budget[0] < 0:
             raise SearchLimit("MTES", len(out), max_sets)
+        model, rm, cm = state.pop(t)
         minimal = True
         have = faults(t)
-        tried: set[tuple[int, ...]] = set()
+        tried: set[frozenset] = set()
         for f in sorted(have):
-            sub = tuple(e for e in t if f not in fault_rows[e])
-            if sub in tried:  # a fault in the same equations as one already removed: the same child
+            drop = frozenset(e for e in t if f in fault_rows[e])
+            if drop in tried:  # a fault in the same equations as one already removed: the same child
                 continue
-            tried.add(sub)
+            tried.add(drop)
             # the child is the support of the fault set without f, whichever support it was reached from
             want = frozenset(have - {f})
             child = asked.get(want)
             if child is None:
-                child = asked[want] = tuple(sub[i] for i in _plus([rows[e] for e in sub]))
+                m2, rm2, cm2 = model, rm, cm
+                for e in sorted(drop):
+                    if e in m2:
+                        keep, rm2, cm2 = _plus_without(m2, rm2, cm2, e)
+                        m2 = {r: m2[r] for r in keep}
+                child = asked[want] = tuple(sorted(m2))
+                if child not in seen:
+                    state.setdefault(child, (m2, rm2, cm2))
             if faults(child):
                 minimal = False
                 stack.append(child)
