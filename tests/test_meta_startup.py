@@ -2,10 +2,11 @@
 
 Each case runs fdd in a fresh interpreter (what a shell pipeline pays) and
 reads ``sys.modules`` when the command is done: ``fdd --help``, ``fdd check``
-and ``fdd eval`` over the shipped 50-row residuals load neither numba, scipy
-nor matplotlib (a small rule evaluation runs on numpy, fddcli/compile/vector.py),
-and a command loads only the command modules that register it.
-bench/bench_startup.py measures the time.
+and ``fdd eval`` over the shipped 50-row residuals load neither numba, scipy,
+matplotlib nor polars (a small rule evaluation runs on numpy, fddcli/compile/vector.py;
+a small table is read and written by the data layer's exact Python paths, whose bytes
+are polars' own: checked here), a command loads only the command modules that register
+it, and only the API areas it calls. bench/bench_startup.py measures the time.
 """
 from __future__ import annotations
 
@@ -15,13 +16,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import typer
 
 from fddcli.cli import app as app_module
 
 REPO = Path(__file__).resolve().parents[1]
-HEAVY = ("numba", "scipy", "matplotlib", "skfuzzy")
+HEAVY = ("numba", "scipy", "matplotlib", "skfuzzy", "polars")
 
 
 def _run(argv: list[str], tmp_path) -> dict:
@@ -40,7 +42,7 @@ def _run(argv: list[str], tmp_path) -> dict:
     ["check", "specs/motor_winding.yaml"],
     ["eval", "--rules", "specs/motor_winding.yaml", "data/motor_residuals.csv", "-o", "{tmp}/out.csv"],
 ], ids=["help", "check", "eval"])
-def test_small_commands_load_no_numba_scipy_or_matplotlib(argv, tmp_path):
+def test_small_commands_load_no_numba_scipy_matplotlib_or_polars(argv, tmp_path):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     got = _run(argv, tmp_path)
     assert got["code"] == 0
@@ -49,6 +51,8 @@ def test_small_commands_load_no_numba_scipy_or_matplotlib(argv, tmp_path):
     if argv[0] == "eval":
         lines = (tmp_path / "out.csv").read_text().splitlines()
         assert len(lines) == 51 and lines[-1] == "0.03,1,1,0,0.7740677966101694,0.22593220338983064"
+        api = {m for m in got["modules"] if m.startswith("fddcli.api.")}
+        assert api <= {f"fddcli.api.{m}" for m in ("rules", "common", "results", "model", "structure", "tune")}, api
 
 
 def _touched(app) -> dict[str, int]:
@@ -90,3 +94,81 @@ def test_in_process_commands_after_a_lazy_start_see_every_command(cli, repo, tmp
     assert cli("rules", "check", repo / "specs" / "motor_winding.yaml").code == 0
     res = cli("--help")
     assert res.code == 0 and all(f"  {n}" in res.out for n in ("check", "eval", "diagnose", "report", "schema"))
+
+
+def _special_table(rng, n: int, m: int) -> np.ndarray:
+    """Values whose text is easy to get wrong: -0.0, NaN, infinities, 1e-5..1e-4 (polars lays those out
+    differently), whole numbers about 1e15, subnormals, and random magnitudes."""
+    special = np.array([0.0, -0.0, np.nan, np.inf, -np.inf, 1e-5, 1.5e-5, -2.5e-5, 9.99e-5, 1e-4, 1e15, -1e15,
+                        1e16, 123456789012345.0, 5e-324, 1e300, 1.0, 3.0, 0.1, 1 / 3, 2.0 ** 53, 1e22, 1e-7])
+    d = rng.choice(special, (n, m))
+    return np.where(rng.random((n, m)) < 0.5, rng.standard_normal((n, m)) * 10.0 ** rng.integers(-8, 18, (n, m)), d)
+
+
+def test_python_rows_are_the_bytes_polars_writes(monkeypatch):
+    """A small output is written without polars (fddcli.data.text._python_rows): the same bytes."""
+    import polars  # noqa: F401  (rows_text's polars path)
+    from fddcli.data import text
+
+    rng = np.random.default_rng(31)
+    for trial in range(120):
+        d = _special_table(rng, int(rng.integers(1, 30)), int(rng.integers(1, 6)))
+        if trial % 3 == 0:
+            d = np.round(d)  # whole columns: the number style's integer path
+        styles = [str(rng.choice(text.STYLES)) for _ in range(d.shape[1])]
+        sep = "\t" if trial % 5 == 0 else ","
+        by_polars = text.rows_text(d, styles, sep)
+        with monkeypatch.context() as mp:
+            mp.delitem(sys.modules, "polars")
+            mp.setattr(text, "_small_left", text.SMALL_CELLS)
+            assert text._python_rows(d, styles, sep) == by_polars, (d, styles)
+    with monkeypatch.context() as mp:  # the budget: past it (or with polars loaded) polars writes
+        mp.delitem(sys.modules, "polars")
+        mp.setattr(text, "_small_left", 5)
+        assert text._python_rows(np.zeros((2, 3)), ["number"] * 3, ",") is None
+    assert text._python_rows(np.zeros((1, 1)), ["number"], ",") is None
+
+
+def test_a_small_file_reads_to_the_numbers_polars_reads(monkeypatch, tmp_path):
+    """A small block is parsed by the exact parser while polars is not loaded (fddcli.data.read._small):
+    the same tables, bit for bit, as polars' parser gives."""
+    import polars  # noqa: F401
+    from fddcli.data import read
+
+    rng = np.random.default_rng(3)
+    d = _special_table(rng, 40, 4)
+    d[~np.isfinite(d)] = 0.5
+    cells = [[repr(float(v)) for v in row] for row in d]
+    cells[3][1], d[3, 1] = "1e-05", 1e-05
+    cells[7][2], d[7, 2] = '"2.5"', 2.5
+    text = "a,b,c,d\n" + "".join(",".join(row) + ("\r\n" if i % 7 == 3 else "\n") for i, row in enumerate(cells))
+    path = tmp_path / "t.csv"
+    path.write_text(text)
+    assert read.parse_fast(text.split("\n", 1)[1].encode(), 4, False) is not None  # polars reads it all
+
+    def tables():
+        return [(t.columns, t.data.tobytes(), t.first_row, None if t.rows is None else t.rows.tolist())
+                for t in read.iter_table_chunks(str(path), chunk_rows=16)]
+
+    monkeypatch.setattr(read, "_small_left", 0)
+    by_polars = tables()
+    with monkeypatch.context() as mp:
+        mp.delitem(sys.modules, "polars")
+        mp.setattr(read, "_small_left", read.SMALL_BYTES)
+        assert read._small(b"1,2\n") and tables() == by_polars
+        mp.setattr(read, "_small_left", 2)
+        assert not read._small(b"1,2\n")
+    assert by_polars[0][1] == np.ascontiguousarray(np.asarray(d[:16], np.float64)).tobytes()
+
+
+def test_api_areas_load_on_first_use():
+    """fddcli.api imports an area module when one of its functions is first used; every name resolves."""
+    code = ("import sys, fddcli.api as api\n"
+            "assert 'fddcli.api.des' not in sys.modules and 'fddcli.api.rules' not in sys.modules\n"
+            "assert api.load_rules.__module__ == 'fddcli.api.rules' and 'fddcli.api.des' not in sys.modules\n"
+            "import fddcli.api.tune\n"
+            "assert callable(api.tune) and api.tune.__module__ == 'fddcli.api.tune'\n"
+            "assert all(callable(getattr(api, n)) or n == 'structure' for n in api.__all__)\n"
+            "assert set(api.__all__) <= set(dir(api))\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 0, run.stderr

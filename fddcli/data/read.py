@@ -28,6 +28,12 @@ from .formats import format_of, is_text, separator, sniff
 #: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
 BLOCK_BYTES = 1 << 21
 
+#: bytes a process reads with the exact parser while polars is not loaded (:func:`_small`): the same
+#: numbers, and a command over a small file (up to about 50,000 cells, 0.05 s) does not pay polars'
+#: import (about 0.15 s); a larger block, or more text in all, loads polars for every later block
+SMALL_BYTES = 1 << 20
+_small_left = SMALL_BYTES
+
 #: the longest line read past the end of a block (a header or a row of any sane table is far
 #: shorter): a longer one is refused at its row once this much of it is read, so a line of
 #: millions of cells or a file of NUL bytes without a newline costs bounded memory and time
@@ -169,6 +175,15 @@ def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
     if not allow_nonfinite and not np.isfinite(out).all():
         return None
     return out
+
+
+def _small(block: bytes) -> bool:
+    """Whether the exact parser reads ``block`` rather than polars, which is not loaded (see :data:`SMALL_BYTES`)."""
+    global _small_left
+    if "polars" in sys.modules or len(block) > _small_left:
+        return False
+    _small_left -= len(block)
+    return True
 
 
 def _decode(block: bytes, name: str, first_row: int) -> str:
@@ -389,7 +404,7 @@ def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_em
     for block in _all():
         if isinstance(block, Overlong):
             raise block.error(name, row, n, sep)
-        fast = parse_fast(block, n, allow_nonfinite, sep)
+        fast = None if _small(block) else parse_fast(block, n, allow_nonfinite, sep)
         if fast is not None:
             data, rows = fast, None
             nlines = fast.shape[0]

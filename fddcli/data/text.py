@@ -22,6 +22,7 @@ NaN is an empty cell in both.
 from __future__ import annotations
 
 import math
+import sys
 
 STYLES = ("number", "repr")
 
@@ -136,6 +137,23 @@ def _line_bounds(text: bytes):
 #: above this fraction of rows needing a rewritten cell, every row goes the slow (text column) way
 _SPLICE_MAX = 0.25
 
+#: cells a process writes with Python's own text (the definition of both styles, so the same bytes)
+#: while polars is not loaded: a small output (up to about 130,000 cells, 0.07 s) does not pay polars'
+#: import (about 0.15 s); past it, polars writes every later chunk
+SMALL_CELLS = 1 << 17
+_small_left = SMALL_CELLS
+
+
+def _python_rows(data, styles, sep: str) -> bytes | None:
+    """:func:`rows_text` by :func:`format_number`/:func:`format_repr` per cell, or ``None`` when polars is
+    loaded or the process has written the :data:`SMALL_CELLS` cells so (polars then writes)."""
+    global _small_left
+    if "polars" in sys.modules or data.size > _small_left:
+        return None
+    _small_left -= data.size
+    cells = [format_number if st == "number" else format_repr for st in styles]
+    return "".join(sep.join([f(v) for f, v in zip(cells, row)]) + "\n" for row in data.tolist()).encode()
+
 
 def rows_text(data, styles, sep: str = ",") -> bytes:
     """The CSV rows (no header) of ``data``, each ending in a newline, as UTF-8 bytes.
@@ -158,6 +176,8 @@ def rows_text(data, styles, sep: str = ",") -> bytes:
         return b""
     if data.shape[1] == 0:
         return b"\n" * n
+    if (text := _python_rows(data, styles, sep)) is not None:
+        return text
     fast, fixes = [], None
     for j, st in enumerate(styles):
         s, fix = _fast_series(np.ascontiguousarray(data[:, j]), st)
