@@ -39,11 +39,13 @@ NEWTON_STEPS = 50
 
 
 class SolveFailed(ArithmeticError):
-    """Newton's method did not converge on a block (``equations``) at time ``t``."""
+    """Newton's method did not converge on a block (``equations``) at time ``t``, or met a singular Jacobian."""
 
     def __init__(self, equations: tuple[str, ...], t: float):
         self.equations, self.t = equations, t
-        super().__init__(f"Newton's method did not converge on {', '.join(equations)} at t = {t:.6g}")
+        super().__init__(f"Newton's method did not converge on {', '.join(equations)} at t = {t:.6g} (a singular "
+                         "or non-finite Jacobian, or no solution near the operating point); name other MSO sets "
+                         "with --mso")
 
 
 @dataclass(frozen=True)
@@ -285,10 +287,16 @@ class Bank:
             for _ in range(NEWTON_STEPS):
                 g = b.fn(t, v, self._p).reshape(k, -1)
                 J = b.jac(t, v, self._p).reshape(k, k, -1)
-                if k == 1:
-                    dx = g / J[0]
-                else:
-                    dx = np.linalg.solve(np.moveaxis(J, -1, 0), np.moveaxis(g, -1, 0)[..., None])[..., 0].T
+                with np.errstate(all="ignore"):
+                    if k == 1:
+                        dx = g / J[0]
+                    else:
+                        try:
+                            dx = np.linalg.solve(np.moveaxis(J, -1, 0), np.moveaxis(g, -1, 0)[..., None])[..., 0].T
+                        except np.linalg.LinAlgError:  # a singular Jacobian: the block has no unique solution here
+                            raise SolveFailed(b.names, float(np.atleast_1d(t)[0])) from None
+                if not np.all(np.isfinite(dx)):
+                    raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
                 v[b.idx] -= dx.reshape(v[b.idx].shape)
                 if b.linear or np.all(np.abs(dx) <= 1e-10 * (1.0 + np.abs(v[b.idx]))):
                     break
