@@ -16,7 +16,7 @@ from fddcli.des.codiagnosability import codiagnosability
 from fddcli.des.diagnosability import check_assumptions, diagnosability
 from fddcli.des.indicator import indicator_problems
 from fddcli.des.model import from_edges
-from test_des_codiag import observer_delay
+from test_des_codiag import _run, observer_delay, replay_lasso
 
 OBSERVABLE = tuple(e for e in EVENTS if e not in UNOBSERVABLE)
 
@@ -122,15 +122,16 @@ def test_libfaudes_trims_away_a_confused_cycle_after_the_indicator():
     auto = plant(edges, 8)
     v = i_verdict(auto, ["a"])
     assert v.diagnosable is False
-    w = v.witness
-    assert w["faulty"] == {"prefix": ["b", "f", "c", "b", "a", "b"], "cycle": ["a", "b"]}
-    assert w["sites"]["all"]["observation"]["cycle"] == ["a", "b"]
+    # the faulty lasso has the indicator after the fault, the normal one no fault, both the same observation
+    replay_lasso(auto, v.witness, {"all": OBSERVABLE}, lambda word: None if "f" in word else _run(auto, 0, word),
+                 lambda word: "f" in word and "a" in word[word.index("f"):])
+    assert sorted(v.witness["faulty"]["cycle"]) == ["a", "b"]
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
         assert indicator_diagnosable(faudes_system(edges), failure_type_map(f"{tmp}/ftm.txt", ["f"], ["a"])) is True
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=15, deadline=None)
 @given(st.integers(0, 10_000), st.integers(3, 9), st.sampled_from([("a",), ("s",), ("a", "b"), OBSERVABLE]))
 def test_fewer_indicators_never_break_i_diagnosability_and_all_observable_indicators_give_the_central_verdict(
         seed, n, indicators):

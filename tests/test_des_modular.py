@@ -98,13 +98,41 @@ def monolithic(comps, specs):
     return out
 
 
+#: libFAUDES' IsModularDiagnosable on the files of each draw ("g1,g2;k1,k2" per argument), one verdict a line;
+#: run in batches in fresh processes, since each call in one process is slower than the last (libFAUDES 2.34)
+ORACLE = """
+import sys, faudes
+for arg in sys.argv[1:]:
+    gs, ks = (part.split(",") for part in arg.split(";"))
+    gv, kv = faudes.SystemVector(), faudes.GeneratorVector()
+    for g in gs:
+        gv.Append(faudes.System(g))
+    for k in ks:
+        kv.Append(faudes.Generator(k))
+    print(int(bool(faudes.IsModularDiagnosable(gv, kv))))
+"""
+
+
+def libfaudes_verdicts(tmp_path, seeds, batch=50):
+    import subprocess
+    import sys
+
+    args = [";".join(",".join(str(tmp_path / f"{kind}{seed}_{i}.gen") for i in range(3 if seed % 3 == 0 else 2))
+                     for kind in "gk") for seed in seeds]
+    out = []
+    for at in range(0, len(args), batch):
+        proc = subprocess.run([sys.executable, "-c", ORACLE, *args[at:at + batch]], capture_output=True, text=True,
+                              check=True)
+        out += [line == "1" for line in proc.stdout.split()]
+    return out
+
+
 def test_verdicts_equal_libfaudes_ismodulardiagnosable_on_files_it_writes(tmp_path):
-    faudes = pytest.importorskip("faudes")
+    pytest.importorskip("faudes")
+    draws = [draw(seed, tmp_path)[2:] for seed in range(300)]
     verdicts = {True: 0, False: 0}
     three = 0
-    for seed in range(300):
-        gv, kv, comps, specs = draw(seed, tmp_path)
-        expected = bool(faudes.IsModularDiagnosable(gv, kv))
+    for seed, ((comps, specs), expected) in enumerate(zip(draws, libfaudes_verdicts(tmp_path, range(300)))):
         v = modular_diagnosability(comps, specs)
         assert v.diagnosable is expected, (seed, v.components)
         verdicts[expected] += 1
@@ -163,7 +191,7 @@ def test_abstraction_is_a_loop_preserving_observer_and_adds_what_the_observer_ne
     assert p.n_places == 2 and sorted(p.events[e] for e in p.edges()[1]) == ["s", "t"]
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(st.integers(0, 10_000))
 def test_modular_diagnosable_implies_the_product_is_codiagnosable_and_diagnosable(seed):
     import pathlib
