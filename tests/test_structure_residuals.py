@@ -1,0 +1,284 @@
+"""Structural residuals (``fdd residuals --method structural``) and isolation by consistency (``fdd diagnose``).
+
+The property of issue 27: on a shipped plant, a scenario's fault alarms exactly the residuals whose
+fault signature holds it, and a healthy run alarms none, with the default thresholds (6 sigma of the
+residual equation's declared sensor noise). Where it does not hold the case is xfail(strict) with
+the measured numbers.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fddcli.api.structure import residual_bank, write_structural_residuals
+from fddcli.io import Table
+from fddcli.plants import load_plant
+from fddcli.simulate import simulate
+
+_PLANTS: dict = {}
+
+
+def _plant(name):
+    if name not in _PLANTS:
+        path = f"specs/{name}.yaml"
+        _PLANTS[name] = (path, load_plant(path))
+    return _PLANTS[name]
+
+
+def _table(name, scenario, rows=None, noise=True, seed=1, inputs=None, t_eval=None):
+    path, plant = _plant(name)
+    tr = simulate(plant, scenario, t_eval, seed=seed, noise=noise, inputs=inputs)
+    cols, data = tr.columns()
+    return path, plant, tr, Table(tuple(cols), data[:rows] if rows else data, f"{name}-{scenario}")
+
+
+def _alarmed(name, scenario, rows=None):
+    path, plant, tr, table = _table(name, scenario, rows)
+    rep = write_structural_residuals(path, table, False)
+    active = {f for k, f in enumerate(tr.faults) if np.any(tr.f[k][: rows or None])}
+    alarmed = {r.name for r in rep.residuals if r.peak > r.threshold}
+    expected = {r.name for r in rep.residuals if active & set(r.faults)}
+    return alarmed, expected, rep
+
+
+XF = pytest.mark.xfail
+CASES = [
+    ("three_tank", "nominal"), ("three_tank", "leak1"), ("three_tank", "clog12"), ("three_tank", "bias_y2"),
+    ("three_tank", "pump1_loss_pi"),
+    ("dc_motor", "nominal"), ("dc_motor", "voltage_loss"), ("dc_motor", "current_bias"),
+    ("dc_motor", "current_bias_pi"),
+    pytest.param("dc_motor", "friction", marks=XF(strict=True, reason=(
+        "b_fric reaches r.MSO4 (y_i with w and i integrated from the measured va) only through the back emf "
+        "K w, K = 0.01: peak 0.65 of its threshold, while r.MSO1 reaches 19.7 times its own"))),
+    ("cstr", "nominal"), ("cstr", "coolant_loss"), ("cstr", "temperature_bias"), ("cstr", "catalyst_decay"),
+    pytest.param("cstr", "temperature_bias_pi", marks=XF(strict=True, reason=(
+        "in closed loop the bias moves the coolant command fast; r.MSO10 (the valve lag driven by the command "
+        "interpolated linearly between samples) peaks at 1.29 times its threshold without a valve fault"))),
+    ("two_tank", "nominal"),
+    pytest.param("two_tank", "crisp_events", marks=XF(strict=True, reason=(
+        "the valves step between samples; the generator reads the recorded commands linearly interpolated "
+        "and, without declared noise, its threshold is 100 x rtol: peak 1100 times the threshold, healthy"))),
+    ("quadruple_tank", "leak_tank1_noiseless"),
+    pytest.param("quadruple_tank", "nominal", marks=XF(strict=True, reason=(
+        "the scenario declares noise on the inputs and states, none on the sensors, so the default threshold "
+        "is the 100 x rtol floor: healthy peaks 150 and 100 times it"))),
+    ("examples/example_5_1", "nominal"), ("examples/example_5_2", "nominal"),
+]
+
+
+@pytest.mark.parametrize("plant, scenario", CASES)
+def test_a_fault_alarms_exactly_its_signature_and_a_healthy_run_none(plant, scenario):
+    alarmed, expected, rep = _alarmed(plant, scenario, 300 if plant == "quadruple_tank" else None)
+    assert alarmed == expected, [(r.name, r.faults, round(r.peak / r.threshold, 2)) for r in rep.residuals]
+
+
+def test_the_default_selection_keeps_the_sets_isolability():
+    bank, s = residual_bank("specs/three_tank.yaml")
+    assert bank.names == ("r.MSO5", "r.MSO15", "r.MSO18")
+    assert [p.faults for p in bank.plans] == [("a_leak1", "clog12", "pump1"), ("clog12", "bias_y2"), ("bias_y2",)]
+    assert [p.residual for p in bank.plans] == ["out:y1", "out:y2", "out:y3"]
+    # 6 sigma of the 1 mm level noise over each level's nominal
+    np.testing.assert_allclose(bank.threshold, [0.006 / 0.351, 0.006 / 0.277, 0.006 / 0.204])
+
+
+def test_a_residual_equals_a_hand_written_scipy_generator():
+    """three_tank MSO18: h3 integrated from the measured y2 and Q2, r = (y3 - h3)/nominal(y3)."""
+    from scipy.integrate import solve_ivp
+
+    path, plant, tr, table = _table("three_tank", "bias_y2", noise=False)
+    rep = write_structural_residuals(path, table, False)
+    assert rep.residuals[2].name == "r.MSO18"
+    from fddcli.structure.residuals import stream_bank
+
+    bank, _ = residual_bank(path, ["MSO18"])
+    out = []
+    stream_bank(bank, float(tr.t[-1]), iter([table]), "x", False, out.append)
+    r = np.vstack(out)[:, 1]
+    t, (Q1, Q2), (y1, y2, y3) = tr.t, tr.u, tr.y
+    A, Sn, az, g = 0.0154, 5.0e-5, 0.5, 9.81
+
+    def f(tt, h3):
+        h2, q2 = np.interp(tt, t, y2), np.interp(tt, t, Q2)
+        q23 = az * Sn * np.sign(h2 - h3) * np.sqrt(2 * g * np.abs(h2 - h3))
+        return (q2 + q23 - az * Sn * np.sqrt(2 * g * h3)) / A
+
+    ref = solve_ivp(f, (t[0], t[-1]), [plant.x0[2]], t_eval=t, rtol=1e-10, atol=1e-13, max_step=1.0)
+    expected = np.clip((y3 - ref.y[0]) / 0.204, -1, 1)
+    np.testing.assert_allclose(r, expected, rtol=0, atol=5e-5)  # the generator runs at the spec's rtol 1e-6
+    assert np.abs(expected).max() > 0.05  # the bias shows: the comparison is not of zeros
+
+
+@settings(max_examples=6, deadline=None)
+@given(level=st.floats(0.6, 1.4), at=st.floats(0.5, 3.0), plant=st.sampled_from(["dc_motor", "cstr"]))
+def test_noise_free_healthy_residuals_are_zero(level, at, plant):
+    path, p = _plant(plant)
+    t = np.arange(0.0, 5.0 + 1e-9, 0.02)
+    u = np.repeat(p.u0[:, None], t.size, axis=1)
+    u[:, t >= at] *= level
+    _, _, tr, table = _table(plant, None, noise=False, inputs=u, t_eval=t)
+    rep = write_structural_residuals(path, table, False)
+    assert max(r.peak for r in rep.residuals) < 1e-3
+
+
+def test_streaming_in_chunks_gives_the_one_pass_bits(cli, tmp_path):
+    _, _, tr, table = _table("dc_motor", "voltage_loss")
+    data = tmp_path / "run.csv"
+    data.write_text(tr.to_csv())
+    one = write_structural_residuals("specs/dc_motor.yaml", table, tmp_path / "one.csv")
+    res = cli("residuals", "specs/dc_motor.yaml", data, "--method", "structural", "--chunk-rows", "7",
+              "-o", tmp_path / "seven.csv")
+    assert res.code == 0, res.err
+    assert (tmp_path / "seven.csv").read_bytes() == (tmp_path / "one.csv").read_bytes()
+    assert one.samples == tr.t.size
+
+
+def test_residuals_then_diagnose_isolate_by_consistency(cli, tmp_path):
+    for scenario, faults, code in (("clog12", ["clog12"], 1), ("bias_y2", ["bias_y2"], 1), ("nominal", [], 0)):
+        _, _, tr, _ = _table("three_tank", scenario)
+        data = tmp_path / f"{scenario}.csv"
+        data.write_text(tr.to_csv())
+        out = tmp_path / f"r_{scenario}.csv"
+        res = cli("residuals", "specs/three_tank.yaml", data, "--method", "structural", "-o", out)
+        assert res.code == 0, res.err
+        side = json.loads((tmp_path / f"r_{scenario}.csv.fdd.json").read_text())
+        assert side["method"] == "structural" and side["faults"] == ["a_leak1", "clog12", "pump1", "bias_y2"]
+        assert side["fsm"] == [[True, True, True, False], [False, True, False, True], [False, False, False, True]]
+        res = cli("diagnose", out, "--json")
+        assert res.code == code, res.err
+        doc = json.loads(res.out)
+        assert doc["faults"] == faults
+        if scenario == "bias_y2":  # MSO15 alarms first (clog12 and bias_y2 consistent), then MSO18 leaves bias_y2
+            assert doc["alarmed"] == ["r.MSO15", "r.MSO18"]
+            assert doc["consistent_since"][0] == pytest.approx(doc["residuals"][1]["first_alarm"])
+    # the same signatures given explicitly, a threshold above every residual: nothing alarms
+    res = cli("diagnose", tmp_path / "r_clog12.csv", "--signatures", tmp_path / "r_nominal.csv.fdd.json",
+              "--threshold", "0.9", "--json")
+    assert (res.code, json.loads(res.out)["alarmed"]) == (0, [])
+
+
+def test_residuals_json_is_the_signature_document(cli, tmp_path):
+    _, _, tr, _ = _table("cstr", "coolant_loss")
+    data = tmp_path / "run.csv"
+    data.write_text(tr.to_csv())
+    res = cli("residuals", "specs/cstr.yaml", data, "--method", "structural", "--json", "--mso", "MSO10")
+    assert res.code == 0, res.err
+    doc = json.loads(res.out)
+    assert [(r["name"], r["equation"], r["faults"]) for r in doc["residuals"]] == [("r.MSO10", "out:y_qc",
+                                                                                     ["qc_loss"])]
+    assert doc["fsm"] == [[True, False, False]]
+    path = tmp_path / "fsm.json"
+    path.write_text(res.out)
+    res = cli("residuals", "specs/cstr.yaml", data, "--method", "structural", "--mso", "MSO10", "-o",
+              tmp_path / "r.csv")
+    res = cli("diagnose", tmp_path / "r.csv", "--signatures", path, "--match", "exact", "--json")
+    assert (res.code, json.loads(res.out)["faults"]) == (1, ["qc_loss"])
+
+
+def test_bad_requests_are_one_line_and_exit_2(cli, tmp_path):
+    _, _, tr, _ = _table("three_tank", "nominal", rows=50)
+    data = tmp_path / "run.csv"
+    data.write_text(tr.to_csv())
+    res = cli("residuals", "specs/three_tank.yaml", data, "--method", "structural", "--mso", "MSO1")
+    assert res.code == 2
+    assert "MSO set 'MSO1' of plant 'three_tank' has no residual generator under integral causality" in res.err
+    res = cli("residuals", "specs/three_tank.yaml", data, "--method", "structural", "--mso", "MSO99")
+    assert res.code == 2 and "no MSO set 'MSO99'" in res.err
+    res = cli("residuals", "specs/gas_pipeline.yaml", data, "--method", "structural")
+    assert res.code == 2 and "structural residuals integrate a continuous 'ode' or 'state_space' plant" in res.err
+    res = cli("residuals", "specs/three_tank.yaml", data, "--mso", "MSO5")
+    assert res.code == 2 and "applies to --method structural only" in res.err
+    res = cli("diagnose", data)  # no --rules and no structural sidecar
+    assert res.code == 2 and "missing option '--rules'" in res.err
+    missing = tmp_path / "cut.csv"
+    missing.write_text("time,Q1\n0,1\n1,1\n")
+    res = cli("residuals", "specs/three_tank.yaml", missing, "--method", "structural")
+    assert res.code == 4 and "missing columns 'Q2', 'y1', 'y2', 'y3'" in res.err
+
+
+def test_consistency_rules_on_a_hand_made_signature_matrix():
+    from fddcli.diagnose.consistency import ConsistencyStream, Signatures, consistent
+
+    S = np.array([[1, 1, 0], [0, 1, 1], [0, 0, 1]], dtype=bool)  # residuals x faults
+    assert consistent([True, False, False], S).tolist() == [True, True, False]
+    assert consistent([True, False, False], S, "exact").tolist() == [True, False, False]
+    assert consistent([True, True, False], S).tolist() == [False, True, False]
+    assert consistent([False, True, True], S).tolist() == [False, False, True]
+    assert consistent([True, False, True], S).tolist() == [False, False, False]  # no single fault explains it
+    assert consistent([False, False, False], S).tolist() == [False, False, False]
+    sig = Signatures(("a", "b", "c"), ("f1", "f2", "f3"), S, np.full(3, 0.5))
+    rng = np.random.default_rng(3)
+    r = rng.uniform(-1, 1, (40, 3)) * np.array([0.4, 0.7, 0.6])
+    t = np.arange(40.0)
+    whole = ConsistencyStream(sig, sig.thresholds, 2).push(t, r)
+    parts = ConsistencyStream(sig, sig.thresholds, 2)
+    pieces = [parts.push(t[i:i + 7], r[i:i + 7]) for i in range(0, 40, 7)]
+    for k in range(2):
+        np.testing.assert_array_equal(whole[k], np.vstack([p[k] for p in pieces]))
+
+
+LOOP = """fdd: 1
+kind: plant
+name: loop
+type: ode
+description: two states seen only through three nonlinear sensors, each reading both
+states:
+  x1: {initial: 1.0}
+  x2: {initial: 2.0}
+inputs:
+  u: {nominal: 1.0}
+equations:
+  x1: u - x1
+  x2: 2*u - x2
+outputs:
+  y1: {expr: x1 + x2, nominal: 3}
+  y2: {expr: x1*x2 + x1, nominal: 3}
+  y3: {expr: x1 - x2^3, nominal: 7}
+faults:
+  b3: {kind: additive, outputs: {y3: 1}}
+duration: 5
+dt: 0.05
+scenarios:
+  nominal: {}
+  bias:
+    faults:
+      b3: {value: 0.5, start: 2}
+"""
+
+
+def test_an_algebraic_loop_is_solved_by_newton_as_scipy_solves_it(tmp_path):
+    """MSO10 = {y1, y2, y3}: x1 and x2 solved together from y2 and y3 (a Hall block of two), r = y1 - x1 - x2."""
+    from scipy.optimize import fsolve
+
+    from fddcli.api.structure import resgen
+    from fddcli.structure.residuals import stream_bank
+
+    spec = tmp_path / "loop.yaml"
+    spec.write_text(LOOP)
+    gen = resgen(str(spec), ["MSO10"]).generators[0]
+    assert [(s.how, s.unknowns, s.equations) for s in gen.steps] == [("solve", ["x1", "x2"], ["out:y2", "out:y3"])]
+    plant = load_plant(str(spec))
+    t = np.arange(0.0, 5.0 + 1e-9, 0.05)
+    u = 1.0 + 0.5 * np.sin(t)[None, :]
+    for scenario in ("nominal", "bias"):
+        tr = simulate(plant, scenario, t, inputs=u, noise=False)
+        cols, data = tr.columns()
+        bank, _ = residual_bank(str(spec), ["MSO10"])
+        blocks = []
+        stream_bank(bank, t[-1], iter([Table(tuple(cols), data[i:i + 7], "x") for i in range(0, t.size, 7)]), "x",
+                    False, blocks.append, 7)
+        r = np.vstack(blocks)[:, 1]
+        y1, y2, y3 = tr.y
+        ref = []
+        for k in range(t.size):
+            x1, x2 = fsolve(lambda x: [x[0] * x[1] + x[0] - y2[k], x[0] - x[1] ** 3 - y3[k]], [1.0, 2.0],
+                            xtol=1e-13)
+            ref.append((y1[k] - x1 - x2) / 3.0)
+        np.testing.assert_allclose(r, ref, rtol=0, atol=1e-9)
+        if scenario == "nominal":
+            assert np.abs(r).max() < 1e-12
+        else:
+            assert np.abs(r[t >= 2]).min() > 1e-3 and np.abs(r[t < 2]).max() < 1e-12  # the bias shows from 2 s
