@@ -1,24 +1,36 @@
-"""Fleet runs: many assets in one command, 1 vs 2 local workers, the per-asset overhead once warm,
-and one long series as a chain of tasks.
+"""Fleet runs: many assets in one command, 2 local workers against one pinned core, the per-asset
+overhead once warm, and one long series as a chain of tasks.
 
 Generates residual files of ``--rows`` rows each (the motor residual sample tiled, with seeded
-noise; 8 distinct files, hard-linked to make larger fleets), runs ``fdd diagnose --rules
-specs/motor_winding.yaml DIR/ -o OUT/ --json`` with ``--workers 1`` and ``--workers 2`` for each
-fleet size of ``--assets`` and prints wall time, CPU time (the fdd process and its workers,
-``RUSAGE_CHILDREN``) and the speed-up. On a shared machine the wall ratio is what the other
-jobs left over; the CPU ratio ``2 * cpu1 / cpu2`` is what two idle cores would give at best
-(every CPU-second of the 2-worker run spread evenly over both cores), and ``2 * wall1 / cpu2``
-the wall speed-up they allow, since the 1-worker run already keeps more than one core busy.
+noise; 8 distinct files, hard-linked to make larger fleets) and runs ``fdd diagnose --rules
+specs/motor_winding.yaml DIR/ -o OUT/ --json`` for each fleet size of ``--assets``:
 
-The overhead per asset is measured on ``--tiny`` one-row assets in one in-process fleet, against
-the baseline of the same run: one ``python -m fddcli diagnose`` process per file (what a shell
-loop pays), over ``--processes`` files.
+* the baseline: ``--workers 1`` pinned to one core (``os.sched_setaffinity`` on the fdd process,
+  inherited by every thread it starts) with ``POLARS_MAX_THREADS``, ``NUMBA_NUM_THREADS``,
+  ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS`` and ``MKL_NUM_THREADS`` at 1, so that polars'
+  reader threads and the data layer's read-ahead and write-behind threads cannot borrow the
+  second core;
+* ``--workers 2`` on both cores (each worker's thread pools capped at 1 thread, the fleet's
+  default on 2 cores);
+* ``--workers 1`` unpinned, for reference (its threads overlap on the second core);
+
+each ``--repeat`` times, interleaved, printing every run's wall and CPU time (the fdd process and
+its workers, ``RUSAGE_CHILDREN``), the load average, and the medians; the speed-up is
+``median(pinned wall) / median(2-worker wall)``.
+
+The per-asset overhead is measured in this process on ``--tiny`` assets of the 50-row motor
+residuals: the fleet (:func:`fddcli.runtime.fleet.run_assets`, one worker, outputs to a folder)
+against the sum of the in-process per-asset work, the API call itself
+(:func:`fddcli.api.diagnose_stream` of the loaded diagnoser to the same output file) over the
+same assets; overhead = (fleet - sum of work) / assets, the median of ``--repeat`` runs. Beside
+it, one ``python -m fddcli diagnose`` process per file (what a shell loop pays), over
+``--processes`` files.
 
 The long series is the 8 distinct files joined into one of ``8 * --rows`` rows, diagnosed in one
 pass and as a chain of tasks of ``--rows`` rows (``--task-rows``; in this process, and in a local
 worker with the state pickled between tasks as on a cluster); the outputs must be equal.
 
-    python bench/bench_fleet.py [--assets 8,64] [--rows R] [--tiny K] [--processes P]
+    python bench/bench_fleet.py [--assets 64] [--rows R] [--repeat N] [--tiny K] [--processes P]
 """
 from __future__ import annotations
 
@@ -69,15 +81,24 @@ def _long_series(src: Path, out: Path, rows: int) -> int:
 
 #: fdd runs as an installation does: with its modules' bytecode cached (see bench_io.py)
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+#: the thread pools of the one-core baseline
+ONE_THREAD = {k: "1" for k in ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                               "MKL_NUM_THREADS")}
 CPU: list[float] = []  # CPU seconds (user + system) of each _fdd run, its worker processes included
 
 
-def _fdd(*args: str) -> float:
-    """Wall seconds of one ``fdd`` process; its CPU seconds (children and grandchildren) go to CPU."""
+def _fdd(*args: str, pin: bool = False) -> float:
+    """Wall seconds of one ``fdd`` process; its CPU seconds (children and grandchildren) go to CPU.
+
+    ``pin``: the process runs on one core (the affinity is inherited by its threads and any
+    child) with every library thread pool at one thread.
+    """
+    env = {**ENV, **ONE_THREAD} if pin else ENV
+    core = min(os.sched_getaffinity(0))
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    run = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args], capture_output=True, text=True, env=ENV,
-                         cwd=REPO)
+    run = subprocess.run([sys.executable, "-m", "fddcli", "-q", *args], capture_output=True, text=True, env=env,
+                         cwd=REPO, preexec_fn=(lambda: os.sched_setaffinity(0, {core})) if pin else None)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
@@ -90,12 +111,77 @@ def _load() -> str:
     return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
+def _speedup(n: int, rows: int, big: Path, out: Path, repeat: int) -> None:
+    """The fleet of ``n`` assets: pinned 1-worker, 2-worker and unpinned 1-worker runs, interleaved."""
+    runs: dict[str, list[tuple[float, float]]] = {"pinned": [], "w2": [], "w1": []}
+    loads = []
+    for k in range(repeat):
+        for name, extra, pin in (("pinned", ("--workers", "1"), True), ("w2", ("--workers", "2"), False),
+                                 ("w1", ("--workers", "1"), False)):
+            wall = _fdd("diagnose", "--rules", RULES, str(big), "-o", f"{out}-{name}/", "--json", *extra, pin=pin)
+            runs[name].append((wall, CPU[-1]))
+        loads.append(os.getloadavg()[0])
+        print(f"  run {k + 1}: pinned 1 worker {runs['pinned'][-1][0]:.2f} s wall ({runs['pinned'][-1][1]:.2f} CPU-s), "
+              f"2 workers {runs['w2'][-1][0]:.2f} s ({runs['w2'][-1][1]:.2f} CPU-s), unpinned 1 worker "
+              f"{runs['w1'][-1][0]:.2f} s ({runs['w1'][-1][1]:.2f} CPU-s): "
+              f"{runs['pinned'][-1][0] / runs['w2'][-1][0]:.2f}x; {_load()}", flush=True)
+    med = {name: (float(np.median([w for w, _ in r])), float(np.median([c for _, c in r]))) for name, r in runs.items()}
+    total = n * rows
+    print(f"{n} assets x {rows} rows, medians of {repeat}: pinned 1 worker {med['pinned'][0]:.2f} s wall "
+          f"({med['pinned'][1]:.2f} CPU-s, {total / med['pinned'][0]:,.0f} rows/s); 2 workers {med['w2'][0]:.2f} s "
+          f"({med['w2'][1]:.2f} CPU-s); unpinned 1 worker {med['w1'][0]:.2f} s ({med['w1'][1]:.2f} CPU-s)")
+    print(f"  speed-up of 2 workers: {med['pinned'][0] / med['w2'][0]:.2f}x the pinned 1-worker wall "
+          f"(goal >= 1.6x), {med['w1'][0] / med['w2'][0]:.2f}x the unpinned; by CPU time "
+          f"2 x {med['pinned'][1]:.2f} / {med['w2'][1]:.2f} = {2 * med['pinned'][1] / med['w2'][1]:.2f}x at best; "
+          f"1-minute load average {min(loads):.1f}-{max(loads):.1f} during the runs")
+
+
+def _overhead(tmp: Path, tiny: int, repeat: int) -> float:
+    """Median over ``repeat`` runs of (fleet - sum of the bare API calls) / assets, in ms, in this process."""
+    from fddcli.api import diagnose_stream, keep_loaded, load_diagnoser
+    from fddcli.runtime.fleet import expand, run_assets
+    from fddcli.runtime.tasks import DiagnoseOptions
+
+    folder = tmp / "tiny"
+    folder.mkdir()
+    for k in range(tiny):
+        os.link(REPO / "data" / "motor_residuals.csv", folder / f"asset{k:04d}.csv")
+    assets = expand([str(folder)])
+    opts = DiagnoseOptions(RULES)
+    out_fleet, out_bare = tmp / "tiny-fleet", tmp / "tiny-bare"
+    out_fleet.mkdir()
+    out_bare.mkdir()
+    run_assets(opts, assets[:2], str(out_fleet), workers=1)  # numba's cached kernels loaded, imports done
+    per = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        results = run_assets(opts, assets, str(out_fleet), workers=1)
+        fleet = time.perf_counter() - t0
+        assert all(r.status == "fault" for r in results), results[0]
+        keep_loaded(True)
+        diag = load_diagnoser(RULES)
+        work = 0.0
+        for a in assets:
+            t0 = time.perf_counter()
+            diagnose_stream(diag, a.path, str(out_bare / f"{a.name}.csv"))
+            work += time.perf_counter() - t0
+        keep_loaded(False)
+        per.append((fleet - work) / len(assets))
+        print(f"  {tiny} assets: fleet {fleet:.3f} s, sum of the API calls {work:.3f} s: "
+              f"{1000 * per[-1]:.2f} ms per asset; {_load()}", flush=True)
+    same = all(filecmp.cmp(out_fleet / f"{a.name}.csv", out_bare / f"{a.name}.csv", shallow=False) for a in assets)
+    print(f"  outputs of the fleet and of the bare calls equal: {same}")
+    return 1000 * float(np.median(per))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--assets", default="8,64", help="fleet sizes, separated by commas")
+    ap.add_argument("--assets", default="64", help="fleet sizes, separated by commas")
     ap.add_argument("--rows", type=int, default=150_000)
+    ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--tiny", type=int, default=200)
     ap.add_argument("--processes", type=int, default=5)
+    ap.add_argument("--no-series", action="store_true", help="skip the long series")
     args = ap.parse_args()
     sizes = [int(a) for a in args.assets.split(",")]
     print(f"{os.cpu_count()} cores; {_load()} at the start")
@@ -104,32 +190,16 @@ def main() -> None:
         for n in sizes:
             big = tmp / f"big{n}"
             _write_assets(big, n, args.rows)
-            total = n * args.rows
             _fdd("diagnose", "--rules", RULES, str(big / "asset0000.csv"), "--json")  # warm numba's cache
-            t1 = _fdd("diagnose", "--rules", RULES, str(big), "-o", str(tmp / f"o1-{n}") + "/", "--json",
-                      "--workers", "1")
-            c1 = CPU[-1]
-            t2 = _fdd("diagnose", "--rules", RULES, str(big), "-o", str(tmp / f"o2-{n}") + "/", "--json",
-                      "--workers", "2")
-            c2 = CPU[-1]
-            print(f"{n} assets x {args.rows} rows, --workers 1: {t1:.2f} s wall, {c1:.2f} s CPU "
-                  f"({total / t1:,.0f} rows/s, {total / c1:,.0f} rows per CPU-s)")
-            print(f"{n} assets x {args.rows} rows, --workers 2: {t2:.2f} s wall, {c2:.2f} s CPU; "
-                  f"speed-up {t1 / t2:.2f}x wall, {2 * c1 / c2:.2f}x by CPU time (2 idle cores at best); {_load()}")
-            # the 1-worker run is not one core: polars' reader threads and the data layer's read-ahead and
-            # write-behind threads overlap; two cores cannot finish the 2-worker run's CPU-s faster than c2 / 2
-            print(f"  --workers 1 keeps {c1 / t1:.2f} cores busy; the wall speed-up two cores allow for the "
-                  f"2-worker run's CPU time is 2 x {t1:.2f} / {c2:.2f} = {2 * t1 / c2:.2f}x")
-        _write_assets(tmp / "tiny", args.tiny, 1)
-        t_small = _fdd("diagnose", "--rules", RULES, str(tmp / "tiny" / "asset0000.csv"), "--json")
-        t_fleet = _fdd("diagnose", "--rules", RULES, str(tmp / "tiny"), "--json", "--workers", "1")
-        per_asset = (t_fleet - t_small) / max(args.tiny - 1, 1)
+            _speedup(n, args.rows, big, tmp / f"o{n}", args.repeat)
+        per_asset = _overhead(tmp, args.tiny, args.repeat)
         procs = [_fdd("diagnose", "--rules", RULES, str(tmp / "tiny" / f"asset{k:04d}.csv"), "--json")
                  for k in range(args.processes)]
         per_process = float(np.median(procs))
-        print(f"per-asset overhead once warm: {1000 * per_asset:.1f} ms ({args.tiny} one-row assets in one "
-              f"fleet); baseline, one process per file: {1000 * per_process:.0f} ms "
-              f"(ratio {per_process / max(per_asset, 1e-9):.0f}x)")
+        print(f"per-asset overhead once warm: {per_asset:.2f} ms (median of {args.repeat}; goal < 20 ms); "
+              f"one process per file: {1000 * per_process:.0f} ms")
+        if args.no_series:
+            return
         series = tmp / "series.csv"
         rows = _long_series(tmp / f"big{sizes[0]}", series, args.rows)
         ts = _fdd("diagnose", "--rules", RULES, str(series), "-o", str(tmp / "s1.csv"), "--json")

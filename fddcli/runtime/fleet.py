@@ -190,14 +190,46 @@ def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetR
         finally:
             cool()  # this process goes on: later single commands load afresh
         return results
-    # each worker imports fdd once and then keeps its compiled kernels and loaded specs for every
-    # asset it gets; one asset per task, handed to whichever worker is free (assets differ in size)
-    with worker_pool(min(workers, len(assets)), _init_worker, (job,)) as pool:
-        results = []
-        for k, r in enumerate(pool.map(_pooled, assets)):
-            results.append(r)
-            tick(k + 1, len(assets))
-        return results
+    return _run_shared(job, assets, min(workers, len(assets)), tick)
+
+
+def _run_shared(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetResult]:
+    """``workers`` processes share the assets: this one and ``workers - 1`` spawned workers.
+
+    This process is ready at once, while a spawned worker first spends about 2 CPU-s importing
+    fdd and loading numba's kernels, so running assets here too saves one worker's start-up and
+    keeps as many processes busy as there are workers. Each worker imports fdd once and keeps
+    its compiled kernels and loaded specs for every asset it gets; one asset per task, and each
+    worker has a second task queued so that it never waits for this process to hand it one.
+    This process takes the next asset whenever no task has finished.
+    """
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    results: list[AssetResult | None] = [None] * len(assets)
+    pending: dict = {}
+    nxt = done = 0
+    with worker_pool(workers - 1, _init_worker, (job,), share=workers) as pool:
+        try:
+            while nxt < len(assets) or pending:
+                while nxt < len(assets) and len(pending) < 2 * (workers - 1):
+                    pending[pool.submit(_pooled, assets[nxt])] = nxt
+                    nxt += 1
+                finished = [f for f in pending if f.done()]
+                if not finished and nxt < len(assets):
+                    results[nxt] = run_asset(job, assets[nxt])
+                    nxt += 1
+                    done += 1
+                    tick(done, len(assets))
+                    continue
+                if not finished:
+                    finished = wait(pending, return_when=FIRST_COMPLETED).done
+                for f in finished:
+                    results[pending.pop(f)] = f.result()
+                    done += 1
+                    tick(done, len(assets))
+        finally:
+            cool()  # this process goes on: later single commands load afresh
+    return results
 
 
 def _run_dask(job: Job, assets: list[Asset], scheduler: str, tick) -> list[AssetResult]:

@@ -52,22 +52,23 @@ THREAD_VARIABLES = ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS"
 
 
 @contextlib.contextmanager
-def worker_pool(workers: int, initializer=None, initargs=()):
+def worker_pool(workers: int, initializer=None, initargs=(), share: int | None = None):
     """``workers`` local worker processes (a :class:`concurrent.futures.ProcessPoolExecutor`), started by spawn.
 
     Spawn, not fork: polars' reader threads in this process would deadlock a forked child. A
     worker that dies (killed, out of memory) breaks the pool, and the run stops with an error
-    instead of waiting for it. Each worker's thread pools are capped at ``cores // workers``
-    threads: the variables are read when a library is imported, so they are set in the
-    environment the workers start from while the pool lives (the libraries of this process are
-    loaded already, or load after it, with the user's settings). On leaving, the workers are
+    instead of waiting for it. Each worker's thread pools are capped at ``cores // share``
+    threads (``share``: the processes that run tasks, ``workers`` unless this process runs some
+    too): the variables are read when a library is imported, so they are set in the environment
+    the workers start from while the pool lives (a library this process loads while the pool
+    lives gets the same cap; one loaded before keeps the user's settings). On leaving, the workers are
     terminated rather than joined: every task has returned by then and its outputs were renamed
     into place, and a worker's orderly exit (unloading numba and polars) costs about 0.4 s.
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    threads = str(max(1, (os.cpu_count() or 1) // workers))
+    threads = str(max(1, (os.cpu_count() or 1) // (share or workers)))
     saved = {k: os.environ.get(k) for k in THREAD_VARIABLES}
     for k in THREAD_VARIABLES:
         os.environ.setdefault(k, threads)
