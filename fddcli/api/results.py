@@ -745,7 +745,8 @@ MODELS: dict[str, tuple[type, ...]] = {
     "rules check": (RulesCheck,),
     "detect": (Detection,),
     "pca show": (MonitorSummary,),
-    "diagnose": (Diagnosis,),
+    "diagnose": (Diagnosis, _st.ConsistencyDiagnosis),
+    "residuals": (_st.StructuralResiduals,),
     "eval": (Evaluation,),
     "des abstract": (Abstraction,),
     "observability": (Observability, AlphaBeta),
@@ -764,6 +765,8 @@ MODELS: dict[str, tuple[type, ...]] = {
 }
 
 _ONE_OF = {
+    "diagnose": "A diagnoser's isolated faults and places, or without --rules the faults consistent with the "
+                "alarmed structural residuals (their fault signature matrix).",
     "observability": "Either the FO summary of a state CSV (eq 4-31) or, with --model, the sampled alpha-beta "
                      "table (Definition 4.7).",
     "diagnosability": "A crisp model's verifier verdict (with a witness), a fuzzy model's sampled gamma-delta "
