@@ -9,7 +9,7 @@ from .console import info
 from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
-METHODS = ("model", "luenberger", "parity", "fdeds")
+METHODS = ("model", "luenberger", "parity", "fdeds", "structural")
 
 
 def _poles(text: str | None):
@@ -47,7 +47,9 @@ def residuals(
     method: str = typer.Option("model", "--method", metavar="METHOD",
                                help="'model' (open-loop simulation with the measured inputs), 'luenberger' "
                                     "(observer, eqs 5-5/5-7), 'parity' (parity space, eqs 2-2/2-3) or 'fdeds' "
-                                    "(event-based observer of an FDEDS model, eq 5-11)."),
+                                    "(event-based observer of an FDEDS model, eq 5-11) or 'structural' (one "
+                                    "residual per MSO set, its sequential generator integrated; see "
+                                    "'fdd structure resgen')."),
     observer: Optional[str] = typer.Option(None, "--observer", metavar="OBSERVER.yaml",
                                            help="Observer gain file (kind: observer), e.g. from 'fdd observer "
                                                 "train' (luenberger, fdeds)."),
@@ -71,6 +73,14 @@ def residuals(
                                         help="Observer poles for --gain place, one per state (e.g. '-5,-6,-1+2j,-1-2j')."),
     order: int = typer.Option(2, "--order", min=1, metavar="S", help="Window order s of the parity relations."),
     raw: bool = typer.Option(False, "--raw", help="Write y − ŷ in output units (no normalisation into [−1, 1])."),
+    mso: Optional[List[str]] = typer.Option(None, "--mso", metavar="NAME",
+                                            help="structural: an MSO set by name (MSO1, ... as 'fdd structure mso' "
+                                                 "numbers them); repeatable (default: the first minimal selection "
+                                                 "keeping the sets' isolability)."),
+    as_json: bool = typer.Option(False, "--json",
+                                 help="structural: print the residuals, their fault signature matrix and "
+                                      "thresholds as JSON on stdout instead of the CSV (with -o, the CSV still "
+                                      "goes to the file)."),
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT.csv",
                                          help="Write the residual CSV here (default: stdout); for a fleet a folder "
                                               "DIR/ that gets DIR/<asset>.csv."),
@@ -79,15 +89,23 @@ def residuals(
     workers: Optional[int] = workers_option(),
     scheduler: Optional[str] = scheduler_option(),
 ) -> None:
-    """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value."""
+    """Write 'time' and one residual column 'r.<output>' per measured output, normalised by its nominal value.
+
+    With --method structural, one column 'r.<MSO>' per MSO set instead,
+    and the sidecar of -o FILE holds the sets' fault signature matrix and
+    alarm thresholds, from which 'fdd diagnose FILE' isolates by
+    consistency.
+    """
     from ..api import write_residuals
     from ..data import check_format
     from ..data.sidecar import write_sidecar
     from .output import options
 
     if method not in METHODS:
-        raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'",
-                                 param_hint="--method")
+        raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity', 'fdeds' or 'structural', but found "
+                                 f"'{method}'", param_hint="--method")
+    if method != "structural" and (mso or as_json):
+        raise typer.BadParameter("applies to --method structural only", param_hint="--mso" if mso else "--json")
     fmt = check_format(fmt)
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
@@ -101,6 +119,8 @@ def residuals(
                                 fmt, chunk_rows, _tupled(_weights(q, "--q")), _tupled(_weights(r, "--r")))
         return run_fleet(opts, data, output, True, workers, scheduler)
     data = data[0]
+    if method == "structural":
+        return _structural(spec, data, output, mso or [], raw, fmt, chunk_rows, as_json)
     with options():
         run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
                               order=order, raw=raw, measured=names, states=states, fmt=fmt, chunk_rows=chunk_rows,
@@ -117,6 +137,23 @@ def residuals(
 
     commanded_note(spec, "residuals")
     info(f"{method} residuals of {len(run.columns) - 1} signals over {run.samples} samples; largest |r|: {peaks}")
+
+
+def _structural(spec, data, output, mso, raw, fmt, chunk_rows, as_json) -> None:
+    """--method structural: write the residuals, then the sidecar with their signatures (or --json)."""
+    from ..api.structure import write_structural_residuals
+    from ..data.sidecar import write_sidecar
+    from .output import emit_json
+
+    rep = write_structural_residuals(spec, data, output if (output or not as_json) else False, mso=mso, raw=raw,
+                                     fmt=fmt, chunk_rows=chunk_rows)
+    doc = rep.to_dict()
+    write_sidecar(output, "residuals", command="residuals", spec=spec, method="structural", normalised=not raw,
+                  faults=doc["faults"], residuals=doc["residuals"], fsm=doc["fsm"])
+    if as_json:
+        emit_json(rep)
+    peaks = ", ".join(f"{r.name} {r.peak:.3g}" for r in rep.residuals if r.peak is not None)
+    info(f"structural residuals of {len(rep.residuals)} MSO sets over {rep.samples} samples; largest |r|: {peaks}")
 
 
 def register(app: typer.Typer) -> None:
