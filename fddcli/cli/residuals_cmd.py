@@ -106,6 +106,9 @@ def residuals(
                                  f"'{method}'", param_hint="--method")
     if method != "structural" and (mso or as_json):
         raise typer.BadParameter("applies to --method structural only", param_hint="--mso" if mso else "--json")
+    if method == "structural" and fleet_mode(data):
+        raise typer.BadParameter("structural residuals run one data file at a time (its sidecar holds their fault "
+                                 "signatures); run the command once per asset", param_hint="--method")
     fmt = check_format(fmt)
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
