@@ -214,11 +214,11 @@ def test_unknown_json_and_yaml_are_exit_4(cli, tmp_path):
                                             "simulate, residuals, detect, diagnose, des run, observability, pca "
                                             "fit/show, eval, identify or invert (--json)\n")
     spec = tmp_path / "x.yaml"
-    spec.write_text("fdd: 1\nkind: plant\n")
+    spec.write_text("fdd: 1\nkind: scenario\n")
     result = cli("report", spec)
-    assert (result.code, result.err) == (4, f"{spec}: error: unknown kind of YAML input 'plant'; expected a PCA "
+    assert (result.code, result.err) == (4, f"{spec}: error: unknown kind of YAML input 'scenario'; expected a PCA "
                                             "monitor (kind: monitor) written by 'fdd pca fit', a rule base (kind: "
-                                            "fuzzy) or a diagnoser (kind: diagnoser)\n")
+                                            "fuzzy), a diagnoser (kind: diagnoser) or a plant (kind: plant)\n")
 
 
 def test_sidecar_from_a_newer_fdd_is_exit_4(cli, outputs, tmp_path):

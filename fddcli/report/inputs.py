@@ -205,9 +205,12 @@ def _yaml(path: str, meta: dict | None) -> Input:
         return rule_input(path)
     if found == "diagnoser":
         return diagnoser_input(path)
+    if found == "plant":  # its structure: the DM incidence and isolability pictures (report/structure_section.py)
+        return Input(path, "plant")
     if found != "monitor":
         raise DataError(f"unknown kind of YAML input '{found}'; expected a PCA monitor (kind: monitor) "
-                        "written by 'fdd pca fit', a rule base (kind: fuzzy) or a diagnoser (kind: diagnoser)", path)
+                        "written by 'fdd pca fit', a rule base (kind: fuzzy), a diagnoser (kind: diagnoser) or a "
+                        "plant (kind: plant)", path)
     return _monitor(path, meta)
 
 

@@ -8,6 +8,7 @@ import numpy as np
 from . import plots
 from .document import Caveat, Figure, Links, Section, Table
 from .inputs import Input
+from .structure_section import structure as plant_structure
 
 
 def fmt(v, digits: int = 4) -> str:
@@ -357,7 +358,7 @@ BUILDERS = {
     "simulation": simulation, "residuals": residuals, "detect": detect, "detect-summary": detect_summary,
     "monitor": monitor, "pca-show": pca_show, "diagnosis": diagnosis, "diagnosis-summary": diagnosis_summary,
     "des-run": des_run, "observability": observability, "evaluation": evaluation, "estimation": estimation,
-    "table": table,
+    "table": table, "plant": plant_structure,
 }
 
 
