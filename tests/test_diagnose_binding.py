@@ -29,9 +29,13 @@ def test_parse_bind_forms():
     ("s=a,,b", "--bind 's=a,,b': empty column name"),
 ])
 def test_parse_bind_errors(text, message):
+    """The library names its parameter ('binds'), the command line prints the option ('--bind')."""
+    from fddcli.errors import command_line_text
+
     with pytest.raises(UsageError) as exc:
         parse_bind(text)
-    assert str(exc.value) == message
+    assert command_line_text(exc.value.args[0]) == message
+    assert str(exc.value) == message.replace("--bind", "binds", 1)
 
 
 def test_read_sources_combines_normalises_and_clips():

@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 from typing import Sequence
 
-from ..errors import DataError, OptionError
+from ..errors import DataError, Named, OptionError
 from ..resources import spec_path
 from .common import as_table, input_name, is_loaded, memo
 from .results import Contribution, Detection, FirstAlarm, MonitorSummary, VarianceRow
@@ -39,13 +39,14 @@ def fit_monitor(data, columns: Sequence[str] | None = None, lags: int = 1, compo
     from ..spec.monitor import SPE_LIMIT_METHODS
 
     if components is not None and variance is not None:
-        raise OptionError("give either --components or --variance, not both", "--variance")
+        raise OptionError(Named("give either {components} or {variance}, not both", "components", "variance"),
+                          "variance")
     if variance is not None and not 0.0 < variance <= 1.0:
-        raise OptionError(f"expected a fraction in (0, 1], but found '{variance}'", "--variance")
+        raise OptionError(f"expected a fraction in (0, 1], but found '{variance}'", "variance")
     if not 0.0 < confidence < 1.0:
-        raise OptionError(f"expected a level in (0, 1), but found '{confidence}'", "--confidence")
+        raise OptionError(f"expected a level in (0, 1), but found '{confidence}'", "confidence")
     if spe_limit not in SPE_LIMIT_METHODS:
-        raise OptionError(f"expected 'jackson-mudholkar' or 'box', but found '{spe_limit}'", "--spe-limit")
+        raise OptionError(f"expected 'jackson-mudholkar' or 'box', but found '{spe_limit}'", "spe_limit")
     table = as_table(data)
     names = list(columns) if columns is not None else None
     if names is None:
@@ -110,7 +111,7 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
     from ..detect.stream import STATISTICS, MonitorStream, stream_detect
 
     if statistic not in STATISTICS:
-        raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "--statistic")
+        raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "statistic")
     name = input_name(monitor, "<monitor>")
     model = load_monitor(monitor)
     stream = MonitorStream(model, statistic, persist)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
-from ..errors import Issue, OptionError, SpecError, UsageError, did_you_mean
+from ..errors import Issue, Named, OptionError, SpecError, UsageError, did_you_mean
 from ..resources import spec_path
 from .common import as_table, input_name, is_loaded, memo
 from .results import Evaluation, IssueDoc, OutputRange, RuleFileReport, RulesCheck, RuleSetSummary
@@ -18,7 +18,7 @@ def pick_system(checked: dict, kind: str | None, file: str):
             return next(iter(checked.values()))
         if "fdes" in checked:
             return checked["fdes"]
-        raise UsageError(f"'{file}' holds several rule sets ({names}); choose one with --system")
+        raise UsageError(Named(f"'{file}' holds several rule sets ({names}); choose one with {{system}}", "system"))
     if kind not in checked:
         raise UsageError(f"no rule set '{kind}' in '{file}'{did_you_mean(kind, checked)}; expected one of {names}")
     return checked[kind]
@@ -218,11 +218,11 @@ def _parse_at(text: str, names: list[str]) -> dict[str, float]:
         name = name.strip()
         if not sep or name not in names:
             raise OptionError(f"expected IN=V with IN one of {', '.join(names)}, but found '{part.strip()}'"
-                              + (did_you_mean(name, names) if sep else ""), "--at")
+                              + (did_you_mean(name, names) if sep else ""), "at")
         try:
             out[name] = float(value)
         except ValueError:
-            raise OptionError(f"expected a number for '{name}', but found '{value.strip()}'", "--at") from None
+            raise OptionError(f"expected a number for '{name}', but found '{value.strip()}'", "at") from None
     return out
 
 
@@ -248,10 +248,10 @@ def plot_rules(path, fmt: str, system: str | None = None, surface: str | None = 
         pair = tuple(s.strip() for s in surface.split(","))
         if len(pair) != 2 or any(p not in names for p in pair) or pair[0] == pair[1]:
             raise OptionError(f"expected two different inputs of {', '.join(names)}, but found '{surface}'",
-                              "--surface")
+                              "surface")
         outs = [v.name for v in chosen.system.outputs]
         if output is not None and output not in outs:
             raise OptionError(f"no output '{output}'{did_you_mean(output, outs)}; expected one of {', '.join(outs)}",
-                              "--output")
+                              "output")
     program = compile_any(chosen, loaded.smap.span) if pair else None
     return rules_plot(chosen, program, pair, output, point, fmt)

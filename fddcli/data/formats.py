@@ -14,7 +14,7 @@ arrow      ``.arrow``, ``.ipc``,       Arrow IPC file (Feather v2)
 """
 from __future__ import annotations
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
 
 #: every format name ``--format`` accepts
 FORMATS = ("csv", "tsv", "csv.gz", "tsv.gz", "parquet", "arrow")
@@ -26,11 +26,16 @@ _SUFFIXES = (
 )
 
 
+#: the parameter of the library's functions that ``--format`` sets
+FLAGS = {"fmt": "--format"}
+
+
 def check_format(fmt: str | None) -> str | None:
     """``fmt`` if it names a format (``None`` passes), else a usage error (exit 2)."""
     if fmt is None or fmt in FORMATS:
         return fmt
-    raise UsageError(f"--format must be one of {', '.join(repr(f) for f in FORMATS)}, but found '{fmt}'")
+    raise UsageError(Named(f"{{fmt}} must be one of {', '.join(repr(f) for f in FORMATS)}, but found '{fmt}'", "fmt",
+                           flags=FLAGS))
 
 
 def format_of(path: str | None, fmt: str | None = None) -> str:

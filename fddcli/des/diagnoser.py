@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
 from .model import Automaton
 
 
@@ -60,8 +60,8 @@ def explore(initial, moves, max_states: int, what: str) -> tuple[list, list[tupl
         for e, nxt in moves(states[k]):
             if nxt not in index:
                 if len(states) >= max_states:
-                    raise UsageError(f"{what} has more than {max_states} states; "
-                                     "raise --max-states or use 'fdd diagnosability' (polynomial)")
+                    raise UsageError(Named(f"{what} has more than {max_states} states; "
+                                           "raise {max_states} or use 'fdd diagnosability' (polynomial)", "max_states"))
                 index[nxt] = len(states)
                 states.append(nxt)
                 queue.append(index[nxt])

@@ -234,7 +234,7 @@ def observability_stream(state: str, places: list[str] | None, composition: str,
     import contextlib
 
     from ..data import iter_table_chunks, open_table
-    from ..errors import DataError
+    from ..errors import DataError, Named
 
     rows = 0
     import math
@@ -259,8 +259,9 @@ def observability_stream(state: str, places: list[str] | None, composition: str,
             fo = fuzzy_observability(q, composition)
             nan_rows = np.flatnonzero(np.isnan(fo))
             if len(nan_rows) and empty == "error":
-                raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
-                                "pass '--empty nan' to write NaN", chunk.file, chunk.row_of(int(nan_rows[0])))
+                raise DataError(Named("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = "
+                                      "0); pass '{empty} nan' to write NaN", "empty"),
+                                chunk.file, chunk.row_of(int(nan_rows[0])))
             ok = ~np.isnan(fo)
             if ok.any():
                 lo, hi = min(lo, float(fo[ok].min())), max(hi, float(fo[ok].max()))

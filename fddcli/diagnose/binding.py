@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DataError, UsageError, did_you_mean
+from ..errors import DataError, Named, UsageError, did_you_mean
 
 COMBINE = ("rms", "mean", "max_abs")
 
@@ -53,6 +53,11 @@ def from_source(src) -> ColumnBinding:
 _BIND = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*)\s*=\s*([^:]+?)\s*(?::\s*([^:]+?)\s*)?$")
 
 
+def _named(text: str) -> Named:
+    """A message naming the ``binds`` parameter (``--bind`` on the command line)."""
+    return Named(text, "binds", flags={"binds": "--bind"})
+
+
 def parse_bind(text: str) -> tuple[str, tuple[str, ...], float | None]:
     """Parse ``INPUT=COLUMN[:SCALE]`` (``COLUMN`` may be ``c1,c2,c3``, combined).
 
@@ -67,11 +72,11 @@ def parse_bind(text: str) -> tuple[str, tuple[str, ...], float | None]:
     """
     m = _BIND.match(text)
     if not m:
-        raise UsageError(f"--bind expects INPUT=COLUMN[:SCALE] (e.g. 'speed_residual=r.speed:0.2'), "
-                         f"but found '{text}'")
+        raise UsageError(_named(f"{{binds}} expects INPUT=COLUMN[:SCALE] (e.g. 'speed_residual=r.speed:0.2'), "
+                                f"but found '{text}'"))
     name, cols, scale = m.group(1), tuple(c.strip() for c in m.group(2).split(",")), m.group(3)
     if not all(cols):
-        raise UsageError(f"--bind '{text}': empty column name")
+        raise UsageError(_named(f"{{binds}} '{text}': empty column name"))
     value = None
     if scale is not None:
         try:
@@ -79,7 +84,7 @@ def parse_bind(text: str) -> tuple[str, tuple[str, ...], float | None]:
         except ValueError:
             value = math.nan
         if not (math.isfinite(value) and value > 0):
-            raise UsageError(f"--bind '{text}': the scale must be a positive number, but found '{scale}'")
+            raise UsageError(_named(f"{{binds}} '{text}': the scale must be a positive number, but found '{scale}'"))
     return name, cols, value
 
 
@@ -112,8 +117,8 @@ def apply_binds(names: tuple[str, ...], declared: list[ColumnBinding | None], bi
     for text in binds or ():
         name, cols, scale = parse_bind(text)
         if name not in names:
-            raise UsageError(f"--bind '{text}': no input or source '{name}'{did_you_mean(name, names)}; "
-                             f"expected one of {', '.join(repr(n) for n in names)}")
+            raise UsageError(_named(f"{{binds}} '{text}': no input or source '{name}'{did_you_mean(name, names)}; "
+                                    f"expected one of {', '.join(repr(n) for n in names)}"))
         k = names.index(name)
         out[k] = override(declared[k], cols, scale, magnitude_default(name))
     return out

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import UsageError, did_you_mean
+from ..errors import Named, UsageError, did_you_mean
 from ..priority import FaultAssessment
 
 
@@ -33,18 +33,19 @@ def parse_gate(fail_on: str, max_degree: float | None, places: tuple[str, ...]) 
     """The gate ``--fail-on`` and ``--max-degree`` describe; exit 2 naming an unknown fault place."""
     word = fail_on.strip()
     if max_degree is not None and not 0.0 <= max_degree <= 1.0:
-        raise UsageError(f"--max-degree takes a degree in [0, 1], but found '{max_degree:g}'")
+        raise UsageError(Named(f"{{max_degree}} takes a degree in [0, 1], but found '{max_degree:g}'", "max_degree"))
     if word == "any":
         return Gate(None, max_degree)
     if word == "none":
         return Gate(frozenset(), max_degree)
     names = [w.strip() for w in word.split(",") if w.strip()]
     if not names:
-        raise UsageError("--fail-on takes 'any', 'none' or fault place names separated by commas, but found ''")
+        raise UsageError(Named("{fail_on} takes 'any', 'none' or fault place names separated by commas, but found ''",
+                               "fail_on"))
     for n in names:
         if n not in places:
-            raise UsageError(f"--fail-on names no fault place '{n}'{did_you_mean(n, places)}; expected 'any', "
-                             f"'none' or one of " + ", ".join(f"'{p}'" for p in places))
+            raise UsageError(Named(f"{{fail_on}} names no fault place '{n}'{did_you_mean(n, places)}; expected 'any', "
+                                   f"'none' or one of " + ", ".join(f"'{p}'" for p in places), "fail_on"))
     return Gate(frozenset(names), max_degree)
 
 

@@ -30,7 +30,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import DataError, NumericalError, UsageError
+from ..errors import DataError, Named, NumericalError, UsageError
 from ..plants.core import Plant
 from ..priority import FaultAssessment, rank_faults
 from .uncertainty import Adequacy
@@ -340,7 +340,7 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
         raise UsageError(f"'fdd invert' needs a static network plant, but '{plant.name}' is of type '{plant.type}'; "
                          "use 'fdd identify' for dynamic plants")
     if starts < 1:
-        raise UsageError(f"--starts must be at least 1, but found '{starts}'")
+        raise UsageError(Named(f"{{starts}} must be at least 1, but found '{starts}'", "starts"))
     names = tuple(leaks) if leaks else tuple(plant.faults)
     usable = measurement_columns(plant)
     cols = [c for c in table.columns if c in usable]
@@ -349,8 +349,8 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
         picked = [c for c in cols if any(p.match(c) for p in pats)]
         for pat, p in zip(measure, pats):
             if not any(p.match(c) for c in cols):
-                raise DataError(f"--measure '{pat}' matches no column of the data; it has "
-                                f"{', '.join(repr(c) for c in table.columns)}", table.file, 1)
+                raise DataError(Named(f"{{measure}} '{pat}' matches no column of the data; it has "
+                                      f"{', '.join(repr(c) for c in table.columns)}", "measure"), table.file, 1)
         cols = picked
     st = structure(plant, cols, names)
     need_p = [f"Ps_{plant.network_spec.base.nodes[i]}" for i in plant.network_spec.supplies

@@ -185,13 +185,13 @@ def error_line(exc: BaseException, bridges_options: bool) -> tuple[int, str]:
     A command that bridges the library's :class:`~fddcli.errors.OptionError` prints it in the
     command line's usage form; any other failure is a bug, reported as the command line does.
     """
-    from ..errors import FddError, OptionError
+    from ..errors import FddError, OptionError, command_line_render, command_line_text
 
     if isinstance(exc, OptionError) and bridges_options:
         where = f" for {exc.option}" if exc.option else ""
-        return int(ExitCode.USAGE), f"Error: Invalid value{where}: {exc}"
+        return int(ExitCode.USAGE), f"Error: Invalid value{where}: {command_line_text(exc.args[0])}"
     if isinstance(exc, FddError):
-        lines = [ln for ln in exc.render().splitlines() if ln.strip()]
+        lines = [ln for ln in command_line_render(exc).splitlines() if ln.strip()]
         return int(exc.exit_code), lines[-1] if lines else f"exit {int(exc.exit_code)}"
     return int(ExitCode.INTERNAL), (f"internal error: {type(exc).__name__}: {exc} "
                                     "(run with --debug for the traceback)")
