@@ -61,8 +61,10 @@ def write_page(report, output: str | None, fmt: str = "png") -> list[Path]:
 def report(
     inputs: list[str] = typer.Argument(..., metavar="INPUT...",
                                        help="Outputs of fdd (CSV or --json documents, PCA monitors), any other "
-                                            "CSV, and rule bases (.fis, .fll, YAML kind: fuzzy, or a diagnoser "
-                                            "spec: the rule bases it runs); '-' reads one from stdin. The kind "
+                                            "CSV, rule bases (.fis, .fll, YAML kind: fuzzy, or a diagnoser "
+                                            "spec: the rule bases it runs) and plant specs (kind: plant: the "
+                                            "incidence in Dulmage-Mendelsohn order and the isolability matrix as "
+                                            "pictures); '-' reads one from stdin. The kind "
                                             "comes from the sidecar FILE.fdd.json, or else from the columns or "
                                             "the spec's kind."),
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="REPORT.html|REPORT.md",
