@@ -1,13 +1,14 @@
-"""Benchmark of ``fdd extract kmeans`` with every default on the two plants that are not the thesis'.
+"""Benchmark of ``fdd extract kmeans`` with every default on the plants that are not the thesis'.
 
-Issue 26 part 6: on specs/dc_motor.yaml and specs/cstr.yaml, ``fdd extract kmeans SPEC -o RULES``
-with its defaults (single:50%, --centres auto sweeping 2..128, 10 restarts, N = 20) should take
-under 60 s on the 2-core machine. Each figure is the best of --repeats runs of the whole command
+Issue 26 part 6: on specs/three_tank.yaml, specs/dc_motor.yaml and specs/cstr.yaml,
+``fdd extract kmeans SPEC -o RULES`` with its defaults (spread:3, three sizes per fault; three noisy
+healthy runs for the detector's floor; --centres auto sweeping 2..128 over at most 2000 of the
+samples, 10 restarts, N = 20) should take under 60 s on the 2-core machine. Each figure is the best of --repeats runs of the whole command
 as its own process (start-up, the training simulations, the k-means sweep, writing and checking the
 diagnoser on its training runs), wall clock and CPU (user + sys of the child).
 
 Baseline, measured in the same run: ``fdd simulate`` of the plant's base scenario once per training
-fault type in one process (``python -c`` over the library), the floor an extraction cannot beat
+fault type and noisy healthy run in one process (``python -c`` over the library), the floor an extraction cannot beat
 (it simulates those runs and then clusters them), and a bare ``fdd --version`` (process start).
 
 Run: python bench/bench_extract_new_plants.py [--repeats 2] [--plants dc_motor,cstr]
@@ -46,14 +47,15 @@ def best(argv: list[str], repeats: int) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=2, help="runs of each command; the best is kept")
-    ap.add_argument("--plants", default="dc_motor,cstr", help="shipped plant specs, comma-separated")
+    ap.add_argument("--plants", default="three_tank,dc_motor,cstr", help="shipped plant specs, comma-separated")
     args = ap.parse_args()
     py = sys.executable
     start = best([py, "-m", "fddcli", "--version"], args.repeats)
-    print(f"process start (fdd --version): wall {start[0]:.2f} s, cpu {start[1]:.2f} s")
+    print(f"process start (fdd --version): wall {start[0]:.2f} s, cpu {start[1]:.2f} s; load average "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (wall over cpu is what the load adds)")
     for name in args.plants.split(","):
         spec = f"specs/{name}.yaml"
-        sims = ("import fddcli.api as f; p = f.load_plant('%s'); n = len(p.faults) + 1\n"
+        sims = ("import fddcli.api as f; p = f.load_plant('%s'); n = 3 * len(p.faults) + 1 + 3\n"
                 "[f.simulate(p, 'nominal', noise=False) for _ in range(n)]" % spec)
         floor = best([py, "-c", sims], args.repeats)
         with tempfile.TemporaryDirectory() as tmp:
