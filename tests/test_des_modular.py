@@ -274,3 +274,47 @@ def test_cli_local_specifications_and_bad_command_lines(capsys, tmp_path):
     assert main(["diagnosability", BELT, "--component", SORTER, "--component", SORTER]) == 2
     assert main(["diagnosability"]) == 2
     assert main(["diagnosability", BELT, "--spec-component", str(k)]) == 2
+
+
+def test_component_diagnosers_agree_with_libfaudes_modular_diagnoser(tmp_path):
+    # walked in step from their initial states over the component's observable events: the same events
+    # are possible and the diagnoser is as sure (normal, uncertain, failed) after each (libFAUDES' plant
+    # states differ from fdd's where the two abstractions do, so estimates are compared by their labels)
+    faudes = pytest.importorskip("faudes")
+    from fddcli.des.modular import component_diagnosers
+    from test_des_codiag import _faudes_diagnoser
+
+    compared = stand_in = 0
+    for seed in range(25):
+        gv, kv, comps, specs = draw(900 + seed, tmp_path)
+        dv = faudes.GeneratorVector()
+        faudes.ModularDiagnoser(gv, kv, dv)
+        verdicts = modular_diagnosability(comps, specs).components
+        for i, (v, mine) in enumerate(component_diagnosers(comps, specs)):
+            if verdicts[i]["verdict"] != "diagnosable":
+                continue          # libFAUDES builds a diagnoser only for a diagnosable component
+            est, trans, init = _faudes_diagnoser(dv.At(i), _PlaceNames())
+            if not any(lab for st in mine.states for _, _, lab in st):
+                # no failure the component can see: libFAUDES writes a one-state normal stand-in
+                assert len(est) == 1 and {lab for _, lab in est[init]} == {False}
+                stand_in += 1
+                continue
+            mt = {(f, v.plant.events[e]): t for f, e, t in mine.transitions}
+            pairs, queue = {0: init}, [0]
+            while queue:
+                k = queue.pop()
+                assert {bool(lab) for _, _, lab in mine.states[k]} == {lab for _, lab in est[pairs[k]]}, seed
+                assert sorted(e for (f, e) in mt if f == k) == sorted(e for (f, e) in trans if f == pairs[k])
+                for (f, e), t in mt.items():
+                    if f == k and t not in pairs:
+                        pairs[t] = trans[(pairs[k], e)]
+                        queue.append(t)
+            compared += 1
+    assert compared >= 25, (compared, stand_in)
+
+
+class _PlaceNames:
+    """Stands in for the plant in _faudes_diagnoser: libFAUDES' verification plant is not at hand."""
+
+    def StateName(self, index):
+        return str(index)

@@ -50,6 +50,7 @@ import numpy as np
 
 from ..errors import UsageError
 from .automaton import Automaton, from_edges
+from .problem import Problem
 
 #: candidate abstraction alphabets tried per component before the whole alphabet is kept
 MAX_TRIES = 4096
@@ -243,9 +244,22 @@ def lift(spec: Automaton, events: tuple[str, ...]) -> Automaton:
     return from_edges(spec.places, tuple(spec.events) + tuple(free), edges, init, name=spec.name)
 
 
-def modular_diagnosability(components: list[Automaton], specs: list[Automaton] | None = None,
-                           names: list[str] | None = None) -> ModularVerdict:
-    """Decide modular diagnosability without building the product of the components.
+@dataclass(frozen=True)
+class Verification:
+    """Component ``name``'s verification problem: the plant G_i ‖ (‖_{j≠i} P_j(G_j)), its failure problem
+    against the lifted K_i, the events its diagnoser observes, and the component's abstraction."""
+
+    name: str
+    plant: Automaton
+    problem: Problem
+    observed: tuple[str, ...]
+    abstraction: Automaton
+    component: Automaton
+
+
+def verifications(components: list[Automaton], specs: list[Automaton] | None = None,
+                  names: list[str] | None = None) -> list[Verification]:
+    """The per-component verification problems of the modular test (the assumptions checked here).
 
     Parameters
     ----------
@@ -256,12 +270,7 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
         behaviour (:func:`fault_free_spec`, the failures are G_i's fault events).
     names : list of str, optional
         Component names for messages and the result (default: the automata's names).
-
-    Returns
-    -------
-    ModularVerdict
     """
-    from .codiagnosability import _lasso_witness, search_problem, site_bits
     from .language import spec_problem
 
     names = names or [c.name for c in components]
@@ -288,23 +297,42 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
         for e in c.events:
             count[e] = count.get(e, 0) + 1
     shared = {e for e, k in count.items() if k > 1}
-    alphabets = [abstraction_alphabet(c, shared & set(c.events)) for c in components]
-    abstractions = [project(c, a) for c, a in zip(components, alphabets)]
-    rows, total, memory, failing = [], 0, 0, []
+    abstractions = [project(c, abstraction_alphabet(c, shared & set(c.events))) for c in components]
+    out = []
     for i, (name, c, k) in enumerate(zip(names, components, specs)):
         obs = {e for e, o in zip(c.events, c.observable) if o}
         plant = parallel([c] + [a for j, a in enumerate(abstractions) if j != i], obs, f"{name}-verification")
-        bits = site_bits(plant, {name: tuple(e for e in plant.events if e in obs)})
-        found = search_problem(spec_problem(plant, lift(k, plant.events), name), bits, 1, plant.n_events,
-                               f"component '{name}'", False)
+        out.append(Verification(name, plant, spec_problem(plant, lift(k, plant.events), name),
+                                tuple(e for e in plant.events if e in obs), abstractions[i], c))
+    return out
+
+
+def modular_diagnosability(components: list[Automaton], specs: list[Automaton] | None = None,
+                           names: list[str] | None = None) -> ModularVerdict:
+    """Decide modular diagnosability without building the product of the components.
+
+    Parameters are those of :func:`verifications`; each component's problem is searched by the
+    co-verifier with one site (its observable events).
+
+    Returns
+    -------
+    ModularVerdict
+    """
+    from .codiagnosability import _lasso_witness, search_problem, site_bits
+
+    rows, total, memory, failing = [], 0, 0, []
+    for v in verifications(components, specs, names):
+        name, plant = v.name, v.plant
+        bits = site_bits(plant, {name: v.observed})
+        found = search_problem(v.problem, bits, 1, plant.n_events, f"component '{name}'", False)
         total += found.states
         memory = max(memory, found.memory)
         ok = found.status == 0
         if not ok:
             failing.append(name)
         rows.append({"name": name, "verdict": "diagnosable" if ok else "not-diagnosable",
-                     "abstraction": list(alphabets[i]), "abstraction_states": abstractions[i].n_places,
-                     "component_states": c.n_places, "verification_states": plant.n_places,
+                     "abstraction": list(v.abstraction.events), "abstraction_states": v.abstraction.n_places,
+                     "component_states": v.component.n_places, "verification_states": plant.n_places,
                      "witness": None if ok else _witness(_lasso_witness(name, found, plant.events, bits, [name]),
                                                          name)})
     if failing:
@@ -320,3 +348,18 @@ def _witness(w: dict, name: str) -> dict:
     """The faulty lasso on the component's verification plant and the normal lasso its diagnoser confuses it with."""
     s = w["sites"][name]
     return {"fault": name, "faulty": w["faulty"], "normal": s["normal"], "observation": s["observation"]}
+
+
+def component_diagnosers(components: list[Automaton], specs: list[Automaton] | None = None,
+                         names: list[str] | None = None, max_states: int = 100_000) -> list:
+    """Each component's diagnoser on its verification plant (libFAUDES' ``ModularDiagnoser``): an observer of
+    (state, failed) pairs over the component's observable events (:func:`.sites.build_site_diagnoser`).
+
+    Returns
+    -------
+    list of (Verification, fddcli.des.sites.SiteDiagnoser)
+    """
+    from .sites import build_site_diagnoser
+
+    return [(v, build_site_diagnoser(v.plant, v.problem, v.name, v.observed, max_states))
+            for v in verifications(components, specs, names)]
