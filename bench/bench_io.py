@@ -7,6 +7,8 @@ Prints, in one run:
   a CSV of ROWS rows, each in a subprocess (start-up, parsing, kernel, writing), in rows/s;
   beside each, the floor: polars reading the same file and writing a CSV of the same shape as
   fdd's output, in this process, and the ratio fdd / floor (the issue's goal: within 2x);
+* beside each, the same command run a second time in one process (start-up excluded: imports and
+  numba's cached kernels), against the same floor: what is left once start-up is cut;
 * the same three commands on Parquet in and out (the formats' cost beside CSV);
 * peak RSS of ``fdd observability`` (10 places), ``fdd eval`` and ``fdd detect`` at each of MEM_ROWS rows
   (the goal: flat in the input length, under 300 MB), and the same runs against the floor of the
@@ -79,6 +81,23 @@ def run_fdd(args: list[str]) -> tuple[float, float, float]:
     return dt, usage.ru_utime + usage.ru_stime, rss_kb / 1024
 
 
+#: runs one fdd command twice in one process and prints the second run's wall and CPU seconds (every
+#: thread): the command without start-up (imports, numba's cached kernels), what a warm worker pays
+_WARM_PROBE = ("import os, sys, time; from fddcli.cli.app import main; args = sys.argv[1:]; main(args); "
+               "w, c = time.perf_counter(), time.process_time(); main(args); "
+               "sys.stderr.write('\\nfdd-warm %r %r\\n' % (time.perf_counter() - w, time.process_time() - c))")
+
+
+def run_warm(args: list[str]) -> tuple[float, float]:
+    """(wall, CPU seconds) of an fdd command run in a process that has run it once already."""
+    proc = subprocess.run([sys.executable, "-c", _WARM_PROBE, "-q", *args], env=ENV, cwd=REPO,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if "fdd-warm " not in proc.stderr:
+        raise SystemExit(f"fdd {' '.join(args)} failed: {proc.stderr}")
+    wall, cpu = proc.stderr.rsplit("fdd-warm ", 1)[1].split()[:2]
+    return float(wall), float(cpu)
+
+
 def floor(path: str, out_cols: int, out: str) -> tuple[float, float]:
     """(wall, CPU seconds of every thread) of polars reading ``path`` and writing a float table of
     ``out_cols`` columns of the same length."""
@@ -141,9 +160,12 @@ def bench_e2e(tmp: str, rows: int, ext: str) -> None:
     for name, args, src, out_cols in cases:
         fdd = min((run_fdd(args)[:2] for _ in range(2)), key=lambda r: r[1])
         flo = min((floor(src, out_cols, os.path.join(tmp, f"floor{ext}")) for _ in range(2)), key=lambda r: r[1])
+        warm = run_warm(args)
         print(f"{name:14s} {ext[1:]:7s} fdd {rows / fdd[1]:10,.0f} rows/CPU-s (wall {fdd[0]:5.2f} s)   polars "
               f"read+write floor {rows / flo[1]:10,.0f} rows/CPU-s (wall {flo[0]:5.2f} s)   "
-              f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x")
+              f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x   without start-up "
+              f"{warm[1]:.2f} CPU-s ({warm[0]:.2f} s wall): {warm[1] / flo[1]:.2f}x CPU, {warm[0] / flo[0]:.2f}x wall; "
+              f"load {os.getloadavg()[0]:.1f}", flush=True)
 
 
 def bench_memory(tmp: str, sizes: list[int]) -> None:
@@ -161,7 +183,7 @@ def bench_memory(tmp: str, sizes: list[int]) -> None:
                                                  ("observability", "fo", 2, (t_fo, c_fo))):
             flo = floor(p[key], out_cols, os.path.join(tmp, "floor.csv"))
             print(f"  {name:14s} {rows:>12,} rows   fdd {rows / wall:10,.0f} rows/s wall ({cpu:6.2f} CPU-s)   "
-                  f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, wall {wall / flo[0]:.2f}x")
+                  f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, wall {wall / flo[0]:.2f}x", flush=True)
         for name in ("fo", "eval", "detect"):
             os.unlink(p[name])
 

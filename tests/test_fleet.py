@@ -120,6 +120,62 @@ def test_fleet_output_must_be_a_folder(cli, fleet, tmp_path):
     assert "a fleet writes one file per asset: -o takes a folder (DIR/)" in result.err
 
 
+def test_the_runtime_runs_a_fleet_from_an_option_object_without_a_command_line(fleet, tmp_path):
+    import dataclasses
+
+    from fddcli.api import diagnose_stream
+    from fddcli.runtime.fleet import fleet_summary, run_assets
+    from fddcli.runtime.tasks import DiagnoseOptions
+
+    opts = DiagnoseOptions(RULES, fail_on="winding", max_degree=0.7)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        opts.kind = "fdeds"
+    out = tmp_path / "out"
+    out.mkdir()
+    results = run_assets(opts, expand([str(fleet)]), str(out), workers=1)
+    for r in results:  # each asset is the API's own run of its file
+        d = diagnose_stream(RULES, fleet / f"{r.asset}.csv", str(tmp_path / "one.csv"))
+        assert r.rows == d.samples and [f["name"] for f in r.faults] == [f.name for f in d.faults]
+        assert Path(r.output).read_bytes() == (tmp_path / "one.csv").read_bytes()
+    # the gate: winding above 0.7 fails (exit 1), a fault within --max-degree does not
+    degrees = {r.asset: r.faults[0]["degree"] if r.faults else None for r in results}
+    assert {r.asset: r.code for r in results} == {a: int(d is not None and d > 0.7) for a, d in degrees.items()}
+    assert fleet_summary("diagnose", results)["totals"]["assets"] == 3
+
+
+def test_a_fleet_on_one_worker_prints_its_table(cli, fleet):
+    # each asset once replayed 'fdd -q ...', which left --quiet on for the fleet's own table
+    res = cli("diagnose", "--rules", RULES, fleet, "--workers", "1")
+    assert res.code == 1
+    assert res.err.splitlines()[:2] == ["fdd diagnose: 3 assets, 2 with a fault, 0 bad",
+                                        "asset    status  rows  faults   output or error"]
+
+
+def test_an_option_error_of_an_asset_is_the_single_command_s_error_line(cli, tmp_path):
+    from fddcli.api import fit_monitor
+    from fddcli.detect.pca import monitor_yaml
+
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((200, 3)) @ np.array([[1.0, 0.5, 0.2], [0.0, 1.0, 0.3], [0.0, 0.0, 1.0]])
+    mon = tmp_path / "monitor.yaml"
+    mon.write_text(monitor_yaml(fit_monitor((["a", "b", "c"], x))))
+    d = tmp_path / "in"
+    d.mkdir()
+    for name in ("p1", "p2"):
+        (d / f"{name}.csv").write_text("a,b,c\n" + "".join(f"{r[0]},{r[1]},{r[2]}\n" for r in x[:20]))
+    single = cli("-q", "detect", "-m", mon, d / "p1.csv", "--statistic", "zz")
+    fleet = cli("-q", "detect", "-m", mon, d, "--statistic", "zz", "--json", "--workers", "1")
+    assert (single.code, fleet.code) == (2, 4)
+    doc = json.loads(fleet.out)
+    assert [a["error"] for a in doc["assets"]] == [single.err.strip().splitlines()[-1]] * 2
+    assert [a["exit_code"] for a in doc["assets"]] == [2, 2]
+
+
+def test_a_residuals_fleet_needs_an_output_folder(cli, fleet):
+    res = cli("-q", "residuals", REPO / "specs/quadruple_tank.yaml", fleet, "--workers", "1")
+    assert (res.code, res.err) == (2, "error: a fleet's residuals go to one file per asset: give -o DIR/\n")
+
+
 def test_workers_get_their_share_of_the_cores_and_this_process_keeps_its_environment(monkeypatch):
     from fddcli.runtime.workers import THREAD_VARIABLES, worker_pool
 
