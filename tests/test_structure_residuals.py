@@ -154,6 +154,12 @@ def test_residuals_then_diagnose_isolate_by_consistency(cli, tmp_path):
         if scenario == "bias_y2":  # MSO15 alarms first (clog12 and bias_y2 consistent), then MSO18 leaves bias_y2
             assert doc["alarmed"] == ["r.MSO15", "r.MSO18"]
             assert doc["consistent_since"][0] == pytest.approx(doc["residuals"][1]["first_alarm"])
+    raw = tmp_path / "raw.csv"  # --raw residuals: the thresholds follow them into the outputs' units
+    assert cli("residuals", "specs/three_tank.yaml", tmp_path / "clog12.csv", "--method", "structural", "--raw",
+               "-o", raw).code == 0
+    doc = json.loads(cli("diagnose", raw, "--json").out)
+    assert doc["faults"] == ["clog12"]
+    assert doc["residuals"][0]["threshold"] == pytest.approx(0.006)  # 6 sigma of the 1 mm level noise, in m
     # the same signatures given explicitly, a threshold above every residual: nothing alarms
     res = cli("diagnose", tmp_path / "r_clog12.csv", "--signatures", tmp_path / "r_nominal.csv.fdd.json",
               "--threshold", "0.9", "--json")

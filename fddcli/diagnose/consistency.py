@@ -38,12 +38,18 @@ class Signatures:
 
 
 def signatures_from(doc, file: str) -> Signatures:
-    """The signatures in an ``fdd residuals --method structural`` sidecar or ``--json`` document (exit 4 if not)."""
+    """The signatures in an ``fdd residuals --method structural`` sidecar or ``--json`` document (exit 4 if not).
+
+    The thresholds are of the normalised residuals; for ``--raw`` residuals (``normalised: false``) they are
+    multiplied by each residual's scale.
+    """
     try:
         faults = tuple(str(f) for f in doc["faults"])
         entries = list(doc["residuals"])
         names = tuple(str(e["name"]) for e in entries)
         thresholds = np.array([float(e["threshold"]) for e in entries], dtype=np.float64)
+        if doc.get("normalised") is False:  # --raw residuals: the thresholds in the residuals' own units
+            thresholds = thresholds * np.array([float(e["scale"]) for e in entries], dtype=np.float64)
         fsm = np.array(doc["fsm"], dtype=bool).reshape(len(names), len(faults))
     except (KeyError, TypeError, ValueError):
         raise DataError("expected the fault signatures of structural residuals ('faults', 'residuals' with "
