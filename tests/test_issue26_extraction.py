@@ -151,3 +151,13 @@ def test_diagnose_and_report_say_the_residuals_came_from_the_commanded_input(cli
     r = cli("diagnose", "--rules", tmp_path / "rules_diagnoser.yaml", "-", "--exit-zero",
             stdin=(tmp_path / "res.csv").read_text())
     assert "note:" not in r.err
+
+
+def test_a_negative_trained_size_gives_a_valid_rule_spec(cli, tmp_path):
+    # the label of a -100 % size was named 'f-100', which the rule spec refuses (error E204)
+    r = cli("-q", "extract", "kmeans", str(SPECS / "dc_motor.yaml"), "-s", "i_bias=-1,i_bias=1", "--centres", "4",
+            "--restarts", "1", "--sequence", "5", "-o", tmp_path / "neg.yaml")
+    assert r.code == 0, r.err
+    text = (tmp_path / "neg.yaml").read_text()
+    assert "{name: fm100, mf: trimf, params: [-2, -1, 0]}" in text and "{name: f100," in text
+    assert cli("rules", "check", tmp_path / "neg.yaml").code == 0

@@ -221,21 +221,23 @@ def spread_sizes(fault, n: int) -> tuple[float, ...]:
     fractions ``0.1 ... 0.8`` of that span in geometric progression (``n = 3``: 0.1, 0.283, 0.8), so
     the rule base sees the fault small (incipient) and large, a factor 8 apart, and isolates it at
     sizes other than one trained size; the far end stays short of the bound, where a fault may
-    saturate the plant. Without bounds, the span is the fault's reference (its ``nominal``).
+    saturate the plant. Bounds on both sides of zero (a bias of either sign) spread over the larger
+    side only: a place alarms on a degree above its threshold, so a negative size's rule could not
+    isolate it. Without bounds, the span is the fault's reference (its ``nominal``).
     """
     from ..errors import UsageError
 
     if fault.bounds is not None and fault.bounds[1] > fault.bounds[0]:
         lo, hi = fault.bounds
         near = 0.0 if lo <= 0.0 <= hi else (lo if abs(lo) < abs(hi) else hi)
-        far = hi if abs(hi - near) >= abs(lo - near) else lo
+        spans = [(near, hi if abs(hi - near) >= abs(lo - near) else lo)]
     elif fault.reference() is not None:
-        near, far = 0.0, fault.reference()[0]
+        spans = [(0.0, fault.reference()[0])]
     else:
         raise UsageError(f"fault '{fault.name}' declares neither bounds nor a nominal value, so 'spread:{n}' in "
                          "--scenarios has nothing to spread its sizes over; give its sizes, e.g. 'single:0.1/0.5'")
     fr = (np.geomspace(SPREAD[0], SPREAD[1], n) if n > 1 else np.asarray([np.sqrt(SPREAD[0] * SPREAD[1])]))
-    return tuple(float(near + (far - near) * v) for v in fr)
+    return tuple(float(near + (far - near) * v) for near, far in spans for v in fr)
 
 
 def with_ramps(types: list[FaultType], ramp: float) -> list[FaultType]:
@@ -499,7 +501,8 @@ def _terms(levels: tuple[float, ...]) -> tuple[list[tuple[str, list[float]]], tu
         right = levels[i + 1] if i + 1 < len(levels) else None
         w_left = c - left if left is not None else (right - c if right is not None else 0.5)
         w_right = right - c if right is not None else w_left
-        out.append((f"f{int(round(c * 100))}", [c - w_left, c, c + w_right]))
+        pct = int(round(c * 100))  # f50: 50 % of the reference; fm50: -50 % (a name has no '-')
+        out.append((f"f{pct}" if pct >= 0 else f"fm{-pct}", [c - w_left, c, c + w_right]))
     lo = min(t[1][0] for t in out)
     hi = max(t[1][2] for t in out)
     return out, (lo, hi)
