@@ -199,6 +199,8 @@ def test_bad_requests_are_one_line_and_exit_2(cli, tmp_path):
     assert res.code == 2 and "applies to --method structural only" in res.err
     res = cli("residuals", "specs/three_tank.yaml", data, data, "--method", "structural", "-o", tmp_path / "out/")
     assert res.code == 2 and "structural residuals run one data file at a time" in res.err
+    res = cli("diagnose", data, "--rules", "specs/motor_diagnoser.yaml", "--match", "exact")
+    assert res.code == 2 and "diagnose structural residuals, without --rules" in res.err
     res = cli("diagnose", data)  # no --rules and no structural sidecar
     assert res.code == 2 and "missing option '--rules'" in res.err
     missing = tmp_path / "cut.csv"

@@ -559,7 +559,7 @@ def residual_bank(spec, mso: list[str] = ()):
                           f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
                           "--method model", "--method")
     s = structure_of(loaded.model, plant, loaded.smap)
-    rep = resgen(s, list(mso), "int")
+    rep = resgen(s, list(dict.fromkeys(mso)), "int")  # a set named twice is one residual
     for g in rep.generators:
         if g.residual is None or g.residual.startswith("diff:"):
             raise OptionError(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under integral "

@@ -82,6 +82,9 @@ def register(app: typer.Typer) -> None:
             from .consistency import missing_rules
 
             raise missing_rules()
+        if signatures is not None or threshold is not None or persistence != 1 or match != "consistent":
+            raise UsageError("--signatures, --threshold, --persistence and --match diagnose structural residuals, "
+                             "without --rules")
         if output_format not in (None, "github", "junit"):
             raise UsageError(f"--output-format must be 'github' or 'junit', but found '{output_format}'")
         if fleet_mode(data):
