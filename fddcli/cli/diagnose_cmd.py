@@ -76,6 +76,9 @@ def register(app: typer.Typer) -> None:
             sig = signatures_for(data[0], signatures)
             if sig is None:
                 raise missing_rules()
+            if bind or output_format or follow or task_rows or fail_on != "any" or max_degree is not None:
+                raise UsageError("--bind, --output-format, --follow, --task-rows, --fail-on and --max-degree "
+                                 "apply to a diagnoser (--rules), not to structural residuals")
             return run_consistency(sig, data[0], output, as_json, threshold, persistence, match,
                                    check_format(fmt), chunk_rows, exit_zero)
         if rules is None:
