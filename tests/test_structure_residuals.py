@@ -292,3 +292,44 @@ def test_an_algebraic_loop_is_solved_by_newton_as_scipy_solves_it(tmp_path):
             assert np.abs(r).max() < 1e-12
         else:
             assert np.abs(r[t >= 2]).min() > 1e-3 and np.abs(r[t < 2]).max() < 1e-12  # the bias shows from 2 s
+
+
+SS = """fdd: 1
+kind: plant
+name: ss2
+type: state_space
+states:
+  x1: {initial: 0}
+  x2: {initial: 0}
+inputs:
+  u: {nominal: 1}
+outputs:
+  y1: {nominal: 2}
+  y2: {nominal: 1}
+matrices:
+  A: [[-1.0, 0.5], [0.0, -2.0]]
+  B: [[0.0], [1.0]]
+  C: [[1.0, 0.0], [0.0, 1.0]]
+  D: [[0.0], [0.0]]
+faults:
+  b1: {kind: additive, outputs: {y1: 1}}
+  act: {kind: actuator, input: u}
+duration: 10
+dt: 0.05
+scenarios:
+  nominal: {}
+"""
+
+
+@pytest.mark.parametrize("fault, alarmed", [(None, set()), ("b1", {"r.MSO2"}), ("act", {"r.MSO3"})])
+def test_a_state_space_plant_reads_its_matrices(tmp_path, fault, alarmed):
+    spec = tmp_path / "ss2.yaml"
+    spec.write_text(SS)
+    plant = load_plant(str(spec))
+    t = np.arange(0.0, 10.0 + 1e-9, 0.05)
+    u = 1.0 + np.sin(t)[None, :]  # smooth: a step between samples is read as a ramp by the generator
+    tr = simulate(plant, {fault: 0.3} if fault else None, t, inputs=u, noise=False)
+    cols, data = tr.columns()
+    rep = write_structural_residuals(str(spec), Table(tuple(cols), data, "ss2"), False)
+    assert [(r.name, r.faults) for r in rep.residuals] == [("r.MSO2", ["b1"]), ("r.MSO3", ["act"])]
+    assert {r.name for r in rep.residuals if r.peak > r.threshold} == alarmed
