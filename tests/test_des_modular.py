@@ -145,7 +145,7 @@ def test_verdicts_equal_libfaudes_ismodulardiagnosable_on_files_it_writes(tmp_pa
 def _comp(name, events, edges, unobservable=(), initial="0"):
     places = sorted({a for a, _, _ in edges} | {b for _, _, b in edges} | {initial})
     return from_edges(places, events, edges, [initial], [e not in unobservable for e in events],
-                      ["F" if e == "f" else None for e in events], name=name)
+                      ["F" if e in ("f", "g") else None for e in events], name=name)
 
 
 def test_a_hidden_self_loop_of_another_component_breaks_modular_diagnosability_unlike_libfaudes():
@@ -318,3 +318,15 @@ class _PlaceNames:
 
     def StateName(self, index):
         return str(index)
+
+
+def test_a_verification_plant_beyond_the_bound_is_refused(monkeypatch):
+    import fddcli.des.modular as modular
+    from fddcli.errors import DataError
+
+    monkeypatch.setattr(modular, "MAX_PRODUCT_STATES", 3)
+    a = _comp("A", ("f", "a", "s"), [("0", "a", "1"), ("1", "a", "2"), ("2", "s", "0"), ("0", "f", "3"),
+                                    ("3", "s", "3")], ("f",))
+    b = _comp("B", ("b", "s", "g"), [("0", "b", "1"), ("1", "s", "0"), ("0", "g", "2"), ("2", "s", "2")], ("g",))
+    with pytest.raises(DataError, match="more than 3 states"):
+        modular.modular_diagnosability([a, b])

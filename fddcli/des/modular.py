@@ -48,12 +48,14 @@ from itertools import combinations
 
 import numpy as np
 
-from ..errors import UsageError
+from ..errors import DataError, UsageError
 from .automaton import Automaton, from_edges
 from .problem import Problem
 
 #: candidate abstraction alphabets tried per component before the whole alphabet is kept
-MAX_TRIES = 4096
+MAX_TRIES = 256
+#: verification plants (a component with the others' abstractions) beyond this many states are refused
+MAX_PRODUCT_STATES = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -208,6 +210,9 @@ def parallel(autos: list[Automaton], observable: set, name: str) -> Automaton:
     while head < len(queue):
         state = queue[head]
         head += 1
+        if len(queue) > MAX_PRODUCT_STATES:
+            raise DataError(f"the product '{name}' has more than {MAX_PRODUCT_STATES:,} states; use smaller "
+                            "components or fewer of them")
         for e in events:
             options = [()]
             for k, x in enumerate(state):
