@@ -481,9 +481,16 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     if not names:
         ok = [k for k, d in enumerate(doc.sets)
               if generator(s, [s.equations.index(e) for e in d.equations], causality)[0] is not None]
-        S = np.array([doc.fsm[k] for k in ok], dtype=bool).reshape(len(ok), len(s.faults))
-        picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if ok else []
-        chosen = [doc.sets[ok[t]].name for t in picks[0]] if picks else []
+        # one set per distinct signature, the first: the first minimal selection (smallest, then lowest
+        # numbers) consists of such sets, since each set can be swapped for its class's first without
+        # losing a property; the hitting sets then range over at most 2^faults tests, not every set
+        first: dict[tuple, int] = {}
+        for k in ok:
+            first.setdefault(tuple(doc.fsm[k]), k)
+        reps = sorted(first.values())
+        S = np.array([doc.fsm[k] for k in reps], dtype=bool).reshape(len(reps), len(s.faults))
+        picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if reps else []
+        chosen = [doc.sets[reps[t]].name for t in picks[0]] if picks else []
     for n in chosen:
         if n not in by_name:
             raise OptionError(f"no MSO set '{n}' in plant '{s.name}'{did_you_mean(n, by_name)}; "
