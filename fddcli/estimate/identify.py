@@ -419,151 +419,47 @@ def first_run(above: np.ndarray, persistence: int) -> int | None:
     return int(hit[0]) if hit.size else None
 
 
-def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOptions = IdentifyOptions(), *,
-             progress=None) -> Identification:
-    """Estimate the fault vector of ``model.faults`` from a measurement table (eq 2-18).
+@dataclass(frozen=True)
+class _WindowFit:
+    """The weighted least-squares problem of eq 2-18 over the estimation window: what every start shares.
 
-    Parameters
-    ----------
-    plant, model : the plant and its sensitivity model (:func:`~fddcli.estimate.sensitivity.build_model`).
-    table : an :class:`fddcli.io.Table` with ``time``, every input, and every
-        state (or every measured output).
-    options : :class:`IdentifyOptions`. Without ``window`` the window opens at the
-        trigger: the first of ``persistence`` consecutive samples where the residual
-        against the fault-free simulation, divided per signal by its noise level over
-        the fault-free ``baseline`` (default: the first part of the record), exceeds
-        ``trigger``; it runs for ``length`` (default: to the end of the data).
-        DataError when the trigger fires within the baseline or the first samples
-        (the record is not fault-free there, or the threshold is below the noise).
-        ``segments`` is K, the number of piecewise-constant segments of f_c;
-        ``fit_onset`` estimates the onset time t₀ with the sizes (the abrupt model
-        f_c(t) = f_c·1[t ≥ t₀]): by the profile of the cost over the sample times
-        of the window, with a likelihood-ratio interval (with a trigger the window
-        then starts at the baseline's end).
-    progress : optional callback ``progress(starts_done, starts, detail)`` as the starts begin (0 done,
-        ``detail`` the window) and after each start (``detail``: its cost, and whether it converged).
-
-    When every state is measured the window's initial state is estimated with
-    the faults (from the measured one): fixing it at a noisy sample biases
-    the sizes. Intervals are Newey–West (:func:`~fddcli.estimate.uncertainty.hac_covariance`);
-    ``adequacy`` tests the residual (:func:`~fddcli.estimate.uncertainty.adequacy`).
+    ``w`` weighs each signal (1 / its RMS with ``normalize``); ``x0m`` is the window's measured (or
+    fault-free simulated) initial state, estimated with the faults when ``est_x0``; the fault vector
+    has ``K`` segments of which ``free`` are estimated; ``exact`` takes the Jacobian from the forward
+    sensitivities (else scipy's 2-point differences).
     """
-    from scipy.optimize import least_squares
 
-    from .uncertainty import adequacy, baseline_noise, hac_covariance
+    model: SensitivityModel
+    fit: str
+    t: np.ndarray
+    U: np.ndarray
+    Y: np.ndarray
+    w: np.ndarray
+    x0m: np.ndarray
+    est_x0: bool
+    K: int
+    free: tuple[int, ...]
+    sub: int
+    exact: bool
 
-    names = model.faults
-    q = len(names)
-    if q == 0:
-        raise UsageError("no fault to estimate")
-    window, trigger, length, baseline = options.window, options.trigger, options.length, options.baseline
-    segments, starts, seed, persistence = options.segments, options.starts, options.seed, options.persistence
-    normalize, max_nfev, fit_onset, jacobian = options.normalize, options.max_nfev, options.fit_onset, options.jacobian
-    bounds = check_bounds(plant, options.bounds)
-    t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(output_only(plant, names)))
-    if fit == "states" and output_only(plant, names):
-        raise DataError(f"fault{'s' if len(output_only(plant, names)) > 1 else ''} "
-                        f"{', '.join(repr(n) for n in output_only(plant, names))} change the measured outputs "
-                        "but no state, so they are estimated from the outputs: the data need every measured "
-                        f"output ({', '.join(repr(o) for o in plant.measured)})", table.file, 1)
-    lo = np.empty(q)
-    hi = np.empty(q)
-    for j, n in enumerate(names):
-        b = (bounds or {}).get(n) or plant.faults[n].bounds or (0.0, np.inf)
-        lo[j], hi[j] = b
-    scale_fault = np.array([fault_scale(plant, n, (lo[j], hi[j])) for j, n in enumerate(names)])
-    # the fault-free run of the trigger (and of output fits) starts from the plant's initial state when
-    # the data start at t = 0: a noisy measured x(0) would leave a slowly decaying residual of its own;
-    # data that start later (a running plant) start it from their first measured state
-    x_start = Y_all[:, 0].copy() if fit == "states" and t_all[0] > 0 else plant.x0
-    rtol, atol = plant.solver.rtol, plant.solver.atol
-    if baseline is not None and (baseline[0] < t_all[0] or baseline[1] > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1]))):
-        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] lies outside the data, which covers "
-                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
-    base_sel = baseline_samples(t_all, baseline, window[0] if window is not None else None)
-    if base_sel is not None and base_sel.sum() < 3:
-        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] holds {int(base_sel.sum())} samples; "
-                        "the noise level needs at least 3", table.file)
-    seg1 = segment_index(t_all.size, 1)
-    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, rtol, atol,
-                              plant.solver.max_step)
-    R = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sub_all)
-    floor = atol + rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
-    noise = None
-    if base_sel is not None:
-        bt = t_all[base_sel]
-        noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])))
-    trig = None
-    if window is None:
-        if noise is None:
-            raise UsageError(Named("the trigger needs a fault-free baseline of at least "
-                                   f"{MIN_BASELINE} samples; give it with {{baseline}} T0:T1, or give {{window}}",
-                                   "baseline", "window"))
-        thr = DEFAULT_TRIGGER if trigger is None else float(trigger)
-        z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)
-        k = first_run(z > thr, persistence)
-        if k is None:  # a healthy record: nothing to estimate, which is a result, not bad data
-            i = int(np.argmax(z))
-            return Identification(
-                [], tuple(names), np.zeros((q, 0)), np.zeros((q, 0, 2)), np.zeros((q, 0, 2)), np.zeros((0, 2)),
-                (float(t_all[0]), float(t_all[-1])), 0.0, True, [], fit, tuple(signals), sub_all,
-                f"no fault to estimate: the residual never exceeds the trigger threshold '{thr:g}' (noise levels) "
-                f"for {persistence} samples running (largest: {z[i]:.4g} at t = {t_all[i]:g})",
-                None, noise=noise, uncertainty={"method": INTERVAL_METHOD, "level": 0.95, "lags": 0,
-                                                "input_noise": {}, "inflation": {}},
-                fault_found=False)
-        b_end = int(np.flatnonzero(base_sel)[-1])
-        if k <= b_end or k < persistence:
-            where = (f"within the fault-free baseline [{noise.baseline[0]:g}, {noise.baseline[1]:g}]" if k <= b_end
-                     else "in the first samples of the record")
-            raise DataError(Named(f"the trigger fires {where}, at t = {t_all[k]:g} (residual {z[k]:.4g} noise "
-                                  f"levels, threshold '{thr:g}', {persistence} samples running): the baseline is "
-                                  "not fault-free or the threshold is within the noise; give {baseline} over a "
-                                  "fault-free part, a larger {trigger}, or {window}", "baseline", "trigger", "window"),
-                            table.file)
-        t_in = float(t_all[k])
-        t_f = float(t_all[-1]) if length is None else t_in + length
-        trig = {"threshold": thr, "time": t_in, "detected": float(t_all[k + persistence - 1]),
-                "persistence": persistence, "residual": float(z[k]), "baseline": list(noise.baseline)}
-        start = float(t_all[b_end + 1]) if fit_onset else t_in
-        window = (start, min(t_f, float(t_all[-1])))
-    t_in, t_f = window
-    if t_in < t_all[0] or t_f > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1])):
-        raise DataError(f"the window [{t_in:g}, {t_f:g}] lies outside the data, which covers "
-                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
-    sel = (t_all >= t_in) & (t_all <= t_f)
-    if sel.sum() < 2 * segments + 1 or sel.sum() * len(signals) <= q * segments:
-        raise DataError(f"the window [{t_in:g}, {t_f:g}] holds {int(sel.sum())} samples, too few for "
-                        f"{q * segments} unknowns", table.file)
-    t, U, Y = t_all[sel], U_all[:, sel], Y_all[:, sel]
-    n = len(plant.states)
-    if fit == "states":
-        x0m = Y[:, 0].copy()
-    else:
-        Xn, _ = integrate(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, 1, sensitivities=False)
-        x0m = Xn[:, np.flatnonzero(sel)[0]]
-    # the window's initial state is estimated with the faults whenever the data determine it: every state
-    # measured, or outputs that observe it. Fixing it (at a noisy sample, or at the fault-free simulation's
-    # state when the fault began before the window) biases the sizes and colours the residual
-    est_x0 = fit == "states" or _observable(plant, x0m, U[:, 0])
-    sig_scale = np.ones(len(signals))
-    if normalize:
-        sig_scale = np.sqrt(np.mean(Y ** 2, axis=1))
-        sig_scale[sig_scale == 0] = 1.0
-    K = 2 if fit_onset else segments
-    free = [1] if fit_onset else list(range(K))
-    nf = q * len(free)
-    off = n if est_x0 else 0
-    mid = np.clip(0.5 * (lo + np.where(np.isfinite(hi), hi, lo + scale_fault)), lo, hi)
-    seg_eq = segment_index(t.size, K)
-    sub = choose_substeps(model, t, U, x0m, np.repeat(mid[:, None], K, axis=1), seg_eq, rtol, atol,
-                          plant.solver.max_step)
-    w = 1.0 / sig_scale
-    exact = jacobian == "sensitivity"
-    cols = np.concatenate([np.arange(off), off + np.concatenate([np.arange(k * q, (k + 1) * q) for k in free])])
+    @property
+    def off(self) -> int:
+        """Where the fault sizes start in the parameter vector (after the initial state when estimated)."""
+        return self.x0m.size if self.est_x0 else 0
 
-    def problem(seg):
+    @property
+    def cols(self) -> np.ndarray:
+        """The parameters' columns of the full sensitivity matrix (state, then the free segments' faults)."""
+        q, off = len(self.model.faults), self.off
+        return np.concatenate([np.arange(off),
+                               off + np.concatenate([np.arange(k * q, (k + 1) * q) for k in self.free])])
+
+    def problem(self, seg):
         """fun, jac and evaluate of the weighted residual for the segment index ``seg`` (T − 1,)."""
+        model, fit, t, U, Y, w = self.model, self.fit, self.t, self.U, self.Y, self.w
+        x0m, est_x0 = self.x0m, self.est_x0
+        K, free, sub, exact, off, cols = self.K, list(self.free), self.sub, self.exact, self.off, self.cols
+        q, n = len(model.faults), x0m.size
         cache: dict = {}
 
         def unpack(theta):
@@ -608,6 +504,193 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
 
         return fun, jac, evaluate
 
+    def covariance(self, seg, r: np.ndarray, J: np.ndarray, run: dict, floor: np.ndarray):
+        """The estimate's covariance at the best start (residual ``r``, Jacobian ``J``, its ``run``).
+
+        Newey–West over the samples (:func:`~fddcli.estimate.uncertainty.hac_covariance`); when the
+        measured inputs replayed into the model carry noise the residual cannot show (errors in
+        variables), that noise is propagated through the linearised model to the estimate, and the
+        residual is whitened by the innovations for the adequacy test. Returns (cov, iid cov, lags,
+        input noise σ_u, interval method, whitened residual or None).
+        """
+        from .uncertainty import hac_covariance
+
+        model, t, U, Y, w = self.model, self.t, self.U, self.Y, self.w
+        Tn, s = t.size, Y.shape[0]
+        J3 = J.reshape(Tn, s, J.shape[1])
+        cov, iid, lags = hac_covariance(r.reshape(Tn, s), J3)
+        sigma_u = input_noise(U)
+        method, whitened = INTERVAL_METHOD, None
+        if self.exact and self.fit == "states" and model.input_blocks is not None and np.any(sigma_u > 0):
+            H, steps = input_noise_gain(model, t, U, run["vals"], seg, self.sub, run["points"],
+                                        np.transpose(J3 * w[None, :, None], (0, 2, 1)), keep=True)
+            Hs = H * np.tile(sigma_u, Tn)[None, :]
+            A = np.linalg.pinv(J.T @ J)
+            cov = cov + A @ (Hs @ Hs.T) @ A
+            method = INTERVAL_METHOD + "+input-noise"
+            try:
+                whitened = innovations(r.reshape(Tn, s), steps, sigma_u, np.maximum(input_noise(Y), floor), w)
+            except np.linalg.LinAlgError:  # a singular innovation covariance: fall back to the baseline's AR model
+                whitened = None
+        return cov, iid, lags, sigma_u, method, whitened
+
+
+def _open_window(options: IdentifyOptions, t_all: np.ndarray, R: np.ndarray, noise: NoiseLevel | None,
+                 base_sel: np.ndarray | None, file) -> tuple[tuple[float, float] | None, dict | None, str]:
+    """The window the trigger opens: the first of ``options.persistence`` samples where the fault-free
+    residual ``R``, in noise levels of the baseline, exceeds ``options.trigger``; it runs for
+    ``options.length`` (to the end of the data by default) and, with ``fit_onset``, starts at the
+    baseline's end. Returns (window, trigger document, ''), or (None, None, why) for a record the
+    trigger never fires on."""
+    if noise is None:
+        raise UsageError(Named("the trigger needs a fault-free baseline of at least "
+                               f"{MIN_BASELINE} samples; give it with {{baseline}} T0:T1, or give {{window}}",
+                               "baseline", "window"))
+    persistence = options.persistence
+    thr = DEFAULT_TRIGGER if options.trigger is None else float(options.trigger)
+    z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)
+    k = first_run(z > thr, persistence)
+    if k is None:
+        i = int(np.argmax(z))
+        return None, None, (f"no fault to estimate: the residual never exceeds the trigger threshold '{thr:g}' "
+                            f"(noise levels) for {persistence} samples running (largest: {z[i]:.4g} at "
+                            f"t = {t_all[i]:g})")
+    b_end = int(np.flatnonzero(base_sel)[-1])
+    if k <= b_end or k < persistence:
+        where = (f"within the fault-free baseline [{noise.baseline[0]:g}, {noise.baseline[1]:g}]" if k <= b_end
+                 else "in the first samples of the record")
+        raise DataError(Named(f"the trigger fires {where}, at t = {t_all[k]:g} (residual {z[k]:.4g} noise "
+                              f"levels, threshold '{thr:g}', {persistence} samples running): the baseline is "
+                              "not fault-free or the threshold is within the noise; give {baseline} over a "
+                              "fault-free part, a larger {trigger}, or {window}", "baseline", "trigger", "window"),
+                        file)
+    t_in = float(t_all[k])
+    t_f = float(t_all[-1]) if options.length is None else t_in + options.length
+    trig = {"threshold": thr, "time": t_in, "detected": float(t_all[k + persistence - 1]),
+            "persistence": persistence, "residual": float(z[k]), "baseline": list(noise.baseline)}
+    start = float(t_all[b_end + 1]) if options.fit_onset else t_in
+    return (start, min(t_f, float(t_all[-1]))), trig, ""
+
+
+def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOptions = IdentifyOptions(), *,
+             progress=None) -> Identification:
+    """Estimate the fault vector of ``model.faults`` from a measurement table (eq 2-18).
+
+    Parameters
+    ----------
+    plant, model : the plant and its sensitivity model (:func:`~fddcli.estimate.sensitivity.build_model`).
+    table : an :class:`fddcli.io.Table` with ``time``, every input, and every
+        state (or every measured output).
+    options : :class:`IdentifyOptions`. Without ``window`` the window opens at the
+        trigger: the first of ``persistence`` consecutive samples where the residual
+        against the fault-free simulation, divided per signal by its noise level over
+        the fault-free ``baseline`` (default: the first part of the record), exceeds
+        ``trigger``; it runs for ``length`` (default: to the end of the data).
+        DataError when the trigger fires within the baseline or the first samples
+        (the record is not fault-free there, or the threshold is below the noise).
+        ``segments`` is K, the number of piecewise-constant segments of f_c;
+        ``fit_onset`` estimates the onset time t₀ with the sizes (the abrupt model
+        f_c(t) = f_c·1[t ≥ t₀]): by the profile of the cost over the sample times
+        of the window, with a likelihood-ratio interval (with a trigger the window
+        then starts at the baseline's end).
+    progress : optional callback ``progress(starts_done, starts, detail)`` as the starts begin (0 done,
+        ``detail`` the window) and after each start (``detail``: its cost, and whether it converged).
+
+    When every state is measured the window's initial state is estimated with
+    the faults (from the measured one): fixing it at a noisy sample biases
+    the sizes. Intervals are Newey–West (:func:`~fddcli.estimate.uncertainty.hac_covariance`);
+    ``adequacy`` tests the residual (:func:`~fddcli.estimate.uncertainty.adequacy`).
+    """
+    from scipy.optimize import least_squares
+
+    from .uncertainty import adequacy, baseline_noise
+
+    names = model.faults
+    q = len(names)
+    if q == 0:
+        raise UsageError("no fault to estimate")
+    window, trigger, length, baseline = options.window, options.trigger, options.length, options.baseline
+    segments, starts, seed, persistence = options.segments, options.starts, options.seed, options.persistence
+    normalize, max_nfev, fit_onset, jacobian = options.normalize, options.max_nfev, options.fit_onset, options.jacobian
+    bounds = check_bounds(plant, options.bounds)
+    t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(output_only(plant, names)))
+    if fit == "states" and output_only(plant, names):
+        raise DataError(f"fault{'s' if len(output_only(plant, names)) > 1 else ''} "
+                        f"{', '.join(repr(n) for n in output_only(plant, names))} change the measured outputs "
+                        "but no state, so they are estimated from the outputs: the data need every measured "
+                        f"output ({', '.join(repr(o) for o in plant.measured)})", table.file, 1)
+    lo = np.empty(q)
+    hi = np.empty(q)
+    for j, n in enumerate(names):
+        b = (bounds or {}).get(n) or plant.faults[n].bounds or (0.0, np.inf)
+        lo[j], hi[j] = b
+    scale_fault = np.array([fault_scale(plant, n, (lo[j], hi[j])) for j, n in enumerate(names)])
+    # the fault-free run of the trigger (and of output fits) starts from the plant's initial state when
+    # the data start at t = 0: a noisy measured x(0) would leave a slowly decaying residual of its own;
+    # data that start later (a running plant) start it from their first measured state
+    x_start = Y_all[:, 0].copy() if fit == "states" and t_all[0] > 0 else plant.x0
+    rtol, atol = plant.solver.rtol, plant.solver.atol
+    if baseline is not None and (baseline[0] < t_all[0] or baseline[1] > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1]))):
+        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] lies outside the data, which covers "
+                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
+    base_sel = baseline_samples(t_all, baseline, window[0] if window is not None else None)
+    if base_sel is not None and base_sel.sum() < 3:
+        raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] holds {int(base_sel.sum())} samples; "
+                        "the noise level needs at least 3", table.file)
+    seg1 = segment_index(t_all.size, 1)
+    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, rtol, atol,
+                              plant.solver.max_step)
+    R = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sub_all)
+    floor = atol + rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
+    noise = None
+    if base_sel is not None:
+        bt = t_all[base_sel]
+        noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])))
+    trig = None
+    if window is None:
+        window, trig, healthy = _open_window(options, t_all, R, noise, base_sel, table.file)
+        if healthy:  # a healthy record: nothing to estimate, which is a result, not bad data
+            return Identification(
+                [], tuple(names), np.zeros((q, 0)), np.zeros((q, 0, 2)), np.zeros((q, 0, 2)), np.zeros((0, 2)),
+                (float(t_all[0]), float(t_all[-1])), 0.0, True, [], fit, tuple(signals), sub_all, healthy,
+                None, noise=noise, uncertainty={"method": INTERVAL_METHOD, "level": 0.95, "lags": 0,
+                                                "input_noise": {}, "inflation": {}},
+                fault_found=False)
+    t_in, t_f = window
+    if t_in < t_all[0] or t_f > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1])):
+        raise DataError(f"the window [{t_in:g}, {t_f:g}] lies outside the data, which covers "
+                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
+    sel = (t_all >= t_in) & (t_all <= t_f)
+    if sel.sum() < 2 * segments + 1 or sel.sum() * len(signals) <= q * segments:
+        raise DataError(f"the window [{t_in:g}, {t_f:g}] holds {int(sel.sum())} samples, too few for "
+                        f"{q * segments} unknowns", table.file)
+    t, U, Y = t_all[sel], U_all[:, sel], Y_all[:, sel]
+    n = len(plant.states)
+    if fit == "states":
+        x0m = Y[:, 0].copy()
+    else:
+        Xn, _ = integrate(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, 1, sensitivities=False)
+        x0m = Xn[:, np.flatnonzero(sel)[0]]
+    # the window's initial state is estimated with the faults whenever the data determine it: every state
+    # measured, or outputs that observe it. Fixing it (at a noisy sample, or at the fault-free simulation's
+    # state when the fault began before the window) biases the sizes and colours the residual
+    est_x0 = fit == "states" or _observable(plant, x0m, U[:, 0])
+    sig_scale = np.ones(len(signals))
+    if normalize:
+        sig_scale = np.sqrt(np.mean(Y ** 2, axis=1))
+        sig_scale[sig_scale == 0] = 1.0
+    K = 2 if fit_onset else segments
+    free = [1] if fit_onset else list(range(K))
+    nf = q * len(free)
+    off = n if est_x0 else 0
+    mid = np.clip(0.5 * (lo + np.where(np.isfinite(hi), hi, lo + scale_fault)), lo, hi)
+    seg_eq = segment_index(t.size, K)
+    sub = choose_substeps(model, t, U, x0m, np.repeat(mid[:, None], K, axis=1), seg_eq, rtol, atol,
+                          plant.solver.max_step)
+    exact = jacobian == "sensitivity"
+    wf = _WindowFit(model, fit, t, U, Y, 1.0 / sig_scale, x0m, est_x0, K, tuple(free), sub, exact)
+    w, cols, problem = wf.w, wf.cols, wf.problem
+
     x_noise = noise.sigma if (noise is not None and fit == "states") else np.maximum(np.abs(x0m), 1.0) * 1e-3
     lo_t = np.concatenate([np.full(off, -np.inf), np.tile(lo, len(free))])
     hi_t = np.concatenate([np.full(off, np.inf), np.tile(hi, len(free))])
@@ -650,24 +733,7 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     _, _, evaluate = problem(seg)
     r, Jb, run = evaluate(theta_best)
     Tn, s = t.size, len(signals)
-    J3 = Jb.reshape(Tn, s, cols.size)
-    cov, iid, lags = hac_covariance(r.reshape(Tn, s), J3)
-    sigma_u = input_noise(U)
-    method = INTERVAL_METHOD
-    whitened = None
-    if exact and fit == "states" and model.input_blocks is not None and np.any(sigma_u > 0):
-        # the measured inputs replayed into the model carry noise the residual cannot show (errors in
-        # variables): propagate it through the linearised model to the estimate
-        H, steps = input_noise_gain(model, t, U, run["vals"], seg, sub, run["points"],
-                                    np.transpose(J3 * w[None, :, None], (0, 2, 1)), keep=True)
-        Hs = H * np.tile(sigma_u, Tn)[None, :]
-        A = np.linalg.pinv(Jb.T @ Jb)
-        cov = cov + A @ (Hs @ Hs.T) @ A
-        method = INTERVAL_METHOD + "+input-noise"
-        try:
-            whitened = innovations(r.reshape(Tn, s), steps, sigma_u, np.maximum(input_noise(Y), floor), w)
-        except np.linalg.LinAlgError:  # a singular innovation covariance: fall back to the baseline's AR model
-            whitened = None
+    cov, iid, lags, sigma_u, method, whitened = wf.covariance(seg, r, Jb, run, floor)
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))[off:]
     sd_iid = np.sqrt(np.maximum(np.diag(iid), 0.0))[off:]
     Kf = len(free)
