@@ -485,3 +485,16 @@ def test_qualitative_signs_are_those_of_eq_4_22_where_tank_1_is_the_higher():
                 assert np.sign(round(d[0], 12)) == s1
                 if h1 > h2 or not u[1]:
                     assert np.sign(d[1]) == s2
+
+
+@pytest.mark.parametrize("suffix, what", [(".gen", "a libFAUDES .gen file"), (".fsm", "a UMDES .fsm file")])
+def test_converting_a_fuzzy_model_to_a_crisp_format_names_the_model_file(tmp_path, capsys, suffix, what):
+    """A FILE: prefix (the model's path), not the model's name: the error is that file's content."""
+    from pathlib import Path
+
+    spec = Path(__file__).resolve().parents[1] / "specs" / "examples" / "actuator_fdes.yaml"
+    code = main(["des", "convert", str(spec), "-o", str(tmp_path / f"out{suffix}")])
+    assert code == 4
+    assert capsys.readouterr().err.strip().splitlines()[-1] == (
+        f"{spec}: error: {what} holds crisp automata only, but the model has fuzzy transition degrees")
+    assert not (tmp_path / f"out{suffix}").exists()

@@ -167,13 +167,19 @@ def abstraction_spec(doc: Abstraction) -> str:
 MODEL_FORMATS = ("gen", "fsm", "yaml", "dot")
 
 
-def model_text(auto, fmt: str) -> str:
+def model_text(auto, fmt: str, file: str | None = None) -> str:
     """A loaded automaton as the text of one of :data:`MODEL_FORMATS` (``fdd des convert``, ``des dot``,
-    ``des abstract --write-spec``); .gen and .fsm refuse fuzzy transition degrees."""
+    ``des abstract --write-spec``); .gen and .fsm refuse fuzzy transition degrees and names they cannot
+    hold (DataError naming ``file``, the model's path, when given; else the model's name)."""
     from ..des import formats
 
     writers = {"gen": formats.to_gen, "fsm": formats.to_fsm, "yaml": formats.to_yaml, "dot": formats.to_dot}
-    return writers[fmt](auto)
+    try:
+        return writers[fmt](auto)
+    except DataError as exc:
+        if file is None:
+            raise
+        raise DataError(exc.message, file) from None
 
 
 def build_diagnoser(auto, max_states: int = 100_000):
@@ -268,7 +274,7 @@ def alpha_beta(model, composition: str | None = None, horizon: int = 10,
 def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
                    horizon: int = 10, gammas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000,
                    seed: int = 0, sites: Mapping[str, Sequence[str]] | None = None, spec=None,
-                   indicators: Sequence[str] | None = None) -> Verdict | GammaDelta:
+                   indicators: Sequence[str] | None = None, delay: bool = False) -> Verdict | GammaDelta:
     """Diagnosability: the verifier verdict for a crisp model, the γ → δ table for a fuzzy one (Definition 5.5).
 
     ``sites`` (site name -> observed events; default: the model's ``sites:`` section) asks for
@@ -276,6 +282,8 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     delay and witnesses. ``spec`` (a model path or automaton) makes a failure any string that leaves
     that specification, instead of a fault event. ``indicators`` asks for I-diagnosability
     (:mod:`fddcli.des.indicator`): a failure need be diagnosed only once one of these events has followed it.
+    ``delay`` adds, without sites, the detection delay of a diagnosable plant (the smallest K for which it
+    is K-diagnosable) and a failure that needs it; with sites the delay is always given.
     """
     auto = load_model(model, faults, unobservable)
     if sites is None:
@@ -296,7 +304,7 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
                            verifier_states=0, indicators=list(indicators))
         return _codiagnosability(auto, sites, None, tuple(indicators))
     if spec is not None or sites:
-        return _codiagnosability(auto, sites, spec)
+        return _codiagnosability(auto, sites, spec, delay=delay)
     from ..des.diagnosability import diagnosability as verify
 
     if not auto.fault_classes():
@@ -305,11 +313,15 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     w = v.witness
     witness = None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
                                                                    for k in ("faulty", "normal", "observation")})
+    extra = {}
+    if delay and v.diagnosable:     # the one-site co-verifier, whose verdict here is the same, counts the delay
+        d = _codiagnosability(auto, None, None, delay=True)
+        extra = {"delay": d.delay, "delay_witness": d.delay_witness}
     return Verdict(verdict=v.verdict, diagnosable=v.diagnosable, witness=witness, reason=v.reason,
-                   faults=v.per_fault, verifier_states=v.verifier_states, memory_bytes=v.memory_bytes)
+                   faults=v.per_fault, verifier_states=v.verifier_states, memory_bytes=v.memory_bytes, **extra)
 
 
-def _codiagnosability(auto, sites, spec, indicators: tuple = ()) -> Verdict:
+def _codiagnosability(auto, sites, spec, indicators: tuple = (), delay: bool = False) -> Verdict:
     """Co-diagnosability for sites, or central diagnosability against a specification or with indicator
     events (one site seeing all)."""
     from ..des.codiagnosability import codiagnosability
@@ -332,7 +344,7 @@ def _codiagnosability(auto, sites, spec, indicators: tuple = ()) -> Verdict:
     if central:
         sites = {"observer": tuple(e for e, o in zip(auto.events, auto.observable) if o)}
     sites = {str(n): tuple(evs) for n, evs in sites.items()}
-    v = codiagnosability(auto, sites, problems, delay=not central)
+    v = codiagnosability(auto, sites, problems, delay=delay or not central)
     w = v.witness
     rename = {"co-diagnosable": "diagnosable", "not-co-diagnosable": "not-diagnosable"} if central else {}
     extra: dict = {} if spec_name is None else {"spec": spec_name}
@@ -348,12 +360,12 @@ def _codiagnosability(auto, sites, spec, indicators: tuple = ()) -> Verdict:
             sites={s: SiteLasso(normal=Lasso(**x["normal"]), observation=Lasso(**x["observation"]))
                    for s, x in w["sites"].items()})
         extra["sites"] = {s: SiteVerdict(events=list(evs), alone=v.alone[s]) for s, evs in sites.items()}
-        if v.delay is not None:
-            d = v.delay_witness
-            extra["delay"] = v.delay
-            extra["delay_witness"] = None if d is None else DelayWitness(
-                fault=d["fault"], faulty=d["faulty"], after_fault=d["after_fault"],
-                sites={s: SiteTrace(**x) for s, x in d["sites"].items()})
+    if v.delay is not None:
+        d = v.delay_witness
+        extra["delay"] = v.delay
+        extra["delay_witness"] = None if d is None else DelayWitness(
+            fault=d["fault"], faulty=d["faulty"], after_fault=d["after_fault"],
+            sites={s: SiteTrace(**x) for s, x in d["sites"].items()})
     return Verdict(verdict=rename.get(v.verdict, v.verdict), diagnosable=v.diagnosable, witness=witness,
                    reason=v.reason, faults={c: rename.get(x, x) for c, x in v.per_fault.items()},
                    verifier_states=v.verifier_states, memory_bytes=v.memory_bytes, **extra)

@@ -186,7 +186,7 @@ def convert(
 
     fmt = output_format(to, None if output == "-" else output, MODEL_FORMATS, {"yml": "yaml"})
     auto = _model(model, faults, unobservable)
-    _write_text(model_text(auto, fmt), None if output == "-" else output)
+    _write_text(model_text(auto, fmt, model), None if output == "-" else output)
 
 
 def observability(
@@ -325,6 +325,11 @@ def diagnosability(
                                                  "these has followed it, and then within a bounded number of "
                                                  "events (I-diagnosability, libFAUDES' IsIndicatorEventDiagnosable "
                                                  "with a report string)."),
+    delay: bool = typer.Option(False, "--delay",
+                               help="Without sites: for a diagnosable plant also give the detection delay (the "
+                                    "smallest K for which it is K-diagnosable: the diagnoser is certain at most K "
+                                    "events after every failure) and a failure that needs all K ('delay', "
+                                    "'delay_witness' in --json). With sites the delay is always given."),
     component: Optional[list[str]] = typer.Option(None, "--component", metavar="G.gen|G.yaml",
                                                   help="A component of a modular plant (repeat, at least two; "
                                                        "no MODEL): test modular diagnosability without their "
@@ -355,6 +360,10 @@ def diagnosability(
     invalid .yaml spec; 4 for an unreadable .gen/.fsm file or a verifier beyond
     its bound (the message gives the bound).
 
+    With --delay (no sites) a diagnosable plant also gets its detection delay:
+    the smallest K for which it is K-diagnosable, and a failure followed by
+    K - 1 events after which the diagnoser is not yet certain.
+
     With --indicator the failures that count are faults followed by an
     indicator event (I-diagnosability). With --component (two or more, no
     MODEL) the verdict is 'modular-diagnosable' or 'not-modular-diagnosable':
@@ -378,7 +387,8 @@ def diagnosability(
 
     auto = _model(model, faults, unobservable)
     doc = decide(auto, horizon=horizon, gammas=_floats(gammas, "--gammas") if auto.kind in ("fdes", "fdeds") else (),
-                 samples=samples, seed=seed, sites=_sites(site), spec=spec, indicators=_split(indicator))
+                 samples=samples, seed=seed, sites=_sites(site), spec=spec, indicators=_split(indicator),
+                 delay=delay)
     if as_json:
         _json(doc)
         return
@@ -401,14 +411,16 @@ def diagnosability(
     if sites:
         for name, s in sites.items():
             info(f"site {name} ({', '.join(s['events'])}): alone {s['alone']}")
-        if doc.to_dict().get("delay") is not None:
-            info(f"detection delay: some site is certain at most {doc.delay} events after every failure")
-            d = doc.delay_witness
-            if d is not None:
-                info(f"{'faulty':12s} {' '.join(d.faulty)}  ({d.after_fault} event{'' if d.after_fault == 1 else 's'} "
-                     "after the failure, no site certain)")
-                for name, t in d.sites.items():
-                    info(f"{'  ' + name:12s} {' '.join(t.normal)}  (sees {' '.join(t.observation) or 'nothing'})")
+    if doc.to_dict().get("delay") is not None:
+        who = "some site is" if sites else "the diagnoser is"
+        info(f"detection delay: {who} certain at most {doc.delay} events after every failure")
+        d = doc.delay_witness
+        if d is not None:
+            info(f"{'faulty':12s} {' '.join(d.faulty)}  ({d.after_fault} event{'' if d.after_fault == 1 else 's'} "
+                 f"after the failure, {'no site' if sites else 'not yet'} certain)")
+            for name, t in d.sites.items():
+                info(f"{'  ' + name:12s} {' '.join(t.normal)}  (sees {' '.join(t.observation) or 'nothing'})")
+    if sites:
         if w:
             info(f"{'faulty':12s} {' '.join(w.faulty.prefix)} ({' '.join(w.faulty.cycle)})*")
             for name, t in w.sites.items():
