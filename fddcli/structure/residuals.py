@@ -6,7 +6,9 @@ generator (Frisk, Krysander and Åslund, faultdiagnosistoolbox's
 section 5.5) computes the unknowns from the known signals with every
 equation but one, in the order of the Hall blocks of the just-determined
 rest, and evaluates the remaining equation as the residual, r = g(z, x),
-which is zero on fault-free data (the consistency relation of eq 2-1).
+which is zero on fault-free data: with an output equation left over, the
+r_y = y − ŷ of section 2.2.1, and each residual one of the "structured
+residuals" that section asks for (sensitive to the faults of its set only).
 
 Integral causality only. A block ``integrate x from diff:x`` makes x a state
 of the generator: the generators of the selected sets are one ODE whose
@@ -165,7 +167,7 @@ class Bank:
         self._ki = np.array([self._vi[k] for k in self.known], dtype=np.intp)
         symbols = {v: E.Symbol("v", i) for i, v in enumerate(variables)}
         symbols["t"] = E.Symbol("t")
-        pnames = [n for n in spec.parameters]
+        pnames = list(spec.parameters)
         symbols.update({n: E.Symbol("p", i) for i, n in enumerate(pnames)})
         self._p = np.array([float(spec.parameters[n]) for n in pnames])
         consts = []
@@ -174,7 +176,7 @@ class Bank:
                       for n, t in spec.definitions.items() if n not in structure.unknowns]
         self._compile = lambda exprs, label, chain=(): E.compile_vector(
             exprs, symbols, ("t", "v", "p"), list(consts) + list(chain), shape_from="v", name=label)
-        self._v0 = self._operating_point(structure, trees)
+        self._v0 = self._operating_point(trees)
         self._gens = []
         states, z0 = [], []
         x0 = dict(zip(plant.states, plant.x0))
@@ -228,7 +230,7 @@ class Bank:
         close()
         return out
 
-    def _operating_point(self, structure, trees) -> np.ndarray:
+    def _operating_point(self, trees) -> np.ndarray:
         """Every variable at the plant's operating point: the start of each Newton solve and the value of an
         unknown an equation names but does not depend on (an edge left out of the structure)."""
         plant = self.plant
@@ -253,6 +255,7 @@ class Bank:
         return v
 
     def _scale(self, plan: Plan) -> float:
+        """The nominal of the residual equation's output (1 without one, or for another kind of equation)."""
         eq = plan.residual
         if eq.startswith("out:"):
             nominal = self.plant.output_nominal.get(eq[4:])
