@@ -1,8 +1,8 @@
 """Fault isolation by consistency with structured residuals and their fault signature matrix.
 
 A structured residual r_k is sensitive to the faults of row k of the fault
-signature matrix S (Gertler's structured residuals; Blanke et al.,
-*Diagnosis and Fault-Tolerant Control*, section 6.4). Once the residuals are
+signature matrix S (Gertler's structured residuals, the "structured
+residuals" of the thesis' section 2.2.1). Once the residuals are
 thresholded into alarms, a single fault f is *consistent* with the alarm
 pattern when it explains every alarmed residual: S[k, f] holds for every
 alarmed k (de Kleer and Williams' consistency rule without exoneration: a

@@ -2,8 +2,7 @@
 
 An MSO set has one equation more than unknowns. Its sequential residual
 generator (Frisk, Krysander and Åslund, faultdiagnosistoolbox's
-``SeqResGen``; Blanke et al., *Diagnosis and Fault-Tolerant Control*,
-section 5.5) computes the unknowns from the known signals with every
+``SeqResGen``; Blanke et al., *Diagnosis and Fault-Tolerant Control*) computes the unknowns from the known signals with every
 equation but one, in the order of the Hall blocks of the just-determined
 rest, and evaluates the remaining equation as the residual, r = g(z, x),
 which is zero on fault-free data: with an output equation left over, the
