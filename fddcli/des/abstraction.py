@@ -125,14 +125,30 @@ def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
 
 def simulate_plant(spec, places, events, base):
     """The abstraction of the plant (:func:`check_plant_abstraction` passed) by simulation from a
-    grid of points in every cell under every event."""
+    grid of points in every cell under every event (:func:`simulate_cells`)."""
+    plant = load_abstracted_plant(spec, base)
+    rhs, p = plant.rhs, plant.params
+    inputs = {ev: np.asarray(spec.inputs[ev], dtype=np.float64) for ev in events}
+    return simulate_cells(lambda t, x, u: rhs(t, x, u, p), np.array(plant.x0, dtype=np.float64),
+                          partitioned(spec, plant), spec, inputs, places, events)
+
+
+def simulate_cells(rhs, x0, idx, spec, inputs, places, events) -> Abstraction:
+    """Eq 4-22's discrete abstraction by simulation: the structure of the cells of ``spec.bands``.
+
+    ``rhs(t, x, u)`` is the continuous model, ``x0`` its state (the states not partitioned start
+    there), ``idx`` the partitioned states (one band list of ``spec.bands`` each), ``inputs`` the
+    input vector each event holds constant. From ``spec.samples`` grid points per partitioned
+    state inside every cell, the model is integrated (``solve_ivp``) for ``spec.horizon`` or until
+    a partitioned state leaves the cell; the cell it enters first (a step along the flow past the
+    crossing) becomes a transition. A trajectory that never leaves, or a level at the bottom of
+    the range that can only drain, stays (a self-loop with ``spec.self_loops``); one leaving the
+    partitioned range is recorded in ``leaves_domain``.
+    """
     from itertools import product
 
     from scipy.integrate import solve_ivp
 
-
-    plant = load_abstracted_plant(spec, base)
-    idx = partitioned(spec, plant)
     bands = [np.asarray(b, float) for b in spec.bands]
     counts = [len(b) - 1 for b in bands]
     d, m, n = len(bands), len(events), int(np.prod(counts))
@@ -140,7 +156,6 @@ def simulate_plant(spec, places, events, base):
     stays = np.zeros((m, n), bool)
     leaves = np.zeros((m, n), bool)
     grid = (np.arange(spec.samples) + 0.5) / spec.samples
-    rhs, p = plant.rhs, plant.params
     strides = [int(np.prod(counts[k + 1:])) for k in range(d)]
 
     def cell_of(x) -> int:
@@ -153,10 +168,10 @@ def simulate_plant(spec, places, events, base):
         return c
 
     for ei, ev in enumerate(events):
-        u = np.asarray(spec.inputs[ev], dtype=np.float64)
+        u = inputs[ev]
 
         def f(t, x, u=u):
-            return rhs(t, x, u, p)
+            return rhs(t, x, u)
         for cell in product(*[range(c) for c in counts]):
             c = sum(i * s for i, s in zip(cell, strides))
             lo = [bands[k][cell[k]] for k in range(d)]
@@ -168,11 +183,11 @@ def simulate_plant(spec, places, events, base):
                 g.terminal = True
                 crossings.append(g)
             for point in product(grid, repeat=d):
-                x0 = np.array(plant.x0, dtype=np.float64)
+                start = np.array(x0, dtype=np.float64)
                 for k in range(d):
-                    x0[idx[k]] = lo[k] + point[k] * (hi[k] - lo[k])
+                    start[idx[k]] = lo[k] + point[k] * (hi[k] - lo[k])
                 with np.errstate(invalid="ignore", divide="ignore"):
-                    sol = solve_ivp(f, (0.0, spec.horizon), x0, events=crossings, rtol=1e-6, atol=1e-9)
+                    sol = solve_ivp(f, (0.0, spec.horizon), start, events=crossings, rtol=1e-6, atol=1e-9)
                 if sol.status != 1:
                     stays[ei, c] = True
                     continue

@@ -22,7 +22,7 @@ import json
 import numpy as np
 
 from ..errors import did_you_mean
-from .abstraction import Abstraction
+from .abstraction import Abstraction, simulate_cells
 
 #: Table 4.3 as printed (row = from, column = to; entries list the events, '' = 0).
 #: Transcribed from the OCR of both copies of the table (the crisp f(...) and the
@@ -241,63 +241,11 @@ def _indent(line: str) -> int:
 
 
 def simulate(spec, places, events) -> Abstraction:
-    """Build the discrete abstraction of eq 4-22 by simulation from every cell under every event."""
-    from scipy.integrate import solve_ivp
-
+    """Build the discrete abstraction of eq 4-22 by simulation from every cell under every event
+    (:func:`fddcli.des.abstraction.simulate_cells`, the construction any plant spec's abstraction uses)."""
     p = dict(DEFAULTS) | dict(spec.parameters)
-    b1, b2 = np.asarray(spec.bands[0], float), np.asarray(spec.bands[1], float)
-    n1, n2 = len(b1) - 1, len(b2) - 1
-    m, n = len(events), n1 * n2
-    structure = np.zeros((m, n, n))
-    stays = np.zeros((m, n), bool)
-    leaves = np.zeros((m, n), bool)
-    grid = (np.arange(spec.samples) + 0.5) / spec.samples
-
-    def cell_of(h):
-        i = np.searchsorted(b1, h[0], side="right") - 1
-        j = np.searchsorted(b2, h[1], side="right") - 1
-        return int(i * n2 + j) if 0 <= i < n1 and 0 <= j < n2 else -1
-
-    for ei, ev in enumerate(events):
-        u = tuple(spec.inputs[ev])
-        for i in range(n1):
-            for j in range(n2):
-                c = i * n2 + j
-                lo = (b1[i], b2[j])
-                hi = (b1[i + 1], b2[j + 1])
-
-                def crossings(t, h, k):
-                    return h[k // 2] - (lo if k % 2 == 0 else hi)[k // 2]
-
-                evs = []
-                for k in range(4):
-                    def f(t, h, k=k):
-                        return crossings(t, h, k)
-                    f.terminal = True
-                    evs.append(f)
-                for g1 in grid:
-                    for g2 in grid:
-                        h0 = np.array([lo[0] + g1 * (hi[0] - lo[0]), lo[1] + g2 * (hi[1] - lo[1])])
-                        sol = solve_ivp(lambda t, h: rhs(h, u, p), (0.0, spec.horizon), h0, events=evs,
-                                        rtol=1e-6, atol=1e-9)
-                        if sol.status != 1:
-                            stays[ei, c] = True
-                            continue
-                        k = next(k for k in range(4) if len(sol.t_events[k]))
-                        hx = sol.y_events[k][0]
-                        # a level already at the bottom of the range cannot drain further: it stays
-                        if k % 2 == 0 and lo[k // 2] <= 0.0:
-                            stays[ei, c] = True
-                            continue
-                        d = rhs(hx, u, p)
-                        nxt = cell_of(hx + 1e-6 * d / max(np.abs(d).max(), 1e-12))
-                        if nxt < 0:
-                            leaves[ei, c] = True
-                        elif nxt != c:
-                            structure[ei, c, nxt] = 1.0
-                if spec.self_loops and stays[ei, c]:
-                    structure[ei, c, c] = 1.0
-    return Abstraction(structure, stays, leaves, tuple(places), tuple(events))
+    inputs = {ev: tuple(spec.inputs[ev]) for ev in events}
+    return simulate_cells(lambda t, h, u: rhs(h, u, p), np.zeros(2), [0, 1], spec, inputs, places, events)
 
 
 def level_signs(u: tuple[float, float]) -> tuple[int, int]:
