@@ -329,6 +329,10 @@ def test_the_detector_stays_above_the_healthy_noise_and_says_what_it_then_misses
     # the 2 mm bias is 2 sigma of the sensor noise: under the detector by design, and the warning names it
     assert iso == {"a_leak1=1e-05": ["a_leak1"], "clog12=0.2": ["clog12"], "pump1=0.2": ["pump1"], "bias_y2=0.002": []}
     assert "misses 'bias_y2 20 % (0.002 m)' (isolated: none)" in err
+    # the leak and the pump loss enter only tank 1's balance: the extraction says the rules may confuse them
+    assert ("note: the training faults 'a_leak1' and 'pump1' cannot be told apart: no residual of the plant is "
+            "sensitive to one and not to the other (fdd structure isolability), so the rules may name one for "
+            "the other") in err.splitlines()
 
 
 def test_place_thresholds_follow_the_trained_size(extracted):

@@ -117,6 +117,7 @@ def test_the_extraction_api_gives_what_the_command_prints(cli, tmp_path):
     for key in ("rules_file", "diagnoser_file"):
         doc.pop(key), mine.pop(key)
     assert mine == doc
+    assert out.ambiguous == () and out.notes() == []  # the motor's three faults are isolable structurally
     # the same files, bar the rule file's name in the diagnoser
     assert (tmp_path / "a.yaml").read_text() == (tmp_path / "b.yaml").read_text()
     assert ((tmp_path / "a_diagnoser.yaml").read_text().replace("a.yaml", "b.yaml")

@@ -1,6 +1,7 @@
 """Diagnosers: load, diagnose (``fdd diagnose``) and rule extraction (``fdd extract kmeans|ga``)."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -178,6 +179,7 @@ class ExtractionTraining:
     plant: "Plant"  # noqa: F821 (fddcli.plants.model.Plant)
     options: ExtractOptions
     data: "TrainingSet"  # noqa: F821 (fddcli.diagnose.extract.TrainingSet)
+    spec: str | None = None  # the plant spec's path, for its structural isolability
 
     @property
     def types(self) -> tuple:
@@ -192,6 +194,13 @@ class ExtractionOutcome:
     summary: Extraction
     extraction: "ExtractedRules"  # noqa: F821 (fddcli.diagnose.extract.Extraction)
     isolation_warning: str | None = None
+    ambiguous: tuple[tuple[str, ...], ...] = ()  # trained places no residual tells apart (structure)
+
+    def notes(self) -> list[str]:
+        """A line per group of trained faults the plant's structure cannot isolate from each other."""
+        return [f"note: the training faults {' and '.join(repr(f) for f in g)} cannot be told apart: no residual "
+                "of the plant is sensitive to one and not to the other (fdd structure isolability), so the rules "
+                "may name one for the other" for g in self.ambiguous]
 
     @property
     def without_rule(self) -> list[str]:
@@ -210,21 +219,38 @@ def extraction_types(plant, options: ExtractOptions) -> tuple:
 
 
 def extraction_training(plant, options: ExtractOptions = ExtractOptions(), progress: Callable | None = None,
-                        types: Sequence | None = None) -> ExtractionTraining:
+                        types: Sequence | None = None, spec: str | None = None) -> ExtractionTraining:
     """Simulate the training of ``fdd extract``: the fault model vs the healthy model for each fault type
     (Figure 6.9), and ``options.noise_runs`` healthy noisy runs of the base scenario.
 
-    ``progress(i, n, name)`` before each training simulation; ``types``: from :func:`extraction_types`.
+    ``progress(i, n, name)`` before each training simulation; ``types``: from :func:`extraction_types`;
+    ``spec``: the plant spec's path when ``plant`` is a loaded plant (default: ``plant`` itself when a path).
     """
     from ..diagnose.extract import training_set
     from .plants import load_plant
 
     options.check()
+    spec = spec if spec is not None else (str(plant) if isinstance(plant, (str, os.PathLike)) else None)
     plant = load_plant(plant)
     types = list(types) if types is not None else list(extraction_types(plant, options))
     seeds = tuple(10000 + options.noise_runs * options.seed + i for i in range(options.noise_runs))
     data = training_set(plant, types, options.base, options.start, progress=progress, noise_seeds=seeds)
-    return ExtractionTraining(plant, options, data)
+    return ExtractionTraining(plant, options, data, spec)
+
+
+def _ambiguous(training: ExtractionTraining, places) -> tuple[tuple[str, ...], ...]:
+    """The groups of two or more trained places in one structural ambiguity group of the plant
+    (:func:`fddcli.api.structure.isolability`); none when the spec has no structural model."""
+    from ..errors import FddError
+    from .structure import isolability
+
+    if training.spec is None:
+        return ()
+    try:
+        groups = isolability(training.spec).ambiguity_groups
+    except (FddError, ValueError, KeyError):
+        return ()
+    return tuple(tuple(f for f in g if f in places) for g in groups if sum(f in places for f in g) > 1)
 
 
 def _kmeans(training: ExtractionTraining):
@@ -299,7 +325,7 @@ def extract_kmeans(training: ExtractionTraining, output: str, diagnoser: str | N
     isolation, msg = _isolation(ex, training.data, output, diag, training.options.strict)
     doc = extraction(ex, fitness(fitness_data(ex, training.data), ex.consequents), output, diag,
                      training_isolation=isolation)
-    return ExtractionOutcome(doc, ex, msg)
+    return ExtractionOutcome(doc, ex, msg, _ambiguous(training, ex.places))
 
 
 def extract_ga(training: ExtractionTraining, ga: GAOptions, output: str, diagnoser: str | None = None,
@@ -318,4 +344,4 @@ def extract_ga(training: ExtractionTraining, ga: GAOptions, output: str, diagnos
     isolation, msg = _isolation(out, training.data, output, diag, training.options.strict)
     doc = extraction(out, res.fitness, output, diag, history=list(res.history), kmeans_fitness=fitness(fd, ex.consequents),
                      training_isolation=isolation)
-    return ExtractionOutcome(doc, out, msg)
+    return ExtractionOutcome(doc, out, msg, _ambiguous(training, out.places))

@@ -37,7 +37,7 @@ def _training(spec, options):
             info(f"  {i + 1}/{n}: {name}")
             advance(i, n, name)
 
-        return extraction_training(plant, options, progress=each, types=types)
+        return extraction_training(plant, options, progress=each, types=types, spec=spec)
 
 
 def _costs(ex, restarts: int) -> None:
@@ -70,6 +70,8 @@ def _report(outcome, restarts: int, as_json: bool) -> None:
     _costs(ex, restarts)
     if outcome.isolation_warning:
         warn(outcome.isolation_warning)
+    for note in outcome.notes():
+        info(note)
     if as_json:
         emit_json(doc)
     missing = ex.without_rule()
