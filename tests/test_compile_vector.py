@@ -7,6 +7,7 @@ method and defuzzifier, Sugeno too) and every shipped MATLAB-semantics rule base
 """
 from __future__ import annotations
 
+import functools
 import subprocess
 import sys
 from pathlib import Path
@@ -44,6 +45,7 @@ def test_numpy_path_is_the_kernel_on_random_systems(seed):
     _agree(SimpleNamespace(name="s", system=sysm, rules=rules), X)
 
 
+@functools.cache  # test_compile_scalar.py parametrizes over the same list
 def _shipped_matlab_systems():
     out = []
     for path in sorted((REPO / "specs").rglob("*.yaml")):

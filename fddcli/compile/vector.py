@@ -12,6 +12,8 @@ numba is not loaded.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .ir import RuleBaseIR
@@ -80,46 +82,49 @@ def _strengths(ir: RuleBaseIR, lit: np.ndarray) -> np.ndarray:
     return w
 
 
-def _defuzzify(agg: np.ndarray, xs: np.ndarray, code: int) -> float:
-    """:func:`fddcli.compile.kernels.defuzzify` of one row's window, sums left to right."""
-    if code == 0:  # kernels.area_moment's four lanes
-        a, x = agg.tolist(), xs.tolist()
+def defuzzify_points(a: list, x: list, code: int) -> float:
+    """:func:`fddcli.compile.kernels.defuzzify` of one window (Python floats: aggregate ``a`` over points ``x``),
+    sums left to right; also :mod:`fddcli.compile.scalar`'s."""
+    if code == 0:  # kernels.area_moment's four lanes: point k into lane k % 4, each summed in order
         t, m = [0.0] * 4, [0.0] * 4
         n4 = len(a) - len(a) % 4
-        for k in range(n4):
-            t[k % 4] += a[k]
-            m[k % 4] += a[k] * x[k]
+        for j in range(4):
+            tj = mj = 0.0
+            for v, xv in zip(a[j:n4:4], x[j:n4:4]):
+                tj += v
+                mj += v * xv
+            t[j], m[j] = tj, mj
         total, num = (t[0] + t[1]) + (t[2] + t[3]), (m[0] + m[1]) + (m[2] + m[3])
         for k in range(n4, len(a)):
             total += a[k]
             num += a[k] * x[k]
-        return num / total if total > 0.0 else np.nan
+        return num / total if total > 0.0 else math.nan
     total = 0.0
-    for a in agg.tolist():
-        total += a
+    for v in a:
+        total += v
     if total <= 0.0:
-        return np.nan
+        return math.nan
     if code == 1:
         run = 0.0
-        for a, x in zip(agg.tolist(), xs.tolist()):
-            run += a
+        for v, xv in zip(a, x):
+            run += v
             if run >= total / 2.0:
-                return x
-        return float(xs[-1])
+                return xv
+        return x[-1]
     peak = 0.0
-    for a in agg.tolist():
-        if a > peak:
-            peak = a
-    at = [x for a, x in zip(agg.tolist(), xs.tolist()) if a == peak]
+    for v in a:
+        if v > peak:
+            peak = v
+    at = [xv for v, xv in zip(a, x) if v == peak]
     if code == 2:
         s = 0.0
-        for x in at:
-            s += x
-        return s / len(at) if at else np.nan
-    best = np.nan
-    for x in at:
-        if best != best or (code == 3 and abs(x) < abs(best)) or (code == 4 and abs(x) > abs(best)):
-            best = x
+        for xv in at:
+            s += xv
+        return s / len(at) if at else math.nan
+    best = math.nan
+    for xv in at:
+        if best != best or (code == 3 and abs(xv) < abs(best)) or (code == 4 and abs(xv) > abs(best)):
+            best = xv
     return best
 
 
@@ -188,8 +193,8 @@ def infer_rows(ir: RuleBaseIR, X: np.ndarray) -> tuple[np.ndarray, int]:
                 a = a + v if ir.agg_code == 1 else a + v - a * v
                 agg[:, lo:hi] = np.where(f[:, None], a, agg[:, lo:hi])
         xs = ir.universe[o]
-        y = np.array([_defuzzify(agg[k, klo[k]:khi[k]], xs[klo[k]:khi[k]], ir.defuzz_code) if khi[k] > klo[k]
-                      else np.nan for k in range(n)])
+        y = np.array([defuzzify_points(agg[k, klo[k]:khi[k]].tolist(), xs[klo[k]:khi[k]].tolist(), ir.defuzz_code)
+                      if khi[k] > klo[k] else np.nan for k in range(n)])
         none = np.isnan(y)
         Y[:, o] = np.where(none, ir.out_default[o], y)
         missing |= none

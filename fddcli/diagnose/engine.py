@@ -183,14 +183,18 @@ def run_rule_program(program: RuleProgram, data, gate, dt, q0, dynamic: bool, ga
     (T, P) or (B, T, P) float64
         Places after each sample.
     """
+    from ..compile import scalar
+
     data = np.asarray(data, np.float64)
     single = data.ndim == 2
     g = np.ones(program.n_places) if gain is None else np.asarray(gain, np.float64)
-    hist = _kernel("run_rules")(
-        np.ascontiguousarray(_batched(data, 2)), np.ascontiguousarray(_batched(np.asarray(gate, np.bool_), 1)),
-        np.ascontiguousarray(_batched(np.asarray(dt, np.float64), 1)), np.asarray(q0, np.float64),
-        bool(dynamic), g, program.input_signal, program.output_place, program.ir.workspace(),
-        program.ir.arrays())
+    args = (np.ascontiguousarray(_batched(data, 2)), np.ascontiguousarray(_batched(np.asarray(gate, np.bool_), 1)),
+            np.ascontiguousarray(_batched(np.asarray(dt, np.float64), 1)), np.asarray(q0, np.float64),
+            bool(dynamic), g, program.input_signal, program.output_place)
+    if scalar.affordable(program.ir, args[0].shape[0] * args[0].shape[1]):  # a short run: no numba, same bits
+        hist = scalar.run_rules(*args, program.ir)
+    else:
+        hist = _kernel("run_rules")(*args, program.ir.workspace(), program.ir.arrays())
     return hist[0] if single else hist
 
 
