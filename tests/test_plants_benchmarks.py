@@ -354,3 +354,24 @@ def test_the_extracted_diagnoser_isolates_nine_in_ten_faulty_runs_and_no_healthy
     actuator = next(f for f, decl in plant.faults.items() if decl.kind == "actuator")
     closed_actuator = [k for k in verdicts if k[0].endswith("_pi") and actuator in plant.scenarios[k[0]].faults]
     assert closed_actuator and all(verdicts[k] for k in closed_actuator)
+
+
+@pytest.mark.parametrize("name", SPECS)
+def test_the_extracted_diagnoser_isolates_faults_at_sizes_it_was_not_trained_at(plants, extracted, name):
+    # every abrupt scenario at 10, 30, 60 and 90 % of its fault's far bound (training, spread:3: 10, 28 and
+    # 80 %), seed 1: all 24 runs per plant isolated alone (the one-size default of the main before: trained
+    # at half the nominal, the motor isolated 12 of its 16 shipped runs when the nominal was a total failure)
+    plant = fdd.load_plant(SPECS[name])
+    verdicts = {}
+    for scenario in CASES[name]["faulty"]:
+        sc = plant.scenarios[scenario]
+        (fault, event), = sc.faults.items()
+        lo, hi = plant.faults[fault].bounds
+        far = hi if abs(hi) >= abs(lo) else lo
+        for frac in (0.1, 0.3, 0.6, 0.9):
+            key = f"{scenario}@{frac:g}"
+            plant.scenarios[key] = sc.model_copy(update={"faults": {fault: event.model_copy(
+                update={"value": frac * far, "percent": None})}})
+            table = fdd.residuals(plant, run_table(plant, key, 1))
+            verdicts[key] = _isolated(extracted[name], table) == {fault}
+    assert all(verdicts.values()), [k for k, ok in verdicts.items() if not ok]
