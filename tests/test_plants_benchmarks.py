@@ -361,17 +361,22 @@ def test_the_extracted_diagnoser_isolates_faults_at_sizes_it_was_not_trained_at(
     # every abrupt scenario at 10, 30, 60 and 90 % of its fault's far bound (training, spread:3: 10, 28 and
     # 80 %), seed 1: all 24 runs per plant isolated alone (the one-size default of the main before: trained
     # at half the nominal, the motor isolated 12 of its 16 shipped runs when the nominal was a total failure)
-    plant = fdd.load_plant(SPECS[name])
-    verdicts = {}
-    for scenario in CASES[name]["faulty"]:
-        sc = plant.scenarios[scenario]
-        (fault, event), = sc.faults.items()
-        lo, hi = plant.faults[fault].bounds
-        far = hi if abs(hi) >= abs(lo) else lo
-        for frac in (0.1, 0.3, 0.6, 0.9):
-            key = f"{scenario}@{frac:g}"
-            plant.scenarios[key] = sc.model_copy(update={"faults": {fault: event.model_copy(
-                update={"value": frac * far, "percent": None})}})
-            table = fdd.residuals(plant, run_table(plant, key, 1))
-            verdicts[key] = _isolated(extracted[name], table) == {fault}
+    plant = plants[name]
+    verdicts, added = {}, []
+    try:  # the resized scenarios join the (shared, loaded) plant for this test only
+        for scenario in CASES[name]["faulty"]:
+            sc = plant.scenarios[scenario]
+            (fault, event), = sc.faults.items()
+            lo, hi = plant.faults[fault].bounds
+            far = hi if abs(hi) >= abs(lo) else lo
+            for frac in (0.1, 0.3, 0.6, 0.9):
+                key = f"{scenario}@{frac:g}"
+                added.append(key)
+                plant.scenarios[key] = sc.model_copy(update={"faults": {fault: event.model_copy(
+                    update={"value": frac * far, "percent": None})}})
+                table = fdd.residuals(plant, run_table(plant, key, 1))
+                verdicts[key] = _isolated(extracted[name], table) == {fault}
+    finally:
+        for key in added:
+            plant.scenarios.pop(key, None)
     assert all(verdicts.values()), [k for k, ok in verdicts.items() if not ok]
