@@ -366,7 +366,8 @@ class SiteTrace(Result):
 
 @result
 class DelayWitness(Result):
-    """A failure followed by the most events with no site certain yet (one less than the delay)."""
+    """A failure followed by the most events with no site certain yet (one less than the delay); without
+    sites the one site is 'observer', every observable event."""
 
     fault: str
     faulty: list[str]
@@ -398,7 +399,8 @@ class Verdict(Result):
     spec: str = meta(required=False, description="the specification K whose leaving is the failure (--spec)")
     sites: dict[str, SiteVerdict] = meta(required=False, description="with sites: co-diagnosability per site")
     delay: int = meta(required=False, minimum=0,
-                      description="co-diagnosable: every failure is diagnosed by some site within this many events")
+                      description="with sites (co-diagnosable) or --delay (diagnosable): every failure is diagnosed "
+                                  "(by some site) within this many events, the smallest K of K-diagnosability")
     delay_witness: DelayWitness | None = meta(required=False, description="a failure that needs the whole delay")
     indicators: list[str] = meta(required=False, description="--indicator: a failure counts once one of these "
                                                             "events has followed the fault (I-diagnosability)")

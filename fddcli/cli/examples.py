@@ -50,6 +50,7 @@ EXAMPLES: dict[str, list[str]] = {
     "des dot": ["fdd des dot specs/examples/valve_des.yaml -o valve.dot"],
     "observability": ["fdd observability states.csv --summary"],
     "diagnosability": ["fdd diagnosability model.gen --faults stick",
+                       "fdd diagnosability specs/examples/valve_des.yaml --delay",
                        "fdd diagnosability specs/examples/tank_sensor_sites.yaml --site level=ok,high",
                        "fdd diagnosability specs/examples/pump_indicator.yaml --indicator demand",
                        "fdd diagnosability --component specs/examples/modular_belt.yaml "

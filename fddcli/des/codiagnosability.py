@@ -113,6 +113,12 @@ def code_bound(p: Problem, k: int) -> int:
     return p.nN ** k * p.nT * p.nG * 2
 
 
+def _size(n: int) -> str:
+    """A byte count as the largest binary unit it fills: '1 GiB', '64 KiB'."""
+    unit = max(u for u in range(4) if n >= 1024**u)
+    return f"{n / 1024**unit:g} {('bytes', 'KiB', 'MiB', 'GiB')[unit]}"
+
+
 def _check_bound(p: Problem, k: int, what: str) -> None:
     bound = code_bound(p, k)
     if bound > MAX_CODES:
@@ -251,7 +257,7 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
      peak) = search(*args, starts, MAX_TABLE_BYTES, tab)
     if status == TOO_BIG:
         raise DataError(f"the co-diagnosability verifier of {what} reached {states:,} states, whose table and "
-                        f"search path would exceed {MAX_TABLE_BYTES / 2**30:.0f} GiB (it has up to "
+                        f"search path would exceed {_size(MAX_TABLE_BYTES)} (it has up to "
                         f"{code_bound(p, k):,} states: "
                         f"{p.nN:,}^{k} normal copies × {p.nT:,} × {p.nG:,} × 2); use fewer sites or a smaller model")
     if status != DONE and not want_witness:

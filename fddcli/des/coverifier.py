@@ -6,12 +6,24 @@ without the fault events, or the plant restricted to the specification K)
 that site i believes in, x the plant's state, s the state of the
 deterministic tracker T that says whether the plant's string is still normal
 (the specification K; for fault events a one-state automaton without them),
-ℓ = 1 once the string has left it (then s is 0).  Its transitions:
+ℓ = 1 once the string has left it (then s is 0).  Its transitions there:
 
 * copy i alone executes an event that site i does not observe (weight 0);
 * the plant executes an event, and every copy whose site observes it
   executes the same event at the same time (the step exists only when each
   of them can); from a state with ℓ = 1 this step has weight 1.
+
+A copy's lone steps commute with everything the others do, so this verifier
+folds them into the copy's next observed event: its only step is the plant
+executing an event e while each copy whose site observes e takes a *copy
+move* — any run of events its site does not observe, then e
+(:func:`copy_moves`, precomputed per site) — and the other copies stay.  A
+path of the original verifier maps to one with the same plant string, the
+same ℓ and the same weight-1 count (the lone steps before a copy's next
+observed event join that move; lone steps after its last one are dropped,
+the normal language being prefix-closed), and back; so cycles, deadlocks
+and delays are the same, and the states between lone steps are never made.
+Witnesses expand each copy move again by a shortest unobserved run.
 
 The system is co-diagnosable iff no reachable cycle holds a weight-1 step
 (the plant moving forever after the failure while every site still has a
@@ -26,17 +38,17 @@ the first weight-1 edge inside a component.  When the search ends without
 one, the components it completed, in reverse topological order, give the
 longest weight-1 count after the failure (the detection delay) in the same
 pass.  States live in an open-addressing hash table of their integer codes
-(mixed radix over the components), which grows on demand up to
-``MAX_TABLE_BYTES``; the code space itself is bounded before anything is
-allocated.
+(mixed radix over the components), which grows on demand; table, copy moves
+and search path stay within ``MAX_TABLE_BYTES``, and the code space itself
+is bounded before anything is allocated.
 """
 from __future__ import annotations
 
 import numba
 import numpy as np
 
-#: the most memory the verifier's hash table and search path may take together (with 8-byte slots
-#: at load 1/2, up to 67 million states)
+#: the most memory the verifier's hash table, copy moves and search path may take together (with 8-byte
+#: slots at load 3/4 the table alone holds up to 100 million states)
 MAX_TABLE_BYTES = 2**30
 
 #: search outcomes
@@ -295,10 +307,10 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
     ``tab`` is the empty table to start from (1024 slots of -1 pairs; int32 when every code is below
     2^31, else int64): slot h holds a reached state's code in tab[2h] and in tab[2h + 1] its
     Tarjan index while the state is on Tarjan's stack, -(1 + its delay count) once its component
-    is complete.  The successors of the states on the search path sit in one arena, each as
-    code · 2 + (1 for a plant step), generated once when the state is entered; a level keeps its
-    slot, arena span and cursor, low link and delay count.  Table, arena and levels together stay
-    within ``max_bytes``.
+    is complete (at load 3/4).  The successors of the states on the search path sit in one arena, as
+    codes of the table's width, generated once when the state is entered; a level keeps its slot,
+    the start of its successors and its cursor, low link and delay count.  Table, arena and levels
+    together stay within ``max_bytes``.
 
     Returns (status, path codes, path cursors, last code, states, delay, delay source, delay target,
     delay path codes, delay path cursors, table, peak bytes): for CYCLE the search path from a start
@@ -315,19 +327,19 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
     count = 0
     fslot = np.empty(256, np.int32)
     fstart = np.empty(256, np.int32)
-    fend = np.empty(256, np.int32)
     fcur = np.empty(256, np.int32)
     flow = np.empty(256, np.int32)
     fbest = np.empty(256, np.int32)
     tstack = np.empty(256, np.int32)           # slots of the states on Tarjan's stack
-    arena = np.empty(1024, np.int64)
+    arena = np.empty(1024, tab.dtype)
+    atop = 0                                   # the arena's end: the top level's successors end here
     ntst = 0
     counter = 0
     dmax = -1
     dsrc = np.int64(-1)
     dtgt = np.int64(-1)
     dcodes, dcurs = _path_of(tab, fslot, fcur, fstart, 0)
-    peak = len(tab) * tab.itemsize + len(arena) * 8 + 24 * len(fslot) + 4 * len(tstack)
+    peak = len(tab) * tab.itemsize + len(arena) * arena.itemsize + 20 * len(fslot) + 4 * len(tstack)
     for s0 in starts:
         if tab[2 * _slot(tab, s0)] != -1:
             continue
@@ -337,15 +349,16 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
         while True:
             if pending_new:
                 n, out = _expand(pending, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
-                a0 = fend[depth - 1] if depth > 0 else 0
-                grow_t = 2 * (count + 1) > (len(tab) >> 1)
+                a0 = atop
+                grow_t = 4 * (count + 1) > 3 * (len(tab) >> 1)
                 grow_f = depth == len(fslot)
                 grow_a = a0 + n > len(arena)
                 grow_s = ntst == len(tstack)
                 if grow_t or grow_f or grow_a or grow_s:
                     # the memory after growing (a table grows by rehashing into one twice its size)
-                    used = (len(tab) * tab.itemsize * (3 if grow_t else 1) + len(arena) * 8 * (2 if grow_a else 1)
-                            + 24 * len(fslot) * (2 if grow_f else 1) + 4 * len(tstack) * (2 if grow_s else 1))
+                    used = (len(tab) * tab.itemsize * (3 if grow_t else 1)
+                            + len(arena) * arena.itemsize * (2 if grow_a else 1)
+                            + 20 * len(fslot) * (2 if grow_f else 1) + 4 * len(tstack) * (2 if grow_s else 1))
                     if used > max_bytes:
                         pc, pu = _path_of(tab, fslot, fcur, fstart, depth)
                         return TOO_BIG, pc, pu, pending, count, dmax, dsrc, dtgt, dcodes, dcurs, tab, peak
@@ -354,7 +367,6 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                     if grow_f:
                         fslot = _room(fslot, depth + 1)
                         fstart = _room(fstart, depth + 1)
-                        fend = _room(fend, depth + 1)
                         fcur = _room(fcur, depth + 1)
                         flow = _room(flow, depth + 1)
                         fbest = _room(fbest, depth + 1)
@@ -377,7 +389,7 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                     arena[a0 + r] = out[r, 0]
                 fslot[depth] = h
                 fstart[depth] = a0
-                fend[depth] = a0 + n
+                atop = a0 + n
                 fcur[depth] = a0
                 flow[depth] = counter
                 fbest[depth] = 0
@@ -386,7 +398,7 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                 pending_new = False
             top = depth - 1
             ctop = np.int64(tab[2 * fslot[top]])
-            if fcur[top] < fend[top]:
+            if fcur[top] < atop:
                 w = arena[fcur[top]]
                 fcur[top] += 1
                 wt = ctop & 1
@@ -424,6 +436,7 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
                     if hu == hv:
                         break
             depth -= 1
+            atop = fstart[top]
             if depth == 0:
                 break
             p = depth - 1
