@@ -136,8 +136,9 @@ def _speedup(n: int, rows: int, big: Path, out: Path, repeat: int) -> None:
           f"1-minute load average {min(loads):.1f}-{max(loads):.1f} during the runs")
 
 
-def _overhead(tmp: Path, tiny: int, repeat: int) -> float:
-    """Median over ``repeat`` runs of (fleet - sum of the bare API calls) / assets, in ms, in this process."""
+def _overhead(tmp: Path, tiny: int, repeat: int) -> tuple[float, float]:
+    """Medians over ``repeat`` runs of (fleet - sum of the bare API calls) / assets in ms, in this process,
+    by wall time and by CPU time (every thread of this process; a loaded machine disturbs it less)."""
     from fddcli.api import diagnose_stream, keep_loaded, load_diagnoser
     from fddcli.runtime.fleet import expand, run_assets
     from fddcli.runtime.tasks import DiagnoseOptions
@@ -152,26 +153,28 @@ def _overhead(tmp: Path, tiny: int, repeat: int) -> float:
     out_fleet.mkdir()
     out_bare.mkdir()
     run_assets(opts, assets[:2], str(out_fleet), workers=1)  # numba's cached kernels loaded, imports done
-    per = []
+    per, per_cpu = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         results = run_assets(opts, assets, str(out_fleet), workers=1)
-        fleet = time.perf_counter() - t0
+        fleet, fleet_cpu = time.perf_counter() - t0, time.process_time() - c0
         assert all(r.status == "fault" for r in results), results[0]
         keep_loaded(True)
         diag = load_diagnoser(RULES)
-        work = 0.0
+        work = work_cpu = 0.0
         for a in assets:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             diagnose_stream(diag, a.path, str(out_bare / f"{a.name}.csv"))
-            work += time.perf_counter() - t0
+            work, work_cpu = work + time.perf_counter() - t0, work_cpu + time.process_time() - c0
         keep_loaded(False)
         per.append((fleet - work) / len(assets))
-        print(f"  {tiny} assets: fleet {fleet:.3f} s, sum of the API calls {work:.3f} s: "
-              f"{1000 * per[-1]:.2f} ms per asset; {_load()}", flush=True)
+        per_cpu.append((fleet_cpu - work_cpu) / len(assets))
+        print(f"  {tiny} assets: fleet {fleet:.3f} s wall ({fleet_cpu:.3f} CPU-s), sum of the API calls {work:.3f} s "
+              f"({work_cpu:.3f} CPU-s): {1000 * per[-1]:.2f} ms per asset by wall, {1000 * per_cpu[-1]:.2f} ms by CPU; "
+              f"{_load()}", flush=True)
     same = all(filecmp.cmp(out_fleet / f"{a.name}.csv", out_bare / f"{a.name}.csv", shallow=False) for a in assets)
     print(f"  outputs of the fleet and of the bare calls equal: {same}")
-    return 1000 * float(np.median(per))
+    return 1000 * float(np.median(per)), 1000 * float(np.median(per_cpu))
 
 
 def main() -> None:
@@ -183,7 +186,7 @@ def main() -> None:
     ap.add_argument("--processes", type=int, default=5)
     ap.add_argument("--no-series", action="store_true", help="skip the long series")
     args = ap.parse_args()
-    sizes = [int(a) for a in args.assets.split(",")]
+    sizes = [int(a) for a in args.assets.split(",") if a]  # --assets '': the overhead only
     print(f"{os.cpu_count()} cores; {_load()} at the start")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -196,9 +199,9 @@ def main() -> None:
         procs = [_fdd("diagnose", "--rules", RULES, str(tmp / "tiny" / f"asset{k:04d}.csv"), "--json")
                  for k in range(args.processes)]
         per_process = float(np.median(procs))
-        print(f"per-asset overhead once warm: {per_asset:.2f} ms (median of {args.repeat}; goal < 20 ms); "
-              f"one process per file: {1000 * per_process:.0f} ms")
-        if args.no_series:
+        print(f"per-asset overhead once warm: {per_asset[0]:.2f} ms by wall, {per_asset[1]:.2f} ms by CPU (medians "
+              f"of {args.repeat}; goal < 20 ms); one process per file: {1000 * per_process:.0f} ms")
+        if args.no_series or not sizes:
             return
         series = tmp / "series.csv"
         rows = _long_series(tmp / f"big{sizes[0]}", series, args.rows)
