@@ -9,10 +9,11 @@ s and B b, c, t (each copy moves alone on the event its site misses: the verifie
 libFAUDES gets the same plant written to a .gen file by libFAUDES itself, and K = the plant without
 f; it runs in a subprocess (its time limit: --faudes-timeout; an unlimited stack, which its
 recursive SCC search needs) so that its peak RSS is its own.
-fdd's memory is its verifier table, stack and rows (Verdict.memory_bytes); the process peak RSS of
-both is printed too.
+fdd's memory is its verifier table, successor arena and search levels (Verdict.memory_bytes, the
+largest search's); the process peak RSS of both is printed too.
 
-Run: python bench/bench_codiag.py [--sizes 100,300,1000] [--layout narrow,wide] [--faudes-timeout 300]
+Run: python bench/bench_codiag.py [--sizes 100,300,1000] [--layout narrow,wide] [--signature no,yes]
+     [--faudes-timeout 300]
 """
 from __future__ import annotations
 
@@ -69,9 +70,9 @@ for events in json.loads(sys.argv[3]):
     for e in events:
         es.Insert(e)
     av.Append(es)
-t = time.perf_counter()
+t, c = time.perf_counter(), time.process_time()
 ok = bool(faudes.IsCoDiagnosable(g, k, av))
-print(json.dumps({"ok": ok, "seconds": time.perf_counter() - t,
+print(json.dumps({"ok": ok, "seconds": time.perf_counter() - t, "cpu": time.process_time() - c,
                   "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
 """
 
@@ -93,6 +94,11 @@ def write_gen(edges, n, path, drop=()):
     g.Write(str(path))
 
 
+def _cpu_children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def _times(r: float) -> str:
     """A speed ratio libFAUDES / fdd (below 1: libFAUDES is faster)."""
     return f"{r:,.0f}×" if r >= 10 else f"{r:.2f}×"
@@ -108,7 +114,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sizes", default="100,300,1000")
     ap.add_argument("--layout", default="narrow,wide")
-    ap.add_argument("--faudes-timeout", type=float, default=300.0)
+    ap.add_argument("--faudes-timeout", type=float, default=300.0, help="libFAUDES' wall-clock limit per plant")
+    ap.add_argument("--signature", default="no,yes", help="the faulty part without / with signature events")
     args = ap.parse_args()
     from fddcli.errors import DataError
     from fddcli.des.codiagnosability import codiagnosability
@@ -120,25 +127,28 @@ def main() -> None:
         p = Path(tmp) / "w.gen"
         write_gen(warm, 20, p)
         codiagnosability(read_gen(str(p)).with_overrides(faults=["f"]), LAYOUTS["narrow"])
+        # times are wall (CPU) seconds, the ratio libFAUDES / fdd by CPU: the machine is shared
         print("| sites | states | signature | verdict | fdd | verifier states | fdd memory | libFAUDES | "
               "libFAUDES RSS | ratio |")
         print("|---|---:|---|---|---:|---:|---:|---:|---:|---:|")
         for layout, n, signature in [(lay, int(s), sig) for lay in args.layout.split(",")
-                                     for s in args.sizes.split(",") for sig in (False, True)]:
+                                     for s in args.sizes.split(",")
+                                     for sig in [x == "yes" for x in args.signature.split(",")]]:
             sites = LAYOUTS[layout]
             edges = plant(n, n, signature)
             g, k = Path(tmp) / f"g{n}.gen", Path(tmp) / f"k{n}.gen"
             write_gen(edges, n, g)
             write_gen(edges, n, k, drop=("f",))
             auto = read_gen(str(g)).with_overrides(faults=["f"])
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             try:
                 v = codiagnosability(auto, sites)
             except DataError as exc:     # beyond the table's bound: refused, in bounded memory
                 print(f"| {layout} | {n:,} | {'yes' if signature else 'no'} | refused after "
                       f"{time.perf_counter() - t:.0f} s: {exc} | | | | | | |", flush=True)
                 continue
-            ours = time.perf_counter() - t
+            ours, ours_cpu = time.perf_counter() - t, time.process_time() - c
+            c0 = _cpu_children()
             try:
                 proc = subprocess.run([sys.executable, "-c", FAUDES_CHILD, str(g), str(k),
                                        json.dumps(list(sites.values()))], capture_output=True, text=True,
@@ -147,15 +157,17 @@ def main() -> None:
                     raise RuntimeError(f"crashed (exit {proc.returncode})")
                 lib = json.loads(proc.stdout.strip().splitlines()[-1])
                 agree = "" if lib["ok"] is v.diagnosable else " (DISAGREE)"
-                theirs = f"{lib['seconds']:.2f} s{agree}"
+                cpu = lib["cpu"]
+                theirs = f"{lib['seconds']:.2f} s ({cpu:.2f} s){agree}"
                 rss = f"{lib['rss'] / 2**20:.0f} MiB"
-                ratio = _times(lib["seconds"] / ours)
-            except subprocess.TimeoutExpired:
-                theirs, rss, ratio = f"> {args.faudes_timeout:.0f} s (stopped)", "-", \
-                    "> " + _times(args.faudes_timeout / ours)
+                ratio = _times(cpu / ours_cpu)
+            except subprocess.TimeoutExpired:     # its CPU includes the ~1 s start and file reading
+                cpu = _cpu_children() - c0
+                theirs, rss, ratio = f"> {args.faudes_timeout:.0f} s ({cpu:.0f} s, stopped)", "-", \
+                    "> " + _times(cpu / ours_cpu)
             except RuntimeError as exc:
                 theirs, rss, ratio = str(exc), "-", "-"
-            print(f"| {layout} | {n:,} | {'yes' if signature else 'no'} | {v.verdict} | {ours:.2f} s | "
+            print(f"| {layout} | {n:,} | {'yes' if signature else 'no'} | {v.verdict} | {ours:.2f} s ({ours_cpu:.2f} s) | "
                   f"{v.verifier_states:,} | {v.memory_bytes / 2**20:.1f} MiB | {theirs} | {rss} | {ratio} |",
                   flush=True)
     print(f"fdd process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10:.0f} MiB")
