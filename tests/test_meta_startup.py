@@ -52,7 +52,9 @@ def test_small_commands_load_no_numba_scipy_matplotlib_or_polars(argv, tmp_path)
         lines = (tmp_path / "out.csv").read_text().splitlines()
         assert len(lines) == 51 and lines[-1] == "0.03,1,1,0,0.7740677966101694,0.22593220338983064"
         api = {m for m in got["modules"] if m.startswith("fddcli.api.")}
-        assert api <= {f"fddcli.api.{m}" for m in ("rules", "common", "results", "model", "structure", "tune")}, api
+        assert api <= {f"fddcli.api.{m}" for m in ("rules", "common", "results", "model", "structure")}, api
+    if argv[0] == "check":  # a spec check builds no result models (some 70 dataclasses)
+        assert "fddcli.api.results" not in got["modules"]
 
 
 def _touched(app) -> dict[str, int]:
@@ -164,7 +166,7 @@ def test_a_small_file_reads_to_the_numbers_polars_reads(monkeypatch, tmp_path):
 def test_api_areas_load_on_first_use():
     """fddcli.api imports an area module when one of its functions is first used; every name resolves."""
     code = ("import sys, fddcli.api as api\n"
-            "assert 'fddcli.api.des' not in sys.modules and 'fddcli.api.rules' not in sys.modules\n"
+            "assert [m for m in sys.modules if m.startswith('fddcli.api.')] == []\n"
             "assert api.load_rules.__module__ == 'fddcli.api.rules' and 'fddcli.api.des' not in sys.modules\n"
             "import fddcli.api.tune\n"
             "assert callable(api.tune) and api.tune.__module__ == 'fddcli.api.tune'\n"

@@ -12,8 +12,8 @@ One module per area, in pipeline order: :mod:`.rules`, :mod:`.plants`,
 :mod:`.detection`, :mod:`.monitoring`, :mod:`.estimate`, :mod:`.des`,
 :mod:`.diagnosers`, :mod:`.experiments`; :mod:`.common` holds what they share.
 """
-from . import structure  # fdd structure: api.structure.show, .isolability, .sets, .sensors, .resgen
-from .tune import tune, tune_diagnoser  # loaded eagerly: 'tune' names its own module, which binds on import
+import sys
+import types
 
 #: the area module of each re-exported function, imported on first use (PEP 562): a command pays
 #: only for its own areas (``fdd eval`` loads api/rules.py, not the DES, detection or tuning code)
@@ -31,23 +31,40 @@ _AREAS = {
     "structure": ("diagnose_consistency", "write_structural_residuals"),
     "rules": ("check_rules", "convert_rules", "evaluate", "evaluate_stream", "load_rules", "pick_system",
               "plot_rules", "show_rules"),
+    "tune": ("tune", "tune_diagnoser"),
 }
 _AREA_OF = {name: area for area, names in _AREAS.items() for name in names}
+#: submodules re-exported as such: ``api.structure.show``, ``.isolability``, ``.sets``, ``.sensors``, ``.resgen``
+_SUBMODULES = ("structure",)
+
+
+class _Package(types.ModuleType):
+    """This package's type: once a submodule has run, the import system binds it on its package, which
+    would make ``api.tune`` the module api/tune.py; a re-exported function's name stays the function."""
+
+    def __setattr__(self, name, value):
+        if not (name in _AREA_OF and isinstance(value, types.ModuleType)):
+            super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
 
 
 def __getattr__(name: str):
+    import importlib
+
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")
     area = _AREA_OF.get(name)
     if area is None:
         raise AttributeError(f"module 'fddcli.api' has no attribute '{name}'")
-    import importlib
-
     value = getattr(importlib.import_module(f"{__name__}.{area}"), name)
     globals()[name] = value
     return value
 
 
 def __dir__():
-    return sorted({*globals(), *_AREA_OF})
+    return sorted({*globals(), *_AREA_OF, *_SUBMODULES})
 
 
 __all__ = [
