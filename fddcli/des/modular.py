@@ -36,7 +36,8 @@ the saving).
 Assumptions (as libFAUDES): one local specification per component; K_i
 deterministic with one initial state and no event outside Σ_i.  fdd
 refuses other input with a usage error (exit 2) or, for a
-nondeterministic K_i, a data error (exit 4).  Where libFAUDES differs:
+nondeterministic K_i, a data error (exit 4); so is a verification plant beyond
+:data:`MAX_PRODUCT_STATES` states, while it is built.  Where libFAUDES differs:
 its loop test counts only cycles of two or more states
 (``IsLoopPreservingObserver`` looks at SCCs of size > 1), so a hidden
 self-loop of another component may be abstracted away; fdd keeps it.
