@@ -24,7 +24,8 @@ import pytest
 from tolerance import lines_match
 
 REPO = Path(__file__).resolve().parents[1]
-PAGES = [REPO / "README.md", REPO / "docs" / "structure.md", *sorted((REPO / "docs" / "workflows").glob("*.md"))]
+PAGES = [REPO / "README.md", REPO / "docs" / "structure.md", REPO / "docs" / "des.md",
+         *sorted((REPO / "docs" / "workflows").glob("*.md"))]
 CONSOLE = re.compile(r"^```console\n(.*?)^```", re.S | re.M)
 EXIT = re.compile(r"#\s*exit (\d+)\b")
 #: what a fresh clone has besides the package (tests, benchmarks and git are left out of the copy)
@@ -114,7 +115,7 @@ def shown_mismatch(shown: list[str], printed: list[str]) -> str | None:
 
 
 def test_the_pages_exist_and_every_runnable_block_is_a_console_block():
-    assert [p.name for p in PAGES] == ["README.md", "structure.md", "cstr.md", "dc-motor.md", "decentralised-diagnosis.md", "diagnoser-from-rules.md",
+    assert [p.name for p in PAGES] == ["README.md", "structure.md", "des.md", "cstr.md", "dc-motor.md", "decentralised-diagnosis.md", "diagnoser-from-rules.md",
                                        "extract-rules.md", "matlab-fis.md",
                                        "pca-monitoring.md", "tuning.md"]
     for page in PAGES:
