@@ -5,7 +5,7 @@ import os
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-from ..errors import OptionError
+from ..errors import Named, OptionError
 from ..io import Table
 from .common import as_table, open_first_block
 from .des import load_model
@@ -74,30 +74,31 @@ def _check_residual_options(method: str, gain: str) -> None:
     from ..detect.observers import GAIN_METHODS
 
     if method not in RESIDUAL_METHODS:
-        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "--method")
+        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "method")
     if gain not in GAIN_METHODS:
-        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "--gain")
+        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "gain")
 
 
 def _check_poles(plant, method, observer, gain, poles) -> None:
     if method == "luenberger" and observer is None and gain == "place" and (
             poles is None or len(poles) != len(plant.states)):
-        raise OptionError(f"--gain place needs --poles with {len(plant.states)} values, one per state", "--poles")
+        raise OptionError(Named(f"{{gain}} place needs {{poles}} with {len(plant.states)} values, one per state",
+                                "gain", "poles"), "poles")
 
 
 def _check_weights(plant, method, observer, gain, q, r) -> None:
-    """--q and --r: positive numbers, one per state and one per measured output, for a designed
+    """``q`` and ``r``: positive numbers, one per state and one per measured output, for a designed
     Kalman gain only."""
-    for values, option, count, what in ((q, "--q", len(plant.states), "state"),
-                                        (r, "--r", len(plant.measured), "measured output")):
+    for values, name, count, what in ((q, "q", len(plant.states), "state"),
+                                      (r, "r", len(plant.measured), "measured output")):
         if values is None:
             continue
         if method != "luenberger" or observer is not None or gain != "kalman":
-            raise OptionError(f"{option} weighs the Kalman gain of --method luenberger --gain kalman "
-                              "(without --observer)", option)
+            raise OptionError(Named(f"{{{name}}} weighs the Kalman gain of {{method}} luenberger {{gain}} kalman "
+                                    "(without {observer})", name, "method", "gain", "observer"), name)
         if len(values) != count or not all(v > 0 for v in values):
-            raise OptionError(f"{option} needs {count} positive values, one per {what}, but found "
-                              f"{', '.join(f'{v:g}' for v in values)}", option)
+            raise OptionError(Named(f"{{{name}}} needs {count} positive values, one per {what}, but found "
+                                    f"{', '.join(f'{v:g}' for v in values)}", name), name)
 
 
 def _luenberger_gain(plant, observer, gain, poles, q=None, r=None):
@@ -266,9 +267,10 @@ def _fdeds_options(spec, observer, gain, poles, measured):
         try:
             names = check_measured(model, list(measured))
         except ValueError as exc:
-            raise OptionError(str(exc), "--measured") from None
+            raise OptionError(exc.args[0], "measured") from None
     if observer is None and gain == "place" and (poles is None or len(poles) != model.n_places):
-        raise OptionError(f"--gain place needs --poles with {model.n_places} values, one per place", "--poles")
+        raise OptionError(Named(f"{{gain}} place needs {{poles}} with {model.n_places} values, one per place",
+                                "gain", "poles"), "poles")
     return model, names
 
 
@@ -357,9 +359,9 @@ def train_observer(spec, data, *, epochs: int = 50, learning_rate: float = 1.0, 
     from ..spec.observer import observer_yaml
 
     if init not in ("zero", "kalman"):
-        raise OptionError(f"expected 'zero' or 'kalman', but found '{init}'", "--init")
+        raise OptionError(f"expected 'zero' or 'kalman', but found '{init}'", "init")
     if not learning_rate > 0:
-        raise OptionError(f"expected a positive step, but found '{learning_rate}'", "--learning-rate")
+        raise OptionError(f"expected a positive step, but found '{learning_rate}'", "learning_rate")
     loaded = load_spec(spec_path(spec), expected=("plant", "fdeds"))
     report = progress or (lambda k, loss: None)
     if loaded.kind == "fdeds":
@@ -370,8 +372,8 @@ def train_observer(spec, data, *, epochs: int = 50, learning_rate: float = 1.0, 
         from ..plants.build import build
 
         if measured is not None:
-            raise OptionError("--measured applies to an fdeds model only; a plant declares its measured outputs",
-                              "--measured")
+            raise OptionError(Named("{measured} applies to an fdeds model only; a plant declares its measured "
+                                    "outputs", "measured"), "measured")
         target = build(loaded.model, loaded.smap)
         sig = signals_from_table(target, as_table(data))
         gain0 = (design_gain(target, "kalman") if init == "kalman"
@@ -396,7 +398,7 @@ def _train_fdeds(loaded, table, measured, init, learning_rate, epochs, tol, repo
         try:
             names = check_measured(model, [m.strip() for m in given if m.strip()])
         except ValueError as exc:
-            raise OptionError(str(exc), "--measured") from None
+            raise OptionError(exc.args[0], "measured") from None
     obs = fdeds_data(model, table, names)
     gain0 = (design_fdeds_gain(model, obs.measured, obs.mu[0]) if init == "kalman"
              else np.zeros((model.n_places, obs.measured.size)))

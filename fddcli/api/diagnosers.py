@@ -7,7 +7,7 @@ from typing import Callable, Sequence
 
 # re-exported: the gate of a replay job (``fdd diagnose --fail-on/--max-degree``), a stdlib-only leaf
 from ..diagnose.gate import Gate, failing, parse_gate  # noqa: F401
-from ..errors import UsageError
+from ..errors import Named, UsageError
 from ..resources import spec_path
 from .common import as_table, is_loaded, memo
 from .results import CostPoint, Diagnosis, Extraction, IsolatedFault, PlaceSummary
@@ -33,9 +33,9 @@ def load_diagnoser(path, binds: Sequence[str] | None = None):
 def diagnose_options(kind: str, form: str | None) -> None:
     """Check a diagnoser kind ('fdes', 'fdeds') and FDES form (None, 'rules', 'transitions'); UsageError if not."""
     if kind not in ("fdes", "fdeds"):
-        raise UsageError(f"--kind must be 'fdes' or 'fdeds', but found '{kind}'")
+        raise UsageError(Named(f"{{kind}} must be 'fdes' or 'fdeds', but found '{kind}'", "kind"))
     if form not in (None, "rules", "transitions"):
-        raise UsageError(f"--form must be 'rules' or 'transitions', but found '{form}'")
+        raise UsageError(Named(f"{{form}} must be 'rules' or 'transitions', but found '{form}'", "form"))
 
 
 def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Diagnosis:
@@ -142,17 +142,20 @@ class ExtractOptions:
     def check(self) -> tuple[int, ...] | None:
         """UsageError (exit 2) for a bad setting; the ``--sweep`` centre counts (None: the default sweep)."""
         if self.centres != "auto" and not (str(self.centres).isdigit() and int(self.centres) >= 1):
-            raise UsageError(f"--centres must be a positive whole number or 'auto', but found '{self.centres}'")
+            raise UsageError(Named(f"{{centres}} must be a positive whole number or 'auto', but found '{self.centres}'",
+                                   "centres"))
         if self.sequence < 1:
-            raise UsageError(f"--sequence must be at least 1, but found '{self.sequence}'")
+            raise UsageError(Named(f"{{sequence}} must be at least 1, but found '{self.sequence}'", "sequence"))
         if not 0.0 <= self.threshold <= 1.0:
-            raise UsageError(f"--threshold must be in [0, 1], but found '{self.threshold:g}'")
+            raise UsageError(Named(f"{{threshold}} must be in [0, 1], but found '{self.threshold:g}'", "threshold"))
         try:
             ks = tuple(int(k) for k in self.sweep.split(",")) if self.sweep else None
         except ValueError:
-            raise UsageError(f"--sweep expects whole numbers separated by commas, but found '{self.sweep}'") from None
+            raise UsageError(Named(f"{{sweep}} expects whole numbers separated by commas, but found '{self.sweep}'",
+                                   "sweep")) from None
         if self.ramp < 0:
-            raise UsageError(f"--ramp must be 0 (abrupt only) or a positive number of seconds, but found '{self.ramp:g}'")
+            raise UsageError(Named(f"{{ramp}} must be 0 (abrupt only) or a positive number of seconds, but found "
+                                   f"'{self.ramp:g}'", "ramp"))
         return ks
 
 
@@ -169,7 +172,8 @@ class GAOptions:
 
     def check(self) -> None:
         if self.elite >= self.population:
-            raise UsageError(f"--elite must be smaller than --population ({self.population}), but found '{self.elite}'")
+            raise UsageError(Named(f"{{elite}} must be smaller than {{population}} ({self.population}), but found "
+                                   f"'{self.elite}'", "elite", "population"))
 
 
 @dataclass(frozen=True, eq=False)

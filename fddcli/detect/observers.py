@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..errors import NumericalError
+from ..errors import Named, NumericalError
 from .residuals import Signals, nominal_scale, normalise
 
 #: ``--gain`` choices for a designed (untrained) observer
@@ -448,8 +448,8 @@ def descend(objective: Callable[[np.ndarray], tuple[float, np.ndarray]], gain0: 
         if report is not None:
             report(epoch, loss)
         if not np.isfinite(loss) or loss > growth * best:
-            raise NumericalError(f"observer training diverged at epoch {epoch}: loss '{loss:.6g}' "
-                                 f"(best '{best:.6g}'); lower --learning-rate")
+            raise NumericalError(Named(f"observer training diverged at epoch {epoch}: loss '{loss:.6g}' "
+                                       f"(best '{best:.6g}'); lower {{learning_rate}}", "learning_rate"))
         if len(res.losses) > 1 and abs(res.losses[-2] - loss) <= tol * max(loss, 1e-300):
             res.converged = res.losses[0] - loss > tol * res.losses[0]
             break

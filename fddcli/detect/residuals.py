@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError, OptionError
+from ..errors import DataError, Named, OptionError
 
 
 @dataclass(frozen=True)
@@ -161,8 +161,8 @@ def check_parity_plant(plant, file: str) -> None:
     """Exit 2 unless the plant is a state-space model (the parity relations need its matrices):
     the method chosen does not fit the plant, which is the command line's fault, not the data's."""
     if plant.matrices is None:
-        raise OptionError(f"the parity space method needs a state_space plant, but '{plant.name}' is "
-                          f"'{plant.type}'; use --method model or luenberger", "--method")
+        raise OptionError(Named(f"the parity space method needs a state_space plant, but '{plant.name}' is "
+                                f"'{plant.type}'; use {{method}} model or luenberger", "method"), "method")
 
 
 class ParityStream:
@@ -181,8 +181,8 @@ class ParityStream:
         a, b, c, d = discrete_matrices(plant, dt)
         self.w, h = parity_matrices(a, b, c, d, order)
         if self.w.shape[1] == 0:
-            raise DataError(f"parity order '{order}' gives no parity relation for plant '{plant.name}' "
-                            f"(Γ has full row rank); increase --order", file)
+            raise DataError(Named(f"parity order '{order}' gives no parity relation for plant '{plant.name}' "
+                                  "(Γ has full row rank); increase {order}", "order"), file)
         self.ht = np.ascontiguousarray(h.T)
         self.order = order
         self._u = np.empty((b.shape[1], 0))

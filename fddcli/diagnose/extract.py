@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import UsageError, did_you_mean
+from ..errors import Named, UsageError, did_you_mean
 from ..spec.emit import document, fixed, header, quoted
 
 
@@ -143,8 +143,8 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
         f, eq, v = entry.partition("=")
         f = f.strip()
         if f not in plant.faults:
-            raise UsageError(f"--faults names unknown fault '{f}'{did_you_mean(f, names)}; "
-                             f"expected some of {', '.join(repr(n) for n in names)}")
+            raise UsageError(Named(f"{{faults}} names unknown fault '{f}'{did_you_mean(f, names)}; "
+                                   f"expected some of {', '.join(repr(n) for n in names)}", "faults"))
         if eq:
             fixed_size[f] = plant.faults[f].size(v, "--faults")
         pool.append(f)
@@ -169,12 +169,13 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                 except ValueError:
                     ramp = -1.0
                 if not ramp > 0:
-                    raise UsageError(f"expected a ramp time in seconds after '~' in --scenarios, such as "
-                                     f"'{item}~0.5', but found '{secs}'")
+                    raise UsageError(Named(f"expected a ramp time in seconds after '~' in {{scenarios}}, such as "
+                                           f"'{item}~0.5', but found '{secs}'", "scenarios"))
             gen = item.split(":", 1)
             if len(gen) == 2 and gen[0] == "spread":
                 if not (gen[1].strip().isdigit() and int(gen[1]) >= 1):
-                    raise UsageError(f"expected a number of sizes such as 'spread:3' in --scenarios, but found '{item}'")
+                    raise UsageError(Named(f"expected a number of sizes such as 'spread:3' in {{scenarios}}, but found "
+                                           f"'{item}'", "scenarios"))
                 for f in pool:
                     for v in ((fixed_size[f],) if f in fixed_size else spread_sizes(plant.faults[f], int(gen[1]))):
                         add({f: v}, ramp=ramp)
@@ -183,8 +184,8 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                 sizes = gen[1].split("/")
                 for v in sizes:
                     if not v.strip().rstrip("%").strip():
-                        raise UsageError(f"expected sizes such as '{gen[0]}:0.2/0.5' or '{gen[0]}:20%/50%' in "
-                                         f"--scenarios, but found '{item}'")
+                        raise UsageError(Named(f"expected sizes such as '{gen[0]}:0.2/0.5' or '{gen[0]}:20%/50%' in "
+                                               f"{{scenarios}}, but found '{item}'", "scenarios"))
                 for size in sizes:  # each fault's own size: a number in its unit, or a % of its reference
                     for combo in itertools.combinations(pool, n):
                         add({f: fixed_size[f] if f in fixed_size else plant.faults[f].size(size, "--scenarios")
@@ -195,7 +196,8 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                     f, _, v = part.partition("=")
                     f = f.strip()
                     if f not in plant.faults:
-                        raise UsageError(f"unknown fault '{f}' in --scenarios{did_you_mean(f, names)}")
+                        raise UsageError(Named(f"unknown fault '{f}' in {{scenarios}}{did_you_mean(f, names)}",
+                                               "scenarios"))
                     combo[f] = plant.faults[f].size(v, "--scenarios")
                 add(combo, ramp=ramp)
             elif item in plant.scenarios:
@@ -203,9 +205,11 @@ def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) ->
                 add({f: (ev.value if ev.value is not None else ev.percent * plant.faults[f].nominal / 100.0)
                      for f, ev in sc.faults.items()}, item, ramp)
             else:
-                raise UsageError(f"unknown scenario '{item}' in --scenarios{did_you_mean(item, plant.scenarios)}; "
-                                 "expected a scenario of the plant, 'fault=size+...', "
-                                 "'single:|double:|triple:SIZES' or 'spread:N', optionally ending in '~SECONDS'")
+                raise UsageError(Named(f"unknown scenario '{item}' in {{scenarios}}"
+                                       f"{did_you_mean(item, plant.scenarios)}; "
+                                       "expected a scenario of the plant, 'fault=size+...', "
+                                       "'single:|double:|triple:SIZES' or 'spread:N', optionally ending in '~SECONDS'",
+                                       "scenarios"))
     return list(out.values())
 
 
@@ -234,8 +238,10 @@ def spread_sizes(fault, n: int) -> tuple[float, ...]:
     elif fault.reference() is not None:
         spans = [(0.0, fault.reference()[0])]
     else:
-        raise UsageError(f"fault '{fault.name}' declares neither bounds nor a nominal value, so 'spread:{n}' in "
-                         "--scenarios has nothing to spread its sizes over; give its sizes, e.g. 'single:0.1/0.5'")
+        raise UsageError(Named(f"fault '{fault.name}' declares neither bounds nor a nominal value, so 'spread:{n}' in "
+                               "{scenarios} has nothing to spread its sizes over; give its sizes, e.g. "
+                               "'single:0.1/0.5'",
+                               "scenarios"))
     fr = (np.geomspace(SPREAD[0], SPREAD[1], n) if n > 1 else np.asarray([np.sqrt(SPREAD[0] * SPREAD[1])]))
     return tuple(float(near + (far - near) * v) for near, far in spans for v in fr)
 
@@ -442,8 +448,9 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
 
     T = data.residuals[0].shape[0]
     if (sequence - 1) * spacing + 1 > T:
-        raise UsageError(f"--sequence {sequence}" + (f" with --spacing {spacing}" if spacing > 1 else "")
-                         + f" spans {(sequence - 1) * spacing + 1} samples, more than the training runs ({T} samples)")
+        raise UsageError(Named(f"{{sequence}} {sequence}" + (f" with {{spacing}} {spacing}" if spacing > 1 else "")
+                               + f" spans {(sequence - 1) * spacing + 1} samples, more than the training runs ({T} "
+                               "samples)", "sequence", "spacing"))
     nominal = np.max([np.abs(r).max(axis=0) for r in data.residuals], axis=0)
     nominal = np.where(nominal > 0, nominal, 1.0)
     # samples: the healthy run once, the faulty runs from the onset
@@ -459,7 +466,7 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     else:
         k = int(centres)
     if k > x.shape[0]:
-        raise UsageError(f"--centres {k} is more than the {x.shape[0]} training samples")
+        raise UsageError(Named(f"{{centres}} {k} is more than the {x.shape[0]} training samples", "centres"))
     km = kmeans(x, k, restarts, seed)
     # an explicit --centres is taken at its word; 'auto' also gives every fault it would hide a centre
     centre_set = (steady_state_centres(km.centres, [r[-1] / nominal for r in data.residuals[1:]])
