@@ -125,9 +125,10 @@ def command_line_render(exc: "FddError") -> str:
     """How the command line prints ``exc``: its :meth:`FddError.render` with a :class:`Named`
     message naming the options (``--window``) instead of the parameters (``window``)."""
     rendered = exc.render()
-    for arg in exc.args:
-        if isinstance(arg, Named):
-            rendered = rendered.replace(str(arg), arg.with_flags())
+    messages = [*exc.args, *(issue.message for issue in getattr(exc, "issues", ()))]
+    for text in messages:
+        if isinstance(text, Named):
+            rendered = rendered.replace(str(text), text.with_flags())
     return rendered
 
 

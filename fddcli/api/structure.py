@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from ..errors import OptionError, Span, SpecError, did_you_mean, spec_error
+from ..errors import Named, OptionError, Span, SpecError, did_you_mean, spec_error
 from .model import Result, meta
 
 result = dataclass(frozen=True, kw_only=True, eq=False)
@@ -127,6 +127,10 @@ class SensorReport(Result):
     detectable: list[str] = meta(description="faults detectable with the first set (with none when there is no set)")
 
 
+#: the command-line options whose names differ from the parameters of this module's functions
+FLAGS = {"candidates": "--candidate", "names": "--mso", "rule": "--match"}
+
+
 def structure(spec):
     """The structural model of a plant spec (path, shipped name or Structure)."""
     from ..resources import spec_path
@@ -152,7 +156,7 @@ def with_unknown_inputs(s, names: list[str]):
     bad = [n for n in names if n not in s.known]
     if bad:
         raise OptionError(f"'{bad[0]}' is not a known signal of plant '{s.name}'{did_you_mean(bad[0], s.known)}; "
-                          "expected one of '" + "', '".join(s.known) + "'", "--unknown")
+                          "expected one of '" + "', '".join(s.known) + "'", "unknown")
     if not names:
         return s
     moved = [s.known.index(n) for n in names]
@@ -198,7 +202,7 @@ def _causality(causality: str) -> str:
 
     if causality not in CAUSALITIES:
         raise OptionError(f"expected 'mixed', 'int' or 'der', but found '{causality}'"
-                          f"{did_you_mean(causality, CAUSALITIES)}", "--causality")
+                          f"{did_you_mean(causality, CAUSALITIES)}", "causality")
     return causality
 
 
@@ -223,10 +227,10 @@ def isolability(spec, causality: str = "mixed", unknown: list[str] = (), require
                              isolable=I.tolist(), ambiguity_groups=groups, **extra)
 
 
-def _limit(s, exc, option: str = "--max-sets") -> SpecError:
-    return spec_error("E631", f"the {exc.what} search of plant '{s.name}' passed its bound of {exc.limit} sets "
-                              f"({exc.found} found before it stopped); raise {option} or analyse a smaller part "
-                              "of the plant", _root(s))
+def _limit(s, exc) -> SpecError:
+    return spec_error("E631", Named(f"the {exc.what} search of plant '{s.name}' passed its bound of {exc.limit} sets "
+                                    f"({exc.found} found before it stopped); raise {{max_sets}} or analyse a smaller "
+                                    "part of the plant", "max_sets"), _root(s))
 
 
 def sets(spec, kind: str = "mso", max_sets: int | None = None, select: bool = False,
@@ -241,10 +245,10 @@ def sets(spec, kind: str = "mso", max_sets: int | None = None, select: bool = Fa
     from ..structure.selection import select_tests
 
     if kind not in ("mso", "mtes"):
-        raise OptionError(f"expected 'mso' or 'mtes', but found '{kind}'", "--kind")
+        raise OptionError(f"expected 'mso' or 'mtes', but found '{kind}'", "kind")
     bound = MAX_SETS if max_sets is None else max_sets
     if bound < 1:
-        raise OptionError(f"expected a positive number of sets, but found '{bound}'", "--max-sets")
+        raise OptionError(f"expected a positive number of sets, but found '{bound}'", "max_sets")
     s = with_unknown_inputs(structure(spec), list(unknown))
     rows = [list(r) for r in s.rows]
     try:
@@ -281,13 +285,14 @@ def sensors(spec, goal: str = "detectability", candidates: list[str] | None = No
     from ..structure.sensors import UnderDetermined, sensors_for_detectability, sensors_for_isolability
 
     if goal not in ("detectability", "isolability"):
-        raise OptionError(f"expected 'detectability' or 'isolability', but found '{goal}'", "--goal")
+        raise OptionError(f"expected 'detectability' or 'isolability', but found '{goal}'", "goal")
     s = with_unknown_inputs(structure(spec), list(unknown))
     cands = list(s.candidates) if not candidates else list(candidates)
     for c in cands:
         if c not in s.unknowns:
             raise OptionError(f"unknown sensor candidate '{c}' for plant '{s.name}'{did_you_mean(c, s.unknowns)}; "
-                              "expected one of its unknowns '" + "', '".join(s.unknowns) + "'", "--candidate")
+                              "expected one of its unknowns '" + "', '".join(s.unknowns) + "'", "candidates",
+                              FLAGS["candidates"])
     pos = [s.unknowns.index(c) for c in cands]
     try:
         if goal == "detectability":
@@ -295,9 +300,11 @@ def sensors(spec, goal: str = "detectability", candidates: list[str] | None = No
         else:
             found = sensors_for_isolability(s, pos, faulty=pos if faulty else ())
     except UnderDetermined as exc:
-        raise spec_error("E632", f"sensor placement needs a model without an under-determined part, but "
-                                 f"plant '{s.name}' cannot determine " + ", ".join(f"'{u}'" for u in exc.unknowns)
-                         + "; measure one of them or leave it out of --unknown", _root(s)) from None
+        raise spec_error("E632", Named(f"sensor placement needs a model without an under-determined part, but "
+                                       f"plant '{s.name}' cannot determine "
+                                       + ", ".join(f"'{u}'" for u in exc.unknowns)
+                                       + "; measure one of them or leave it out of {unknown}", "unknown"),
+                         _root(s)) from None
     found = [t for t in found if t]  # the empty set: no new sensor is needed, or none helps
     after = s.with_sensors([s.unknowns[x] for x in found[0]], faulty=faulty) if found else s
     det = iso.detectable(after)
@@ -494,7 +501,8 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     for n in chosen:
         if n not in by_name:
             raise OptionError(f"no MSO set '{n}' in plant '{s.name}'{did_you_mean(n, by_name)}; "
-                              f"'fdd structure mso' numbers {len(by_name)} sets MSO1 to MSO{len(by_name)}", "--mso")
+                              f"'fdd structure mso' numbers {len(by_name)} sets MSO1 to MSO{len(by_name)}", "names",
+                              FLAGS["names"])
     gens = []
     for n in chosen:
         d = by_name[n]
@@ -562,20 +570,21 @@ def residual_bank(spec, mso: list[str] = ()):
     loaded = load_spec(spec_path(spec), expected=("plant",))
     plant = build(loaded.model, loaded.smap)
     if plant.type not in ("ode", "state_space") or plant.dt is not None:
-        raise OptionError(f"structural residuals integrate a continuous 'ode' or 'state_space' plant, but "
-                          f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
-                          "--method model", "--method")
+        raise OptionError(Named(f"structural residuals integrate a continuous 'ode' or 'state_space' plant, but "
+                                f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
+                                "{method} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
     rep = resgen(s, list(dict.fromkeys(mso)), "int")  # a set named twice is one residual
     for g in rep.generators:
         if g.residual is None or g.residual.startswith("diff:"):
-            raise OptionError(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under integral "
-                              "causality (" + ("its residual would differentiate a measured signal" if g.residual
-                                               else "no computation order integrates its states") +
-                              "); name other sets with --mso", "--mso")
+            raise OptionError(Named(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under "
+                                    "integral causality (" + ("its residual would differentiate a measured signal"
+                                                              if g.residual else
+                                                              "no computation order integrates its states") +
+                                    "); name other sets with {mso}", "mso"), "mso")
     if not rep.generators:
         raise OptionError(f"plant '{s.name}' has no MSO set with a residual generator under integral causality",
-                          "--method")
+                          "method")
     return Bank(loaded.model, plant, s, plans_from(rep)), s
 
 
@@ -717,11 +726,11 @@ def diagnose_consistency(signatures, data, output=None, *, threshold: float | No
     from .common import as_table, open_first_block
 
     if rule not in RULES:
-        raise OptionError(f"expected 'consistent' or 'exact', but found '{rule}'", "--match")
+        raise OptionError(f"expected 'consistent' or 'exact', but found '{rule}'", "rule", FLAGS["rule"])
     if threshold is not None and not threshold > 0:
-        raise OptionError(f"expected a positive threshold, but found '{threshold}'", "--threshold")
+        raise OptionError(f"expected a positive threshold, but found '{threshold}'", "threshold")
     if persistence < 1:
-        raise OptionError(f"expected at least 1 sample, but found '{persistence}'", "--persistence")
+        raise OptionError(f"expected at least 1 sample, but found '{persistence}'", "persistence")
     sig = signatures if isinstance(signatures, Signatures) else (
         load_signatures(os.fspath(signatures)) if isinstance(signatures, (str, os.PathLike))
         else signatures_from(signatures, "<signatures>"))
