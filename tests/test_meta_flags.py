@@ -17,11 +17,13 @@ from test_meta_project import PACKAGE, REPO, _tree
 
 FLAG = re.compile(r"(?<![\w-])--[a-z][a-z-]*")
 #: library modules whose error messages still name command-line flags, with how many such strings,
-#: while they move to Named; a module not listed must have none, and a listed one no more
+#: while they move to Named; a module not listed must have none, and a listed one no more. Three name
+#: another command's output, not a parameter (api/experiments.py: 'fdd reproduce --list';
+#: diagnose/consistency.py: what 'fdd residuals --method structural' writes; report/inputs.py: '--json')
 PENDING: dict[str, int] = {
     "fddcli/api/codiag.py": 1, "fddcli/api/des.py": 15, "fddcli/api/experiments.py": 1,
     "fddcli/des/codiagnosability.py": 1, "fddcli/des/indicator.py": 1, "fddcli/diagnose/consistency.py": 1,
-    "fddcli/report/inputs.py": 1, "fddcli/runtime/series.py": 3, "fddcli/runtime/workers.py": 1,
+    "fddcli/report/inputs.py": 1,
 }
 
 

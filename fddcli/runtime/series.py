@@ -25,11 +25,15 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import DataError, FddError, UsageError
+from ..errors import DataError, FddError, Named, UsageError
 from .workers import run_id
 
 #: bytes read from the start of a file to estimate its bytes per row
 _SAMPLE_BYTES = 1 << 16
+
+
+#: the command-line options whose names differ from this module's parameters
+FLAGS = {"output": "-o", "as_json": "--json"}
 
 
 @dataclass(frozen=True)
@@ -256,7 +260,8 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
     if task_rows is None:
         return None
     if data == ["-"] or follow:
-        raise UsageError("--task-rows splits a file into tasks; standard input and --follow are read in one pass")
+        raise UsageError(Named("{task_rows} splits a file into tasks; standard input and {follow} are read in one pass",
+                               "task_rows", "follow"))
     from .workers import scheduler_address
 
     scheduler = scheduler_address(scheduler)
@@ -266,12 +271,13 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
         from ..diagnose.stream import DiagnoserStream
 
         if output is None:
-            raise UsageError("--task-rows writes the output in parts beside its file: give -o FILE (or --json "
-                             "without the CSV)")
+            raise UsageError(Named("{task_rows} writes the output in parts beside its file: give {output} FILE (or "
+                                   "{as_json} without the CSV)", "task_rows", "output", "as_json",
+                                   flags=FLAGS))
         out = output or None
         out_fmt = format_of(out, fmt) if out else None
         if out and out_fmt not in ("csv", "tsv"):
-            raise UsageError(f"--task-rows joins CSV or TSV outputs, but '{output}' is {out_fmt}")
+            raise UsageError(Named(f"{{task_rows}} joins CSV or TSV outputs, but '{output}' is {out_fmt}", "task_rows"))
         job = SeriesJob(rules, tuple(bind) if bind else None, kind, form, path, out, out_fmt, chunk_rows, run_id())
         if not Path(path).is_file():
             from ..data import iter_table_chunks

@@ -11,7 +11,7 @@ import os
 import socket
 import time
 
-from ..errors import UsageError
+from ..errors import Named, UsageError
 
 #: environment variable naming the dask scheduler when none is given
 SCHEDULER_ENV = "FDD_SCHEDULER"
@@ -92,7 +92,7 @@ def dask_client(scheduler: str):
     try:
         from distributed import Client
     except ImportError:
-        raise UsageError("--scheduler needs dask.distributed: pip install 'fdd[fleet]'") from None
+        raise UsageError(Named("{scheduler} needs dask.distributed: pip install 'fdd[fleet]'", "scheduler")) from None
     try:
         client = Client(scheduler, timeout=30)
     except OSError as exc:
