@@ -7,9 +7,9 @@ back as rule inputs, so its steps cannot be computed as arrays over the rows the
 trimf/trapmf ramps and the same scalar membership and hedge code, the first-literal AND
 shortcut, the fired-rule order, max aggregation through per-curve strengths over the union of
 the supports, the centroid's four summation lanes), with Python floats, which round every
-operation as the compiled code does: the kernel's bits (tests/test_compile_scalar.py). One step
-of the 54-rule winding base costs about 40 µs here, so a few thousand steps cost less than
-loading numba and its CPU target (about 0.5 CPU-s).
+operation as the compiled code does: the kernel's bits (tests/test_compile_scalar.py). The
+README's 3,001 steps of the 54-rule winding base cost 0.3 CPU-s here on a loaded machine, less
+than loading numba and its CPU target (about 0.5 CPU-s idle, which also imports scipy.linalg).
 """
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from .vector import defuzzify_points
 
 
 #: work (steps x (rules + output points)) a process runs here while numba is not loaded (:func:`affordable`):
-#: the README's 3,001-step winding diagnosis is 770,000 (0.15 CPU-s); past it numba runs every later step
+#: the README's 3,001-step winding diagnosis is 770,000; past it numba runs every later step
 BUDGET = 1_000_000
 _left = BUDGET
 
