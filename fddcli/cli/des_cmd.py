@@ -422,15 +422,14 @@ def diagnosability(
                 info(f"{'  ' + name:12s} {' '.join(t.normal)}  (sees {' '.join(t.observation) or 'nothing'})")
     if sites:
         if w:
-            info(f"{'faulty':12s} {' '.join(w.faulty.prefix)} ({' '.join(w.faulty.cycle)})*")
+            info(f"{'faulty':12s} {_lasso(w.faulty)}")
             for name, t in w.sites.items():
-                info(f"{'  ' + name:12s} {' '.join(t.normal.prefix)} ({' '.join(t.normal.cycle)})*  sees "
-                     f"{' '.join(t.observation.prefix)} ({' '.join(t.observation.cycle)})*")
+                info(f"{'  ' + name:12s} {_lasso(t.normal)}  sees {_lasso(t.observation)}")
         return
     if w:
         for k in ("faulty", "normal", "observation"):
             lasso = getattr(w, k)
-            info(f"{k:12s} {' '.join(lasso.prefix)} ({' '.join(lasso.cycle)})*")
+            info(f"{k:12s} {_lasso(lasso)}")
 
 
 def _modular(components, specs, faults, unobservable, as_json) -> None:
@@ -449,7 +448,12 @@ def _modular(components, specs, faults, unobservable, as_json) -> None:
         if c.witness is not None:
             for k in ("faulty", "normal", "observation"):
                 lasso = getattr(c.witness, k)
-                info(f"  {k:12s} {' '.join(lasso.prefix)} ({' '.join(lasso.cycle)})*")
+                info(f"  {k:12s} {_lasso(lasso)}")
+
+
+def _lasso(lasso) -> str:
+    """A witness lasso as text: its prefix, then its cycle in ``( )*`` (no gap for an empty prefix)."""
+    return " ".join([*lasso.prefix, f"({' '.join(lasso.cycle)})*"])
 
 
 def diagnoser_build(
