@@ -21,9 +21,7 @@ FLAG = re.compile(r"(?<![\w-])--[a-z][a-z-]*")
 #: another command's output, not a parameter (api/experiments.py: 'fdd reproduce --list';
 #: diagnose/consistency.py: what 'fdd residuals --method structural' writes; report/inputs.py: '--json')
 PENDING: dict[str, int] = {
-    "fddcli/api/codiag.py": 1, "fddcli/api/des.py": 15, "fddcli/api/experiments.py": 1,
-    "fddcli/des/codiagnosability.py": 1, "fddcli/des/indicator.py": 1, "fddcli/diagnose/consistency.py": 1,
-    "fddcli/report/inputs.py": 1,
+    "fddcli/api/experiments.py": 1, "fddcli/diagnose/consistency.py": 1, "fddcli/report/inputs.py": 1,
 }
 
 

@@ -7,9 +7,13 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..errors import DataError, UsageError
+from ..errors import DataError, Named, UsageError
 from .common import is_loaded
 from .des import load_model
+
+
+#: the command-line options whose names differ from this module's parameters
+FLAGS = {"sites": "--site"}
 
 
 def _spec(auto, spec):
@@ -61,7 +65,8 @@ def fuse_sites(model, events, sites: Mapping[str, Sequence[str]] | None = None, 
         raise UsageError("online site diagnosis needs a crisp (des) model")
     sites = sites if sites is not None else auto.extra.get("sites")
     if not sites:
-        raise UsageError("no sites: give --site NAME=E1,E2 or declare 'sites:' in the model")
+        raise UsageError(Named("no sites: give {sites} NAME=E1,E2 or declare 'sites:' in the model", "sites",
+                               flags=FLAGS))
     sites = {str(n): tuple(e) for n, e in sites.items()}
     site_bits(auto, sites)
     mu, _, name = read_events(events, auto)

@@ -5,7 +5,7 @@ import math
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-from ..errors import DataError, OptionError, UsageError
+from ..errors import DataError, Named, OptionError, UsageError
 from ..io import Table
 from ..resources import spec_path
 from .common import as_table, is_loaded
@@ -16,6 +16,8 @@ from .results import (
 
 
 COMPOSITIONS = ("max-min", "max-product")
+#: the command-line option(s) a parameter's error points at, where they differ from the parameter's name
+FLAGS = {"faults": "--faults/--unobservable"}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,7 +50,7 @@ def load_model(path, faults: Sequence[str] | None = None, unobservable: Sequence
             auto = auto.with_overrides(None if faults is None else list(faults),
                                        None if unobservable is None else list(unobservable))
         except ValueError as exc:
-            raise OptionError(str(exc), "--faults/--unobservable") from None
+            raise OptionError(str(exc), "faults", FLAGS["faults"]) from None
     return auto
 
 
@@ -68,9 +70,9 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
     from ..des.run import read_events, simulate as _run
 
     if integrator is not None and integrator not in ("euler", "solve_ivp"):
-        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "--integrator")
+        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "integrator")
     if dt is not None and not dt > 0:
-        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "--dt")
+        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "dt")
     auto = load_model(model)
     mu, time, _ = read_events(str(events), auto)
     traj = _run(auto, auto.initial[None], mu[None], integrator, dt)[0]
@@ -96,9 +98,9 @@ def evolve_stream(model, events, output=None, integrator: str | None = None, dt:
     from ..des.run import run_stream
 
     if integrator is not None and integrator not in ("euler", "solve_ivp"):
-        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "--integrator")
+        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "integrator")
     if dt is not None and not dt > 0:
-        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "--dt")
+        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "dt")
     auto = load_model(model)
     dead = run_stream(auto, str(events), output, integrator, dt, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return auto, dead
@@ -118,10 +120,11 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     from ..spec.document import load_spec
 
     if method not in ("simulated", "qualitative"):
-        raise OptionError(f"expected 'simulated' or 'qualitative', but found '{method}'", "--method")
+        raise OptionError(f"expected 'simulated' or 'qualitative', but found '{method}'", "method")
     if method == "qualitative" and (write or rebuild):
-        raise UsageError(f"'--{'write' if write else 'rebuild'}' concerns the simulated abstraction; "
-                         "drop it or use '--method simulated'")
+        name = "write" if write else "rebuild"
+        raise UsageError(Named(f"'{{{name}}}' concerns the simulated abstraction; drop it or use '{{method}} "
+                               "simulated'", name, "method"))
     path = spec_path(model)
     loaded = load_spec(path, expected=("des", "fdes", "fdeds"))
     auto = lower(loaded, rebuild=rebuild)
@@ -133,8 +136,8 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     plant = is_plant_model(loaded.model.abstraction)
     if method == "qualitative":
         if plant:
-            raise UsageError("'--method qualitative' reads the two-tank's valve settings; the abstraction of a "
-                             "plant spec is simulated (drop --method)")
+            raise UsageError(Named("'{method} qualitative' reads the two-tank's valve settings; the abstraction of a "
+                                   "plant spec is simulated (drop {method})", "method"))
         abst = qualitative(loaded.model.abstraction, abst.places, abst.events)
         auto = replace(auto, dense=abst.structure, sparse=None)
     # Table 4.3 is the two-tank's: a plant's abstraction lists its transitions with nothing to agree with
@@ -210,9 +213,9 @@ def observability(q, composition: str = "max-min", *, places: Sequence[str] | No
     from ..des.observability import fuzzy_observability
 
     if empty not in ("error", "nan"):
-        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "--empty")
+        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "empty")
     if composition not in COMPOSITIONS:
-        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "--composition")
+        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "composition")
     if isinstance(q, np.ndarray):
         q = ([f"q{i + 1}" for i in range(q.shape[1])], q)
     table = as_table(q)
@@ -225,8 +228,8 @@ def observability(q, composition: str = "max-min", *, places: Sequence[str] | No
     fo = fuzzy_observability(m, composition)
     nan_rows = np.flatnonzero(np.isnan(fo))
     if len(nan_rows) and empty == "error":
-        raise DataError("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
-                        "pass '--empty nan' to write NaN", table.file, int(nan_rows[0]) + 2)
+        raise DataError(Named("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
+                              "pass '{empty} nan' to write NaN", "empty"), table.file, int(nan_rows[0]) + 2)
     ok = ~np.isnan(fo)
     low = np.flatnonzero(ok & (fo < threshold))
     out = Observability(composition=composition, rows=int(len(fo)), places=names,
@@ -247,9 +250,9 @@ def observability_stream(state, output=None, write: bool = True, composition: st
     from ..des.observability import observability_stream as _stream
 
     if empty not in ("error", "nan"):
-        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "--empty")
+        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "empty")
     if composition not in COMPOSITIONS:
-        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "--composition")
+        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "composition")
     doc = _stream(str(state), list(places) if places else None, composition, empty, threshold, output, write,
                   fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return Observability(**doc)
@@ -298,7 +301,8 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
         from ..des.diagnosability import check_assumptions
 
         if not auto.fault_classes():
-            raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+            raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
+                                   "faults"))
         if (why := check_assumptions(auto)) is not None:
             return Verdict(verdict="assumption-violated", diagnosable=None, witness=None, reason=why, faults={},
                            verifier_states=0, indicators=list(indicators))
@@ -308,7 +312,8 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     from ..des.diagnosability import diagnosability as verify
 
     if not auto.fault_classes():
-        raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+        raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
+                               "faults"))
     v = verify(auto)
     w = v.witness
     witness = None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DataError, UsageError, did_you_mean
+from ..errors import DataError, Named, UsageError, did_you_mean
 from .automaton import Automaton
 from .problem import Problem, csr
 
@@ -81,7 +81,8 @@ def failure_problems(auto: Automaton, spec: Automaton | None = None, name: str |
         return [spec_problem(auto, spec, name)]
     classes = auto.fault_classes()
     if not classes:
-        raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+        raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
+                               "faults"))
     return [fault_problem(auto, c) for c in classes]
 
 

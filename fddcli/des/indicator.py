@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import UsageError, did_you_mean
+from ..errors import Named, UsageError, did_you_mean
 from .automaton import Automaton
 from .problem import Problem, csr
 
@@ -61,7 +61,8 @@ def indicator_problems(auto: Automaton, indicators: tuple[str, ...]) -> list[Pro
     """One :func:`indicator_problem` per fault class of ``auto`` (the same indicators for each)."""
     classes = auto.fault_classes()
     if not classes:
-        raise UsageError("the model marks no fault event; mark events with 'fault: true' or pass --faults")
+        raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
+                               "faults"))
     if not indicators:
         raise UsageError("expected at least one indicator event")
     return [indicator_problem(auto, c, tuple(indicators)) for c in classes]
