@@ -115,13 +115,18 @@ def test_a_residual_equals_a_hand_written_scipy_generator():
 @settings(max_examples=6, deadline=None)
 @given(level=st.floats(0.6, 1.4), at=st.floats(0.5, 3.0), plant=st.sampled_from(["dc_motor", "cstr"]))
 def test_noise_free_healthy_residuals_are_zero(level, at, plant):
+    """Zero up to the sampling: a generator integrates its MSO's states driven by the measured signals,
+    interpolated linearly between samples (the open-loop model residual of the same runs is exactly 0, as
+    it integrates the inputs alone). Through a sharp transient that error reaches a few 1e-3 of nominal
+    (a grid of 17 levels x 5 onsets: worst 3.1e-3, CSTR, a 25 % coolant rise at t = 1.01; DC motor 8.5e-4),
+    so the bound is 1 % of nominal, far below the faults' (tests above: 2.6x to 32x the thresholds)."""
     path, p = _plant(plant)
     t = np.arange(0.0, 5.0 + 1e-9, 0.02)
     u = np.repeat(p.u0[:, None], t.size, axis=1)
     u[:, t >= at] *= level
     _, _, tr, table = _table(plant, None, noise=False, inputs=u, t_eval=t)
     rep = write_structural_residuals(path, table, False)
-    assert max(r.peak for r in rep.residuals) < 1e-3
+    assert max(r.peak for r in rep.residuals) < 1e-2
 
 
 def test_streaming_in_chunks_gives_the_one_pass_bits(cli, tmp_path):

@@ -777,14 +777,27 @@ _ONE_OF = {
 }
 
 
+#: area modules whose result models live beside their algorithm and join :data:`MODELS` when imported
+REGISTERING = ("fddcli.api.tune",)
+
+
+def models() -> dict[str, tuple[type, ...]]:
+    """:data:`MODELS` with every registering area imported (the API loads its areas lazily)."""
+    import importlib
+
+    for name in REGISTERING:
+        importlib.import_module(name)
+    return MODELS
+
+
 def schema(command: str) -> dict:
     """The JSON Schema of ``fdd COMMAND --json``, generated from its result model(s)."""
-    return json_schema(*MODELS[command], title=f"fdd {command} --json", description=_ONE_OF.get(command))
+    return json_schema(*models()[command], title=f"fdd {command} --json", description=_ONE_OF.get(command))
 
 
 def schemas() -> dict[str, dict]:
     """Every command with --json output -> its generated JSON Schema."""
-    return {name: schema(name) for name in MODELS}
+    return {name: schema(name) for name in models()}
 
 
 def __getattr__(name: str):

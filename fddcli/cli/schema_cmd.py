@@ -14,14 +14,15 @@ def render(words: list[str]) -> str:
 
     The schemas are generated from the result models in :mod:`fddcli.api.results`.
     """
-    from ..api.results import MODELS, schema, schemas
+    from ..api.results import models, schema, schemas
 
     if not words:
         return json.dumps(schemas(), indent=2) + "\n"
     name = " ".join(words)
-    if name not in MODELS:
-        known = "', '".join(MODELS)
-        raise UsageError(f"no JSON schema for command '{name}'{did_you_mean(name, MODELS)}; "
+    known_models = models()
+    if name not in known_models:
+        known = "', '".join(known_models)
+        raise UsageError(f"no JSON schema for command '{name}'{did_you_mean(name, known_models)}; "
                          f"commands with --json output: '{known}'")
     return json.dumps(schema(name), indent=2) + "\n"
 
