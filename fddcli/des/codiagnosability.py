@@ -29,7 +29,7 @@ import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 from .automaton import Automaton
-from .problem import Problem, csr
+from .problem import Problem, fault_parts
 
 #: verifier codes beyond this many (|X_N|^k · |T| · |X| · 2) are refused before the search
 MAX_CODES = 2**40
@@ -62,15 +62,9 @@ class CoVerdict:
 
 def fault_problem(auto: Automaton, fault: str) -> Problem:
     """N = the plant without the events of fault class ``fault``; T: one state, those events leave it."""
-    src, ev, dst = auto.edges()
-    n, m = auto.n_places, auto.n_events
-    in_class = np.array([c == fault for c in auto.fault_class])
-    spG, dG = csr(n, m, src, ev, dst)
-    keep = ~in_class[ev]
-    spN, dN = csr(n, m, src[keep], ev[keep], dst[keep])
-    init = np.flatnonzero(auto.initial > 0).astype(np.int64)
+    in_class, (spN, dN), (spG, dG), init = fault_parts(auto, fault)
     tT = np.where(in_class, -1, 0).astype(np.int64)
-    return Problem(fault, n, spN, dN, init, 1, tT, 0, n, spG, dG, init)
+    return Problem(fault, auto.n_places, spN, dN, init, 1, tT, 0, auto.n_places, spG, dG, init)
 
 
 def failure_problems(auto: Automaton, spec: Automaton | None = None, name: str | None = None) -> list[Problem]:

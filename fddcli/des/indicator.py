@@ -29,7 +29,7 @@ import numpy as np
 
 from ..errors import Named, UsageError, did_you_mean
 from .automaton import Automaton
-from .problem import Problem, csr
+from .problem import Problem, fault_parts
 
 
 def indicator_problem(auto: Automaton, fault: str, indicators: tuple[str, ...]) -> Problem:
@@ -43,13 +43,8 @@ def indicator_problem(auto: Automaton, fault: str, indicators: tuple[str, ...]) 
         if e not in auto.events:
             raise UsageError(f"unknown indicator event '{e}'{did_you_mean(e, auto.events)}; the model declares "
                              f"{', '.join(repr(x) for x in auto.events)}")
-    src, ev, dst = auto.edges()
+    in_class, (spN, dN), (spG, dG), init = fault_parts(auto, fault)
     n, m = auto.n_places, auto.n_events
-    in_class = np.array([c == fault for c in auto.fault_class])
-    spG, dG = csr(n, m, src, ev, dst)
-    keep = ~in_class[ev]
-    spN, dN = csr(n, m, src[keep], ev[keep], dst[keep])
-    init = np.flatnonzero(auto.initial > 0).astype(np.int64)
     tT = np.zeros(2 * m, np.int64)
     tT[:m] = np.where(in_class, 1, 0)
     tT[m:] = 1

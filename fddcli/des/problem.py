@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .automaton import Automaton
+
 
 def csr(n: int, m: int, src, ev, dst):
     """Transitions (src, ev, dst) as CSR rows per (state, event): row pointers (n*m + 1) and targets."""
@@ -31,3 +33,16 @@ class Problem:
     spG: np.ndarray
     dG: np.ndarray
     initG: np.ndarray
+
+
+def fault_parts(auto: Automaton, fault: str):
+    """What a problem for fault class ``fault`` is built from: which events are in the class, the
+    plant without them (N, as CSR successors) and the whole plant (G), and the initial places."""
+    src, ev, dst = auto.edges()
+    n, m = auto.n_places, auto.n_events
+    in_class = np.array([c == fault for c in auto.fault_class])
+    spG, dG = csr(n, m, src, ev, dst)
+    keep = ~in_class[ev]
+    spN, dN = csr(n, m, src[keep], ev[keep], dst[keep])
+    init = np.flatnonzero(auto.initial > 0).astype(np.int64)
+    return in_class, (spN, dN), (spG, dG), init
