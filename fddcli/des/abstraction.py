@@ -66,6 +66,23 @@ def partitioned(spec, plant) -> list[int]:
     return [plant.states.index(s) for s in names]
 
 
+def check_cells(bands, labels, places, smap, issues) -> bool:
+    """Each band list (``labels``: what it partitions, e.g. "state 'h1'") has at least two increasing
+    edges, and the cells they make are as many as the model's places (E510 into ``issues``); False
+    when a band list is bad (the cells are then not counted)."""
+    cells = 1
+    for k, b in enumerate(bands):
+        if len(b) < 2 or any(x >= y for x, y in zip(b, b[1:])):
+            issues.add("E510", f"band edges of {labels[k]} must be at least two increasing numbers",
+                       smap.span(("abstraction", "bands", k)))
+            return False
+        cells *= len(b) - 1
+    if cells != len(places):
+        issues.add("E510", f"the bands make {cells} cells, so the model needs {cells} places, "
+                   f"but it declares {len(places)}", smap.span(("places",)))
+    return True
+
+
 def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
     """Semantic checks of an ``abstraction`` naming a plant spec (E510), collected into ``issues``."""
     from ..errors import FddError
@@ -101,16 +118,8 @@ def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
         issues.add("E510", f"the abstraction needs band edges for each of its {len(names)} partitioned states "
                    f"({', '.join(names)}), but found {len(spec.bands)}", smap.span(("abstraction", "bands")))
         return
-    cells = 1
-    for k, b in enumerate(spec.bands):
-        if len(b) < 2 or any(x >= y for x, y in zip(b, b[1:])):
-            issues.add("E510", f"band edges of state '{names[k]}' must be at least two increasing numbers",
-                       smap.span(("abstraction", "bands", k)))
-            return
-        cells *= len(b) - 1
-    if cells != len(places):
-        issues.add("E510", f"the bands make {cells} cells, so the model needs {cells} places, "
-                   f"but it declares {len(places)}", smap.span(("places",)))
+    if not check_cells(spec.bands, [f"state '{s}'" for s in names], places, smap, issues):
+        return
     for e in events:
         if e not in spec.inputs:
             issues.add("E510", f"event '{e}' has no input values in 'abstraction.inputs'",

@@ -56,7 +56,7 @@ def check_abstraction(spec, places, events, smap, issues, base=None) -> None:
     """Semantic checks of an ``abstraction`` section (E510), collected into ``issues``; a
     ``model`` naming a plant spec (relative to the folder ``base``) is checked by
     :func:`fddcli.des.abstraction.check_plant_abstraction`."""
-    from .abstraction import check_plant_abstraction, is_plant_model
+    from .abstraction import check_cells, check_plant_abstraction, is_plant_model
 
     if is_plant_model(spec):
         check_plant_abstraction(spec, places, events, smap, issues, base)
@@ -71,15 +71,8 @@ def check_abstraction(spec, places, events, smap, issues, base=None) -> None:
     if len(bands) != 2:
         issues.add("E510", f"the two-tank model needs band edges for 2 tanks, but found {len(bands)}", where)
         return
-    for k, b in enumerate(bands):
-        if len(b) < 2 or any(x >= y for x, y in zip(b, b[1:])):
-            issues.add("E510", f"band edges of tank {k + 1} must be at least two increasing numbers",
-                       smap.span(("abstraction", "bands", k)))
-            return
-    cells = (len(bands[0]) - 1) * (len(bands[1]) - 1)
-    if cells != len(places):
-        issues.add("E510", f"the bands make {cells} cells, so the model needs {cells} places, "
-                   f"but it declares {len(places)}", smap.span(("places",)))
+    if not check_cells(bands, ["tank 1", "tank 2"], places, smap, issues):
+        return
     unknown = [p for p in spec.parameters if p not in DEFAULTS]
     for p in unknown:
         issues.add("E510", f"unknown two-tank parameter '{p}'; expected F, A, s or g",
