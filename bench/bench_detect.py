@@ -130,7 +130,7 @@ def bench_detect_e2e(model, rows, cols, tmp):
     # the same command in a fresh interpreter: as shipped, and with the CSV fast path switched off
     for label, pre in (("fast path", ""), ("row-by-row", "fio._parse_fast = lambda *a: None; ")):
         # VmHWM, not ru_maxrss: Linux carries ru_maxrss over exec from the forked (large) parent
-        code = (f"import sys; import fddcli.io as fio; {pre}from fddcli.cli.app import main; "
+        code = (f"import sys; import fddcli.data as fio; {pre}from fddcli.cli.app import main; "
                 f"rc = main({args!r}); hwm = [ln for ln in open('/proc/self/status') if ln.startswith('VmHWM')]; "
                 "sys.stderr.write(hwm[0].split()[1]); sys.exit(rc)")
         t0 = time.perf_counter()

@@ -20,7 +20,7 @@ import sys  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from skfuzzy_oracle import control_simulation  # noqa: E402
 
-from fddcli.check import check_fuzzy
+from fddcli.compile.check import check_fuzzy
 from fddcli.diagnose.build import build
 from fddcli.diagnose.engine import run_rule_program
 from fddcli.spec.document import load_spec

@@ -27,10 +27,10 @@ from scipy.optimize import least_squares, root
 from fddcli.estimate.identify import IdentifyOptions, identify
 from fddcli.estimate.invert import _row_values, _start_point, _System, invert, structure
 from fddcli.estimate.sensitivity import build_model
-from fddcli.io import Table
+from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.plants.build import build
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 from fddcli.spec.document import load_spec
 
 

@@ -36,7 +36,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from skfuzzy_oracle import control_simulation  # noqa: E402
 
-from fddcli.check import check_fuzzy, load_fuzzy  # noqa: E402
+from fddcli.compile.check import check_fuzzy, load_fuzzy  # noqa: E402
 from fddcli.compile.program import compile_system  # noqa: E402
 
 SPEC = Path(__file__).resolve().parent.parent / "specs" / "motor_bearing.yaml"

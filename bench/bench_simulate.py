@@ -1,4 +1,4 @@
-"""Benchmark: ``fddcli.simulate.simulate`` against hand-written ``solve_ivp`` of the same equations.
+"""Benchmark: ``fddcli.simulate.run.simulate`` against hand-written ``solve_ivp`` of the same equations.
 
 Two runs, each timed in the same process beside its baseline (best of N):
 
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fddcli.plants import load_plant  # noqa: E402
-from fddcli.simulate import simulate  # noqa: E402
+from fddcli.simulate.run import simulate  # noqa: E402
 
 
 def pair(fdd, hand, repeat: int):

@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from mackey_glass import COLUMNS, pairs  # noqa: E402
 from test_tune_search import MAMDANI  # noqa: E402
 
-from fddcli.check import check_fuzzy  # noqa: E402
+from fddcli.compile.check import check_fuzzy  # noqa: E402
 from fddcli.source import SourceMap  # noqa: E402
 from fddcli.spec.document import load_text, load_tree  # noqa: E402
 from fddcli.tune import anfis  # noqa: E402

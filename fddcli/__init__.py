@@ -3,7 +3,7 @@
 The library API (docs/api.md) lives in :mod:`fddcli.api`; ``import fddcli.api
 as fdd`` gives every function. The names that are not also subpackages are
 re-exported here on first use, so ``import fddcli`` (and ``fdd --help``) stays
-instant; ``simulate`` and ``diagnose`` are not, since ``fddcli.simulate`` and
+instant; ``simulate`` and ``diagnose`` are not, since ``fddcli.simulate.run`` and
 ``fddcli.diagnose`` are the modules that do the work (importing a submodule
 rebinds its name on the package)::
 

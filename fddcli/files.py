@@ -1,4 +1,4 @@
-"""What an input path is, checked before a byte is read (stdlib only).
+"""What an input path is, checked before a byte is read, and which format a file holds (stdlib only).
 
 A spec or data file fdd reads by name must be a regular file: a directory
 cannot be read, and a device (``/dev/zero``), a FIFO or a socket may never end
@@ -10,6 +10,10 @@ from __future__ import annotations
 
 import os
 import stat
+from pathlib import Path
+
+#: file kinds recognised by extension or first line, besides the YAML spec kinds
+FOREIGN = ("fis", "fll", "gen", "fsm")
 
 #: the largest spec file fdd reads (the shipped specs are below 1 MB)
 MAX_SPEC_BYTES = 16 * 2**20
@@ -38,4 +42,20 @@ def input_problem(path: str | os.PathLike, max_bytes: int | None = None) -> str 
             return f"it is {what}; expected a regular file (use '-' to read standard input where it is accepted)"
     if max_bytes is not None and st.st_size > max_bytes:
         return f"it is too large ({_size(st.st_size)}); expected at most {_size(max_bytes)}"
+    return None
+
+
+def sniff(path: str, head: str) -> str | None:
+    """The foreign format of a file from its extension, else from its first lines; None for YAML."""
+    ext = Path(path).suffix.lower().lstrip(".")
+    if ext in FOREIGN:
+        return ext
+    first = next((ln.strip() for ln in head.splitlines() if ln.strip() and not ln.lstrip().startswith(("%", "#"))),
+                 "")
+    if first.startswith("[System]"):
+        return "fis"
+    if first.startswith("Engine:"):
+        return "fll"
+    if first.startswith(("<Generator", "<?xml")):
+        return "gen"
     return None

@@ -120,7 +120,7 @@ def test_a_network_plant_report_leaves_out_the_ode_keys():
 
 
 def test_load_rules_evaluates_like_the_reference_interpreter():
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
     from fddcli.compile.reference import infer
 
     rules = fdd.load_rules("motor_winding", "fdes")

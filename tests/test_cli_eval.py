@@ -16,7 +16,7 @@ def winding(repo):
 
 
 def test_eval_writes_inputs_then_outputs_and_matches_the_compiled_program(cli, repo, winding):
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
     from fddcli.compile.program import compile_system
 
     res = cli("eval", "--rules", winding, str(repo / "data/motor_residuals.csv"))

@@ -16,7 +16,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from fddcli.check import check_fuzzy, load_fuzzy
+from fddcli.compile.check import check_fuzzy, load_fuzzy
 from fddcli.compile import membership
 from fddcli.compile.kernels import kernel
 from fddcli.compile.program import compile_system

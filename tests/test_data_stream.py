@@ -38,7 +38,7 @@ def test_eval_chunks(cli, tmp_path):
     summaries = {cli("eval", "--rules", SPECS / "motor_winding.yaml", "--kind", "fdeds", f, "--json",
                      "--chunk-rows", n).out for n in CHUNKS}
     assert len(summaries) == 1 and json.loads(summaries.pop())["samples"] == 50
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
     from fddcli.compile.program import compile_system
 
     program = compile_system(check_fuzzy(load_fuzzy(str(SPECS / "motor_winding.yaml")))["fdeds"])

@@ -20,7 +20,7 @@ from fddcli.detect.fdeds_observer import (
     train_fdeds_gain,
 )
 from fddcli.errors import DataError, NumericalError
-from fddcli.io import read_table
+from fddcli.data import read_table
 
 MODEL = "specs/examples/actuator_fdeds.yaml"
 WEAR = "specs/examples/actuator_fdeds_wear.csv"

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from fddcli.detect.pca import fit_monitor, model_from_spec
-from fddcli.io import read_table
+from fddcli.data import read_table
 from fddcli.plants import load_plant
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 from fddcli.spec.monitor import load_monitor
 
 REPO = Path(__file__).resolve().parents[1]

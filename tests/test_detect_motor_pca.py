@@ -15,7 +15,7 @@ import pytest
 from fddcli.detect.pca import fit_monitor
 from fddcli.detect.stream import MonitorStream
 from fddcli.plants import load_plant
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 SPEC = Path(__file__).resolve().parents[1] / "specs" / "induction_motor.yaml"
 IO = ["va", "vb", "vc", "ia", "ib", "ic", "speed"]

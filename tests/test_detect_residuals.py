@@ -17,7 +17,7 @@ from fddcli.detect.observers import (
 from fddcli.detect.residuals import Signals, extended_observability, input_toeplitz, parity_matrices
 from fddcli.errors import NumericalError
 from fddcli.plants import plant_from_text
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 LIN = """fdd: 1
 kind: plant
@@ -229,7 +229,7 @@ def test_sampled_inputs_from_a_table_view_are_held_contiguous_and_give_the_same_
     """A CSV table's columns are strided views; np.interp copies a strided array on every call,
     which made ``fdd residuals`` quadratic in the number of samples (20,000 rows: 28.5 s, now 8.7 s).
     Held contiguous, the run is the one of contiguous copies, bit for bit."""
-    from fddcli.simulate import Samples, resolve
+    from fddcli.simulate.run import Samples, resolve
 
     plant = plant_from_text(NONLIN)
     table = np.empty((121, 3))

@@ -11,7 +11,7 @@ import pytest
 from fddcli.cli.app import main
 from fddcli.diagnose.binding import ColumnBinding, parse_bind, read_sources
 from fddcli.errors import DataError, UsageError
-from fddcli.io import Table
+from fddcli.data import Table
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 DATA = Path(__file__).resolve().parent.parent / "data"

@@ -79,7 +79,7 @@ def test_extract_kmeans_writes_loadable_appendix_a_rules_deterministically(small
     assert (tmp_path / "r.yaml").read_bytes() == (small / "r.yaml").read_bytes()
     assert (tmp_path / "r_diagnoser.yaml").read_bytes() == (small / "r_diagnoser.yaml").read_bytes()
     assert doc["types"] == 4 and doc["centres"] == 6 and doc["rules"] <= 4 and doc["places"] == ["param3", "param4", "act1"]
-    from fddcli.check import check_fuzzy
+    from fddcli.compile.check import check_fuzzy
     from fddcli.spec.document import load_spec
 
     checked = check_fuzzy(load_spec(tmp_path / "r.yaml"))["fdes"]
@@ -90,7 +90,7 @@ def test_extract_kmeans_writes_loadable_appendix_a_rules_deterministically(small
 def test_extracted_diagnoser_isolates_its_training_fault(small, tmp_path, capsys):
     from fddcli.detect.residuals import normalise
     from fddcli.plants import load_plant
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     plant = load_plant(SPECS / "helicopter.yaml")
     h = simulate(plant, "nominal", noise=False)

@@ -36,7 +36,7 @@ def diag():
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory, diag):
     from fddcli.diagnose.run import run
-    from fddcli.io import read_table
+    from fddcli.data import read_table
 
     d = tmp_path_factory.mktemp("heli")
     out = {}
@@ -100,7 +100,7 @@ def test_residuals_of_the_simulated_run_show_actuator_faults(tmp_path):
     # applied.<input>; fdd residuals reads the command, so a 30 % loss of the longitudinal cyclic shows
     # (it used to record only the applied input, and these residuals were below 1e-4)
     from fddcli.cli.app import main
-    from fddcli.io import read_table
+    from fddcli.data import read_table
 
     spec = str(SPECS / "helicopter.yaml")
     assert main(["--quiet", "simulate", spec, "--scenario", "actuator_loss", "-o", str(tmp_path / "a.csv")]) == 0
@@ -118,7 +118,7 @@ def test_a_half_stuck_actuator_is_a_percentage_loss(diag):
     # 50 % loss of act1 and is diagnosed as one
     from fddcli.diagnose.extract import FaultType, training_set
     from fddcli.diagnose.run import run
-    from fddcli.io import Table
+    from fddcli.data import Table
     from fddcli.plants import load_plant
 
     plant = load_plant(SPECS / "helicopter.yaml")
@@ -192,7 +192,7 @@ def test_shipped_rules_regenerate_deterministically_on_small_settings(tmp_path):
 
 
 def test_appendix_a_rules_load_and_follow_the_printed_numbers():
-    from fddcli.check import check_fuzzy
+    from fddcli.compile.check import check_fuzzy
     from fddcli.spec.document import load_spec
 
     loaded = load_spec(SPECS / "helicopter_appendix_a.yaml")

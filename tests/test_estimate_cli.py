@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from fddcli.cli.app import main
-from fddcli.io import table_text
+from fddcli.data import table_text
 from fddcli.plants import load_plant
 from fddcli.api.model import schema_errors
 from fddcli.api.results import SCHEMAS
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 TANK = "specs/quadruple_tank.yaml"
 PIPE = "specs/gas_pipeline.yaml"

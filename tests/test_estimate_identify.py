@@ -10,10 +10,10 @@ import pytest
 from fddcli.estimate.identify import IdentifyOptions, identify
 from fddcli.estimate.sensitivity import build_model, integrate, segment_index
 from fddcli.estimate.symbolic import diff
-from fddcli.io import Table
+from fddcli.data import Table
 from fddcli.plants import expr as E
 from fddcli.plants.build import build
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 from fddcli.spec.document import load_spec
 
 
@@ -201,7 +201,7 @@ def test_motor_trigger_opens_the_window_at_the_winding_fault(motor, tmp_path, ca
     """The winding fault at 2.4 s: the default trigger opens the window at the next sample (noise-free data:
     the noise level is the solver's tolerance, and the exact fit is adequate with nothing to test)."""
     from fddcli.cli.app import main
-    from fddcli.io import table_text
+    from fddcli.data import table_text
 
     tab = _motor_run(motor, "ident_winding", 2.43)
     late = tab.column("time") >= 2.35  # a running motor: the fault-free run starts from the first row's state

@@ -6,10 +6,10 @@ import pytest
 
 from fddcli.errors import DataError
 from fddcli.estimate.invert import invert, structure
-from fddcli.io import Table
+from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.plants.network_build import solve_leaks
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 THESIS_MEASURED = ["P_*", "Q_*", "Ps_*", "Qs_*"]
 SCENARIOS = {

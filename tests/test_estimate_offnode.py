@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from fddcli.estimate.invert import invert
-from fddcli.io import Table
+from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.plants.network_build import solve_leaks, solve_leaks_at
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 #: the thesis' measurements (pressures, demands, supply) plus the one flow that makes six leaks solvable
 MEASURED = ["P_*", "Q_*", "Ps_*", "Qs_*", "qin_p3"]

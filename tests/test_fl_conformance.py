@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 from oracles import MISSING
 
-from fddcli.check import check_fuzzy, load_fuzzy
+from fddcli.compile.check import check_fuzzy, load_fuzzy
 from fddcli.fl.program import compile_fl
 from fddcli.fl.reference import FlReference
 from fddcli.rules.fll import write_fll

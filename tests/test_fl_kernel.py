@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fddcli.check import check_fuzzy, load_fuzzy
+from fddcli.compile.check import check_fuzzy, load_fuzzy
 from fddcli.fl.program import compile_fl
 from fddcli.fl.reference import FlReference
 from fddcli.rules.fll import read_fll, write_fll

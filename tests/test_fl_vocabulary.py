@@ -16,7 +16,7 @@ import pytest
 
 fl = pytest.importorskip("fuzzylite")
 
-from fddcli.check import check_fuzzy  # noqa: E402
+from fddcli.compile.check import check_fuzzy  # noqa: E402
 from fddcli.fl.program import compile_fl  # noqa: E402
 from fddcli.fl.reference import FlReference  # noqa: E402
 from fddcli.rules.fll import read_fll, write_fll  # noqa: E402

@@ -67,7 +67,7 @@ def specs(tmp_path_factory) -> dict[str, str]:
 
 def _run(cli, tmp_path, spec, scenario, seed=1):
     """(simulation table, residual table) of ``fdd simulate | fdd residuals`` for a scenario."""
-    from fddcli.io import read_table
+    from fddcli.data import read_table
 
     sim, res = tmp_path / f"{scenario}.csv", tmp_path / f"r_{scenario}.csv"
     assert cli("--quiet", "simulate", spec, "-s", scenario, "--seed", seed, "-o", sim).code == 0
@@ -105,7 +105,7 @@ def test_the_actuator_faults_residual_exceeds_three_times_the_healthy_maximum(cl
 def test_the_applied_input_is_the_command_through_the_fault_in_closed_loop(cli, tmp_path):
     # three-tank, 30 % pump loss under the PI loop: the command rises to make up for the loss, the
     # applied flow is 70 % of it (eq 1-2), and the level loop holds y1, so only the command shows the fault
-    from fddcli.io import read_table
+    from fddcli.data import read_table
 
     spec = str(SPECS / "three_tank.yaml")
     assert cli("--quiet", "simulate", spec, "-s", "pump1_loss_pi", "-o", tmp_path / "a.csv").code == 0

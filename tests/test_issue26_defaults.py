@@ -194,7 +194,7 @@ def _observer_ratio(plant, scenario, gain, seed=1):
     same samples, per residual, the larger one (normalised residuals, same noise seed)."""
     from fddcli.detect.observers import run_observer
     from fddcli.detect.residuals import Signals, normalise
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     def residual(sc):
         tr = simulate(plant, sc, seed=seed)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import fddcli.api as fdd
-from fddcli.io import Table
+from fddcli.data import Table
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TANK = str(SPECS / "three_tank.yaml")

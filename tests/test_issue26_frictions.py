@@ -85,7 +85,7 @@ scenarios:
 
 def test_a_torricelli_pipe_written_with_sign_simulates_like_the_where_form(tmp_path):
     from fddcli.plants import load_plant
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     runs = []
     for flow in ("k*sign(h2 - h1)*sqrt(abs(h2 - h1))", "k*where(h2 >= h1, 1, -1)*sqrt(abs(h2 - h1))"):

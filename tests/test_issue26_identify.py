@@ -50,7 +50,7 @@ def test_a_coloured_baseline_still_prewhitens():
 
 
 def _outputs_only(plant, tr):
-    from fddcli.io import Table
+    from fddcli.data import Table
 
     names, data = tr.columns()
     keep = [i for i, n in enumerate(names) if n not in plant.states]
@@ -63,7 +63,7 @@ def test_the_default_windows_intervals_cover_the_truth_and_the_check_accepts_the
     from fddcli import api
     from fddcli.estimate.identify import IdentifyOptions
     from fddcli.estimate.pipeline import identify_spec
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     plant = api.load_plant(TANK)
     covered, rejected, errors = 0, 0, []
@@ -109,7 +109,7 @@ def test_the_open_loop_leak_and_pump_loss_are_named_as_a_pair(tmp_path):
     from fddcli import api
     from fddcli.estimate.identify import IdentifyOptions
     from fddcli.estimate.pipeline import identify_spec
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     plant = api.load_plant(TANK)
     _, res = identify_spec(TANK, _outputs_only(plant, simulate(plant, "leak1", seed=4)), IdentifyOptions(starts=2))

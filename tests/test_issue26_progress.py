@@ -21,7 +21,7 @@ STALL = re.compile(r"the solver 'RK45' stopped making progress at t = (\S+) \((\
 
 
 def _check(message: str, start: float) -> None:
-    from fddcli.simulate import STEP_FLOOR
+    from fddcli.simulate.run import STEP_FLOOR
 
     m = STALL.search(message)
     assert m, message
@@ -34,7 +34,7 @@ def _check(message: str, start: float) -> None:
 def test_a_stalled_solve_exits_5_naming_time_state_and_faults_one_pass():
     from fddcli import api
     from fddcli.errors import NumericalError
-    from fddcli.simulate import simulate
+    from fddcli.simulate.run import simulate
 
     plant = api.load_plant(TANK)
     with pytest.raises(NumericalError) as err:

@@ -20,28 +20,23 @@ README = REPO / "README.md"
 
 #: STYLE.md's layers, lowest first; a module may import its own package and lower levels only
 LAYERS: dict[str, float] = {
-    "fddcli": 0, "errors": 0, "io": 0,
-    "data": 0,  # the data layer (formats, chunked columnar read/write); io.py re-exports it
+    "fddcli": 0, "errors": 0,
+    "data": 0,  # the data layer (formats, chunked columnar read/write)
     "source": 0,  # SourceMap: value paths -> spans, shared by spec/ and the .fis/.fll readers in rules/
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
-    "files": 0,  # what an input path is (directory, device, FIFO, size) before reading it (stdlib)
+    "files": 0,  # what an input path is (directory, device, FIFO, size) and which format it holds (stdlib)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
     "spec": 1, "rules": 1,
-    "check": 2,
     "compile": 3,
-    # STYLE.md puts faults above plants; fault models are plain data and time profiles that the
-    # plant builder compiles into rhs/output, so faults sits below plants (it imports no fddcli layer)
-    "faults": 3.5,
     "tune": 3.5,  # tuning rule bases from data (fdd rules tune): over compile, whose engine scores candidates
     # fuzzylite-semantics engine: it compiles Function terms through plants' safe expression language,
     # so it sits above plants; compile_any dispatches to compile (MATLAB) or to it
     "fl": 4.5,
     "des": 4, "plants": 4,
-    "simulate": 5, "simulate_stream": 5,
+    "simulate": 5,
     "detect": 6, "estimate": 6,
     "structure": 6.5,  # structural analysis from the spec: over estimate, whose symbolic derivatives prune edges
     "diagnose": 7,
-    "validate": 7.5,  # fdd check: every file kind checked as the command that reads it would
     "report": 8,
     # the library API: one function per command with typed results; reproduce() sits over report
     "api": 8.5,

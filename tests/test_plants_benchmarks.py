@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import fddcli.api as fdd
-from fddcli.io import Table
+from fddcli.data import Table
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = {name: REPO / "specs" / f"{name}.yaml" for name in ("dc_motor", "cstr")}

@@ -6,9 +6,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fddcli.faults import Profile, intermittent_switches
+from fddcli.plants.faults import Profile, intermittent_switches
 from fddcli.plants import plant_from_text
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 TANK = """\
 fdd: 1

@@ -6,7 +6,7 @@ import pytest
 
 from fddcli.plants import load_plant
 from fddcli.plants.inspect import controllability_rank, observability_rank
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 
 @pytest.fixture(scope="module")

@@ -132,7 +132,7 @@ def test_fis_and_fll_surfaces_equal_fdd_eval(cli, tmp_path, name, text):
 
 
 def test_no_rule_region_is_where_the_reference_interpreter_fires_nothing(winding):
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
     from fddcli.compile.reference import _firing
 
     checked = check_fuzzy(load_fuzzy(WINDING))["fdes"]
@@ -151,7 +151,7 @@ def test_no_rule_region_is_where_the_reference_interpreter_fires_nothing(winding
 
 
 def test_rule_table_is_compact_and_long_tables_fold(winding, tmp_path):
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
     from fddcli.rules.format import format_native
 
     sec = _section(winding, "fdes", WINDING)

@@ -5,7 +5,7 @@ import json
 
 from test_rules_files import TIPPER_FIS
 
-from fddcli.check import check_fuzzy, load_fuzzy
+from fddcli.compile.check import check_fuzzy, load_fuzzy
 
 TWO = """\
 fdd: 1

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fddcli.check import check_fuzzy
+from fddcli.compile.check import check_fuzzy
 from fddcli.errors import SpecError
 from fddcli.rules.fis import read_fis, write_fis
 from fddcli.rules.fll import read_fll, write_fll

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from test_rules_files import TIPPER_FIS, TIPPER_FLL
 
-from fddcli.check import check_fuzzy, load_fuzzy
+from fddcli.compile.check import check_fuzzy, load_fuzzy
 from fddcli.report.rule_plots import rule_view_figure
 
 REPO = Path(__file__).resolve().parent.parent

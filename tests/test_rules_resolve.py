@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fddcli.check import CheckedSystem, check_fuzzy
+from fddcli.compile.check import CheckedSystem, check_fuzzy
 from fddcli.errors import SpecError
 from fddcli.rules.ast import Proposition, Ref, Rule
 from fddcli.rules.resolve import VarInfo, resolve_rules

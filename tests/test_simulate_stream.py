@@ -1,4 +1,4 @@
-"""Streamed simulation (fddcli.simulate_stream): the one pass's rows, a block at a time."""
+"""Streamed simulation (fddcli.simulate.stream): the one pass's rows, a block at a time."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,7 +8,7 @@ import pytest
 
 from fddcli import api
 from fddcli import simulate_stream
-from fddcli.simulate import resolve
+from fddcli.simulate.run import resolve
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
 

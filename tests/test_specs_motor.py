@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fddcli.check import check_fuzzy
+from fddcli.compile.check import check_fuzzy
 from fddcli.cli.app import main
 from fddcli.compile import reference
 from fddcli.compile.program import compile_system

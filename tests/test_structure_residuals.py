@@ -15,9 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fddcli.api.structure import residual_bank, write_structural_residuals
-from fddcli.io import Table
+from fddcli.data import Table
 from fddcli.plants import load_plant
-from fddcli.simulate import simulate
+from fddcli.simulate.run import simulate
 
 _PLANTS: dict = {}
 

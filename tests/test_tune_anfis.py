@@ -73,7 +73,7 @@ def test_ten_anfis_epochs_lower_training_and_check_error_below_least_squares(anf
 
 
 def test_with_a_check_set_the_result_is_the_least_check_error_epoch():
-    from fddcli.check import check_fuzzy
+    from fddcli.compile.check import check_fuzzy
     from fddcli.source import SourceMap
     from fddcli.spec.document import load_tree
     from fddcli.tune import anfis

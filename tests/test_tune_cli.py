@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from fddcli.io import read_table
+from fddcli.data import read_table
 from mackey_glass import COLUMNS, pairs
 
 TRAIN_CSV, CHECK_CSV = "data/mackey_glass_train.csv", "data/mackey_glass_check.csv"
@@ -74,7 +74,7 @@ def test_clusters_make_k_rules(cli, tmp_path):
     A = np.column_stack([table[:, :4], np.ones(len(table))])
     linear = np.sqrt(np.mean((A @ np.linalg.lstsq(A, table[:, 4], rcond=None)[0] - table[:, 4]) ** 2))
     assert doc["training_error"] < linear / 4
-    from fddcli.check import check_fuzzy, load_fuzzy
+    from fddcli.compile.check import check_fuzzy, load_fuzzy
 
     checked = check_fuzzy(load_fuzzy(str(out)))["tuned"]
     assert len(checked.rules) == 3 and all(len(v.terms) == 3 for v in checked.system.inputs)

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fddcli.api.tune import tune
-from fddcli.check import check_fuzzy
+from fddcli.compile.check import check_fuzzy
 from fddcli.spec.document import load_text
 from fddcli.spec.dump import dump_fuzzy
 from fddcli.spec.fuzzy import System

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 
-from ..io import Table
+from ..data import Table
 
 
 def is_loaded(obj) -> bool:
@@ -17,8 +17,8 @@ def input_name(obj, default: str) -> str:
 
 
 def as_table(data):
-    """A :class:`fddcli.io.Table` from a path, '-', a Table, or (columns, array)."""
-    from ..io import read_table
+    """A :class:`fddcli.data.Table` from a path, '-', a Table, or (columns, array)."""
+    from ..data import read_table
 
     if isinstance(data, Table):
         return data
@@ -31,7 +31,7 @@ def as_table(data):
 
 
 def read_table(path: str):
-    """Read a CSV with a header row ('-' for stdin) into a :class:`fddcli.io.Table`."""
+    """Read a CSV with a header row ('-' for stdin) into a :class:`fddcli.data.Table`."""
     return as_table(path)
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 from ..errors import DataError, Named, OptionError, UsageError
-from ..io import Table
+from ..data import Table
 from ..resources import spec_path
 from .common import as_table, is_loaded
 from .results import (
@@ -62,7 +62,7 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
 
     Returns
     -------
-    fddcli.io.Table
+    fddcli.data.Table
         'step', ('time',) and one column per place; row 0 is q0.
     """
     import numpy as np

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 from ..errors import Named, OptionError
-from ..io import Table
+from ..data import Table
 from .common import as_table, open_first_block
 from .des import load_model
 from .plants import load_plant
@@ -39,7 +39,7 @@ def residuals(plant, data, method: str = "model", *, observer: str | None = None
 
     Returns
     -------
-    fddcli.io.Table
+    fddcli.data.Table
         'time' and one column per residual ('r.<output>', or 'r.parity<i>').
     """
     import numpy as np

@@ -274,7 +274,7 @@ def write_extraction(ex, output: str, diagnoser: str | None = None) -> str:
     import os
 
     from ..diagnose.extract import diagnoser_text, rules_text
-    from ..io import atomic_output
+    from ..data import atomic_output
 
     with atomic_output(output) as fh:
         fh.write(rules_text(ex))

@@ -19,7 +19,7 @@ def not_estimated(plant) -> list[str]:
 
 
 def _estimated(res, idx, a, extra: bool) -> EstimatedFault:
-    from ..faults import fault_column
+    from ..plants.faults import fault_column
 
     j = idx[a.name]
     if extra:

@@ -13,7 +13,7 @@ def commanded_inputs(plant) -> tuple[tuple[str, str], ...]:
     """The inputs an actuator or stuck fault of ``plant`` acts on, as (command column, applied column):
     a simulation records each twice, the command under the input's name and what reached the plant
     under ``applied.<input>``."""
-    from ..simulate import APPLIED_PREFIX, applied_inputs
+    from ..simulate.run import APPLIED_PREFIX, applied_inputs
 
     return tuple((name, APPLIED_PREFIX + name) for name in applied_inputs(plant))
 
@@ -56,10 +56,10 @@ def simulate(plant, scenario: str | None = None, seed: int = 0, duration: float 
 
     Returns
     -------
-    fddcli.simulate.Trajectory
+    fddcli.simulate.run.Trajectory
         Labelled arrays with time on the last axis; ``.columns()`` and ``.to_csv()``.
     """
-    from ..simulate import simulate as _simulate
+    from ..simulate.run import simulate as _simulate
 
     plant = load_plant(plant)
     scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)
@@ -76,17 +76,17 @@ def write_simulation(plant, scenario: str | None = None, output=None, *, seed: i
     """:func:`simulate`, its rows written to ``output`` (a path, or ``None``/``-`` for stdout, in
     format ``fmt``) a block at a time (``fdd simulate``). A continuous plant is stepped and
     written in memory bounded by the block, the one pass's rows bit for bit
-    (:mod:`fddcli.simulate_stream`); discrete and network plants and scenarios with input
+    (:mod:`fddcli.simulate.stream`); discrete and network plants and scenarios with input
     disturbances are simulated in one pass, then written.
 
     Returns
     -------
-    fddcli.simulate_stream.SimulationRun
+    fddcli.simulate.stream.SimulationRun
         The columns and the number of samples written.
     """
     import contextlib
 
-    from ..simulate_stream import BLOCK_ROWS, run_simulation
+    from ..simulate.stream import BLOCK_ROWS, run_simulation
 
     plant = load_plant(plant)
     scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)

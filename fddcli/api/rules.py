@@ -41,7 +41,7 @@ def load_rules(path, system: str | None = None):
         ``.input_names``, ``.output_names`` and ``.evaluate(X)``: inputs
         (n, len(input_names)) to outputs (n, len(output_names)).
     """
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..fl.program import compile_any
 
     if is_loaded(path):
@@ -56,7 +56,7 @@ def load_rules(path, system: str | None = None):
 
 
 def _rule_file_report(path: str) -> RuleFileReport:
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..errors import SpecError
 
     issues, model, checked, error = [], None, {}, None
@@ -157,7 +157,7 @@ def _fl_rule_texts(checked) -> list[str]:
 
 def show_rules(path, system: str | None = None) -> RuleListing:
     """The rules of one rule set of a rule file (``fdd rules show``)."""
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..rules.format import format_number, format_readable
 
     file = str(path)
@@ -180,7 +180,7 @@ def convert_rules(path, to: str, system: str | None = None) -> str:
     write one rule set. A fuzzylite-semantics system converts to yaml, fll or
     readable only (E333).
     """
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..rules.fis import write_fis
     from ..rules.fll import write_fll
     from ..rules.format import format_rules
@@ -234,7 +234,7 @@ def plot_rules(path, fmt: str, system: str | None = None, surface: str | None = 
     over two inputs (gensurf); with ``at`` 'IN=V,...' alone each rule's firing,
     implication, the aggregate and the defuzzified value (ruleview).
     """
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..fl.program import compile_any
     from ..report.rule_plots import rules_plot
 

@@ -607,7 +607,7 @@ def write_structural_residuals(spec, data, output=None, *, mso: list[str] = (), 
 
     Streamed chunk by chunk in bounded memory from a plain CSV or TSV file (its
     last time read from its tail), or from a spool of standard input or a
-    compressed or binary table; a :class:`fddcli.io.Table` is one chunk.
+    compressed or binary table; a :class:`fddcli.data.Table` is one chunk.
     Columns ``time`` and ``r.<MSO>``, each divided by its scale and clipped
     into [−1, 1] unless ``raw``; ``output`` a path, None or '-' for stdout,
     False for nothing.

@@ -101,7 +101,7 @@ def _finite(table, names: Sequence[str]):
 
 
 def _load(rules, init, table, inputs, targets, system, seed):
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..resources import spec_path
     from ..source import SourceMap
     from ..spec.document import load_tree

@@ -19,7 +19,7 @@ def lower(system, rules) -> RuleBaseIR:
     """Lower ``system`` (a :class:`~fddcli.spec.fuzzy.System`) and its resolved ``rules``.
 
     Every :class:`~fddcli.rules.ast.Ref` in ``rules`` must carry its 1-based
-    index (``fddcli.check`` resolves names).
+    index (``fddcli.compile.check`` resolves names).
     """
     n_in, n_out = len(system.inputs), len(system.outputs)
     term_index: dict[tuple[int, int], int] = {}

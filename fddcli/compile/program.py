@@ -72,7 +72,7 @@ NUMPY_ROWS = 4096
 
 
 def compile_system(checked) -> CompiledSystem:
-    """Compile a checked system (``fddcli.check.CheckedSystem``: name, system, resolved rules)."""
+    """Compile a checked system (``fddcli.compile.check.CheckedSystem``: name, system, resolved rules)."""
     system = checked.system
     return CompiledSystem(
         name=checked.name,

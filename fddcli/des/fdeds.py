@@ -47,7 +47,7 @@ def _pairs(binding) -> list[tuple[str, str]]:
 
 def bind_rules(loaded, auto) -> BoundRules:
     """Load, check and compile the rule spec of an ``fdeds`` model and bind its variables."""
-    from ..check import check_fuzzy
+    from ..compile.check import check_fuzzy
     from ..compile.program import compile_system
     from ..spec.document import load_spec
 

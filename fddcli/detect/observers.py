@@ -229,7 +229,7 @@ def run_observer(plant, sig: Signals, gain: np.ndarray, x0: np.ndarray | None = 
         return _run_discrete(plant, sig, gain, x0)
     from scipy.integrate import solve_ivp
 
-    from ..simulate import solver_options
+    from ..simulate.run import solver_options
 
     method, opts = solver_options(plant)
     sol = solve_ivp(_observer_rhs(plant, gain, _interpolator(sig.t, sig.u), _interpolator(sig.t, sig.y)),
@@ -295,7 +295,7 @@ def stream_observer(plant, gain: np.ndarray, t_end: float, chunks, file: str, ra
 
     Returns ``(samples, peak |r| per residual)``.
     """
-    from ..simulate import solver_class, solver_options
+    from ..simulate.run import solver_class, solver_options
     from .open_loop import SampleBuffer, Window, step_through
 
     window = Window(chunks, plant, file)
@@ -377,7 +377,7 @@ def _loss_and_gradient(plant, sig: Signals, gain: np.ndarray) -> tuple[float, np
     """
     from scipy.integrate import solve_ivp
 
-    from ..simulate import solver_options
+    from ..simulate.run import solver_options
 
     p, meas = plant.params, plant.measured_index
     n, q = gain.shape

@@ -166,7 +166,7 @@ def step_through(solver, window: Window, buffer: SampleBuffer, failed) -> None:
 
 @dataclass(frozen=True)
 class _Input:
-    """Input ``i`` of the window, linearly interpolated (:class:`fddcli.simulate.Samples` on a window)."""
+    """Input ``i`` of the window, linearly interpolated (:class:`fddcli.simulate.run.Samples` on a window)."""
 
     window: Window
     i: int
@@ -190,7 +190,7 @@ def plan(plant, columns, t_end: float):
     these ``columns``, ending at time ``t_end``, can be streamed; else None (the one pass runs:
     a plant that is not a continuous ODE or state-space model, a scenario with faults,
     disturbances or breakpoints, or columns missing, which the one pass names)."""
-    from ..simulate import _breakpoints, operating_point, resolve
+    from ..simulate.run import _breakpoints, operating_point, resolve
     from .residuals import signal_columns
 
     if not spoolable(plant) or not set(signal_columns(plant)) <= set(columns):
@@ -243,8 +243,8 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     """
     from dataclasses import replace
 
-    from ..faults import FaultInjection, fault_matrix
-    from ..simulate import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
+    from ..plants.faults import FaultInjection, fault_matrix
+    from ..simulate.run import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
                             solver_class, solver_failed, solver_options)
     from .residuals import normalise
 

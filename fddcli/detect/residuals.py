@@ -82,7 +82,7 @@ def normalise(r: np.ndarray, plant) -> np.ndarray:
 
 def open_loop(plant, sig: Signals) -> np.ndarray:
     """ŷ of the model simulated with the measured inputs (controllers bypassed); (q, T)."""
-    from ..simulate import simulate
+    from ..simulate.run import simulate
 
     return simulate(plant, None, sig.t, inputs=sig.u, noise=False).y
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..check import place_of
+from ..compile.check import place_of
 from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 
 #: kind -> section of the diagnoser spec
@@ -115,7 +115,7 @@ class Diagnoser:
 
 
 def _checked_rule_file(path: Path, display: str, system: str, span: Span, issues: IssueList):
-    from ..check import check_fuzzy
+    from ..compile.check import check_fuzzy
     from ..spec.document import load_spec
 
     try:
@@ -265,7 +265,7 @@ def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
     src_names, place_names = names.src_names, names.place_names
     names.dup_check(src_names, ("sources",), "source")
     names.dup_check(place_names, ("places",), "place")
-    from ..check import place_issues, source_issues
+    from ..compile.check import place_issues, source_issues
 
     for i, s in enumerate(spec.sources):
         issues.extend(source_issues(s, ("sources", i), smap))
@@ -527,7 +527,7 @@ def _from_fuzzy(loaded, binds: list[str] | None = None) -> Diagnoser:
     is, else ``r.<name>`` as is; ``binds`` replace all of that.  When
     'fdes' and 'fdeds' bind an input differently, each reads its own source.
     """
-    from ..check import check_fuzzy
+    from ..compile.check import check_fuzzy
     from .binding import ColumnBinding, apply_binds, from_source
     from .engine import Binding, lower_rules
 

@@ -268,7 +268,7 @@ def training_set(plant, types: list[FaultType], base: str = "nominal", start: fl
     above it).
     """
     from ..detect.residuals import normalise
-    from ..simulate import simulate
+    from ..simulate.run import simulate
     from ..spec.plant import FaultEvent, Scenario
 
     if base not in plant.scenarios:
@@ -604,7 +604,7 @@ def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -
     (e.g. a fault that leaves the residuals at zero under the base scenario's
     inputs gives one all-zero super event); ``fdd extract`` warns about it.
     """
-    from ..io import Table
+    from ..data import Table
     from ..spec.document import load_spec
     from .build import build
     from .run import run

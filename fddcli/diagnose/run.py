@@ -94,7 +94,7 @@ def sample_times(diag: Diagnoser, time: np.ndarray | None, n: int, file: str) ->
 
 
 def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> Result:
-    """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.io.Table`.
+    """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.data.Table`.
 
     Returns
     -------

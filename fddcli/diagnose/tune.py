@@ -113,8 +113,8 @@ def labelled_runs(plant, types, base: str, start: float, seeds, places) -> list[
     diagnoser meets once deployed.
     """
     from ..detect.residuals import normalise, open_loop, signals_from_table
-    from ..io import Table
-    from ..simulate import simulate
+    from ..data import Table
+    from ..simulate.run import simulate
     from ..spec.plant import FaultEvent
 
     sc = plant.scenarios[base]
@@ -151,7 +151,7 @@ class _Compiled:
         self.ex, self.dt = ex, dt
 
     def outcomes(self, runs: list[LabelledRun], thresholds) -> dict[float, list[Outcome]]:
-        from ..io import Table
+        from ..data import Table
         from .run import run, summarise
 
         out: dict[float, list[Outcome]] = {float(t): [] for t in thresholds}

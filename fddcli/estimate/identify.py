@@ -204,7 +204,7 @@ def select_faults(plant: Plant, names: Sequence[str] | None) -> tuple[str, ...]:
     A name may also be given as its output column, ``fault.<name>`` (what
     ``fdd simulate`` writes).
     """
-    from ..faults import FAULT_PREFIX
+    from ..plants.faults import FAULT_PREFIX
 
     if not names:
         if plant.type == "network":  # fdd invert: every leak
@@ -579,7 +579,7 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     Parameters
     ----------
     plant, model : the plant and its sensitivity model (:func:`~fddcli.estimate.sensitivity.build_model`).
-    table : an :class:`fddcli.io.Table` with ``time``, every input, and every
+    table : an :class:`fddcli.data.Table` with ``time``, every input, and every
         state (or every measured output).
     options : :class:`IdentifyOptions`. Without ``window`` the window opens at the
         trigger: the first of ``persistence`` consecutive samples where the residual

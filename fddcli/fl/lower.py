@@ -241,7 +241,7 @@ def parse_function(expression: str, names: list[str], span: Span | None):
 
 
 def lower_fl(checked, span_of=None) -> FlIR:
-    """Lower a checked fuzzylite system (``fddcli.check.CheckedSystem`` with ``blocks``).
+    """Lower a checked fuzzylite system (``fddcli.compile.check.CheckedSystem`` with ``blocks``).
 
     ``span_of(path)`` (optional) locates a spec path for messages.
 

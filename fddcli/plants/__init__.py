@@ -8,7 +8,7 @@ Stable API for the other layers (detect/, estimate/, diagnose/):
     ``states``, ``inputs``, ``outputs`` (all), ``measured`` (the measured subset,
     in order), ``param_names``/``params`` (parameters, then the component and
     parameter faults, nominally 0), ``x0``, ``u0``, ``faults`` (name ->
-    :class:`fddcli.faults.Fault`), ``scenarios``, ``output_nominal`` (name ->
+    :class:`fddcli.plants.faults.Fault`), ``scenarios``, ``output_nominal`` (name ->
     nominal value for residual normalisation), ``dt`` (None: continuous),
     ``matrices`` (state-space A, B, C, D), ``network`` (static plants).
     ``rhs(t, x, u, p)`` -> dx/dt (x[k+1] when ``dt`` is set); ``output(t, x, u, p)``
@@ -20,7 +20,7 @@ Stable API for the other layers (detect/, estimate/, diagnose/):
     ``g(t, x, u)`` with the parameter-only subexpressions computed once (the
     fast path for repeated calls at fixed parameters).
 ``simulate(plant, scenario_or_faults, t_eval, *, x0, inputs, seed, noise, method, ...) -> Trajectory``
-    (:mod:`fddcli.simulate`) — ``scenario_or_faults`` is a scenario name, a
+    (:mod:`fddcli.simulate.run`) — ``scenario_or_faults`` is a scenario name, a
     Scenario, or ``{fault: value}`` for constant faults from ``t_eval[0]``;
     ``inputs`` (m, T) replays measured inputs (controllers off). A
     ``Trajectory`` holds t (T,), u (m, T), y (measured, T), x (n, T), f (nf, T)

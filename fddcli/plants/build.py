@@ -16,7 +16,7 @@ import re
 import numpy as np
 
 from ..errors import IssueList, Span, did_you_mean
-from ..faults import Fault
+from .faults import Fault
 from ..spec.loader import SourceMap
 from ..spec.plant import PlantSpec
 from . import expr as E

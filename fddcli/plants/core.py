@@ -6,7 +6,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..faults import Fault
+from .faults import Fault
 
 
 @dataclass(frozen=True)

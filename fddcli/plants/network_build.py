@@ -39,7 +39,7 @@ class NetworkInfo:
 
 def build_network(spec, smap, issues: IssueList) -> Plant:
     """Check the ``network`` section and the leak faults; build the plant."""
-    from ..faults import Fault
+    from .faults import Fault
     from .checks import check_scenarios
 
     net = spec.network

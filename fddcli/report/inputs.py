@@ -18,7 +18,7 @@ class Input:
 
     file: str
     kind: str
-    table: object = None  # fddcli.io.Table for CSV kinds
+    table: object = None  # fddcli.data.Table for CSV kinds
     document: dict | None = None  # JSON kinds and the monitor's YAML tree
     sidecar: dict | None = None
     units: dict[str, str] = field(default_factory=dict)  # column -> unit, from the plant spec the sidecar names
@@ -50,7 +50,7 @@ class RuleBase:
     file: str
     format: str  # yaml, fis or fll
     loaded: object  # fddcli.spec.document.Loaded
-    checked: dict = field(default_factory=dict)  # name -> fddcli.check.CheckedSystem
+    checked: dict = field(default_factory=dict)  # name -> fddcli.compile.check.CheckedSystem
     issues: dict[str, list] = field(default_factory=dict)  # system name ('' for the file) -> [Issue]
     systems: list[str] = field(default_factory=list)  # the systems shown, in file order
     uses: dict[str, list[RuleUse]] = field(default_factory=dict)  # system -> the diagnoser entries using it
@@ -107,7 +107,7 @@ def load(path: str) -> Input:
         (exit 4) for a missing or empty file, an unknown kind, or a sidecar
         from a newer fdd.
     """
-    from ..io import read_table
+    from ..data import read_table
 
     meta = read_sidecar(path) if path != "-" else None
     kind = meta["kind"] if meta else None
@@ -175,7 +175,7 @@ def _read_json(path: str) -> dict:
 
 def _foreign_rules(path: str) -> str | None:
     """'fis' or 'fll' for a MATLAB .fis or fuzzylite .fll rule base (by suffix, else by its first line)."""
-    from ..validate import sniff
+    from ..files import sniff
 
     suffix = Path(path).suffix.lower()
     if suffix in (".fis", ".fll"):
@@ -223,7 +223,7 @@ def read_rule_base(path: str, display: str | None = None) -> RuleBase:
         (exit 3) only when the file cannot be read as a rule base at all
         (YAML syntax, schema): then there is nothing to show.
     """
-    from ..check import check_rule_sources, check_system, load_fuzzy
+    from ..compile.check import check_rule_sources, check_system, load_fuzzy
 
     shown = display or path
     fmt = _foreign_rules(path) or "yaml"

@@ -88,9 +88,9 @@ def _spec(name: str) -> str:
 
 
 def _simulate(spec: str, scenario: str, duration: float | None = None, seed: int = 0, noise: bool = True):
-    from ..io import Table as DataTable
+    from ..data import Table as DataTable
     from ..plants import load_plant
-    from ..simulate import simulate
+    from ..simulate.run import simulate
 
     plant = load_plant(_spec(spec))
     traj = simulate(plant, scenario, duration=duration, seed=seed, noise=noise)
@@ -248,7 +248,7 @@ def _ratio(stat: np.ndarray, t: np.ndarray, onset: float) -> float:
 def _motor_pca(quick: bool) -> Outcome:
     from ..detect.pca import fit_monitor
     from ..detect.stream import MonitorStream
-    from ..io import Table as DataTable
+    from ..data import Table as DataTable
 
     duration = 5.0
     _, normal = _simulate("induction_motor.yaml", "nominal", duration)
@@ -355,7 +355,7 @@ def _motor_diagnosis(quick: bool) -> Outcome:
     from ..detect.residuals import normalise, open_loop, signals_from_table
     from ..diagnose.build import build
     from ..diagnose.run import run
-    from ..io import Table as DataTable
+    from ..data import Table as DataTable
     from ..spec.document import load_spec
 
     diag = build(load_spec(_spec("motor_diagnoser.yaml"), ("diagnoser",)))
@@ -409,8 +409,8 @@ def heli_residuals(scenario: str):
     fault-free run's input columns beside the faulty run's outputs).
     """
     from ..detect.residuals import normalise, open_loop, signals_from_table
-    from ..io import Table as DataTable
-    from ..simulate import simulate
+    from ..data import Table as DataTable
+    from ..simulate.run import simulate
     from ..spec.plant import Scenario
 
     plant, data = _simulate("helicopter.yaml", scenario)
@@ -428,7 +428,7 @@ def appendix_a_conclusions() -> list[tuple[int, dict[str, float]]]:
     """The legible Appendix A groups fed one super event at a time: (k, {group: degree}) for every
     super event k that some printed rule reads (the thesis prints no super-event generator, so no
     residual can feed them; a one-hot super event is the only input they can be given)."""
-    from ..check import check_fuzzy, load_fuzzy
+    from ..compile.check import check_fuzzy, load_fuzzy
     from ..fl.program import compile_any
 
     loaded = load_fuzzy(_spec("helicopter_appendix_a.yaml"))
@@ -590,9 +590,9 @@ def _pipeline_off_node():
     import dataclasses
 
     from ..estimate.invert import invert
-    from ..io import Table as DataTable
+    from ..data import Table as DataTable
     from ..plants import load_plant
-    from ..simulate import simulate
+    from ..simulate.run import simulate
 
     plant = load_plant(_spec("gas_pipeline.yaml"))
     rows, items, same_order = [], [], 0

@@ -356,7 +356,7 @@ def rules_plot(checked, program=None, surface: tuple[str, str] | None = None, ou
 
     Parameters
     ----------
-    checked : fddcli.check.CheckedSystem
+    checked : fddcli.compile.check.CheckedSystem
     program : compiled engine (``fddcli.fl.program.compile_any``), needed for a surface.
     surface : (IN1, IN2), optional — draw ``output`` over these two inputs.
     output : str, optional — the surface's output (default: the first).

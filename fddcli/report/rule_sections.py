@@ -335,7 +335,7 @@ def _written_rules(system) -> Table:
 
 def system_section(base: RuleBase, name: str) -> tuple[Section, SystemView]:
     """The section of one system of a rule file, and what the verdict says about it."""
-    from ..check import CheckedSystem
+    from ..compile.check import CheckedSystem
     from ..fl.program import compile_any
 
     system = base.loaded.model.systems[name]

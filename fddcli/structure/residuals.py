@@ -265,7 +265,7 @@ class Bank:
         """Default alarm threshold of each normalised residual: 6 σ of its residual equation's sensor noise
         in the plant's nominal scenario over the residual's scale, and at least 100 × the solver's rtol
         (the noise of the other sensors a generator reads is not counted)."""
-        from ..simulate import resolve
+        from ..simulate.run import resolve
 
         plant = self.plant
         try:
@@ -351,7 +351,7 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
     Returns ``(samples, peak |r| per residual)``.
     """
     from ..detect.open_loop import SampleBuffer, Window, step_through
-    from ..simulate import check_solution, solver_class, solver_failed, solver_options
+    from ..simulate.run import check_solution, solver_class, solver_failed, solver_options
 
     plant = bank.plant
     window = Window(chunks, plant, file)

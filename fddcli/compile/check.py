@@ -10,14 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import Issue, SpecError, did_you_mean
-from .rules.ast import Rule
-from .rules.fltree import FlRule, parse_fl_rules, props
-from .rules.parse import SpanOf, parse_rules
-from .rules.resolve import resolve_rules, var_infos
-from .spec.document import Loaded, load_spec
-from .spec.fuzzy import FuzzySpec, System
-from .spec.loader import SourceMap
+from ..errors import Issue, SpecError, did_you_mean
+from ..rules.ast import Rule
+from ..rules.fltree import FlRule, parse_fl_rules, props
+from ..rules.parse import SpanOf, parse_rules
+from ..rules.resolve import resolve_rules, var_infos
+from ..spec.document import Loaded, load_spec
+from ..spec.fuzzy import FuzzySpec, System
+from ..spec.loader import SourceMap
 
 
 @dataclass(frozen=True)
@@ -181,7 +181,7 @@ def check_rule_sources(spec: FuzzySpec, smap: SourceMap) -> list[Issue]:
     per system; each place is one a system writes (an output without its
     ``_next``/``_change`` suffix).
     """
-    from .errors import did_you_mean
+    from ..errors import did_you_mean
 
     issues: list[Issue] = []
     places = {place_of(v.name) for s in spec.systems.values() for v in s.outputs}
@@ -231,10 +231,10 @@ def load_fuzzy(path: str, display: str | None = None, fmt: str | None = None) ->
     """
     name = display or str(path)
     if fmt in ("fis", "fll"):
-        from .rules.fis import read_fis
-        from .rules.fll import read_fll
-        from .spec.document import load_tree
-        from .spec.loader import read_text
+        from ..rules.fis import read_fis
+        from ..rules.fll import read_fll
+        from ..spec.document import load_tree
+        from ..spec.loader import read_text
 
         text = read_text(path, name)
         tree, smap = (read_fis if fmt == "fis" else read_fll)(text, name)

@@ -73,7 +73,7 @@ class Fault:
         """A size given on the command line: a number in the fault's unit, or ``P%`` of
         :meth:`reference`; checked against the declared ``bounds``. UsageError (exit 2) naming the
         fault, the size and the bounds, before anything is simulated; ``where`` names the option."""
-        from .errors import UsageError
+        from ..errors import UsageError
 
         raw = text.strip()
         percent = raw.endswith("%")

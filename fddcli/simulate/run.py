@@ -8,7 +8,7 @@ nominal inputs (one :class:`Const`, :class:`Steps`, :class:`Sine` or
 :class:`Samples` signal each) → the PI loops (:class:`~fddcli.plants.core.PIBlock`,
 measurement through sensor faults) → actuator, stuck faults → ``plant.rhs``
 with the component faults written into p → additive state faults. Where each
-fault acts is one :class:`~fddcli.faults.FaultInjection`, built from the
+fault acts is one :class:`~fddcli.plants.faults.FaultInjection`, built from the
 plant's faults and read by the right-hand side, the recorded inputs and
 outputs and the discrete-time update alike. Noise is drawn after the solve from one seeded
 generator, in a fixed order, so the same seed gives the same bytes.
@@ -21,9 +21,9 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .errors import NumericalError, UsageError, did_you_mean
-from .faults import FaultInjection, Profile, fault_matrix, intermittent_switches
-from .plants.core import PIBlock, Plant
+from ..errors import NumericalError, UsageError, did_you_mean
+from ..plants.faults import FaultInjection, Profile, fault_matrix, intermittent_switches
+from ..plants.core import PIBlock, Plant
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ class Trajectory:
 
     def to_csv(self) -> str:
         """The CSV text ``fdd simulate`` writes (header, one row per sample)."""
-        from .io import table_text
+        from ..data import table_text
 
         return table_text(*self.columns())
 
@@ -78,7 +78,7 @@ APPLIED_PREFIX = "applied."
 def trajectory_columns(inputs, outputs, states, faults, applied=()) -> list[str]:
     """The columns of a simulation's table: time, the (commanded) inputs, ``applied.<input>`` of the
     inputs an actuator or stuck fault acts on, measured outputs, states, fault.<name>."""
-    from .faults import fault_column
+    from ..plants.faults import fault_column
 
     return ["time", *inputs, *(APPLIED_PREFIX + a for a in applied), *outputs, *states,
             *(fault_column(f) for f in faults)]
@@ -189,7 +189,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
 
     Returns (run, generator, scenario model).
     """
-    from .spec.plant import Scenario
+    from ..spec.plant import Scenario
 
     rng = np.random.default_rng(seed)
     fault_names = tuple(plant.faults)
@@ -257,7 +257,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
     if sc.controllers is None:
         run_loops = plant.loops
     else:
-        from .plants.build import loops_from
+        from ..plants.build import loops_from
 
         run_loops = loops_from(sc.controllers, plant.inputs, plant.outputs)
     for lp in run_loops:
@@ -280,7 +280,7 @@ def operating_point(plant: Plant, sc) -> Plant:
     """The plant with a scenario's ``parameters``, ``nominal_inputs`` and ``controllers`` applied."""
     from dataclasses import replace
 
-    from .plants.build import loops_from
+    from ..plants.build import loops_from
 
     if not (sc.parameters or sc.nominal_inputs or sc.controllers is not None):
         return plant
@@ -752,7 +752,7 @@ def _batched_output(plant: Plant, t, X, U, P):
 
 def _simulate_network(plant: Plant, run, rng, noise: bool) -> Trajectory:
     """One static solve per sample time (faults may follow time profiles)."""
-    from .plants.network_build import solve_leaks, solve_leaks_at
+    from ..plants.network_build import solve_leaks, solve_leaks_at
 
     info = plant.network_spec
     t = run.t_eval

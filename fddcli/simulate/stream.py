@@ -1,11 +1,11 @@
 """A continuous plant's simulation written block by block, in memory bounded by the block.
 
-:func:`fddcli.simulate.simulate` integrates each segment between breakpoints with one
+:func:`fddcli.simulate.run.simulate` integrates each segment between breakpoints with one
 ``solve_ivp`` call, records the whole run, then adds the measurement noise, each noisy signal's
 draws over the whole horizon in turn. Here the same solvers are created as ``solve_ivp``
 creates them and stepped by hand in ``solve_ivp``'s own loop with ``t_eval``; the states at the
 samples a step passed come from the step's dense output. Each block of samples then goes
-through the simulator's own output stage (:func:`fddcli.simulate.sampled_outputs`) and gets
+through the simulator's own output stage (:func:`fddcli.simulate.run.sampled_outputs`) and gets
 its noise from a generator per noisy signal, positioned where the one pass's draws for that
 signal begin: the draws of one signal in blocks are its draws in one call. So the rows are the
 one pass's bit for bit (``tests/test_simulate_stream.py``), and memory holds the sample times
@@ -29,7 +29,7 @@ BLOCK_ROWS = 4096
 
 
 def streamable(plant, run) -> bool:
-    """Whether :func:`stream_simulation` takes this run (else :func:`fddcli.simulate.simulate`)."""
+    """Whether :func:`stream_simulation` takes this run (else :func:`fddcli.simulate.run.simulate`)."""
     return plant.type != "network" and plant.dt is None and run.disturbance is None
 
 
@@ -59,11 +59,11 @@ class _Noise:
 
 def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method=None, rtol=None, atol=None,
                       max_step=None, progress=None, block_rows: int = BLOCK_ROWS) -> int:
-    """Simulate ``run`` (:func:`fddcli.simulate.resolve`'s) of a continuous plant at its operating
+    """Simulate ``run`` (:func:`fddcli.simulate.run.resolve`'s) of a continuous plant at its operating
     point; ``write(block)`` gets the rows ``[time, inputs, applied inputs, measured outputs, states,
-    faults]`` (:meth:`fddcli.simulate.Trajectory.columns`). Returns the number of samples."""
-    from .faults import fault_matrix
-    from .simulate import (PIBlock, _setpoint, applied_inputs, applied_noise, integrate_segments, integration_start,
+    faults]`` (:meth:`fddcli.simulate.run.Trajectory.columns`). Returns the number of samples."""
+    from ..plants.faults import fault_matrix
+    from .run import (PIBlock, _setpoint, applied_inputs, applied_noise, integrate_segments, integration_start,
                            sampled_outputs)
 
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
@@ -116,7 +116,7 @@ def _step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: s
     ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
     state at ``hi``. The one pass's errors, except that a non-finite state is reported at the
     step that reaches it, before a failure later in the same segment."""
-    from .simulate import _NotFinite, check_solution, not_finite, solver_class, solver_failed
+    from .run import _NotFinite, check_solution, not_finite, solver_class, solver_failed
 
     n_out = ts.size - 1 if extra else ts.size
     done, reached = 0, lo
@@ -153,10 +153,10 @@ class SimulationRun:
 def run_simulation(plant, scenario, write, *, seed: int = 0, duration=None, dt=None, noise: bool = True,
                    method=None, rtol=None, atol=None, max_step=None, progress=None,
                    block_rows: int = BLOCK_ROWS) -> SimulationRun:
-    """:func:`fddcli.simulate.simulate`'s run handed to ``write(columns, block)`` a block of rows at
-    a time (the columns of :meth:`fddcli.simulate.Trajectory.columns`): streamed
+    """:func:`fddcli.simulate.run.simulate`'s run handed to ``write(columns, block)`` a block of rows at
+    a time (the columns of :meth:`fddcli.simulate.run.Trajectory.columns`): streamed
     (:func:`stream_simulation`) where it can be, else simulated in one pass and handed on in blocks."""
-    from .simulate import applied_inputs, operating_point, resolve, simulate_resolved, trajectory_columns
+    from .run import applied_inputs, operating_point, resolve, simulate_resolved, trajectory_columns
 
     run, rng, sc = resolve(plant, scenario, None, duration=duration, dt=dt, seed=seed)
     point = operating_point(plant, sc)
