@@ -58,7 +58,7 @@ def test_a_stalled_solve_exits_5_in_the_stream(cli, tmp_path):
 def test_healthy_runs_stay_far_inside_the_budget():
     # the budget is 1000 evaluations per sample interval; the shipped plants' scenarios take at most ~16
     from fddcli import api
-    from fddcli import simulate as sim
+    from fddcli.simulate import run as sim
 
     calls = []
     original = sim.budgeted

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fddcli import api
-from fddcli import simulate_stream
+from fddcli.simulate import stream as simulate_stream
 from fddcli.simulate.run import resolve
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
