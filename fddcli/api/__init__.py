@@ -12,7 +12,7 @@ import types
 #: each re-exported function's area module, imported on first use (PEP 562: ``fdd eval`` loads rules only)
 _AREAS = {
     "codiag": ("fuse_sites", "modular_diagnosability", "site_diagnosers"),
-    "common": ("keep_loaded", "read_table"),
+    "common": ("LoadCache", "read_table"),
     "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "evolve_stream", "load_model", "observability",
             "observability_stream"),
     "detection": ("residuals", "train_observer", "write_residuals"),

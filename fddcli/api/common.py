@@ -35,33 +35,35 @@ def read_table(path: str):
     return as_table(path)
 
 
-#: loaded specs by (what, real path, mtime, size, option) while a fleet runs (None: no reuse)
-_LOADED: dict[tuple, object] | None = None
+class LoadCache:
+    """Rule bases, diagnosers and monitors loaded and compiled once, for a caller that runs many tasks.
 
-
-def keep_loaded(on: bool) -> None:
-    """Reuse loaded rule bases, diagnosers and monitors (``on``), or forget them and stop reusing.
-
-    A fleet turns this on for the assets of one job, so each worker loads and
-    compiles a spec once; single commands never reuse (a spec a diagnoser
-    includes may change between two runs without its own file changing).
+    A fleet or a chained series holds one per job and passes it to every task
+    (``cache=``), so each worker loads and compiles a spec once. Without one,
+    every call loads afresh, as single commands do: a spec that a diagnoser
+    includes may change between two runs without its own file changing. An
+    entry is keyed by the file's real path, modification time and size, and by
+    the option that shaped it (the rule set, the bindings).
     """
-    global _LOADED
-    _LOADED = {} if on else None
+
+    def __init__(self) -> None:
+        self._built: dict[tuple, object] = {}
+
+    def get(self, what: str, path: str, option, build):
+        """The object ``build()`` made before from the same version of ``path``, else ``build()`` kept."""
+        try:
+            st = os.stat(path)
+        except OSError:
+            return build()  # the loader reports the missing file in its own words
+        key = (what, os.path.realpath(path), st.st_mtime_ns, st.st_size, option)
+        if key not in self._built:
+            self._built[key] = build()
+        return self._built[key]
 
 
-def memo(what: str, path: str, option, build):
-    """``build()``, or while :func:`keep_loaded` is on, the object built before from the same file version."""
-    if _LOADED is None:
-        return build()
-    try:
-        st = os.stat(path)
-    except OSError:
-        return build()  # the loader reports the missing file in its own words
-    key = (what, os.path.realpath(path), st.st_mtime_ns, st.st_size, option)
-    if key not in _LOADED:
-        _LOADED[key] = build()
-    return _LOADED[key]
+def cached(cache: LoadCache | None, what: str, path: str, option, build):
+    """``build()``, or with a :class:`LoadCache`, the object it holds for this file version."""
+    return build() if cache is None else cache.get(what, path, option, build)
 
 
 def open_first_block(stack, output, fmt):

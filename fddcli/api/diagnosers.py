@@ -9,11 +9,11 @@ from typing import Callable, Sequence
 from ..diagnose.gate import Gate, failing, parse_gate  # noqa: F401
 from ..errors import Named, UsageError
 from ..resources import spec_path
-from .common import as_table, is_loaded, memo
+from .common import LoadCache, as_table, cached, is_loaded
 from .results import CostPoint, Diagnosis, Extraction, IsolatedFault, PlaceSummary
 
 
-def load_diagnoser(path, binds: Sequence[str] | None = None):
+def load_diagnoser(path, binds: Sequence[str] | None = None, *, cache: LoadCache | None = None):
     """A built FDES/FDEDS diagnoser from a diagnoser spec or a rule spec (YAML, .fis, .fll) with 'fdes'/'fdeds' systems.
 
     ``binds`` are ``INPUT=COLUMN[:SCALE]`` overrides of the source bindings
@@ -26,7 +26,7 @@ def load_diagnoser(path, binds: Sequence[str] | None = None):
         return path
     path = spec_path(path)
     bound = tuple(binds) if binds else None
-    return memo("diagnoser", path, bound, lambda: build(load_spec(path, ("diagnoser", "fuzzy")),
+    return cached(cache, "diagnoser", path, bound, lambda: build(load_spec(path, ("diagnoser", "fuzzy")),
                                                          list(bound) if bound else None))
 
 

@@ -6,7 +6,7 @@ from typing import Sequence
 
 from ..errors import DataError, Named, OptionError
 from ..resources import spec_path
-from .common import as_table, input_name, is_loaded, memo
+from .common import LoadCache, as_table, cached, input_name, is_loaded
 from .results import Contribution, Detection, FirstAlarm, MonitorSummary, VarianceRow
 
 
@@ -59,15 +59,15 @@ def fit_monitor(data, columns: Sequence[str] | None = None, lags: int = 1, compo
     return _fit(y, names, lags, components, variance, confidence, spe_limit, table.file, known)
 
 
-def load_monitor(path):
-    """A PCA monitor written by ``fdd pca fit`` (or an already-loaded PcaModel)."""
+def load_monitor(path, *, cache: LoadCache | None = None):
+    """A PCA monitor written by ``fdd pca fit`` (or an already-loaded PcaModel); ``cache`` keeps loaded monitors."""
     from ..detect.pca import model_from_spec
     from ..spec.monitor import load_monitor as _load
 
     if is_loaded(path):
         return path
     path = spec_path(path)
-    return memo("monitor", path, None, lambda: model_from_spec(_load(path)))
+    return cached(cache, "monitor", path, None, lambda: model_from_spec(_load(path)))
 
 
 def monitor_summary(monitor) -> MonitorSummary:
@@ -98,13 +98,14 @@ def _check_monitor_columns(header: tuple[str, ...], model, file: str, ignored: l
 
 
 def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk_rows: int = 65536,
-            out=None, output=False, fmt: str | None = None, follow: bool = False) -> Detection:
+            out=None, output=False, fmt: str | None = None, follow: bool = False,
+            cache: LoadCache | None = None) -> Detection:
     """Stream data through a PCA monitor (``fdd detect``, section 2.4.3.2).
 
     ``data`` is a path or '-' (read ``chunk_rows`` rows at a time), a Table or
     (columns, array). Per-sample Hotelling T², SPE, their limits and an alarm,
     written chunk by chunk to ``output`` (a path, ``None`` for stdout; ``False``:
-    nothing) in ``fmt``, or to ``out`` (a text stream) as CSV.
+    nothing) in ``fmt``, or to ``out`` (a text stream) as CSV. ``cache``: see :func:`load_monitor`.
     """
     from ..data import iter_table_chunks
     from ..detect.pca import contributions
@@ -113,7 +114,7 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
     if statistic not in STATISTICS:
         raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "statistic")
     name = input_name(monitor, "<monitor>")
-    model = load_monitor(monitor)
+    model = load_monitor(monitor, cache=cache)
     stream = MonitorStream(model, statistic, persist)
     chunks = ([as_table(data)] if not isinstance(data, (str, os.PathLike))
               else iter_table_chunks(str(data), chunk_rows, follow=follow))

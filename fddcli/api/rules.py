@@ -6,7 +6,7 @@ from typing import Sequence
 
 from ..errors import Issue, Named, OptionError, SpecError, UsageError, did_you_mean
 from ..resources import spec_path
-from .common import as_table, input_name, is_loaded, memo
+from .common import LoadCache, as_table, cached, input_name, is_loaded
 from .results import Evaluation, IssueDoc, OutputRange, RuleFileReport, RulesCheck, RuleSetSummary
 
 
@@ -24,7 +24,7 @@ def pick_system(checked: dict, kind: str | None, file: str):
     return checked[kind]
 
 
-def load_rules(path, system: str | None = None):
+def load_rules(path, system: str | None = None, *, cache: LoadCache | None = None):
     """Load, check and compile a rule base (YAML ``kind: fuzzy``, MATLAB .fis or fuzzylite .fll).
 
     Parameters
@@ -34,6 +34,8 @@ def load_rules(path, system: str | None = None):
     system : str, optional
         The rule set to compile when the file holds several (default: the only
         one, else ``fdes``).
+    cache : LoadCache, optional
+        Where a caller running many tasks keeps compiled rule bases (default: load afresh).
 
     Returns
     -------
@@ -52,7 +54,7 @@ def load_rules(path, system: str | None = None):
         loaded = load_fuzzy(path)
         return compile_any(pick_system(check_fuzzy(loaded), system, path), loaded.smap.span)
 
-    return memo("rules", path, system, build)
+    return cached(cache, "rules", path, system, build)
 
 
 def _rule_file_report(path: str) -> RuleFileReport:
@@ -107,15 +109,17 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
 
 
 def evaluate_stream(rules, data, output=None, write: bool = True, *, kind: str | None = None,
-                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Evaluation:
+                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False,
+                    cache: LoadCache | None = None) -> Evaluation:
     """:func:`evaluate` chunk by chunk, writing inputs and outputs to ``output`` as it goes (``fdd eval``).
 
-    Memory does not grow with the input; the result has no ``X``/``Y`` arrays.
+    Memory does not grow with the input; the result has no ``X``/``Y`` arrays. ``cache``: see
+    :func:`load_rules`.
     """
     from ..compile.stream import evaluate_stream as _stream
 
     name = input_name(rules, "<rules>")
-    program = load_rules(rules, kind)
+    program = load_rules(rules, kind, cache=cache)
     run = _stream(program, data, output, write, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return _evaluation(name, program, run)
 

@@ -154,11 +154,11 @@ def run_asset(job: Job, asset: Asset) -> AssetResult:
     """
     from .tasks import error_line
 
-    warm(job)
+    cache = warm(job)
     out = str(Path(job.out_dir) / f"{asset.name}.csv") if job.out_dir else None
     try:
         with contextlib.redirect_stderr(io.StringIO()):
-            done = job.options.run(asset.path, out)
+            done = job.options.run(asset.path, out, cache)
     except Exception as exc:  # noqa: BLE001 - every failure of one asset is reported, the others go on
         code, line = error_line(exc, job.options.bridges_options)
         return AssetResult(asset.name, asset.path, "error", code, error=line)

@@ -142,8 +142,7 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
             from ..api import load_diagnoser
             from .workers import warm
 
-            warm(job)
-            diag = load_diagnoser(job.rules, job.bind)
+            diag = load_diagnoser(job.rules, job.bind, cache=warm(job))
         stream = (DiagnoserStream(diag, job.kind, job.form) if before is None else
                   DiagnoserStream.resume(diag, job.kind, job.form, before["state"]))
         row = 2 if before is None else before["next_row"]

@@ -5,7 +5,8 @@ options, validated at the edge (the command parses it once for the whole fleet).
 the command's API function on one asset, writes the output and its sidecar as the single
 command does, and returns an :class:`Outcome`: the exit code the single command would give, the
 rows (for commands with ``--json``) and the faults. So a fleet asset is the single run by
-construction, without rebuilding a command line or reading a JSON document back.
+construction, without rebuilding a command line or reading a JSON document back. A task's
+``cache`` is the job's :class:`fddcli.api.LoadCache` (None: load afresh, as a single run does).
 """
 from __future__ import annotations
 
@@ -39,12 +40,12 @@ class EvalOptions:
     chunk_rows: int = 65536
     follow: bool = False
 
-    def run(self, path: str, out: str | None) -> Outcome:
+    def run(self, path: str, out: str | None, cache=None) -> Outcome:
         from ..api import evaluate_stream
         from ..data.sidecar import write_sidecar
 
         res = evaluate_stream(self.rules, path, out, bool(out), kind=self.system, fmt=self.fmt,
-                              chunk_rows=self.chunk_rows, follow=self.follow)
+                              chunk_rows=self.chunk_rows, follow=self.follow, cache=cache)
         if out:
             write_sidecar(out, "evaluation", command="eval", spec=self.rules, system=res.kind)
         return Outcome(int(ExitCode.OK), res.samples)
@@ -72,7 +73,7 @@ class ResidualsOptions:
     q: tuple[float, ...] | None = None
     r: tuple[float, ...] | None = None
 
-    def run(self, path: str, out: str | None) -> Outcome:
+    def run(self, path: str, out: str | None, cache=None) -> Outcome:
         from ..api import write_residuals
         from ..data.sidecar import write_sidecar
 
@@ -108,12 +109,12 @@ class DetectOptions:
     chunk_rows: int = 65536
     follow: bool = False
 
-    def run(self, path: str, out: str | None) -> Outcome:
+    def run(self, path: str, out: str | None, cache=None) -> Outcome:
         from ..api import monitor
         from ..data.sidecar import write_sidecar
 
         res = monitor(self.monitor, path, self.statistic, self.persist, chunk_rows=self.chunk_rows,
-                      output=out if out else False, fmt=self.fmt, follow=self.follow)
+                      output=out if out else False, fmt=self.fmt, follow=self.follow, cache=cache)
         if out:
             write_sidecar(out, "detect", command="detect", monitor=self.monitor, statistic=self.statistic,
                           persist=self.persist)
@@ -144,7 +145,7 @@ class DiagnoseOptions:
     follow: bool = False
     task_rows: int | None = None  # each asset a chain of tasks (fddcli.runtime.series), in its worker
 
-    def run(self, path: str, out: str | None) -> Outcome:
+    def run(self, path: str, out: str | None, cache=None) -> Outcome:
         import numpy as np
 
         from ..api import diagnose_stream, load_diagnoser
@@ -153,7 +154,7 @@ class DiagnoseOptions:
         from .series import series_runner
 
         runner = series_runner(self.rules, self.bind, self.task_rows, [path], None, None, self.follow)
-        diag = load_diagnoser(self.rules, list(self.bind) if self.bind else None)
+        diag = load_diagnoser(self.rules, list(self.bind) if self.bind else None, cache=cache)
         gate = parse_gate(self.fail_on, self.max_degree, tuple(diag.place_names))
         d = diagnose_stream(diag, path, out if out else False, self.kind, self.form, fmt=self.fmt,
                             chunk_rows=self.chunk_rows, follow=self.follow, runner=runner)

@@ -22,26 +22,25 @@ def run_id() -> str:
     return f"{socket.gethostname()}-{os.getpid()}-{time.time_ns()}"
 
 
-_WARM: object = None  # the job whose specs this process keeps loaded
+_WARM: tuple | None = None  # (job, its LoadCache): the specs this process keeps loaded for one job
 
 
-def warm(job) -> None:
-    """Keep the specs of ``job`` (a fleet's or a series' job) loaded in this process (and forget those of another job)."""
+def warm(job):
+    """The :class:`fddcli.api.LoadCache` of ``job`` (a fleet's or a series' job) in this process.
+
+    The tasks of one job share it; a new job gets a new one, so the specs of another job are forgotten.
+    """
     global _WARM
-    from ..api import keep_loaded
+    from ..api import LoadCache
 
-    if _WARM != job:
-        keep_loaded(False)
-        keep_loaded(True)
-        _WARM = job
+    if _WARM is None or _WARM[0] != job:
+        _WARM = (job, LoadCache())
+    return _WARM[1]
 
 
 def cool() -> None:
-    """Stop keeping specs loaded in this process: later single runs load afresh."""
+    """Forget the specs kept for a job in this process: later single runs load afresh."""
     global _WARM
-    from ..api import keep_loaded
-
-    keep_loaded(False)
     _WARM = None
 
 
