@@ -1,0 +1,172 @@
+"""No function in fddcli/ is longer than 100 lines or takes 10 or more parameters (issue 30).
+
+A function's length is its span from the ``def`` line to its last line (docstring, comments and the
+functions nested in it included), as ``ast`` reports it; its parameters are every name in its
+signature but ``self``/``cls``, ``*args`` and ``**kwargs`` counting one each. Values that travel
+together belong in a frozen option or parameter object, and a long function splits into named
+steps.
+
+Typer command functions are exempt from the parameter count, not from the length: typer builds a
+command's options from its signature, one parameter per command-line option (its default is the
+``typer.Option`` that carries the flag, its help text and its range), so the signature *is* the
+command's option declaration; the command then builds the API's frozen option object from it. A
+typer command is a function in ``fddcli/cli/`` decorated with ``X.command(...)`` or registered as
+``X.command(...)(function)`` in its module.
+
+``PENDING`` lists the offenders not fixed yet, each with why; the test fails on an offender missing
+from it and on an entry that no longer offends, so the table only shrinks.
+"""
+from __future__ import annotations
+
+import ast
+
+from test_meta_project import PACKAGE, REPO, _tree
+
+MAX_LINES = 100
+MAX_PARAMS = 9
+
+NUMBA = "numba kernel: its arguments are the arrays and scalars it loops over (no objects in nopython mode)"
+#: "path::qualified.name" -> why it still offends
+PENDING: dict[str, str] = {
+    # the API's keyword options, which move into the commands' option objects (#30 option objects)
+    "fddcli/api/des.py::diagnosability": "API keyword options (11)",
+    "fddcli/api/des.py::observability_stream": "API keyword options (10)",
+    "fddcli/api/detection.py::_one_pass_residuals": "API keyword options (13)",
+    "fddcli/api/detection.py::_write_fdeds_residuals": "API keyword options (10)",
+    "fddcli/api/detection.py::residuals": "API keyword options (12)",
+    "fddcli/api/detection.py::write_residuals": "API keyword options (15)",
+    "fddcli/api/monitoring.py::monitor": "API keyword options (10)",
+    "fddcli/api/plants.py::simulate": "API keyword options (11)",
+    "fddcli/api/plants.py::write_simulation": "API keyword options (14)",
+    "fddcli/api/tune.py::_run": "API keyword options (10)",
+    "fddcli/api/tune.py::tune": "API keyword options (13), 106 lines",
+    "fddcli/api/tune.py::tune_diagnoser": "API keyword options (20)",
+    # command-line helpers and command bodies of other streams' commands
+    "fddcli/cli/consistency.py::run_consistency": "fdd diagnose's options passed on (diagnose stream)",
+    "fddcli/cli/diagnose_cmd.py::register": "fdd diagnose's command (diagnose stream), 121 lines",
+    "fddcli/cli/diagnose_cmd.py::register.diagnose": "fdd diagnose's body (diagnose stream), 119 lines",
+    "fddcli/cli/extract_cmd.py::_options": "fdd extract's options, one by one into ExtractOptions (diagnose stream)",
+    "fddcli/cli/residuals_cmd.py::residuals": "fdd residuals' body, 104 lines",
+    # engines of other streams
+    "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
+    "fddcli/compile/lower.py::lower": "MATLAB-semantics lowering (compile stream), 103 lines",
+    "fddcli/estimate/identify.py::_profile_onset": "estimate stream (10)",
+    "fddcli/estimate/identify.py::identify": "estimate stream, 206 lines",
+    "fddcli/estimate/invert.py::invert": "estimate stream, 150 lines",
+    "fddcli/estimate/sensitivity.py::choose_substeps": "estimate stream (10)",
+    "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
+    "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
+    "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,
+    "fddcli/diagnose/tune.py::tune_extraction": "diagnose stream (10)",
+    "fddcli/des/observability.py::alpha_beta": "observability's run loop (streamed observability), 11",
+    "fddcli/des/observability.py::observability_stream": "observability's run loop (streamed observability), 10",
+    "fddcli/simulate/run.py::integrate_segments": "simulate stream (11)",
+    "fddcli/simulate/run.py::simulate": "simulate stream (14)",
+    "fddcli/simulate/run.py::simulate_resolved": "simulate stream (11)",
+    "fddcli/simulate/stream.py::_step_segment": "simulate stream (10)",
+    "fddcli/simulate/stream.py::run_simulation": "simulate stream (13)",
+    "fddcli/simulate/stream.py::stream_simulation": "simulate stream (13)",
+    "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,
+    "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,
+    "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,
+    "fddcli/structure/mso_kernel.py::search": "structure stream: MSO search loop, 115 lines",
+    # this pass's folders, not reached yet
+    "fddcli/cli/des_cmd.py::diagnosability": "140 lines",
+    "fddcli/cli/rules_cmd.py::register": "135 lines",
+    "fddcli/des/automaton.py::from_edges": "10",
+    "fddcli/des/automaton.py::from_index_edges": "12",
+    "fddcli/des/coverifier.py::_expand": NUMBA,
+    "fddcli/des/coverifier.py::_successors": NUMBA,
+    "fddcli/des/coverifier.py::bfs_path": NUMBA,
+    "fddcli/des/coverifier.py::path_rows": NUMBA,
+    "fddcli/des/coverifier.py::search": NUMBA + ", 160 lines",
+    "fddcli/des/coverifier.py::successor_rows": NUMBA,
+    "fddcli/des/model.py::lower": "133 lines",
+    "fddcli/des/verifier.py::_search": NUMBA,
+    "fddcli/des/verifier.py::_succ": NUMBA,
+    "fddcli/fl/kernel.py::_mu": NUMBA,
+    "fddcli/fl/kernel.py::_sample": NUMBA,
+    "fddcli/fl/kernel.py::process_rows": NUMBA + ", 207 lines",
+    "fddcli/fl/lower.py::lower_fl": "184 lines",
+    "fddcli/rules/fltree.py::parse_fl_rule": "111 lines",
+    "fddcli/tune/anfis.py::train": "10",
+}
+
+
+def _commands(tree: ast.Module) -> set[str]:
+    """Names of the functions a module registers as typer commands."""
+    names = set()
+    for node in ast.walk(tree):
+        # X.command("name")(function)
+        if (isinstance(node, ast.Call) and isinstance(node.func, ast.Call)
+                and isinstance(node.func.func, ast.Attribute) and node.func.func.attr == "command"
+                and node.args and isinstance(node.args[0], ast.Name)):
+            names.add(node.args[0].id)
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for d in node.decorator_list:
+                if isinstance(d, ast.Call) and isinstance(d.func, ast.Attribute) and d.func.attr == "command":
+                    names.add(node.name)
+    return names
+
+
+def _functions(tree: ast.Module):
+    """(qualified name, node) for every function and method, nested ones included."""
+    def walk(node, prefix):
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                yield prefix + child.name, child
+                yield from walk(child, prefix + child.name + ".")
+            elif isinstance(child, ast.ClassDef):
+                yield from walk(child, prefix + child.name + ".")
+            else:
+                yield from walk(child, prefix)
+    yield from walk(tree, "")
+
+
+def _params(node: ast.FunctionDef) -> int:
+    a = node.args
+    named = [p.arg for p in a.posonlyargs + a.args + a.kwonlyargs if p.arg not in ("self", "cls")]
+    return len(named) + (a.vararg is not None) + (a.kwarg is not None)
+
+
+def _offenders() -> dict[str, str]:
+    """"path::name" -> what is over the limit, for every function of fddcli/."""
+    found = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if "__pycache__" in path.parts:
+            continue
+        rel = str(path.relative_to(REPO))
+        tree = _tree(path)
+        commands = _commands(tree) if rel.startswith("fddcli/cli/") else set()
+        for name, node in _functions(tree):
+            over = []
+            lines = node.end_lineno - node.lineno + 1
+            if lines > MAX_LINES:
+                over.append(f"{lines} lines")
+            if _params(node) > MAX_PARAMS and node.name not in commands:
+                over.append(f"{_params(node)} parameters")
+            if over:
+                found[f"{rel}::{name}"] = ", ".join(over)
+    return found
+
+
+def test_no_function_is_too_long_or_takes_too_many_parameters():
+    new = {k: v for k, v in _offenders().items() if k not in PENDING}
+    assert not new, ("functions over 100 lines or with 10 or more parameters (split them into named steps, "
+                     f"group the parameters that travel together in a frozen option object): {new}")
+
+
+def test_the_pending_table_only_shrinks():
+    offenders = _offenders()
+    fixed = sorted(k for k in PENDING if k not in offenders)
+    assert not fixed, f"no longer over the limits: remove from PENDING: {fixed}"
+
+
+def test_the_measure_counts_what_it_says():
+    tree = ast.parse("def f(a, b, /, c, *d, e, **g):\n    pass\n\n\nclass K:\n    def m(self, x):\n"
+                     "        def inner():\n            return 1\n        return inner\n")
+    found = {name: (node.end_lineno - node.lineno + 1, _params(node)) for name, node in _functions(tree)}
+    assert found == {"f": (2, 6), "K.m": (4, 1), "K.m.inner": (2, 0)}
+    reg = ast.parse("def run(a):\n    pass\n\n\ndef register(app):\n    app.command('run')(run)\n"
+                    "    @app.command('x')\n    def x(b):\n        pass\n")
+    assert _commands(reg) == {"run", "x"}
