@@ -174,3 +174,24 @@ def test_api_areas_load_on_first_use():
             "assert set(api.__all__) <= set(dir(api))\n")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=120)
     assert run.returncode == 0, run.stderr
+
+
+def test_the_streams_solvers_load_without_scipy_integrates_package(tmp_path):
+    """fdd simulate steps scipy's own LSODA/RK45 classes without importing scipy.integrate's package
+    (scipy.special, scipy.optimize: fddcli/simulate/solvers.py); a later import of the package
+    exports those same classes and everything else."""
+    got = _run(["simulate", "specs/two_tank.yaml", "-o", str(tmp_path / "m.csv")], tmp_path)
+    assert got["code"] == 0
+    assert not {"scipy.integrate", "scipy.special", "scipy.optimize"} & set(got["modules"])
+    code = ("import sys\n"
+            "from fddcli.simulate.solvers import solver\n"
+            "light = {m: solver(m) for m in ('LSODA', 'RK45', 'DOP853')}\n"
+            "assert not {'scipy.integrate', 'scipy.special', 'scipy.optimize'} & set(sys.modules)\n"
+            "import scipy.integrate\n"
+            "from scipy.integrate import solve_ivp, quad\n"
+            "assert all(getattr(scipy.integrate, m) is c for m, c in light.items())\n"
+            "assert solver('Radau') is scipy.integrate.Radau and solver('LSODA') is light['LSODA']\n"
+            "sol = solve_ivp(lambda t, y: -y, (0.0, 1.0), [1.0], method=light['LSODA'], rtol=1e-10, atol=1e-12)\n"
+            "assert abs(sol.y[0, -1] - 0.36787944117144233) < 1e-8 and abs(quad(lambda x: x, 0, 1)[0] - 0.5) < 1e-12\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert run.returncode == 0, run.stderr

@@ -529,9 +529,9 @@ def solver_options(plant, method=None, rtol=None, atol=None, max_step=None) -> t
 def solver_class(method: str):
     """The solver class ``solve_ivp`` runs for ``method`` (scipy's public classes of the same names),
     for the streams that step it by hand in ``solve_ivp``'s loop."""
-    from scipy import integrate
+    from .solvers import solver
 
-    return getattr(integrate, method)
+    return solver(method)
 
 
 def solver_failed(method: str, reached: float, message: str) -> NumericalError:
