@@ -108,7 +108,7 @@ def tank():
         times[name] = dt
         hand = not name.startswith("fdd")
         est = res.x if hand else res.values[:, 0]
-        nfev = res.nfev if hand else res.starts[0].nfev
+        nfev = res.nfev if hand else res.starts[0].evaluations
         print(f"  {name:40s} {dt * 1e3:8.1f} ms  {nfev:3d} evaluations  a_leak % = {np.round(100 * est / a, 2)}")
     fdd = times["fdd, sensitivities"]
     print(f"  same solver and integrator, sensitivities vs 2-point: {times['fdd, 2-point on its own RK4'] / fdd:.1f}x")

@@ -57,6 +57,11 @@ def _run(auto, start, word):
     return x
 
 
+def _alone(v):
+    """Per site, whether it diagnoses every failure alone."""
+    return {s: x.alone for s, x in v.sites.items()}
+
+
 def _project(word, site):
     return [e for e in word if e in site]
 
@@ -216,8 +221,8 @@ def test_verdicts_equal_libfaudes_iscodiagnosable_on_files_it_writes(tmp_path):
         assert ok is expected
         if expected:
             assert v.delay == delay, seed
-            no_site_alone += set(v.alone.values()) == {"not-diagnosable"}
-            w = v.delay_witness
+            no_site_alone += set(_alone(v).values()) == {"not-diagnosable"}
+            w = None if v.delay_witness is None else v.delay_witness.to_dict()
             if w is not None:    # the failure, then after_fault = delay - 1 events with every site unsure
                 assert _run(auto, _x0(auto), w["faulty"]) is not None
                 assert len(w["faulty"]) - 1 - w["faulty"].index("f") == w["after_fault"] == delay - 1
@@ -227,8 +232,9 @@ def test_verdicts_equal_libfaudes_iscodiagnosable_on_files_it_writes(tmp_path):
         else:
             central = codiagnosability(auto, {"all": OBSERVABLE}, delay=False)
             central_only += central.diagnosable is True
-            deadlocks += not v.witness["faulty"]["cycle"]
-            replay_lasso(auto, v.witness, sites, lambda word: _run_normal(auto, word), lambda word: "f" in word)
+            deadlocks += not v.witness.to_dict()["faulty"]["cycle"]
+            replay_lasso(auto, v.witness.to_dict(), sites, lambda word: _run_normal(auto, word),
+                         lambda word: "f" in word)
     # both verdicts often; the cases the issue names occur: centrally diagnosable yet not co-diagnosable,
     # co-diagnosable with no site diagnosing alone, and confused deadlocks
     assert verdicts[True] >= 50 and verdicts[False] >= 50, verdicts
@@ -289,7 +295,7 @@ def test_specification_verdicts_equal_libfaudes_language_and_codiagnosability(tm
                         return None
                 return q
 
-            replay_lasso(auto, v.witness, sites, lambda word: in_k(word) and _run(auto, _x0(auto), word),
+            replay_lasso(auto, v.witness.to_dict(), sites, lambda word: in_k(word) and _run(auto, _x0(auto), word),
                          lambda word: in_k(word) is None)
     assert verdicts[True] >= 15 and verdicts[False] >= 15, verdicts
 
@@ -304,7 +310,7 @@ def test_a_failure_libfaudes_misses_because_its_verifier_merges_confused_and_nor
     assert bool(faudes.IsLanguageDiagnosable(g, kg)) is True
     v = codiagnosability(auto, {"all": OBSERVABLE}, [spec_problem(auto, spec, "K")])
     assert v.verdict == "not-co-diagnosable"
-    w = v.witness
+    w = v.witness.to_dict()
     assert w["faulty"] == {"prefix": ["u", "c", "a"], "cycle": ["a"]}
     assert w["sites"]["all"]["normal"] == {"prefix": ["c", "a"], "cycle": ["a"]}
 
@@ -332,13 +338,13 @@ def test_libfaudes_tutorial_decentralised_examples():
     g, p = _tutorial(TUTORIAL_1, TUTORIAL_1_K)
     v = codiagnosability(g, {"1": ("d", "e", "f", "i"), "2": ("d", "h")}, [p])
     # the tutorial's system 1 is not co-diagnosable: after b, site 1 sees (e f)* as after a, site 2 nothing
-    assert v.verdict == "not-co-diagnosable" and v.alone == {"1": "not-diagnosable", "2": "not-diagnosable"}
-    assert v.witness["faulty"] == {"prefix": ["b", "e"], "cycle": ["f", "e"]}
-    assert v.witness["sites"]["1"]["normal"] == {"prefix": ["a", "e"], "cycle": ["f", "e"]}
+    assert v.verdict == "not-co-diagnosable" and _alone(v) == {"1": "not-diagnosable", "2": "not-diagnosable"}
+    assert v.witness.to_dict()["faulty"] == {"prefix": ["b", "e"], "cycle": ["f", "e"]}
+    assert v.witness.to_dict()["sites"]["1"]["normal"] == {"prefix": ["a", "e"], "cycle": ["f", "e"]}
     g2, p2 = _tutorial(TUTORIAL_2, TUTORIAL_2_K)
     v2 = codiagnosability(g2, {"1": ("d", "i"), "2": ("d", "h")}, [p2])
     # system 2 is: site 1 sees i after b, site 2 sees h after c; neither alone (the other failure deadlocks)
-    assert v2.verdict == "co-diagnosable" and v2.alone == {"1": "not-diagnosable", "2": "not-diagnosable"}
+    assert v2.verdict == "co-diagnosable" and _alone(v2) == {"1": "not-diagnosable", "2": "not-diagnosable"}
     assert v2.delay == 1
     faudes = pytest.importorskip("faudes")
     for edges, spec_edges, sites, ok in ((TUTORIAL_1, TUTORIAL_1_K, (("d", "e", "f", "i"), ("d", "h")), False),
@@ -388,7 +394,7 @@ def test_site_laws(seed, n, signature, which, extra):
     if v.diagnosable:
         assert bigger.diagnosable          # more observations never break co-diagnosability
         assert central.diagnosable         # co-diagnosable => centrally diagnosable
-    if "diagnosable" in v.alone.values():
+    if "diagnosable" in _alone(v).values():
         assert v.diagnosable               # a site diagnosing alone => co-diagnosable
 
 
@@ -400,14 +406,14 @@ def test_three_sites_and_a_nondeterministic_plant():
     v = codiagnosability(a, {"A": ("a",), "B": ("b",), "C": ("c",)})
     # f a b (a b)* looks normal to every site
     assert v.verdict == "not-co-diagnosable"
-    assert v.witness["faulty"] == {"prefix": ["f", "a"], "cycle": ["b", "a"]}
-    assert set(v.witness["sites"]) == {"A", "B", "C"}
+    assert v.witness.to_dict()["faulty"] == {"prefix": ["f", "a"], "cycle": ["b", "a"]}
+    assert set(v.witness.to_dict()["sites"]) == {"A", "B", "C"}
     edges2 = [x for x in edges if x != ("3", "b", "2")] + [("3", "c", "3")]
     v2 = codiagnosability(plant(edges2, 5), {"A": ("a",), "B": ("b",), "C": ("c",)})
     # after f a the plant shows c, which the normal part never does: site C alone diagnoses within 2 events
-    assert v2.verdict == "co-diagnosable" and v2.alone == {"A": "not-diagnosable", "B": "not-diagnosable",
+    assert v2.verdict == "co-diagnosable" and _alone(v2) == {"A": "not-diagnosable", "B": "not-diagnosable",
                                                           "C": "diagnosable"}
-    assert v2.delay == 2 and v2.delay_witness["faulty"][-2:] == ["f", "a"] and v2.delay_witness["after_fault"] == 1
+    assert v2.delay == 2 and v2.delay_witness.faulty[-2:] == ["f", "a"] and v2.delay_witness.after_fault == 1
 
 
 def test_a_site_listing_an_unobservable_or_unknown_event_is_refused():
@@ -427,9 +433,9 @@ def test_a_cycle_no_site_observes_is_harmless_before_the_failure_and_fatal_after
     assert codiagnosability(plant(edges, 3), {"C": ("c",)}).verdict == "co-diagnosable"
     v = codiagnosability(plant(edges, 3), {"B": ("b",)})
     assert v.verdict == "not-co-diagnosable"
-    assert v.witness["faulty"] == {"prefix": ["f"], "cycle": ["c"]}
-    assert v.witness["sites"]["B"]["observation"] == {"prefix": [], "cycle": []}
-    assert "f" not in v.witness["sites"]["B"]["normal"]["prefix"]
+    assert v.witness.to_dict()["faulty"] == {"prefix": ["f"], "cycle": ["c"]}
+    assert v.witness.to_dict()["sites"]["B"]["observation"] == {"prefix": [], "cycle": []}
+    assert "f" not in v.witness.to_dict()["sites"]["B"]["normal"]["prefix"]
 
 
 def test_a_verifier_beyond_the_bound_is_refused_before_the_search():

@@ -28,7 +28,7 @@ FAUDES_SYSTEM_3 = [("1", "alpha", "2"), ("2", "beta", "1"), ("2", "f", "3"), ("3
 def test_not_diagnosable_with_witness_of_equal_observation():
     v = diagnosability(auto(SAME_OBSERVATION))
     assert v.verdict == "not-diagnosable" and v.diagnosable is False
-    w = v.witness
+    w = v.witness.to_dict()
     assert w["faulty"] == {"prefix": ["f", "a"], "cycle": ["b"]}
     assert w["normal"] == {"prefix": ["a"], "cycle": ["b"]}
     assert w["observation"] == {"prefix": ["a"], "cycle": ["b"]}
@@ -47,7 +47,7 @@ def test_yoo_lafortune_style_delayed_confusion():
     # with a second fault class g that is diagnosable and f that is not
     edges2 = SAME_OBSERVATION + [("1", "g", "5"), ("5", "d", "5")]
     v = diagnosability(auto(edges2, unobs=("f", "g"), faults=("f", "g")))
-    assert v.per_fault == {"f": "not-diagnosable", "g": "diagnosable"}
+    assert v.faults == {"f": "not-diagnosable", "g": "diagnosable"}
 
 
 def test_assumption_violations_are_their_own_verdict():
@@ -96,7 +96,7 @@ def test_theorem_5_2_2_1_crisp_unobservable_self_loop_fault_is_not_diagnosable(s
     edges.append(("0", "f", "0f"))
     v = diagnosability(auto(edges))
     assert v.verdict == "not-diagnosable"
-    w = v.witness
+    w = v.witness.to_dict()
     assert "f" in w["faulty"]["prefix"] + w["faulty"]["cycle"]
     assert "f" not in w["normal"]["prefix"] + w["normal"]["cycle"]
 

@@ -123,9 +123,10 @@ def test_libfaudes_trims_away_a_confused_cycle_after_the_indicator():
     v = i_verdict(auto, ["a"])
     assert v.diagnosable is False
     # the faulty lasso has the indicator after the fault, the normal one no fault, both the same observation
-    replay_lasso(auto, v.witness, {"all": OBSERVABLE}, lambda word: None if "f" in word else _run(auto, 0, word),
+    replay_lasso(auto, v.witness.to_dict(), {"all": OBSERVABLE},
+                 lambda word: None if "f" in word else _run(auto, 0, word),
                  lambda word: "f" in word and "a" in word[word.index("f"):])
-    assert sorted(v.witness["faulty"]["cycle"]) == ["a", "b"]
+    assert sorted(v.witness.faulty.cycle) == ["a", "b"]
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
         assert indicator_diagnosable(faudes_system(edges), failure_type_map(f"{tmp}/ftm.txt", ["f"], ["a"])) is True

@@ -138,7 +138,7 @@ def test_verdicts_equal_libfaudes_ismodulardiagnosable_on_files_it_writes(tmp_pa
         verdicts[expected] += 1
         three += len(comps) == 3
         if seed % 10 == 0:      # the abstraction keeps the verdict of the full product
-            assert [r["verdict"] == "diagnosable" for r in v.components] == monolithic(comps, specs), seed
+            assert [r.verdict == "diagnosable" for r in v.components] == monolithic(comps, specs), seed
     assert verdicts[True] >= 50 and verdicts[False] >= 50 and three >= 50, (verdicts, three)
 
 
@@ -160,8 +160,8 @@ def test_a_hidden_self_loop_of_another_component_breaks_modular_diagnosability_u
     kb = _comp("KB", ("b", "s"), [("0", "s", "0"), ("0", "b", "0")])
     v = modular_diagnosability([a, b], [ka, kb])
     assert v.verdict == "not-modular-diagnosable"
-    assert v.components[1]["abstraction"] == ["b", "s"] and v.components[1]["verdict"] == "diagnosable"
-    w = v.components[0]["witness"]
+    assert v.components[1].abstraction == ["b", "s"] and v.components[1].verdict == "diagnosable"
+    w = v.components[0].witness.to_dict()
     assert w["faulty"] == {"prefix": ["f"], "cycle": ["b"]} and w["observation"] == {"prefix": [], "cycle": []}
     gv, kv = faudes.SystemVector(), faudes.GeneratorVector()
     for g, unobs in ((a, {"f"}), (b, set())):
@@ -201,7 +201,7 @@ def test_modular_diagnosable_implies_the_product_is_codiagnosable_and_diagnosabl
     with tempfile.TemporaryDirectory() as tmp:
         _, _, comps, specs = draw(seed, pathlib.Path(tmp))
     v = modular_diagnosability(comps, specs)
-    assert [r["verdict"] == "diagnosable" for r in v.components] == monolithic(comps, specs)
+    assert [r.verdict == "diagnosable" for r in v.components] == monolithic(comps, specs)
     if v.diagnosable:
         # a violation of K = the intersection of the lifted K_i is some K_i's: its component is certain
         g = parallel(comps, {e for c in comps for e, o in zip(c.events, c.observable) if o}, "G")
@@ -291,7 +291,7 @@ def test_component_diagnosers_agree_with_libfaudes_modular_diagnoser(tmp_path):
         faudes.ModularDiagnoser(gv, kv, dv)
         verdicts = modular_diagnosability(comps, specs).components
         for i, (v, mine) in enumerate(component_diagnosers(comps, specs)):
-            if verdicts[i]["verdict"] != "diagnosable":
+            if verdicts[i].verdict != "diagnosable":
                 continue          # libFAUDES builds a diagnoser only for a diagnosable component
             est, trans, init = _faudes_diagnoser(dv.At(i), _PlaceNames())
             if not any(lab for st in mine.states for _, _, lab in st):

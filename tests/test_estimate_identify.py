@@ -116,8 +116,8 @@ def test_trigger_opens_the_window_after_the_fault(tank, tank_runs):
     plant, spec = tank
     res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1"],
                    IdentifyOptions(length=40, starts=1))
-    assert 350 < res.trigger["time"] < 362 and res.trigger["threshold"] == 5.0
-    assert res.window == (res.trigger["time"], res.trigger["time"] + 40)
+    assert 350 < res.trigger.time < 362 and res.trigger.threshold == 5.0
+    assert res.window == [res.trigger.time, res.trigger.time + 40]
     assert res.faults[0].percent == pytest.approx(30.0, abs=3.0)
 
 
@@ -128,7 +128,7 @@ def test_segments_of_a_constant_fault_agree(tank, tank_runs):
     assert res.values.shape == (2, 3)
     np.testing.assert_allclose(res.values[0], 0.3 * 0.071, rtol=5e-3)
     np.testing.assert_allclose(res.values[1], 0.0, atol=1e-4)
-    np.testing.assert_allclose(res.seg_times[:, 0], [360, 380, 400])
+    np.testing.assert_allclose(np.array(res.segments)[:, 0], [360, 380, 400])
 
 
 def test_multistart_reports_every_start(tank, tank_runs):
@@ -136,13 +136,13 @@ def test_multistart_reports_every_start(tank, tank_runs):
     res = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1_noiseless"],
                    IdentifyOptions(window=(360, 400), starts=3, seed=7))
     assert len(res.starts) == 3
-    assert len({tuple(s.x0) for s in res.starts}) == 3
+    assert len({tuple(s.start) for s in res.starts}) == 3
     assert all(s.converged for s in res.starts)
     lo, hi = res.spread[0, 0]
     assert hi - lo < 1e-6
     again = identify(plant, build_model(plant, ["a_leak1"], spec), tank_runs["leak_tank1_noiseless"],
                      IdentifyOptions(window=(360, 400), starts=3, seed=7))
-    assert [tuple(s.x0) for s in again.starts] == [tuple(s.x0) for s in res.starts]
+    assert [s.start for s in again.starts] == [s.start for s in res.starts]
 
 
 def test_outputs_are_fitted_when_states_are_missing(tank, tank_runs):
@@ -153,7 +153,7 @@ def test_outputs_are_fitted_when_states_are_missing(tank, tank_runs):
     model = build_model(plant, ["a_leak1", "a_leak3"], spec, plant.measured)
     # the initial state comes from a fault-free run up to t_in: open the window at the fault
     res = identify(plant, model, out, IdentifyOptions(window=(350, 420), starts=1))
-    assert res.fit == "outputs" and res.signals == ("y1", "y2")
+    assert res.fit == "outputs" and res.signals == ["y1", "y2"]
     assert res.faults[0].name == "a_leak1"
     assert res.faults[0].percent == pytest.approx(30.0, abs=1.0)
 
@@ -235,7 +235,7 @@ def test_coverage_over_20_noise_seeds(tank, scenario):
     adequate = 0
     for seed in range(20):
         res = identify(plant, model, _table(simulate(plant, scenario, t, seed=seed)), IdentifyOptions(starts=1))
-        assert res.uncertainty["method"] == "newey-west+input-noise" and 350 < res.window[0] < 365
+        assert res.uncertainty.method == "newey-west+input-noise" and 350 < res.window[0] < 365
         adequate += res.adequacy.adequate
         for name, true in TRUTH[scenario].items():
             j = res.names.index(name)
@@ -261,7 +261,7 @@ def test_input_noise_interval_matches_the_spread_over_seeds(tank):
         d = data.copy()
         d[:, iu] += 0.1 * np.random.default_rng(seed).standard_normal((t.size, 2))
         res = identify(plant, model, Table(tuple(names), d, "<sim>"), IdentifyOptions(window=(360, 500), starts=1))
-        assert res.uncertainty["input_noise"]["v1"] == pytest.approx(0.1, rel=0.3)
+        assert res.uncertainty.input_noise["v1"] == pytest.approx(0.1, rel=0.3)
         est.append(res.values[0, -1])
         sd.append((res.interval[0, -1, 1] - res.interval[0, -1, 0]) / (2 * 1.96))
     spread = float(np.std(est, ddof=1))
@@ -275,8 +275,8 @@ def test_fit_onset_finds_the_abrupt_leak(tank):
     model = build_model(plant, ["a_leak1"], spec)
     tab = _table(simulate(plant, "leak_tank1", np.arange(0.0, 481.0), seed=2))
     res = identify(plant, model, tab, IdentifyOptions(window=(250, 480), fit_onset=True, starts=1))
-    assert abs(res.onset["time"] - 350) <= 5 and res.onset["method"] == "profile-likelihood"
-    lo, hi = res.onset["interval"]
+    assert abs(res.onset.time - 350) <= 5 and res.onset.method == "profile-likelihood"
+    lo, hi = res.onset.interval
     assert lo <= 350 <= hi and hi - lo < 30
     assert res.values[0, -1] == pytest.approx(0.0213, rel=0.05)
     assert res.adequacy.adequate

@@ -52,7 +52,7 @@ def test_six_leaks_are_refused_with_the_counts_and_a_fix(plant):
 def test_tables_3_6_and_3_7_leaks_recovered(plant, scenario):
     """Every created leak of Tables 3.6/3.7 comes back (noise-free data: to 0.01 %), the others ~0."""
     res = invert(plant, _table(plant, scenario), measure=THESIS_MEASURED + ["qin_p3"])
-    assert (res.unknowns, res.equations, res.rank, res.method) == (23, 23, 23, "hybr")
+    assert (res.unknowns, res.equations, res.rank, res.solver) == (23, 23, 23, "hybr")
     assert res.converged
     got = dict(zip(res.names, res.values[0]))
     for name in plant.faults:
@@ -68,7 +68,7 @@ def test_five_candidates_without_the_extra_flow(plant):
     np.testing.assert_allclose(res.values[0], [0, 10, 20, 10, 10], atol=1e-3)
     assert res.faults[0].name == "leak4" and res.faults[-1].name == "leak2"
     # pipes 3-6 form the even cycle n2-n3-n5-n4: singular at the leak-free start, regular with qin_p3
-    assert (res.rank, res.rank_leak_free, res.suggestion) == (23, 22, "qin_p3")
+    assert (res.rank, res.rank_leak_free, res.suggested_measurement) == (23, 22, "qin_p3")
 
 
 FIVE = ["leak2", "leak3", "leak4", "leak5", "leak6"]
@@ -79,24 +79,25 @@ def test_table_3_7_iv_has_two_roots_and_the_least_norm_one_is_reported(plant):
     tab = _table(plant, "multiple_23456")
     res = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=5, seed=0)
     assert res.converged and not res.unique
-    assert len(res.roots) == 2 and {r.row for r in res.roots} == {0}
+    assert len(res.roots) == 2 and {r.row for r in res.roots} == {1}
     chosen = [r for r in res.roots if r.chosen]
     other = [r for r in res.roots if not r.chosen][0]
-    np.testing.assert_allclose(chosen[0].values, [10, 20, 10, 30, 40], atol=1e-6)
+    np.testing.assert_allclose(list(chosen[0].leaks.values()), [10, 20, 10, 30, 40], atol=1e-6)
     np.testing.assert_allclose(res.values[0], [10, 20, 10, 30, 40], atol=1e-6)
-    np.testing.assert_allclose(other.values, [10, 28.716, 7.233, 26.952, 99.486], atol=1e-3)
-    assert np.linalg.norm(other.values) > np.linalg.norm(chosen[0].values)
+    leaks = np.array(list(other.leaks.values()))
+    np.testing.assert_allclose(leaks, [10, 28.716, 7.233, 26.952, 99.486], atol=1e-3)
+    assert np.linalg.norm(leaks) > np.linalg.norm(list(chosen[0].leaks.values()))
     # the other root is a true root: the forward fault model with its leaks reproduces every measurement
     info = plant.network_spec
     P, q, d = solve_leaks(plant, info.supply_pressure, info.demand[list(info.consumers)],
-                          np.concatenate([[0.0], other.values]))
+                          np.concatenate([[0.0], leaks]))
     for i, node in enumerate(info.base.nodes):
         assert P[i] == pytest.approx(tab.column(f"P_{node}")[0], rel=1e-9)
     assert -d[0] == pytest.approx(tab.column("Qs_n1")[0], rel=1e-9)
-    assert res.suggestion == "qin_p3"
+    assert res.suggested_measurement == "qin_p3"
     # measuring the suggested flow makes the leaks unique (the same starts)
     fixed = invert(plant, tab, FIVE, measure=THESIS_MEASURED + ["qin_p3"], starts=5, seed=0)
-    assert fixed.unique and fixed.roots == ()
+    assert fixed.unique and fixed.roots == []
     np.testing.assert_allclose(fixed.values[0], [10, 20, 10, 30, 40], atol=1e-6)
 
 
@@ -104,12 +105,12 @@ def test_starts_are_seeded(plant):
     tab = _table(plant, "multiple_23456")
     a = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=4, seed=3)
     b = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=4, seed=3)
-    assert [r.values.tolist() for r in a.roots] == [r.values.tolist() for r in b.roots]
+    assert [r.leaks for r in a.roots] == [r.leaks for r in b.roots]
 
 
 def test_redundant_measurements_use_levenberg_marquardt(plant):
     res = invert(plant, _table(plant, "multiple_56"))
-    assert res.method == "lm" and res.unknowns < res.equations
+    assert res.solver == "lm" and res.unknowns < res.equations
     np.testing.assert_allclose(res.values[0], [0, 0, 0, 0, 50, 30], atol=1e-6)
 
 

@@ -28,7 +28,7 @@ def test_white_residuals_are_rejected_at_the_stated_level():
         R = 1e-3 * rng.standard_normal((3, 900))
         sel = np.zeros(900, dtype=bool)
         sel[:200] = True
-        noise = baseline_noise(R, sel, np.full(3, 1e-12), (0.0, 199.0))
+        noise = baseline_noise(R, sel, np.full(3, 1e-12), (0.0, 199.0), ("a", "b", "c"))
         rejected += not adequacy(1e-3 * rng.standard_normal((3, 700)), noise, 4).adequate
     # at most the binomial 95 % bound of a 1 % test over 200 runs (4); the main rejected 34
     assert WHITENESS_ALPHA == 0.01
@@ -44,9 +44,9 @@ def test_a_coloured_baseline_still_prewhitens():
     x[0] = e[0]
     for i in range(1, 400):
         x[i] = 0.8 * x[i - 1] + e[i]
-    noise = baseline_noise(np.vstack([x, e]), np.ones(400, dtype=bool), np.zeros(2), (0.0, 399.0))
-    assert noise.ar[0, 0] == pytest.approx(0.8, abs=0.08)
-    assert noise.ar[1, 0] == 0.0  # white: within 3 standard errors (0.15) of 0
+    noise = baseline_noise(np.vstack([x, e]), np.ones(400, dtype=bool), np.zeros(2), (0.0, 399.0), ("x", "e"))
+    assert noise.ar["x"][0] == pytest.approx(0.8, abs=0.08)
+    assert noise.ar["e"][0] == 0.0  # white: within 3 standard errors (0.15) of 0
 
 
 def _outputs_only(plant, tr):
@@ -115,5 +115,5 @@ def test_the_open_loop_leak_and_pump_loss_are_named_as_a_pair(tmp_path):
     _, res = identify_spec(TANK, _outputs_only(plant, simulate(plant, "leak1", seed=4)), IdentifyOptions(starts=2))
     assert res.faults[0].name == "a_leak1"
     assert res.faults[0].estimate == pytest.approx(5e-6, rel=0.03)
-    pair = [(a, b, rho) for a, b, rho in res.collinear if {a, b} == {"a_leak1", "pump1"}]
+    pair = [(*c.faults, c.correlation) for c in res.collinear if set(c.faults) == {"a_leak1", "pump1"}]
     assert pair and pair[0][2] < -0.99

@@ -26,6 +26,7 @@ LAYERS: dict[str, float] = {
     "priority": 0,  # the fault degree/priority result shared by diagnose and estimate (stdlib only)
     "files": 0,  # what an input path is (directory, device, FIFO, size) and which format it holds (stdlib)
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
+    "result": 0,  # the frozen result model (to_dict, JSON Schema) every layer defines its results with (stdlib)
     "spec": 1, "rules": 1,
     "compile": 3,
     "tune": 3.5,  # tuning rule bases from data (fdd rules tune): over compile, whose engine scores candidates

@@ -17,7 +17,7 @@ _AREAS = {
             "observability_stream"),
     "detection": ("residuals", "train_observer", "write_residuals"),
     "diagnosers": ("diagnose", "diagnose_options", "diagnose_stream", "extraction", "load_diagnoser"),
-    "estimate": ("identification_result", "identify", "invert"),
+    "estimate": ("identify", "invert"),
     "experiments": ("reproduce", "reproduction_document"),
     "monitoring": ("fit_monitor", "load_monitor", "monitor", "monitor_summary"),
     "plants": ("describe_plant", "load_plant", "simulate", "write_simulation"),

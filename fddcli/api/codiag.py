@@ -95,10 +95,9 @@ def modular_diagnosability(components: Sequence, specs: Sequence | None = None, 
 
     Returns
     -------
-    fddcli.api.results.ModularVerdict
+    fddcli.des.results.ModularVerdict
     """
     from ..des.modular import modular_diagnosability as decide
-    from .results import ComponentVerdict, Lasso, ModularVerdict, Witness
 
     autos, names = [], []
     for c in components:
@@ -113,14 +112,4 @@ def modular_diagnosability(components: Sequence, specs: Sequence | None = None, 
     if len(set(names)) < len(names):
         names = [f"{n}#{i + 1}" for i, n in enumerate(names)]
     ks = None if not specs else [load_model(k) for k in specs]
-    v = decide(autos, ks, names)
-    rows = []
-    for r in v.components:
-        w = r["witness"]
-        rows.append(ComponentVerdict(
-            name=r["name"], verdict=r["verdict"], abstraction=r["abstraction"], component_states=r["component_states"],
-            abstraction_states=r["abstraction_states"], verification_states=r["verification_states"],
-            witness=None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
-                                                                          for k in ("faulty", "normal", "observation")})))
-    return ModularVerdict(verdict=v.verdict, diagnosable=v.diagnosable, reason=v.reason, components=rows,
-                          verifier_states=v.verifier_states, memory_bytes=v.memory_bytes)
+    return decide(autos, ks, names)

@@ -2,16 +2,16 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping, Sequence
 
 from ..errors import DataError, Named, OptionError, UsageError
 from ..data import Table
 from ..resources import spec_path
 from .common import as_table, is_loaded
-from .results import (
-    Abstraction, AlphaBeta, AlphaBetaRow, CoWitness, DelayWitness, GammaDelta, GammaDeltaRow, Lasso, Observability,
-    SelfLoop, SiteGammaDelta, SiteLasso, SiteTrace, SiteVerdict, TransitionEntry, Verdict, Witness,
+from ..des.results import (
+    Abstraction, AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, Observability, SelfLoop, SiteGammaDelta,
+    TransitionEntry, Verdict,
 )
 
 
@@ -113,8 +113,6 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     'qualitative' builds the sign abstraction (``fddcli.des.two_tank.qualitative``);
     ``write`` only says that the caller will store the result (refused for 'qualitative').
     """
-    from dataclasses import replace
-
     from ..des.model import lower
     from ..des.two_tank import compare_with_thesis, qualitative
     from ..spec.document import load_spec
@@ -298,14 +296,13 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     if indicators:
         if spec is not None:
             raise UsageError("give either a specification or indicator events, not both")
-        from ..des.diagnosability import check_assumptions
+        from ..des.diagnosability import assumption_violated, check_assumptions
 
         if not auto.fault_classes():
             raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
                                    "faults"))
         if (why := check_assumptions(auto)) is not None:
-            return Verdict(verdict="assumption-violated", diagnosable=None, witness=None, reason=why, faults={},
-                           verifier_states=0, indicators=list(indicators))
+            return assumption_violated(why, indicators=list(indicators))
         return _codiagnosability(auto, sites, None, tuple(indicators))
     if spec is not None or sites:
         return _codiagnosability(auto, sites, spec, delay=delay)
@@ -315,15 +312,10 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
         raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
                                "faults"))
     v = verify(auto)
-    w = v.witness
-    witness = None if w is None else Witness(fault=w["fault"], **{k: Lasso(**w[k])
-                                                                   for k in ("faulty", "normal", "observation")})
-    extra = {}
     if delay and v.diagnosable:     # the one-site co-verifier, whose verdict here is the same, counts the delay
         d = _codiagnosability(auto, None, None, delay=True)
-        extra = {"delay": d.delay, "delay_witness": d.delay_witness}
-    return Verdict(verdict=v.verdict, diagnosable=v.diagnosable, witness=witness, reason=v.reason,
-                   faults=v.per_fault, verifier_states=v.verifier_states, memory_bytes=v.memory_bytes, **extra)
+        v = replace(v, delay=d.delay, delay_witness=d.delay_witness)
+    return v
 
 
 def _codiagnosability(auto, sites, spec, indicators: tuple = (), delay: bool = False) -> Verdict:
@@ -349,31 +341,11 @@ def _codiagnosability(auto, sites, spec, indicators: tuple = (), delay: bool = F
     if central:
         sites = {"observer": tuple(e for e, o in zip(auto.events, auto.observable) if o)}
     sites = {str(n): tuple(evs) for n, evs in sites.items()}
-    v = codiagnosability(auto, sites, problems, delay=delay or not central)
-    w = v.witness
-    rename = {"co-diagnosable": "diagnosable", "not-co-diagnosable": "not-diagnosable"} if central else {}
-    extra: dict = {} if spec_name is None else {"spec": spec_name}
+    v = codiagnosability(auto, sites, problems, delay=delay or not central, central=central)
+    echo = {} if spec_name is None else {"spec": spec_name}
     if indicators:
-        extra["indicators"] = list(indicators)
-    if central:
-        witness = None if w is None else Witness(
-            fault=w["fault"], faulty=Lasso(**w["faulty"]), normal=Lasso(**w["sites"]["observer"]["normal"]),
-            observation=Lasso(**w["sites"]["observer"]["observation"]))
-    else:
-        witness = None if w is None else CoWitness(
-            fault=w["fault"], faulty=Lasso(**w["faulty"]),
-            sites={s: SiteLasso(normal=Lasso(**x["normal"]), observation=Lasso(**x["observation"]))
-                   for s, x in w["sites"].items()})
-        extra["sites"] = {s: SiteVerdict(events=list(evs), alone=v.alone[s]) for s, evs in sites.items()}
-    if v.delay is not None:
-        d = v.delay_witness
-        extra["delay"] = v.delay
-        extra["delay_witness"] = None if d is None else DelayWitness(
-            fault=d["fault"], faulty=d["faulty"], after_fault=d["after_fault"],
-            sites={s: SiteTrace(**x) for s, x in d["sites"].items()})
-    return Verdict(verdict=rename.get(v.verdict, v.verdict), diagnosable=v.diagnosable, witness=witness,
-                   reason=v.reason, faults={c: rename.get(x, x) for c, x in v.per_fault.items()},
-                   verifier_states=v.verifier_states, memory_bytes=v.memory_bytes, **extra)
+        echo["indicators"] = list(indicators)
+    return replace(v, **echo)
 
 
 def _gamma_delta(auto, horizon, levels, samples, seed, sites=None) -> GammaDelta:

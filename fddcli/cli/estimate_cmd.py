@@ -79,41 +79,40 @@ def identify_cmd(
                            segments=segments, starts=starts, seed=seed, bounds=bounds or [], normalize=normalize,
                            max_nfev=max_nfev, progress=each, baseline=baseline, persistence=persistence,
                            fit_onset=fit_onset)
-    res = doc.result
-    if not res.fault_found:
+    if not doc.fault_found:
         if json_:
             emit_json(doc)
         else:
-            info(f"{doc.plant}: {res.message}")
+            info(f"{doc.plant}: {doc.message}")
         return
     if output is not None:
-        _segments_csv(res, output)
+        _segments_csv(doc, output)
         write_sidecar(output, "estimation", command="identify", spec=spec, seed=seed, method="identification")
     if json_:
         emit_json(doc)
     else:
-        _table(doc, f"{doc.plant}: identification over [{res.window[0]:g}, {res.window[1]:g}] s, "
-                    f"{sum(s.converged for s in res.starts)} of {len(res.starts)} starts converged, "
-                    f"cost {res.cost:.4g}")
-    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
-        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the estimates and their "
+        _table(doc, f"{doc.plant}: identification over [{doc.window[0]:g}, {doc.window[1]:g}] s, "
+                    f"{sum(s.converged for s in doc.starts)} of {len(doc.starts)} starts converged, "
+                    f"cost {doc.cost:.4g}")
+    if doc.converged and doc.adequacy is not None and not doc.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {doc.adequacy.explain()}; the estimates and their "
              "intervals assume it does (try --fit-onset, --segments, other --faults or another window)")
-    if res.onset is not None and res.onset["at_window_start"]:
-        warn(f"the fitted onset is the window's first sample ({res.onset['time']:g}): the fault may have started "
+    if doc.onset is not None and doc.onset.at_window_start:
+        warn(f"the fitted onset is the window's first sample ({doc.onset.time:g}): the fault may have started "
              "before the window")
-    for name in res.undetermined:
-        warn(f"fault '{name}' does not change the fitted signals ({', '.join(res.signals)}) over the window: the "
+    for name in doc.undetermined:
+        warn(f"fault '{name}' does not change the fitted signals ({', '.join(doc.signals)}) over the window: the "
              "data do not determine it, and its interval is the range searched (its bounds)")
-    for a, b, rho in res.collinear:
+    for (a, b), rho in ((c.faults, c.correlation) for c in doc.collinear):
         warn(f"faults '{a}' and '{b}' are nearly collinear (correlation of their estimates {rho:+.3f}): the data "
              "hardly tell them apart and their sizes trade off; estimate one of them (--faults) or use a window "
              "with more excitation")
-    n_ok = sum(s.converged for s in res.starts)
-    if n_ok and n_ok < len(res.starts):
-        warn(f"{len(res.starts) - n_ok} of {len(res.starts)} starts did not converge")
-    if not res.converged:
-        raise NumericalError(f"the optimiser did not converge from any of {len(res.starts)} starts "
-                             f"({res.message.rstrip('.').lower()}); best cost so far {res.cost:.6g}; the "
+    n_ok = sum(s.converged for s in doc.starts)
+    if n_ok and n_ok < len(doc.starts):
+        warn(f"{len(doc.starts) - n_ok} of {len(doc.starts)} starts did not converge")
+    if not doc.converged:
+        raise NumericalError(f"the optimiser did not converge from any of {len(doc.starts)} starts "
+                             f"({doc.message.rstrip('.').lower()}); best cost so far {doc.cost:.6g}; the "
                              "estimates printed are unconverged")
 
 
@@ -123,7 +122,7 @@ def _segments_csv(res, output: str) -> None:
     from ..data import write_table
 
     cols = ["t_start", "t_end", *res.names]
-    write_table(cols, np.column_stack([res.seg_times, res.values.T]), output)
+    write_table(cols, np.column_stack([np.array(res.segments, dtype=float), res.values.T]), output)
 
 
 def invert_cmd(
@@ -149,37 +148,36 @@ def invert_cmd(
     from ..errors import NumericalError
 
     doc = api.invert(spec, data, _split(faults), measure=_split(measure), method=method, starts=starts, seed=seed)
-    res = doc.result
     if output is not None:
         import numpy as np
 
         from ..data import write_table
 
         table = doc.table
-        t = table.column("time") if "time" in table.columns else np.arange(res.values.shape[0], dtype=float)
-        write_table(["time", *res.names], np.column_stack([t, res.values]), output)
+        t = table.column("time") if "time" in table.columns else np.arange(doc.values.shape[0], dtype=float)
+        write_table(["time", *doc.names], np.column_stack([t, doc.values]), output)
         write_sidecar(output, "estimation", command="invert", spec=spec, seed=seed, method="inverse-model")
     if json_:
         emit_json(doc)
     else:
-        _table(doc, f"{doc.plant}: inverse model, {res.unknowns} unknowns, {res.equations} equations "
-                    f"(rank {res.rank}), {res.method}, {res.values.shape[0]} row(s), {res.starts} start(s)")
-    _invert_warnings(res)
-    if res.converged and res.adequacy is not None and not res.adequacy.adequate:
-        warn(f"the fault model does not explain the data: {res.adequacy.explain()}; the measurements need "
+        _table(doc, f"{doc.plant}: inverse model, {doc.unknowns} unknowns, {doc.equations} equations "
+                    f"(rank {doc.rank}), {doc.solver}, {doc.rows} row(s), {doc.starts} start(s)")
+    _invert_warnings(doc)
+    if doc.converged and doc.adequacy is not None and not doc.adequacy.adequate:
+        warn(f"the fault model does not explain the data: {doc.adequacy.explain()}; the measurements need "
              "leaks elsewhere or other faults than the candidates")
-    if not res.converged:
-        raise NumericalError(f"Newton's method did not converge ({res.message}); largest cost {res.cost:.6g}; "
+    if not doc.converged:
+        raise NumericalError(f"Newton's method did not converge ({doc.message}); largest cost {doc.cost:.6g}; "
                              "the estimates printed are unconverged")
 
 
 def _invert_warnings(res) -> None:
     """Warn on stderr when the leaks are not determined uniquely, naming the measurement that helps."""
-    fix = f"; measure '{res.suggestion}' too" if res.suggestion else ""
+    fix = f"; measure '{res.suggested_measurement}' too" if res.suggested_measurement else ""
     if not res.unique:
         rows = sorted({r.row for r in res.roots})
         n = max(sum(r.row == row for r in res.roots) for row in rows)
-        where = f"row {rows[0] + 1}" if len(rows) == 1 else f"{len(rows)} rows"
+        where = f"row {rows[0]}" if len(rows) == 1 else f"{len(rows)} rows"
         warn(f"the measurements fit {n} different leak vectors ({where}); fdd reports the one with the smallest "
              f"leaks (least-norm root) and lists the others under 'roots' in --json{fix} to make the leaks unique")
     elif res.rank_leak_free < res.unknowns:

@@ -23,41 +23,17 @@ suffice.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 from .automaton import Automaton
 from .problem import Problem, fault_parts
+from .results import CoWitness, DelayWitness, Lasso, SiteLasso, SiteTrace, SiteVerdict, Verdict, Witness
 
 #: verifier codes beyond this many (|X_N|^k · |T| · |X| · 2) are refused before the search
 MAX_CODES = 2**40
-
-
-@dataclass(frozen=True)
-class CoVerdict:
-    """Outcome of the co-diagnosability test.
-
-    ``verdict`` is 'co-diagnosable' or 'not-co-diagnosable';
-    ``alone`` says per site whether it diagnoses every failure by itself; ``delay``
-    (co-diagnosable only) is the most events after a failure before some site is
-    certain, attained by ``delay_witness``.
-    """
-
-    verdict: str
-    reason: str
-    witness: dict | None = None
-    per_fault: dict = field(default_factory=dict)
-    alone: dict = field(default_factory=dict)
-    delay: int | None = None
-    delay_witness: dict | None = None
-    verifier_states: int = 0
-    memory_bytes: int = 0
-
-    @property
-    def diagnosable(self) -> bool | None:
-        return {"co-diagnosable": True, "not-co-diagnosable": False}.get(self.verdict)
 
 
 def fault_problem(auto: Automaton, fault: str) -> Problem:
@@ -306,7 +282,7 @@ def _observed(trace: list, events: tuple, bits: np.ndarray, i: int) -> list:
 
 
 def codiagnosability(auto: Automaton, sites: dict[str, tuple[str, ...]], problems: list[Problem] | None = None,
-                     *, delay: bool = True) -> CoVerdict:
+                     *, delay: bool = True, central: bool = False) -> Verdict:
     """Decide co-diagnosability of a crisp automaton for the given sites (Moreira, Jesus & Basilio 2011).
 
     Parameters
@@ -320,10 +296,17 @@ def codiagnosability(auto: Automaton, sites: dict[str, tuple[str, ...]], problem
         :func:`.language.spec_problem` for a specification).
     delay : bool
         Also compute the detection delay and its witness when co-diagnosable.
+    central : bool
+        ``sites`` is the one site that observes every observable event: the verdict is then central
+        diagnosability ('diagnosable' / 'not-diagnosable', the witness a :class:`~.results.Witness`,
+        no per-site verdicts).
 
     Returns
     -------
-    CoVerdict
+    Verdict
+        ``sites`` says per site whether it diagnoses every failure by itself; ``delay``
+        (co-diagnosable only) is the most events after a failure before some site is
+        certain, attained by ``delay_witness``.
     """
     bits = site_bits(auto, sites)
     names = list(sites)
@@ -342,37 +325,51 @@ def codiagnosability(auto: Automaton, sites: dict[str, tuple[str, ...]], problem
         if f.status == 0 and f.delay + 1 > worst:
             worst = f.delay + 1
             worst_w = _delay_witness(p.name, f, auto.events, bits, names) if f.delay >= 0 else None
-    alone = {}
-    for i, name in enumerate(names):
-        one = np.where((bits >> i) & 1, 1, 0).astype(np.int64)
-        ok = all(search_problem(p, one, 1, m, f"failure '{p.name}' at site '{name}'", False, False).status == 0
-                 for p in problems)
-        alone[name] = "diagnosable" if ok else "not-diagnosable"
+    rename = {"co-diagnosable": "diagnosable", "not-co-diagnosable": "not-diagnosable"} if central else {}
+    extra: dict = {}
+    if not central:
+        extra["sites"] = {name: SiteVerdict(events=list(sites[name]), alone=_alone(problems, bits, i, m, name))
+                          for i, name in enumerate(names)}
+    if witness is None and delay:
+        extra.update(delay=worst, delay_witness=worst_w)
     if witness is None:
-        return CoVerdict("co-diagnosable", "after every failure some site is certain within a bounded number of "
-                         "events", None, per, alone, worst if delay else None, worst_w if delay else None, total,
-                         memory)
-    how = ("the plant deadlocks after failure '{f}' while no site is certain" if not witness["faulty"]["cycle"]
-           else "an arbitrarily long string after failure '{f}' leaves every site with a normal string of the same "
-                "observation")
-    return CoVerdict("not-co-diagnosable", how.format(f=witness["fault"]), witness, per, alone, None, None, total,
-                     memory)
+        verdict, how = "co-diagnosable", "after every failure some site is certain within a bounded number of events"
+    else:
+        verdict = "not-co-diagnosable"
+        how = ("the plant deadlocks after failure '{f}' while no site is certain" if not witness.faulty.cycle
+               else "an arbitrarily long string after failure '{f}' leaves every site with a normal string of the "
+                    "same observation").format(f=witness.fault)
+        if central:
+            site = witness.sites[names[0]]
+            witness = Witness(fault=witness.fault, faulty=witness.faulty, normal=site.normal,
+                              observation=site.observation)
+    return Verdict(verdict=rename.get(verdict, verdict), diagnosable=witness is None, witness=witness, reason=how,
+                   faults={c: rename.get(x, x) for c, x in per.items()}, verifier_states=total, memory_bytes=memory,
+                   **extra)
 
 
-def _lasso_witness(name: str, f: _Found, events: tuple, bits: np.ndarray, names: list) -> dict:
+def _alone(problems: list[Problem], bits: np.ndarray, i: int, m: int, name: str) -> str:
+    """Whether site ``i`` (bit i of ``bits``) diagnoses every failure by itself."""
+    one = np.where((bits >> i) & 1, 1, 0).astype(np.int64)
+    ok = all(search_problem(p, one, 1, m, f"failure '{p.name}' at site '{name}'", False, False).status == 0
+             for p in problems)
+    return "diagnosable" if ok else "not-diagnosable"
+
+
+def _lasso_witness(name: str, f: _Found, events: tuple, bits: np.ndarray, names: list) -> CoWitness:
     k = len(names)
     pf, pc = traces(f.prefix, events, bits, k)
     cf, cc = traces(f.cycle, events, bits, k)
-    return {"fault": name, "faulty": {"prefix": pf, "cycle": cf},
-            "sites": {s: {"normal": {"prefix": pc[i], "cycle": cc[i]},
-                          "observation": {"prefix": _observed(pf, events, bits, i),
-                                          "cycle": _observed(cf, events, bits, i)}}
-                      for i, s in enumerate(names)}}
+    return CoWitness(fault=name, faulty=Lasso(prefix=pf, cycle=cf),
+                     sites={s: SiteLasso(normal=Lasso(prefix=pc[i], cycle=cc[i]),
+                                         observation=Lasso(prefix=_observed(pf, events, bits, i),
+                                                           cycle=_observed(cf, events, bits, i)))
+                            for i, s in enumerate(names)})
 
 
-def _delay_witness(name: str, f: _Found, events: tuple, bits: np.ndarray, names: list) -> dict:
+def _delay_witness(name: str, f: _Found, events: tuple, bits: np.ndarray, names: list) -> DelayWitness:
     k = len(names)
     plant, copies = traces(f.delay_steps, events, bits, k)
-    return {"fault": name, "faulty": plant, "after_fault": f.delay,
-            "sites": {s: {"normal": copies[i], "observation": _observed(plant, events, bits, i)}
-                      for i, s in enumerate(names)}}
+    return DelayWitness(fault=name, faulty=plant, after_fault=f.delay,
+                        sites={s: SiteTrace(normal=copies[i], observation=_observed(plant, events, bits, i))
+                               for i, s in enumerate(names)})

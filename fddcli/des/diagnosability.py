@@ -17,36 +17,10 @@ confusing cycle.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from .model import Automaton
-
-
-@dataclass(frozen=True)
-class Verdict:
-    """Outcome of the diagnosability test.
-
-    ``verdict`` is 'diagnosable', 'not-diagnosable' or 'assumption-violated';
-    ``witness`` (when not diagnosable) holds a faulty and a normal trace with the
-    same observation, each as a prefix followed by a cycle repeated forever.
-    """
-
-    verdict: str
-    reason: str
-    witness: dict | None = None
-    per_fault: dict = field(default_factory=dict)
-    verifier_states: int = 0
-    memory_bytes: int = 0       # the largest search's bitsets and stack (not in as_dict: JSON unchanged)
-
-    @property
-    def diagnosable(self) -> bool | None:
-        return {"diagnosable": True, "not-diagnosable": False}.get(self.verdict)
-
-    def as_dict(self) -> dict:
-        return {"verdict": self.verdict, "diagnosable": self.diagnosable, "witness": self.witness,
-                "reason": self.reason, "faults": self.per_fault, "verifier_states": self.verifier_states}
+from .results import Lasso, Verdict, Witness
 
 
 class _Plant:
@@ -141,7 +115,7 @@ def _traces(steps, events):
     return normal, faulty, observed
 
 
-def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, dict | None, int, int]:
+def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, Witness | None, int, int]:
     """Verifier test for one fault class: (diagnosable, witness, verifier states reached, bytes used)."""
     from .verifier import BLOCKED, OBS_NORMAL, UO_FAULT, UO_NORMAL, search_class
 
@@ -153,10 +127,8 @@ def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, di
         return True, None, res.states, res.memory_bytes
     pn, pf, po = _traces(res.prefix, auto.events)
     cn, cf, co = _traces(res.cycle, auto.events)
-    witness = {"fault": fault,
-               "faulty": {"prefix": pf, "cycle": cf},
-               "normal": {"prefix": pn, "cycle": cn},
-               "observation": {"prefix": po, "cycle": co}}
+    witness = Witness(fault=fault, faulty=Lasso(prefix=pf, cycle=cf), normal=Lasso(prefix=pn, cycle=cn),
+                      observation=Lasso(prefix=po, cycle=co))
     return False, witness, res.states, res.memory_bytes
 
 
@@ -175,7 +147,7 @@ def diagnosability(auto: Automaton) -> Verdict:
     classes = auto.fault_classes()
     reason = check_assumptions(auto)
     if reason is not None:
-        return Verdict("assumption-violated", reason)
+        return assumption_violated(reason)
     plant = _Plant(auto)
     per, witness, total, memory = {}, None, 0, 0
     for c in classes:
@@ -186,8 +158,16 @@ def diagnosability(auto: Automaton) -> Verdict:
         if not ok and witness is None:
             witness = w
     if witness is None:
-        return Verdict("diagnosable", "no cycle of the verifier confuses a faulty and a normal trace",
-                       None, per, total, memory)
-    return Verdict("not-diagnosable",
-                   f"an arbitrarily long trace after fault '{witness['fault']}' has the same observation "
-                   "as a normal trace", witness, per, total, memory)
+        return Verdict(verdict="diagnosable", diagnosable=True, witness=None,
+                       reason="no cycle of the verifier confuses a faulty and a normal trace", faults=per,
+                       verifier_states=total, memory_bytes=memory)
+    return Verdict(verdict="not-diagnosable", diagnosable=False, witness=witness,
+                   reason=f"an arbitrarily long trace after fault '{witness.fault}' has the same observation as a "
+                          "normal trace", faults=per, verifier_states=total, memory_bytes=memory)
+
+
+def assumption_violated(reason: str, **echo) -> Verdict:
+    """The verdict when the language is not live or has a cycle of unobservable events (``reason``);
+    ``echo`` holds the inputs the document repeats (``indicators``)."""
+    return Verdict(verdict="assumption-violated", diagnosable=None, witness=None, reason=reason, faults={},
+                   verifier_states=0, memory_bytes=0, **echo)

@@ -44,7 +44,7 @@ self-loop of another component may be abstracted away; fdd keeps it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
@@ -52,31 +52,12 @@ import numpy as np
 from ..errors import DataError, UsageError
 from .automaton import Automaton, from_edges
 from .problem import Problem
+from .results import ComponentVerdict, CoWitness, ModularVerdict, Witness
 
 #: candidate abstraction alphabets tried per component before the whole alphabet is kept
 MAX_TRIES = 256
 #: verification plants (a component with the others' abstractions) beyond this many states are refused
 MAX_PRODUCT_STATES = 2_000_000
-
-
-@dataclass(frozen=True)
-class ModularVerdict:
-    """Outcome of the modular test: 'modular-diagnosable' or 'not-modular-diagnosable'.
-
-    ``components`` holds per component its name, verdict, abstraction alphabet Σ'_j, the state
-    counts of its abstraction and of its verification plant, and (when it fails) the witness of
-    :func:`.codiagnosability.codiagnosability` on that plant.
-    """
-
-    verdict: str
-    reason: str
-    components: list = field(default_factory=list)
-    verifier_states: int = 0
-    memory_bytes: int = 0
-
-    @property
-    def diagnosable(self) -> bool:
-        return self.verdict == "modular-diagnosable"
 
 
 def _succ(auto: Automaton) -> dict:
@@ -336,24 +317,27 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
         ok = found.status == 0
         if not ok:
             failing.append(name)
-        rows.append({"name": name, "verdict": "diagnosable" if ok else "not-diagnosable",
-                     "abstraction": list(v.abstraction.events), "abstraction_states": v.abstraction.n_places,
-                     "component_states": v.component.n_places, "verification_states": plant.n_places,
-                     "witness": None if ok else _witness(_lasso_witness(name, found, plant.events, bits, [name]),
-                                                         name)})
+        rows.append(ComponentVerdict(
+            name=name, verdict="diagnosable" if ok else "not-diagnosable", abstraction=list(v.abstraction.events),
+            component_states=v.component.n_places, abstraction_states=v.abstraction.n_places,
+            verification_states=plant.n_places,
+            witness=None if ok else _witness(_lasso_witness(name, found, plant.events, bits, [name]), name)))
     if failing:
-        return ModularVerdict("not-modular-diagnosable",
-                              f"the diagnoser of component{'s' if len(failing) > 1 else ''} "
-                              f"{', '.join(repr(n) for n in failing)} cannot always tell a violation of its "
-                              "local specification from a string that keeps it", rows, total, memory)
-    return ModularVerdict("modular-diagnosable", "every component's diagnoser is certain of every violation of its "
-                          "local specification within a bounded number of events", rows, total, memory)
+        return ModularVerdict(verdict="not-modular-diagnosable", diagnosable=False,
+                              reason=f"the diagnoser of component{'s' if len(failing) > 1 else ''} "
+                                     f"{', '.join(repr(n) for n in failing)} cannot always tell a violation of its "
+                                     "local specification from a string that keeps it",
+                              components=rows, verifier_states=total, memory_bytes=memory)
+    return ModularVerdict(verdict="modular-diagnosable", diagnosable=True,
+                          reason="every component's diagnoser is certain of every violation of its local "
+                                 "specification within a bounded number of events",
+                          components=rows, verifier_states=total, memory_bytes=memory)
 
 
-def _witness(w: dict, name: str) -> dict:
+def _witness(w: CoWitness, name: str) -> Witness:
     """The faulty lasso on the component's verification plant and the normal lasso its diagnoser confuses it with."""
-    s = w["sites"][name]
-    return {"fault": name, "faulty": w["faulty"], "normal": s["normal"], "observation": s["observation"]}
+    s = w.sites[name]
+    return Witness(fault=name, faulty=w.faulty, normal=s.normal, observation=s.observation)
 
 
 def component_diagnosers(components: list[Automaton], specs: list[Automaton] | None = None,

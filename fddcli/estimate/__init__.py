@@ -15,5 +15,8 @@
     structural check and Newton solve of a network's fault model from seeded
     starts (distinct roots flagged, least-norm reported) → ``Inversion`` with the
     adequacy of its residual equations.
-Both results carry ``faults``: :class:`fddcli.priority.FaultAssessment` ranked by degree.
+``results``
+    the typed results both return (``to_dict()`` is the command's ``--json`` document); their
+    ``faults`` are :class:`~fddcli.estimate.results.EstimatedFault`, ranked by degree
+    (:func:`fddcli.priority.rank_faults`).
 """

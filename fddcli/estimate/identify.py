@@ -16,17 +16,17 @@ spread of their estimates, the convergence problem section 3.2.2 warns of.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from typing import Literal, Mapping, Sequence
 
 import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 from ..plants.core import Plant
-from ..priority import FaultAssessment, rank_faults
+from ..priority import rank_faults
 from .sensitivity import (ESTIMABLE, NOT_ESTIMABLE, SensitivityModel, choose_substeps, input_noise_gain, integrate,
                           integrate_states, segment_index, state_sensitivities)
-from .uncertainty import Adequacy, NoiseLevel
+from .results import Collinear, EstimatedFault, Identification, NoiseLevel, Onset, Start, Trigger, Uncertainty
 
 #: the trigger threshold, in noise levels (RMS of the fault-free residual over the baseline)
 DEFAULT_TRIGGER = 5.0
@@ -39,53 +39,6 @@ MIN_BASELINE = 10
 INTERVAL_METHOD = "newey-west"
 #: two faults whose estimates correlate beyond this (|ρ| of (JᵀJ)⁻¹) are named as nearly collinear
 COLLINEAR = 0.95
-
-
-@dataclass(frozen=True)
-class Start:
-    """One optimiser run: its starting point, end point, cost and status."""
-
-    x0: np.ndarray
-    x: np.ndarray
-    cost: float
-    converged: bool
-    status: int
-    message: str
-    nfev: int
-    initial: np.ndarray | None = None   # the window's initial state it ended at (when estimated)
-
-
-@dataclass(frozen=True)
-class Identification:
-    """The result of :func:`identify`.
-
-    ``values`` (q, K) are the best start's estimates per segment; ``faults``
-    the shared priority/degree model, ranked by the last segment's degree.
-    """
-
-    faults: list[FaultAssessment]
-    names: tuple[str, ...]
-    values: np.ndarray
-    interval: np.ndarray      # (q, K, 2) 95 % intervals from the Jacobian
-    spread: np.ndarray        # (q, K, 2) min/max over the converged starts
-    seg_times: np.ndarray     # (K, 2) start/end time of each segment
-    window: tuple[float, float]
-    cost: float
-    converged: bool
-    starts: list[Start]
-    fit: str                  # "states" or "outputs"
-    signals: tuple[str, ...]
-    substeps: int
-    message: str = ""
-    trigger: dict | None = field(default=None)
-    noise: NoiseLevel | None = None          # the baseline's noise level (None: no fault-free baseline)
-    adequacy: Adequacy | None = None         # does the fault model explain the data
-    uncertainty: dict = field(default_factory=dict)   # interval method, level, lags, inflation per fault
-    onset: dict | None = None                # --fit-onset: time, interval, method
-    initial_state: tuple[float, ...] | None = None    # the estimated initial state of the window
-    fault_found: bool = True                 # False: the trigger never fired, there is no fault to estimate
-    collinear: tuple[tuple[str, str, float], ...] = ()  # nearly collinear pairs: (a, b, estimate correlation)
-    undetermined: tuple[str, ...] = ()       # faults the fitted signals do not depend on (interval: the bounds)
 
 
 def parse_window(text: str) -> tuple[float, float]:
@@ -536,11 +489,11 @@ class _WindowFit:
 
 
 def _open_window(options: IdentifyOptions, t_all: np.ndarray, R: np.ndarray, noise: NoiseLevel | None,
-                 base_sel: np.ndarray | None, file) -> tuple[tuple[float, float] | None, dict | None, str]:
+                 base_sel: np.ndarray | None, file) -> tuple[tuple[float, float] | None, Trigger | None, str]:
     """The window the trigger opens: the first of ``options.persistence`` samples where the fault-free
     residual ``R``, in noise levels of the baseline, exceeds ``options.trigger``; it runs for
     ``options.length`` (to the end of the data by default) and, with ``fit_onset``, starts at the
-    baseline's end. Returns (window, trigger document, ''), or (None, None, why) for a record the
+    baseline's end. Returns (window, trigger, ''), or (None, None, why) for a record the
     trigger never fires on."""
     if noise is None:
         raise UsageError(Named("the trigger needs a fault-free baseline of at least "
@@ -548,7 +501,7 @@ def _open_window(options: IdentifyOptions, t_all: np.ndarray, R: np.ndarray, noi
                                "baseline", "window"))
     persistence = options.persistence
     thr = DEFAULT_TRIGGER if options.trigger is None else float(options.trigger)
-    z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)
+    z = np.max(np.abs(R) / noise.levels[:, None], axis=0)
     k = first_run(z > thr, persistence)
     if k is None:
         i = int(np.argmax(z))
@@ -566,8 +519,8 @@ def _open_window(options: IdentifyOptions, t_all: np.ndarray, R: np.ndarray, noi
                         file)
     t_in = float(t_all[k])
     t_f = float(t_all[-1]) if options.length is None else t_in + options.length
-    trig = {"threshold": thr, "time": t_in, "detected": float(t_all[k + persistence - 1]),
-            "persistence": persistence, "residual": float(z[k]), "baseline": list(noise.baseline)}
+    trig = Trigger(threshold=thr, time=t_in, detected=float(t_all[k + persistence - 1]), persistence=persistence,
+                   residual=float(z[k]), baseline=list(noise.baseline))
     start = float(t_all[b_end + 1]) if options.fit_onset else t_in
     return (start, min(t_f, float(t_all[-1]))), trig, ""
 
@@ -645,17 +598,19 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     noise = None
     if base_sel is not None:
         bt = t_all[base_sel]
-        noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])))
+        noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])), signals)
     trig = None
     if window is None:
         window, trig, healthy = _open_window(options, t_all, R, noise, base_sel, table.file)
         if healthy:  # a healthy record: nothing to estimate, which is a result, not bad data
             return Identification(
-                [], tuple(names), np.zeros((q, 0)), np.zeros((q, 0, 2)), np.zeros((q, 0, 2)), np.zeros((0, 2)),
-                (float(t_all[0]), float(t_all[-1])), 0.0, True, [], fit, tuple(signals), sub_all, healthy,
-                None, noise=noise, uncertainty={"method": INTERVAL_METHOD, "level": 0.95, "lags": 0,
-                                                "input_noise": {}, "inflation": {}},
-                fault_found=False)
+                plant=plant.name, fit=fit, signals=list(signals), window=[float(t_all[0]), float(t_all[-1])],
+                trigger=None, segments=[], converged=True, cost=0.0, substeps=sub_all, starts=[], faults=[],
+                adequate=None, adequacy=None, noise=noise,
+                uncertainty=Uncertainty(method=INTERVAL_METHOD, level=0.95, lags=0, input_noise={}, inflation={}),
+                onset=None, initial_state=None, fault_found=False, collinear=[], names=tuple(names),
+                values=np.zeros((q, 0)), interval=np.zeros((q, 0, 2)), spread=np.zeros((q, 0, 2)), message=healthy,
+                undetermined=())
     t_in, t_f = window
     if t_in < t_all[0] or t_f > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1])):
         raise DataError(f"the window [{t_in:g}, {t_f:g}] lies outside the data, which covers "
@@ -691,7 +646,7 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     wf = _WindowFit(model, fit, t, U, Y, 1.0 / sig_scale, x0m, est_x0, K, tuple(free), sub, exact)
     w, cols, problem = wf.w, wf.cols, wf.problem
 
-    x_noise = noise.sigma if (noise is not None and fit == "states") else np.maximum(np.abs(x0m), 1.0) * 1e-3
+    x_noise = noise.levels if (noise is not None and fit == "states") else np.maximum(np.abs(x0m), 1.0) * 1e-3
     lo_t = np.concatenate([np.full(off, -np.inf), np.tile(lo, len(free))])
     hi_t = np.concatenate([np.full(off, np.inf), np.tile(hi, len(free))])
     x_scale = np.concatenate([np.maximum(x_noise, 1e-12)[:off], np.tile(scale_fault, len(free))])
@@ -707,13 +662,13 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     trig_bound = None
     if fit_onset and trig is None and noise is not None:
         # the fault had started by the first time the residual crosses the default trigger in the window
-        z = np.max(np.abs(R) / noise.sigma[:, None], axis=0)[sel]
+        z = np.max(np.abs(R) / noise.levels[:, None], axis=0)[sel]
         k = first_run(z > (DEFAULT_TRIGGER if trigger is None else float(trigger)), persistence)
         if k is not None:
-            trig_bound = {"time": float(t[k])}
+            trig_bound = float(t[k])
     if fit_onset:
-        seg, onset = _profile_onset(solve, t, x0m[:off], mid, len(free), lambda s: problem(s)[2], cols.size,
-                                    off, q, trig or trig_bound)
+        seg, onset, i0 = _profile_onset(solve, t, x0m[:off], mid, len(free), lambda s: problem(s)[2], cols.size,
+                                        off, q, trig.time if trig is not None else trig_bound)
     rng = np.random.default_rng(seed)
     runs: list[Start] = []
     if progress:  # the window is open: the optimisation starts
@@ -722,14 +677,17 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
         f0 = np.tile(lo, len(free)) + rng.uniform(size=nf) * (np.tile(finite_hi, len(free)) - np.tile(lo, len(free)))
         theta0 = np.concatenate([x0m[:off], f0])
         sol = solve(seg, theta0)
-        runs.append(Start(f0, sol.x[off:].copy(), float(sol.cost), bool(sol.status > 0), int(sol.status),
-                          str(sol.message), int(sol.nfev), sol.x[:off].copy() if est_x0 else None))
+        runs.append(Start(start=[float(v) for v in f0], estimate=[float(v) for v in sol.x[off:]],
+                          cost=float(sol.cost), converged=bool(sol.status > 0), evaluations=int(sol.nfev),
+                          status=int(sol.status), message=str(sol.message),
+                          initial=sol.x[:off].copy() if est_x0 else None))
         if progress:
             progress(i + 1, starts, f"cost {sol.cost:.4g}{'' if sol.status > 0 else ', not converged'}")
     ok = [s for s in runs if s.converged]
     best = min(ok or runs, key=lambda s: s.cost)
     x0_best = best.initial if est_x0 else None
-    theta_best = np.concatenate([x0_best if est_x0 else np.empty(0), best.x])
+    x_best = np.array(best.estimate)
+    theta_best = np.concatenate([x0_best if est_x0 else np.empty(0), x_best])
     _, _, evaluate = problem(seg)
     r, Jb, run = evaluate(theta_best)
     Tn, s = t.size, len(signals)
@@ -742,17 +700,16 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     norms = np.sqrt(np.sum(Jb[:, off:] ** 2, axis=0))
     blind = norms <= 1e-12 * max(float(norms.max(initial=0.0)), 1e-300)
     box_hi = np.tile(finite_hi, Kf)  # the bounds, or where the starts were drawn when the bounds are open
-    interval = np.stack([np.clip(np.where(blind, lo_t[off:], best.x - 1.96 * sd), lo_t[off:], hi_t[off:]),
-                         np.clip(np.where(blind, box_hi, best.x + 1.96 * sd), lo_t[off:], hi_t[off:])], axis=-1)
+    interval = np.stack([np.clip(np.where(blind, lo_t[off:], x_best - 1.96 * sd), lo_t[off:], hi_t[off:]),
+                         np.clip(np.where(blind, box_hi, x_best + 1.96 * sd), lo_t[off:], hi_t[off:])], axis=-1)
     undetermined = tuple(sorted({names[j % q] for j in np.flatnonzero(blind)}, key=names.index))
     interval = interval.reshape(Kf, q, 2).transpose(1, 0, 2)
-    values = best.x.reshape(Kf, q).T
+    values = x_best.reshape(Kf, q).T
     with np.errstate(invalid="ignore", divide="ignore"):
         inflation = np.where(sd_iid > 0, sd / np.where(sd_iid > 0, sd_iid, 1.0), 1.0).reshape(Kf, q)[-1]
-    pool = np.array([s_.x for s_ in ok]) if ok else best.x[None, :]
+    pool = np.array([s_.estimate for s_ in ok]) if ok else x_best[None, :]
     spread = np.stack([pool.min(axis=0), pool.max(axis=0)], axis=-1).reshape(Kf, q, 2).transpose(1, 0, 2)
     if fit_onset:
-        i0 = onset["index"]
         seg_times = np.array([[t[i0], t[-1]]])
     else:
         bounds_t = np.flatnonzero(np.diff(seg)) + 1
@@ -761,23 +718,36 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     E_fit = (r.reshape(Tn, s) / w[None, :]).T
     adq = adequacy(E_fit, noise, cols.size, whitened)
     collinear = collinear_pairs(iid[off:, off:][(Kf - 1) * q:, (Kf - 1) * q:], names)
+    uncertainty = Uncertainty(method=method, level=0.95, lags=lags,
+                              input_noise={u: float(v) for u, v in zip(plant.inputs, sigma_u)},
+                              inflation={nm: float(inflation[j]) for j, nm in enumerate(names)})
+    return Identification(
+        plant=plant.name, fit=fit, signals=list(signals), window=[float(t[0]), float(t[-1])], trigger=trig,
+        segments=[[float(a), float(b)] for a, b in seg_times], converged=bool(ok), cost=best.cost, substeps=sub,
+        starts=runs, faults=_estimated(plant, names, values, interval, spread, scale_fault,
+                                       onset.time if onset else t_in, method),
+        adequate=adq.adequate, adequacy=adq, noise=noise, uncertainty=uncertainty, onset=onset,
+        initial_state=None if x0_best is None else dict(zip(signals, (float(v) for v in x0_best))),
+        fault_found=True, collinear=[Collinear(faults=[a, b], correlation=rho) for a, b, rho in collinear],
+        names=tuple(names), values=values, interval=interval, spread=spread, message=best.message,
+        undetermined=undetermined)
+
+
+def _estimated(plant: Plant, names, values, interval, spread, scale, t_fault, method) -> list[EstimatedFault]:
+    """The faults ranked by the last segment's degree (estimate / :func:`fault_scale`), with their
+    interval, spread over the starts and estimate per segment."""
+    from ..plants.faults import fault_column
+
+    q = len(names)
     last = values[:, -1]
-    degrees = last / scale_fault
-    t_fault = onset["time"] if onset else t_in
-    ranked = rank_faults(list(names), degrees, degrees, [t_fault] * q, "identification",
-                         intervals=[tuple(interval[j, -1] / scale_fault[j]) for j in range(q)])
+    degrees = last / scale
     idx = {nm: j for j, nm in enumerate(names)}
-    faults = [replace(a, estimate=float(last[idx[a.name]]), unit=plant.faults[a.name].unit) for a in ranked]
-    uncertainty = {"method": method, "level": 0.95, "lags": lags,
-                   "input_noise": {u: float(v) for u, v in zip(plant.inputs, sigma_u)},
-                   "inflation": {nm: float(inflation[j]) for j, nm in enumerate(names)}}
-    if onset is not None:
-        onset = {k: v for k, v in onset.items() if k != "index"}
-    return Identification(faults, tuple(names), values, interval, spread, seg_times, (float(t[0]), float(t[-1])),
-                          best.cost, bool(ok), runs, fit, tuple(signals), sub, best.message, trig,
-                          noise=noise, adequacy=adq, uncertainty=uncertainty, onset=onset,
-                          initial_state=None if x0_best is None else tuple(float(v) for v in x0_best),
-                          collinear=collinear, undetermined=undetermined)
+    return [EstimatedFault(name=a.name, column=fault_column(a.name), estimate=float(last[j]),
+                           unit=plant.faults[a.name].unit, percent=a.percent, degree=a.degree, rank=a.rank,
+                           interval=[float(v) for v in interval[j, -1]], spread=[float(v) for v in spread[j, -1]],
+                           segments=[float(v) for v in values[j]], interval_method=method)
+            for a in rank_faults(list(names), degrees, degrees, [t_fault] * q, "identification")
+            for j in (idx[a.name],)]
 
 
 def collinear_pairs(cov: np.ndarray, names: Sequence[str], limit: float = COLLINEAR):
@@ -796,7 +766,7 @@ def collinear_pairs(cov: np.ndarray, names: Sequence[str], limit: float = COLLIN
     return tuple(sorted(out, key=lambda x: -abs(x[2])))
 
 
-def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
+def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
     """The onset index i₀ minimising the cost (profile over the window's sample times) and its interval.
 
     Abrupt model: the fault vector is 0 before t[i₀] and constant after. The
@@ -805,13 +775,14 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
     sample; the 95 % interval holds the onsets with 2 (C − C_min)/ŝ² ≤
     χ²₁(0.95) = 3.84 (the likelihood ratio), ŝ² = 2 C_min/(m − p) inflated by
     the Newey–West/iid variance ratio of the sizes, its edges found by
-    bisection (the profile taken as unimodal). The search ends at the
-    trigger's first sample when there is one: the fault had started by then.
+    bisection (the profile taken as unimodal). The search ends at ``stop``,
+    the trigger's first sample, when there is one: the fault had started by then.
+    Returns (segment index, :class:`Onset`, onset index).
     """
     from .uncertainty import hac_covariance
 
     T = t.size
-    last = T - 3 if trig is None else int(min(T - 3, np.searchsorted(t, trig["time"], side="right") - 1))
+    last = T - 3 if stop is None else int(min(T - 3, np.searchsorted(t, stop, side="right") - 1))
     last = max(last, 0)
     costs: dict[int, tuple[float, np.ndarray]] = {}
     theta_first = np.concatenate([x0m, np.tile(mid, kf) * 0.5])
@@ -868,7 +839,6 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, trig):
     a = edge(best, 0) if best > 0 else 0
     b = edge(best, last) if best < last else last
     lo_t = float(t[a - 1]) if a > 0 else float(t[0])  # the onset lies after the last excluded sample
-    return seg_of(best), {"time": float(t[best]), "interval": [lo_t, float(t[b])], "index": best,
-                          "method": "profile-likelihood", "evaluated": len(costs),
-                          "at_window_start": best == 0}
+    return seg_of(best), Onset(time=float(t[best]), interval=[lo_t, float(t[b])], method="profile-likelihood",
+                               evaluated=len(costs), at_window_start=best == 0), best
 

@@ -25,15 +25,16 @@ from __future__ import annotations
 
 import fnmatch
 import re
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 
 from ..errors import DataError, Named, NumericalError, UsageError
 from ..plants.core import Plant
-from ..priority import FaultAssessment, rank_faults
-from .uncertainty import Adequacy
+from ..priority import rank_faults
+from .results import Adequacy, EstimatedFault, Inversion, Root
+from .uncertainty import WHITENESS_ALPHA
 
 
 @dataclass(frozen=True)
@@ -49,31 +50,6 @@ class Structure:
     unknown_d: np.ndarray     # nodes whose consumption is unknown but not a leak (supplies without Qs)
     n_unknowns: int
     n_equations: int
-
-
-@dataclass(frozen=True)
-class Inversion:
-    """The result of :func:`invert`: per-row leaks (rows, q) and the ranked summary."""
-
-    faults: list[FaultAssessment]
-    names: tuple[str, ...]
-    values: np.ndarray        # (rows, q) leaks per row
-    interval: np.ndarray      # (q, 2) min/max over the rows
-    cost: float
-    converged: bool
-    rows_converged: np.ndarray
-    unknowns: int
-    equations: int
-    rank: int
-    method: str
-    measured: tuple[str, ...]
-    message: str = ""
-    starts: int = 1
-    unique: bool = True       # every row's converged starts reached the same leaks
-    roots: tuple = ()         # the distinct roots (:class:`Root`) of every row that has several
-    rank_leak_free: int = 0   # the Jacobian's rank at the leak-free start (below unknowns: degenerate)
-    suggestion: str | None = None  # a measurement that would make the roots unique / the start regular
-    adequacy: Adequacy | None = None  # do the leaks explain the measurements (the residual equations' cost)
 
 
 def measurement_columns(plant: Plant) -> tuple[str, ...]:
@@ -292,16 +268,6 @@ def _start_point(plant: Plant, sys_: _System, P, d, leaks: np.ndarray, names):
     return Pf, qf, df
 
 
-@dataclass(frozen=True)
-class Root:
-    """One distinct solution of a row's equations: leaks in % (names order), cost, chosen or not."""
-
-    row: int
-    values: np.ndarray
-    cost: float
-    chosen: bool
-
-
 #: converged leak vectors closer than this (in degrees, leak / nominal) are the same root
 ROOT_TOL = 1e-3
 
@@ -434,7 +400,8 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
             worst = max(worst, distinct[pick][1])
             ok_rows[row] = True
             if len(distinct) > 1:
-                roots += [Root(row, u, c, i == pick) for i, (u, c, _) in enumerate(distinct)]
+                roots += [Root(row=row + 1, leaks={n: float(v) for n, v in zip(names, u)}, cost=c, chosen=i == pick)
+                          for i, (u, c, _) in enumerate(distinct)]
                 if suggestion is None:
                     at = [sys_.unpack(z, P, qm, d) for _, _, z in distinct]
                     suggestion = _separating(plant, cols, names, two(), at)
@@ -443,19 +410,31 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
             values[row] = np.maximum(z[sl], 0.0)
             worst = max(worst, c)
             message = f"row {row + 2}: {msg}"
-    est = values.mean(axis=0)
-    degrees = est / scale
-    ivs = [(values[:, j].min() / scale[j], values[:, j].max() / scale[j]) for j in range(q)]
-    ranked = rank_faults(list(names), degrees, degrees, [None] * q, "inverse-model", intervals=ivs)
-    idx = {n: j for j, n in enumerate(names)}
-    faults = [replace(a, estimate=float(est[idx[a.name]]), unit=plant.faults[a.name].unit) for a in ranked]
     interval = np.stack([values.min(axis=0), values.max(axis=0)], axis=-1)
     if suggestion is None and rank_free < st.n_unknowns:
         suggestion = next((c for c in _candidates(plant, cols) if _full_rank_with(plant, cols, names, c, two())),
                           None)
-    return Inversion(faults, names, values, interval, worst, bool(ok_rows.all()), ok_rows, st.n_unknowns,
-                     st.n_equations, int(rank), how, tuple(cols), message, starts, not roots, tuple(roots),
-                     int(rank_free), suggestion, _adequacy(worst, unexplained_ref, st.n_equations))
+    adq = _adequacy(worst, unexplained_ref, st.n_equations)
+    return Inversion(plant=plant.name, rows=rows, unknowns=st.n_unknowns, equations=st.n_equations, rank=int(rank),
+                     solver=how, measured=list(cols), converged=bool(ok_rows.all()), cost=worst, starts=starts,
+                     unique=not roots, rank_leak_free=int(rank_free), suggested_measurement=suggestion, roots=roots,
+                     faults=_estimated(plant, names, values, interval, scale), adequate=adq.adequate, adequacy=adq,
+                     names=names, values=values, interval=interval, rows_converged=ok_rows, message=message,
+                     table=table)
+
+
+def _estimated(plant: Plant, names, values, interval, scale) -> list[EstimatedFault]:
+    """The leaks ranked by degree (their mean over the rows / nominal), with their min/max over the rows."""
+    from ..plants.faults import fault_column
+
+    est = values.mean(axis=0)
+    degrees = est / scale
+    idx = {n: j for j, n in enumerate(names)}
+    return [EstimatedFault(name=a.name, column=fault_column(a.name), estimate=float(est[j]),
+                           unit=plant.faults[a.name].unit, percent=a.percent, degree=a.degree, rank=a.rank,
+                           interval=[float(v) for v in interval[j]])
+            for a in rank_faults(list(names), degrees, degrees, [None] * len(names), "inverse-model")
+            for j in (idx[a.name],)]
 
 
 #: the share of the leak-free misfit (cost) an adequate leak estimate may leave unexplained
@@ -467,11 +446,10 @@ def _adequacy(cost: float, leak_free: float, equations: int):
     roots (the largest over the rows) against the cost at the leak-free start: adequate when at most
     :data:`UNEXPLAINED_LIMIT` of it is left (or the cost is at round-off, 1e-12 per equation). No
     whiteness test: the rows are operating points, not a time series."""
-    from .uncertainty import Adequacy
-
     ratio = cost / leak_free if leak_free > 0 else 0.0
     ok = cost <= 1e-12 * equations or ratio <= UNEXPLAINED_LIMIT
-    return Adequacy(bool(ok), float(ratio), None, 0, None, cost <= 1e-12 * equations, limit=UNEXPLAINED_LIMIT,
+    return Adequacy(adequate=bool(ok), cost_ratio=float(ratio), cost_ratio_limit=UNEXPLAINED_LIMIT, ljung_box=None,
+                    lags=0, p_value=None, alpha=WHITENESS_ALPHA, exact=cost <= 1e-12 * equations,
                     ratio_of="cost of the residual equations / their cost without leaks")
 
 

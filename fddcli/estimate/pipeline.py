@@ -2,8 +2,8 @@
 
 The one place that turns the command-line settings of ``fdd identify`` /
 ``fdd invert`` into a call of :func:`fddcli.estimate.identify.identify` or
-:func:`fddcli.estimate.invert.invert`; :mod:`fddcli.api` wraps the results
-in their typed models and ``fdd reproduce`` calls these directly.
+:func:`fddcli.estimate.invert.invert`, whose typed results (:mod:`fddcli.estimate.results`)
+:mod:`fddcli.api` returns as they are; ``fdd reproduce`` calls these directly.
 """
 from __future__ import annotations
 

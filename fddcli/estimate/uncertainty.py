@@ -29,72 +29,21 @@ the χ² tail and Toeplitz solve), shapes in each docstring.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from .results import Adequacy, NoiseLevel
 
 #: significance level of the whiteness test below which a fit is inadequate
 WHITENESS_ALPHA = 0.01
 #: largest mean square of the fit residual, in units of the baseline noise variance, of an adequate fit
 COST_RATIO_LIMIT = 2.0
+#: what an identification's cost ratio is
+RATIO_OF = "residual mean square / baseline noise variance"
 #: a residual whose RMS is below this many solver tolerances is an exact fit (noise-free data)
 EXACT_FACTOR = 100.0
 #: a baseline AR(1) coefficient is used to prewhiten only beyond this many standard errors of 0
 #: (3: a white baseline passes for coloured 0.27 % of the time)
 AR_SIGNIFICANCE = 3.0
-
-
-@dataclass(frozen=True)
-class NoiseLevel:
-    """The noise of each fitted signal over a fault-free baseline.
-
-    ``sigma`` (r,) is the RMS of the fault-free simulation's residual over the
-    baseline, floored at ``floor`` (r,) — the solver's tolerance, below which
-    a difference is integration error, not noise; ``ar`` (r, p) are the
-    Yule–Walker AR(p) coefficients of that residual (the noise model the
-    whiteness test prewhitens with); ``samples`` the baseline's sample count.
-    """
-
-    baseline: tuple[float, float]
-    sigma: np.ndarray
-    ar: np.ndarray
-    floor: np.ndarray
-    samples: int
-
-    def to_dict(self, signals) -> dict:
-        return {"baseline": [float(self.baseline[0]), float(self.baseline[1])], "samples": self.samples,
-                "sigma": {s: float(v) for s, v in zip(signals, self.sigma)},
-                "ar_order": int(self.ar.shape[1]),
-                "ar": {s: [float(c) for c in v] for s, v in zip(signals, self.ar)}}
-
-
-@dataclass(frozen=True)
-class Adequacy:
-    """Whether the fitted fault model explains the data (:func:`adequacy`)."""
-
-    adequate: bool
-    cost_ratio: float | None     # mean square residual / baseline noise variance (None: no baseline)
-    ljung_box: float | None      # the portmanteau statistic Q (None: exact fit, nothing to test)
-    lags: int
-    p_value: float | None
-    exact: bool                  # the residual is below the solver's tolerance everywhere
-    limit: float = COST_RATIO_LIMIT  # the largest cost_ratio of an adequate fit
-    ratio_of: str = "residual mean square / baseline noise variance"  # what cost_ratio is
-
-    def to_dict(self) -> dict:
-        return {"adequate": self.adequate, "cost_ratio": self.cost_ratio, "cost_ratio_limit": self.limit,
-                "ljung_box": self.ljung_box, "lags": self.lags, "p_value": self.p_value,
-                "alpha": WHITENESS_ALPHA, "exact": self.exact}
-
-    def explain(self) -> str:
-        """The numbers behind an inadequate verdict, for the CLI's warning."""
-        parts = []
-        if self.cost_ratio is not None:
-            parts.append(f"{self.ratio_of} = {self.cost_ratio:.3g} (limit {self.limit:g})")
-        if self.p_value is not None:
-            parts.append(f"Ljung–Box Q = {self.ljung_box:.4g} over {self.lags} lags, p = {self.p_value:.3g} "
-                         f"(whiteness rejected below {WHITENESS_ALPHA:g})")
-        return "; ".join(parts)
 
 
 def ar_model(e: np.ndarray, order: int) -> np.ndarray:
@@ -124,8 +73,9 @@ def whiten(E: np.ndarray, ar: np.ndarray) -> np.ndarray:
     return W
 
 
-def baseline_noise(R: np.ndarray, sel: np.ndarray, floor: np.ndarray, span: tuple[float, float]) -> NoiseLevel:
-    """Noise level from the fault-free residual R (r, T) over the baseline samples ``sel`` (T,) bool.
+def baseline_noise(R: np.ndarray, sel: np.ndarray, floor: np.ndarray, span: tuple[float, float],
+                   signals) -> NoiseLevel:
+    """Noise level from the fault-free residual R (r, T) of ``signals`` over the baseline samples ``sel`` (T,) bool.
 
     The AR model is of order 1: higher orders fitted to a short, nearly white
     baseline mostly fit its sampling noise, and whitening with them then
@@ -138,7 +88,9 @@ def baseline_noise(R: np.ndarray, sel: np.ndarray, floor: np.ndarray, span: tupl
     sigma = np.maximum(np.sqrt(np.mean(Rb ** 2, axis=1)), floor)
     ar = ar_model(Rb, 1)
     ar[np.abs(ar) <= AR_SIGNIFICANCE / np.sqrt(max(int(sel.sum()), 1))] = 0.0
-    return NoiseLevel(span, sigma, ar, floor, int(sel.sum()))
+    return NoiseLevel(baseline=[float(span[0]), float(span[1])], samples=int(sel.sum()),
+                      sigma={s: float(v) for s, v in zip(signals, sigma)}, ar_order=int(ar.shape[1]),
+                      ar={s: [float(c) for c in v] for s, v in zip(signals, ar)}, floor=floor)
 
 
 def andrews_bandwidth(g: np.ndarray) -> int:
@@ -229,11 +181,13 @@ def adequacy(E: np.ndarray, noise: NoiseLevel | None, n_params: int, whitened: n
 
     r, T = E.shape
     if noise is not None and np.all(np.sqrt(np.mean(E ** 2, axis=1)) <= EXACT_FACTOR * noise.floor):
-        return Adequacy(True, float(np.mean((E / noise.sigma[:, None]) ** 2)), None, 0, None, True)
+        return Adequacy(adequate=True, cost_ratio=float(np.mean((E / noise.levels[:, None]) ** 2)),
+                        cost_ratio_limit=COST_RATIO_LIMIT, ljung_box=None, lags=0, p_value=None, alpha=WHITENESS_ALPHA,
+                        exact=True, ratio_of=RATIO_OF)
     ratio = None
     if noise is not None:
-        ratio = float(np.sum(E ** 2 / noise.sigma[:, None] ** 2) / max(r * T - n_params, 1))
-        W = whiten(E, noise.ar)
+        ratio = float(np.sum(E ** 2 / noise.levels[:, None] ** 2) / max(r * T - n_params, 1))
+        W = whiten(E, noise.coefficients)
     else:
         W = E
     if whitened is not None:
@@ -242,5 +196,6 @@ def adequacy(E: np.ndarray, noise: NoiseLevel | None, n_params: int, whitened: n
     Q, dof = ljung_box(W, lags)
     p = float(chi2.sf(Q, max(dof, 1)))
     ok = p >= WHITENESS_ALPHA and (ratio is None or ratio <= COST_RATIO_LIMIT)
-    return Adequacy(bool(ok), ratio, float(Q), lags, p, False)
+    return Adequacy(adequate=bool(ok), cost_ratio=ratio, cost_ratio_limit=COST_RATIO_LIMIT, ljung_box=float(Q),
+                    lags=lags, p_value=p, alpha=WHITENESS_ALPHA, exact=False, ratio_of=RATIO_OF)
 
