@@ -195,3 +195,28 @@ def test_the_streams_solvers_load_without_scipy_integrates_package(tmp_path):
             "assert abs(sol.y[0, -1] - 0.36787944117144233) < 1e-8 and abs(quad(lambda x: x, 0, 1)[0] - 0.5) < 1e-12\n")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=120)
     assert run.returncode == 0, run.stderr
+
+
+def test_plain_lines_parse_to_what_the_row_by_row_parser_reads():
+    """fddcli.data.read.parse_plain (every cell through float() at once) gives parse_rows' numbers, and
+    declines (None) every block parse_rows must read itself: blank lines, ragged rows, quotes, empty or
+    non-numeric cells, non-finite values where they are not allowed."""
+    from fddcli.data import read
+
+    rng = np.random.default_rng(5)
+    d = _special_table(rng, 60, 4)
+    cells = [[repr(float(v)) for v in row] for row in d]
+    cells[1][0], cells[2][1], cells[3][2], cells[4][3] = " 1.5 ", "1_0", "-0", "1E3\r"
+    lines = [",".join(row) for row in cells]
+    cols = ("a", "b", "c", "d")
+    for allow in (True, False):
+        got = read.parse_plain(lines, 4, allow)
+        if allow:
+            want, rows = read.parse_rows(lines, cols, "t.csv", 2, True, False)
+            assert got.tobytes() == want.tobytes() and rows.tolist() == list(range(2, 62))
+        else:
+            assert got is None  # the table holds NaN and infinities
+    finite = [",".join(repr(float(v)) if np.isfinite(v) else "0.5" for v in row) for row in d]
+    assert read.parse_plain(finite, 4, False).tobytes() == read.parse_rows(finite, cols, "t", 2, False, False)[0].tobytes()
+    for bad in ("", "  ", "1,2,3", "1,2,3,4,5", '1,"2",3,4', "1,,3,4", "1,x,3,4"):
+        assert read.parse_plain(finite[:3] + [bad] + finite[3:], 4, True) is None, bad

@@ -146,6 +146,31 @@ def parse_rows(lines: list[str], cols: tuple[str, ...], name: str, first_row: in
     return out[:k], rows[:k]
 
 
+def parse_plain(lines: list[str], n: int, allow_nonfinite: bool, sep: str = ","):
+    """:func:`parse_rows`' numbers (k, n) for lines that need none of its care, or ``None``.
+
+    Each line must hold ``n - 1`` separators (so no blank line to skip and no ragged row, for
+    ``n >= 2``) and no quote, every cell a number ``float()`` reads and finite unless
+    ``allow_nonfinite``. Then every cell goes through ``float()`` in one ``map`` (``float`` strips
+    the spaces ``parse_rows`` strips first): the same values, several times faster than the loop
+    cell by cell. Otherwise ``parse_rows`` reads the lines and raises its precise error.
+    """
+    import numpy as np
+
+    if n < 2 or not lines or set(map(str.count, lines, itertools.repeat(sep))) != {n - 1}:
+        return None
+    cells = sep.join(lines)
+    if '"' in cells:
+        return None
+    try:
+        data = np.array(list(map(float, cells.split(sep))), dtype=np.float64).reshape(len(lines), n)
+    except ValueError:  # a cell float() refuses (an empty one, a word): parse_rows says which
+        return None
+    if not allow_nonfinite and not np.isfinite(data).all():
+        return None
+    return data
+
+
 def parse_fast(block: bytes, n: int, allow_nonfinite: bool, sep: str = ","):
     """The rows of ``block`` (whole lines) parsed by polars, or ``None`` when the exact parser must decide."""
     import numpy as np
@@ -413,9 +438,11 @@ def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_em
             if lines and lines[-1] == "":
                 lines.pop()
             nlines = len(lines)
-            data, rows = parse_rows(lines, cols, name, row, allow_nonfinite, allow_empty_cells, sep)
-            if rows.size and rows[-1] - rows[0] == rows.size - 1:
-                rows = None if rows[0] == row else rows
+            data, rows = parse_plain(lines, n, allow_nonfinite, sep), None
+            if data is None:
+                data, rows = parse_rows(lines, cols, name, row, allow_nonfinite, allow_empty_cells, sep)
+                if rows.size and rows[-1] - rows[0] == rows.size - 1:
+                    rows = None if rows[0] == row else rows
         first = row
         row += nlines
         if not data.shape[0]:

@@ -151,8 +151,30 @@ def _python_rows(data, styles, sep: str) -> bytes | None:
     if "polars" in sys.modules or data.size > _small_left:
         return None
     _small_left -= data.size
-    cells = [format_number if st == "number" else format_repr for st in styles]
-    return "".join(sep.join([f(v) for f, v in zip(cells, row)]) + "\n" for row in data.tolist()).encode()
+    columns = [_python_column(data[:, j], st) for j, st in enumerate(styles)]
+    return ("\n".join(map(sep.join, zip(*columns))) + "\n").encode()
+
+
+def _python_column(v, style: str) -> list:
+    """The text of every value of column ``v``: :func:`format_number` (``number``) or :func:`format_repr`,
+    whole numbers and NaN found by numpy, ``repr`` and ``str`` run by ``map``."""
+    import numpy as np
+
+    nan = np.isnan(v)
+    whole = None
+    if style == "number":
+        with np.errstate(invalid="ignore"):
+            whole = (np.abs(v) < 1e15) & (np.floor(v) == v)  # false for NaN and the infinities
+        if whole.all():
+            return list(map(str, v.astype(np.int64).tolist()))
+    texts = list(map(repr, v.tolist()))
+    if (whole is None or not whole.any()) and not nan.any():
+        return texts
+    out = np.array(texts, dtype=object)
+    if whole is not None and whole.any():
+        out[whole] = list(map(str, v[whole].astype(np.int64).tolist()))
+    out[nan] = ""
+    return out.tolist()
 
 
 def rows_text(data, styles, sep: str = ",") -> bytes:
