@@ -130,6 +130,29 @@ def load_commands(name: str | None = None) -> None:
         _LOADED.append(module)
 
 
+#: ``module:function`` a command calls once its input has arrived, called first when that input is a
+#: pipe on standard input: the shell starts a pipeline's commands together, so this runs while the
+#: command before it still computes, not after it (``simulate | residuals``: the open loop's ODE
+#: solvers, which residuals needs only once it has read the end of its input)
+PIPE_WARM = {"residuals": "fddcli.simulate.solvers:load_light"}
+
+
+def _warm(name: str | None, args: list[str]) -> None:
+    """Call :data:`PIPE_WARM`'s function of command ``name`` when it reads ``-`` and stdin is a pipe."""
+    import os
+    import stat
+
+    if name not in PIPE_WARM or "-" not in args:
+        return
+    try:
+        if not stat.S_ISFIFO(os.fstat(0).st_mode):
+            return
+    except OSError:
+        return
+    module, function = PIPE_WARM[name].split(":")
+    getattr(importlib.import_module(module), function)()
+
+
 def command_name(args: list[str]) -> str | None:
     """The subcommand of a (hoisted) command line: its first word after the root options, or None."""
     k = 0
@@ -253,6 +276,7 @@ def main(argv: list[str] | None = None) -> int:
     load_commands(command_name(args))
     _closed_standard_streams()
     try:
+        _warm(command_name(args), args)
         _click_command()(args=args, prog_name="fdd", standalone_mode=True)
         return 0
     except SystemExit as exc:

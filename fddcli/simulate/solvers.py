@@ -40,6 +40,12 @@ def solver(method: str) -> type:
     return getattr(scipy.integrate, method)
 
 
+def load_light() -> None:
+    """Load every solver of :data:`LIGHT` now (``fdd residuals`` about to wait for a pipe: fddcli.cli.app.PIPE_WARM)."""
+    for method in ("LSODA", "RK45"):
+        solver(method)
+
+
 def _light(method: str) -> type:
     import scipy  # noqa: F401  (the placeholders' parent, imported as usual)
 
