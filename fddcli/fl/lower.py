@@ -13,7 +13,7 @@ executed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -240,10 +240,199 @@ def parse_function(expression: str, names: list[str], span: Span | None):
     return tree
 
 
+@dataclass(eq=False)
+class _Terms:
+    """Every variable's terms as parameter rows, in slot order (the first step of :func:`lower_fl`)."""
+
+    index: dict = field(default_factory=dict)  # (slot, term name) -> term row
+    codes: list = field(default_factory=list)
+    classes: list = field(default_factory=list)  # fuzzylite class names
+    heights: list = field(default_factory=list)
+    p0: list = field(default_factory=list)
+    plen: list = field(default_factory=list)
+    params: list = field(default_factory=list)
+    fn_ops: list = field(default_factory=list)
+    fn_arg: list = field(default_factory=list)
+
+
+def _lower_terms(variables, slots, where, n_in, issues) -> _Terms:
+    """Terms as rows of parameters in fuzzylite's order; ``Function`` formulas as byte code."""
+    names = [v.name for v in variables]
+    terms = _Terms()
+    for k, var in enumerate(variables):
+        part = ("inputs", k) if k < n_in else ("outputs", k - n_in)
+        for j, t in enumerate(var.terms):
+            cls = FL_CLASS[t.mf]
+            terms.index[(k, t.name)] = len(terms.codes)  # a later term of the same name wins (fuzzylite)
+            terms.codes.append(TERM_CODE[cls])
+            terms.classes.append(cls)
+            terms.heights.append(t.height)
+            if cls == "Function":
+                try:
+                    tree = parse_function(t.expression, names, where(part + ("terms", j)))
+                except SpecError as exc:
+                    issues += exc.issues
+                    tree = None
+                terms.p0.append(len(terms.fn_ops))
+                if tree is not None:
+                    _bytecode(tree, slots, terms.fn_ops, terms.fn_arg)
+                terms.plen.append(len(terms.fn_ops) - terms.p0[-1])
+                continue
+            perm = TERMS[cls][1]
+            row = list(t.params)
+            if perm is not None:  # fdd (MATLAB) order -> fuzzylite order
+                row = [0.0] * len(perm)
+                for i, q in enumerate(perm):
+                    row[q] = t.params[i]
+            terms.p0.append(len(terms.params))
+            terms.params.extend(row)
+            terms.plen.append(len(row))
+    return terms
+
+
+@dataclass(eq=False)
+class _Rules:
+    """The rule blocks as postfix antecedents, consequents and block rows (the second step of :func:`lower_fl`)."""
+
+    props: list = field(default_factory=list)  # (slot, term, hedge start, hedge count)
+    hedges: list = field(default_factory=list)
+    ant_ops: list = field(default_factory=list)
+    a0: list = field(default_factory=list)
+    alen: list = field(default_factory=list)
+    chain: list = field(default_factory=list)
+    weights: list = field(default_factory=list)
+    c0: list = field(default_factory=list)
+    clen: list = field(default_factory=list)
+    concs: list = field(default_factory=list)  # (output, term, hedge start, hedge count)
+    blocks: list = field(default_factory=list)
+    uses: list = field(default_factory=list)  # per output: (term, block, rule span) of its consequents
+
+    def antecedent(self, node, block, rule, slots, term_index, issues) -> None:
+        """Append ``node``'s postfix program; E410 for a connective its block does not have."""
+        if isinstance(node, FlProp):
+            k = slots[node.variable]
+            term = -1 if node.term is None else term_index[(k, node.term)]
+            self.ant_ops.append(len(self.props))
+            self.props.append((k, term, len(self.hedges), len(node.hedges)))
+            self.hedges.extend(HEDGE_CODE[h] for h in node.hedges)
+            return
+        self.antecedent(node.operands[0], block, rule, slots, term_index, issues)
+        for x in node.operands[1:]:  # folded from the left: a b and c and
+            self.antecedent(x, block, rule, slots, term_index, issues)
+            self.ant_ops.append(-1 if node.op == "and" else -2)
+            connective = block.and_method if node.op == "and" else block.or_method
+            if connective == "none":
+                kind = "conjunction ('and')" if node.op == "and" else "disjunction ('or')"
+                issues.append(Issue("E410", f"this rule uses '{node.op}', but its rule block has no {kind}; "
+                                            f"set the block's '{node.op}'", rule.span))
+
+
+def _lower_rules(system, checked, slots, term_index, n_in, issues) -> _Rules:
+    """Every block's rules: antecedent programs, weights, consequents; a block row per block."""
+    rules = _Rules(uses=[[] for _ in system.outputs])
+    for b, ((block, _), block_rules) in enumerate(zip(system.fl_blocks(), checked.blocks)):
+        r0 = len(rules.weights)
+        for rule in block_rules:
+            rules.a0.append(len(rules.ant_ops))
+            rules.antecedent(rule.antecedent, block, rule, slots, term_index, issues)
+            rules.alen.append(len(rules.ant_ops) - rules.a0[-1])
+            program = rules.ant_ops[rules.a0[-1]:]
+            # a conjunction of input propositions with a finite weight: its activation is precomputed
+            rules.chain.append(int(all(op >= 0 and rules.props[op][0] < n_in for op in program[:1] + program[1::2])
+                                   and all(op == -1 for op in program[2::2]) and len(program) % 2 == 1
+                                   and math.isfinite(rule.weight)))
+            rules.weights.append(rule.weight)
+            rules.c0.append(len(rules.concs))
+            for q in rule.consequent:
+                o = slots[q.variable] - n_in
+                t = term_index[(o + n_in, q.term)]
+                rules.concs.append((o, t, len(rules.hedges), len(q.hedges)))
+                rules.hedges.extend(HEDGE_CODE[h] for h in q.hedges)
+                rules.uses[o].append((t, b, rule.span))
+            rules.clen.append(len(rules.concs) - rules.c0[-1])
+        act = _activation(block.activation)
+        rules.blocks.append((int(block.enabled), TNORM_CODE[block.and_method], SNORM_CODE[block.or_method],
+                             TNORM_CODE[block.implication], *act, r0, len(rules.weights) - r0))
+    return rules
+
+
+def _weighted_kind(var, wtype, uses, term_cls, vpath, where, issues) -> int:
+    """1 for a Tsukamoto weighted output, else 0; E410 for mixed or non-monotonic terms."""
+    kinds = set()
+    for t, _, _ in uses:
+        cls = term_cls[t]
+        kinds.add("takagi_sugeno" if cls in TAKAGI_SUGENO else "tsukamoto" if cls in MONOTONIC else "automatic")
+    kind = wtype
+    if wtype == "automatic":
+        if len(kinds) > 1:
+            issues.append(Issue("E410", f"output '{var.name}': weighted defuzzification cannot infer one "
+                                        f"type from terms of types {', '.join(sorted(kinds))}; set "
+                                        "'weighted'", where(vpath)))
+        kind = kinds.pop() if len(kinds) == 1 else "automatic"
+    if kind != "tsukamoto":
+        return 0
+    bad = sorted({term_cls[t] for t, _, _ in uses if term_cls[t] not in MONOTONIC})
+    if bad:
+        issues.append(Issue("E410", f"output '{var.name}': Tsukamoto's defuzzification needs monotonic "
+                                    f"terms ({', '.join(MONOTONIC)}), but found {', '.join(bad)}", where(vpath)))
+    return 1
+
+
+def _lower_outputs(system, uses, term_cls, term_var, n_in, where, issues) -> dict:
+    """Each output's aggregation, defuzzifier, resolution and default; which terms are sampled in advance."""
+    out = {k: [] for k in ("agg", "defuzz", "res", "tsu", "default", "lock", "imp")}
+    out["a0"], term_curve, curve_terms = [0], [-1] * len(term_cls), []
+    blocks = system.fl_blocks()
+    for o, var in enumerate(system.outputs):
+        agg, method, res, wtype = system.fl_output(var)
+        mine_uses = uses[o]
+        vpath = ("outputs", o)
+        tsukamoto = 0
+        if method in INTEGRAL and mine_uses:
+            if agg == "none":
+                issues.append(Issue("E410", f"output '{var.name}' is defuzzified by '{method}' over its aggregated "
+                                            "terms, but has no aggregation; set its 'aggregation'",
+                                    where(vpath)))
+            for t, b, span in mine_uses:
+                if blocks[b][0].implication == "none":
+                    issues.append(Issue("E410", f"this rule implies output '{var.name}' (defuzzified by '{method}'), "
+                                                "but its rule block has no implication; set the block's "
+                                                "'implication'", span))
+                    break
+        if method in WEIGHTED:
+            tsukamoto = _weighted_kind(var, wtype, mine_uses, term_cls, vpath, where, issues)
+        out["agg"].append(SNORM_CODE[agg])
+        out["defuzz"].append(INTEGRAL.get(method, WEIGHTED.get(method, 0)))
+        out["res"].append(res)
+        out["tsu"].append(tsukamoto)
+        out["default"].append(np.nan if var.default is None else var.default)
+        out["lock"].append(int(var.lock_previous))
+        out["a0"].append(out["a0"][-1] + len(mine_uses))
+        imps = {TNORM_CODE[blocks[b][0].implication] for _, b, _ in mine_uses}
+        out["imp"].append(imps.pop() if len(imps) == 1 else 0)
+        if method in INTEGRAL:  # its fixed terms are sampled once at the midpoints (Linear/Function read values)
+            mine = [t for t, cls in enumerate(term_cls) if term_var[t] == n_in + o and cls not in DYNAMIC]
+            curve_terms += [(t, res) for t in mine]
+    if len(curve_terms) * max((res for _, res in curve_terms), default=0) <= MAX_SAMPLES:  # a (C, K) array
+        for row, (t, _) in enumerate(curve_terms):
+            term_curve[t] = row
+    out["curve"] = term_curve
+    return out
+
+
+def _i64(v):
+    return np.array(v, dtype=np.int64) if len(v) else np.zeros(0, dtype=np.int64)
+
+
+def _f64(v):
+    return np.array(v, dtype=np.float64) if len(v) else np.zeros(0)
+
+
 def lower_fl(checked, span_of=None) -> FlIR:
     """Lower a checked fuzzylite system (``fddcli.compile.check.CheckedSystem`` with ``blocks``).
 
-    ``span_of(path)`` (optional) locates a spec path for messages.
+    ``span_of(path)`` (optional) locates a spec path for messages. The steps: terms, rules,
+    outputs, each collecting its issues, then the arrays.
 
     Raises
     ------
@@ -259,168 +448,36 @@ def lower_fl(checked, span_of=None) -> FlIR:
     variables = list(system.inputs) + list(system.outputs)
     n_in, n_out = len(system.inputs), len(system.outputs)
     slots = {v.name: k for k, v in enumerate(variables)}
-    names = [v.name for v in variables]
     issues: list[Issue] = []
-    term_index: dict[tuple[int, str], int] = {}
-    codes, heights, p0, plen, params, fn_ops, fn_arg, term_cls = [], [], [], [], [], [], [], []
-    for k, var in enumerate(variables):
-        part = ("inputs", k) if k < n_in else ("outputs", k - n_in)
-        for j, t in enumerate(var.terms):
-            cls = FL_CLASS[t.mf]
-            term_index[(k, t.name)] = len(codes)  # a later term of the same name wins (fuzzylite)
-            codes.append(TERM_CODE[cls])
-            term_cls.append(cls)
-            heights.append(t.height)
-            if cls == "Function":
-                try:
-                    tree = parse_function(t.expression, names, where(part + ("terms", j)))
-                except SpecError as exc:
-                    issues += exc.issues
-                    tree = None
-                p0.append(len(fn_ops))
-                if tree is not None:
-                    _bytecode(tree, slots, fn_ops, fn_arg)
-                plen.append(len(fn_ops) - p0[-1])
-                continue
-            perm = TERMS[cls][1]
-            row = list(t.params)
-            if perm is not None:  # fdd (MATLAB) order -> fuzzylite order
-                row = [0.0] * len(perm)
-                for i, q in enumerate(perm):
-                    row[q] = t.params[i]
-            p0.append(len(params))
-            params.extend(row)
-            plen.append(len(row))
-    props, hedges, ant_ops, a0, alen, chain = [], [], [], [], [], []
-    weights, c0, clen, concs = [], [], [], []
-    blocks = []
-    out_conc_terms: list[list[tuple[int, int]]] = [[] for _ in range(n_out)]  # (term, block)
-    and_used: dict[int, bool] = {}
-    for b, ((block, sub), rules) in enumerate(zip(system.fl_blocks(), checked.blocks)):
-        r0 = len(weights)
-        for r, rule in enumerate(rules):
-            a0.append(len(ant_ops))
-
-            def emit(node, b=b, sub=sub, r=r):
-                if isinstance(node, FlProp):
-                    k = slots[node.variable]
-                    term = -1 if node.term is None else term_index[(k, node.term)]
-                    ant_ops.append(len(props))
-                    props.append((k, term, len(hedges), len(node.hedges)))
-                    hedges.extend(HEDGE_CODE[h] for h in node.hedges)
-                    return
-                emit(node.operands[0])
-                for x in node.operands[1:]:  # folded from the left: a b and c and
-                    emit(x)
-                    ant_ops.append(-1 if node.op == "and" else -2)
-                    connective = block.and_method if node.op == "and" else block.or_method
-                    if connective == "none":
-                        kind = "conjunction ('and')" if node.op == "and" else "disjunction ('or')"
-                        issues.append(Issue("E410", f"this rule uses '{node.op}', but its rule block has no {kind}; "
-                                                    f"set the block's '{node.op}'", rule.span))
-
-            emit(rule.antecedent)
-            alen.append(len(ant_ops) - a0[-1])
-            program = ant_ops[a0[-1]:]
-            chain.append(int(all(op >= 0 and props[op][0] < n_in for op in program[:1] + program[1::2])
-                             and all(op == -1 for op in program[2::2]) and len(program) % 2 == 1
-                             and math.isfinite(rule.weight)))
-            weights.append(rule.weight)
-            c0.append(len(concs))
-            for q in rule.consequent:
-                o = slots[q.variable] - n_in
-                t = term_index[(o + n_in, q.term)]
-                concs.append((o, t, len(hedges), len(q.hedges)))
-                hedges.extend(HEDGE_CODE[h] for h in q.hedges)
-                out_conc_terms[o].append((t, b, rule.span))
-            clen.append(len(concs) - c0[-1])
-        act = _activation(block.activation)
-        blocks.append((int(block.enabled), TNORM_CODE[block.and_method], SNORM_CODE[block.or_method],
-                       TNORM_CODE[block.implication], *act, r0, len(weights) - r0))
-        and_used[b] = True
-    out_agg, out_defuzz, out_res, out_tsu, out_default, out_lock, out_a0 = [], [], [], [], [], [], [0]
-    out_imp, term_curve, curve_terms = [], [-1] * len(codes), []
+    terms = _lower_terms(variables, slots, where, n_in, issues)
+    rules = _lower_rules(system, checked, slots, terms.index, n_in, issues)
     term_var = [k for k, var in enumerate(variables) for _ in var.terms]
-    for o, var in enumerate(system.outputs):
-        agg, method, res, wtype = system.fl_output(var)
-        uses = out_conc_terms[o]
-        vpath = ("outputs", o)
-        tsukamoto = 0
-        if method in INTEGRAL and uses:
-            if agg == "none":
-                issues.append(Issue("E410", f"output '{var.name}' is defuzzified by '{method}' over its aggregated "
-                                            "terms, but has no aggregation; set its 'aggregation'",
-                                    where(vpath)))
-            for t, b, span in uses:
-                if system.fl_blocks()[b][0].implication == "none":
-                    issues.append(Issue("E410", f"this rule implies output '{var.name}' (defuzzified by '{method}'), "
-                                                "but its rule block has no implication; set the block's "
-                                                "'implication'", span))
-                    break
-        if method in WEIGHTED:
-            kinds = set()
-            for t, _, _ in uses:
-                cls = term_cls[t]
-                kinds.add("takagi_sugeno" if cls in TAKAGI_SUGENO else "tsukamoto" if cls in MONOTONIC
-                          else "automatic")
-            kind = wtype
-            if wtype == "automatic":
-                if len(kinds) > 1:
-                    issues.append(Issue("E410", f"output '{var.name}': weighted defuzzification cannot infer one "
-                                                f"type from terms of types {', '.join(sorted(kinds))}; set "
-                                                "'weighted'", where(vpath)))
-                kind = kinds.pop() if len(kinds) == 1 else "automatic"
-            if kind == "tsukamoto":
-                bad = sorted({term_cls[t] for t, _, _ in uses if term_cls[t] not in MONOTONIC})
-                if bad:
-                    issues.append(Issue("E410", f"output '{var.name}': Tsukamoto's defuzzification needs monotonic "
-                                                f"terms ({', '.join(MONOTONIC)}), but found {', '.join(bad)}",
-                                        where(vpath)))
-                tsukamoto = 1
-        out_agg.append(SNORM_CODE[agg])
-        out_defuzz.append(INTEGRAL.get(method, WEIGHTED.get(method, 0)))
-        out_res.append(res)
-        out_tsu.append(tsukamoto)
-        out_default.append(np.nan if var.default is None else var.default)
-        out_lock.append(int(var.lock_previous))
-        out_a0.append(out_a0[-1] + len(uses))
-        imps = {TNORM_CODE[system.fl_blocks()[b][0].implication] for _, b, _ in uses}
-        out_imp.append(imps.pop() if len(imps) == 1 else 0)
-        if method in INTEGRAL:  # its fixed terms are sampled once at the midpoints (Linear/Function read values)
-            mine = [t for t, cls in enumerate(term_cls) if term_var[t] == n_in + o and cls not in DYNAMIC]
-            curve_terms += [(t, res) for t in mine]
-    if len(curve_terms) * max((res for _, res in curve_terms), default=0) <= MAX_SAMPLES:  # a (C, K) array
-        for row, (t, _) in enumerate(curve_terms):
-            term_curve[t] = row
+    out = _lower_outputs(system, rules.uses, terms.classes, term_var, n_in, where, issues)
     if issues:
         raise SpecError(issues)
-
-    def i64(v, cols=None):
-        return np.array(v, dtype=np.int64) if len(v) else np.zeros(0, dtype=np.int64)
-
-    def f64(v):
-        return np.array(v, dtype=np.float64) if len(v) else np.zeros(0)
-
-    props_a = np.array(props, dtype=np.int64).reshape(-1, 4)
-    concs_a = np.array(concs, dtype=np.int64).reshape(-1, 4)
-    blocks_a = list(zip(*blocks))
+    props_a = np.array(rules.props, dtype=np.int64).reshape(-1, 4)
+    concs_a = np.array(rules.concs, dtype=np.int64).reshape(-1, 4)
+    blocks_a = list(zip(*rules.blocks))
+    i64, f64 = _i64, _f64
     return FlIR(
-        n_inputs=n_in, n_outputs=n_out, n_rules=len(weights),
+        n_inputs=n_in, n_outputs=n_out, n_rules=len(rules.weights),
         var_lo=f64([v.range[0] for v in variables]), var_hi=f64([v.range[1] for v in variables]),
         var_lock=i64([int(v.lock_range) for v in variables]), var_enabled=i64([int(v.enabled) for v in variables]),
-        term_code=i64(codes), term_height=f64(heights), term_p0=i64(p0), term_plen=i64(plen),
-        params=f64(params), fn_ops=i64(fn_ops), fn_arg=f64(fn_arg),
+        term_code=i64(terms.codes), term_height=f64(terms.heights), term_p0=i64(terms.p0),
+        term_plen=i64(terms.plen), params=f64(terms.params), fn_ops=i64(terms.fn_ops), fn_arg=f64(terms.fn_arg),
         prop_var=props_a[:, 0].copy(), prop_term=props_a[:, 1].copy(), prop_h0=props_a[:, 2].copy(),
-        prop_hlen=props_a[:, 3].copy(), hedges=i64(hedges), ant_ops=i64(ant_ops), rule_a0=i64(a0),
-        rule_alen=i64(alen), rule_weight=f64(weights), rule_c0=i64(c0), rule_clen=i64(clen),
+        prop_hlen=props_a[:, 3].copy(), hedges=i64(rules.hedges), ant_ops=i64(rules.ant_ops),
+        rule_a0=i64(rules.a0), rule_alen=i64(rules.alen), rule_weight=f64(rules.weights), rule_c0=i64(rules.c0),
+        rule_clen=i64(rules.clen),
         conc_out=concs_a[:, 0].copy(), conc_term=concs_a[:, 1].copy(), conc_h0=concs_a[:, 2].copy(),
         conc_hlen=concs_a[:, 3].copy(),
         block_enabled=i64(blocks_a[0]), block_and=i64(blocks_a[1]), block_or=i64(blocks_a[2]),
         block_imp=i64(blocks_a[3]), block_act=i64(blocks_a[4]), block_act_n=i64(blocks_a[5]),
         block_act_thr=f64(blocks_a[6]), block_act_cmp=i64(blocks_a[7]), block_r0=i64(blocks_a[8]),
         block_rlen=i64(blocks_a[9]),
-        out_agg=i64(out_agg), out_defuzz=i64(out_defuzz), out_res=i64(out_res), out_tsukamoto=i64(out_tsu),
-        out_default=f64(out_default), out_lock_prev=i64(out_lock), out_a0=i64(out_a0),
-        term_var=i64(term_var), term_curve=i64(term_curve), out_imp=i64(out_imp), rule_chain=i64(chain),
-        out_read=i64([int(any(p[0] == n_in + o for p in props)) for o in range(n_out)]),
+        out_agg=i64(out["agg"]), out_defuzz=i64(out["defuzz"]), out_res=i64(out["res"]),
+        out_tsukamoto=i64(out["tsu"]), out_default=f64(out["default"]), out_lock_prev=i64(out["lock"]),
+        out_a0=i64(out["a0"]), term_var=i64(term_var), term_curve=i64(out["curve"]), out_imp=i64(out["imp"]),
+        rule_chain=i64(rules.chain),
+        out_read=i64([int(any(p[0] == n_in + o for p in rules.props)) for o in range(n_out)]),
     )
