@@ -79,6 +79,110 @@ def props(node: FlNode):
             yield from props(x)
 
 
+def _proposition(tokens, i: int, end_col: int, span_at) -> tuple[FlProp, int]:
+    """``variable is hedges term`` from ``tokens[i]``; the proposition and the index after it."""
+    if i >= len(tokens):
+        raise _Fail("expected a variable", end_col)
+    var, vcol = tokens[i]
+    if var in ("(", ")", "and", "or", "is"):
+        raise _Fail(f"expected a variable, but found '{var}'", vcol)
+    if i + 1 >= len(tokens) or tokens[i + 1][0] != "is":
+        col = tokens[i + 1][1] if i + 1 < len(tokens) else end_col
+        raise _Fail(f"expected 'is' after '{var}'", col)
+    j = i + 2
+    hedges: list[str] = []
+    while j < len(tokens) and tokens[j][0] in FL_HEDGES:
+        hedges.append(tokens[j][0])
+        j += 1
+        if hedges[-1] == "any":
+            return FlProp(var, tuple(hedges), None, span_at(vcol)), j
+    if j >= len(tokens) or tokens[j][0] in ("(", ")", "and", "or"):
+        col = tokens[j][1] if j < len(tokens) else end_col
+        raise _Fail(f"expected a hedge or a term of '{var}'", col)
+    return FlProp(var, tuple(hedges), tokens[j][0], span_at(vcol)), j + 1
+
+
+class _Antecedent:
+    """fuzzylite's infix antecedent by recursive descent: ``or`` over ``and`` over atoms."""
+
+    def __init__(self, tokens, end: int, span_at):
+        self.tokens, self.end, self.span_at, self.pos = tokens, end, span_at, 0
+
+    def peek(self):
+        return self.tokens[self.pos] if self.pos < len(self.tokens) else None
+
+    def atom(self, depth: int) -> FlNode:
+        t = self.peek()
+        if t is not None and t[0] == "(":
+            if depth == MAX_NESTING:
+                raise _Fail(f"parentheses are nested too deeply: expected at most {MAX_NESTING} levels", t[1])
+            self.pos += 1
+            node = self.disjunction(depth + 1)
+            t = self.peek()
+            if t is None or t[0] != ")":
+                raise _Fail("expected ')'", t[1] if t else self.end)
+            self.pos += 1
+            return node
+        node, self.pos = _proposition(self.tokens, self.pos, self.end, self.span_at)
+        return node
+
+    def chain(self, op: str, operand, depth: int) -> FlNode:
+        nodes = [operand(depth)]
+        while self.peek() is not None and self.peek()[0] == op:
+            self.pos += 1
+            nodes.append(operand(depth))
+        if len(nodes) == 1:
+            return nodes[0]
+        if isinstance(nodes[0], FlOp) and nodes[0].op == op:  # (a and b) and c is a and b and c
+            nodes[:1] = nodes[0].operands
+        return FlOp(op, tuple(nodes))
+
+    def conjunction(self, depth: int) -> FlNode:
+        return self.chain("and", self.atom, depth)
+
+    def disjunction(self, depth: int) -> FlNode:
+        return self.chain("or", self.conjunction, depth)
+
+    def parse(self) -> FlNode:
+        antecedent = self.disjunction(0)
+        if self.peek() is not None:
+            raise _Fail(f"expected 'and', 'or' or 'then', but found '{self.peek()[0]}'", self.peek()[1])
+        return antecedent
+
+
+def _weight(rest, end: int):
+    """The consequent's tokens without ``with W``, and the weight ``W`` (1 without it)."""
+    words = [t for t, _ in rest]
+    if "with" not in words:
+        return rest, 1.0
+    w = words.index("with")
+    tail = rest[w + 1:]
+    if len(tail) != 1:
+        col = tail[1][1] if len(tail) > 1 else end
+        raise _Fail("expected one number after 'with'", col)
+    try:
+        weight = float(tail[0][0])
+    except ValueError:
+        raise _Fail(f"expected a number after 'with', but found '{tail[0][0]}'", tail[0][1]) from None
+    return rest[:w], weight
+
+
+def _consequent(rest, end: int, span_at) -> tuple[FlProp, ...]:
+    """``output is hedges term and ...``: each conclusion needs a term."""
+    conclusions = []
+    i = 0
+    while True:
+        p, i = _proposition(rest, i, end, span_at)
+        if p.term is None:
+            raise _Fail("a consequent needs a term, not 'any'", rest[i - 1][1])
+        conclusions.append(p)
+        if i >= len(rest):
+            return tuple(conclusions)
+        if rest[i][0] != "and":
+            raise _Fail(f"expected 'and' or 'with', but found '{rest[i][0]}'", rest[i][1])
+        i += 1
+
+
 def parse_fl_rule(text: str, span_at: Callable[[int], Span]) -> FlRule:
     """Parse one rule; ``span_at(col)`` maps a 0-based column of ``text`` to a file position.
 
@@ -96,100 +200,14 @@ def parse_fl_rule(text: str, span_at: Callable[[int], Span]) -> FlRule:
     except StopIteration:
         raise _Fail("expected 'then' after the antecedent", len(body.rstrip())) from None
     ant = toks[1:then]
-    rest = toks[then + 1:]
-    weight = 1.0
-    if "with" in [t for t, _ in rest]:
-        w = [t for t, _ in rest].index("with")
-        tail = rest[w + 1:]
-        if len(tail) != 1:
-            col = tail[1][1] if len(tail) > 1 else len(body.rstrip())
-            raise _Fail("expected one number after 'with'", col)
-        try:
-            weight = float(tail[0][0])
-        except ValueError:
-            raise _Fail(f"expected a number after 'with', but found '{tail[0][0]}'", tail[0][1]) from None
-        rest = rest[:w]
+    rest, weight = _weight(toks[then + 1:], len(body.rstrip()))
     if not ant:
         raise _Fail("expected an antecedent after 'if'", toks[0][1] + 2)
     if not rest:
         raise _Fail("expected a consequent after 'then'", toks[then][1] + 4)
-    pos = [0]
-
-    def peek():
-        return ant[pos[0]] if pos[0] < len(ant) else None
-
-    def prop(tokens, i, end_col):
-        if i >= len(tokens):
-            raise _Fail("expected a variable", end_col)
-        var, vcol = tokens[i]
-        if var in ("(", ")", "and", "or", "is"):
-            raise _Fail(f"expected a variable, but found '{var}'", vcol)
-        if i + 1 >= len(tokens) or tokens[i + 1][0] != "is":
-            col = tokens[i + 1][1] if i + 1 < len(tokens) else end_col
-            raise _Fail(f"expected 'is' after '{var}'", col)
-        j = i + 2
-        hedges: list[str] = []
-        while j < len(tokens) and tokens[j][0] in FL_HEDGES:
-            hedges.append(tokens[j][0])
-            j += 1
-            if hedges[-1] == "any":
-                return FlProp(var, tuple(hedges), None, span_at(vcol)), j
-        if j >= len(tokens) or tokens[j][0] in ("(", ")", "and", "or"):
-            col = tokens[j][1] if j < len(tokens) else end_col
-            raise _Fail(f"expected a hedge or a term of '{var}'", col)
-        return FlProp(var, tuple(hedges), tokens[j][0], span_at(vcol)), j + 1
-
-    end = toks[then][1]
-
-    def atom(depth):
-        t = peek()
-        if t is not None and t[0] == "(":
-            if depth == MAX_NESTING:
-                raise _Fail(f"parentheses are nested too deeply: expected at most {MAX_NESTING} levels", t[1])
-            pos[0] += 1
-            node = disj(depth + 1)
-            t = peek()
-            if t is None or t[0] != ")":
-                raise _Fail("expected ')'", t[1] if t else end)
-            pos[0] += 1
-            return node
-        node, pos[0] = prop(ant, pos[0], end)
-        return node
-
-    def chain(op, operand, depth):
-        nodes = [operand(depth)]
-        while peek() is not None and peek()[0] == op:
-            pos[0] += 1
-            nodes.append(operand(depth))
-        if len(nodes) == 1:
-            return nodes[0]
-        if isinstance(nodes[0], FlOp) and nodes[0].op == op:  # (a and b) and c is a and b and c
-            nodes[:1] = nodes[0].operands
-        return FlOp(op, tuple(nodes))
-
-    def conj(depth):
-        return chain("and", atom, depth)
-
-    def disj(depth):
-        return chain("or", conj, depth)
-
-    antecedent = disj(0)
-    if peek() is not None:
-        raise _Fail(f"expected 'and', 'or' or 'then', but found '{peek()[0]}'", peek()[1])
-    conclusions = []
-    i = 0
-    end = len(body.rstrip())
-    while True:
-        p, i = prop(rest, i, end)
-        if p.term is None:
-            raise _Fail("a consequent needs a term, not 'any'", rest[i - 1][1])
-        conclusions.append(p)
-        if i >= len(rest):
-            break
-        if rest[i][0] != "and":
-            raise _Fail(f"expected 'and' or 'with', but found '{rest[i][0]}'", rest[i][1])
-        i += 1
-    return FlRule(antecedent, tuple(conclusions), weight, span_at(toks[0][1]))
+    antecedent = _Antecedent(ant, toks[then][1], span_at).parse()
+    conclusions = _consequent(rest, len(body.rstrip()), span_at)
+    return FlRule(antecedent, conclusions, weight, span_at(toks[0][1]))
 
 
 def parse_fl_rules(texts: list[str], span_at: Callable[[int, int], Span]) -> tuple[list[FlRule], list[Issue]]:
