@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import sys
+from bisect import bisect_left, bisect_right
 
 from .ir import RuleBaseIR
 from .membership import hedge, membership
@@ -66,6 +67,14 @@ class Sample:
         self.universe = ir.universe.tolist()
         self.default = ir.out_default.tolist()
         self.K = int(ir.universe.shape[1])
+        self.shapes = [_unimodal(cv) for cv in self.curves]
+
+    def clipped(self, c: int, sc: float) -> list:
+        """``[min(sc, v) for v in curve c]``, by bisection on its rise and fall (:func:`_unimodal`)."""
+        cv, (p, negfall) = self.curves[c], self.shapes[c]
+        i = bisect_left(cv, sc, 0, p + 1)  # the rise's first point >= sc
+        j = p + 1 + bisect_right(negfall, -sc)  # the fall's first point < sc
+        return cv[:i] + [sc] * (j - i) + cv[j:]
 
     def literals(self, x: list) -> list:
         """Term memberships, hedged propositions, then the constants 1 and 0 (the kernel's ``lit``)."""
@@ -158,19 +167,32 @@ class Sample:
                 s = [0.0] * (C + 1)
                 for r in fired:
                     c = self.cons[r][o]
-                    s[c] = max(s[c], w[r])
+                    if w[r] > s[c]:  # max(s[c], w[r])
+                        s[c] = w[r]
                 for c in range(C):
                     if s[c] > 0.0 and self.curve_output[c] == o:
                         klo, khi = min(klo, self.lo[c]), max(khi, self.hi[c])
+                hlo, hhi = self.K, 0  # the points written so far lie in [hlo, hhi); agg is 0.0 outside
                 for c in range(C):
                     if s[c] <= 0.0 or self.curve_output[c] != o:
                         continue
                     lo, hi, sc = self.lo[c], self.hi[c], s[c]
-                    if ir.imp_code != 0:  # kernels.imply_max: a = max(a, s * cv) or max(a, min(s, cv))
-                        agg[lo:hi] = [b if (b := sc * v) > a else a for a, v in zip(agg[lo:hi], self.curves[c])]
-                    else:
-                        agg[lo:hi] = [b if (b := (v if v < sc else sc)) > a else a
-                                      for a, v in zip(agg[lo:hi], self.curves[c])]
+                    if self.shapes[c] is None:  # kernels.imply_max: a = max(a, s * cv) or max(a, min(s, cv))
+                        if ir.imp_code != 0:
+                            agg[lo:hi] = [b if (b := sc * v) > a else a for a, v in zip(agg[lo:hi], self.curves[c])]
+                        else:
+                            agg[lo:hi] = [b if (b := (v if v < sc else sc)) > a else a
+                                          for a, v in zip(agg[lo:hi], self.curves[c])]
+                    else:  # the same maxima: where nothing was written, max(0.0, v) is v (v >= +0.0)
+                        vals = [sc * v for v in self.curves[c]] if ir.imp_code != 0 else self.clipped(c, sc)
+                        a, b = max(lo, hlo), min(hi, hhi)
+                        if a >= b:
+                            agg[lo:hi] = vals
+                        else:
+                            agg[a:b] = [v if v > x else x for x, v in zip(agg[a:b], vals[a - lo:b - lo])]
+                            agg[lo:a] = vals[:a - lo]
+                            agg[b:hi] = vals[b - lo:]
+                    hlo, hhi = min(hlo, lo), max(hhi, hi)
             else:
                 for r in fired:
                     c = self.cons[r][o]
@@ -191,6 +213,19 @@ class Sample:
             else:
                 y[o] = out
         return missing
+
+
+def _unimodal(cv: list):
+    """(peak index, the fall's values negated) of a curve that rises then falls, every value a finite
+    float >= +0.0 (so ``max(0.0, v)`` is ``v``, bit for bit); ``None`` for any other curve."""
+    if not cv or not all(v > 0.0 or (v == 0.0 and math.copysign(1.0, v) > 0.0) for v in cv):
+        return None  # NaN, a negative value or -0.0
+    if not all(math.isfinite(v) for v in cv):
+        return None
+    p = cv.index(max(cv))
+    if any(cv[k] > cv[k + 1] for k in range(p)) or any(cv[k] < cv[k + 1] for k in range(p, len(cv) - 1)):
+        return None
+    return p, [-v for v in cv[p + 1:]]
 
 
 def run_rules(data, gate, dt, q0, dynamic, gain, input_signal, output_place, ir: RuleBaseIR):

@@ -86,15 +86,19 @@ def defuzzify_points(a: list, x: list, code: int) -> float:
     """:func:`fddcli.compile.kernels.defuzzify` of one window (Python floats: aggregate ``a`` over points ``x``),
     sums left to right; also :mod:`fddcli.compile.scalar`'s."""
     if code == 0:  # kernels.area_moment's four lanes: point k into lane k % 4, each summed in order
-        t, m = [0.0] * 4, [0.0] * 4
         n4 = len(a) - len(a) % 4
-        for j in range(4):
-            tj = mj = 0.0
-            for v, xv in zip(a[j:n4:4], x[j:n4:4]):
-                tj += v
-                mj += v * xv
-            t[j], m[j] = tj, mj
-        total, num = (t[0] + t[1]) + (t[2] + t[3]), (m[0] + m[1]) + (m[2] + m[3])
+        t0 = t1 = t2 = t3 = m0 = m1 = m2 = m3 = 0.0
+        for a0, a1, a2, a3, x0, x1, x2, x3 in zip(a[0:n4:4], a[1:n4:4], a[2:n4:4], a[3:n4:4],
+                                                  x[0:n4:4], x[1:n4:4], x[2:n4:4], x[3:n4:4]):
+            t0 += a0
+            t1 += a1
+            t2 += a2
+            t3 += a3
+            m0 += a0 * x0
+            m1 += a1 * x1
+            m2 += a2 * x2
+            m3 += a3 * x3
+        total, num = (t0 + t1) + (t2 + t3), (m0 + m1) + (m2 + m3)
         for k in range(n4, len(a)):
             total += a[k]
             num += a[k] * x[k]
