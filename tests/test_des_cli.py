@@ -266,7 +266,7 @@ def test_shipped_two_tank_abstraction_equals_a_fresh_simulation():
 
     stored = load_model(TWO_TANK).extra["abstraction"]
     fresh = load_model(TWO_TANK, rebuild=True).extra["abstraction"]
-    assert (stored.origin, stored.stale, fresh.origin) == ("stored", False, "simulated")
+    assert (stored.source, stored.stale, fresh.source) == ("stored", False, "simulated")
     assert stored.key == fresh.key
     np.testing.assert_array_equal(stored.structure, fresh.structure)
     np.testing.assert_array_equal(stored.stays, fresh.stays)
@@ -286,14 +286,14 @@ def test_abstract_write_stores_the_result_changing_nothing_else(tmp_path, capsys
     p, text = coarse_two_tank(tmp_path)
     from fddcli.des.model import load_model
 
-    assert load_model(str(p)).extra["abstraction"].origin == "simulated"
+    assert load_model(str(p)).extra["abstraction"].source == "simulated"
     assert main(["des", "abstract", str(p), "--write", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     written = p.read_text()
     assert written.startswith(text) and written[len(text):].startswith("  computed:  # written by")
     assert f"    key: '{doc['key']}'\n" in written
     abst = load_model(str(p)).extra["abstraction"]
-    assert (abst.origin, abst.key) == ("stored", doc["key"])
+    assert (abst.source, abst.key) == ("stored", doc["key"])
     fresh = load_model(str(p), rebuild=True).extra["abstraction"]
     np.testing.assert_array_equal(abst.structure, fresh.structure)
     assert main(["-q", "des", "abstract", str(p), "--write"]) == 0

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fddcli.plants import expr as E
+from fddcli import expr as E
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -178,9 +178,8 @@ def test_des_abstract_from_a_plant_spec_gives_the_builtin_two_tank_abstraction(c
 
     builtin = api.abstract(str(REPO / "specs/two_tank_des.yaml"))
     plant = api.abstract(str(_plant_des(tmp_path)))
-    _, _, b = builtin.loaded
-    _, _, p = plant.loaded
-    assert p.origin == "simulated" and b.places == p.places and b.events == p.events
+    b, p = builtin, plant
+    assert p.source == "simulated" and b.places == p.places and b.events == p.events
     np.testing.assert_array_equal(p.structure, b.structure)  # eq 4-22 from the plant spec's equations
     np.testing.assert_array_equal(p.stays, b.stays)
     # the built-in keeps its Table 4.3 agreement; the plant's transitions are the same pairs

@@ -10,8 +10,7 @@ from ..data import Table
 from ..resources import spec_path
 from .common import as_table, is_loaded
 from ..des.results import (
-    Abstraction, AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, Observability, SelfLoop, SiteGammaDelta,
-    TransitionEntry, Verdict,
+    Abstraction, AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, Observability, SiteGammaDelta, Verdict,
 )
 
 
@@ -65,25 +64,19 @@ def evolve(model, events, integrator: str | None = None, dt: float | None = None
     fddcli.data.Table
         'step', ('time',) and one column per place; row 0 is q0.
     """
-    import numpy as np
+    from ..des.run import evolve_chunks, read_events
 
-    from ..des.run import read_events, simulate as _run
+    _check_run_options(integrator, dt)
+    auto = load_model(model)
+    (cols, data, dead), = evolve_chunks(auto, [read_events(str(events), auto)], integrator, dt)  # one block
+    return Evolution(tuple(cols), data, str(events), model=auto, dead=dead)
 
+
+def _check_run_options(integrator: str | None, dt: float | None) -> None:
     if integrator is not None and integrator not in ("euler", "solve_ivp"):
         raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "integrator")
     if dt is not None and not dt > 0:
         raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "dt")
-    auto = load_model(model)
-    mu, time, _ = read_events(str(events), auto)
-    traj = _run(auto, auto.initial[None], mu[None], integrator, dt)[0]
-    cols = ["step"] + list(auto.places)
-    data = np.column_stack([np.arange(len(traj)), traj])
-    if time is not None:
-        cols.insert(1, "time")
-        # row k + 1 is the state after the event at time[k]; row 0, the state just before the first
-        # event, takes that event's time (an empty cell would break 'fdd des run | fdd observability -')
-        data = np.column_stack([data[:, :1], np.concatenate([time[:1], time]), data[:, 1:]])
-    return Evolution(tuple(cols), data, str(events), model=auto, dead=np.flatnonzero(traj[1:].max(axis=1) == 0))
 
 
 def evolve_stream(model, events, output=None, integrator: str | None = None, dt: float | None = None, *,
@@ -97,10 +90,7 @@ def evolve_stream(model, events, output=None, integrator: str | None = None, dt:
     """
     from ..des.run import run_stream
 
-    if integrator is not None and integrator not in ("euler", "solve_ivp"):
-        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "integrator")
-    if dt is not None and not dt > 0:
-        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "dt")
+    _check_run_options(integrator, dt)
     auto = load_model(model)
     dead = run_stream(auto, str(events), output, integrator, dt, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return auto, dead
@@ -114,7 +104,7 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     ``write`` only says that the caller will store the result (refused for 'qualitative').
     """
     from ..des.model import lower
-    from ..des.two_tank import compare_with_thesis, qualitative
+    from ..des.two_tank import qualitative, report, settings_key
     from ..spec.document import load_spec
 
     if method not in ("simulated", "qualitative"):
@@ -131,27 +121,16 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
         raise UsageError(f"'{path}' has no 'abstraction' section to build")
     from ..des.abstraction import is_plant_model
 
-    plant = is_plant_model(loaded.model.abstraction)
     if method == "qualitative":
-        if plant:
+        spec = loaded.model.abstraction
+        if is_plant_model(spec):
             raise UsageError(Named("'{method} qualitative' reads the two-tank's valve settings; the abstraction of a "
                                    "plant spec is simulated (drop {method})", "method"))
-        abst = qualitative(loaded.model.abstraction, abst.places, abst.events)
-        auto = replace(auto, dense=abst.structure, sparse=None)
-    # Table 4.3 is the two-tank's: a plant's abstraction lists its transitions with nothing to agree with
-    rows = compare_with_thesis(abst) if not plant else [
-        {"from": abst.places[i], "to": abst.places[j], "thesis": [], "agree": False,
-         "fdd": [abst.events[e] for e in range(len(abst.events)) if abst.structure[e, i, j] > 0]}
-        for i in range(len(abst.places)) for j in range(len(abst.places))
-        if i != j and abst.structure[:, i, j].any()]
-    agree = sum(r["agree"] for r in rows)
-    loops = [SelfLoop(place=p, events=[abst.events[e] for e in range(len(abst.events)) if abst.stays[e, k]])
-             for k, p in enumerate(abst.places) if abst.stays[:, k].any()]
-    out = Abstraction(model=auto.name, composition=auto.composition, source=abst.origin, key=abst.key,
-                      transitions=[TransitionEntry(from_=r["from"], to=r["to"], fdd=r["fdd"], thesis=r["thesis"],
-                                                   agree=r["agree"]) for r in rows],
-                      agree=agree, differ=len(rows) - agree, self_loops=loops, loaded=(loaded, auto, abst))
-    return out
+        cells = qualitative(spec, abst.places, abst.events)
+        abst = report(spec, cells, "qualitative", settings_key(spec, abst.places, abst.events), False, auto.name,
+                      auto.composition, loaded)
+        auto = replace(auto, dense=cells.structure, sparse=None)
+    return replace(abst, automaton=auto)
 
 
 def abstraction_spec(doc: Abstraction) -> str:
@@ -159,8 +138,7 @@ def abstraction_spec(doc: Abstraction) -> str:
     simulated result (``fdd des abstract --write``): only that block changes, so later loads skip eq 4-22."""
     from ..des.two_tank import store_computed
 
-    loaded, _, abst = doc.loaded
-    return store_computed(loaded.text, loaded.smap, abst)
+    return store_computed(doc.spec.text, doc.spec.smap, doc)
 
 
 #: the formats an automaton is written in (``fdd des convert --to``): libFAUDES .gen, UMDES .fsm,
@@ -208,36 +186,22 @@ def observability(q, composition: str = "max-min", *, places: Sequence[str] | No
     """
     import numpy as np
 
-    from ..des.observability import fuzzy_observability
+    from ..des.observability import ObservabilityStream
 
+    _check_fo_options(composition, empty)
+    if isinstance(q, np.ndarray):
+        q = ([f"q{i + 1}" for i in range(q.shape[1])], q)
+    table = as_table(q)
+    stream = ObservabilityStream(list(places) if places else None, composition, empty, threshold)
+    fo = stream.push(table)  # observability_stream's, fed one block
+    return Observability(**stream.summary(), fo=fo, table=table)
+
+
+def _check_fo_options(composition: str, empty: str) -> None:
     if empty not in ("error", "nan"):
         raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "empty")
     if composition not in COMPOSITIONS:
         raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "composition")
-    if isinstance(q, np.ndarray):
-        q = ([f"q{i + 1}" for i in range(q.shape[1])], q)
-    table = as_table(q)
-    names = list(places) if places else [c for c in table.columns if c not in ("time", "step")]
-    m = table.select(names)
-    bad = np.argwhere((m < 0) | (m > 1))
-    if len(bad):
-        r, c = bad[0]
-        raise DataError(f"membership '{m[r, c]:g}' of place '{names[c]}' is outside [0, 1]", table.file, int(r) + 2)
-    fo = fuzzy_observability(m, composition)
-    nan_rows = np.flatnonzero(np.isnan(fo))
-    if len(nan_rows) and empty == "error":
-        raise DataError(Named("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = 0); "
-                              "pass '{empty} nan' to write NaN", "empty"), table.file, int(nan_rows[0]) + 2)
-    ok = ~np.isnan(fo)
-    low = np.flatnonzero(ok & (fo < threshold))
-    out = Observability(composition=composition, rows=int(len(fo)), places=names,
-                        min=float(fo[ok].min()) if ok.any() else None,
-                        mean=float(fo[ok].mean()) if ok.any() else None,
-                        max=float(fo[ok].max()) if ok.any() else None,
-                        threshold=threshold, below_threshold=int(len(low)),
-                        rows_below=[int(r) + 2 for r in low[:1000]],
-                        undefined_rows=[int(r) + 2 for r in nan_rows[:1000]], fo=fo, table=table)
-    return out
 
 
 def observability_stream(state, output=None, write: bool = True, composition: str = "max-min", *,
@@ -247,13 +211,10 @@ def observability_stream(state, output=None, write: bool = True, composition: st
     as it goes when ``write``; memory does not grow with the input (no ``fo``/``table`` arrays)."""
     from ..des.observability import observability_stream as _stream
 
-    if empty not in ("error", "nan"):
-        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "empty")
-    if composition not in COMPOSITIONS:
-        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "composition")
+    _check_fo_options(composition, empty)
     doc = _stream(str(state), list(places) if places else None, composition, empty, threshold, output, write,
                   fmt=fmt, chunk_rows=chunk_rows, follow=follow)
-    return Observability(**doc)
+    return Observability(**doc, fo=None, table=None)  # the stream keeps no arrays over time
 
 
 def alpha_beta(model, composition: str | None = None, horizon: int = 10,

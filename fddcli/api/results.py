@@ -61,7 +61,7 @@ class RuleFileReport(Result):
     outputs: list[str] = meta(description="output-variable names")
     rules: int = meta(minimum=0, description="number of rules in all its rule sets")
     systems: list[RuleSetSummary] = meta(description="the rule sets of the file")
-    error: Any = meta(json=False, default=None)  # the SpecError of an invalid file
+    error: Any = meta(json=False)  # the SpecError of an invalid file (None when valid)
 
 
 @result
@@ -101,11 +101,11 @@ class Evaluation(Result):
     inputs: list[str]
     outputs: dict[str, OutputRange]
     no_rule_fired: int = meta(minimum=0)
-    X: Any = meta(json=False, default=None)
-    Y: Any = meta(json=False, default=None)
-    output_names: tuple = meta(json=False, default=())
-    n_rules: int = meta(json=False, default=0)
-    semantics: str = meta(json=False, default="matlab")
+    X: Any = meta(json=False)  # None when streamed
+    Y: Any = meta(json=False)
+    output_names: tuple = meta(json=False)
+    n_rules: int = meta(json=False)
+    semantics: Literal["matlab", "fuzzylite"] = meta(json=False)
 
 
 # --- fdd pca show / fdd detect ---------------------------------------------------------------------------
@@ -223,7 +223,7 @@ class Diagnosis(Result):
     detected_at: float | None = meta(description="time the detector first opened")
     faults: list[IsolatedFault]
     places: list[PlaceSummary]
-    run: Any = meta(json=False, default=None)
+    run: Any = meta(json=False)
 
     @property
     def fault_found(self) -> bool:

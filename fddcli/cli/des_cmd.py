@@ -131,14 +131,13 @@ def abstract(
     from ..api.des import abstraction_spec, model_text
 
     doc = build_abstraction(model, rebuild=rebuild or write, method=method, write=write)
-    loaded, auto, abst = doc.loaded
     if method == "simulated":
-        _warn_stale(auto, model)
+        _warn_stale(doc.automaton, model)
     if write:
         _write_text(abstraction_spec(doc), model)
-        info(f"stored the abstraction in '{model}' (key {abst.key})")
+        info(f"stored the abstraction in '{model}' (key {doc.key})")
     if spec_out:
-        _write_text(model_text(auto, "yaml"), spec_out)
+        _write_text(model_text(doc.automaton, "yaml"), spec_out)
     if as_json:
         _json(doc)
         return
@@ -146,12 +145,12 @@ def abstract(
     for r in doc.transitions:
         sys.stdout.write(f"{r.from_},{r.to},{' '.join(r.fdd)},{' '.join(r.thesis)},"
                          f"{'yes' if r.agree else 'no'}\n")
-    plant = loaded.model.abstraction.model
+    plant = doc.spec.model.abstraction.model
     if plant != "two_tank":
-        info(f"{len(doc.transitions)} transition entries between {len(abst.places)} cells of plant spec "
-             f"'{plant}' ({abst.origin} abstraction; Table 4.3 is the two-tank's, so nothing to compare with)")
+        info(f"{len(doc.transitions)} transition entries between {len(doc.places)} cells of plant spec "
+             f"'{plant}' ({doc.source} abstraction; Table 4.3 is the two-tank's, so nothing to compare with)")
         return
-    info(f"{doc.agree} of {len(doc.transitions)} transition entries agree with Table 4.3 ({abst.origin} abstraction)")
+    info(f"{doc.agree} of {len(doc.transitions)} transition entries agree with Table 4.3 ({doc.source} abstraction)")
 
 
 def dot(

@@ -21,17 +21,15 @@ from ..errors import did_you_mean
 
 
 @dataclass(frozen=True)
-class Abstraction:
-    """The simulated transition structure and how its cells behaved."""
+class Cells:
+    """The transition structure of an abstraction and how its cells behaved (simulated, stored or
+    qualitative); :class:`fddcli.des.results.Abstraction` is the result that holds it."""
 
     structure: np.ndarray          # (m, n, n)
     stays: np.ndarray              # (m, n) bool: some trajectory stayed in the cell
     leaves_domain: np.ndarray      # (m, n) bool: some trajectory left the partitioned range
     places: tuple
     events: tuple
-    origin: str = "simulated"      # 'simulated', 'stored' (read from abstraction.computed) or 'qualitative'
-    stale: bool = False            # the spec stored a result for other settings (ignored)
-    key: str = ""                  # settings_key of the settings this result belongs to
 
 
 def plant_path(spec, base: str | Path | None) -> Path:
@@ -142,7 +140,7 @@ def simulate_plant(spec, places, events, base):
                           partitioned(spec, plant), spec, inputs, places, events)
 
 
-def simulate_cells(rhs, x0, idx, spec, inputs, places, events) -> Abstraction:
+def simulate_cells(rhs, x0, idx, spec, inputs, places, events) -> Cells:
     """Eq 4-22's discrete abstraction by simulation: the structure of the cells of ``spec.bands``.
 
     ``rhs(t, x, u)`` is the continuous model, ``x0`` its state (the states not partitioned start
@@ -215,4 +213,4 @@ def simulate_cells(rhs, x0, idx, spec, inputs, places, events) -> Abstraction:
                     structure[ei, c, nxt] = 1.0
             if spec.self_loops and stays[ei, c]:
                 structure[ei, c, c] = 1.0
-    return Abstraction(structure, stays, leaves, tuple(places), tuple(events))
+    return Cells(structure, stays, leaves, tuple(places), tuple(events))

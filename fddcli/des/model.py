@@ -186,7 +186,8 @@ def lower(loaded, rebuild: bool = False) -> Automaton:
     if spec.abstraction is not None:
         from .two_tank import abstract
 
-        result = abstract(spec.abstraction, places, events, rebuild, _folder(loaded.file))
+        result = abstract(spec.abstraction, places, events, rebuild, _folder(loaded.file),
+                          model=spec.name or loaded.file, composition=spec.composition, loaded=loaded)
         structure = result.structure
         extra["abstraction"] = result
     auto = Automaton(tuple(places), tuple(events), structure, q0, observable, tuple(fault_class),

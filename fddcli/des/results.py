@@ -6,9 +6,17 @@ arrays and loaded objects ride along as ``meta(json=False)`` fields. Standard li
 """
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Literal
 
 from ..result import Result, meta, result, unit
+
+if TYPE_CHECKING:  # the non-JSON fields' types (their hints are never evaluated at run time)
+    import numpy as np
+
+    from ..data import Table
+    from ..spec.document import Loaded
+    from .abstraction import Cells
+    from .automaton import Automaton
 
 Composition = Literal["max-min", "max-product"]
 
@@ -34,7 +42,13 @@ class SelfLoop(Result):
 
 @result
 class Abstraction(Result):
-    """The abstraction's transitions compared entry by entry with the thesis' Table 4.3."""
+    """The abstraction's transitions compared entry by entry with the thesis' Table 4.3.
+
+    Beyond the document: the ``cells`` (transition structure and how each cell behaved, also as the
+    properties ``structure``, ``stays``, ``leaves_domain``, ``places``, ``events``); ``stale``, the spec
+    stored a result for other settings (ignored); the des ``spec`` it was built from; the lowered
+    ``automaton`` whose structure it is (``fddcli.api.abstract``; None in the automaton's own copy).
+    """
 
     version: Literal[1] = 1
     model: str
@@ -47,7 +61,30 @@ class Abstraction(Result):
     agree: int = meta(minimum=0)
     differ: int = meta(minimum=0)
     self_loops: list[SelfLoop]
-    loaded: Any = meta(json=False, default=None)  # (loaded spec, automaton, abstraction)
+    cells: Cells = meta(json=False)
+    stale: bool = meta(json=False)
+    spec: Loaded | None = meta(json=False)
+    automaton: Automaton | None = meta(json=False)
+
+    @property
+    def structure(self):
+        return self.cells.structure
+
+    @property
+    def stays(self):
+        return self.cells.stays
+
+    @property
+    def leaves_domain(self):
+        return self.cells.leaves_domain
+
+    @property
+    def places(self) -> tuple:
+        return self.cells.places
+
+    @property
+    def events(self) -> tuple:
+        return self.cells.events
 
 
 @result
@@ -68,8 +105,8 @@ class Observability(Result):
     below_threshold: int = meta(minimum=0)
     rows_below: list[int] = meta(description="file rows (header = 1) with FO below the threshold; the first 1000")
     undefined_rows: list[int] = meta(description="file rows whose places are all 0; the first 1000")
-    fo: Any = meta(json=False, default=None)
-    table: Any = meta(json=False, default=None)
+    fo: np.ndarray | None = meta(json=False)  # None when streamed
+    table: Table | None = meta(json=False)
 
 
 @result

@@ -22,7 +22,8 @@ import json
 import numpy as np
 
 from ..errors import did_you_mean
-from .abstraction import Abstraction, simulate_cells
+from .abstraction import Cells, simulate_cells
+from .results import Abstraction, SelfLoop, TransitionEntry
 
 #: Table 4.3 as printed (row = from, column = to; entries list the events, '' = 0).
 #: Transcribed from the OCR of both copies of the table (the crisp f(...) and the
@@ -136,7 +137,8 @@ def settings_key(spec, places, events, base=None) -> str:
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def abstract(spec, places, events, rebuild: bool = False, base=None) -> Abstraction:
+def abstract(spec, places, events, rebuild: bool = False, base=None, *, model: str, composition: str,
+             loaded=None) -> Abstraction:
     """The discrete abstraction of eq 4-22: the stored result when its key is current, else simulated.
 
     Parameters
@@ -147,19 +149,42 @@ def abstract(spec, places, events, rebuild: bool = False, base=None) -> Abstract
     rebuild : bool
         Simulate even when the spec stores a current result.
     base : the folder a plant spec named by ``model`` is relative to.
+    model, composition : the name and composition of the model the abstraction is lowered into.
+    loaded : the des spec (``fdd des abstract --write`` stores the result in its text).
     """
     from .abstraction import is_plant_model, simulate_plant
 
     key = settings_key(spec, places, events, base)
     stored = spec.computed
     if stored is not None and not rebuild and stored.key == key:
-        return _from_stored(spec, stored, places, events, key)
+        return report(spec, _from_stored(spec, stored, places, events), "stored", key, False, model, composition,
+                      loaded)
     r = simulate_plant(spec, places, events, base) if is_plant_model(spec) else simulate(spec, places, events)
-    return Abstraction(r.structure, r.stays, r.leaves_domain, r.places, r.events, "simulated",
-                       stored is not None and stored.key != key, key)
+    return report(spec, r, "simulated", key, stored is not None and stored.key != key, model, composition, loaded)
 
 
-def _from_stored(spec, stored, places, events, key) -> Abstraction:
+def report(spec, cells: Cells, source: str, key: str, stale: bool, model: str, composition: str,
+           loaded=None) -> Abstraction:
+    """The abstraction ``cells`` as its result: its transitions compared entry by entry with Table 4.3
+    (a plant spec's abstraction lists its transitions with nothing to agree with) and its self-loops."""
+    from .abstraction import is_plant_model
+
+    rows = compare_with_thesis(cells) if not is_plant_model(spec) else [
+        {"from": cells.places[i], "to": cells.places[j], "thesis": [], "agree": False,
+         "fdd": [cells.events[e] for e in range(len(cells.events)) if cells.structure[e, i, j] > 0]}
+        for i in range(len(cells.places)) for j in range(len(cells.places))
+        if i != j and cells.structure[:, i, j].any()]
+    agree = sum(r["agree"] for r in rows)
+    loops = [SelfLoop(place=p, events=[cells.events[e] for e in range(len(cells.events)) if cells.stays[e, k]])
+             for k, p in enumerate(cells.places) if cells.stays[:, k].any()]
+    return Abstraction(model=model, composition=composition, source=source, key=key,
+                       transitions=[TransitionEntry(from_=r["from"], to=r["to"], fdd=r["fdd"], thesis=r["thesis"],
+                                                    agree=r["agree"]) for r in rows],
+                       agree=agree, differ=len(rows) - agree, self_loops=loops, cells=cells, stale=stale,
+                       spec=loaded, automaton=None)
+
+
+def _from_stored(spec, stored, places, events) -> Cells:
     pi = {p: k for k, p in enumerate(places)}
     ei = {e: k for k, e in enumerate(events)}
     m, n = len(events), len(places)
@@ -176,7 +201,7 @@ def _from_stored(spec, stored, places, events, key) -> Abstraction:
     if spec.self_loops:
         e, c = np.nonzero(stays)
         structure[e, c, c] = 1.0
-    return Abstraction(structure, stays, leaves, tuple(places), tuple(events), "stored", False, key)
+    return Cells(structure, stays, leaves, tuple(places), tuple(events))
 
 
 def computed_yaml(abst: Abstraction, key: str, indent: str = "  ") -> str:
@@ -233,7 +258,7 @@ def _indent(line: str) -> int:
     return len(line) - len(line.lstrip(" "))
 
 
-def simulate(spec, places, events) -> Abstraction:
+def simulate(spec, places, events) -> Cells:
     """Build the discrete abstraction of eq 4-22 by simulation from every cell under every event
     (:func:`fddcli.des.abstraction.simulate_cells`, the construction any plant spec's abstraction uses)."""
     p = dict(DEFAULTS) | dict(spec.parameters)
@@ -258,7 +283,7 @@ def level_signs(u: tuple[float, float]) -> tuple[int, int]:
     return s1, s2
 
 
-def qualitative(spec, places, events) -> Abstraction:
+def qualitative(spec, places, events) -> Cells:
     """The sign abstraction of eq 4-22: from each cell, the neighbouring and diagonal moves its signs allow.
 
     Under an event with level signs (s1, s2) (:func:`level_signs`) a cell
@@ -290,11 +315,10 @@ def qualitative(spec, places, events) -> Abstraction:
                     stays[ei, c] = True
                     if spec.self_loops:
                         structure[ei, c, c] = 1.0
-    return Abstraction(structure, stays, leaves, tuple(places), tuple(events), "qualitative", False,
-                       settings_key(spec, places, events))
+    return Cells(structure, stays, leaves, tuple(places), tuple(events))
 
 
-def compare_with_thesis(abst: Abstraction) -> list[dict]:
+def compare_with_thesis(abst: Cells | Abstraction) -> list[dict]:
     """Cell-by-cell comparison of the off-diagonal structure with Table 4.3.
 
     Returns one entry per (from, to) pair where either side has a transition:
