@@ -11,7 +11,7 @@ from fddcli.estimate.identify import IdentifyOptions, identify
 from fddcli.estimate.sensitivity import build_model, integrate, segment_index
 from fddcli.estimate.symbolic import diff
 from fddcli.data import Table
-from fddcli.plants import expr as E
+from fddcli import expr as E
 from fddcli.plants.build import build
 from fddcli.simulate.run import simulate
 from fddcli.spec.document import load_spec

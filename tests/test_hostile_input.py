@@ -73,7 +73,7 @@ def test_a_constant_that_is_fine_is_not_an_error(cli, tmp_path):
 
 @pytest.mark.parametrize("op,count,col", [("/", 900, 7), ("+", 6000, 7), ("*", 250, 7)])
 def test_long_operator_chains_are_bounded_by_the_tree_height(cli, tmp_path, op, count, col):
-    from fddcli.plants.expr import MAX_HEIGHT
+    from fddcli.expr import MAX_HEIGHT
 
     eq = op.join(["x"] * count)
     p = _plant(tmp_path, eq=eq)

@@ -28,11 +28,12 @@ LAYERS: dict[str, float] = {
     "resources": 0,  # where the shipped specs, data and man pages are (checkout or wheel; stdlib)
     "result": 0,  # the frozen result model (to_dict, JSON Schema) every layer defines its results with (stdlib)
     "spec": 1, "rules": 1,
+    "expr": 1,  # the safe expression language every spec expression goes through (stdlib and errors only)
     "compile": 3,
     "tune": 3.5,  # tuning rule bases from data (fdd rules tune): over compile, whose engine scores candidates
-    # fuzzylite-semantics engine: it compiles Function terms through plants' safe expression language,
-    # so it sits above plants; compile_any dispatches to compile (MATLAB) or to it
-    "fl": 4.5,
+    # fuzzylite-semantics engine: it compiles Function terms through the expression language and sits
+    # over compile, whose compile_any dispatches to compile (MATLAB) or to it
+    "fl": 3.5,
     "des": 4, "plants": 4,
     "simulate": 5,
     "detect": 6, "estimate": 6,
@@ -48,7 +49,7 @@ LAYERS: dict[str, float] = {
 }
 #: exec of code fdd generates itself (never of spec text), with the reason
 EXEC_ALLOWED: dict[str, str] = {
-    "fddcli/plants/expr/codegen.py": "compiles a function from an ast.Module built from a checked expression tree",
+    "fddcli/expr/codegen.py": "compiles a function from an ast.Module built from a checked expression tree",
 }
 HEAVY = ("numpy", "scipy", "numba", "skfuzzy", "matplotlib")
 

@@ -118,7 +118,7 @@ def _feedthrough(plant: Plant, spec, outputs: Sequence[str], inputs: Sequence[in
                         return f"'{o}' reads input '{plant.inputs[i]}' (D)"
         return None
     if spec is not None and getattr(spec, "type", None) == "ode":
-        from ..plants import expr as E
+        from .. import expr as E
 
         for o in outputs:
             seen: set[str] = set()
@@ -177,7 +177,7 @@ def build_model(plant: Plant, faults: Sequence[str], spec=None, outputs: Sequenc
 
 def _symbolic(plant: Plant, spec, faults, rows, outputs):
     """Compile f, f_x, f_f (and g, g_x, g_f) from the spec's trees (symbolic derivatives)."""
-    from ..plants import expr as E
+    from .. import expr as E
     from .symbolic import diff, is_zero
 
     states, inputs, params = plant.states, plant.inputs, plant.param_names

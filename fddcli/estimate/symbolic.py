@@ -1,6 +1,6 @@
 """Symbolic derivatives of plant expression trees (forward sensitivities, eq 2-18).
 
-The plant's equations are trees of :mod:`fddcli.plants.expr` (numbers, names,
+The plant's equations are trees of :mod:`fddcli.expr` (numbers, names,
 unary/binary operators, calls of the whitelisted functions). :func:`diff`
 returns the tree of ∂e/∂v with the usual rules and light simplification
 (0 + a = a, 0·a = 0, 1·a = a), so the compiled sensitivity right-hand side
@@ -8,15 +8,15 @@ is about as short as a hand-written one. Definitions are differentiated once
 each and referred to by name (the chain rule through ``definitions``).
 
 Each function's derivative rule is in the language's one function table
-(:data:`fddcli.plants.expr.FUNCTIONS`); the non-smooth ones give one-sided
+(:data:`fddcli.expr.FUNCTIONS`); the non-smooth ones give one-sided
 derivatives there, and comparisons here give 0.
 """
 from __future__ import annotations
 
 from typing import Mapping
 
-from ..plants import expr as E
-from ..plants.expr.nodes import ONE, ZERO, add, call, div, is_zero, mul, neg, power, sub
+from .. import expr as E
+from ..expr.nodes import ONE, ZERO, add, call, div, is_zero, mul, neg, power, sub
 
 
 def diff(node, var: str, known: Mapping[str, str | None]):
@@ -24,7 +24,7 @@ def diff(node, var: str, known: Mapping[str, str | None]):
 
     Parameters
     ----------
-    node : an expression tree (``fddcli.plants.expr`` nodes).
+    node : an expression tree (``fddcli.expr`` nodes).
     var : the name differentiated by.
     known : definition name -> the name of its derivative by ``var`` (a
         definition already differentiated), or None where that derivative is 0.

@@ -6,7 +6,7 @@ persists from sample to sample, which is what fuzzylite's engine state is:
 output's aggregated degree, and a ``Function`` term reads any variable's
 current value.  Terms are parameter rows in fuzzylite's order; antecedents
 are postfix programs over propositions; ``Function`` formulas (fdd's
-expression language, checked by :func:`fddcli.plants.expr.parse`) become
+expression language, checked by :func:`fddcli.expr.parse`) become
 postfix byte code that the kernel interprets, so no spec text is ever
 executed.
 """
@@ -182,7 +182,7 @@ def _activation(text: str) -> tuple[int, int, float, int]:
 
 
 def _bytecode(node, slots: dict[str, int], ops: list[int], args: list[float]) -> None:
-    from ..plants import expr as E
+    from .. import expr as E
 
     if isinstance(node, E.Num):
         ops.append(OP_CONST)
@@ -228,7 +228,7 @@ def parse_function(expression: str, names: list[str], span: Span | None):
     SpecError
         E60x issues of fdd's expression language, at the term.
     """
-    from ..plants import expr as E
+    from .. import expr as E
 
     try:
         tree = E.parse(expression)

@@ -42,7 +42,7 @@ _FL_FUNCTIONS = {"sqrt": ops._sqrt, "exp": ops._exp, "log": ops._log, "sin": lam
 
 def _formula_value(node, env: dict) -> float:
     """A Function formula's value: the expression language's tree walk with fuzzylite's numeric rules."""
-    from ..plants import expr as E
+    from .. import expr as E
 
     return E.evaluate(node, env, div=ops._div, power=ops._pow, functions=_FL_FUNCTIONS)
 

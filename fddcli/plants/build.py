@@ -19,7 +19,7 @@ from ..errors import IssueList, Span, did_you_mean
 from .faults import Fault
 from ..spec.loader import SourceMap
 from ..spec.plant import PlantSpec
-from . import expr as E
+from .. import expr as E
 from .checks import check_scenarios
 from .core import Loop, Plant
 

@@ -4,7 +4,7 @@ A plant is one of three types (``type``):
 
 * ``ode`` — state equations and outputs as expressions over declared states,
   inputs, parameters and component faults (the safe language of
-  :mod:`fddcli.plants.expr`);
+  :mod:`fddcli.expr`);
 * ``state_space`` — matrices A, B, C, D (continuous, or discrete with ``dt``);
 * ``network`` — a static gas network: nodes, pipes with the Weymouth flow law,
   consumers (section 3.6).

@@ -217,7 +217,7 @@ def _add_fault(b: _Builder, eq: str, fault: str) -> None:
 def _ode(spec, plant, smap, b: _Builder, dname, signal, measured) -> list[str]:
     """Equations of an ``ode`` plant; returns the unknowns it adds (the definitions of signals or faults)."""
     from ..estimate.symbolic import diff
-    from ..plants import expr as E
+    from .. import expr as E
 
     component = [f for f, d in spec.faults.items() if d.kind == "component"]
     params = dict(spec.parameters)
@@ -279,7 +279,7 @@ def _ode(spec, plant, smap, b: _Builder, dname, signal, measured) -> list[str]:
 
 
 def _value(tree, env) -> float:
-    from ..plants import expr as E
+    from .. import expr as E
 
     try:
         v = E.evaluate(tree, env)
@@ -290,7 +290,7 @@ def _value(tree, env) -> float:
 
 def _nonzero(tree, envs) -> bool:
     """Whether a partial derivative is nonzero somewhere among the sample points (kept if never finite)."""
-    from ..plants import expr as E
+    from .. import expr as E
 
     if isinstance(tree, E.Num):
         return tree.value != 0.0

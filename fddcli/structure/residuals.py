@@ -73,7 +73,7 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
     what it contains). Differential constraints are left out: they are
     integrated, never evaluated.
     """
-    from ..plants import expr as E
+    from .. import expr as E
 
     zero = E.Num(0.0, 0)
     faults = {f: zero for f in spec.faults}
@@ -115,7 +115,7 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
 
 
 def _substitute(node, table: dict):
-    from ..plants import expr as E
+    from .. import expr as E
 
     if isinstance(node, E.Name) and node.id in table:
         return table[node.id]
@@ -124,8 +124,8 @@ def _substitute(node, table: dict):
 
 def _linear(row_x, names, row_u, ins):
     """The tree of Σ a_c x_c + Σ b_c u_c over the nonzero entries of a state-space row."""
-    from ..plants import expr as E
-    from ..plants.expr.nodes import add, mul
+    from .. import expr as E
+    from ..expr.nodes import add, mul
 
     acc = E.Num(0.0, 0)
     for coef, name in list(zip(row_x, names)) + list(zip(row_u, ins)):
@@ -155,7 +155,7 @@ class Bank:
     """
 
     def __init__(self, spec, plant, structure, plans: list[Plan]):
-        from ..plants import expr as E
+        from .. import expr as E
 
         trees = equation_trees(spec, plant, structure)
         self.plant, self.plans = plant, plans
@@ -203,8 +203,8 @@ class Bank:
         """The solve steps compiled: each run of explicit blocks into one function (the chain of its
         definitions, in order), each implicit block into its residual and Jacobian."""
         from ..estimate.symbolic import diff
-        from ..plants import expr as E
-        from ..plants.expr.nodes import is_zero
+        from .. import expr as E
+        from ..expr.nodes import is_zero
 
         out: list[_Block] = []
         run: list[tuple[str, str]] = []

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fddcli.plants import expr as E
+from fddcli import expr as E
 
 SYMS = {"x": E.Symbol("x", 0), "y": E.Symbol("x", 1), "a": E.Symbol("p", 0), "t": E.Symbol("t")}
 
