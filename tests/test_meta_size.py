@@ -87,7 +87,6 @@ PENDING: dict[str, str] = {
     "fddcli/fl/kernel.py::_mu": NUMBA,
     "fddcli/fl/kernel.py::_sample": NUMBA,
     "fddcli/fl/kernel.py::process_rows": NUMBA + ", 207 lines",
-    "fddcli/tune/anfis.py::train": "10",
 }
 
 

@@ -83,7 +83,7 @@ def test_with_a_check_set_the_result_is_the_least_check_error_epoch():
     tree = initial_system("grid:2", X, Y[:, 0], COLUMNS[:4], "y")
     checked = check_fuzzy(load_tree(tree, SourceMap("<t>"), ("fuzzy",)))["tuned"]
     # a step size of 0.2 overshoots: the check error rises after the first epochs
-    best, history, chosen, _, _ = anfis.train(checked.system, checked.rules, X, Y, 8, step=0.2,
+    best, history, chosen, _, _ = anfis.train(checked.system, checked.rules, X, Y, anfis.Hybrid(8, step=0.2),
                                               check=(CHECK[:, :4], CHECK[:, 4:]))
     checks = [e.validation for e in history]
     assert chosen == int(np.argmin(checks)) + 1 and chosen < 8

@@ -189,9 +189,8 @@ def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
             if progress is not None:
                 progress(epoch)
             return tuned, tuple(rules), [epoch], 1
-        tuned, history, chosen, _, _ = anfis.train(system, rules, X, Y, epochs, check=check,
-                                                   consequents="consequents" in parts, premises="mf" in parts,
-                                                   progress=progress)
+        hybrid = anfis.Hybrid(epochs, consequents="consequents" in parts, premises="mf" in parts)
+        tuned, history, chosen, _, _ = anfis.train(system, rules, X, Y, hybrid, check=check, progress=progress)
         return tuned, tuple(rules), history, chosen
     par = Parametrisation(system, rules, parts)
     if par.size == 0:

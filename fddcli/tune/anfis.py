@@ -115,10 +115,30 @@ def premise_gradient(system, structure: Structure, X: np.ndarray, Y: np.ndarray,
     return np.concatenate([G[:, t] @ dmu[t] for t in range(len(dmu))]) if dmu else np.zeros(0)
 
 
-def train(system, rules, X: np.ndarray, Y: np.ndarray, epochs: int, *, check: tuple | None = None,
-          consequents: bool = True, premises: bool = True, step: float = INITIAL_STEP,
+@dataclass(frozen=True)
+class Hybrid:
+    """The settings of hybrid learning: how many epochs, which passes, the initial step size.
+
+    Attributes
+    ----------
+    epochs : int
+        Number of epochs (>= 1).
+    consequents, premises : bool
+        Solve the consequents by least squares (forward pass) / move the premises by gradient
+        (backward pass).
+    step : float
+        The initial step size ``kappa`` (eq. 15).
+    """
+
+    epochs: int
+    consequents: bool = True
+    premises: bool = True
+    step: float = INITIAL_STEP
+
+
+def train(system, rules, X: np.ndarray, Y: np.ndarray, hybrid: Hybrid, *, check: tuple | None = None,
           progress: Callable[[Epoch], None] | None = None):
-    """Hybrid learning for ``epochs`` epochs.
+    """Hybrid learning for ``hybrid.epochs`` epochs.
 
     Parameters
     ----------
@@ -126,14 +146,10 @@ def train(system, rules, X: np.ndarray, Y: np.ndarray, epochs: int, *, check: tu
         A MATLAB-semantics Sugeno system and its resolved rules.
     X, Y : (n, N), (n, O) float64
         Training inputs and targets.
-    epochs : int
-        Number of epochs (>= 1).
+    hybrid : Hybrid
+        Epochs, passes and initial step size.
     check : (Xc, Yc), optional
         The check (validation) set.
-    consequents, premises : bool
-        Solve the consequents by least squares / move the premises by gradient.
-    step : float
-        The initial step size.
     progress : callable, optional
         Called with each :class:`Epoch` as it ends.
 
@@ -147,13 +163,14 @@ def train(system, rules, X: np.ndarray, Y: np.ndarray, epochs: int, *, check: tu
     par = Parametrisation(system, rules, ["mf"])
     theta = par.x0.copy()
     history: list[Epoch] = []
-    rule = StepSize(step)
+    rule = StepSize(hybrid.step)
     best = (np.inf, 0, system, theta)
+    epochs = hybrid.epochs
     for k in range(1, epochs + 1):
         current, _ = par.apply(theta)
         mu, dmu = memberships(current, structure, X, grad=True)  # layers 1-2 once per epoch
         w, parts = firing(structure, mu, grad=True)
-        if consequents:
+        if hybrid.consequents:
             current = with_consequents(current, lse.solve(current, structure, X, Y, w))
         trn = rmse(Y, sugeno_outputs(current, structure, X, w))
         chk = rmse(check[1], sugeno_outputs(current, structure, check[0])) if check is not None else None
@@ -164,7 +181,7 @@ def train(system, rules, X: np.ndarray, Y: np.ndarray, epochs: int, *, check: tu
         history.append(epoch)
         if progress is not None:
             progress(epoch)
-        if premises and par.size and k < epochs:
+        if hybrid.premises and par.size and k < epochs:
             g = premise_gradient(current, structure, X, Y, (mu, dmu, w, parts))
             norm = float(np.linalg.norm(g))
             if norm > 0.0 and np.isfinite(norm):
