@@ -64,6 +64,20 @@ def partitioned(spec, plant) -> list[int]:
     return [plant.states.index(s) for s in names]
 
 
+def check_inputs(inputs: dict, events, what: str, smap, issues, problem) -> None:
+    """Every event has its ``what`` in ``abstraction.inputs`` (E510), every entry there names an event
+    (E502) and ``problem(event, values)`` finds nothing wrong with its values (else its E510 message)."""
+    for e in events:
+        if e not in inputs:
+            issues.add("E510", f"event '{e}' has no {what} in 'abstraction.inputs'",
+                       smap.span(("abstraction", "inputs")))
+    for e, u in inputs.items():
+        if e not in events:
+            issues.add("E502", f"unknown event '{e}' in 'abstraction.inputs'", smap.span(("abstraction", "inputs", e)))
+        elif (why := problem(e, u)) is not None:
+            issues.add("E510", why, smap.span(("abstraction", "inputs", e)))
+
+
 def check_cells(bands, labels, places, smap, issues) -> bool:
     """Each band list (``labels``: what it partitions, e.g. "state 'h1'") has at least two increasing
     edges, and the cells they make are as many as the model's places (E510 into ``issues``); False
@@ -118,16 +132,9 @@ def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
         return
     if not check_cells(spec.bands, [f"state '{s}'" for s in names], places, smap, issues):
         return
-    for e in events:
-        if e not in spec.inputs:
-            issues.add("E510", f"event '{e}' has no input values in 'abstraction.inputs'",
-                       smap.span(("abstraction", "inputs")))
-    for e, u in spec.inputs.items():
-        if e not in events:
-            issues.add("E502", f"unknown event '{e}' in 'abstraction.inputs'", smap.span(("abstraction", "inputs", e)))
-        elif len(u) != len(plant.inputs):
-            issues.add("E510", f"the inputs of '{e}' must be {len(plant.inputs)} values "
-                       f"({', '.join(plant.inputs)}), but found '{u}'", smap.span(("abstraction", "inputs", e)))
+    check_inputs(spec.inputs, events, "input values", smap, issues,
+                 lambda e, u: None if len(u) == len(plant.inputs) else
+                 f"the inputs of '{e}' must be {len(plant.inputs)} values ({', '.join(plant.inputs)}), but found '{u}'")
 
 
 def simulate_plant(spec, places, events, base):

@@ -57,7 +57,7 @@ def check_abstraction(spec, places, events, smap, issues, base=None) -> None:
     """Semantic checks of an ``abstraction`` section (E510), collected into ``issues``; a
     ``model`` naming a plant spec (relative to the folder ``base``) is checked by
     :func:`fddcli.des.abstraction.check_plant_abstraction`."""
-    from .abstraction import check_cells, check_plant_abstraction, is_plant_model
+    from .abstraction import check_cells, check_inputs, check_plant_abstraction, is_plant_model
 
     if is_plant_model(spec):
         check_plant_abstraction(spec, places, events, smap, issues, base)
@@ -78,16 +78,9 @@ def check_abstraction(spec, places, events, smap, issues, base=None) -> None:
     for p in unknown:
         issues.add("E510", f"unknown two-tank parameter '{p}'; expected F, A, s or g",
                    smap.span(("abstraction", "parameters", p)))
-    for e in events:
-        if e not in spec.inputs:
-            issues.add("E510", f"event '{e}' has no valve setting in 'abstraction.inputs'",
-                       smap.span(("abstraction", "inputs")))
-    for e, u in spec.inputs.items():
-        if e not in events:
-            issues.add("E502", f"unknown event '{e}' in 'abstraction.inputs'", smap.span(("abstraction", "inputs", e)))
-        elif len(u) != 2 or any(v not in (0, 1) for v in u):
-            issues.add("E510", f"valve setting of '{e}' must be two values 0 or 1 (u1, u2), but found '{u}'",
-                       smap.span(("abstraction", "inputs", e)))
+    check_inputs(spec.inputs, events, "valve setting", smap, issues,
+                 lambda e, u: None if len(u) == 2 and all(v in (0, 1) for v in u) else
+                 f"valve setting of '{e}' must be two values 0 or 1 (u1, u2), but found '{u}'")
     if spec.computed is not None:
         _check_stored(spec.computed, places, events, smap, issues)
 
