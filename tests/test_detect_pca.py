@@ -153,16 +153,16 @@ def test_contributions_sum_to_statistics_and_rbc_isolates_a_sensor_fault():
     z = (x - model.mean) / model.scale
     t2, spe, _ = statistics(z[None, :], model)
     c = contributions(z, model)
-    assert sum(d["contribution"] for d in c["spe"]) == pytest.approx(spe[0], rel=1e-9)
-    assert sum(d["contribution"] for d in c["t2"]) == pytest.approx(t2[0], rel=1e-9)
-    assert c["spe"][0]["variable"] == "x4"
+    assert sum(d.contribution for d in c["spe"]) == pytest.approx(spe[0], rel=1e-9)
+    assert sum(d.contribution for d in c["t2"]) == pytest.approx(t2[0], rel=1e-9)
+    assert c["spe"][0].variable == "x4"
     # the RBC of the faulty variable is the SPE removed by reconstructing it along its direction
     p = model.loadings[:, :2]
     ct = np.eye(6) - p @ p.T
     xi = np.eye(6)[:, 4]
     f = (xi @ ct @ z) / (xi @ ct @ xi)
     zr = z - f * xi
-    assert c["spe"][0]["rbc"] == pytest.approx(spe[0] - zr @ ct @ zr, rel=1e-9)
+    assert c["spe"][0].rbc == pytest.approx(spe[0] - zr @ ct @ zr, rel=1e-9)
 
 
 def test_lagged_rbc_groups_the_lags_of_a_variable():
@@ -171,11 +171,11 @@ def test_lagged_rbc_groups_the_lags_of_a_variable():
     z = np.zeros(model.width)
     z[[1, 4]] = 3.0  # x1 at k-1 and at k
     c = contributions(z, model)
-    assert {d["variable"] for d in c["spe"]} == {"x0", "x1", "x2"}
-    assert c["spe"][0]["variable"] == "x1"
+    assert {d.variable for d in c["spe"]} == {"x0", "x1", "x2"}
+    assert c["spe"][0].variable == "x1"
     _, spe, _ = statistics(z[None, :], model)
     # reconstructing both lags of the only disturbed variable removes all of SPE
-    assert c["spe"][0]["rbc"] == pytest.approx(spe[0], rel=1e-6)
+    assert c["spe"][0].rbc == pytest.approx(spe[0], rel=1e-6)
 
 
 def test_monitor_yaml_round_trips_exactly():

@@ -81,7 +81,7 @@ def test_tied_spe_contributions_are_reported_as_a_tie(cli, tmp_path):
     w = m.loadings[:, 2]
     # one residual direction w: reconstructing any variable removes all of SPE, (w·x)², for each
     for row in c["spe"]:
-        assert row["rbc"] == pytest.approx(float(w @ x) ** 2, rel=1e-9)
+        assert row.rbc == pytest.approx(float(w @ x) ** 2, rel=1e-9)
     assert leaders(c["spe"]) == ["y1", "y2", "y3"]
     assert len(leaders(c["t2"])) == 1
     train, data, mon = tmp_path / "train.csv", tmp_path / "data.csv", tmp_path / "m.yaml"
@@ -327,12 +327,13 @@ def test_the_detector_stays_above_the_healthy_noise_and_says_what_it_then_misses
     assert code == 0
     iso = {t["type"]: t["isolated"] for t in doc["training_isolation"]}
     # the 2 mm bias is 2 sigma of the sensor noise: under the detector by design, and the warning names it
-    assert iso == {"a_leak1=1e-05": ["a_leak1"], "clog12=0.2": ["clog12"], "pump1=0.2": ["pump1"], "bias_y2=0.002": []}
+    assert iso == {"a_leak1=1e-05": ["a_leak1_or_pump1"], "clog12=0.2": ["clog12"], "pump1=0.2": ["a_leak1_or_pump1"],
+                   "bias_y2=0.002": []}
     assert "misses 'bias_y2 20 % (0.002 m)' (isolated: none)" in err
-    # the leak and the pump loss enter only tank 1's balance: the extraction says the rules may confuse them
+    # the leak and the pump loss enter only tank 1's balance: the extraction says the diagnoser names their group
     assert ("note: the training faults 'a_leak1' and 'pump1' cannot be told apart: no residual of the plant is "
-            "sensitive to one and not to the other (fdd structure isolability), so the rules may name one for "
-            "the other") in err.splitlines()
+            "sensitive to one and not to the other (fdd structure isolability), so the diagnoser names them as one "
+            "answer, the place 'a_leak1_or_pump1' (a_leak1 or pump1)") in err.splitlines()
 
 
 def test_place_thresholds_follow_the_trained_size(extracted):
@@ -343,8 +344,9 @@ def test_place_thresholds_follow_the_trained_size(extracted):
     # (with the old 0.25 against size/nominal a 20 % clog could never be isolated); pump1 has no
     # nominal: its size is a fraction of its bounds' width 1, the degree the value 0.2 itself
     assert {n: p.threshold for n, p in places.items()} == pytest.approx(
-        {"a_leak1": 0.1, "clog12": 0.1, "pump1": 0.1, "bias_y2": 0.1})
-    assert all(p.faults == [n] for n, p in places.items())
+        {"a_leak1_or_pump1": 0.1, "clog12": 0.1, "bias_y2": 0.1})
+    assert {n: p.faults for n, p in places.items()} == {"a_leak1_or_pump1": ["a_leak1", "pump1"], "clog12": ["clog12"],
+                                                        "bias_y2": ["bias_y2"]}
 
 
 def test_rules_carry_readable_names(extracted):
@@ -369,9 +371,11 @@ def test_a_report_grades_the_extracted_diagnoser(extracted, tmp_path):
     rep = build_report(inputs, {})  # the place -> fault mapping from the diagnoser spec the sidecar names
     verdict = " ".join(str(b) for b in rep.sections[0].blocks)
     assert "declares no plant faults" not in verdict
-    assert "clog12" in verdict and "match the simulated fault" in verdict
+    # a place that alarmed on the way and ended back at 0 is not an isolated fault (fdd diagnose's rule)
+    assert "fault: clog12 " in verdict and "— matches the simulated fault" in verdict
     # the same through assess with the mapping the written spec declares
-    by = {f.fault: f for f in assess(inputs, {p: [p] for p in ("a_leak1", "clog12", "pump1", "bias_y2")}).findings}
+    by = {f.fault: f for f in assess(inputs, {"a_leak1_or_pump1": ["a_leak1", "pump1"], "clog12": ["clog12"],
+                                              "bias_y2": ["bias_y2"]}).findings}
     assert by["clog12"].what == "isolated" and by["clog12"].truth == "matches"
 
 

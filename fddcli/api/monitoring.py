@@ -7,7 +7,7 @@ from typing import Sequence
 from ..errors import DataError, Named, OptionError
 from ..resources import spec_path
 from .common import LoadCache, as_table, cached, input_name, is_loaded
-from .results import Contribution, Detection, FirstAlarm, MonitorSummary, VarianceRow
+from ..detect.results import Detection, MonitorSummary
 
 
 def monitor_text(model) -> str:
@@ -72,17 +72,9 @@ def load_monitor(path, *, cache: LoadCache | None = None):
 
 def monitor_summary(monitor) -> MonitorSummary:
     """A monitor's settings and variance table like the thesis' Table 3.1 (``fdd pca show``)."""
-    from ..detect.pca import variance_table
+    from ..detect.pca import summary
 
-    name = input_name(monitor, "<monitor>")
-    model = load_monitor(monitor)
-    rows = variance_table(model.eigenvalues)
-    return MonitorSummary(
-        monitor=name, columns=list(model.columns), lags=model.lags, samples=model.samples,
-        components=model.components, rank=model.rank, confidence=model.confidence, t2_limit=model.t2_limit,
-        spe_limit=model.spe_limit, spe_limit_method=model.spe_limit_method,
-        table=[VarianceRow(pc=int(r[0]), eigenvalue=float(r[1]), variance=float(r[2]), cumulative=float(r[3]))
-               for r in rows])
+    return summary(load_monitor(monitor), input_name(monitor, "<monitor>"))
 
 
 def _check_monitor_columns(header: tuple[str, ...], model, file: str, ignored: list[str]) -> list[int]:
@@ -108,8 +100,7 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
     nothing) in ``fmt``, or to ``out`` (a text stream) as CSV. ``cache``: see :func:`load_monitor`.
     """
     from ..data import iter_table_chunks
-    from ..detect.pca import contributions
-    from ..detect.stream import STATISTICS, MonitorStream, stream_detect
+    from ..detect.stream import STATISTICS, MonitorStream, detection, stream_detect
 
     if statistic not in STATISTICS:
         raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "statistic")
@@ -119,16 +110,6 @@ def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk
     chunks = ([as_table(data)] if not isinstance(data, (str, os.PathLike))
               else iter_table_chunks(str(data), chunk_rows, follow=follow))
     ignored: list[str] = []
-    run = stream_detect(stream, chunks, out if out is not None else output, fmt, follow,
-                        lambda header, file: _check_monitor_columns(header, model, file, ignored))
-    file = run.file if run.file is not None else input_name(data, "<table>")
-    evaluated = max(stream.samples - model.lags + 1, 0)
-    rate = stream.alarms / evaluated if evaluated else 0.0
-    first = None
-    if stream.first_alarm is not None:
-        fa = stream.first_alarm
-        contrib = {k: [Contribution(**c) for c in v] for k, v in contributions(fa.row, model).items()}
-        first = FirstAlarm(sample=fa.sample, time=run.first_time, t2=fa.t2, spe=fa.spe, contributions=contrib)
-    return Detection(data=file, monitor=name, statistic=statistic, persist=persist, samples=stream.samples,
-                     evaluated=evaluated, alarms=stream.alarms, alarm_rate=rate, t2_limit=model.t2_limit,
-                     spe_limit=model.spe_limit, first_alarm=first, **({"ignored": ignored} if ignored else {}))
+    file = stream_detect(stream, chunks, out if out is not None else output, fmt, follow,
+                         lambda header, where: _check_monitor_columns(header, model, where, ignored))
+    return detection(stream, file if file is not None else input_name(data, "<table>"), name, ignored)

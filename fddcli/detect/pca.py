@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import DataError
+from .results import Contribution, MonitorSummary, VarianceRow
 
 #: an eigenvalue at or below this fraction of the largest is numerically zero
 #: (e.g. the balanced three-phase voltages of Table 3.1, where va + vb + vc = 0)
@@ -284,7 +285,7 @@ def statistics(xs: np.ndarray, model: PcaModel) -> tuple[np.ndarray, np.ndarray,
     return t2, spe, spe_scaled
 
 
-def contributions(x: np.ndarray, model: PcaModel) -> dict[str, list[dict]]:
+def contributions(x: np.ndarray, model: PcaModel) -> dict[str, list[Contribution]]:
     """Variable contributions to SPE and T² of one autoscaled data-matrix row.
 
     Per monitored column (its lags summed):
@@ -306,7 +307,7 @@ def contributions(x: np.ndarray, model: PcaModel) -> dict[str, list[dict]]:
     -------
     dict
         ``{"spe": [...], "t2": [...]}``, each a list of
-        ``{"variable", "contribution", "rbc"}`` sorted by decreasing ``rbc``.
+        :class:`~fddcli.detect.results.Contribution` sorted by decreasing ``rbc``.
     """
     a = model.components
     p = model.loadings[:, :a]
@@ -316,15 +317,15 @@ def contributions(x: np.ndarray, model: PcaModel) -> dict[str, list[dict]]:
     half_t2 = (p / np.sqrt(lam)) @ p.T
     m = len(model.columns)
     groups = [np.arange(j, model.width, m) for j in range(m)]
-    out: dict[str, list[dict]] = {}
+    out: dict[str, list[Contribution]] = {}
     for name, mat, half in (("spe", m_spe, m_spe), ("t2", m_t2, half_t2)):
         c = (half @ x) ** 2
         mx = mat @ x
         rows = []
         for col, g in zip(model.columns, groups):
             rbc = float(mx[g] @ np.linalg.pinv(mat[np.ix_(g, g)]) @ mx[g])
-            rows.append({"variable": col, "contribution": float(c[g].sum()), "rbc": rbc})
-        out[name] = sorted(rows, key=lambda d: -d["rbc"])
+            rows.append(Contribution(variable=col, contribution=float(c[g].sum()), rbc=rbc))
+        out[name] = sorted(rows, key=lambda d: -d.rbc)
     return out
 
 
@@ -399,8 +400,8 @@ def leaders(rows) -> list[str]:
     to within :data:`TIE_TOLERANCE`, in alphabetical order (round-off orders them otherwise). Three
     variables and two PCs always tie for SPE: reconstructing any one of them removes the single
     residual direction's whole share, so no variable stands out."""
-    rbc = [r["rbc"] if isinstance(r, dict) else r.rbc for r in rows]
-    name = [r["variable"] if isinstance(r, dict) else r.variable for r in rows]
+    rbc = [r.rbc for r in rows]
+    name = [r.variable for r in rows]
     if not rbc:
         return []
     top = rbc[0]
@@ -413,6 +414,17 @@ def variance_table(eigenvalues: np.ndarray) -> np.ndarray:
     lam = np.asarray(eigenvalues, dtype=np.float64)
     pct = 100.0 * lam / lam.sum()
     return np.column_stack([np.arange(1, lam.size + 1), lam, pct, np.cumsum(pct)])
+
+
+def summary(model: PcaModel, name: str) -> MonitorSummary:
+    """A monitor's settings and variance table like the thesis' Table 3.1 (``fdd pca show``); ``name``
+    is the monitor file's."""
+    return MonitorSummary(
+        monitor=name, columns=list(model.columns), lags=model.lags, samples=model.samples,
+        components=model.components, rank=model.rank, confidence=model.confidence, t2_limit=model.t2_limit,
+        spe_limit=model.spe_limit, spe_limit_method=model.spe_limit_method,
+        table=[VarianceRow(pc=int(r[0]), eigenvalue=float(r[1]), variance=float(r[2]), cumulative=float(r[3]))
+               for r in variance_table(model.eigenvalues)])
 
 
 def model_from_spec(spec) -> PcaModel:

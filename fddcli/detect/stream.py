@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .pca import PcaModel, autoscale, lagged_matrix, projection, raw_statistics
+from .pca import PcaModel, autoscale, contributions, lagged_matrix, projection, raw_statistics
+from .results import Detection, FirstAlarm
 
 #: ``--statistic`` choices: which exceedance raises the alarm
 STATISTICS = ("t2", "spe", "either", "both")
@@ -25,16 +26,6 @@ class ChunkResult:
     spe: np.ndarray
     spe_scaled: np.ndarray
     alarm: np.ndarray  # int8, 0 or 1
-
-
-@dataclass
-class FirstAlarm:
-    """The first alarmed sample and its autoscaled data-matrix row (for contributions)."""
-
-    sample: int
-    t2: float
-    spe: float
-    row: np.ndarray
 
 
 def exceedance_runs(exceed: np.ndarray, carry: int) -> np.ndarray:
@@ -80,8 +71,9 @@ class MonitorStream:
         self.alarms = 0
         self.first_alarm: FirstAlarm | None = None
 
-    def push(self, y: np.ndarray) -> ChunkResult:
-        """Evaluate the raw rows ``y`` (shape (n, m), the monitor's columns in order)."""
+    def push(self, y: np.ndarray, time: np.ndarray | None = None) -> ChunkResult:
+        """Evaluate the raw rows ``y`` (shape (n, m), the monitor's columns in order) at ``time`` (n,),
+        when the input has it: the first alarm is recorded with its time and the contributions to it."""
         model, lags = self.model, self.model.lags
         n = y.shape[0]
         buf = np.concatenate([self._tail, y]) if lags > 1 else y
@@ -105,7 +97,9 @@ class MonitorStream:
             if hits.size and self.first_alarm is None:
                 i = int(hits[0])
                 row = autoscale(x[i - lo], model.mean, model.scale)
-                self.first_alarm = FirstAlarm(self.samples + i, float(t2[i]), float(spe[i]), row)
+                self.first_alarm = FirstAlarm(sample=self.samples + i, time=None if time is None else float(time[i]),
+                                              t2=float(t2[i]), spe=float(spe[i]),
+                                              contributions=contributions(row, model), row=row)
             self.alarms += int(hits.size)
         if lags > 1:
             self._tail = buf[-(lags - 1):].copy()
@@ -115,14 +109,6 @@ class MonitorStream:
 
 #: the per-sample columns of ``fdd detect`` (after ``time`` when the input has one)
 OUTPUT_COLUMNS = ("t2", "t2_limit", "spe", "spe_limit", "alarm", "spe_scaled")
-
-
-@dataclass
-class DetectRun:
-    """What :func:`stream_detect` saw: the input's name and the time of the first alarm."""
-
-    file: str
-    first_time: float | None
 
 
 class _TextSink:
@@ -139,7 +125,7 @@ class _TextSink:
 
 
 def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None, follow: bool = False,
-                  check_columns=None) -> DetectRun:
+                  check_columns=None) -> str | None:
     """Push tables through ``stream`` chunk by chunk, writing the per-sample statistics.
 
     Parameters
@@ -154,7 +140,8 @@ def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None,
 
     Returns
     -------
-    DetectRun
+    str or None
+        The input's name (None without a chunk).
     """
     import contextlib
 
@@ -162,7 +149,6 @@ def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None,
 
     model = stream.model
     t2_limit, spe_limit = float(model.t2_limit), float(model.spe_limit)
-    first_time = None
     file = None
     with contextlib.ExitStack() as stack:
         out = None
@@ -178,11 +164,7 @@ def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None,
                     styles[cols.index("alarm")] = "number"
                     out = (_TextSink(output, cols, styles) if hasattr(output, "write") else
                            stack.enter_context(open_table(output, cols, fmt, styles, follow)))
-            had_alarm = stream.first_alarm is not None
-            start = stream.samples
-            res = stream.push(chunk.data[:, idx])
-            if not had_alarm and stream.first_alarm is not None and time_col is not None:
-                first_time = float(chunk.data[stream.first_alarm.sample - start, time_col])
+            res = stream.push(chunk.data[:, idx], None if time_col is None else chunk.data[:, time_col])
             if out is not None:
                 n = res.alarm.size
                 blocks = [res.t2, np.full(n, t2_limit), res.spe, np.full(n, spe_limit),
@@ -190,4 +172,17 @@ def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None,
                 if time_col is not None:
                     blocks.insert(0, chunk.data[:, time_col])
                 out.write(np.column_stack(blocks))
-    return DetectRun(file, first_time)
+    return file
+
+
+def detection(stream: MonitorStream, file: str, monitor: str, ignored: list[str]) -> Detection:
+    """The summary of a monitoring run (``fdd detect``): alarm rate over the evaluated samples (the
+    first ``lags - 1`` have no complete lagged row), limits and the first alarm; ``ignored`` are the
+    data columns the monitor does not know (left out of the document when there are none)."""
+    model = stream.model
+    evaluated = max(stream.samples - model.lags + 1, 0)
+    return Detection(data=file, monitor=monitor, statistic=stream.statistic, persist=stream.persist,
+                     samples=stream.samples, evaluated=evaluated, alarms=stream.alarms,
+                     alarm_rate=stream.alarms / evaluated if evaluated else 0.0, t2_limit=model.t2_limit,
+                     spe_limit=model.spe_limit, first_alarm=stream.first_alarm,
+                     **({"ignored": ignored} if ignored else {}))
