@@ -23,8 +23,12 @@ fdd's figure includes its start-up (Python, typer, pydantic, numpy and polars: ~
 loads numba's cached kernels). The load average at the start and the end is printed: other jobs on
 the machine inflate both figures.
 
+``--tree DIR`` runs the fdd of another checkout (for example ``git archive COMMIT | tar -x -C DIR``)
+beside this one on the same inputs, one after the other for each command, so a before/after
+comparison sees the same load and the same floor.
+
 Usage: ``python bench/bench_io.py [--rows 1000000] [--mem-rows 3000000,10000000]
-[--latency-rows 50] [--no-mem]``
+[--latency-rows 50] [--no-mem] [--tree DIR]``
 """
 from __future__ import annotations
 
@@ -66,10 +70,11 @@ _RSS_PROBE = ("import resource, subprocess, sys; rc = subprocess.call(sys.argv[1
               "sys.exit(rc)")
 
 
-def run_fdd(args: list[str]) -> tuple[float, float, float]:
-    """(wall seconds, CPU seconds, peak RSS in MB) of one fdd subprocess."""
+def run_fdd(args: list[str], tree: Path = REPO) -> tuple[float, float, float]:
+    """(wall seconds, CPU seconds, peak RSS in MB) of one fdd subprocess (the fdd of checkout ``tree``)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-c", _RSS_PROBE, *FDD, *args], env=ENV, cwd=REPO,
+    proc = subprocess.Popen([sys.executable, "-c", _RSS_PROBE, *FDD, *args], env={**ENV, "PYTHONPATH": str(tree)},
+                            cwd=tree,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)  # CPU of the probe and of fdd (the probe's is ~0.02 s)
     dt = time.perf_counter() - t0
@@ -88,9 +93,10 @@ _WARM_PROBE = ("import os, sys, time; from fddcli.cli.app import main; args = sy
                "sys.stderr.write('\\nfdd-warm %r %r\\n' % (time.perf_counter() - w, time.process_time() - c))")
 
 
-def run_warm(args: list[str]) -> tuple[float, float]:
+def run_warm(args: list[str], tree: Path = REPO) -> tuple[float, float]:
     """(wall, CPU seconds) of an fdd command run in a process that has run it once already."""
-    proc = subprocess.run([sys.executable, "-c", _WARM_PROBE, "-q", *args], env=ENV, cwd=REPO,
+    proc = subprocess.run([sys.executable, "-c", _WARM_PROBE, "-q", *args], env={**ENV, "PYTHONPATH": str(tree)},
+                          cwd=tree,
                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if "fdd-warm " not in proc.stderr:
         raise SystemExit(f"fdd {' '.join(args)} failed: {proc.stderr}")
@@ -150,7 +156,7 @@ def inputs(tmp: str, rows: int, ext: str) -> dict:
     return paths
 
 
-def bench_e2e(tmp: str, rows: int, ext: str) -> None:
+def bench_e2e(tmp: str, rows: int, ext: str, trees: dict[str, Path]) -> None:
     p = inputs(tmp, rows, ext)
     out = os.path.join(tmp, f"out{ext}")
     rules = str(REPO / "specs" / "motor_bearing.yaml")
@@ -158,32 +164,37 @@ def bench_e2e(tmp: str, rows: int, ext: str) -> None:
              ("eval", ["eval", p["eval"], "-r", rules, "-o", out], p["eval"], 6),
              ("observability", ["observability", p["fo"], "-o", out], p["fo"], 2)]
     for name, args, src, out_cols in cases:
-        fdd = min((run_fdd(args)[:2] for _ in range(2)), key=lambda r: r[1])
         flo = min((floor(src, out_cols, os.path.join(tmp, f"floor{ext}")) for _ in range(2)), key=lambda r: r[1])
-        warm = run_warm(args)
-        print(f"{name:14s} {ext[1:]:7s} fdd {rows / fdd[1]:10,.0f} rows/CPU-s (wall {fdd[0]:5.2f} s)   polars "
-              f"read+write floor {rows / flo[1]:10,.0f} rows/CPU-s (wall {flo[0]:5.2f} s)   "
-              f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x   without start-up "
-              f"{warm[1]:.2f} CPU-s ({warm[0]:.2f} s wall): {warm[1] / flo[1]:.2f}x CPU, {warm[0] / flo[0]:.2f}x wall; "
-              f"load {os.getloadavg()[0]:.1f}", flush=True)
+        for label, tree in trees.items():
+            fdd = min((run_fdd(args, tree)[:2] for _ in range(2)), key=lambda r: r[1])
+            warm = run_warm(args, tree)
+            print(f"{name + label:14s} {ext[1:]:7s} fdd {rows / fdd[1]:10,.0f} rows/CPU-s (wall {fdd[0]:5.2f} s)   polars "
+                  f"read+write floor {rows / flo[1]:10,.0f} rows/CPU-s (wall {flo[0]:5.2f} s)   "
+                  f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x   without start-up "
+                  f"{warm[1]:.2f} CPU-s ({warm[0]:.2f} s wall): {warm[1] / flo[1]:.2f}x CPU, "
+                  f"{warm[0] / flo[0]:.2f}x wall; load {os.getloadavg()[0]:.1f}", flush=True)
 
 
-def bench_memory(tmp: str, sizes: list[int]) -> None:
+def bench_memory(tmp: str, sizes: list[int], trees: dict[str, Path]) -> None:
     rules = str(REPO / "specs" / "motor_bearing.yaml")
     for rows in sizes:
         p = inputs(tmp, rows, ".csv")
-        t_fo, c_fo, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")])
-        t_ev, c_ev, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")])
-        t_de, c_de, rss_de = run_fdd(["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o",
-                                      os.path.join(tmp, "de_out.csv")])
-        print(f"peak RSS  {rows:>12,} rows   observability (10 places) {rss_fo:6.0f} MB ({t_fo:5.1f} s)   "
-              f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)   detect {rss_de:6.0f} MB ({t_de:5.1f} s)")
-        # the same runs against the floor of the same file: fdd's start-up is then a small share
-        for name, key, out_cols, (wall, cpu) in (("detect", "detect", 6, (t_de, c_de)), ("eval", "eval", 6, (t_ev, c_ev)),
-                                                 ("observability", "fo", 2, (t_fo, c_fo))):
-            flo = floor(p[key], out_cols, os.path.join(tmp, "floor.csv"))
-            print(f"  {name:14s} {rows:>12,} rows   fdd {rows / wall:10,.0f} rows/s wall ({cpu:6.2f} CPU-s)   "
-                  f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, wall {wall / flo[0]:.2f}x", flush=True)
+        floors = {key: floor(p[key], out_cols, os.path.join(tmp, "floor.csv")) for key, out_cols in
+                  (("detect", 6), ("eval", 6), ("fo", 2))}
+        for label, tree in trees.items():
+            t_fo, c_fo, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")], tree)
+            t_ev, c_ev, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")], tree)
+            t_de, c_de, rss_de = run_fdd(["detect", p["detect"], "-m", p["monitor"], "--exit-zero", "-o",
+                                          os.path.join(tmp, "de_out.csv")], tree)
+            print(f"peak RSS{label}  {rows:>12,} rows   observability (10 places) {rss_fo:6.0f} MB ({t_fo:5.1f} s)   "
+                  f"eval {rss_ev:6.0f} MB ({t_ev:5.1f} s)   detect {rss_de:6.0f} MB ({t_de:5.1f} s)")
+            # the same runs against the floor of the same file: fdd's start-up is then a small share
+            for name, key, (wall, cpu) in (("detect", "detect", (t_de, c_de)), ("eval", "eval", (t_ev, c_ev)),
+                                           ("observability", "fo", (t_fo, c_fo))):
+                flo = floors[key]
+                print(f"  {name + label:14s} {rows:>12,} rows   fdd {rows / wall:10,.0f} rows/s wall ({cpu:6.2f} CPU-s)   "
+                      f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, "
+                      f"wall {wall / flo[0]:.2f}x; load {os.getloadavg()[0]:.1f}", flush=True)
         for name in ("fo", "eval", "detect"):
             os.unlink(p[name])
 
@@ -217,14 +228,16 @@ def main() -> None:
     ap.add_argument("--mem-rows", default="3000000,10000000")
     ap.add_argument("--latency-rows", type=int, default=50)
     ap.add_argument("--no-mem", action="store_true")
+    ap.add_argument("--tree", type=Path, help="another checkout whose fdd runs beside this one (before/after)")
     args = ap.parse_args()
+    trees = {"": REPO} if args.tree is None else {"": REPO, f" [{args.tree.name}]": args.tree.resolve()}
     print("load average at the start: %.2f %.2f %.2f (1, 5, 15 min; %d cores)" % (*os.getloadavg(), os.cpu_count()))
     with tempfile.TemporaryDirectory(prefix="fdd-bench-io.") as tmp:
         for ext in (".csv", ".parquet"):
-            bench_e2e(tmp, args.rows, ext)
+            bench_e2e(tmp, args.rows, ext, trees)
         bench_latency(args.latency_rows)
         if not args.no_mem:
-            bench_memory(tmp, [int(x) for x in args.mem_rows.split(",")])
+            bench_memory(tmp, [int(x) for x in args.mem_rows.split(",")], trees)
     print("load average at the end: %.2f %.2f %.2f" % os.getloadavg())
 
 
