@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Iterable, Sequence
+from typing import Sequence
 
 
 @dataclass(frozen=True)
@@ -34,12 +34,6 @@ class FaultAssessment:
         Largest degree over the run.
     method : str
         What produced it, e.g. ``"fdes"``, ``"fdeds"``, ``"inverse-model"``.
-    interval : tuple of float or None
-        Optional uncertainty interval of the degree (estimation).
-    estimate : float or None
-        The estimated fault value in its own unit (estimation; None otherwise).
-    unit : str
-        Unit of ``estimate`` (the fault's declared unit).
     """
 
     name: str
@@ -49,9 +43,6 @@ class FaultAssessment:
     first_time: float | None
     peak: float
     method: str
-    interval: tuple[float, float] | None = None
-    estimate: float | None = None
-    unit: str = ""
 
     def as_dict(self) -> dict:
         """A JSON-safe mapping (no NaN: non-finite numbers become None)."""
@@ -59,14 +50,11 @@ class FaultAssessment:
         for k, v in d.items():
             if isinstance(v, float) and not math.isfinite(v):
                 d[k] = None
-        if self.interval is not None:
-            d["interval"] = [float(x) for x in self.interval]
         return d
 
 
 def rank_faults(names: Sequence[str], degrees: Sequence[float], peaks: Sequence[float],
                 first_times: Sequence[float | None], method: str,
-                intervals: Iterable[tuple[float, float] | None] | None = None,
                 keep: Sequence[bool] | None = None) -> list[FaultAssessment]:
     """Rank faults by priority: highest final degree first, then peak, then earliest time.
 
@@ -76,8 +64,6 @@ def rank_faults(names: Sequence[str], degrees: Sequence[float], peaks: Sequence[
         Per-fault name, final degree, peak degree and first threshold-crossing time.
     method : str
         Recorded in each assessment.
-    intervals : iterable, optional
-        Per-fault uncertainty intervals.
     keep : sequence of bool, optional
         Only faults with ``keep[i]`` true are returned (e.g. those above threshold).
 
@@ -87,14 +73,13 @@ def rank_faults(names: Sequence[str], degrees: Sequence[float], peaks: Sequence[
         Sorted by rank (1 first).
     """
     n = len(names)
-    ivs = list(intervals) if intervals is not None else [None] * n
     sel = [i for i in range(n) if keep is None or keep[i]]
     inf = float("inf")
     sel.sort(key=lambda i: (-float(degrees[i]), -float(peaks[i]),
                             inf if first_times[i] is None else float(first_times[i]), names[i]))
     return [FaultAssessment(name=names[i], degree=float(degrees[i]), percent=100.0 * float(degrees[i]),
                             rank=r + 1, first_time=None if first_times[i] is None else float(first_times[i]),
-                            peak=float(peaks[i]), method=method, interval=ivs[i])
+                            peak=float(peaks[i]), method=method)
             for r, i in enumerate(sel)]
 
 
