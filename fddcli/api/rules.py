@@ -98,14 +98,11 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     """
     name = input_name(rules, "<rules>")
     program = load_rules(rules, kind)
-    table = as_table(data)
-    X = table.select(program.input_names)
-    Y, missing = program.evaluate_counted(X)
-    from ..compile.stream import EvalSummary
+    from ..compile.stream import EvalStream
 
-    run = EvalSummary()  # the summary evaluate_stream keeps, so both give the same document
-    run.add(Y, missing)
-    return _evaluation(name, program, run, X=X, Y=Y)
+    stream = EvalStream(program)  # evaluate_stream's, fed one block
+    X, Y = stream.push(as_table(data))
+    return _evaluation(name, program, stream.summary, X=X, Y=Y)
 
 
 def evaluate_stream(rules, data, output=None, write: bool = True, *, kind: str | None = None,

@@ -1,8 +1,8 @@
 """``fdd eval`` over a table of any length: chunk by chunk, each chunk written when done.
 
-Rule evaluation is row-wise (no state), so the chunked result is the single-pass
-result; only the summary (count, min, sum, max per output, rows with no rule
-fired) is carried across chunks.
+Rule evaluation is row-wise (no state but a fuzzylite engine's), so the chunked result is
+the single-pass result, which is this stream fed one block (:class:`EvalStream`); only the
+summary (count, min, sum, max per output, rows with no rule fired) is carried across chunks.
 """
 from __future__ import annotations
 
@@ -37,6 +37,28 @@ class EvalSummary:
                     "max": float(self.maxs[j])} for j, n in enumerate(names)}
 
 
+class EvalStream:
+    """Evaluate consecutive chunks of one data set: :meth:`push` a table, get its inputs and outputs.
+
+    The one evaluation of ``fdd eval``: :func:`evaluate_stream` pushes every chunk of a file, the
+    in-memory :func:`fddcli.api.evaluate` pushes its whole table once; ``summary`` is carried
+    across pushes (a fuzzylite engine carries its state too).
+    """
+
+    def __init__(self, program):
+        self.program = program
+        self.summary = EvalSummary()
+        self._evaluate = program.run()
+
+    def push(self, table) -> tuple[np.ndarray, np.ndarray]:
+        """Inputs ``X`` (n, n_inputs) selected from ``table`` and their outputs ``Y`` (n, n_outputs)."""
+        self.summary.file = table.file
+        X = table.select(self.program.input_names)
+        Y, missing = self._evaluate(X)
+        self.summary.add(Y, missing)
+        return X, Y
+
+
 def evaluate_stream(program, data: str, output: str | None, write: bool = True, *, fmt: str | None = None,
                     chunk_rows: int = 65536, follow: bool = False) -> EvalSummary:
     """Evaluate compiled ``program`` over every row of ``data`` and write inputs + outputs.
@@ -59,18 +81,14 @@ def evaluate_stream(program, data: str, output: str | None, write: bool = True, 
 
     from ..data import iter_table_chunks, open_table
 
-    summary = EvalSummary()
+    stream = EvalStream(program)
     columns = list(program.input_names) + list(program.output_names)
-    evaluate = program.run()  # one run over every chunk (a fuzzylite engine carries its state)
     with contextlib.ExitStack() as stack:
         out = None
         for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
-            summary.file = chunk.file
-            X = chunk.select(program.input_names)
-            Y, missing = evaluate(X)
-            summary.add(Y, missing)
+            X, Y = stream.push(chunk)
             if write:
                 if out is None:  # opened once the first chunk is good: a bad header writes nothing
                     out = stack.enter_context(open_table(output, columns, fmt, follow=follow))
                 out.write(np.hstack([X, Y]))
-    return summary
+    return stream.summary
