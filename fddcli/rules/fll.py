@@ -565,14 +565,10 @@ def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
         return _write_fuzzylite(name, system)
     readable = format_rules(rules, "readable", len(system.inputs), len(system.outputs))
     snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
-    lines = [f"Engine: {name}"]
-    if system.description:
-        lines.append(f"  description: {_line(system.description)}")
+    lines = _heading("Engine", name, system.description)
     for kind, variables in (("InputVariable", system.inputs), ("OutputVariable", system.outputs)):
         for var in variables:
-            lines += [f"{kind}: {var.name}"]
-            if var.description:
-                lines.append(f"  description: {_line(var.description)}")
+            lines += _heading(kind, var.name, var.description)
             lines += ["  enabled: true", f"  range: {' '.join(format_number(v) for v in var.range)}",
                       "  lock-range: false"]
             if kind == "OutputVariable":
@@ -590,18 +586,19 @@ def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _heading(kind: str, name: str, description: str | None) -> list[str]:
+    """``Kind: name`` and its ``description:`` line when it has one (an engine's or a variable's)."""
+    return [f"{kind}: {name}"] + ([f"  description: {_line(description)}"] if description else [])
+
+
 def _write_fuzzylite(name: str, system) -> str:
     snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
     snorm["none"] = tnorm["none"] = "none"
     weighted = _inverse(_WEIGHTED)
-    lines = [f"Engine: {name}"]
-    if system.description:
-        lines.append(f"  description: {_line(system.description)}")
+    lines = _heading("Engine", name, system.description)
     for kind, variables in (("InputVariable", system.inputs), ("OutputVariable", system.outputs)):
         for var in variables:
-            lines += [f"{kind}: {var.name}"]
-            if var.description:
-                lines.append(f"  description: {_line(var.description)}")
+            lines += _heading(kind, var.name, var.description)
             lines += [f"  enabled: {_flag_text(var.enabled)}",
                       f"  range: {' '.join(format_number(v) for v in var.range)}",
                       f"  lock-range: {_flag_text(var.lock_range)}"]
