@@ -393,8 +393,12 @@ def fault_bars(names: list[str], created: np.ndarray, estimated: np.ndarray, tit
     return fig
 
 
-def encode(fig, fmt: str = "png") -> bytes:
-    """Render ``fig`` as PNG or SVG bytes (deterministic: no date or software metadata)."""
+def encode(fig, fmt: str = "png", svg_text: str = "path") -> bytes:
+    """Render ``fig`` as PNG or SVG bytes (deterministic: no date or software metadata).
+
+    ``svg_text`` is matplotlib's ``svg.fonttype``: ``path`` draws text as outlines, ``none``
+    keeps it as text.
+    """
     import io
 
     from matplotlib import rc_context
@@ -403,7 +407,7 @@ def encode(fig, fmt: str = "png") -> bytes:
     FigureCanvasAgg(fig)
     buf = io.BytesIO()
     if fmt == "svg":
-        with rc_context({"svg.hashsalt": "fdd", "svg.fonttype": "path"}):
+        with rc_context({"svg.hashsalt": "fdd", "svg.fonttype": svg_text}):
             fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
     else:
         fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})

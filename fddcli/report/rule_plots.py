@@ -12,7 +12,7 @@
 The curves come from fdd's own evaluators (MATLAB or fuzzylite semantics, as
 the system says): the membership functions, the compiled engine and the
 reference interpreters; matplotlib is imported inside the functions and no
-pyplot state is used.  :func:`render` writes SVG (text kept as text, so the
+pyplot state is used.  :func:`rules_plot` writes SVG (text kept as text, so the
 term names can be searched) or PNG bytes, deterministically.
 """
 from __future__ import annotations
@@ -333,23 +333,6 @@ def _aggregate(system, var, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.maximum(a, b)
 
 
-def render(fig, fmt: str) -> bytes:
-    """SVG (text kept as text) or PNG bytes of ``fig``, without run-dependent metadata."""
-    import io
-
-    from matplotlib import rc_context
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    FigureCanvasAgg(fig)
-    buf = io.BytesIO()
-    if fmt == "svg":
-        with rc_context({"svg.hashsalt": "fdd", "svg.fonttype": "none"}):
-            fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None})
-    else:
-        fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
-    return buf.getvalue()
-
-
 def rules_plot(checked, program=None, surface: tuple[str, str] | None = None, output: str | None = None,
                at: dict[str, float] | None = None, fmt: str = "svg") -> bytes:
     """The picture ``fdd rules plot`` draws, as bytes: memberships, a surface or the rule view.
@@ -369,4 +352,6 @@ def rules_plot(checked, program=None, surface: tuple[str, str] | None = None, ou
         fig = rule_view_figure(checked, at)
     else:
         fig = membership_figure(checked)
-    return render(fig, fmt)
+    from .plots import encode
+
+    return encode(fig, fmt, svg_text="none")  # SVG text kept as text
