@@ -13,7 +13,7 @@ executed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -240,19 +240,13 @@ def parse_function(expression: str, names: list[str], span: Span | None):
     return tree
 
 
-@dataclass(eq=False)
 class _Terms:
     """Every variable's terms as parameter rows, in slot order (the first step of :func:`lower_fl`)."""
 
-    index: dict = field(default_factory=dict)  # (slot, term name) -> term row
-    codes: list = field(default_factory=list)
-    classes: list = field(default_factory=list)  # fuzzylite class names
-    heights: list = field(default_factory=list)
-    p0: list = field(default_factory=list)
-    plen: list = field(default_factory=list)
-    params: list = field(default_factory=list)
-    fn_ops: list = field(default_factory=list)
-    fn_arg: list = field(default_factory=list)
+    def __init__(self):
+        self.index: dict[tuple[int, str], int] = {}  # (slot, term name) -> term row
+        self.classes: list[str] = []  # fuzzylite class names
+        self.codes, self.heights, self.p0, self.plen, self.params, self.fn_ops, self.fn_arg = ([] for _ in range(7))
 
 
 def _lower_terms(variables, slots, where, n_in, issues) -> _Terms:
@@ -290,22 +284,17 @@ def _lower_terms(variables, slots, where, n_in, issues) -> _Terms:
     return terms
 
 
-@dataclass(eq=False)
 class _Rules:
-    """The rule blocks as postfix antecedents, consequents and block rows (the second step of :func:`lower_fl`)."""
+    """The rule blocks as postfix antecedents, consequents and block rows (the second step of :func:`lower_fl`).
 
-    props: list = field(default_factory=list)  # (slot, term, hedge start, hedge count)
-    hedges: list = field(default_factory=list)
-    ant_ops: list = field(default_factory=list)
-    a0: list = field(default_factory=list)
-    alen: list = field(default_factory=list)
-    chain: list = field(default_factory=list)
-    weights: list = field(default_factory=list)
-    c0: list = field(default_factory=list)
-    clen: list = field(default_factory=list)
-    concs: list = field(default_factory=list)  # (output, term, hedge start, hedge count)
-    blocks: list = field(default_factory=list)
-    uses: list = field(default_factory=list)  # per output: (term, block, rule span) of its consequents
+    ``props`` and ``concs`` hold ``(slot or output, term, hedge start, hedge count)``; ``uses[o]``
+    the ``(term, block, rule span)`` of output ``o``'s consequents.
+    """
+
+    def __init__(self, n_out: int):
+        (self.props, self.hedges, self.ant_ops, self.a0, self.alen, self.chain, self.weights, self.c0, self.clen,
+         self.concs, self.blocks) = ([] for _ in range(11))
+        self.uses: list[list[tuple]] = [[] for _ in range(n_out)]
 
     def antecedent(self, node, block, rule, slots, term_index, issues) -> None:
         """Append ``node``'s postfix program; E410 for a connective its block does not have."""
@@ -329,7 +318,7 @@ class _Rules:
 
 def _lower_rules(system, checked, slots, term_index, n_in, issues) -> _Rules:
     """Every block's rules: antecedent programs, weights, consequents; a block row per block."""
-    rules = _Rules(uses=[[] for _ in system.outputs])
+    rules = _Rules(len(system.outputs))
     for b, ((block, _), block_rules) in enumerate(zip(system.fl_blocks(), checked.blocks)):
         r0 = len(rules.weights)
         for rule in block_rules:
