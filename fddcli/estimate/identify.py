@@ -23,10 +23,9 @@ import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 from ..plants.core import Plant
-from ..priority import rank_faults
 from .sensitivity import (ESTIMABLE, NOT_ESTIMABLE, SensitivityModel, choose_substeps, input_noise_gain, integrate,
                           integrate_states, segment_index, state_sensitivities)
-from .results import Collinear, EstimatedFault, Identification, NoiseLevel, Onset, Start, Trigger, Uncertainty
+from .results import Collinear, Identification, NoiseLevel, Onset, Start, Trigger, Uncertainty, ranked
 
 #: the trigger threshold, in noise levels (RMS of the fault-free residual over the baseline)
 DEFAULT_TRIGGER = 5.0
@@ -724,30 +723,15 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     return Identification(
         plant=plant.name, fit=fit, signals=list(signals), window=[float(t[0]), float(t[-1])], trigger=trig,
         segments=[[float(a), float(b)] for a, b in seg_times], converged=bool(ok), cost=best.cost, substeps=sub,
-        starts=runs, faults=_estimated(plant, names, values, interval, spread, scale_fault,
-                                       onset.time if onset else t_in, method),
+        starts=runs,
+        faults=ranked(plant, names, values[:, -1], scale_fault, onset.time if onset else t_in, "identification",
+                      interval[:, -1], spread=[[float(v) for v in r] for r in spread[:, -1]],
+                      segments=[[float(v) for v in r] for r in values], interval_method=[method] * q),
         adequate=adq.adequate, adequacy=adq, noise=noise, uncertainty=uncertainty, onset=onset,
         initial_state=None if x0_best is None else dict(zip(signals, (float(v) for v in x0_best))),
         fault_found=True, collinear=[Collinear(faults=[a, b], correlation=rho) for a, b, rho in collinear],
         names=tuple(names), values=values, interval=interval, spread=spread, message=best.message,
         undetermined=undetermined)
-
-
-def _estimated(plant: Plant, names, values, interval, spread, scale, t_fault, method) -> list[EstimatedFault]:
-    """The faults ranked by the last segment's degree (estimate / :func:`fault_scale`), with their
-    interval, spread over the starts and estimate per segment."""
-    from ..plants.faults import fault_column
-
-    q = len(names)
-    last = values[:, -1]
-    degrees = last / scale
-    idx = {nm: j for j, nm in enumerate(names)}
-    return [EstimatedFault(name=a.name, column=fault_column(a.name), estimate=float(last[j]),
-                           unit=plant.faults[a.name].unit, percent=a.percent, degree=a.degree, rank=a.rank,
-                           interval=[float(v) for v in interval[j, -1]], spread=[float(v) for v in spread[j, -1]],
-                           segments=[float(v) for v in values[j]], interval_method=method)
-            for a in rank_faults(list(names), degrees, degrees, [t_fault] * q, "identification")
-            for j in (idx[a.name],)]
 
 
 def collinear_pairs(cov: np.ndarray, names: Sequence[str], limit: float = COLLINEAR):

@@ -32,8 +32,7 @@ import numpy as np
 
 from ..errors import DataError, Named, NumericalError, UsageError
 from ..plants.core import Plant
-from ..priority import rank_faults
-from .results import Adequacy, EstimatedFault, Inversion, Root
+from .results import Adequacy, Inversion, Root, ranked
 from .uncertainty import WHITENESS_ALPHA
 
 
@@ -418,23 +417,10 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
     return Inversion(plant=plant.name, rows=rows, unknowns=st.n_unknowns, equations=st.n_equations, rank=int(rank),
                      solver=how, measured=list(cols), converged=bool(ok_rows.all()), cost=worst, starts=starts,
                      unique=not roots, rank_leak_free=int(rank_free), suggested_measurement=suggestion, roots=roots,
-                     faults=_estimated(plant, names, values, interval, scale), adequate=adq.adequate, adequacy=adq,
+                     faults=ranked(plant, names, values.mean(axis=0), scale, None, "inverse-model", interval),
+                     adequate=adq.adequate, adequacy=adq,
                      names=names, values=values, interval=interval, rows_converged=ok_rows, message=message,
                      table=table)
-
-
-def _estimated(plant: Plant, names, values, interval, scale) -> list[EstimatedFault]:
-    """The leaks ranked by degree (their mean over the rows / nominal), with their min/max over the rows."""
-    from ..plants.faults import fault_column
-
-    est = values.mean(axis=0)
-    degrees = est / scale
-    idx = {n: j for j, n in enumerate(names)}
-    return [EstimatedFault(name=a.name, column=fault_column(a.name), estimate=float(est[j]),
-                           unit=plant.faults[a.name].unit, percent=a.percent, degree=a.degree, rank=a.rank,
-                           interval=[float(v) for v in interval[j]])
-            for a in rank_faults(list(names), degrees, degrees, [None] * len(names), "inverse-model")
-            for j in (idx[a.name],)]
 
 
 #: the share of the leak-free misfit (cost) an adequate leak estimate may leave unexplained

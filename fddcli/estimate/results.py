@@ -37,6 +37,23 @@ class EstimatedFault(Result):
                                                             "newey-west or newey-west+input-noise")
 
 
+def ranked(plant, names, estimates, scale, first_time: float | None, method: str, intervals,
+           **per_fault) -> list[EstimatedFault]:
+    """The faults ``names`` ranked by degree, estimate (q,) / scale (q,) (:func:`fddcli.priority.rank_faults`),
+    each with its interval (q, 2) in its unit and the optional keys ``per_fault`` (each a list like
+    ``names``): the one builder of both estimators' faults."""
+    from ..plants.faults import fault_column
+    from ..priority import rank_faults
+
+    degrees = estimates / scale
+    idx = {n: j for j, n in enumerate(names)}
+    return [EstimatedFault(name=a.name, column=fault_column(a.name), estimate=float(estimates[j]),
+                           unit=plant.faults[a.name].unit, percent=a.percent, degree=a.degree, rank=a.rank,
+                           interval=[float(v) for v in intervals[j]], **{k: v[j] for k, v in per_fault.items()})
+            for a in rank_faults(list(names), degrees, degrees, [first_time] * len(names), method)
+            for j in (idx[a.name],)]
+
+
 @result
 class Collinear(Result):
     """Two candidate faults whose estimates are nearly collinear (their sizes trade off in the fit)."""
