@@ -220,3 +220,31 @@ def test_plain_lines_parse_to_what_the_row_by_row_parser_reads():
     assert read.parse_plain(finite, 4, False).tobytes() == read.parse_rows(finite, cols, "t", 2, False, False)[0].tobytes()
     for bad in ("", "  ", "1,2,3", "1,2,3,4,5", '1,"2",3,4', "1,,3,4", "1,x,3,4"):
         assert read.parse_plain(finite[:3] + [bad] + finite[3:], 4, True) is None, bad
+
+
+def test_residuals_on_a_pipe_loads_its_solvers_before_its_input_arrives(tmp_path):
+    """'simulate | residuals': residuals loads the ODE solvers while it waits for its input
+    (fddcli.cli.app.PIPE_WARM), not after the last row; the writer of the pipe here waits for them."""
+    sim = tmp_path / "sim.csv"
+    made = subprocess.run([sys.executable, "-m", "fddcli", "simulate", "specs/two_tank.yaml", "--duration", "20",
+                           "-o", str(sim)], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert made.returncode == 0, made.stderr
+    code = ("import os, sys, threading, time\n"
+            "r, w = os.pipe()\n"
+            "os.dup2(r, 0)\n"
+            "sys.stdin = os.fdopen(0, 'r')\n"
+            "early = []\n"
+            "def feed():\n"
+            "    t = time.monotonic()\n"
+            "    while 'scipy.integrate._ivp.lsoda' not in sys.modules and time.monotonic() - t < 60:\n"
+            "        time.sleep(0.01)\n"
+            "    early.append('scipy.integrate._ivp.lsoda' in sys.modules)\n"
+            f"    os.write(w, open({str(sim)!r}, 'rb').read())\n"
+            "    os.close(w)\n"
+            "threading.Thread(target=feed, daemon=True).start()\n"
+            "from fddcli.cli.app import main\n"
+            f"code = main(['-q', 'residuals', 'specs/two_tank.yaml', '-', '-o', {str(tmp_path / 'r.csv')!r}])\n"
+            "assert code == 0 and early == [True], (code, early)\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=180)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "r.csv").read_text().startswith("time,r.")
