@@ -1,9 +1,10 @@
 """Structural residuals (``fdd residuals --method structural``) and isolation by consistency (``fdd diagnose``).
 
 The property of issue 27: on a shipped plant, a scenario's fault alarms exactly the residuals whose
-fault signature holds it, and a healthy run alarms none, with the default thresholds (6 sigma of the
-residual equation's declared sensor noise). Where it does not hold the case is xfail(strict) with
-the measured numbers.
+fault signature holds it, and a healthy run alarms none, with the default selection (one set per
+signature, the smallest that runs at the operating point) and the default thresholds (calibrated on
+the plant's own healthy nominal runs, with and without its declared noise, seed 0; the runs here
+use seed 1).
 """
 from __future__ import annotations
 
@@ -45,48 +46,65 @@ def _alarmed(name, scenario, rows=None):
     return alarmed, expected, rep
 
 
-XF = pytest.mark.xfail
 CASES = [
     ("three_tank", "nominal"), ("three_tank", "leak1"), ("three_tank", "clog12"), ("three_tank", "bias_y2"),
     ("three_tank", "pump1_loss_pi"),
     ("dc_motor", "nominal"), ("dc_motor", "voltage_loss"), ("dc_motor", "current_bias"),
-    ("dc_motor", "current_bias_pi"),
-    pytest.param("dc_motor", "friction", marks=XF(strict=True, reason=(
-        "b_fric reaches r.MSO4 (y_i with w and i integrated from the measured va) only through the back emf "
-        "K w, K = 0.01: peak 0.65 of its threshold, while r.MSO1 reaches 19.7 times its own"))),
+    ("dc_motor", "current_bias_pi"), ("dc_motor", "friction"),
     ("cstr", "nominal"), ("cstr", "coolant_loss"), ("cstr", "temperature_bias"), ("cstr", "catalyst_decay"),
-    pytest.param("cstr", "temperature_bias_pi", marks=XF(strict=True, reason=(
-        "in closed loop the bias moves the coolant command fast; r.MSO10 (the valve lag driven by the command "
-        "interpolated linearly between samples) peaks at 1.29 times its threshold without a valve fault"))),
-    ("two_tank", "nominal"),
-    pytest.param("two_tank", "crisp_events", marks=XF(strict=True, reason=(
-        "the valves step between samples; the generator reads the recorded commands linearly interpolated "
-        "and, without declared noise, its threshold is 100 x rtol: peak 1100 times the threshold, healthy"))),
+    ("cstr", "temperature_bias_pi"),  # the PI's kick at the bias onset: a step, held (zero-order hold)
+    ("two_tank", "nominal"), ("two_tank", "crisp_events"), ("two_tank", "valve1_stuck"),
+    ("quadruple_tank", "nominal"),  # noise on the inputs only: the calibrated threshold propagates it
     ("quadruple_tank", "leak_tank1_noiseless"),
-    pytest.param("quadruple_tank", "nominal", marks=XF(strict=True, reason=(
-        "the scenario declares noise on the inputs and states, none on the sensors, so the default threshold "
-        "is the 100 x rtol floor: healthy peaks 150 and 100 times it"))),
     ("examples/example_5_1", "nominal"), ("examples/example_5_2", "nominal"),
 ]
 
 
 @pytest.mark.parametrize("plant, scenario", CASES)
 def test_a_fault_alarms_exactly_its_signature_and_a_healthy_run_none(plant, scenario):
-    alarmed, expected, rep = _alarmed(plant, scenario, 300 if plant == "quadruple_tank" else None)
+    alarmed, expected, rep = _alarmed(plant, scenario, 500 if plant == "quadruple_tank" else None)  # leak at 350 s
     assert alarmed == expected, [(r.name, r.faults, round(r.peak / r.threshold, 2)) for r in rep.residuals]
+    if expected:  # the faults' residuals well above their thresholds (>= 2.0 x), the others well below (<= 0.65 x)
+        assert min(r.peak / r.threshold for r in rep.residuals if r.name in expected) > 1.5
+    assert all(r.peak / r.threshold < 0.7 for r in rep.residuals if r.name not in expected)
 
 
 def test_the_default_selection_keeps_the_sets_isolability():
     bank, s = residual_bank("specs/three_tank.yaml")
-    assert bank.names == ("r.MSO5", "r.MSO15", "r.MSO18")
-    assert [p.faults for p in bank.plans] == [("a_leak1", "clog12", "pump1"), ("clog12", "bias_y2"), ("bias_y2",)]
-    assert [p.residual for p in bank.plans] == ["out:y1", "out:y2", "out:y3"]
-    # 6 sigma of the 1 mm level noise over each level's nominal
-    np.testing.assert_allclose(bank.threshold, [0.006 / 0.351, 0.006 / 0.277, 0.006 / 0.204])
+    # one set per signature, the smallest: MSO10 (5 equations) for {a_leak1, clog12, pump1}, not MSO5 (8)
+    assert bank.names == ("r.MSO10", "r.MSO16", "r.MSO18")
+    assert [p.faults for p in bank.plans] == [("a_leak1", "clog12", "pump1"), ("clog12",), ("bias_y2",)]
+    assert [p.residual for p in bank.plans] == ["out:y1", "out:y3", "out:y3"]
+    # calibrated on the healthy nominal runs: each residual compares a level sensor with a level the generator
+    # integrates slowly from the others, so its noise is nearly its own sensor's, 6 sigma of 1 mm over the nominal
+    np.testing.assert_allclose(bank.threshold, [0.006 / 0.351, 0.006 / 0.204, 0.006 / 0.204], rtol=0.05)
+    bank, _ = residual_bank("specs/dc_motor.yaml")  # {i_bias, b_fric}: MSO5 (4 equations), not MSO4 (6), which
+    assert bank.names == ("r.MSO1", "r.MSO5", "r.MSO6")  # friction reaches only through the back emf K w
+
+
+def test_the_calibrated_threshold_propagates_input_noise():
+    """quadruple_tank declares noise on its inputs (0.1 V) and none on its sensors: the residuals integrate the
+    levels from the noisy pump voltages, so the threshold is that noise through the tanks, far above the floor
+    100 rtol; a run with 0.1 V input noise (another seed) stays under it, and one with 0.6 V (the peaks
+    grow with the noise: 0.25 and 1.5 times the thresholds) does not."""
+    from fddcli.spec.plant import NoiseDecl, Scenario
+
+    bank, _ = residual_bank("specs/quadruple_tank.yaml")
+    assert np.all(bank.threshold > 100 * 100 * 1e-6)
+    path, plant = _plant("quadruple_tank")
+    peaks = []
+    for sigma in (0.1, 0.6):
+        tr = simulate(plant, Scenario(noise=NoiseDecl(inputs=sigma)), seed=5, t_eval=np.arange(400.0))
+        cols, data = tr.columns()
+        rep = write_structural_residuals(path, Table(tuple(cols), data, "q"), False)
+        peaks.append([r.peak / r.threshold for r in rep.residuals])
+    assert max(peaks[0]) < 0.8 and min(peaks[1]) > 1.0, peaks
 
 
 def test_a_residual_equals_a_hand_written_scipy_generator():
-    """three_tank MSO18: h3 integrated from the measured y2 and Q2, r = (y3 - h3)/nominal(y3)."""
+    """three_tank MSO18: h3 integrated from the measured y2 and Q2, r = (y3 - h3)/nominal(y3); the reference reads
+    y2 as the plant produced it (its level and the bias stepping at 300 s), the generator from the samples
+    (a cubic where smooth, held over the bias's step)."""
     from scipy.integrate import solve_ivp
 
     path, plant, tr, table = _table("three_tank", "bias_y2", noise=False)
@@ -101,8 +119,11 @@ def test_a_residual_equals_a_hand_written_scipy_generator():
     t, (Q1, Q2), (y1, y2, y3) = tr.t, tr.u, tr.y
     A, Sn, az, g = 0.0154, 5.0e-5, 0.5, 9.81
 
-    def f(tt, h3):
-        h2, q2 = np.interp(tt, t, y2), np.interp(tt, t, Q2)
+    bias = tr.f[list(tr.faults).index("bias_y2")]
+
+    def f(tt, h3):  # the measured y2 as the plant made it: the level h2 plus the bias, a step at its onset
+        h2 = np.interp(tt, t, tr.x[1]) + bias[max(int(np.searchsorted(t, tt, side="right")) - 1, 0)]
+        q2 = np.interp(tt, t, Q2)
         q23 = az * Sn * np.sign(h2 - h3) * np.sqrt(2 * g * np.abs(h2 - h3))
         return (q2 + q23 - az * Sn * np.sqrt(2 * g * h3)) / A
 
@@ -113,18 +134,21 @@ def test_a_residual_equals_a_hand_written_scipy_generator():
 
 
 @settings(max_examples=6, deadline=None)
-@given(level=st.floats(0.6, 1.4), at=st.floats(0.5, 3.0), plant=st.sampled_from(["dc_motor", "cstr"]))
+@given(level=st.floats(0.6, 1.4), at=st.integers(25, 150), plant=st.sampled_from(["dc_motor", "cstr"]))
 def test_noise_free_healthy_residuals_are_zero(level, at, plant):
-    """Zero up to the sampling: a generator integrates its MSO's states driven by the measured signals,
-    interpolated linearly between samples (the open-loop model residual of the same runs is exactly 0, as
-    it integrates the inputs alone). Through a sharp transient that error reaches a few 1e-3 of nominal
-    (a grid of 17 levels x 5 onsets: worst 3.1e-3, CSTR, a 25 % coolant rise at t = 1.01; DC motor 8.5e-4),
-    so the bound is 1 % of nominal, far below the faults' (tests above: 2.6x to 32x the thresholds)."""
+    """Zero up to the sampling: a generator integrates its MSO's states driven by the measured signals, read
+    between samples as a cubic where they are smooth and as a zero-order hold at a step (the input here
+    steps at sample ``at``, as scenario steps do). What is left is the solver's step across the step: its
+    dense output at the step's sample interpolates a right-hand side that jumps inside the step (a grid of
+    9 levels x 6 onsets: worst 8.1e-3 of nominal, CSTR, a 40 % coolant step into its 2.5-sample valve lag,
+    one sample long; DC motor 2.0e-4), so the bound is 1 % of nominal, below the faults' (tests above: 2.1x
+    to 32x the thresholds)."""
+    from fddcli.spec.plant import Scenario, Signal
+
     path, p = _plant(plant)
     t = np.arange(0.0, 5.0 + 1e-9, 0.02)
-    u = np.repeat(p.u0[:, None], t.size, axis=1)
-    u[:, t >= at] *= level
-    _, _, tr, table = _table(plant, None, noise=False, inputs=u, t_eval=t)
+    steps = {u: Signal(steps=[(0.0, float(v)), (float(t[at]), float(v) * level)]) for u, v in zip(p.inputs, p.u0)}
+    _, _, tr, table = _table(plant, Scenario(inputs=steps), noise=False, t_eval=t)
     rep = write_structural_residuals(path, table, False)
     assert max(r.peak for r in rep.residuals) < 1e-2
 
@@ -151,20 +175,24 @@ def test_residuals_then_diagnose_isolate_by_consistency(cli, tmp_path):
         assert res.code == 0, res.err
         side = json.loads((tmp_path / f"r_{scenario}.csv.fdd.json").read_text())
         assert side["method"] == "structural" and side["faults"] == ["a_leak1", "clog12", "pump1", "bias_y2"]
-        assert side["fsm"] == [[True, True, True, False], [False, True, False, True], [False, False, False, True]]
+        assert side["fsm"] == [[True, True, True, False], [False, True, False, False], [False, False, False, True]]
         res = cli("diagnose", out, "--json")
         assert res.code == code, res.err
         doc = json.loads(res.out)
         assert doc["faults"] == faults
-        if scenario == "bias_y2":  # MSO15 alarms first (clog12 and bias_y2 consistent), then MSO18 leaves bias_y2
-            assert doc["alarmed"] == ["r.MSO15", "r.MSO18"]
-            assert doc["consistent_since"][0] == pytest.approx(doc["residuals"][1]["first_alarm"])
+        if scenario == "clog12":  # MSO10 alarms first (a_leak1, clog12 and pump1 consistent), then MSO16 leaves clog12
+            assert doc["alarmed"] == ["r.MSO10", "r.MSO16"]
+            assert doc["residuals"][0]["first_alarm"] < doc["residuals"][1]["first_alarm"]
+            assert doc["consistent_since"][0] == pytest.approx(doc["residuals"][0]["first_alarm"])
+        if scenario == "bias_y2":
+            assert doc["alarmed"] == ["r.MSO18"]
+            assert doc["consistent_since"][0] == pytest.approx(doc["residuals"][2]["first_alarm"])
     raw = tmp_path / "raw.csv"  # --raw residuals: the thresholds follow them into the outputs' units
     assert cli("residuals", "specs/three_tank.yaml", tmp_path / "clog12.csv", "--method", "structural", "--raw",
                "-o", raw).code == 0
     doc = json.loads(cli("diagnose", raw, "--json").out)
     assert doc["faults"] == ["clog12"]
-    assert doc["residuals"][0]["threshold"] == pytest.approx(0.006)  # 6 sigma of the 1 mm level noise, in m
+    assert doc["residuals"][0]["threshold"] == pytest.approx(0.006, rel=0.05)  # 6 sigma of the 1 mm level noise, in m
     # the same signatures given explicitly, a threshold above every residual: nothing alarms
     res = cli("diagnose", tmp_path / "r_clog12.csv", "--signatures", tmp_path / "r_nominal.csv.fdd.json",
               "--threshold", "0.9", "--json")
@@ -338,3 +366,41 @@ def test_a_state_space_plant_reads_its_matrices(tmp_path, fault, alarmed):
     rep = write_structural_residuals(str(spec), Table(tuple(cols), data, "ss2"), False)
     assert [(r.name, r.faults) for r in rep.residuals] == [("r.MSO2", ["b1"]), ("r.MSO3", ["act"])]
     assert {r.name for r in rep.residuals if r.peak > r.threshold} == alarmed
+
+
+def test_the_helicopter_runs_a_small_selection_of_its_19188_sets():
+    """The default selection tests each signature's sets for a generator by one matching (not by computing
+    19,188 generators, about 2 min): 4 residuals, every one sensitive to param3, so the rotor faults alarm all
+    four; a healthy run of other stick frequencies alarms none."""
+    from fddcli.spec.plant import Scenario, Signal, Sine
+
+    path, plant = _plant("helicopter")
+    bank, _ = residual_bank(path)
+    assert bank.names == ("r.MSO18621", "r.MSO19082", "r.MSO19177", "r.MSO19187")
+    assert all("param3" in p.faults for p in bank.plans)
+    sticks = {u: Signal(sine=Sine(amplitude=0.01, frequency=f)) for u, f in zip(plant.inputs, (0.9, 0.6, 0.4, 1.2, 0.8))}
+    for scenario, alarmed in ((Scenario(inputs=sticks), set()), ("abrupt_rotor_stuck", set(bank.names))):
+        _, _, tr, table = _table("helicopter", scenario)
+        rep = write_structural_residuals(path, table, False)
+        assert {r.name for r in rep.residuals if r.peak > r.threshold} == alarmed, \
+            [(r.name, r.peak / r.threshold) for r in rep.residuals]
+
+
+def test_the_induction_motor_selection_avoids_a_singular_start():
+    """The motor starts from standstill: zero flux. A set that solves a stator current from the torque
+    definition (Te = np M/Lr (psi_ra isb - psi_rb isa), its Jacobian proportional to the flux) cannot start,
+    as the first default selection's MSO999 could not (exit 5 at t = 0); the default takes the next set of
+    that signature that starts, and every selected generator computes its unknowns at the operating point."""
+    from fddcli.structure.residuals import SolveFailed, stream_bank
+
+    bank, _ = residual_bank("specs/induction_motor.yaml", calibrate=False)
+    assert bank.names == ("r.MSO1231", "r.MSO2401", "r.MSO3135") and bank.threshold is None
+    assert bank.starts()
+    singular, _ = residual_bank("specs/induction_motor.yaml", ["MSO999"], calibrate=False)
+    assert not singular.starts()
+    _, _, tr, table = _table("induction_motor", "nominal", rows=40)
+    with pytest.raises(SolveFailed, match="def:Te at t = 0"):
+        stream_bank(singular, float(tr.t[39]), iter([table]), "x", False, lambda b: None)
+    out = []
+    stream_bank(bank, float(tr.t[39]), iter([table]), "x", True, out.append)
+    assert np.all(np.isfinite(np.vstack(out)))

@@ -469,35 +469,87 @@ def generator(s, eqs, causality: str = "int"):
     return None, []
 
 
-def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[str] = ()) -> ResgenReport:
-    """Sequential residual generators for the named MSO sets, or for a minimal selection.
+def has_generator(s, eqs, causality: str = "int", allowed=None) -> bool:
+    """Whether :func:`generator` finds a computation order for MSO set ``eqs``: one maximum matching with
+    the causality's edges covers every unknown of the set. (Then the equation it leaves unmatched is a
+    residual equation whose removal leaves a perfect matching, a just-determined rest; conversely such
+    a rest matches every unknown. Every unknown of an MSO set is in the rest whichever equation leaves.)"""
+    from ..structure.dm import matching
 
-    Without names, the selection is the first minimal one (:func:`sets`) among
-    the MSO sets that have a generator under the causality, keeping the
-    isolability those sets give.
+    if allowed is None:
+        allowed = causal_edges(s, causality)
+    row_match, _ = matching([allowed[e] for e in eqs])
+    return sum(m >= 0 for m in row_match) == len({x for e in eqs for x in s.rows[e]})
+
+
+def causal_edges(s, causality: str = "int") -> list[list[int]]:
+    """Each equation's unknowns along the edges the causality allows (integral causality: no derivative
+    edge of a differential constraint; derivative causality: no integral edge)."""
+    banned = {"int": 3, "der": 2}.get(_causality(causality))
+    return [[x for x, k in row.items() if k != banned] for row in s.rows]
+
+
+def default_selection(s, doc, causality: str = "int", usable=None) -> list[int]:
+    """The sets (indices into ``doc.sets``) of the first minimal selection keeping the isolability that
+    the sets with a generator under the causality give.
+
+    One set per distinct fault signature stands for its class: the hitting sets then range over at most
+    2^faults tests, not every set, and any set of a class can stand for it without losing a property.
+    It is the class's first set, by fewest equations then number, that has a generator
+    (:func:`has_generator`): the shortest computation from the known signals to the residual, so the
+    fewest couplings through which a fault reaches it and the fewest integrations noise accumulates in.
+    A selected set must also pass ``usable(k)``, when given (a numerical test); a set that fails gives
+    its place to the next set of its class, and a class with none left leaves the selection, which is
+    then made again. (Helicopter: 19,188 sets, 382 signatures, 10 with a generator.)
     """
     import numpy as np
 
     from ..structure.isolability import isolability_of_tests
     from ..structure.selection import select_tests
 
+    index = {e: i for i, e in enumerate(s.equations)}
+    allowed = causal_edges(s, causality)
+    classes: dict[tuple, list[int]] = {}
+    for k in range(len(doc.sets)):
+        classes.setdefault(tuple(doc.fsm[k]), []).append(k)
+    members = {sig: iter(k for k in sorted(ks, key=lambda k: (len(doc.sets[k].equations), k))
+                         if has_generator(s, [index[e] for e in doc.sets[k].equations], causality, allowed))
+               for sig, ks in classes.items()}
+    reps = {sig: k for sig, it in members.items() if (k := next(it, None)) is not None}
+    ok: dict[int, bool] = {}
+    while True:
+        order = sorted(reps.values())
+        S = np.array([doc.fsm[k] for k in order], dtype=bool).reshape(len(order), len(s.faults))
+        picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if order else []
+        chosen = [order[t] for t in picks[0]] if picks else []
+        bad = [k for k in chosen if usable is not None and not ok.setdefault(k, usable(k))]
+        if not bad:
+            return chosen
+        for k in bad:
+            sig = tuple(doc.fsm[k])
+            nxt = next(members[sig], None)
+            if nxt is None:
+                del reps[sig]
+            else:
+                reps[sig] = nxt
+
+
+def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[str] = (), *,
+           usable=None) -> ResgenReport:
+    """Sequential residual generators for the named MSO sets, or for a minimal selection.
+
+    Without names, the selection is the first minimal one (:func:`sets`) among
+    the MSO sets that have a generator under the causality, keeping the
+    isolability those sets give (:func:`default_selection`; ``usable(set)``, a
+    :class:`SetDoc`, a further test a selected set must pass).
+    """
     doc = sets(spec, "mso", None, unknown=unknown)
     s = with_unknown_inputs(structure(spec), list(unknown))
     by_name = {d.name: d for d in doc.sets}
     chosen = list(names)
     if not names:
-        ok = [k for k, d in enumerate(doc.sets)
-              if generator(s, [s.equations.index(e) for e in d.equations], causality)[0] is not None]
-        # one set per distinct signature, the first: the first minimal selection (smallest, then lowest
-        # numbers) consists of such sets, since each set can be swapped for its class's first without
-        # losing a property; the hitting sets then range over at most 2^faults tests, not every set
-        first: dict[tuple, int] = {}
-        for k in ok:
-            first.setdefault(tuple(doc.fsm[k]), k)
-        reps = sorted(first.values())
-        S = np.array([doc.fsm[k] for k in reps], dtype=bool).reshape(len(reps), len(s.faults))
-        picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if reps else []
-        chosen = [doc.sets[reps[t]].name for t in picks[0]] if picks else []
+        picks = default_selection(s, doc, causality, None if usable is None else lambda k: usable(doc.sets[k]))
+        chosen = [doc.sets[k].name for k in picks]
     for n in chosen:
         if n not in by_name:
             raise OptionError(f"no MSO set '{n}' in plant '{s.name}'{did_you_mean(n, by_name)}; "
@@ -530,9 +582,9 @@ class StructuralResidualDoc(Result):
     equation: str = meta(description="the equation evaluated as the residual")
     faults: list[str] = meta(description="the faults the residual is structurally sensitive to (its FSM row)")
     scale: float = meta(description="the residual is divided by this (its output's nominal; 1 without one)")
-    threshold: float = meta(description="default alarm level of |r| normalised (of r/scale): 6 sigma of the "
-                                        "residual equation's sensor noise in the nominal scenario, at least "
-                                        "100 x the solver's rtol")
+    threshold: float = meta(description="default alarm level of |r| normalised (of r/scale), calibrated on the "
+                                        "plant's healthy nominal scenario: twice the noise-free run's peak plus "
+                                        "6 x the RMS its declared noise adds, at least 100 x the solver's rtol")
     peak: float | None = meta(description="largest |r| written (normalised unless --raw); null without samples")
 
 
@@ -552,20 +604,23 @@ class StructuralResiduals(Result):
                                              "to fault f")
 
 
-def residual_bank(spec, mso: list[str] = ()):
+def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
     """The numerical residual generators of MSO sets (:class:`fddcli.structure.residuals.Bank`).
 
     ``mso`` names the sets (``fdd structure mso`` numbering); by default the
     first minimal selection that keeps the isolability the sets with an
-    integral-causality generator give (:func:`resgen`). A set without such a
-    generator, or whose residual equation is a differential constraint (it
-    would differentiate a measured signal), is refused (exit 2).
+    integral-causality generator give (:func:`resgen`), each of whose generators
+    computes its unknowns at the operating point (:meth:`Bank.starts`). A set
+    without such a generator, or whose residual equation is a differential
+    constraint (it would differentiate a measured signal), is refused (exit 2).
+    ``calibrate``: compute the default thresholds
+    (:func:`fddcli.structure.residuals.calibrated`; else ``threshold`` is None).
     """
     from ..plants.build import build
     from ..resources import spec_path
     from ..spec.document import load_spec
     from ..structure.model import structure_of
-    from ..structure.residuals import Bank, plans_from
+    from ..structure.residuals import Bank, Plan, plans_from
 
     loaded = load_spec(spec_path(spec), expected=("plant",))
     plant = build(loaded.model, loaded.smap)
@@ -574,7 +629,13 @@ def residual_bank(spec, mso: list[str] = ()):
                                 f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
                                 "{method} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
-    rep = resgen(s, list(dict.fromkeys(mso)), "int")  # a set named twice is one residual
+
+    def usable(d) -> bool:  # a default set's generator computes its unknowns at the operating point
+        r, steps = generator(s, [s.equations.index(e) for e in d.equations], "int")
+        plan = Plan(d.name, tuple(d.faults), s.equations[r], tuple((h, tuple(u), tuple(e)) for h, u, e in steps))
+        return not plan.residual.startswith("diff:") and Bank(loaded.model, plant, s, [plan], calibrate=False).starts()
+
+    rep = resgen(s, list(dict.fromkeys(mso)), "int", usable=usable)  # a set named twice is one residual
     for g in rep.generators:
         if g.residual is None or g.residual.startswith("diff:"):
             raise OptionError(Named(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under "
@@ -585,7 +646,8 @@ def residual_bank(spec, mso: list[str] = ()):
     if not rep.generators:
         raise OptionError(f"plant '{s.name}' has no MSO set with a residual generator under integral causality",
                           "method")
-    return Bank(loaded.model, plant, s, plans_from(rep)), s
+    plans = plans_from(rep)
+    return Bank(loaded.model, plant, s, plans, key=(loaded.text, tuple(p.name for p in plans)), calibrate=calibrate), s
 
 
 def structural_report(bank, s, samples: int, peak, raw: bool) -> StructuralResiduals:

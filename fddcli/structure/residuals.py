@@ -35,6 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..detect.open_loop import Window
+
 #: Newton iterations per solved block before the solve counts as failed
 NEWTON_STEPS = 50
 
@@ -154,7 +156,7 @@ class Bank:
     scale : each residual's normalisation (the nominal of its residual equation's output).
     """
 
-    def __init__(self, spec, plant, structure, plans: list[Plan]):
+    def __init__(self, spec, plant, structure, plans: list[Plan], key=None, calibrate: bool = True):
         from .. import expr as E
 
         trees = equation_trees(spec, plant, structure)
@@ -197,7 +199,7 @@ class Bank:
         self._lo = np.array([lo[plant.states.index(x)] for x in names], dtype=np.float64)
         self._hi = np.array([hi[plant.states.index(x)] for x in names], dtype=np.float64)
         self.scale = np.array([self._scale(p) for p in plans], dtype=np.float64)
-        self.threshold = self._thresholds()
+        self.threshold = calibrated(self, key) if calibrate else None
 
     def _blocks(self, trees, steps) -> list[_Block]:
         """The solve steps compiled: each run of explicit blocks into one function (the chain of its
@@ -261,23 +263,20 @@ class Bank:
             return abs(nominal) if nominal else 1.0
         return 1.0
 
-    def _thresholds(self) -> np.ndarray:
-        """Default alarm threshold of each normalised residual: 6 σ of its residual equation's sensor noise
-        in the plant's nominal scenario over the residual's scale, and at least 100 × the solver's rtol
-        (the noise of the other sensors a generator reads is not counted)."""
-        from ..simulate.run import resolve
-
-        plant = self.plant
-        try:
-            noise = dict(zip(plant.measured, resolve(plant, None, np.array([0.0, 1.0]))[0].noise_y))
-        except (KeyError, ValueError):  # no nominal scenario: no declared noise
-            noise = {}
-        floor = 100.0 * float(plant.solver.rtol)
-        out = []
-        for p, sc in zip(self.plans, self.scale):
-            sigma = noise.get(p.residual[4:], 0.0) if p.residual.startswith("out:") else 0.0
-            out.append(max(6.0 * float(sigma) / sc, floor))
-        return np.array(out, dtype=np.float64)
+    def starts(self) -> bool:
+        """Whether every generator computes its unknowns at the operating point (t = 0, the states at the
+        plant's initial state, the known signals at their nominal values): no singular Jacobian there,
+        as solving a current from a torque proportional to a flux is at a standstill's zero flux."""
+        for _, sidx, _, blocks, _ in self._gens:
+            v = self._v0.copy()
+            try:
+                with np.errstate(all="ignore"):
+                    self._fill(0.0, v, blocks)
+            except SolveFailed:
+                return False
+            if not np.all(np.isfinite(v)):
+                return False
+        return True
 
     def _fill(self, t, v: np.ndarray, blocks) -> None:
         """Run the solve blocks in order over v, (variables,) or (variables, B), in place."""
@@ -337,10 +336,105 @@ class Bank:
         return out
 
 
+#: the thresholds are calibrated on the first this many samples of the nominal scenario
+CALIBRATION_ROWS = 1001
+#: a residual alarms past its healthy peak plus this many standard deviations of its noise
+SIGMAS = 6.0
+_CALIBRATED: dict = {}
+
+
+def calibrated(bank: Bank, key=None) -> np.ndarray:
+    """Default alarm threshold of each normalised residual, from the model's own healthy runs.
+
+    The plant's nominal scenario (its first :data:`CALIBRATION_ROWS` samples) is simulated
+    fault-free twice, without and with its declared noise (on the inputs, the sensors and,
+    recorded, the states; seed 0), and the generators are run on both as on data. The threshold
+    is the noise-free run's peak |r| (the generators' numerical and interpolation error there)
+    plus :data:`SIGMAS` times the RMS of the difference of the two runs (every declared noise
+    propagated through the generator: the sensors it reads, the inputs it integrates), and at
+    least 100 × the solver's rtol. ``key`` (the spec's text and the sets) keeps a calibration for
+    the process: a bank of the same sets of the same spec gets it again.
+    """
+    from ..data import Table
+    from ..simulate.run import simulate
+
+    if key is not None and key in _CALIBRATED:
+        return _CALIBRATED[key]
+    plant = bank.plant
+    n = int(round(plant.duration / plant.dt_sample)) + 1
+    t = np.arange(min(n, CALIBRATION_ROWS)) * plant.dt_sample
+    runs = []
+    for noise in (False, True):
+        cols, data = simulate(plant, None, t, seed=0, noise=noise).columns()
+        out: list = []
+        stream_bank(bank, float(t[-1]), iter([Table(tuple(cols), data, "<calibration>")]), "<calibration>",
+                    True, out.append)
+        runs.append(np.vstack(out)[:, 1:].T / bank.scale[:, None])
+    free, noisy = runs
+    level = 2.0 * np.abs(free).max(axis=1) + SIGMAS * np.sqrt(np.mean((noisy - free) ** 2, axis=1))
+    out = np.maximum(level, 100.0 * float(plant.solver.rtol))
+    if key is not None:
+        _CALIBRATED[key] = out
+    return out
+
+
 def plans_from(report) -> list[Plan]:
     """The plans of a ``fdd structure resgen`` report (:class:`fddcli.api.structure.ResgenReport`)."""
     return [Plan(g.mso, tuple(g.faults), g.residual, tuple((s.how, tuple(s.unknowns), tuple(s.equations))
                                                           for s in g.steps)) for g in report.generators]
+
+
+#: an increment between two rows larger than this many times both neighbouring increments is a step
+STEP_RATIO = 4.0
+
+
+class _Window(Window):
+    """The rows of :class:`fddcli.detect.open_loop.Window`, keeping one more row before the solver's time:
+    the step test of an interval (:func:`between_rows`) reads the increment before it."""
+
+    def drop_before(self, t: float) -> None:
+        k = int(np.searchsorted(self.t, t, side="right")) - 2
+        if k > 0:
+            super().drop_before(float(self.t[k]))
+
+
+def between_rows(window, i: int, t: float) -> np.ndarray:
+    """The known signals (inputs, then measured outputs) at time t in the interval of rows i and i + 1.
+
+    Each signal by the increments d of its rows around the interval (the one before, its own, the
+    one after):
+
+    - its own more than :data:`STEP_RATIO` times both others (a step between two smooth stretches:
+      a set-point or valve command, a controller's proportional kick at a sensor fault): held at
+      row i until row i + 1, the zero-order hold of a sampled piecewise-constant signal
+      (u(t) = u_k on [t_k, t_k+1), as a simulation records its input steps and fault onsets at
+      sample times). Read linearly, such a step is a ramp over one interval, and an integrated
+      state drifts from it by half the interval times the step;
+    - all three within a factor :data:`STEP_RATIO` of each other (a smooth stretch): the cubic
+      through rows i − 1 to i + 2 (Lagrange), whose error is O(h⁴) against the O(h²) of the chord:
+      a 60 Hz current sampled ten times a period is read to 0.4 % of its amplitude instead of 5 %;
+    - else (an extremum, a step next door, the first and last interval): linearly.
+    """
+    ts = window.t
+    lo = max(i - 1, 0)
+    rows = np.concatenate([window.u[:, lo:i + 3], window.y[:, lo:i + 3]])
+    tt = ts[lo:i + 3]
+    k = i - lo  # the column of row i
+    a, b = rows[:, k], rows[:, k + 1]
+    w = min(max((t - tt[k]) / (tt[k + 1] - tt[k]), 0.0), 1.0)
+    line = a + w * (b - a)
+    if rows.shape[1] < 4:
+        if rows.shape[1] < 3:
+            return line
+        d = np.abs(np.diff(rows, axis=1))
+        own, other = d[:, k], d[:, 1 - k]
+        return np.where(own > STEP_RATIO * other, a, line)
+    d = np.abs(np.diff(rows, axis=1))
+    near = np.maximum(d[:, 0], d[:, 2])
+    tc = min(max(t, tt[1]), tt[2])
+    lag = np.array([np.prod([(tc - tt[m]) / (tt[j] - tt[m]) for m in range(4) if m != j]) for j in range(4)])
+    smooth = d.max(axis=1) <= STEP_RATIO * d.min(axis=1)
+    return np.where(d[:, 1] > STEP_RATIO * near, a, np.where(smooth, rows @ lag, line))
 
 
 def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, block_rows: int = 65536):
@@ -350,25 +444,23 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
 
     Returns ``(samples, peak |r| per residual)``.
     """
-    from ..detect.open_loop import SampleBuffer, Window, step_through
+    from ..detect.open_loop import SampleBuffer, step_through
     from ..simulate.run import check_solution, solver_class, solver_failed, solver_options
 
     plant = bank.plant
-    window = Window(chunks, plant, file)
+    window = _Window(chunks, plant, file)
     t0 = window.begin()
     method, opts = solver_options(plant)
     peak = np.full(len(bank.names), -np.inf)
 
     def known_at(t: float) -> np.ndarray:
-        """The known signals at time t, linearly interpolated between the rows (held past the ends)."""
+        """The known signals at time t (:func:`between_rows`; held past the ends)."""
         if t > window.t[-1] and not window.done:
             window.cover(t)
-        ts = window.t
-        i = min(max(int(np.searchsorted(ts, t, side="right")) - 1, 0), ts.size - 2)
-        w = min(max((t - ts[i]) / (ts[i + 1] - ts[i]), 0.0), 1.0)
-        a = np.concatenate([window.u[:, i], window.y[:, i]])
-        b = np.concatenate([window.u[:, i + 1], window.y[:, i + 1]])
-        return a + w * (b - a)
+        i = min(max(int(np.searchsorted(window.t, t, side="right")) - 1, 0), window.t.size - 2)
+        while window.t.size < i + 3 and window.pull():  # the row after the interval: its step test
+            pass
+        return between_rows(window, i, t)
 
     def fn(t, z):
         return bank.rhs(t, z, known_at(t))
