@@ -80,7 +80,6 @@ PENDING: dict[str, str] = {
     "fddcli/des/coverifier.py::path_rows": NUMBA,
     "fddcli/des/coverifier.py::search": NUMBA + ", 160 lines",
     "fddcli/des/coverifier.py::successor_rows": NUMBA,
-    "fddcli/des/model.py::lower": "133 lines",
     "fddcli/des/verifier.py::_search": NUMBA,
     "fddcli/des/verifier.py::_succ": NUMBA,
     "fddcli/fl/kernel.py::_mu": NUMBA,

@@ -63,6 +63,126 @@ def _folder(file: str):
     return Path(file).parent
 
 
+class _Lowering:
+    """The names of a ``des``/``fdes``/``fdeds`` spec resolved to indices, every issue collected."""
+
+    def __init__(self, spec, smap, places: list[str], events: list[str], issues: IssueList):
+        self.smap, self.issues, self.places, self.events = smap, issues, places, events
+        self.pidx = {p: k for k, p in enumerate(places)}
+        self.eidx = {e: k for k, e in enumerate(events)}
+        self.crisp = spec.kind == "des"
+
+    def degree_ok(self, v: float, span: Span, what: str) -> bool:
+        if not (0.0 <= v <= 1.0) or v != v:
+            self.issues.add("E504", f"{what} must be a membership in [0, 1], but found '{v:g}'", span)
+            return False
+        if self.crisp and v not in (0.0, 1.0):
+            self.issues.add("E505", f"{what} of a crisp 'des' model must be 0 or 1, but found '{v:g}'; "
+                            "use 'kind: fdes' for fuzzy degrees", span)
+            return False
+        return True
+
+    def place(self, name: str, path: tuple) -> int | None:
+        if name not in self.pidx:
+            self.issues.add("E501", f"unknown place '{name}'{did_you_mean(name, self.places)}", self.smap.span(path))
+            return None
+        return self.pidx[name]
+
+    def event(self, name: str, path: tuple) -> int | None:
+        if name not in self.eidx:
+            self.issues.add("E502", f"unknown event '{name}'{did_you_mean(name, self.events)}", self.smap.span(path))
+            return None
+        return self.eidx[name]
+
+    def transitions(self, spec, structure: np.ndarray) -> None:
+        """The ``transitions`` list into ``structure`` (the largest degree of an edge given twice)."""
+        smap = self.smap
+        for k, edge in enumerate(spec.transitions):
+            a = self.place(edge.from_, ("transitions", k, "from"))
+            b = self.place(edge.to, ("transitions", k, "to"))
+            evs = [edge.event] if isinstance(edge.event, str) else edge.event
+            ids = [self.event(e, ("transitions", k, "event") if isinstance(edge.event, str)
+                              else ("transitions", k, "event", j)) for j, e in enumerate(evs)]
+            ok = self.degree_ok(edge.degree, smap.span(("transitions", k, "degree")), "transition degree")
+            if a is not None and b is not None and ok:
+                for e in ids:
+                    if e is not None:
+                        structure[e, a, b] = max(structure[e, a, b], edge.degree)
+
+    def matrices(self, spec, structure: np.ndarray) -> None:
+        """The ``matrices`` section (one n x n matrix per event) into ``structure``."""
+        smap, n = self.smap, len(self.places)
+        for ev_name, mat in spec.matrices.items():
+            e = self.event(ev_name, ("matrices", ev_name))
+            rows_ok = len(mat) == n and all(len(r) == n for r in mat)
+            if not rows_ok:
+                found = f"{len(mat)}x{max((len(r) for r in mat), default=0)}" if mat else "an empty matrix"
+                bad = next((i for i, r in enumerate(mat) if len(r) != n), None)
+                path = ("matrices", ev_name) if bad is None else ("matrices", ev_name, bad)
+                self.issues.add("E503", f"transition matrix of event '{ev_name}' must be {n}x{n} (one row and column "
+                                f"per place), but found "
+                                f"{found if bad is None else _entries(len(mat[bad])) + f' in row {bad + 1}'}",
+                                smap.span(path))
+                continue
+            arr = np.asarray(mat, dtype=float)
+            for i in range(n):
+                for j in range(n):
+                    if not self.degree_ok(arr[i, j], smap.span(("matrices", ev_name, i, j)),
+                                          f"entry ({i + 1}, {j + 1}) of the matrix of '{ev_name}'"):
+                        arr[i, j] = 0.0
+            if e is not None:
+                structure[e] = np.maximum(structure[e], arr)
+
+    def initial(self, init) -> np.ndarray:
+        """The initial state vector: the first place, a place's name, a vector or a map of memberships."""
+        smap, n = self.smap, len(self.places)
+        q0 = np.zeros(n)
+        if init is None:
+            q0[0] = 1.0
+        elif isinstance(init, str):
+            p = self.place(init, ("initial",))
+            if p is not None:
+                q0[p] = 1.0
+        elif isinstance(init, list):
+            if len(init) != n:
+                self.issues.add("E507", f"the initial state vector must have {n} entries (one per place), "
+                                f"but found {len(init)}", smap.span(("initial",)))
+            else:
+                for k, v in enumerate(init):
+                    if self.degree_ok(float(v), smap.span(("initial", k)),
+                                      f"initial membership of '{self.places[k]}'"):
+                        q0[k] = v
+        else:
+            for name, v in init.items():
+                p = self.place(name, ("initial", name))
+                if p is not None and self.degree_ok(float(v), smap.span(("initial", name)),
+                                                    f"initial membership of '{name}'"):
+                    q0[p] = v
+        return q0
+
+
+def _check_sections(spec, smap, issues: IssueList) -> None:
+    """The sections that depend on the kind (``rules`` for fdeds only) or exclude each other."""
+    if spec.kind != "fdeds" and spec.rules is not None:
+        issues.add("E508", f"'rules' is only for 'kind: fdeds', but this is a '{spec.kind}' model",
+                   smap.key_span(("rules",)))
+    if spec.kind == "fdeds" and spec.rules is None:
+        issues.add("E508", "an 'fdeds' model needs 'rules': a 'kind: fuzzy' rule spec giving the state "
+                   "changes", smap.span(()))
+    if spec.abstraction is not None and (spec.transitions or spec.matrices):
+        issues.add("E510", "give either 'abstraction' or 'transitions'/'matrices', not both",
+                   smap.key_span(("abstraction",)))
+
+
+def _fault_labels(spec):
+    """Each event's fault class (None for a normal event) and which places are fault places."""
+    fault_class = []
+    for e in spec.events:
+        f = False if isinstance(e, str) else e.fault
+        fault_class.append(None if f is False else (e.name if f is True else f))
+    return tuple(fault_class), np.array([False if isinstance(p, str) else p.fault for p in spec.places])
+
+
 def lower(loaded, rebuild: bool = False) -> Automaton:
     """Check a loaded ``des``/``fdes``/``fdeds`` spec and lower it to an :class:`Automaton`.
 
@@ -74,107 +194,17 @@ def lower(loaded, rebuild: bool = False) -> Automaton:
     places = _names(spec.places, "place", "places", smap, issues)
     events = _names(spec.events, "event", "events", smap, issues)
     n, m = len(places), len(events)
-    pidx = {p: k for k, p in enumerate(places)}
-    eidx = {e: k for k, e in enumerate(events)}
     if (why := structure_problem(n, m)) is not None:
         issues.add("E512", why, smap.span(("places",)))
         issues.raise_if_any()
     structure = np.zeros((m, n, n))
-    crisp = spec.kind == "des"
-
-    def degree_ok(v: float, span: Span, what: str) -> bool:
-        if not (0.0 <= v <= 1.0) or v != v:
-            issues.add("E504", f"{what} must be a membership in [0, 1], but found '{v:g}'", span)
-            return False
-        if crisp and v not in (0.0, 1.0):
-            issues.add("E505", f"{what} of a crisp 'des' model must be 0 or 1, but found '{v:g}'; "
-                       "use 'kind: fdes' for fuzzy degrees", span)
-            return False
-        return True
-
-    def place(name: str, path: tuple) -> int | None:
-        if name not in pidx:
-            issues.add("E501", f"unknown place '{name}'{did_you_mean(name, places)}", smap.span(path))
-            return None
-        return pidx[name]
-
-    def event(name: str, path: tuple) -> int | None:
-        if name not in eidx:
-            issues.add("E502", f"unknown event '{name}'{did_you_mean(name, events)}", smap.span(path))
-            return None
-        return eidx[name]
-
-    for k, edge in enumerate(spec.transitions):
-        a = place(edge.from_, ("transitions", k, "from"))
-        b = place(edge.to, ("transitions", k, "to"))
-        evs = [edge.event] if isinstance(edge.event, str) else edge.event
-        ids = [event(e, ("transitions", k, "event") if isinstance(edge.event, str)
-                     else ("transitions", k, "event", j)) for j, e in enumerate(evs)]
-        ok = degree_ok(edge.degree, smap.span(("transitions", k, "degree")), "transition degree")
-        if a is not None and b is not None and ok:
-            for e in ids:
-                if e is not None:
-                    structure[e, a, b] = max(structure[e, a, b], edge.degree)
-
-    for ev_name, mat in spec.matrices.items():
-        e = event(ev_name, ("matrices", ev_name))
-        rows_ok = len(mat) == n and all(len(r) == n for r in mat)
-        if not rows_ok:
-            found = f"{len(mat)}x{max((len(r) for r in mat), default=0)}" if mat else "an empty matrix"
-            bad = next((i for i, r in enumerate(mat) if len(r) != n), None)
-            path = ("matrices", ev_name) if bad is None else ("matrices", ev_name, bad)
-            issues.add("E503", f"transition matrix of event '{ev_name}' must be {n}x{n} (one row and column "
-                       f"per place), but found {found if bad is None else _entries(len(mat[bad])) + f' in row {bad + 1}'}",
-                       smap.span(path))
-            continue
-        arr = np.asarray(mat, dtype=float)
-        for i in range(n):
-            for j in range(n):
-                if not degree_ok(arr[i, j], smap.span(("matrices", ev_name, i, j)),
-                                 f"entry ({i + 1}, {j + 1}) of the matrix of '{ev_name}'"):
-                    arr[i, j] = 0.0
-        if e is not None:
-            structure[e] = np.maximum(structure[e], arr)
-
-    q0 = np.zeros(n)
-    init = spec.initial
-    if init is None:
-        q0[0] = 1.0
-    elif isinstance(init, str):
-        p = place(init, ("initial",))
-        if p is not None:
-            q0[p] = 1.0
-    elif isinstance(init, list):
-        if len(init) != n:
-            issues.add("E507", f"the initial state vector must have {n} entries (one per place), "
-                       f"but found {len(init)}", smap.span(("initial",)))
-        else:
-            for k, v in enumerate(init):
-                if degree_ok(float(v), smap.span(("initial", k)), f"initial membership of '{places[k]}'"):
-                    q0[k] = v
-    else:
-        for name, v in init.items():
-            p = place(name, ("initial", name))
-            if p is not None and degree_ok(float(v), smap.span(("initial", name)),
-                                           f"initial membership of '{name}'"):
-                q0[p] = v
-
+    names = _Lowering(spec, smap, places, events, issues)
+    names.transitions(spec, structure)
+    names.matrices(spec, structure)
+    q0 = names.initial(spec.initial)
     observable = np.array([True if isinstance(e, str) else e.observable for e in spec.events])
-    fault_class = []
-    for e in spec.events:
-        f = False if isinstance(e, str) else e.fault
-        fault_class.append(None if f is False else (e.name if f is True else f))
-    fault_places = np.array([False if isinstance(p, str) else p.fault for p in spec.places])
-
-    if spec.kind != "fdeds" and spec.rules is not None:
-        issues.add("E508", f"'rules' is only for 'kind: fdeds', but this is a '{spec.kind}' model",
-                   smap.key_span(("rules",)))
-    if spec.kind == "fdeds" and spec.rules is None:
-        issues.add("E508", "an 'fdeds' model needs 'rules': a 'kind: fuzzy' rule spec giving the state "
-                   "changes", smap.span(()))
-    if spec.abstraction is not None and (spec.transitions or spec.matrices):
-        issues.add("E510", "give either 'abstraction' or 'transitions'/'matrices', not both",
-                   smap.key_span(("abstraction",)))
+    fault_class, fault_places = _fault_labels(spec)
+    _check_sections(spec, smap, issues)
     extra: dict = {"dt": spec.dt, "integrator": spec.integrator}
     if spec.sites:
         extra["sites"] = _sites(spec.sites, events, observable, smap, issues)
@@ -190,7 +220,7 @@ def lower(loaded, rebuild: bool = False) -> Automaton:
                           model=spec.name or loaded.file, composition=spec.composition, loaded=loaded)
         structure = result.structure
         extra["abstraction"] = result
-    auto = Automaton(tuple(places), tuple(events), structure, q0, observable, tuple(fault_class),
+    auto = Automaton(tuple(places), tuple(events), structure, q0, observable, fault_class,
                      fault_places, spec.composition, spec.kind, spec.name or loaded.file, (), extra)
     if spec.kind == "fdeds":
         from .fdeds import bind_rules
