@@ -373,15 +373,10 @@ def diagnosability(
     product.
     """
     if component:
-        if model is not None or site or spec is not None or indicator is not None:
-            raise typer.BadParameter("--component replaces MODEL, --site, --spec and --indicator",
-                                     param_hint="--component")
+        _check_modular(model, site, spec, indicator)
         _modular(component, spec_component, faults, unobservable, as_json)
         return
-    if spec_component:
-        raise typer.BadParameter("--spec-component needs --component", param_hint="--spec-component")
-    if model is None:
-        raise typer.BadParameter("expected MODEL (or --component twice or more)", param_hint="MODEL")
+    _check_single(model, spec_component)
     from ..api import diagnosability as decide
 
     auto = _model(model, faults, unobservable)
@@ -390,17 +385,40 @@ def diagnosability(
                  delay=delay)
     if as_json:
         _json(doc)
-        return
-    if auto.kind in ("fdes", "fdeds"):
-        sys.stdout.write("gamma,delta,pairs\n")
-        for row in doc.table:
-            sys.stdout.write(f"{row.gamma:g},{row.delta:.6g},{row.pairs}\n")
-        if doc.degree is not None:
-            info(f"fuzzy diagnosability degree 1 - δ(γ=1) = {doc.degree:.4g}")
-        for name, site in (doc.to_dict().get("sites") or {}).items():
-            deltas = ", ".join(f"δ({r['gamma']:g}) = {r['delta']:.4g}" for r in site["table"])
-            info(f"site {name} ({', '.join(site['events'])}): {deltas}")
-        return
+    elif auto.kind in ("fdes", "fdeds"):
+        _print_gamma_delta(doc)
+    else:
+        _print_verdict(doc)
+
+
+def _check_modular(model, site, spec, indicator) -> None:
+    """--component replaces the one model and what only one model has."""
+    if model is not None or site or spec is not None or indicator is not None:
+        raise typer.BadParameter("--component replaces MODEL, --site, --spec and --indicator",
+                                 param_hint="--component")
+
+def _check_single(model, spec_component) -> None:
+    """One model, no --spec-component: what ``fdd diagnosability`` without --component needs."""
+    if spec_component:
+        raise typer.BadParameter("--spec-component needs --component", param_hint="--spec-component")
+    if model is None:
+        raise typer.BadParameter("expected MODEL (or --component twice or more)", param_hint="MODEL")
+
+
+def _print_gamma_delta(doc) -> None:
+    """A fuzzy model's γ → δ table on stdout (Definition 5.5), its degree and each site's table on stderr."""
+    sys.stdout.write("gamma,delta,pairs\n")
+    for row in doc.table:
+        sys.stdout.write(f"{row.gamma:g},{row.delta:.6g},{row.pairs}\n")
+    if doc.degree is not None:
+        info(f"fuzzy diagnosability degree 1 - δ(γ=1) = {doc.degree:.4g}")
+    for name, site in (doc.to_dict().get("sites") or {}).items():
+        deltas = ", ".join(f"δ({r['gamma']:g}) = {r['delta']:.4g}" for r in site["table"])
+        info(f"site {name} ({', '.join(site['events'])}): {deltas}")
+
+
+def _print_verdict(doc) -> None:
+    """A crisp verdict on stdout; its reason, the verifier's size, the sites, the delay and the witnesses on stderr."""
     sys.stdout.write(f"{doc.verdict}\n")
     info(doc.reason)
     if doc.diagnosable is not None:
