@@ -46,7 +46,6 @@ PENDING: dict[str, str] = {
     "fddcli/cli/diagnose_cmd.py::register": "fdd diagnose's command (diagnose stream), 121 lines",
     "fddcli/cli/diagnose_cmd.py::register.diagnose": "fdd diagnose's body (diagnose stream), 119 lines",
     "fddcli/cli/extract_cmd.py::_options": "fdd extract's options, one by one into ExtractOptions (diagnose stream)",
-    "fddcli/cli/residuals_cmd.py::residuals": "fdd residuals' body, 104 lines",
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
     "fddcli/compile/lower.py::lower": "MATLAB-semantics lowering (compile stream), 103 lines",

@@ -98,17 +98,9 @@ def residuals(
     """
     from ..api import write_residuals
     from ..data import check_format
-    from ..data.sidecar import write_sidecar
     from .output import options
 
-    if method not in METHODS:
-        raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity', 'fdeds' or 'structural', but found "
-                                 f"'{method}'", param_hint="--method")
-    if method != "structural" and (mso or as_json):
-        raise typer.BadParameter("applies to --method structural only", param_hint="--mso" if mso else "--json")
-    if method == "structural" and fleet_mode(data):
-        raise typer.BadParameter("structural residuals run one data file at a time (its sidecar holds their fault "
-                                 "signatures); run the command once per asset", param_hint="--method")
+    _check_method(method, mso, as_json, data)
     fmt = check_format(fmt)
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
@@ -128,6 +120,25 @@ def residuals(
         run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
                               order=order, raw=raw, measured=names, states=states, fmt=fmt, chunk_rows=chunk_rows,
                               q=_weights(q, "--q"), r=_weights(r, "--r"))
+    _report(run, spec, output, method, raw)
+
+
+def _check_method(method, mso, as_json, data) -> None:
+    """--method names a method, --mso and --json go with structural only, which runs one data file."""
+    if method not in METHODS:
+        raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity', 'fdeds' or 'structural', but found "
+                                 f"'{method}'", param_hint="--method")
+    if method != "structural" and (mso or as_json):
+        raise typer.BadParameter("applies to --method structural only", param_hint="--mso" if mso else "--json")
+    if method == "structural" and fleet_mode(data):
+        raise typer.BadParameter("structural residuals run one data file at a time (its sidecar holds their fault "
+                                 "signatures); run the command once per asset", param_hint="--method")
+
+
+def _report(run, spec, output, method, raw) -> None:
+    """The sidecar of -o FILE and a line on stderr: which residuals over how many samples, their peaks."""
+    from ..data.sidecar import write_sidecar
+
     residual = [c for c in run.columns if c.startswith("r.")]
     peaks = ", ".join(f"{n} {v:.3g}" for n, v in zip(residual, run.peak))
     if method == "fdeds":
