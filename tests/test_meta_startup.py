@@ -180,7 +180,7 @@ def test_the_streams_solvers_load_without_scipy_integrates_package(tmp_path):
     """fdd simulate steps scipy's own LSODA/RK45 classes without importing scipy.integrate's package
     (scipy.special, scipy.optimize: fddcli/simulate/solvers.py); a later import of the package
     exports those same classes and everything else."""
-    got = _run(["simulate", "specs/two_tank.yaml", "-o", str(tmp_path / "m.csv")], tmp_path)
+    got = _run(["simulate", "specs/two_tank.yaml", "--duration", "20", "-o", str(tmp_path / "m.csv")], tmp_path)
     assert got["code"] == 0
     assert not {"scipy.integrate", "scipy.special", "scipy.optimize"} & set(got["modules"])
     code = ("import sys\n"
