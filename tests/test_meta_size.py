@@ -81,7 +81,6 @@ PENDING: dict[str, str] = {
     "fddcli/des/verifier.py::_search": NUMBA,
     "fddcli/des/verifier.py::_succ": NUMBA,
     "fddcli/fl/kernel.py::_mu": NUMBA,
-    "fddcli/fl/kernel.py::_sample": NUMBA,
     "fddcli/fl/kernel.py::process_rows": NUMBA + ", 207 lines",
 }
 

@@ -489,8 +489,11 @@ def process_rows(X, Y, ws, ir, derived):
 
 
 @numba.njit(**_JIT)
-def _sample(xs, curves, term_curve, term_var, var_lo, var_hi, out_res, term_code, term_height, term_p0, term_plen,
-            params, fn_ops, fn_arg, vals, fstack, n_in):
+def _sample(xs, curves, ir, vals, fstack, n_in):
+    """Each output's midpoints into ``xs`` and the sampled terms (``term_curve >= 0``) at them into ``curves``."""
+    var_lo, var_hi = ir[0], ir[1]
+    term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg = ir[4:11]
+    out_res, term_var, term_curve = ir[38], ir[43], ir[44]
     for o in range(out_res.shape[0]):
         lo = var_lo[n_in + o]
         dx = (var_hi[n_in + o] - lo) / out_res[o]
@@ -537,9 +540,7 @@ def derive(ir) -> tuple:
     C = int(ir.term_curve.max()) + 1 if ir.term_curve.size else 0
     xs = np.zeros((max(n_out, 1), K))
     curves = np.zeros((max(C, 1), K))
-    _sample(xs, curves, ir.term_curve, ir.term_var, ir.var_lo, ir.var_hi, ir.out_res, ir.term_code, ir.term_height,
-            ir.term_p0, ir.term_plen, ir.params, ir.fn_ops, ir.fn_arg, np.zeros(ir.var_lo.shape[0]), np.zeros(1),
-            n_in)
+    _sample(xs, curves, ir.arrays(), np.zeros(ir.var_lo.shape[0]), np.zeros(1), n_in)
     curve_lo = np.zeros(max(C, 1), dtype=np.int64)
     curve_hi = np.zeros(max(C, 1), dtype=np.int64)
     good = np.zeros(max(C, 1), dtype=bool)
