@@ -303,8 +303,10 @@ def test_extracted_rules_isolate_every_training_fault_of_the_three_tank(extracte
     assert "warning:" not in err
     assert doc["without_rule"] == [] and doc["rules"] == doc["types"] == 5
     iso = {t["type"]: t["isolated"] for t in doc["training_isolation"]}
-    # four faulty types, each isolated alone (on main the 20 % faults were never isolated: 0.2 < 0.25)
-    assert len(iso) == 4 and all(v == [k.split("=")[0]] for k, v in iso.items()), iso
+    # four faulty types, each isolated alone (on main the 20 % faults were never isolated: 0.2 < 0.25); the
+    # leak and the pump loss, which no residual tells apart, as their group (tests/test_issue26_groups.py)
+    assert iso == {"a_leak1=1e-05": ["a_leak1_or_pump1"], "clog12=0.2": ["clog12"], "pump1=0.2": ["a_leak1_or_pump1"],
+                   "bias_y2=0.002": ["bias_y2"]}
     assert "(the healthy one included)" in err
 
 

@@ -31,11 +31,11 @@ def test_spread_sizes_run_from_a_tenth_to_four_fifths_of_the_far_bound():
         (f, v), = ft.faults
         sizes.setdefault(f, []).append(v)
     # geometric: 0.1, 0.1 * sqrt(8), 0.8 of the span from 0 to the far bound (V_loss [0, 0.9],
-    # i_bias [-5, 5]: the positive side, b_fric [0, 0.5])
+    # i_bias [-5, 5]: each side, the positive one first, b_fric [0, 0.5])
     np.testing.assert_allclose(sizes["V_loss"], [0.09, 0.09 * 8 ** 0.5, 0.72], rtol=1e-12)
-    np.testing.assert_allclose(sizes["i_bias"], [0.5, 0.5 * 8 ** 0.5, 4.0], rtol=1e-12)
+    np.testing.assert_allclose(sizes["i_bias"], [0.5, 0.5 * 8 ** 0.5, 4.0, -0.5, -0.5 * 8 ** 0.5, -4.0], rtol=1e-12)
     np.testing.assert_allclose(sizes["b_fric"], [0.05, 0.05 * 8 ** 0.5, 0.4], rtol=1e-12)
-    assert types[0].name == "healthy" and len(types) == 10
+    assert types[0].name == "healthy" and len(types) == 13
     # a fixed size (--faults name=SIZE) keeps its one size; bounds away from zero spread from the near bound
     tank = fdd.load_plant(TANK)
     fixed = [dict(ft.faults) for ft in parse_scenarios(tank, ["spread:2"], ["pump1=0.3", "clog12"])[1:]]
@@ -97,10 +97,10 @@ def test_three_tank_defaults_isolate_the_clog_and_the_bias_at_untrained_sizes_an
         detected, isolated = _isolated(tank, _residuals(plant, scenario, 1))
         assert detected is not None and detected >= 300 and isolated == set(plant.scenarios[scenario].faults), scenario
     # the leak and the pump loss enter the same balance of tank 1 (fdd structure isolability: "a_leak1 and
-    # pump1 cannot be told apart"): the diagnoser names one of them or both, never another fault
+    # pump1 cannot be told apart"): the diagnoser names their group, one place (tests/test_issue26_groups.py)
     for scenario in ("leak1", "pump1_loss", "pump1_loss_pi"):
         detected, isolated = _isolated(tank, _residuals(plant, scenario, 1))
-        assert detected is not None and isolated and isolated <= {"a_leak1", "pump1"}, (scenario, isolated)
+        assert detected is not None and isolated == {"a_leak1_or_pump1"}, (scenario, isolated)
 
 
 def test_the_extraction_api_gives_what_the_command_prints(cli, tmp_path):
@@ -155,10 +155,12 @@ def test_diagnose_and_report_say_the_residuals_came_from_the_commanded_input(cli
 
 
 def test_a_negative_trained_size_gives_a_valid_rule_spec(cli, tmp_path):
-    # the label of a -100 % size was named 'f-100', which the rule spec refuses (error E204)
+    # the label of a -100 % size was named 'f-100', which the rule spec refuses (error E204); then 'fm100',
+    # a degree below 0 that no place threshold could reach: the degree is now the size's magnitude
     r = cli("-q", "extract", "kmeans", str(SPECS / "dc_motor.yaml"), "-s", "i_bias=-1,i_bias=1", "--centres", "4",
             "--restarts", "1", "--sequence", "5", "-o", tmp_path / "neg.yaml")
     assert r.code == 0, r.err
     text = (tmp_path / "neg.yaml").read_text()
-    assert "{name: fm100, mf: trimf, params: [-2, -1, 0]}" in text and "{name: f100," in text
+    assert "fm100" not in text and "{name: f100, mf: trimf, params: [0, 1, 2]}" in text
+    assert "# i_bias 100 % (1 A)" in text
     assert cli("rules", "check", tmp_path / "neg.yaml").code == 0

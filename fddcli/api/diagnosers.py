@@ -56,12 +56,20 @@ def diagnose(diagnoser, data, kind: str = "fdes", form: str | None = None) -> Di
         diagnoser=diag.name, kind=kind, form=res.form, samples=int(res.time.size),
         # without a detector the places run from the first sample: nothing was detected
         detected_at=float(res.time[opened[0]]) if opened.size and diag.detector is not None else None,
-        faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
-                              rank=f.rank) for f in res.faults],
+        faults=[isolated_fault(diag, f) for f in res.faults],
         places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
                              final=float(res.places[-1, i]), peak=float(res.places[:, i].max()))
                 for i, n in enumerate(res.place_names)],
         run=res)
+
+
+def isolated_fault(diag, f) -> IsolatedFault:
+    """The typed isolated fault of a ranked place; a place of an ambiguity group also names its
+    faults and the verdict "f1 or f2 (...)" (:func:`fddcli.diagnose.build.group_reading`)."""
+    p = diag.place_names.index(f.name)
+    group = {"group": list(diag.groups[p]), "reading": diag.readings[p]} if diag.groups and diag.groups[p] else {}
+    return IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
+                         rank=f.rank, **group)
 
 
 def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str | None = None, *,
@@ -84,8 +92,7 @@ def diagnose_stream(diagnoser, data, output=None, kind: str = "fdes", form: str 
     res = (runner or _stream)(diag, str(data), output, kind, form, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
     return Diagnosis(
         diagnoser=diag.name, kind=kind, form=res.form, samples=res.samples, detected_at=res.detected_at if diag.detector is not None else None,
-        faults=[IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
-                              rank=f.rank) for f in res.faults],
+        faults=[isolated_fault(diag, f) for f in res.faults],
         places=[PlaceSummary(name=n, threshold=None if np.isnan(res.thresholds[i]) else float(res.thresholds[i]),
                              final=float(res.final[i]), peak=float(res.peak[i]))
                 for i, n in enumerate(res.place_names)],
@@ -198,13 +205,15 @@ class ExtractionOutcome:
     summary: Extraction
     extraction: "ExtractedRules"  # noqa: F821 (fddcli.diagnose.extract.Extraction)
     isolation_warning: str | None = None
-    ambiguous: tuple[tuple[str, ...], ...] = ()  # trained places no residual tells apart (structure)
+    ambiguous: tuple[tuple[str, ...], ...] = ()  # trained faults no residual tells apart (structure)
 
     def notes(self) -> list[str]:
-        """A line per group of trained faults the plant's structure cannot isolate from each other."""
+        """A line per group of trained faults the plant's structure cannot isolate from each other,
+        naming the one place the diagnoser answers with for the group."""
         return [f"note: the training faults {' and '.join(repr(f) for f in g)} cannot be told apart: no residual "
-                "of the plant is sensitive to one and not to the other (fdd structure isolability), so the rules "
-                "may name one for the other" for g in self.ambiguous]
+                "of the plant is sensitive to one and not to the other (fdd structure isolability), so the "
+                f"diagnoser names them as one answer, the place '{'_or_'.join(g)}' ({' or '.join(g)})"
+                for g in self.ambiguous]
 
     @property
     def without_rule(self) -> list[str]:
@@ -242,22 +251,24 @@ def extraction_training(plant, options: ExtractOptions = ExtractOptions(), progr
     return ExtractionTraining(plant, options, data, spec)
 
 
-def _ambiguous(training: ExtractionTraining, places) -> tuple[tuple[str, ...], ...]:
-    """The groups of two or more trained places in one structural ambiguity group of the plant
-    (:func:`fddcli.api.structure.isolability`); none when the spec has no structural model."""
+def _ambiguous(training: ExtractionTraining) -> tuple[tuple[str, ...], ...]:
+    """The groups of two or more trained faults in one structural ambiguity group of the plant
+    (:func:`fddcli.api.structure.isolability`), in the plant's fault order; none when the spec has
+    no structural model."""
     from ..errors import FddError
     from .structure import isolability
 
     if training.spec is None:
         return ()
+    places = [f for f in training.plant.faults if any(ft.size(f) for ft in training.types)]
     try:
         groups = isolability(training.spec).ambiguity_groups
     except (FddError, ValueError, KeyError):
         return ()
-    return tuple(tuple(f for f in g if f in places) for g in groups if sum(f in places for f in g) > 1)
+    return tuple(tuple(f for f in places if f in g) for g in groups if sum(f in places for f in g) > 1)
 
 
-def _kmeans(training: ExtractionTraining):
+def _kmeans(training: ExtractionTraining, groups=()):
     from ..diagnose.extract import extract_kmeans as _extract
 
     o = training.options
@@ -265,7 +276,7 @@ def _kmeans(training: ExtractionTraining):
     return _extract(training.plant, training.data, o.centres if o.centres == "auto" else int(o.centres), o.sequence,
                     o.restarts, o.seed, sub_cut=o.sub_cut, super_cut=o.cut, threshold=o.threshold, detect=o.detect,
                     sweep=list(ks) if ks else None, plant_name=training.plant.name, stride=o.stride,
-                    spacing=o.spacing)
+                    spacing=o.spacing, groups=groups)
 
 
 def write_extraction(ex, output: str, diagnoser: str | None = None) -> str:
@@ -321,15 +332,20 @@ def _isolation(ex, data, output: str, diag: str, strict: bool):
 
 def extract_kmeans(training: ExtractionTraining, output: str, diagnoser: str | None = None) -> ExtractionOutcome:
     """Extract rules by k-means (``fdd extract kmeans``, 5.2.4.3.2, 6.3.2.1) from a simulated training,
-    write the rule spec to ``output`` and the diagnoser spec beside it, and run it on its training runs."""
+    write the rule spec to ``output`` and the diagnoser spec beside it, and run it on its training runs.
+
+    Trained faults that the plant's structure cannot isolate from each other (an ambiguity group of
+    :func:`fddcli.api.structure.isolability`) get one place standing for them all, whose verdict is
+    "f1 or f2" (:func:`fddcli.diagnose.extract.grouped_places`)."""
     from ..diagnose.ga import fitness, fitness_data
 
-    ex = _kmeans(training)
+    groups = _ambiguous(training)
+    ex = _kmeans(training, groups)
     diag = write_extraction(ex, output, diagnoser)
     isolation, msg = _isolation(ex, training.data, output, diag, training.options.strict)
     doc = extraction(ex, fitness(fitness_data(ex, training.data), ex.consequents), output, diag,
                      training_isolation=isolation)
-    return ExtractionOutcome(doc, ex, msg, _ambiguous(training, ex.places))
+    return ExtractionOutcome(doc, ex, msg, groups)
 
 
 def extract_ga(training: ExtractionTraining, ga: GAOptions, output: str, diagnoser: str | None = None,
@@ -339,7 +355,8 @@ def extract_ga(training: ExtractionTraining, ga: GAOptions, output: str, diagnos
     from ..diagnose.ga import fitness, fitness_data, genetic, with_consequents
 
     ga.check()
-    ex = _kmeans(training)
+    groups = _ambiguous(training)
+    ex = _kmeans(training, groups)
     fd = fitness_data(ex, training.data, stride=ga.fitness_stride)
     res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], ga.population, ga.generations, ga.elite,
                   ga.crossover, ga.mutation, training.options.seed, progress=progress)
@@ -348,4 +365,4 @@ def extract_ga(training: ExtractionTraining, ga: GAOptions, output: str, diagnos
     isolation, msg = _isolation(out, training.data, output, diag, training.options.strict)
     doc = extraction(out, res.fitness, output, diag, history=list(res.history), kmeans_fitness=fitness(fd, ex.consequents),
                      training_isolation=isolation)
-    return ExtractionOutcome(doc, out, msg, _ambiguous(training, out.places))
+    return ExtractionOutcome(doc, out, msg, groups)

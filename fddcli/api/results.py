@@ -121,6 +121,10 @@ class IsolatedFault(Result):
     peak: float
     first_time: float | None
     rank: int = meta(minimum=1)
+    group: list[str] = meta(required=False, description="the plant faults the place stands for, when two or more: "
+                                                         "an ambiguity group no residual tells apart")
+    reading: str = meta(required=False, description="the verdict for a group, e.g. 'a_leak1 or pump1 (not isolable "
+                                                    "with these sensors)'")
 
 
 @result

@@ -126,7 +126,8 @@ def register(app: typer.Typer) -> None:
             title = (f"{d.diagnoser} [{kind} {res.form}]: {d.samples} samples, "
                      + ("no detector" if diag.detector is None else
                         f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))
-            rows = [(str(f.rank), f.name, f"{f.degree:.3f}", f"{f.peak:.3f}", f"{f.first_time:g}") for f in res.faults]
+            rows = [(str(f.rank), diag.reading(diag.place_names.index(f.name)), f"{f.degree:.3f}", f"{f.peak:.3f}",
+                     f"{f.first_time:g}") for f in res.faults]
             emit_table(title, ("rank", "fault", "degree", "peak", "first isolated"),
                        rows or [("-", "no fault isolated", "", "", "")])
         if failed and not exit_zero:

@@ -90,6 +90,14 @@ class Diagnoser:
     super_names: tuple[str, ...] = ()
     forms: dict = field(default_factory=dict)  # (kind, form) -> RuleForm | TransitionForm
     origin: str = "diagnoser"  # "diagnoser" or "rules" (a kind: fuzzy spec run as a diagnoser)
+    #: per place, the plant faults of an ambiguity group it answers with (:func:`is_group`; its verdict
+    #: is :func:`group_reading`), else (); () when no place is a group
+    groups: tuple[tuple[str, ...], ...] = ()
+    readings: tuple[str, ...] = ()  # per place, its group_reading ('' for none); () when no place has a group
+
+    def reading(self, p: int) -> str:
+        """How a verdict names place ``p``: its :func:`group_reading`, else its name."""
+        return (self.readings[p] if self.readings else "") or self.place_names[p]
 
     def missing_hint(self, sources: list[str]) -> str:
         """What a missing-column error for ``sources`` suggests (bind the inputs, or a diagnoser that maps them)."""
@@ -112,6 +120,23 @@ class Diagnoser:
         from ..errors import UsageError
 
         raise UsageError(f"the diagnoser '{self.name}' has no {want} form; it has {have}")
+
+
+def is_group(name: str, faults) -> bool:
+    """True for a place that answers with an ambiguity group: two or more plant faults no residual
+    tells apart, the place named after them joined by ``_or_`` (``a_leak1_or_pump1``), as
+    ``fdd extract`` writes it. A place standing for several faults under a name of its own (the
+    motor's 'winding' place: xM, Rs or xLS) is a fault class of the diagnoser, not a group."""
+    return len(faults) > 1 and name == "_or_".join(faults)
+
+
+def group_reading(name: str, faults, description: str | None = None) -> str:
+    """How a verdict names a group place (:func:`is_group`): ``'a_leak1 or pump1'``, then the place's
+    description in parentheses (``'a_leak1 or pump1 (not isolable with these sensors)'``); ``''`` for
+    any other place."""
+    if not is_group(name, faults):
+        return ""
+    return " or ".join(faults) + (f" ({description})" if description else "")
 
 
 def _checked_rule_file(path: Path, display: str, system: str, span: Span, issues: IssueList):
@@ -252,7 +277,16 @@ def _from_diagnoser(loaded, binds: list[str] | None = None) -> Diagnoser:
         tnorm=ev.tnorm if ev else "product", detector=detector, place_names=tuple(names.place_names),
         q0=np.asarray([p.initial for p in spec.places]),
         thresholds=np.asarray([np.nan if p.threshold is None else p.threshold for p in spec.places]),
-        super_events=super_form, super_names=tuple(names.super_names), forms=forms)
+        super_events=super_form, super_names=tuple(names.super_names), forms=forms,
+        **_groups(spec.places))
+
+
+def _groups(places) -> dict:
+    """The ``groups`` and ``readings`` of a diagnoser's places (none when no place is a group, :func:`is_group`)."""
+    if not any(is_group(p.name, p.faults) for p in places):
+        return {}
+    return {"groups": tuple(tuple(p.faults) if is_group(p.name, p.faults) else () for p in places),
+            "readings": tuple(group_reading(p.name, p.faults, p.description) for p in places)}
 
 
 def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
@@ -610,4 +644,4 @@ def _place_setting(spec, place: str, key: str, default: float) -> float:
     return np.nan if v is None else float(v)
 
 
-__all__ = ["Diagnoser", "RuleForm", "SuperEventForm", "TransitionForm", "build"]
+__all__ = ["Diagnoser", "RuleForm", "SuperEventForm", "TransitionForm", "build", "group_reading", "is_group"]

@@ -83,6 +83,13 @@ class Extraction:
     spacing: int = 1  # samples between consecutive sub-events of a super event
     labels: tuple[str, ...] = ()  # readable name of each type, e.g. 'a_leak1 10 % (5e-06 m2)'
     detects: tuple[float, ...] = ()  # detector threshold of each residual column (default: detect)
+    #: per place, the plant faults it stands for when they are two or more: an ambiguity group of the
+    #: plant's structure (:func:`grouped_places`), which the place names as one answer; () for none
+    groups: tuple[tuple[str, ...], ...] = ()
+
+    def stands_for(self, p: int) -> tuple[str, ...]:
+        """The plant faults place ``p`` stands for: its group, else the fault it is named after."""
+        return (self.groups[p] if self.groups else ()) or (self.places[p],)
 
     def place_thresholds(self) -> np.ndarray:
         """The alarm threshold of each place (P,): ``threshold`` times the smallest size the place
@@ -121,6 +128,43 @@ def degree(plant, fault: str, value: float) -> float:
     """A fault's size as a degree: percent of its nominal scale / 100 when it has one, else the value."""
     pct = plant.faults[fault].percent(value)
     return float(value if pct is None else pct / 100.0)
+
+
+def place_degree(plant, faults: tuple[str, ...], ft: FaultType) -> float:
+    """The degree of a place standing for ``faults`` in fault type ``ft``: the largest magnitude of
+    their degrees (:func:`degree`), so that a place crosses its threshold for a fault of either sign
+    (a bias trained at -1 cm and +1 cm gives the label of 1 cm in both rules)."""
+    return max(abs(degree(plant, f, ft.size(f))) for f in faults)
+
+
+#: what a place standing for several plant faults says about them (its ``description``)
+NOT_ISOLABLE = "not isolable with these sensors"
+
+
+def grouped_places(places: list[str], groups) -> tuple[list[str], list[tuple[str, ...]]]:
+    """The places after merging each ambiguity group of two or more ``places`` into one place.
+
+    ``groups`` are the plant's structural ambiguity groups (faults no residual tells apart,
+    :func:`fddcli.api.structure.isolability`); a group's trained faults become one place named
+    ``f1_or_f2``, at the first member's position, standing for them all: the diagnoser then
+    answers "f1 or f2" where no rule could tell which. Returns the place names and, per place,
+    the faults it stands for when they are two or more (else ``()``).
+    """
+    member = {}
+    for g in groups:
+        g = tuple(f for f in places if f in set(g))
+        if len(g) > 1:
+            member.update({f: g for f in g})
+    names, stands = [], []
+    for f in places:
+        g = member.get(f)
+        if g is None:
+            names.append(f)
+            stands.append(())
+        elif f == g[0]:
+            names.append("_or_".join(g))
+            stands.append(g)
+    return names, stands
 
 
 def parse_scenarios(plant, items: list[str], faults: list[str] | None = None) -> list[FaultType]:
@@ -225,16 +269,20 @@ def spread_sizes(fault, n: int) -> tuple[float, ...]:
     fractions ``0.1 ... 0.8`` of that span in geometric progression (``n = 3``: 0.1, 0.283, 0.8), so
     the rule base sees the fault small (incipient) and large, a factor 8 apart, and isolates it at
     sizes other than one trained size; the far end stays short of the bound, where a fault may
-    saturate the plant. Bounds on both sides of zero (a bias of either sign) spread over the larger
-    side only: a place alarms on a degree above its threshold, so a negative size's rule could not
-    isolate it. Without bounds, the span is the fault's reference (its ``nominal``).
+    saturate the plant. Bounds on both sides of zero (a bias of either sign) spread over each side,
+    the positive one first: ``n`` sizes towards each bound, so a fault of either sign is trained
+    (its place's degree is the size's magnitude, :func:`place_degree`). Without bounds, the span is
+    the fault's reference (its ``nominal``).
     """
     from ..errors import UsageError
 
     if fault.bounds is not None and fault.bounds[1] > fault.bounds[0]:
         lo, hi = fault.bounds
-        near = 0.0 if lo <= 0.0 <= hi else (lo if abs(lo) < abs(hi) else hi)
-        spans = [(near, hi if abs(hi - near) >= abs(lo - near) else lo)]
+        if lo < 0.0 < hi:
+            spans = [(0.0, hi), (0.0, lo)]
+        else:
+            near = 0.0 if lo <= 0.0 <= hi else (lo if abs(lo) < abs(hi) else hi)
+            spans = [(near, hi if abs(hi - near) >= abs(lo - near) else lo)]
     elif fault.reference() is not None:
         spans = [(0.0, fault.reference()[0])]
     else:
@@ -356,26 +404,33 @@ def super_events(labels: list[np.ndarray], n: int, onset: int, stride: int = 1,
     return np.stack([rows[k] for k in keys]).astype(np.int64), np.asarray([owner[k] for k in keys], np.int64)
 
 
-def consequents(types: list[FaultType], places: list[str], plant) -> tuple[tuple[tuple[float, ...], ...], np.ndarray]:
-    """The labels of each place (sizes seen, 0 included) and each type's 1-based label per place."""
+def consequents(types: list[FaultType], places: list[tuple[str, ...]], plant) -> tuple[tuple[tuple[float, ...], ...],
+                                                                                   np.ndarray]:
+    """The labels of each place (degrees seen, 0 included) and each type's 1-based label per place;
+    ``places`` are the plant faults each place stands for (:func:`place_degree`)."""
     levels = []
     table = np.zeros((len(types), len(places)), np.int64)
-    for p, name in enumerate(places):
-        sizes = sorted({0.0} | {degree(plant, name, ft.size(name)) for ft in types})
+    for p, faults in enumerate(places):
+        sizes = sorted({0.0} | {place_degree(plant, faults, ft) for ft in types})
         levels.append(tuple(sizes))
         for i, ft in enumerate(types):
-            table[i, p] = sizes.index(degree(plant, name, ft.size(name))) + 1
+            table[i, p] = sizes.index(place_degree(plant, faults, ft)) + 1
     return tuple(levels), table
 
 
-def steady_state_centres(centres: np.ndarray, finals: list[np.ndarray]) -> np.ndarray:
+def steady_state_centres(centres: np.ndarray, finals: list[np.ndarray], own: tuple[int, ...] = ()) -> np.ndarray:
     """The k-means centres (K, q), with the healthy residual (0) and a faulty type's final residual
-    added where the clustering would not tell that fault's steady state from health.
+    added where the clustering would not tell that fault's steady state from health, and the final
+    residual of each type in ``own`` added as its own centre.
 
     k-means places its centres where the residuals are large: a small fault (a 5 mm level-sensor
     bias beside leaks that empty a tank) shares the centre of the zero residual, its super events
     are the healthy run's and no rule names it. A final residual nearer to the centre of 0 than to
     any other is such a fault: its own centre (and one at 0, to keep it apart) make it a sub-event.
+    ``own`` are the types of a fault trained at both signs: their steady states lie on either side
+    of zero, and k-means merges a sign's with another fault's nearby (a -4 cm bias of the tank-2
+    level with the clog of the pipe into tank 2, which lowers that level too) into one centre
+    between them, which the runs of both then match.
     """
     from .cluster import squared_distances
 
@@ -390,7 +445,19 @@ def steady_state_centres(centres: np.ndarray, finals: list[np.ndarray]) -> np.nd
         if not np.any(np.all(out == 0.0, axis=1)):
             out = np.vstack([out, zero])
         out = np.vstack([out, v[None, :]])
+    for i in own:
+        v = finals[i]
+        if np.any(v) and squared_distances(v[None, :], out)[0].min() > 0:
+            out = np.vstack([out, v[None, :]])
     return out
+
+
+def both_signs(types: list[FaultType]) -> tuple[int, ...]:
+    """The indices among the faulty ``types[1:]`` of the types injecting a fault that the training
+    has at both signs (:func:`steady_state_centres`)."""
+    neg = {f for ft in types for f, v in ft.faults if v < 0}
+    pos = {f for ft in types for f, v in ft.faults if v > 0}
+    return tuple(i for i, ft in enumerate(types[1:]) if any(f in neg & pos for f, _ in ft.faults))
 
 
 #: the detector threshold is at least this many times the largest healthy noisy residual of training
@@ -421,7 +488,7 @@ SWEEP_SAMPLES = 2000
 def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, restarts: int, seed: int,
                    places: list[str] | None = None, sub_cut: float = 0.05, super_cut: float = 0.01,
                    threshold: float = 0.25, detect: float = 0.05, sweep: list[int] | None = None,
-                   plant_name: str = "", stride: int = 1, spacing: int = 1) -> Extraction:
+                   plant_name: str = "", stride: int = 1, spacing: int = 1, groups=()) -> Extraction:
     """Extract a rule base by k-means (5.2.4.3.2, 6.3.2.1).
 
     Parameters
@@ -439,6 +506,8 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     stride : take every ``stride``-th training window as a super event
     spacing : samples between consecutive sub-events of a super event (the sub-event period;
         a super event spans ``(sequence - 1) * spacing + 1`` samples)
+    groups : the plant's structural ambiguity groups; the trained faults of each become one place
+        (:func:`grouped_places`)
 
     Returns
     -------
@@ -469,20 +538,23 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
         raise UsageError(Named(f"{{centres}} {k} is more than the {x.shape[0]} training samples", "centres"))
     km = kmeans(x, k, restarts, seed)
     # an explicit --centres is taken at its word; 'auto' also gives every fault it would hide a centre
-    centre_set = (steady_state_centres(km.centres, [r[-1] / nominal for r in data.residuals[1:]])
+    centre_set = (steady_state_centres(km.centres, [r[-1] / nominal for r in data.residuals[1:]],
+                                       both_signs(list(data.types)))
                   if centres == "auto" else km.centres)
     labels = [np.argmin(squared_distances(r / nominal, centre_set), axis=1) for r in data.residuals]
     seqs, owner = super_events(labels, sequence, data.onset, stride, spacing)
     types = list(data.types)
     if places is None:
         places = [f for f in plant.faults if any(ft.size(f) for ft in types)]
-    levels, table = consequents(types, places, plant)
+    places, grouped = grouped_places(list(places), groups)
+    stands = [g or (p,) for p, g in zip(places, grouped)]
+    levels, table = consequents(types, stands, plant)
     rule_types = tuple(sorted(set(owner.tolist())))
     return Extraction(
         plant=plant_name or plant.name, sources=tuple(f"r.{m}" for m in data.outputs), nominal=nominal,
         centres=centre_set, sequence=sequence, sequences=seqs, owner=owner, types=tuple(types),
         places=tuple(places), levels=levels,
-        sizes=np.asarray([[degree(plant, p, ft.size(p)) for p in places] for ft in types]).reshape(len(types), -1),
+        sizes=np.asarray([[place_degree(plant, f, ft) for f in stands] for ft in types]).reshape(len(types), -1),
         consequents=table[list(rule_types)], rule_types=rule_types,
         cost=km.cost, costs=curve, sub_cut=sub_cut, super_cut=super_cut, threshold=threshold, detect=detect,
         settings={"centres": k, **({"sweep_every": thin} if thin > 1 else {}), "sequence": sequence, **({"spacing": spacing} if spacing > 1 else {}),
@@ -490,7 +562,8 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
                   "types": len(types)}, spacing=int(spacing),
         labels=tuple(type_label(plant, ft) for ft in types),
         detects=detector_thresholds([r[-1] / nominal for r in data.residuals[1:]], detect,
-                                    None if data.noise is None else data.noise / nominal))
+                                    None if data.noise is None else data.noise / nominal),
+        groups=tuple(grouped) if any(grouped) else ())
 
 
 # --- writers -----------------------------------------------------------------------------------------
@@ -508,8 +581,7 @@ def _terms(levels: tuple[float, ...]) -> tuple[list[tuple[str, list[float]]], tu
         right = levels[i + 1] if i + 1 < len(levels) else None
         w_left = c - left if left is not None else (right - c if right is not None else 0.5)
         w_right = right - c if right is not None else w_left
-        pct = int(round(c * 100))  # f50: 50 % of the reference; fm50: -50 % (a name has no '-')
-        out.append((f"f{pct}" if pct >= 0 else f"fm{-pct}", [c - w_left, c, c + w_right]))
+        out.append((f"f{int(round(c * 100))}", [c - w_left, c, c + w_right]))  # f50: 50 % of the reference
     lo = min(t[1][0] for t in out)
     hi = max(t[1][2] for t in out)
     return out, (lo, hi)
@@ -570,8 +642,11 @@ def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     out.append("places:")
     # each place stands for the plant fault it is named after, which lets a report grade the
     # diagnosis against a simulation; its threshold is a fraction of its smallest trained size
-    for p, thr in zip(ex.places, ex.place_thresholds()):
-        out.append(f"  - {{name: {p}, initial: 0, threshold: {_num(thr)}, faults: [{p}]}}")
+    # a place of an ambiguity group stands for each of its faults and says why it names them together
+    for k, (p, thr) in enumerate(zip(ex.places, ex.place_thresholds())):
+        group = len(ex.stands_for(k)) > 1
+        out.append(f"  - {{name: {p}, initial: 0, threshold: {_num(thr)}, faults: [{', '.join(ex.stands_for(k))}]"
+                   + (f", description: {quoted(NOT_ISOLABLE)}}}" if group else "}"))
     out += ["super_events:", f"  sequence: {ex.sequence}", *([f"  spacing: {ex.spacing}"] if ex.spacing > 1 else []),
             f"  sub_cut: {_num(ex.sub_cut)}",
             f"  cut: {_num(ex.super_cut)}", "  centres:"]
@@ -622,5 +697,5 @@ def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -
     return out
 
 
-__all__ = ["Extraction", "FaultType", "Isolation", "TrainingSet", "consequents", "degree", "diagnoser_text",
-           "extract_kmeans", "parse_scenarios", "training_isolation", "rule_lines", "rules_text", "super_events", "training_set", "windows"]
+__all__ = ["NOT_ISOLABLE", "Extraction", "FaultType", "Isolation", "TrainingSet", "consequents", "degree",
+           "diagnoser_text", "extract_kmeans", "grouped_places", "parse_scenarios", "place_degree", "training_isolation", "rule_lines", "rules_text", "super_events", "training_set", "windows"]

@@ -404,13 +404,17 @@ def _short(names: list[str], most: int = 6) -> str:
     return f"{names[0]} … {names[-1]} ({len(names)})"
 
 
-def _place_faults(inputs: list[Input]) -> dict[str, list[str]]:
-    """Diagnoser place -> the plant faults it stands for, from the diagnoser spec a diagnosis sidecar names."""
+def _place_faults(inputs: list[Input]) -> tuple[dict[str, list[str]], dict[str, str]]:
+    """Diagnoser place -> the plant faults it stands for, and place -> the verdict of a place that answers
+    with an ambiguity group (:func:`fddcli.diagnose.build.group_reading`), from the diagnoser spec a
+    diagnosis sidecar names."""
     from pathlib import Path
 
+    from ..diagnose.build import group_reading
     from ..errors import FddError
 
     out: dict[str, list[str]] = {}
+    readings: dict[str, str] = {}
     for inp in inputs:
         spec = (inp.sidecar or {}).get("spec") if inp.kind == "diagnosis" else None
         if not spec or not Path(spec).is_file():
@@ -422,7 +426,9 @@ def _place_faults(inputs: list[Input]) -> dict[str, list[str]]:
         except FddError:
             continue  # a rule spec run as a diagnoser declares no places
         out.update({p.name: list(p.faults) for p in loaded.model.places if p.faults})
-    return out
+        readings.update({p.name: group_reading(p.name, p.faults, p.description) for p in loaded.model.places
+                         if group_reading(p.name, p.faults, p.description)})
+    return out, readings
 
 
 def build_report(inputs: list[Input], options: dict, title: str = "fdd report"):
@@ -442,7 +448,8 @@ def build_report(inputs: list[Input], options: dict, title: str = "fdd report"):
 
     shown = {id(i): rule_sections(i) for i in inputs if i.kind == "rules"}  # before the verdict: it has their warnings
     views = [view for pairs in shown.values() for _, view in pairs]
-    sections = [verdict_section(assess(inputs, _place_faults(inputs), views))]
+    place_faults, readings = _place_faults(inputs)
+    sections = [verdict_section(assess(inputs, place_faults, views, readings))]
     for i in inputs:
         sections += [sec for sec, _ in shown[id(i)]] if i.kind == "rules" else [BUILDERS[i.kind](i, opts)]
     return Report(title, [f"{len(inputs)} input{'s' if len(inputs) != 1 else ''}: "

@@ -87,16 +87,23 @@ def _onset(truth: dict[str, Truth]) -> float | None:
     return min(times) if times else None
 
 
-def _diagnosis(inp: Input, truth: dict[str, Truth], place_faults: dict[str, list[str]], v: "_Builder") -> None:
+def _diagnosis(inp: Input, truth: dict[str, Truth], place_faults: dict[str, list[str]], v: "_Builder",
+               readings: dict[str, str] | None = None) -> None:
+    """The findings of one diagnosis. An isolated place matches the simulation when a fault it stands for
+    was simulated: the fault itself, or, for a place of an ambiguity group (two or more faults no
+    residual tells apart, written by ``fdd extract``), the group that holds it, named by its reading
+    ('a_leak1 or pump1 (not isolable with these sensors)')."""
     d = inp.document
     isolated = {f["name"]: f for f in d.get("faults", [])}
+    readings = {**(readings or {}), **{n: f["reading"] for n, f in isolated.items() if f.get("reading")}}
+    groups = {n: f["group"] for n, f in isolated.items() if f.get("group")}
     active = _active(truth)
     for name, f in isolated.items():
         when = f"isolated at t = {_g(f['first_time'])} s" if f.get("first_time") is not None else "isolated"
         detail = f"degree {f['degree']:.2f} (peak {f['peak']:.2f}), {when}"
         status, tdetail = None, ""
         if truth:
-            stands = place_faults.get(name)
+            stands = groups.get(name) or place_faults.get(name)
             if stands is None:
                 v.note(f"the place '{name}' declares no plant faults ('faults:' in the diagnoser spec), "
                        "so fdd cannot compare it with the simulation")
@@ -105,14 +112,16 @@ def _diagnosis(inp: Input, truth: dict[str, Truth], place_faults: dict[str, list
                 status = "matches"
                 tdetail = "simulated " + ", ".join(f"'{h}' from {_g(truth[h].onset)} s" for h in hit
                                                    if truth[h].onset is not None)
+                if name in readings:
+                    tdetail += f", one of the group {' or '.join(stands)}"
             else:
                 status, tdetail = "false", "the simulation has no fault that this place stands for"
-        v.findings.append(Finding(name, "isolated", detail, status, tdetail))
+        v.findings.append(Finding(readings.get(name, name), "isolated", detail, status, tdetail))
     if truth:
         for place, stands in place_faults.items():
             if place not in isolated and set(stands) & active:
                 hit = sorted(set(stands) & active)
-                v.findings.append(Finding(place, "missed", "not isolated", "missed",
+                v.findings.append(Finding(readings.get(place, place), "missed", "not isolated", "missed",
                                           "simulated " + ", ".join(f"'{h}'" for h in hit)))
     onset = _onset(truth)
     at = d.get("detected_at")
@@ -319,7 +328,7 @@ def _rule_bases(inputs: list[Input], views: list, v: "_Builder") -> None:
 
 
 def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None,
-           rule_views: list | None = None) -> Verdict:
+           rule_views: list | None = None, readings: dict[str, str] | None = None) -> Verdict:
     """The verdict of a report over ``inputs``.
 
     Parameters
@@ -334,13 +343,17 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
         their warnings join the verdict's, a diagnosis that ran them links to
         their sections, and without any diagnosis or estimate the headline
         says what the rule bases are.
+    readings : dict, optional
+        Diagnoser place -> its verdict when it stands for an ambiguity group
+        ('a_leak1 or pump1 (not isolable with these sensors)'); a ``--json``
+        summary carries its own.
     """
     truth = simulated_faults(inputs)
     v = _Builder()
     views = list(rule_views or [])
     for inp in inputs:
         if inp.kind == "diagnosis-summary":
-            _diagnosis(inp, truth, place_faults or {}, v)
+            _diagnosis(inp, truth, place_faults or {}, v, readings)
         elif inp.kind == "estimation":
             _estimation(inp, truth, v)
         elif inp.kind in ("detect", "detect-summary"):
@@ -349,7 +362,7 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
         for inp in inputs:
             if inp.kind == "diagnosis":
                 _diagnosis(Input(inp.file, "diagnosis-summary", document=diagnosis_document(inp)), truth,
-                           place_faults or {}, v)
+                           place_faults or {}, v, readings)
     if truth:
         v.note("simulated: " + ", ".join(
             f"'{n}' = {_g(tr.value)} {tr.unit}".rstrip() + (f" from {_g(tr.onset)} s" if tr.onset is not None else "")
@@ -361,9 +374,13 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
 
 
 def diagnosis_document(inp: Input) -> dict:
-    """The faults of a diagnosis CSV (places with an alarm column) in the ``--json`` summary's shape."""
+    """The faults of a diagnosis CSV (places with an alarm column) in the ``--json`` summary's shape.
+
+    As ``fdd diagnose`` ranks them (:func:`fddcli.diagnose.run.summarise`): a place that alarmed and
+    whose final degree is back below half its threshold (the sidecar's) is not an isolated fault."""
     tab = inp.table
     t = tab.column("time")
+    thresholds = (inp.sidecar or {}).get("thresholds") or {}
     faults = []
     for c in tab.columns:
         if not c.startswith("alarm."):
@@ -372,6 +389,8 @@ def diagnosis_document(inp: Input) -> dict:
         on = np.flatnonzero(tab.column(c) > 0.5)
         if on.size and name in tab.columns:
             q = tab.column(name)
+            if name in thresholds and q[-1] < 0.5 * float(thresholds[name]):
+                continue
             faults.append({"name": name, "degree": float(q[-1]), "peak": float(q.max()),
                            "first_time": float(t[on[0]])})
     return {"faults": faults, "detected_at": None}
