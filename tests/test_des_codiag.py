@@ -446,7 +446,7 @@ def test_a_verifier_beyond_the_bound_is_refused_before_the_search():
     src = np.concatenate([np.arange(n), [0]])
     dst = np.concatenate([(np.arange(n) + 1) % n, [n // 2]])
     ev = np.concatenate([np.zeros(n, np.int64), [1]])
-    a = from_index_edges([str(i) for i in range(n)], ["a", "f"], src, ev, dst, [0], [True, False], [None, "f"])
+    a = from_index_edges([str(i) for i in range(n)], ["a", "f"], (src, ev, dst), [0], [True, False], [None, "f"])
     with pytest.raises(DataError, match=r"^the co-diagnosability verifier of failure 'f' has up to "
                                         r"320,000,000,000,000,000 states \(20,000\^3 normal copies × 1 tracker × "
                                         r"20,000 plant states × 2\), more than the 1,099,511,627,776 allowed; use "

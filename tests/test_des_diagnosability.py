@@ -220,7 +220,7 @@ def test_a_verifier_too_large_for_memory_is_refused_before_anything_is_allocated
     src = np.concatenate([np.arange(n), [0]])
     dst = np.concatenate([(np.arange(n) + 1) % n, [n // 2]])
     ev = np.concatenate([np.zeros(n, np.int64), [1]])
-    a = from_index_edges([str(i) for i in range(n)], ["a", "f"], src, ev, dst, [0], [True, False], [None, "f"])
+    a = from_index_edges([str(i) for i in range(n)], ["a", "f"], (src, ev, dst), [0], [True, False], [None, "f"])
     with pytest.raises(DataError, match=r"^the automaton has 50,000 states: its verifier has 5,000,000,000 possible "
                                         r"states, whose marks would take 1\.2 GiB \(at most 1 GiB\); split the model "
                                         r"or abstract it first$"):

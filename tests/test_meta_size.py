@@ -70,8 +70,6 @@ PENDING: dict[str, str] = {
     "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::search": "structure stream: MSO search loop, 115 lines",
     # this pass's folders, not reached yet
-    "fddcli/des/automaton.py::from_edges": "10",
-    "fddcli/des/automaton.py::from_index_edges": "12",
     "fddcli/des/coverifier.py::_expand": NUMBA,
     "fddcli/des/coverifier.py::_successors": NUMBA,
     "fddcli/des/coverifier.py::bfs_path": NUMBA,

@@ -152,7 +152,7 @@ class Automaton:
 
 
 def from_edges(places, events, edges, initial, observable=None, faults=None, name="model",
-               marked=(), kind="des", extra=None) -> Automaton:
+               marked=(), extra=None) -> Automaton:
     """Build a crisp :class:`Automaton` from an edge list of names (kept sparse).
 
     Parameters
@@ -168,14 +168,15 @@ def from_edges(places, events, edges, initial, observable=None, faults=None, nam
     pi = {p: k for k, p in enumerate(places)}
     ei = {e: k for k, e in enumerate(events)}
     triples = np.array([(pi[a], ei[e], pi[b]) for a, e, b in edges], np.int64).reshape(-1, 3)
-    return from_index_edges(places, events, triples[:, 0], triples[:, 1], triples[:, 2],
-                            [pi[p] for p in initial], observable, faults, name,
-                            marked, kind, extra)
+    return from_index_edges(places, events, (triples[:, 0], triples[:, 1], triples[:, 2]),
+                            [pi[p] for p in initial], observable, faults, name, marked, extra)
 
 
-def from_index_edges(places, events, src, ev, dst, initial, observable=None, faults=None, name="model",
-                     marked=(), kind="des", extra=None) -> Automaton:
-    """Build a crisp :class:`Automaton` from index arrays (``initial``: place indices)."""
+def from_index_edges(places, events, edges, initial, observable=None, faults=None, name="model",
+                     marked=(), extra=None) -> Automaton:
+    """Build a crisp :class:`Automaton` from index arrays: ``edges`` is ``(src, ev, dst)``, one entry per
+    transition, and ``initial`` holds place indices."""
+    src, ev, dst = edges
     places, events = tuple(places), tuple(events)
     n, m = len(places), len(events)
     # the order of np.nonzero(structure): by event, then source, then target
@@ -185,5 +186,5 @@ def from_index_edges(places, events, src, ev, dst, initial, observable=None, fau
     q0[np.asarray(list(initial), np.int64)] = 1.0
     obs = np.ones(m, bool) if observable is None else np.asarray(observable, bool)
     fc = tuple([None] * m) if faults is None else tuple(faults)
-    return Automaton(places, events, None, q0, obs, fc, np.zeros(n, bool), "max-min", kind, name,
+    return Automaton(places, events, None, q0, obs, fc, np.zeros(n, bool), "max-min", "des", name,
                      tuple(marked), dict(extra or {}), sparse)

@@ -529,7 +529,7 @@ class _Reader:
         e = np.array(self.edges, np.int64).reshape(-1, 3)
         src, dst = (sorter[np.searchsorted(keys, e[:, c], sorter=sorter)] for c in (0, 2))
         extra_info = {"gen_flags": dict(self.flags)} if self.flags else {}
-        return from_index_edges([self.label[v] for v in order], self.events, src, e[:, 1], dst,
+        return from_index_edges([self.label[v] for v in order], self.events, (src, e[:, 1], dst),
                                 sorted({pos[v] for v in self.init}),
                                 [ev not in self.unobservable for ev in self.events], name=gen_name,
                                 marked=[self.label[v] for v in dict.fromkeys(self.marked)], extra=extra_info)
