@@ -222,62 +222,91 @@ def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, 
     return SampledBound([float(a) for a in levels], bounds, admitted, samples, horizon, seed)
 
 
+class ObservabilityStream:
+    """Fuzzy observability (eq 4-31) of consecutive chunks of one state table, and its summary.
+
+    :meth:`push` a chunk (a :class:`fddcli.data.Table` whose columns other than ``time`` and
+    ``step`` are places, or ``places``), get its FO per row; :meth:`summary` gives composition,
+    rows, places, min/mean/max, the rows below ``threshold`` and the undefined rows (file rows,
+    the first 1000 of each). Eq 4-31 is row-wise, so any chunking gives the single-pass result:
+    :func:`observability_stream` pushes every chunk of a file, :func:`fddcli.api.observability`
+    a whole table once.
+    """
+
+    def __init__(self, places: list[str] | None, composition: str, empty: str, threshold: float):
+        self.names, self.composition, self.empty, self.threshold = places, composition, empty, threshold
+        self.rows, self.defined, self.n_below = 0, 0, 0
+        self.lo, self.hi, self.sums = np.inf, -np.inf, []
+        self.below: list[int] = []
+        self.undefined: list[int] = []
+
+    def push(self, chunk) -> np.ndarray:
+        """FO of each row of ``chunk``, shape (rows,); DataError for a membership outside [0, 1]
+        and, unless ``empty='nan'``, for a row of zeros."""
+        import math
+
+        from ..errors import DataError, Named
+
+        if self.names is None:
+            self.names = [c for c in chunk.columns if c not in ("time", "step")]
+        names = self.names
+        q = chunk.select(names)
+        bad = np.argwhere((q < 0) | (q > 1)) if q.size and (q.min() < 0 or q.max() > 1) else ()
+        if len(bad):
+            r, c = bad[0]
+            raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", chunk.file,
+                            chunk.row_of(int(r)), chunk.columns.index(names[c]) + 1)
+        fo = fuzzy_observability(q, self.composition)
+        nan_rows = np.flatnonzero(np.isnan(fo))
+        if len(nan_rows) and self.empty == "error":
+            raise DataError(Named("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = "
+                                  "0); pass '{empty} nan' to write NaN", "empty"),
+                            chunk.file, chunk.row_of(int(nan_rows[0])))
+        ok = ~np.isnan(fo)
+        if ok.any():
+            self.lo, self.hi = min(self.lo, float(fo[ok].min())), max(self.hi, float(fo[ok].max()))
+            self.sums.append(math.fsum(fo[ok].tolist()))
+            self.defined += int(ok.sum())
+        low = np.flatnonzero(ok & (fo < self.threshold))
+        self.n_below += len(low)
+        self.below += [chunk.row_of(int(r)) for r in low[:max(0, 1000 - len(self.below))]]
+        self.undefined += [chunk.row_of(int(r)) for r in nan_rows[:max(0, 1000 - len(self.undefined))]]
+        self.rows += len(fo)
+        return fo
+
+    def summary(self) -> dict:
+        """The fields of :class:`fddcli.des.results.Observability` but its arrays."""
+        import math
+
+        defined = self.defined
+        return {"composition": self.composition, "rows": self.rows, "places": self.names,
+                "min": self.lo if defined else None, "mean": math.fsum(self.sums) / defined if defined else None,
+                "max": self.hi if defined else None, "threshold": self.threshold, "below_threshold": self.n_below,
+                "rows_below": self.below, "undefined_rows": self.undefined}
+
+
 def observability_stream(state: str, places: list[str] | None, composition: str, empty: str, threshold: float,
                          output: str | None, write: bool, *, fmt: str | None = None, chunk_rows: int = 65536,
                          follow: bool = False) -> dict:
-    """Fuzzy observability (eq 4-31) of every row of a state table, chunk by chunk.
+    """Fuzzy observability (eq 4-31) of every row of a state table, chunk by chunk
+    (:class:`ObservabilityStream`).
 
-    Writes ``time`` (when the input has it) and ``fo`` per row to ``output`` when ``write``;
-    eq 4-31 is row-wise, so the chunked result is the single-pass one. Returns the summary
-    (composition, rows, places, min/mean/max, rows below ``threshold``, undefined rows).
+    Writes ``time`` (when the input has it) and ``fo`` per row to ``output`` when ``write``.
+    Returns :meth:`ObservabilityStream.summary`.
     """
     import contextlib
 
     from ..data import iter_table_chunks, open_table
-    from ..errors import DataError, Named
 
-    rows = 0
-    import math
-
-    lo, hi, sums, defined = np.inf, -np.inf, [], 0
-    below: list[int] = []
-    n_below = 0
-    undefined: list[int] = []
-    names = None
+    stream = ObservabilityStream(places, composition, empty, threshold)
     with contextlib.ExitStack() as stack:
         out = None
         for chunk in iter_table_chunks(state, chunk_rows, follow=follow):
-            if names is None:
-                names = places or [c for c in chunk.columns if c not in ("time", "step")]
-                has_time = "time" in chunk.columns
-            q = chunk.select(names)
-            bad = np.argwhere((q < 0) | (q > 1)) if q.size and (q.min() < 0 or q.max() > 1) else ()
-            if len(bad):
-                r, c = bad[0]
-                raise DataError(f"membership '{q[r, c]:g}' of place '{names[c]}' is outside [0, 1]", chunk.file,
-                                chunk.row_of(int(r)), chunk.columns.index(names[c]) + 1)
-            fo = fuzzy_observability(q, composition)
-            nan_rows = np.flatnonzero(np.isnan(fo))
-            if len(nan_rows) and empty == "error":
-                raise DataError(Named("every place has membership 0, so FO is undefined (eq 4-31 divides by q∘qᵀ = "
-                                      "0); pass '{empty} nan' to write NaN", "empty"),
-                                chunk.file, chunk.row_of(int(nan_rows[0])))
-            ok = ~np.isnan(fo)
-            if ok.any():
-                lo, hi = min(lo, float(fo[ok].min())), max(hi, float(fo[ok].max()))
-                sums.append(math.fsum(fo[ok].tolist()))
-                defined += int(ok.sum())
-            low = np.flatnonzero(ok & (fo < threshold))
-            n_below += len(low)
-            below += [chunk.row_of(int(r)) for r in low[:max(0, 1000 - len(below))]]
-            undefined += [chunk.row_of(int(r)) for r in nan_rows[:max(0, 1000 - len(undefined))]]
-            rows += len(fo)
+            fo = stream.push(chunk)
+            has_time = "time" in chunk.columns
             if write and out is None:
                 out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"], fmt,
                                                      follow=follow))
             if out is not None:
                 out.write(np.column_stack([chunk.column("time"), fo]) if has_time else fo[:, None])
-    return {"composition": composition, "rows": rows, "places": names,
-            "min": lo if defined else None, "mean": math.fsum(sums) / defined if defined else None,
-            "max": hi if defined else None, "threshold": threshold, "below_threshold": n_below,
-            "rows_below": below, "undefined_rows": undefined}
+    return stream.summary()

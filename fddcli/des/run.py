@@ -122,14 +122,47 @@ def simulate(auto: Automaton, q0: np.ndarray, mu: np.ndarray, integrator: str | 
     return evolve(auto.structure, q0, mu, auto.composition)
 
 
+def evolve_chunks(auto: Automaton, chunks, integrator: str | None = None, dt: float | None = None):
+    """The trajectory of ``auto`` over event chunks ``(mu, time, name)`` (:func:`iter_events`'), chunk by
+    chunk (``fdd des run``).
+
+    The state is carried from chunk to chunk (each step depends only on the state before it,
+    eqs 4-1/4-17/4-20), so any chunk size gives the single-pass trajectory: :func:`run_stream`
+    writes every chunk of a file, :func:`fddcli.api.evolve` gives the whole file as one chunk
+    (:func:`read_events`).
+
+    Yields
+    ------
+    columns : list of str
+        ``step``, (``time``,) one column per place.
+    rows : ndarray, shape (T_k, len(columns))
+        The first chunk's row 0 is q0 (at the first event's time), row k + 1 the state after event row k.
+    zero : ndarray of int
+        The indices k (0-based, after q0, over the whole run) of the chunk's all-zero states.
+    """
+    q = np.asarray(auto.initial, dtype=np.float64)
+    step = 0
+    for mu, time, _ in chunks:
+        traj = simulate(auto, q[None], mu[None], integrator, dt, step)[0]
+        cols = ["step"] + (["time"] if time is not None else []) + list(auto.places)
+        if step == 0:
+            # row 0, the state just before the first event, takes that event's time (an empty cell
+            # would break 'fdd des run | fdd observability -')
+            rows, times = traj, (np.concatenate([time[:1], time]) if time is not None else None)
+        else:
+            rows, times = traj[1:], time
+        first = 0 if step == 0 else step + 1
+        steps = np.arange(first, first + rows.shape[0], dtype=np.float64)
+        blocks = [steps[:, None]] + ([times[:, None]] if times is not None else []) + [rows]
+        yield cols, np.hstack(blocks), step + np.flatnonzero(traj[1:].max(axis=1) == 0)
+        q = traj[-1]
+        step += mu.shape[0]
+
+
 def run_stream(auto: Automaton, events: str, output: str | None, integrator: str | None = None,
                dt: float | None = None, *, fmt: str | None = None, chunk_rows: int = 65536,
                follow: bool = False) -> int | None:
-    """``fdd des run``: the trajectory of ``auto`` over an event file, chunk by chunk.
-
-    Writes ``step``, (``time``,) one column per place: row 0 is q0, row k + 1 the state after
-    event row k. The state is carried from chunk to chunk (each step depends only on the state
-    before it, eqs 4-1/4-17/4-20), so any chunk size gives the single-pass trajectory.
+    """``fdd des run``: :func:`evolve_chunks` written to ``output`` chunk by chunk.
 
     Returns
     -------
@@ -140,26 +173,13 @@ def run_stream(auto: Automaton, events: str, output: str | None, integrator: str
 
     from ..data import open_table
 
-    q = np.asarray(auto.initial, dtype=np.float64)
-    step = 0
     dead = None
     with contextlib.ExitStack() as stack:
         out = None
-        for mu, time, _ in iter_events(events, auto, chunk_rows, follow):
-            traj = simulate(auto, q[None], mu[None], integrator, dt, step)[0]
+        for cols, rows, zero in evolve_chunks(auto, iter_events(events, auto, chunk_rows, follow), integrator, dt):
             if out is None:
-                cols = ["step"] + (["time"] if time is not None else []) + list(auto.places)
                 out = stack.enter_context(open_table(output, cols, fmt, follow=follow))
-                rows, times = traj, (np.concatenate([time[:1], time]) if time is not None else None)
-            else:
-                rows, times = traj[1:], time
-            zero = np.flatnonzero(traj[1:].max(axis=1) == 0)
             if dead is None and len(zero):
-                dead = step + int(zero[0]) + 1
-            first = 0 if step == 0 else step + 1
-            steps = np.arange(first, first + rows.shape[0], dtype=np.float64)
-            blocks = [steps[:, None]] + ([times[:, None]] if times is not None else []) + [rows]
-            out.write(np.hstack(blocks))
-            q = traj[-1]
-            step += mu.shape[0]
+                dead = int(zero[0]) + 1
+            out.write(rows)
     return dead
