@@ -114,10 +114,10 @@ def test_alpha_to_beta_is_monotone(seed, crisp):
     s = (rng.random((3, 4, 4)) < 0.4).astype(float) * (1.0 if crisp else rng.random((3, 4, 4)))
     obs = np.array([True, True, False])
     levels = [0.0, 0.3, 0.5, 0.8, 0.9, 0.99, 1.0]
-    res = alpha_beta(lambda q, mu: evolve(s, q, mu), s, obs, levels, 5, 300, seed, crisp=crisp)
-    assert all(b1 >= b2 for b1, b2 in zip(res.bounds, res.bounds[1:]))
-    assert all(k1 >= k2 for k1, k2 in zip(res.admitted, res.admitted[1:]))
-    assert res.admitted[0] == 300 and 0 <= res.bounds[0] <= 1
+    _, bounds, admitted = zip(*alpha_beta(lambda q, mu: evolve(s, q, mu), s, obs, levels, 5, 300, seed, crisp=crisp))
+    assert all(b1 >= b2 for b1, b2 in zip(bounds, bounds[1:]))
+    assert all(k1 >= k2 for k1, k2 in zip(admitted, admitted[1:]))
+    assert admitted[0] == 300 and 0 <= bounds[0] <= 1
 
 
 def test_alpha_beta_is_seeded_and_an_unobservable_model_has_beta_one():
@@ -126,8 +126,8 @@ def test_alpha_beta_is_seeded_and_an_unobservable_model_has_beta_one():
     r1 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], 4, 500, 7)
     r2 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], 4, 500, 7)
     assert r1 == r2
-    blind = alpha_beta(sim, a.structure, np.zeros(3, bool), [1.0], 4, 500, 7)
-    assert blind.admitted == [500] and blind.bounds[0] > 0.9
+    [(level, bound, admitted)] = alpha_beta(sim, a.structure, np.zeros(3, bool), [1.0], 4, 500, 7)
+    assert (level, admitted) == (1.0, 500) and bound > 0.9
 
 
 def test_a_state_with_every_membership_zero_stays_zero():

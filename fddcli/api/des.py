@@ -1,7 +1,6 @@
 """Discrete-event models: run, abstraction, observability and diagnosability (``fdd des``, ``fdd observability``, ``fdd diagnosability``)."""
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Mapping, Sequence
 
@@ -9,9 +8,7 @@ from ..errors import DataError, Named, OptionError, UsageError
 from ..data import Table
 from ..resources import spec_path
 from .common import as_table, is_loaded
-from ..des.results import (
-    Abstraction, AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, Observability, SiteGammaDelta, Verdict,
-)
+from ..des.results import Abstraction, AlphaBeta, GammaDelta, Observability, Verdict
 
 
 COMPOSITIONS = ("max-min", "max-product")
@@ -221,16 +218,10 @@ def alpha_beta(model, composition: str | None = None, horizon: int = 10,
                alphas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000, seed: int = 0,
                at_initial: bool = False) -> AlphaBeta:
     """Estimate αβ-observability (Definition 4.7) of a model by sampling (``fdd observability --model``)."""
-    from ..des.observability import alpha_beta as _ab
-    from ..des.run import simulate as _run
+    from ..des.observability import alpha_beta_table
 
     auto = load_model(model)
-    comp = composition or auto.composition
-    res = _ab(lambda q, mu: _run(auto, q, mu), auto.structure, auto.observable, list(alphas), horizon, samples,
-              seed, crisp=auto.kind == "des", composition=comp, at=auto.initial if at_initial else None)
-    return AlphaBeta(model=auto.name, composition=comp, horizon=horizon, samples=samples, seed=seed,
-                     table=[AlphaBetaRow(alpha=a, beta=b, pairs=k)
-                            for a, b, k in zip(res.levels, res.bounds, res.admitted)])
+    return alpha_beta_table(auto, composition or auto.composition, horizon, alphas, samples, seed, at_initial)
 
 
 def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
@@ -253,7 +244,9 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     if auto.kind in ("fdes", "fdeds"):
         if indicators:
             raise UsageError("indicator events need a crisp (des) model; a fuzzy model gets the γ → δ table")
-        return _gamma_delta(auto, horizon, list(gammas), samples, seed, sites)
+        from ..des.observability import gamma_delta_table
+
+        return gamma_delta_table(auto, horizon, list(gammas), samples, seed, sites)
     if indicators:
         if spec is not None:
             raise UsageError("give either a specification or indicator events, not both")
@@ -307,41 +300,3 @@ def _codiagnosability(auto, sites, spec, indicators: tuple = (), delay: bool = F
     if indicators:
         echo["indicators"] = list(indicators)
     return replace(v, **echo)
-
-
-def _gamma_delta(auto, horizon, levels, samples, seed, sites=None) -> GammaDelta:
-    """The sampled γ → δ table (Definition 5.5); with sites, each site's table from the same samples.
-
-    A site's table uses the outputs of its events only. The pairs Definition 5.5 compares share one
-    event sequence, so "every site confused" is "confused on the union of the sites' events": the
-    decentralised table is the central one of that union, not a per-site choice of normal strings.
-    """
-    import numpy as np
-
-    from ..des.observability import alpha_beta as _ab
-    from ..des.run import simulate as _run
-
-    if not auto.fault_places.any():
-        raise UsageError("the fuzzy model marks no fault place; mark places with 'fault: true'")
-
-    def table(observable):
-        res = _ab(lambda q, mu: _run(auto, q, mu), auto.structure, observable, levels, horizon, samples, seed,
-                  crisp=False, composition=auto.composition, places=auto.fault_places)
-        degree = res.degree
-        return ([GammaDeltaRow(gamma=a, delta=b, pairs=k) for a, b, k in zip(res.levels, res.bounds, res.admitted)],
-                None if math.isnan(degree) else degree)
-
-    rows, degree = table(auto.observable)
-    extra = {}
-    if sites:
-        from ..des.codiagnosability import site_bits
-
-        named = {str(n): tuple(e) for n, e in sites.items()}
-        site_bits(auto, named)    # unknown or unobservable events are refused
-        extra["sites"] = {}
-        for name, events in named.items():
-            r, d = table(np.array([e in events for e in auto.events]))
-            extra["sites"][name] = SiteGammaDelta(events=list(events), table=r, degree=d)
-    return GammaDelta(model=auto.name, composition=auto.composition, horizon=horizon, samples=samples, seed=seed,
-                      fault_places=[p for p, f in zip(auto.places, auto.fault_places) if f],
-                      table=rows, degree=degree, **extra)

@@ -11,11 +11,10 @@ Definitions 4.7 and 5.5 quantify over all state pairs and event trajectories;
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from .evolve import compose, tnorm
+from .results import AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, SiteGammaDelta
 
 
 def dissimilarity(q: np.ndarray) -> np.ndarray:
@@ -136,23 +135,6 @@ def event_outputs(traj: np.ndarray, mu: np.ndarray, structure: np.ndarray, obser
     return tnorm(mu[:, :, observable], reach, composition)
 
 
-@dataclass(frozen=True)
-class SampledBound:
-    """The α → β (or γ → δ) table estimated from sampled state pairs."""
-
-    levels: list[float]
-    bounds: list[float]
-    admitted: list[int]
-    pairs: int
-    horizon: int
-    seed: int
-
-    @property
-    def degree(self) -> float:
-        """1 - β at α = 1: how far equal outputs pin the (fault) places down."""
-        return 1.0 - self.bounds[self.levels.index(1.0)] if 1.0 in self.levels else float("nan")
-
-
 def sample_events(rng, batch: int, horizon: int, m: int, crisp: bool) -> np.ndarray:
     """Random event memberships, shape (batch, horizon, m): one-hot rows for a crisp model,
     otherwise Dirichlet(1) rows (memberships summing to one, as in Figure 4.6)."""
@@ -183,8 +165,9 @@ def sample_pairs(rng, batch: int, n: int, at: np.ndarray | None = None) -> tuple
 
 def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, horizon: int, samples: int,
                seed: int, crisp: bool = False, composition: str = "max-min", at: np.ndarray | None = None,
-               places: np.ndarray | None = None) -> SampledBound:
-    """Smallest β for each α in Definition 4.7 (or δ for each γ in Definition 5.5), by sampling.
+               places: np.ndarray | None = None) -> list[tuple[float, float, int]]:
+    """Smallest β for each α in Definition 4.7 (or δ for each γ in Definition 5.5), by sampling:
+    (α, β, admitted pairs) per level.
 
     For each sampled pair (q, y) and a shared event trajectory e over ``horizon`` steps:
     dh = max_t ||h̄(Φ(q,e,t)) - h̄(Φ(y,e,t))||∞ and dq = max_t ||Φ(q,e,t) - Φ(y,e,t)||∞ over the
@@ -214,12 +197,60 @@ def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, 
         dh = np.zeros(samples)
     sel = np.ones(n, bool) if places is None else places
     dq = np.abs(tq - ty)[:, :, sel].max(axis=(1, 2))
-    bounds, admitted = [], []
+    rows = []
     for a in levels:
         ok = dh <= (1.0 - a) + 1e-12
-        admitted.append(int(ok.sum()))
-        bounds.append(float(dq[ok].max()) if ok.any() else 0.0)
-    return SampledBound([float(a) for a in levels], bounds, admitted, samples, horizon, seed)
+        rows.append((float(a), float(dq[ok].max()) if ok.any() else 0.0, int(ok.sum())))
+    return rows
+
+
+def alpha_beta_table(auto, composition: str, horizon: int, alphas, samples: int, seed: int,
+                     at_initial: bool = False) -> AlphaBeta:
+    """αβ-observability (Definition 4.7) of a model, sampled (``fdd observability --model``): pairs of
+    states (one of them the initial state with ``at_initial``) run on ``samples`` random event
+    sequences of ``horizon`` events, seeded by ``seed``."""
+    from .run import simulate
+
+    rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, auto.observable, list(alphas), horizon,
+                      samples, seed, crisp=auto.kind == "des", composition=composition,
+                      at=auto.initial if at_initial else None)
+    return AlphaBeta(model=auto.name, composition=composition, horizon=horizon, samples=samples, seed=seed,
+                     table=[AlphaBetaRow(alpha=a, beta=b, pairs=k) for a, b, k in rows])
+
+
+def gamma_delta_table(auto, horizon: int, levels, samples: int, seed: int, sites=None) -> GammaDelta:
+    """A fuzzy model's sampled γ → δ table (Definition 5.5); with sites, each site's table from the same
+    samples, using the outputs of its events only.
+
+    The pairs Definition 5.5 compares share one event sequence, so "every site confused" is "confused
+    on the union of the sites' events": the decentralised table is the central one of that union, not a
+    per-site choice of normal strings. The degree is 1 − δ at γ = 1 (None without that level).
+    """
+    from ..errors import UsageError
+    from .run import simulate
+
+    if not auto.fault_places.any():
+        raise UsageError("the fuzzy model marks no fault place; mark places with 'fault: true'")
+
+    def table(observable):
+        rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, observable, list(levels), horizon,
+                          samples, seed, crisp=False, composition=auto.composition, places=auto.fault_places)
+        at_one = [b for a, b, _ in rows if a == 1.0]
+        return [GammaDeltaRow(gamma=a, delta=b, pairs=k) for a, b, k in rows], (1.0 - at_one[0] if at_one else None)
+
+    rows, degree = table(auto.observable)
+    extra = {}
+    if sites:
+        from .codiagnosability import site_bits
+
+        named = {str(n): tuple(e) for n, e in sites.items()}
+        site_bits(auto, named)    # unknown or unobservable events are refused
+        extra["sites"] = {name: SiteGammaDelta(events=list(events), table=r, degree=d)
+                          for name, events in named.items()
+                          for r, d in (table(np.array([e in events for e in auto.events])),)}
+    return GammaDelta(model=auto.name, composition=auto.composition, horizon=horizon, samples=samples, seed=seed,
+                      fault_places=[p for p, f in zip(auto.places, auto.fault_places) if f],
+                      table=rows, degree=degree, **extra)
 
 
 class ObservabilityStream:
