@@ -70,12 +70,8 @@ PENDING: dict[str, str] = {
     "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::search": "structure stream: MSO search loop, 115 lines",
     # this pass's folders, not reached yet
-    "fddcli/des/coverifier.py::_expand": NUMBA,
-    "fddcli/des/coverifier.py::_successors": NUMBA,
-    "fddcli/des/coverifier.py::bfs_path": NUMBA,
-    "fddcli/des/coverifier.py::path_rows": NUMBA,
-    "fddcli/des/coverifier.py::search": NUMBA + ", 160 lines",
-    "fddcli/des/coverifier.py::successor_rows": NUMBA,
+    "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "
+                                        "(a step per call would pass them all back and forth), 161 lines",
     "fddcli/des/verifier.py::_search": NUMBA,
     "fddcli/des/verifier.py::_succ": NUMBA,
     "fddcli/fl/kernel.py::_mu": NUMBA,

@@ -186,7 +186,7 @@ def _path(args, starts, target, max_slots, table=None, goal_best=-1) -> np.ndarr
     from .coverifier import bfs_path
 
     tab = table if table is not None else np.zeros(0, np.int64)
-    return bfs_path(*args, np.asarray(starts, np.int64), np.int64(target), max_slots, tab, goal_best)
+    return bfs_path(args, np.asarray(starts, np.int64), np.int64(target), max_slots, tab, goal_best)
 
 
 def _steps(rows) -> list:
@@ -198,7 +198,7 @@ def _stack_steps(args, codes, cursors) -> list:
     """The steps the search path took: level j left by its successor row cursor - 1."""
     from .coverifier import path_rows
 
-    return _steps(path_rows(*args, np.asarray(codes, np.int64), np.asarray(cursors, np.int32)))
+    return _steps(path_rows(args, np.asarray(codes, np.int64), np.asarray(cursors, np.int32)))
 
 
 def _short_prefix(args, starts, target, states, stack, table=None, goal_best=-1) -> list:
@@ -225,7 +225,7 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
     # 4-byte codes when they all fit (8 bytes a table slot), else 8-byte ones
     tab = np.full(2048, -1, np.int32 if code_bound(p, k) < 2**31 else np.int64)
     (status, pcodes, pcurs, last, states, dmax, dsrc, dtgt, dcodes, dcurs, tab,
-     peak) = search(*args, starts, MAX_TABLE_BYTES, tab)
+     peak) = search(args, starts, MAX_TABLE_BYTES, tab)
     if status == TOO_BIG:
         raise DataError(f"the co-diagnosability verifier of {what} reached {states:,} states, whose table and "
                         f"search path would exceed {_size(MAX_TABLE_BYTES)} (it has up to "
@@ -257,7 +257,7 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
         u, b = delay_steps[-1][0], int(dmax)
         while b > 0:
             # every step after the failure counts one: a successor whose count is one less
-            r = next(r for r in successor_rows(np.int64(u), *args) if int(best_of(tab, r[0])) == b - 1)
+            r = next(r for r in successor_rows(np.int64(u), args) if int(best_of(tab, r[0])) == b - 1)
             delay_steps.append((int(r[0]), u, int(r[3])))
             u, b = int(r[0]), b - 1
     return _Found(status, int(states), int(peak), [], [], int(dmax), moves(delay_steps))

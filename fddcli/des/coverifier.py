@@ -54,6 +54,12 @@ MAX_TABLE_BYTES = 2**30
 #: search outcomes
 DONE, CYCLE, DEADLOCK, TOO_BIG = 0, 1, 2, 3
 
+# The kernels below take the verifier as one tuple ``verifier = (k, m, nN, mSP, mD, nT, tT, nG, spG,
+# dG, sitebits)`` (:func:`fddcli.des.codiagnosability._args`): k sites, m events; nN normal states and
+# each site's copy moves (``mSP`` row pointers per site, ``mD`` targets); the tracker's nT states and
+# successor table ``tT``; the plant's nG states as CSR successors (``spG``, ``dG``); which sites observe
+# each event (``sitebits``).
+
 
 @numba.njit(cache=True, nogil=True)
 def _mix(c):
@@ -156,13 +162,14 @@ def copy_moves(nN, m, spN, dN, alone, seen, max_entries):
 
 
 @numba.njit(cache=True, nogil=True)
-def _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, n0):
+def _successors(c, verifier, comp, tmp, lo, out, n0):
     """Append the successors of code c to ``out`` (rows: code, weight, source code c, event) from row n0.
 
     A step is the plant executing an event; each copy whose site observes it takes one of its copy
     moves on it (``mSP``/``mD``, :func:`copy_moves`), the others stay.
     Returns the new row count, or -(rows needed) when ``out`` is too small.
     """
+    k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits = verifier
     lab = _decode(c, k, nN, nT, nG, comp)
     n = n0
     cap = out.shape[0]
@@ -223,14 +230,15 @@ def _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, 
 
 
 @numba.njit(cache=True, nogil=True)
-def successor_rows(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits):
+def successor_rows(c, verifier):
     """Every successor of code c as rows (code, weight, source code, event)."""
+    k = verifier[0]
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
     out = np.empty((16, 4), np.int64)
     while True:
-        n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+        n = _successors(c, verifier, comp, tmp, lo, out, 0)
         if n >= 0:
             return out[:n].copy()
         out = np.empty((-n, 4), np.int64)
@@ -280,10 +288,10 @@ def _room(a, need):
 
 
 @numba.njit(cache=True, nogil=True)
-def _expand(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out):
+def _expand(c, verifier, comp, tmp, lo, out):
     """The successor rows of c in ``out`` (grown when too small): (rows, out)."""
     while True:
-        n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+        n = _successors(c, verifier, comp, tmp, lo, out, 0)
         if n >= 0:
             return n, out
         out = np.empty((2 * (-n), 4), np.int64)
@@ -301,7 +309,7 @@ def _path_of(tab, fslot, fcur, fstart, depth):
 
 
 @numba.njit(cache=True, nogil=True)
-def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, tab):
+def search(verifier, starts, max_bytes, tab):
     """Tarjan's search of the verifier from ``starts``.
 
     ``tab`` is the empty table to start from (1024 slots of -1 pairs; int32 when every code is below
@@ -320,6 +328,7 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
     state with ℓ = 1 is reachable), that step's source and target and the search path to its
     source as it was when found.
     """
+    k, m, spG = verifier[0], verifier[1], verifier[8]
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
@@ -348,7 +357,7 @@ def search(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, max_bytes, 
         pending_new = True
         while True:
             if pending_new:
-                n, out = _expand(pending, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
+                n, out = _expand(pending, verifier, comp, tmp, lo, out)
                 a0 = atop
                 grow_t = 4 * (count + 1) > 3 * (len(tab) >> 1)
                 grow_f = depth == len(fslot)
@@ -473,7 +482,7 @@ def best_of(tab, c):
 
 
 @numba.njit(cache=True, nogil=True)
-def bfs_path(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, target, max_slots, stab, goal_best):
+def bfs_path(verifier, starts, target, max_slots, stab, goal_best):
     """Rows (code, weight, source code, event) of a shortest path from one of ``starts`` to ``target``.
 
     With a non-empty ``stab`` (a search's table) and ``goal_best`` < 0, only states still on its
@@ -482,6 +491,7 @@ def bfs_path(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, target, m
     entering the failure (ℓ rising) whose delay count is ``goal_best``.  Returns an empty array when
     no target is reachable or the search would outgrow ``max_slots``.
     """
+    k = verifier[0]
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
@@ -509,7 +519,7 @@ def bfs_path(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, target, m
         c = queue[head]
         head += 1
         while True:
-            n = _successors(c, k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out, 0)
+            n = _successors(c, verifier, comp, tmp, lo, out, 0)
             if n >= 0:
                 break
             out = np.empty((-n, 4), np.int64)
@@ -571,14 +581,15 @@ def bfs_path(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, starts, target, m
 
 
 @numba.njit(cache=True, nogil=True)
-def path_rows(k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, codes, cursors):
+def path_rows(verifier, codes, cursors):
     """The successor row each search level left by (row cursor - 1 of its state's rows)."""
+    k = verifier[0]
     comp = np.empty(k + 2, np.int64)
     tmp = np.empty(k + 2, np.int64)
     lo = np.empty(max(k, 1), np.int64)
     out = np.empty((64, 4), np.int64)
     res = np.empty((len(codes), 4), np.int64)
     for j in range(len(codes)):
-        n, out = _expand(codes[j], k, m, nN, mSP, mD, nT, tT, nG, spG, dG, sitebits, comp, tmp, lo, out)
+        n, out = _expand(codes[j], verifier, comp, tmp, lo, out)
         res[j] = out[cursors[j] - 1]
     return res
