@@ -378,7 +378,8 @@ def test_the_helicopter_runs_a_small_selection_of_its_19188_sets():
     bank, _ = residual_bank(path)
     assert bank.names == ("r.MSO18621", "r.MSO19082", "r.MSO19177", "r.MSO19187")
     assert all("param3" in p.faults for p in bank.plans)
-    sticks = {u: Signal(sine=Sine(amplitude=0.01, frequency=f)) for u, f in zip(plant.inputs, (0.9, 0.6, 0.4, 1.2, 0.8))}
+    freqs = (0.9, 0.6, 0.4, 1.2, 0.8)
+    sticks = {u: Signal(sine=Sine(amplitude=0.01, frequency=f)) for u, f in zip(plant.inputs, freqs)}
     for scenario, alarmed in ((Scenario(inputs=sticks), set()), ("abrupt_rotor_stuck", set(bank.names))):
         _, _, tr, table = _table("helicopter", scenario)
         rep = write_structural_residuals(path, table, False)

@@ -566,8 +566,8 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
 
 
 __all__ = ["BlockDoc", "DMDoc", "EquationDoc", "IsolabilityReport", "RequirementDoc", "Requirements", "SensorReport",
-           "SetDoc", "SetsReport", "fault_summary", "StructureReport", "GeneratorDoc", "ResgenReport", "StepDoc", "generator",
-           "isolability", "resgen", "load_requirements", "sensors", "sets", "show",
+           "SetDoc", "SetsReport", "fault_summary", "StructureReport", "GeneratorDoc", "ResgenReport", "StepDoc",
+           "generator", "has_generator", "causal_edges", "default_selection", "isolability", "resgen", "load_requirements", "sensors", "sets", "show",
            "structure", "with_unknown_inputs", "StructuralResidualDoc", "StructuralResiduals", "residual_bank",
            "structural_report", "write_structural_residuals", "ConsistencyDiagnosis", "ConsistencyResidualDoc",
            "diagnose_consistency", "signatures_for"]
@@ -629,11 +629,13 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
                                 f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
                                 "{method} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
+    shared: dict = {}
 
     def usable(d) -> bool:  # a default set's generator computes its unknowns at the operating point
         r, steps = generator(s, [s.equations.index(e) for e in d.equations], "int")
         plan = Plan(d.name, tuple(d.faults), s.equations[r], tuple((h, tuple(u), tuple(e)) for h, u, e in steps))
-        return not plan.residual.startswith("diff:") and Bank(loaded.model, plant, s, [plan], calibrate=False).starts()
+        return not plan.residual.startswith("diff:") and Bank(loaded.model, plant, s, [plan], calibrate=False,
+                                                                 shared=shared).starts()
 
     rep = resgen(s, list(dict.fromkeys(mso)), "int", usable=usable)  # a set named twice is one residual
     for g in rep.generators:
@@ -647,7 +649,8 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
         raise OptionError(f"plant '{s.name}' has no MSO set with a residual generator under integral causality",
                           "method")
     plans = plans_from(rep)
-    return Bank(loaded.model, plant, s, plans, key=(loaded.text, tuple(p.name for p in plans)), calibrate=calibrate), s
+    return Bank(loaded.model, plant, s, plans, key=(loaded.text, tuple(p.name for p in plans)), calibrate=calibrate,
+                shared=shared), s
 
 
 def structural_report(bank, s, samples: int, peak, raw: bool) -> StructuralResiduals:

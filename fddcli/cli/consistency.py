@@ -23,7 +23,7 @@ def run_consistency(sig, data: str, output, as_json: bool, threshold, persistenc
         emit_table(f"structured residuals ({d.samples} samples, rule '{d.rule}')",
                    ("residual", "threshold", "signature", "first alarm"), rows)
         found = [(f, f"{t:g}") for f, t in zip(d.faults, d.consistent_since)]
-        emit_table("faults consistent with the alarmed residuals: " + (", ".join(d.alarmed) or "none alarmed"),
+        emit_table("alarmed: " + (", ".join(d.alarmed) or "none") + "; the faults consistent with them",
                    ("fault", "consistent since"),
                    found or [("-", "no alarm" if not d.alarmed else "no single fault explains them")])
     if d.fault_found and not exit_zero:

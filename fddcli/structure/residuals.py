@@ -15,6 +15,9 @@ right-hand side runs the other blocks in order and returns the derivatives
 the ``dyn:x`` blocks computed; it is integrated with the plant's own solver
 and tolerances, stepped by hand as ``solve_ivp`` steps it
 (:mod:`fddcli.detect.open_loop`), so the residuals stream in bounded memory.
+Between samples the known signals are read as :func:`between_rows` says (a
+cubic where smooth, a zero-order hold at a step), and the default thresholds
+come from the model's own healthy runs (:func:`calibrated`).
 A block of one equation whose unknown is the one it defines (ẋ of ``dyn:x``,
 d of ``def:d``, the applied input of ``act:u``) is evaluated; any other
 block (an output equation solved for a state, an algebraic loop of several
@@ -26,8 +29,8 @@ measured signal) is not done: a set whose generator needs it is refused.
 Equations are the spec's own expression trees (never ``eval``), read
 fault-free: every fault at 0 (component and parameter faults at 0, applied
 inputs equal to their commands, additive and sensor faults absent). The
-state limits of a spec (``min``/``max``) are not part of the structure and
-are not applied.
+state limits of a spec (``min``/``max``) are not part of the structure; the
+integrated states keep them, as the plant does.
 """
 from __future__ import annotations
 
@@ -156,10 +159,16 @@ class Bank:
     scale : each residual's normalisation (the nominal of its residual equation's output).
     """
 
-    def __init__(self, spec, plant, structure, plans: list[Plan], key=None, calibrate: bool = True):
+    def __init__(self, spec, plant, structure, plans: list[Plan], key=None, calibrate: bool = True,
+                 shared: dict | None = None):
         from .. import expr as E
 
-        trees = equation_trees(spec, plant, structure)
+        # what banks of the same spec, plant and structure have in common: the equations, the operating point
+        # and the compiled solve steps (the default selection builds a bank per candidate set)
+        self._shared = shared = {} if shared is None else shared
+        if "trees" not in shared:
+            shared["trees"] = equation_trees(spec, plant, structure)
+        trees = shared["trees"]
         self.plant, self.plans = plant, plans
         self.names = tuple(f"r.{p.name}" for p in plans)
         self.known = tuple(plant.inputs) + tuple(plant.measured)
@@ -177,7 +186,9 @@ class Bank:
                       for n, t in spec.definitions.items() if n not in structure.unknowns]
         self._compile = lambda exprs, label, chain=(): E.compile_vector(
             exprs, symbols, ("t", "v", "p"), list(consts) + list(chain), shape_from="v", name=label)
-        self._v0 = self._operating_point(trees)
+        if "v0" not in shared:
+            shared["v0"] = self._operating_point(trees)
+        self._v0 = shared["v0"]
         self._gens = []
         states, z0 = [], []
         x0 = dict(zip(plant.states, plant.x0))
@@ -210,12 +221,16 @@ class Bank:
 
         out: list[_Block] = []
         run: list[tuple[str, str]] = []
+        done = self._shared.setdefault("blocks", {})
 
         def close():
             if run:
-                chain = [(u, trees[e][2]) for u, e in run]
-                fn = self._compile([E.Name(u, 0) for u, _ in run], "chain", chain)
-                out.append(_Block([self._vi[u] for u, _ in run], tuple(e for _, e in run), fn))
+                key = tuple(run)
+                if key not in done:
+                    chain = [(u, trees[e][2]) for u, e in run]
+                    fn = self._compile([E.Name(u, 0) for u, _ in run], "chain", chain)
+                    done[key] = _Block([self._vi[u] for u, _ in run], tuple(e for _, e in run), fn)
+                out.append(done[key])
                 run.clear()
 
         for unknowns, eqs in steps:
@@ -223,11 +238,14 @@ class Bank:
                 run.append((unknowns[0], eqs[0]))
                 continue
             close()
-            g = [E.Binary("-", trees[e][1], trees[e][2], 0) for e in eqs]
-            jac = [diff(gi, u, {}) for gi in g for u in unknowns]
-            linear = all(is_zero(diff(j, u, {})) for j in jac for u in unknowns)
-            out.append(_Block([self._vi[u] for u in unknowns], tuple(eqs), self._compile(g, "block"),
-                              self._compile(jac, "jacobian"), linear))
+            key = (tuple(unknowns), tuple(eqs))
+            if key not in done:
+                g = [E.Binary("-", trees[e][1], trees[e][2], 0) for e in eqs]
+                jac = [diff(gi, u, {}) for gi in g for u in unknowns]
+                linear = all(is_zero(diff(j, u, {})) for j in jac for u in unknowns)
+                done[key] = _Block([self._vi[u] for u in unknowns], tuple(eqs), self._compile(g, "block"),
+                                   self._compile(jac, "jacobian"), linear)
+            out.append(done[key])
         close()
         return out
 
@@ -337,7 +355,7 @@ class Bank:
 
 
 #: the thresholds are calibrated on the first this many samples of the nominal scenario
-CALIBRATION_ROWS = 1001
+CALIBRATION_ROWS = 501
 #: a residual alarms past its healthy peak plus this many standard deviations of its noise
 SIGMAS = 6.0
 _CALIBRATED: dict = {}
@@ -347,30 +365,33 @@ def calibrated(bank: Bank, key=None) -> np.ndarray:
     """Default alarm threshold of each normalised residual, from the model's own healthy runs.
 
     The plant's nominal scenario (its first :data:`CALIBRATION_ROWS` samples) is simulated
-    fault-free twice, without and with its declared noise (on the inputs, the sensors and,
-    recorded, the states; seed 0), and the generators are run on both as on data. The threshold
-    is the noise-free run's peak |r| (the generators' numerical and interpolation error there)
-    plus :data:`SIGMAS` times the RMS of the difference of the two runs (every declared noise
-    propagated through the generator: the sensors it reads, the inputs it integrates), and at
-    least 100 × the solver's rtol. ``key`` (the spec's text and the sets) keeps a calibration for
-    the process: a bank of the same sets of the same spec gets it again.
+    fault-free without and with its declared noise (on the recorded inputs and sensors, and
+    disturbances on the inputs; seed 0; once when it declares none), and the generators are run on
+    both as on data. The threshold is twice the noise-free run's peak |r| (the generators'
+    numerical and interpolation error there) plus :data:`SIGMAS` times the RMS of the difference
+    of the two runs (every declared noise propagated through the generator: the sensors it reads,
+    the inputs it integrates), and at least 100 × the solver's rtol. ``key`` (the spec's text and
+    the sets) keeps a calibration for the process: a bank of the same sets of the same spec gets
+    it again.
     """
     from ..data import Table
-    from ..simulate.run import simulate
+    from ..simulate.run import resolve, simulate
 
     if key is not None and key in _CALIBRATED:
         return _CALIBRATED[key]
     plant = bank.plant
     n = int(round(plant.duration / plant.dt_sample)) + 1
     t = np.arange(min(n, CALIBRATION_ROWS)) * plant.dt_sample
+    run = resolve(plant, None, t)[0]
+    noisy = any(np.any(a > 0) for a in (run.noise_u, run.noise_y)) or run.disturbance is not None
     runs = []
-    for noise in (False, True):
+    for noise in (False, True)[:1 + noisy]:  # without declared noise the noisy run is the noise-free one
         cols, data = simulate(plant, None, t, seed=0, noise=noise).columns()
         out: list = []
         stream_bank(bank, float(t[-1]), iter([Table(tuple(cols), data, "<calibration>")]), "<calibration>",
                     True, out.append)
         runs.append(np.vstack(out)[:, 1:].T / bank.scale[:, None])
-    free, noisy = runs
+    free, noisy = runs[0], runs[-1]
     level = 2.0 * np.abs(free).max(axis=1) + SIGMAS * np.sqrt(np.mean((noisy - free) ** 2, axis=1))
     out = np.maximum(level, 100.0 * float(plant.solver.rtol))
     if key is not None:
