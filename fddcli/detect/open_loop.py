@@ -190,14 +190,14 @@ def plan(plant, columns, t_end: float):
     these ``columns``, ending at time ``t_end``, can be streamed; else None (the one pass runs:
     a plant that is not a continuous ODE or state-space model, a scenario with faults,
     disturbances or breakpoints, or columns missing, which the one pass names)."""
-    from ..simulate.run import _breakpoints, operating_point, resolve
+    from ..simulate.run import breakpoints, operating_point, resolve
     from .residuals import signal_columns
 
     if not spoolable(plant) or not set(signal_columns(plant)) <= set(columns):
         return None
     probe = np.array([t_end - 1.0, t_end]) if t_end > 0 else np.array([t_end, t_end + 1.0])
     run, _, sc = resolve(plant, None, probe, inputs=np.zeros((len(plant.inputs), 2)))
-    if run.profiles or run.disturbance is not None or len(_breakpoints(run, probe[0], probe[1])) > 2:
+    if run.profiles or run.disturbance is not None or len(breakpoints(run, probe[0], probe[1])) > 2:
         return None
     return run, operating_point(plant, sc), t_end
 
@@ -244,8 +244,8 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     from dataclasses import replace
 
     from ..plants.faults import FaultInjection, fault_matrix
-    from ..simulate.run import (PIBlock, Samples, _NotFinite, _segment_rhs, check_solution, not_finite, sampled_outputs,
-                            solver_class, solver_failed, solver_options)
+    from ..simulate.run import (NotFinite, PIBlock, Samples, check_solution, not_finite, sampled_outputs, segment_rhs,
+                                solver_class, solver_failed, solver_options)
     from .residuals import normalise
 
     window = Window(chunks, plant, file)
@@ -254,7 +254,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
     block = PIBlock((), ())
     nf = len(plant.faults)
     method, opts = solver_options(plant)
-    fn = _segment_rhs(plant, replace(run, inputs=tuple(_Input(window, i) for i in range(len(plant.inputs)))),
+    fn = segment_rhs(plant, replace(run, inputs=tuple(_Input(window, i) for i in range(len(plant.inputs)))),
                       block, inj, {}, None, np.zeros(nf), np.zeros(nf))
     peak = np.full(len(plant.measured), -np.inf)
 
@@ -279,7 +279,7 @@ def stream_open_loop(plant, run, t_end: float, chunks, file: str, raw: bool, wri
             solver = solver_class(method)(fn, t0, np.asarray(plant.x0, dtype=float), float(t_end),
                                           vectorized=False, **opts)
             step_through(solver, window, buffer, lambda message: solver_failed(method, buffer.reached, message))
-        except _NotFinite as exc:
+        except NotFinite as exc:
             raise not_finite(plant, "equation", exc.values, exc.t) from None
     buffer.flush()
     window.check_end(t_end, buffer.emitted)

@@ -310,7 +310,8 @@ def _input_matrix(run: Run, t: np.ndarray) -> np.ndarray:
     return out
 
 
-def _breakpoints(run: Run, t0: float, t1: float) -> np.ndarray:
+def breakpoints(run: Run, t0: float, t1: float) -> np.ndarray:
+    """The sorted times in [t0, t1] where a fault profile or an input changes form (segment ends)."""
     pts = {t0, t1}
     for prof in run.profiles.values():
         pts.update(prof.breakpoints())
@@ -370,7 +371,8 @@ def simulate_resolved(plant: Plant, run: Run, rng, x_init: np.ndarray, loops, no
         return _record(plant, run, rng, Z, held, loops, noise)
 
 
-def _setpoint(plant: Plant, run: Run, lp, x_init) -> float:
+def loop_setpoint(plant: Plant, run: Run, lp, x_init) -> float:
+    """The set point of control loop ``lp``: the scenario's, the loop's own, else its output at ``x_init``."""
     if lp.input in run.setpoints:
         return run.setpoints[lp.input]
     if lp.setpoint is not None:
@@ -392,7 +394,7 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
         try:
             sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
-        except _NotFinite as exc:
+        except NotFinite as exc:
             raise not_finite(plant, "equation", exc.values, exc.t) from None
         if sol.status < 0 or sol.t.size != ts.size:
             raise solver_failed(method, sol.t[-1] if len(sol.t) else lo, sol.message)  # a failed first step: a list
@@ -485,8 +487,8 @@ def integration_start(plant, run, x_init, loops, method=None, rtol=None, atol=No
     (bumpless at the initial state)."""
     inj = FaultInjection.of(plant.faults)
     method, opts = solver_options(plant, method, rtol, atol, max_step)
-    bps = _breakpoints(run, float(run.t_eval[0]), float(run.t_eval[-1]))
-    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, x_init) for lp in loops))
+    bps = breakpoints(run, float(run.t_eval[0]), float(run.t_eval[-1]))
+    block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, x_init) for lp in loops))
     z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
     return inj, method, opts, bps, block, z
 
@@ -508,7 +510,7 @@ def _segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.
         if k in run.profiles and run.profiles[k].start <= lo and ii not in held:
             held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), block,
                                              np.zeros((nf, 1)), {}, inj)[ii, 0])
-    fn = _segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
+    fn = segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
     t_eval = run.t_eval
     mask = (t_eval >= lo) & ((t_eval < hi) | (last & (t_eval <= hi)))
     ts = t_eval[mask]
@@ -547,7 +549,7 @@ def check_solution(t: np.ndarray, Z: np.ndarray) -> None:
                              "check the equations or tighten the solver's max_step")
 
 
-class _NotFinite(Exception):
+class NotFinite(Exception):
     """Raised inside the solver's right-hand side: a state derivative is not finite."""
 
     def __init__(self, t: float, values: np.ndarray):
@@ -570,7 +572,7 @@ def not_finite(plant: Plant, what: str, values: np.ndarray, t: float) -> Numeric
                           "value: check the domain of sqrt, log, division and powers")
 
 
-def _segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_seg, fa, fb):
+def segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_seg, fa, fb):
     """The closed-loop right-hand side of one segment, fault values f(t) = fa + fb·t (see the module docstring)."""
     n = len(plant.states)
     rhs, output = plant.rhs, plant.output
@@ -640,7 +642,7 @@ def _segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_
         # scipy's step control never ends on a NaN derivative at t = 0: stop here instead
         # (summing the floats is the cheap test; a finite sum that overflowed is confirmed)
         if not math.isfinite(sum(dx.tolist())) and not np.isfinite(dx).all():
-            raise _NotFinite(t, dx)
+            raise NotFinite(t, dx)
         if add_on:
             dx = dx + Fm @ f[add_cols]
         if limits:
@@ -698,7 +700,7 @@ def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
     n = len(plant.states)
     inj = FaultInjection.of(plant.faults)
     F = fault_matrix(run.profiles, inj.n, t)
-    block = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops))
+    block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops))
     U, X, Y, Ua = sampled_outputs(plant, run, Z, t, block, F, held, inj)
     Ym = Y[plant.measured_index]
     applied = applied_inputs(plant)

@@ -63,8 +63,8 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
     point; ``write(block)`` gets the rows ``[time, inputs, applied inputs, measured outputs, states,
     faults]`` (:meth:`fddcli.simulate.run.Trajectory.columns`). Returns the number of samples."""
     from ..plants.faults import fault_matrix
-    from .run import (PIBlock, _setpoint, applied_inputs, applied_noise, integrate_segments, integration_start,
-                           sampled_outputs)
+    from .run import (PIBlock, applied_inputs, applied_noise, integrate_segments, integration_start, loop_setpoint,
+                      sampled_outputs)
 
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
     t_eval = run.t_eval
@@ -83,7 +83,7 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
         pending.clear()
         state["count"] = 0
         if state["record"] is None:  # the one pass's output block: set points from the first sample's state
-            state["record"] = PIBlock(tuple(loops), tuple(_setpoint(plant, run, lp, Z[:len(plant.states), 0])
+            state["record"] = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, Z[:len(plant.states), 0])
                                                           for lp in loops))
         F = fault_matrix(run.profiles, inj.n, ts)
         U, X, Y, Ua = sampled_outputs(plant, run, Z, ts, state["record"], F, held, inj)
@@ -116,7 +116,7 @@ def _step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: s
     ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
     state at ``hi``. The one pass's errors, except that a non-finite state is reported at the
     step that reaches it, before a failure later in the same segment."""
-    from .run import _NotFinite, check_solution, not_finite, solver_class, solver_failed
+    from .run import NotFinite, check_solution, not_finite, solver_class, solver_failed
 
     n_out = ts.size - 1 if extra else ts.size
     done, reached = 0, lo
@@ -138,7 +138,7 @@ def _step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: s
                 done = upto
             if solver.status == "finished":
                 return Z[:, -1]  # the last step passes ts[-1] = hi
-    except _NotFinite as exc:
+    except NotFinite as exc:
         raise not_finite(plant, "equation", exc.values, exc.t) from None
 
 
