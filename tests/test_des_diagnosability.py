@@ -204,7 +204,7 @@ def test_symmetric_search_decides_as_the_plain_verifier(seed, n, signature):
     out = []
     for sym in (True, False):
         marks = np.zeros((2 * n * n + 31) // 32, np.uint64)
-        res = _search(n, m, sp, dst[order], ev[order], kind, np.array([0]), marks, 4, sym)
+        res = _search((n, m, sp, dst[order], ev[order], kind), np.array([0]), marks, 4, sym)
         out.append((res[0], res[6]))
     (f_sym, s_sym), (f_plain, s_plain) = out
     assert f_sym == f_plain

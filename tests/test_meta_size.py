@@ -72,8 +72,6 @@ PENDING: dict[str, str] = {
     # this pass's folders, not reached yet
     "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "
                                         "(a step per call would pass them all back and forth), 161 lines",
-    "fddcli/des/verifier.py::_search": NUMBA,
-    "fddcli/des/verifier.py::_succ": NUMBA,
     "fddcli/fl/kernel.py::_mu": NUMBA,
     "fddcli/fl/kernel.py::process_rows": NUMBA + ", 207 lines",
 }

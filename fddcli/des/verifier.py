@@ -65,14 +65,17 @@ def _canon(a, b, lab, n, sym):
 
 
 @numba.njit(cache=True, nogil=True)
-def _succ(c, i, j, n, m, sp, edst, eev, kind, sym):
+def _succ(c, i, j, plant, sym):
     """The first successor of verifier state c at or after slot (i, j): (code, i, j) or -1.
 
     Slots 0..dn-1 are the edges of x_N (normal copy alone, or both copies), dn..dn+df-1 the
     edges of x_F (faulty copy alone).  With ``sym`` (label-0 pairs stored once, as (min, max)),
     a label-0 state (x, y) also stands for (y, x), whose faulty copy x may execute the fault:
-    slots dn+df..dn+df+dn-1 are those fault edges of x.
+    slots dn+df..dn+df+dn-1 are those fault edges of x. ``plant`` is ``(n, m, sp, edst, eev, kind)``:
+    n states, m events, the CSR successors (``sp`` row pointers per (state, event), targets ``edst``
+    and events ``eev``) and each event's kind for the fault class.
     """
+    n, m, sp, edst, eev, kind = plant
     xn = c // 2 // n
     xf = (c // 2) % n
     lab = c & 1
@@ -112,7 +115,7 @@ def _succ(c, i, j, n, m, sp, edst, eev, kind, sym):
 
 
 @numba.njit(cache=True, nogil=True)
-def _search(n, m, sp, edst, eev, kind, starts, marks, cap, sym):
+def _search(plant, starts, marks, cap, sym):
     """Iterative DFS; returns (found, stack codes, cursors i, j, depth, back target, states).
 
     ``marks`` holds two bits per verifier code, side by side so one memory word answers both:
@@ -135,7 +138,7 @@ def _search(n, m, sp, edst, eev, kind, starts, marks, cap, sym):
         cj[0] = 0
         while top >= 0:
             c = code[top]
-            nxt, i, j = _succ(c, ci[top], cj[top], n, m, sp, edst, eev, kind, sym)
+            nxt, i, j = _succ(c, ci[top], cj[top], plant, sym)
             if nxt < 0:
                 marks[c >> 5] &= ~(stack_bit << np.uint64(2 * (c & 31)))
                 top -= 1
@@ -229,14 +232,14 @@ def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarra
     # first with the label-0 pairs stored once: the verdict (and, when diagnosable, all the work)
     marks = np.zeros((2 * n * n + 31) // 32, np.uint64)
     canon = np.unique(np.minimum(a.ravel(), b.ravel()) * n + np.maximum(a.ravel(), b.ravel())) * 2
-    found, code, ci, cj, top, back, states = _search(n, m, sp, edst, eev, kind, canon.astype(np.int64), marks,
-                                                     1024, True)
+    plant = (n, m, sp, edst, eev, kind)
+    found, code, ci, cj, top, back, states = _search(plant, canon.astype(np.int64), marks, 1024, True)
     memory = bitset_bytes(n) + len(code) * (8 + 4 + 4)
     if not found:
         return Search(False, int(states), int(memory))
     # then the plain verifier, whose stack is the witness lasso (it stops at the first cycle too)
     marks[:] = 0
-    found, code, ci, cj, top, back, states = _search(n, m, sp, edst, eev, kind, starts, marks, 1024, False)
+    found, code, ci, cj, top, back, states = _search(plant, starts, marks, 1024, False)
     memory = max(memory, bitset_bytes(n) + len(code) * (8 + 4 + 4))
     codes = code[: top + 1]
     e, w = _steps(codes, ci[: top + 1], cj[: top + 1], n, m, sp, eev, kind)
