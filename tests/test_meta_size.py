@@ -69,11 +69,14 @@ PENDING: dict[str, str] = {
     "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::search": "structure stream: MSO search loop, 115 lines",
-    # this pass's folders, not reached yet
+    # compiled loops whose split needs a benchmark on an idle machine (a helper per row or per state
+    # passes every array it reads, a reference count each, per call)
     "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "
                                         "(a step per call would pass them all back and forth), 161 lines",
-    "fddcli/fl/kernel.py::_mu": NUMBA,
-    "fddcli/fl/kernel.py::process_rows": NUMBA + ", 207 lines",
+    "fddcli/fl/kernel.py::_mu": "numba membership inlined in the row loop: the term arrays one by one (its comment: "
+                                "a call copying the ir tuple cost ~30x), 12",
+    "fddcli/fl/kernel.py::process_rows": "numba row loop binding every array once before the loop (its docstring: "
+                                         "helpers taking arrays cost most of the time per row), 207 lines",
 }
 
 
