@@ -74,6 +74,17 @@ def _crisp_check(auto: Automaton, what: str) -> None:
                         auto.name)
 
 
+def _row(rows, i: int, fields: int, ends: str, needs: str, name: str):
+    """Row ``i`` of a UMDES file, with at least ``fields`` words: ``(line, words)``; a DataError saying
+    ``ends`` past the last row, ``needs`` for a shorter one."""
+    if i >= len(rows):
+        raise DataError(ends, name, rows[-1][0])
+    line, words = rows[i]
+    if len(words) < fields:
+        raise DataError(needs, name, line)
+    return line, words
+
+
 def read_fsm(path: str) -> Automaton:
     """Read a UMDES ``.fsm`` file."""
     name = str(path)
@@ -100,12 +111,8 @@ def read_fsm(path: str) -> Automaton:
     edge_lines: list[int] = []
     i = 1
     for _ in range(count):
-        if i >= len(rows):
-            raise DataError(f"expected {count} state blocks, but the file ends after {len(states)}", name,
-                            rows[-1][0])
-        line, head = rows[i]
-        if len(head) < 3:
-            raise DataError("a state line needs 'name marked n_transitions'", name, line)
+        line, head = _row(rows, i, 3, f"expected {count} state blocks, but the file ends after {len(states)}",
+                          "a state line needs 'name marked n_transitions'", name)
         try:
             nt = int(head[2])
         except ValueError:
@@ -122,12 +129,8 @@ def read_fsm(path: str) -> Automaton:
             marked.append(head[0])
         i += 1
         for _ in range(nt):
-            if i >= len(rows):
-                raise DataError(f"state '{head[0]}' announces {nt} transitions, but the file ends", name,
-                                rows[-1][0])
-            line, tr = rows[i]
-            if len(tr) < 2:
-                raise DataError("a transition line needs 'event target [c|uc] [o|uo]'", name, line)
+            line, tr = _row(rows, i, 2, f"state '{head[0]}' announces {nt} transitions, but the file ends",
+                            "a transition line needs 'event target [c|uc] [o|uo]'", name)
             e, tgt = tr[0], tr[1]
             for flag, allowed, what in zip(tr[2:4], (("c", "uc"), ("o", "uo")), ("controllable", "observable")):
                 if flag not in allowed:
