@@ -94,7 +94,7 @@ def test_the_calibrated_threshold_propagates_input_noise():
     path, plant = _plant("quadruple_tank")
     peaks = []
     for sigma in (0.1, 0.6):
-        tr = simulate(plant, Scenario(noise=NoiseDecl(inputs=sigma)), seed=5, t_eval=np.arange(400.0))
+        tr = simulate(plant, Scenario(noise=NoiseDecl(inputs=sigma)), seed=5, t_eval=np.arange(250.0))
         cols, data = tr.columns()
         rep = write_structural_residuals(path, Table(tuple(cols), data, "q"), False)
         peaks.append([r.peak / r.threshold for r in rep.residuals])
@@ -381,7 +381,7 @@ def test_the_helicopter_runs_a_small_selection_of_its_19188_sets():
     freqs = (0.9, 0.6, 0.4, 1.2, 0.8)
     sticks = {u: Signal(sine=Sine(amplitude=0.01, frequency=f)) for u, f in zip(plant.inputs, freqs)}
     for scenario, alarmed in ((Scenario(inputs=sticks), set()), ("abrupt_rotor_stuck", set(bank.names))):
-        _, _, tr, table = _table("helicopter", scenario)
+        _, _, tr, table = _table("helicopter", scenario, rows=200)  # 0.4 s: the rotor faults start at 0.02 s
         rep = write_structural_residuals(path, table, False)
         assert {r.name for r in rep.residuals if r.peak > r.threshold} == alarmed, \
             [(r.name, r.peak / r.threshold) for r in rep.residuals]

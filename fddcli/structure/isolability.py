@@ -45,10 +45,12 @@ def isolability(s: Structure, causality: str = "mixed") -> np.ndarray:
 
 def fsm(s: Structure, sets: Sequence[Sequence[int]]) -> np.ndarray:
     """The fault signature matrix of equation sets, bool (sets, faults): [k, f] iff f enters set k."""
+    F = np.zeros((len(s.equations), len(s.faults)), dtype=bool)  # the faults of each equation
+    for e, fs in enumerate(s.fault_rows):
+        F[e, list(fs)] = True
     out = np.zeros((len(sets), len(s.faults)), dtype=bool)
     for k, eqs in enumerate(sets):
-        for e in eqs:
-            out[k, sorted(s.fault_rows[e])] = True
+        out[k] = F[list(eqs)].any(axis=0)
     return out
 
 
