@@ -1,7 +1,7 @@
 """Benchmark of ``fdd extract kmeans`` with every default on the plants that are not the thesis'.
 
 Issue 26 part 6: on specs/three_tank.yaml, specs/dc_motor.yaml and specs/cstr.yaml,
-``fdd extract kmeans SPEC -o RULES`` with its defaults (spread:3, three sizes per fault; three noisy
+``fdd extract kmeans SPEC -o RULES`` with its defaults (spread:3, three sizes per fault and sign; three noisy
 healthy runs for the detector's floor; --centres auto sweeping 2..128 over at most 2000 of the
 samples, 10 restarts, N = 20) should take under 60 s on the 2-core machine. Each figure is the best of --repeats runs of the whole command
 as its own process (start-up, the training simulations, the k-means sweep, writing and checking the
@@ -55,7 +55,8 @@ def main() -> None:
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores (wall over cpu is what the load adds)")
     for name in args.plants.split(","):
         spec = f"specs/{name}.yaml"
-        sims = ("import fddcli.api as f; p = f.load_plant('%s'); n = 3 * len(p.faults) + 1 + 3\n"
+        sims = ("import fddcli.api as f; from fddcli.api.diagnosers import ExtractOptions, extraction_types\n"
+                "p = f.load_plant('%s'); n = len(extraction_types(p, ExtractOptions())) + 3\n"
                 "[f.simulate(p, 'nominal', noise=False) for _ in range(n)]" % spec)
         floor = best([py, "-c", sims], args.repeats)
         with tempfile.TemporaryDirectory() as tmp:
