@@ -19,6 +19,9 @@
    copies of the helicopter, are not usable here: with a redundancy of tens
    the search of both fdd and the toolbox visits far more sub-models than
    there are MSO sets and neither finishes in minutes.)
+3. The default selection of structural residuals: the sets with an
+   integral-causality generator found by one matching each against a
+   generator computed for every set, the answers checked equal.
 
 Run: python bench/bench_structure.py [--quick]   (needs the [test] extra)
 """
@@ -168,7 +171,35 @@ def msos(quick: bool) -> None:
               f"{a['hash'] == b['hash'] and a['n'] == b['n']}")
 
 
+def selections(quick: bool) -> None:
+    """3. The default selection of structural residuals (``fdd structure resgen`` without --mso): which sets have
+    an integral-causality generator, by one matching each (``has_generator``), against the former way, a
+    generator computed for every set (``generator``: a DM decomposition per candidate residual equation), on the
+    same MSO sets; CPU seconds, the MSO search itself excluded."""
+    from fddcli.api.structure import default_selection, generator, has_generator, sets, structure
+
+    names = ["induction_motor"] + ([] if quick else ["helicopter"])
+    print(f"\n{'selection':<16} {'sets':>6} {'generators':>10} {'per set s':>10} {'matching s':>10} {'ratio':>6} "
+          "selected")
+    for name in names:
+        path = str(REPO / "specs" / f"{name}.yaml")
+        s, doc = structure(path), sets(path)
+        eqs = [[s.equations.index(e) for e in d.equations] for d in doc.sets]
+        t = time.process_time()
+        old = [generator(s, e)[0] is not None for e in eqs]
+        before = time.process_time() - t
+        t = time.process_time()
+        new = [has_generator(s, e) for e in eqs]
+        chosen = default_selection(s, doc)
+        after = time.process_time() - t
+        if old != new:
+            raise SystemExit(f"{name}: the matching test and the generators disagree")
+        print(f"{name:<16} {len(eqs):>6} {sum(new):>10} {before:>10.2f} {after:>10.2f} {after / before:>6.3f} "
+              + ", ".join(doc.sets[k].name for k in chosen))
+
+
 if __name__ == "__main__":
     quick = "--quick" in sys.argv
     plants(1 if quick else 5)
     msos(quick)
+    selections(quick)

@@ -625,9 +625,11 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
     loaded = load_spec(spec_path(spec), expected=("plant",))
     plant = build(loaded.model, loaded.smap)
     if plant.type not in ("ode", "state_space") or plant.dt is not None:
+        why = ("discrete" if plant.dt is not None else
+               repr(plant.type) + (" (a static network: its MSO sets are too many to enumerate for a selection, and "
+                                   "its pipe and node laws have no generator form)" if plant.type == "network" else ""))
         raise OptionError(Named(f"structural residuals integrate a continuous 'ode' or 'state_space' plant, but "
-                                f"'{plant.name}' is {'discrete' if plant.dt is not None else repr(plant.type)}; use "
-                                "{method} model", "method"), "method")
+                                f"'{plant.name}' is {why}; use {{method}} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
     shared: dict = {}
 
