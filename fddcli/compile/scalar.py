@@ -8,8 +8,8 @@ trimf/trapmf ramps and the same scalar membership and hedge code, the first-lite
 shortcut, the fired-rule order, max aggregation through per-curve strengths over the union of
 the supports, the centroid's four summation lanes), with Python floats, which round every
 operation as the compiled code does: the kernel's bits (tests/test_compile_scalar.py). The
-README's 3,001 steps of the 54-rule winding base cost 0.3 CPU-s here on a loaded machine, less
-than loading numba and its CPU target (about 0.5 CPU-s idle, which also imports scipy.linalg).
+README's 3,001 steps of the 54-rule winding base cost 0.18 CPU-s here (at load 15), less than
+loading numba and its CPU target (about 0.5 CPU-s idle, which also imports scipy.linalg).
 """
 from __future__ import annotations
 
