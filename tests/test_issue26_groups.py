@@ -32,11 +32,17 @@ READING = "a_leak1 or pump1 (not isolable with these sensors)"
 def tank(tmp_path_factory):
     """``fdd extract kmeans`` of the three-tank with the default training (spread:3, both signs of the
     bias) and a shorter centre sweep and 3 restarts (the same verdicts as every default: 20/20, 38/40)."""
+    import contextlib
+    import io
+
     from fddcli.cli.app import main
 
     folder = tmp_path_factory.mktemp("groups")
-    assert main(["-q", "extract", "kmeans", TANK, "--sweep", "4,8,16,32", "--restarts", "3",
-                 "-o", str(folder / "rules.yaml")]) == 0
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["-q", "extract", "kmeans", TANK, "--sweep", "4,8,16,32", "--restarts", "3",
+                     "-o", str(folder / "rules.yaml"), "--json"]) == 0
+    (folder / "extract.json").write_text(out.getvalue())
     return folder / "rules_diagnoser.yaml"
 
 
@@ -101,6 +107,10 @@ def test_the_diagnoser_spec_names_the_group_and_says_why(tank):
     assert {n: p.faults for n, p in places.items()} == {
         "a_leak1_or_pump1": ["a_leak1", "pump1"], "clog12": ["clog12"], "bias_y2": ["bias_y2"]}
     assert places["a_leak1_or_pump1"].description == "not isolable with these sensors"
+    doc = json.loads(tank.with_name("extract.json").read_text())  # fdd extract --json says so too
+    assert doc["groups"] == [["a_leak1", "pump1"]] and doc["places"] == ["a_leak1_or_pump1", "clog12", "bias_y2"]
+    iso = {t["type"]: t for t in doc["training_isolation"]}
+    assert iso["pump1=0.8"]["isolated"] == ["a_leak1_or_pump1"] and iso["pump1=0.8"]["hit"]
     assert places["clog12"].description is None
     # the bias is trained at both signs: its labels are the sizes' magnitudes (0.5, 1.41, 4 cm of 1 cm)
     rules = tank.with_name("rules.yaml").read_text()

@@ -107,7 +107,7 @@ def extraction(ex, fitness: float, rules_file: str, diagnoser_file: str, **extra
         rules=len(ex.rule_types), without_rule=[ex.label(i) for i in ex.without_rule()], places=list(ex.places),
         cost=ex.cost,
         cost_curve=[CostPoint(centres=k, cost=j) for k, j in ex.costs], fitness=fitness, rules_file=rules_file,
-        diagnoser_file=diagnoser_file, **extra)
+        diagnoser_file=diagnoser_file, **extra, **({"groups": [list(g) for g in ex.groups if g]} if ex.groups else {}))
 
 
 # --- rule extraction (fdd extract kmeans|ga, thesis 5.2.4.3, 6.3.2.1) ---------------------------------------

@@ -267,6 +267,8 @@ class Extraction(Result):
     kmeans_fitness: float = meta(required=False, description="ga: eq 5-13 of the known (k-means) consequents")
     training_isolation: list[TrainingIsolation] = meta(
         required=False, description="the written diagnoser run on each faulty training run")
+    groups: list[list[str]] = meta(required=False, description="training faults the plant's structure cannot "
+                                                               "isolate, each group answered by one place")
 
 
 #: command (as typed after fdd) -> the models of its --json document (several: exactly one matches)
