@@ -248,3 +248,9 @@ def test_residuals_on_a_pipe_loads_its_solvers_before_its_input_arrives(tmp_path
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=180)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "r.csv").read_text().startswith("time,r.")
+    # diagnose on a pipe: its rule path (fddcli.compile.scalar) and its table are loaded before its input
+    code = (code.replace("scipy.integrate._ivp.lsoda", "fddcli.compile.scalar").replace(str(sim), "data/motor_residuals.csv")
+            .replace("['-q', 'residuals', 'specs/two_tank.yaml', '-',",
+                     "['diagnose', '--rules', 'specs/motor_winding.yaml', '-', '--exit-zero',"))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=180)
+    assert run.returncode == 0, run.stderr

@@ -130,15 +130,17 @@ def load_commands(name: str | None = None) -> None:
         _LOADED.append(module)
 
 
-#: ``module:function`` a command calls once its input has arrived, called first when that input is a
-#: pipe on standard input: the shell starts a pipeline's commands together, so this runs while the
-#: command before it still computes, not after it (``simulate | residuals``: the open loop's ODE
-#: solvers, which residuals needs only once it has read the end of its input)
-PIPE_WARM = {"residuals": "fddcli.simulate.solvers:load_light"}
+#: modules (``module``) and loaders (``module:function``) a command needs once its input has arrived,
+#: loaded first when that input is a pipe on standard input: the shell starts a pipeline's commands
+#: together, so this runs while the command before it still computes, not after it (``simulate |
+#: residuals | diagnose``: the open loop's ODE solvers, which residuals needs only once it has read
+#: the end of its input; diagnose's Python rule path and its summary table)
+PIPE_WARM = {"residuals": ("fddcli.simulate.solvers:load_light",),
+             "diagnose": ("fddcli.compile.scalar", "rich.console", "rich.table")}
 
 
 def _warm(name: str | None, args: list[str]) -> None:
-    """Call :data:`PIPE_WARM`'s function of command ``name`` when it reads ``-`` and stdin is a pipe."""
+    """Load :data:`PIPE_WARM`'s entries of command ``name`` when it reads ``-`` and stdin is a pipe."""
     import os
     import stat
 
@@ -149,8 +151,11 @@ def _warm(name: str | None, args: list[str]) -> None:
             return
     except OSError:
         return
-    module, function = PIPE_WARM[name].split(":")
-    getattr(importlib.import_module(module), function)()
+    for entry in PIPE_WARM[name]:
+        module, _, function = entry.partition(":")
+        loaded = importlib.import_module(module)
+        if function:
+            getattr(loaded, function)()
 
 
 def command_name(args: list[str]) -> str | None:
