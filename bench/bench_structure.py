@@ -180,7 +180,7 @@ def selections(quick: bool) -> None:
 
     names = ["induction_motor"] + ([] if quick else ["helicopter"])
     print(f"\n{'selection':<16} {'sets':>6} {'generators':>10} {'per set s':>10} {'matching s':>10} {'ratio':>6} "
-          "selected")
+          "structural selection (before the operating-point test of fdd residuals)")
     for name in names:
         path = str(REPO / "specs" / f"{name}.yaml")
         s, doc = structure(path), sets(path)
