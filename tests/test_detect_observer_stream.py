@@ -65,6 +65,7 @@ def test_the_observer_window_holds_a_few_chunks_and_stdin_is_spooled(tmp_path, w
     spec = str(SPECS / "quadruple_tank.yaml")
     data = _simulated(tmp_path, spec, scenario="leak_tank1", duration=800)
     want = _one_pass(tmp_path, spec, data)
+    window_rows.clear()  # the one pass is the stream fed the table as one block: its window holds it all
     got, run = _streamed(tmp_path, spec, data, 40)
     assert got == want and run.samples == 801 and len(window_rows) > 20
     assert max(window_rows) <= 120  # three chunks of 40 at most, against 801 rows

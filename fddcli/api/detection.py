@@ -307,25 +307,19 @@ def _write_fdeds_residuals(spec, data, output, observer, gain, poles, measured, 
 
 
 def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
-    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model."""
-    import numpy as np
-
-    from ..detect.fdeds_observer import fdeds_data, run_fdeds_observer
+    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model, the
+    stream (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`) fed the table as one block."""
+    from ..detect.fdeds_observer import fdeds_data, stream_fdeds_observer
 
     model, names = _fdeds_options(spec, observer, gain, poles, measured)
     table = as_table(data)
+    blocks = []
+    run = stream_fdeds_observer(model, iter([table]), _fdeds_gain(model, observer, gain, poles),
+                                lambda columns, block: blocks.append(block), names, states)
     obs = fdeds_data(model, table, names)
     meas = [model.places[i] for i in obs.measured]
-    L = _fdeds_gain(model, observer, gain, poles)(meas, obs.measured, obs.mu[0])
-    q_hat, y_hat = run_fdeds_observer(model, obs, L)
-    r = obs.y - y_hat
-    cols = ["time", *(f"r.{m}" for m in meas)]
-    blocks = [obs.t[:, None], r]
-    if states:
-        cols += [f"q.{p}" for p in model.places]
-        blocks.append(q_hat)
-    return ObserverResiduals(tuple(cols), np.hstack(blocks), table.file, model=model, observer=obs, measured=meas,
-                             residuals=r)
+    return ObserverResiduals(run.columns, blocks[0], table.file, model=model, observer=obs, measured=meas,
+                             residuals=blocks[0][:, 1:1 + len(meas)])
 
 
 @dataclass(frozen=True)

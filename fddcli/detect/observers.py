@@ -215,30 +215,25 @@ def _interpolator(t: np.ndarray, v: np.ndarray) -> Callable[[float], np.ndarray]
 
 
 def run_observer(plant, sig: Signals, gain: np.ndarray, x0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Run the Luenberger observer (eq. 5-5 linear, 5-7 nonlinear) over measured signals.
+    """Run the Luenberger observer (eq. 5-5 linear, 5-7 nonlinear) over measured signals; a
+    continuous plant's is :func:`stream_observer`'s run fed the signals as one block.
 
     Returns
     -------
     x_hat : ndarray, shape (n, T)
     y_hat : ndarray, shape (q, T)  — the estimate of the measured outputs.
     """
-    p = plant.params
-    meas = plant.measured_index
+    from ..data import Table
+    from .residuals import signal_columns
+
     x0 = plant.x0 if x0 is None else x0
     if plant.dt is not None:
         return _run_discrete(plant, sig, gain, x0)
-    from scipy.integrate import solve_ivp
-
-    from ..simulate.run import solver_options
-
-    method, opts = solver_options(plant)
-    sol = solve_ivp(_observer_rhs(plant, gain, _interpolator(sig.t, sig.u), _interpolator(sig.t, sig.y)),
-                    (sig.t[0], sig.t[-1]), x0, t_eval=sig.t, method=method, **opts)
-    if sol.status < 0 or sol.t.size != sig.t.size:
-        reached = sol.t[-1] if sol.t.size else sig.t[0]
-        raise observer_failed(reached, sol.message)
-    check_estimate(sig.t, sol.y)
-    return sol.y, output_estimate(plant, sig.t, sol.y, sig.u)
+    table = Table(signal_columns(plant), np.vstack([sig.t[None, :], sig.u, sig.y]).T, "")
+    blocks: list = []
+    _observe(plant, gain, float(sig.t[-1]), iter([table]), "", x0, lambda ts, x_hat, u, y: blocks.append(x_hat))
+    x_hat = np.concatenate(blocks, axis=1)
+    return x_hat, output_estimate(plant, sig.t, x_hat, sig.u)
 
 
 def _observer_rhs(plant, gain, u_at, y_at):
@@ -289,35 +284,46 @@ def _window_interpolator(window, rows: str) -> Callable[[float], np.ndarray]:
 def stream_observer(plant, gain: np.ndarray, t_end: float, chunks, file: str, raw: bool, write,
                     block_rows: int = 65536) -> tuple[int, tuple[float, ...]]:
     """The residuals y − ỹ of the continuous observer (eq. 5-7) over ``chunks`` of a table that
-    ends at ``t_end``, chunk by chunk: :func:`run_observer`'s numbers bit for bit, its solver
-    stepped by hand in ``solve_ivp``'s loop (:func:`fddcli.detect.open_loop.step_through`).
-    ``write(block)`` gets rows ``[time, r...]`` (normalised unless ``raw``).
+    ends at ``t_end``, chunk by chunk (:func:`_observe`). ``write(block)`` gets rows
+    ``[time, r...]`` (normalised unless ``raw``).
 
     Returns ``(samples, peak |r| per residual)``.
     """
-    from ..simulate.run import solver_class, solver_options
-    from .open_loop import SampleBuffer, Window, step_through
-
-    window = Window(chunks, plant, file)
-    t0 = window.begin()
-    fn = _observer_rhs(plant, gain, _window_interpolator(window, "u"), _window_interpolator(window, "y"))
     peak = np.full(len(plant.measured), -np.inf)
 
     def emit(ts, x_hat, u, y) -> None:
-        check_estimate(ts, x_hat)
         r = y - output_estimate(plant, ts, x_hat, u)
         if not raw:
             r = normalise(r, plant)
         np.fmax(peak, np.abs(r).max(axis=1), out=peak)
         write(np.vstack([ts[None, :], r]).T)
 
-    buffer = SampleBuffer(window, block_rows, emit)
+    return _observe(plant, gain, t_end, chunks, file, plant.x0, emit, block_rows), tuple(float(v) for v in peak)
+
+
+def _observe(plant, gain: np.ndarray, t_end: float, chunks, file: str, x0, emit, block_rows: int = 65536) -> int:
+    """The continuous observer (eq. 5-7) from ``x0`` over ``chunks`` of a table ending at ``t_end``:
+    ``solve_ivp``'s loop with ``t_eval`` stepped by hand (:func:`fddcli.detect.open_loop.step_through`),
+    reading rows as the solver reaches them. ``emit(t, x_hat, u, y)`` gets blocks of samples with
+    their (finite) state estimates; returns the number of samples."""
+    from ..simulate.run import solver_class, solver_options
+    from .open_loop import SampleBuffer, Window, step_through
+
+    window = Window(chunks, plant, file)
+    t0 = window.begin()
+    fn = _observer_rhs(plant, gain, _window_interpolator(window, "u"), _window_interpolator(window, "y"))
+
+    def checked(ts, x_hat, u, y) -> None:
+        check_estimate(ts, x_hat)
+        emit(ts, x_hat, u, y)
+
+    buffer = SampleBuffer(window, block_rows, checked)
     method, opts = solver_options(plant)
-    solver = solver_class(method)(fn, t0, plant.x0, float(t_end), vectorized=False, **opts)
+    solver = solver_class(method)(fn, t0, x0, float(t_end), vectorized=False, **opts)
     step_through(solver, window, buffer, lambda message: observer_failed(buffer.reached, message))
     buffer.flush()
     window.check_end(t_end, buffer.emitted)
-    return buffer.emitted, tuple(float(v) for v in peak)
+    return buffer.emitted
 
 
 def _run_discrete(plant, sig, gain, x0):
