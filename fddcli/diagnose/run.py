@@ -14,10 +14,7 @@ import numpy as np
 
 from ..errors import DataError
 from ..priority import FaultAssessment, rank_faults
-from .build import Diagnoser, RuleForm
-from .cluster import sub_event_memberships, super_event_memberships
-from .detector import gate, residual_alarms
-from .engine import run_rule_program, run_transition_matrices
+from .build import Diagnoser
 from .events import fuzzify, product_alphabet
 
 
@@ -66,60 +63,21 @@ def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
     return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
 
 
-def signals(diag: Diagnoser, r: np.ndarray, file: str = "") -> np.ndarray:
-    """Data signals (T, S + E + Z) from the normalised sources (T, S)."""
-    blocks = [r, event_memberships(diag, r)]
-    se = diag.super_events
-    if se is not None:
-        if r.shape[0] < se.span:
-            raise too_short(diag, r.shape[0], file)
-        sub = sub_event_memberships(r[:, se.sources], se.centres, se.sub_cut)
-        blocks.append(super_event_memberships(sub, se.sequences, se.cut, spacing=se.spacing))
-    return np.concatenate(blocks, axis=1)
-
-
-def sample_times(diag: Diagnoser, time: np.ndarray | None, n: int, file: str) -> tuple[np.ndarray, np.ndarray]:
-    """Time stamps (T,) and the step before each sample (T,)."""
-    if time is None:
-        h = diag.sample_time or 1.0
-        t = np.arange(n) * h
-        return t, np.full(n, h)
-    d = np.diff(time)
-    bad = np.flatnonzero(d <= 0)
-    if bad.size:
-        raise DataError(f"column '{diag.time_column}' must increase, but row {bad[0] + 3} is not after the "
-                        "row before it", file, int(bad[0]) + 3)
-    h = diag.sample_time or (float(d[0]) if d.size else 1.0)
-    return time, np.concatenate([[h], d]) if diag.sample_time is None else np.full(n, h)
-
-
 def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> Result:
-    """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.data.Table`.
+    """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.data.Table`: the stream
+    (:class:`fddcli.diagnose.stream.DiagnoserStream`) fed the table as one block.
 
     Returns
     -------
     Result
     """
-    form_name, f = diag.form(kind, form)
-    r = source_values(diag, table)
-    time = table.column(diag.time_column) if diag.time_column in table.columns else None
-    t, dt = sample_times(diag, time, r.shape[0], table.file)
-    data = signals(diag, r, table.file)
-    if diag.detector is not None:
-        d = diag.detector
-        g = gate(residual_alarms(r[:, d["index"]], d["threshold"], d["persistence"], d["hysteresis"]),
-                 d["combine"], d["latch"])
-    else:
-        g = np.ones(r.shape[0], bool)
-    S, E = len(diag.source_names), len(diag.event_names)
-    if diag.super_events is not None:
-        # no super event matched: no event occurred, the places hold (6.3.2.2)
-        g = g & (data[:, S + E:].sum(axis=1) > 0)
-    if isinstance(f, RuleForm):
-        q = run_rule_program(f.program, data, g, dt, diag.q0, f.dynamic, f.gain)
-    else:
-        q = run_transition_matrices(data[:, S:S + E], g, diag.q0, f.matrices, f.composition)
-    return summarise(diag, kind, form_name, t, q, g)
+    from .stream import DiagnoserStream
+
+    stream = DiagnoserStream(diag, kind, form)
+    done = stream.push(table)
+    rest = stream.close()  # a one-row table waits for close (its step needs a second row)
+    t, q, _ = done if rest is None else rest
+    return summarise(diag, kind, stream.form_name, t, q, stream.gate)
 
 
 def summarise(diag: Diagnoser, kind: str, form: str, t: np.ndarray, q: np.ndarray, g: np.ndarray) -> Result:
@@ -142,4 +100,4 @@ def summarise(diag: Diagnoser, kind: str, form: str, t: np.ndarray, q: np.ndarra
     return Result(kind, form, t, q, alarms, g, faults, diag.place_names, thr)
 
 
-__all__ = ["Result", "run", "signals", "source_values", "summarise"]
+__all__ = ["Result", "run", "source_values", "summarise"]

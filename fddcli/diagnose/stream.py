@@ -1,8 +1,8 @@
 """A diagnoser run chunk by chunk (on-line diagnosis, section 6.2.1) with bounded memory.
 
-Every stage of :func:`fddcli.diagnose.run.run` is carried across chunk boundaries, so any
-chunk size gives exactly the single-pass result (``tests/test_data_stream.py`` compares 1, 7
-and all rows per chunk):
+The one implementation of a diagnoser run: :func:`fddcli.diagnose.run.run` is this stream fed
+one block. Every stage is carried across chunk boundaries, so any chunk size gives exactly
+the single-pass result (``tests/test_data_stream.py`` compares 1, 7 and all rows per chunk):
 
 * the sample step: the last time stamp (and the first step, which needs the second row: the
   first chunk is held back until a second row has arrived);
@@ -51,8 +51,8 @@ class DiagnoserStream:
     """Push residual tables chunk by chunk; each call returns the rows it completed.
 
     ``push(table)`` returns ``(t, places, alarms)`` for the rows decided so far (possibly none:
-    the first row waits for the second, which gives its step); ``close()`` returns the rest and
-    :meth:`summary` the ranked faults.
+    the first row waits for the second, which gives its step), and ``gate`` holds their
+    diagnoser gate (T,); ``close()`` returns the rest and :meth:`summary` the ranked faults.
     """
 
     def __init__(self, diag: Diagnoser, kind: str = "fdes", form: str | None = None):
@@ -71,6 +71,7 @@ class DiagnoserStream:
             s = len(d["index"])
             self._det = (np.zeros((1, s), np.bool_), np.zeros((1, s), np.int64))
         self._latched = False
+        self.gate = np.zeros(0, bool)
         self._detected_at = None
         P = len(diag.place_names)
         self._peak = np.full(P, -np.inf)
@@ -140,6 +141,7 @@ class DiagnoserStream:
         has = ~np.isnan(thr)
         alarms = np.zeros(q.shape, bool)
         alarms[:, has] = q[:, has] >= thr[has]
+        self.gate = g
         if self._detected_at is None and g.any():
             self._detected_at = float(t[int(np.argmax(g))])
         self._peak = np.maximum(self._peak, q.max(axis=0))
@@ -180,8 +182,9 @@ class DiagnoserStream:
             raise too_short(self.diag, self.samples, self.file)
         return out
 
-    #: what :meth:`state` leaves out: the diagnoser and its form, which :meth:`resume` is given again
-    _FIXED = ("diag", "kind", "form_name", "f")
+    #: what :meth:`state` leaves out: the diagnoser and its form, which :meth:`resume` is given again,
+    #: and the gate of the rows last returned
+    _FIXED = ("diag", "kind", "form_name", "f", "gate")
 
     def state(self) -> dict:
         """Everything the rows after the last push depend on (places, detector, latch, super-event
