@@ -12,10 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError
 from ..priority import FaultAssessment, rank_faults
 from .build import Diagnoser
-from .events import fuzzify, product_alphabet
+from .stream import DiagnoserStream
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,32 +36,6 @@ class Result:
         return bool(self.faults)
 
 
-def source_values(diag: Diagnoser, table) -> np.ndarray:
-    """Normalised source values (T, S) from a table; exit 4 naming every missing column."""
-    from .binding import read_sources
-
-    owner = f"the {'rule base' if diag.origin == 'rules' else 'diagnoser'} '{diag.name}'"
-    return read_sources(diag.source_names, diag.source_reads, table, owner, diag.missing_hint)
-
-
-def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
-    """Product-alphabet event memberships (T, E) of the normalised sources (T, S) (Table 6.1)."""
-    if not diag.event_names:
-        return np.zeros((r.shape[0], 0))
-    mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
-    return product_alphabet(mus, diag.tnorm)
-
-
-def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
-    """The error for data of ``rows`` rows, shorter than a super event's span (6.3.2.2)."""
-    se = diag.super_events
-    n = se.sequences.shape[1]
-    what = f"the super events of '{diag.name}' are sequences of {n} sub-events"
-    if se.spacing != 1:
-        what += f" {se.spacing} samples apart ({se.span} rows)"
-    return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
-
-
 def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> Result:
     """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.data.Table`: the stream
     (:class:`fddcli.diagnose.stream.DiagnoserStream`) fed the table as one block.
@@ -71,8 +44,6 @@ def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> 
     -------
     Result
     """
-    from .stream import DiagnoserStream
-
     stream = DiagnoserStream(diag, kind, form)
     done = stream.push(table)
     rest = stream.close()  # a one-row table waits for close (its step needs a second row)
@@ -100,4 +71,4 @@ def summarise(diag: Diagnoser, kind: str, form: str, t: np.ndarray, q: np.ndarra
     return Result(kind, form, t, q, alarms, g, faults, diag.place_names, thr)
 
 
-__all__ = ["Result", "run", "source_values", "summarise"]
+__all__ = ["Result", "run", "summarise"]

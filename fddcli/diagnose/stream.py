@@ -25,7 +25,33 @@ from .build import Diagnoser, RuleForm
 from .cluster import sub_event_memberships, super_event_memberships
 from .detector import residual_alarms
 from .engine import run_rule_program, run_transition_matrices
-from .run import event_memberships, source_values, too_short
+from .events import fuzzify, product_alphabet
+
+
+def source_values(diag: Diagnoser, table) -> np.ndarray:
+    """Normalised source values (T, S) from a table; exit 4 naming every missing column."""
+    from .binding import read_sources
+
+    owner = f"the {'rule base' if diag.origin == 'rules' else 'diagnoser'} '{diag.name}'"
+    return read_sources(diag.source_names, diag.source_reads, table, owner, diag.missing_hint)
+
+
+def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
+    """Product-alphabet event memberships (T, E) of the normalised sources (T, S) (Table 6.1)."""
+    if not diag.event_names:
+        return np.zeros((r.shape[0], 0))
+    mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
+    return product_alphabet(mus, diag.tnorm)
+
+
+def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
+    """The error for data of ``rows`` rows, shorter than a super event's span (6.3.2.2)."""
+    se = diag.super_events
+    n = se.sequences.shape[1]
+    what = f"the super events of '{diag.name}' are sequences of {n} sub-events"
+    if se.spacing != 1:
+        what += f" {se.spacing} samples apart ({se.span} rows)"
+    return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
 
 
 @dataclass(frozen=True, eq=False)
