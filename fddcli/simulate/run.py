@@ -382,8 +382,6 @@ def loop_setpoint(plant: Plant, run: Run, lp, x_init) -> float:
 
 
 def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progress):
-    from scipy.integrate import solve_ivp
-
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
     Z = np.empty((z.size, run.t_eval.size))
     held: dict[int, float] = {}
@@ -392,18 +390,44 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
         Z[:, mask] = z[:, None]
 
     def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
-        try:
-            sol = solve_ivp(fn, (lo, hi), z, method=method, t_eval=ts, **opts)
-        except NotFinite as exc:
-            raise not_finite(plant, "equation", exc.values, exc.t) from None
-        if sol.status < 0 or sol.t.size != ts.size:
-            raise solver_failed(method, sol.t[-1] if len(sol.t) else lo, sol.message)  # a failed first step: a list
-        check_solution(sol.t, sol.y)
-        Z[:, mask] = sol.y[:, :-1] if extra else sol.y
-        return sol.y[:, -1]
+        parts: list = []  # the stream's step loop (step_segment), its samples kept in one record
+        end = step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, lambda times, states: parts.append(states))
+        if parts:
+            Z[:, mask] = np.concatenate(parts, axis=1)
+        return end
 
     integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress, method)
     return Z, held
+
+
+def step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
+    """One segment, ``solve_ivp(fn, (lo, hi), z, t_eval=ts)``'s loop by hand: the samples of
+    ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
+    state at ``hi``. The one pass and the stream both integrate so (``solve_ivp``'s errors, except
+    that a non-finite state is reported at the step that reaches it, before a failure later in the
+    same segment)."""
+    n_out = ts.size - 1 if extra else ts.size
+    done, reached = 0, lo
+    try:
+        solver = solver_class(method)(fn, lo, z, hi, vectorized=False, **opts)
+        while True:
+            message = solver.step()
+            if solver.status == "failed":
+                raise solver_failed(method, reached, message)
+            upto = int(np.searchsorted(ts, solver.t, side="right"))
+            if upto > done:
+                part = ts[done:upto]
+                Z = solver.dense_output()(part)
+                check_solution(part, Z)
+                reached = float(part[-1])
+                kept = min(upto, n_out) - done
+                if kept > 0:
+                    keep(part[:kept].copy(), Z[:, :kept])
+                done = upto
+            if solver.status == "finished":
+                return Z[:, -1]  # the last step passes ts[-1] = hi
+    except NotFinite as exc:
+        raise not_finite(plant, "equation", exc.values, exc.t) from None
 
 
 #: right-hand-side evaluations a segment may take per sample interval it covers (the shipped plants'

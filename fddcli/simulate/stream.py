@@ -1,11 +1,12 @@
 """A continuous plant's simulation written block by block, in memory bounded by the block.
 
-:func:`fddcli.simulate.run.simulate` integrates each segment between breakpoints with one
-``solve_ivp`` call, records the whole run, then adds the measurement noise, each noisy signal's
-draws over the whole horizon in turn. Here the same solvers are created as ``solve_ivp``
-creates them and stepped by hand in ``solve_ivp``'s own loop with ``t_eval``; the states at the
-samples a step passed come from the step's dense output. Each block of samples then goes
-through the simulator's own output stage (:func:`fddcli.simulate.run.sampled_outputs`) and gets
+Both this and :func:`fddcli.simulate.run.simulate` integrate each segment between breakpoints
+with :func:`fddcli.simulate.run.step_segment`: the solvers created as ``solve_ivp`` creates them
+and stepped by hand in ``solve_ivp``'s own loop with ``t_eval``, the states at the samples a
+step passed taken from the step's dense output. The one pass records the whole run, then adds
+the measurement noise, each noisy signal's draws over the whole horizon in turn. Here each
+block of samples goes through the simulator's own output stage
+(:func:`fddcli.simulate.run.sampled_outputs`) and gets
 its noise from a generator per noisy signal, positioned where the one pass's draws for that
 signal begin: the draws of one signal in blocks are its draws in one call. So the rows are the
 one pass's bit for bit (``tests/test_simulate_stream.py``), and memory holds the sample times
@@ -64,7 +65,7 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
     faults]`` (:meth:`fddcli.simulate.run.Trajectory.columns`). Returns the number of samples."""
     from ..plants.faults import fault_matrix
     from .run import (PIBlock, applied_inputs, applied_noise, integrate_segments, integration_start, loop_setpoint,
-                      sampled_outputs)
+                      sampled_outputs, step_segment)
 
     inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
     t_eval = run.t_eval
@@ -104,42 +105,11 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
             keep(t_eval[mask], np.repeat(z[:, None], n, axis=1))
 
     def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
-        return _step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
+        return step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
 
     integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress, method)
     flush()
     return int(t_eval.size)
-
-
-def _step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
-    """One segment, ``solve_ivp(fn, (lo, hi), z, t_eval=ts)``'s loop by hand: the samples of
-    ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
-    state at ``hi``. The one pass's errors, except that a non-finite state is reported at the
-    step that reaches it, before a failure later in the same segment."""
-    from .run import NotFinite, check_solution, not_finite, solver_class, solver_failed
-
-    n_out = ts.size - 1 if extra else ts.size
-    done, reached = 0, lo
-    try:
-        solver = solver_class(method)(fn, lo, z, hi, vectorized=False, **opts)
-        while True:
-            message = solver.step()
-            if solver.status == "failed":
-                raise solver_failed(method, reached, message)
-            upto = int(np.searchsorted(ts, solver.t, side="right"))
-            if upto > done:
-                part = ts[done:upto]
-                Z = solver.dense_output()(part)
-                check_solution(part, Z)
-                reached = float(part[-1])
-                kept = min(upto, n_out) - done
-                if kept > 0:
-                    keep(part[:kept].copy(), Z[:, :kept])
-                done = upto
-            if solver.status == "finished":
-                return Z[:, -1]  # the last step passes ts[-1] = hi
-    except NotFinite as exc:
-        raise not_finite(plant, "equation", exc.values, exc.t) from None
 
 
 @dataclass(frozen=True)
