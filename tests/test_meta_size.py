@@ -62,7 +62,6 @@ PENDING: dict[str, str] = {
     "fddcli/simulate/run.py::integrate_segments": "simulate stream (11)",
     "fddcli/simulate/run.py::simulate": "simulate stream (14)",
     "fddcli/simulate/run.py::simulate_resolved": "simulate stream (11)",
-    "fddcli/simulate/stream.py::_step_segment": "simulate stream (10)",
     "fddcli/simulate/stream.py::run_simulation": "simulate stream (13)",
     "fddcli/simulate/stream.py::stream_simulation": "simulate stream (13)",
     "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,

@@ -391,7 +391,7 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
 
     def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
         parts: list = []  # the stream's step loop (step_segment), its samples kept in one record
-        end = step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, lambda times, states: parts.append(states))
+        end = step_segment(plant, fn, (lo, hi), z, ts, extra, method, opts, lambda times, states: parts.append(states))
         if parts:
             Z[:, mask] = np.concatenate(parts, axis=1)
         return end
@@ -400,12 +400,14 @@ def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progres
     return Z, held
 
 
-def step_segment(plant, fn, lo: float, hi: float, z, ts, extra: bool, method: str, opts: dict, keep) -> np.ndarray:
-    """One segment, ``solve_ivp(fn, (lo, hi), z, t_eval=ts)``'s loop by hand: the samples of
+def step_segment(plant, fn, span: tuple[float, float], z, ts, extra: bool, method: str, opts: dict,
+                 keep) -> np.ndarray:
+    """One segment, ``solve_ivp(fn, span, z, t_eval=ts)``'s loop by hand (``span = (lo, hi)``): the samples of
     ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
     state at ``hi``. The one pass and the stream both integrate so (``solve_ivp``'s errors, except
     that a non-finite state is reported at the step that reaches it, before a failure later in the
     same segment)."""
+    lo, hi = span
     n_out = ts.size - 1 if extra else ts.size
     done, reached = 0, lo
     try:

@@ -105,7 +105,7 @@ def stream_simulation(plant, run, rng, x_init, loops, noise: bool, write, method
             keep(t_eval[mask], np.repeat(z[:, None], n, axis=1))
 
     def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
-        return step_segment(plant, fn, lo, hi, z, ts, extra, method, opts, keep)
+        return step_segment(plant, fn, (lo, hi), z, ts, extra, method, opts, keep)
 
     integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress, method)
     flush()
