@@ -17,7 +17,8 @@ def load_diagnoser(path, binds: Sequence[str] | None = None, *, cache: LoadCache
     """A built FDES/FDEDS diagnoser from a diagnoser spec or a rule spec (YAML, .fis, .fll) with 'fdes'/'fdeds' systems.
 
     ``binds`` are ``INPUT=COLUMN[:SCALE]`` overrides of the source bindings
-    (``fdd diagnose --bind``).
+    (``fdd diagnose --bind``); ``cache`` keeps built diagnosers for a caller
+    running many tasks (default: build afresh).
     """
     from ..diagnose.build import build
     from ..spec.document import load_spec
