@@ -254,3 +254,10 @@ def test_residuals_on_a_pipe_loads_its_solvers_before_its_input_arrives(tmp_path
                      "['diagnose', '--rules', 'specs/motor_winding.yaml', '-', '--exit-zero',"))
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=180)
     assert run.returncode == 0, run.stderr
+
+
+def test_simulate_off_a_terminal_loads_no_progress_bar(tmp_path):
+    # stderr is a pipe here: the bar would not show, so rich is not loaded for it (about 0.1 s)
+    got = _run(["simulate", "specs/three_tank.yaml", "--duration", "5", "-o", str(tmp_path / "run.csv")], tmp_path)
+    assert got["code"] == 0 and (tmp_path / "run.csv").read_text().count("\n") == 7  # header, t = 0 … 5
+    assert not {"rich.progress", "rich.console"} & set(got["modules"])

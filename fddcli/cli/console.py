@@ -95,6 +95,11 @@ def warn(message: str) -> None:
     sys.stderr.write(f"warning: {message}\n")
 
 
+def shows_progress() -> bool:
+    """Whether a progress bar would show: not ``--quiet``, and stderr a terminal."""
+    return not SETTINGS.quiet and sys.stderr.isatty()
+
+
 def progress():
     """A transient rich progress bar on stderr, disabled by ``--quiet`` or off a terminal."""
     from rich.progress import Progress
@@ -107,8 +112,11 @@ def tracked(description: str):
     """A progress bar driven by a library callback ``progress(done, total, *detail)``.
 
     Yields the callback to pass to the library function (``--quiet`` or a
-    non-terminal stderr disables the bar, not the callback).
+    non-terminal stderr disables the bar, not the callback; rich is then not loaded at all).
     """
+    if not shows_progress():
+        yield lambda done, total, *detail: None
+        return
     bar = progress()
     with bar:
         task = bar.add_task(description, total=None)

@@ -5,7 +5,7 @@ from typing import Optional
 
 import typer
 
-from .console import SETTINGS, info
+from .console import info, shows_progress
 from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 
 
@@ -48,7 +48,7 @@ def simulate_cmd(
     kw = dict(duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method, rtol=rtol, atol=atol,
               max_step=max_step, fmt=check_format(fmt), chunk_rows=chunk_rows)
     bar = None
-    if not SETTINGS.quiet:
+    if shows_progress():  # off a terminal (a pipe, CI) rich is not loaded for a bar that would not show
         from .console import progress
 
         bar = progress()
