@@ -170,6 +170,10 @@ def test_diagnose_and_report_say_the_group(cli, tank, tmp_path):
     r = cli("diagnose", "--rules", tank, tmp_path / "res.csv", "--json", "--exit-zero")
     (fault,) = json.loads(r.out)["faults"]
     assert (fault["name"], fault["group"], fault["reading"]) == ("a_leak1_or_pump1", ["a_leak1", "pump1"], READING)
+    # CI formats key on the place's name and say the group's reading
+    ci = cli("diagnose", "--rules", tank, tmp_path / "res.csv", "--output-format", "github", "--exit-zero")
+    (line,) = ci.out.splitlines()
+    assert line.startswith("::error") and "title=fault a_leak1_or_pump1" in line and f"fault '{READING}' isolated" in line
     from fddcli.report.inputs import load
     from fddcli.report.sections import build_report
     from fddcli.report.verdict import assess

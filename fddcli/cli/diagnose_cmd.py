@@ -119,7 +119,8 @@ def register(app: typer.Typer) -> None:
 
             from ..report.ci import diagnosis_annotations, diagnosis_cases, github, junit
 
-            anns = diagnosis_annotations(res, failed, diag.name, kind, data)
+            anns = diagnosis_annotations(res, failed, diag.name, kind, data,
+                                         lambda place: diag.reading(diag.place_names.index(place)))
             sys.stdout.write(github(anns.values()) if output_format == "github" else
                              junit(f"fdd diagnose {data}", diagnosis_cases(res, anns, diag.name)))
         else:

@@ -122,15 +122,20 @@ def sarif(annotations: Sequence[Annotation], version: str) -> str:
     return json.dumps(log, indent=2, allow_nan=False) + "\n"
 
 
-def diagnosis_annotations(res, failed, diagnoser: str, kind: str, file: str) -> dict[str, Annotation]:
-    """One annotation per isolated fault (an error when it fails the gate, else a warning), by place."""
+def diagnosis_annotations(res, failed, diagnoser: str, kind: str, file: str, reading=None) -> dict[str, Annotation]:
+    """One annotation per isolated fault (an error when it fails the gate, else a warning), by place.
+
+    ``reading(place)`` is how the verdict names a place (a place of an ambiguity group: "f1 or f2
+    (not isolable with these sensors)"); the title keeps the place's name, which CI tools key on.
+    """
     failing = {f.name for f in failed}
     out = {}
     for f in res.faults:
         first = "never crossed its threshold" if f.first_time is None else f"first at t = {f.first_time:g}"
+        said = reading(f.name) if reading is not None else f.name
         out[f.name] = Annotation(
             "error" if f.name in failing else "warning", f"fault {f.name}",
-            f"fault '{f.name}' isolated by diagnoser '{diagnoser}' ({kind}): degree {f.degree:.3f}, "
+            f"fault '{said}' isolated by diagnoser '{diagnoser}' ({kind}): degree {f.degree:.3f}, "
             f"peak {f.peak:.3f}, {first}, rank {f.rank}", file)
     return out
 
