@@ -104,7 +104,7 @@ def progress():
     """A transient rich progress bar on stderr, disabled by ``--quiet`` or off a terminal."""
     from rich.progress import Progress
 
-    return Progress(console=console(), disable=SETTINGS.quiet or not sys.stderr.isatty(), transient=True)
+    return Progress(console=console(), disable=not shows_progress(), transient=True)
 
 
 @contextlib.contextmanager

@@ -162,10 +162,10 @@ def reproduce(
     if list_:
         sys.stdout.write("".join(f"{e.name}\n" for e in EXPERIMENTS))
         return
-    from .console import SETTINGS, progress
+    from .console import progress, shows_progress
 
-    bar = None if SETTINGS.quiet else progress()
-    if bar is not None:
+    if shows_progress():  # off a terminal rich is not loaded for a bar that would not show
+        bar = progress()
         with bar:
             task = bar.add_task("reproducing", total=len(only) if only else len(EXPERIMENTS))
             results = api.reproduce(only, quick, lambda name: bar.update(task, advance=1, description=name))

@@ -47,12 +47,10 @@ def simulate_cmd(
         return
     kw = dict(duration=duration, dt=dt, seed=seed, noise=not no_noise, method=method, rtol=rtol, atol=atol,
               max_step=max_step, fmt=check_format(fmt), chunk_rows=chunk_rows)
-    bar = None
     if shows_progress():  # off a terminal (a pipe, CI) rich is not loaded for a bar that would not show
         from .console import progress
 
         bar = progress()
-    if bar is not None:
         with bar:
             task = bar.add_task(f"simulating {plant.name}/{scenario}", total=1.0)
             api.write_simulation(plant, scenario, output, **kw,
