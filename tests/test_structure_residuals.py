@@ -226,10 +226,6 @@ def test_bad_requests_are_one_line_and_exit_2(cli, tmp_path):
     assert "MSO set 'MSO1' of plant 'three_tank' has no residual generator under integral causality" in res.err
     res = cli("residuals", "specs/three_tank.yaml", data, "--method", "structural", "--mso", "MSO99")
     assert res.code == 2 and "no MSO set 'MSO99'" in res.err
-    res = cli("residuals", "specs/gas_pipeline.yaml", data, "--method", "structural")
-    assert res.code == 2 and "structural residuals integrate a continuous 'ode' or 'state_space' plant, but " \
-        "'gas_pipeline' is 'network' (a static network: its MSO sets are too many to enumerate for a selection, " \
-        "and its pipe and node laws have no generator form); use --method model" in res.err
     res = cli("residuals", "specs/three_tank.yaml", data, "--mso", "MSO5")
     assert res.code == 2 and "applies to --method structural only" in res.err
     res = cli("residuals", "specs/three_tank.yaml", data, data, "--method", "structural", "-o", tmp_path / "out/")

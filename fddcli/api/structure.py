@@ -534,6 +534,33 @@ def default_selection(s, doc, causality: str = "int", usable=None) -> list[int]:
                 reps[sig] = nxt
 
 
+def _static(s) -> bool:
+    """Whether a structure is static: no differential constraint, so every MSO set has a generator of
+    solve steps under any causality (a network)."""
+    return all(k == 1 for row in s.rows for k in row.values())
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """MSO sets a selection chooses from (``sets``, :class:`SetDoc`) and their fault signature matrix."""
+
+    sets: list
+    fsm: list
+
+
+def _targeted(s) -> _Candidates:
+    """MSO sets found for the plant's detectability and isolability (mixed causality) without enumerating
+    them all (:func:`fddcli.structure.targeted.targeted_sets`), named ``T1``, ``T2``, ... in sorted order."""
+    from ..structure import isolability as iso
+    from ..structure.targeted import targeted_sets
+
+    found = targeted_sets(s, iso.detectable(s), iso.isolability(s))
+    S = iso.fsm(s, found)
+    docs = [SetDoc(name=f"T{k + 1}", equations=[s.equations[e] for e in eqs],
+                   faults=[f for f, on in zip(s.faults, S[k]) if on], redundancy=1) for k, eqs in enumerate(found)]
+    return _Candidates(docs, S.tolist())
+
+
 def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[str] = (), *,
            usable=None) -> ResgenReport:
     """Sequential residual generators for the named MSO sets, or for a minimal selection.
@@ -543,8 +570,8 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     isolability those sets give (:func:`default_selection`; ``usable(set)``, a
     :class:`SetDoc`, a further test a selected set must pass).
     """
-    doc = sets(spec, "mso", None, unknown=unknown)
     s = with_unknown_inputs(structure(spec), list(unknown))
+    doc = _targeted(s) if _static(s) else sets(s, "mso", None)  # a static plant's: T1, ..., not all sets
     by_name = {d.name: d for d in doc.sets}
     chosen = list(names)
     if not names:
@@ -553,8 +580,9 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     for n in chosen:
         if n not in by_name:
             raise OptionError(f"no MSO set '{n}' in plant '{s.name}'{did_you_mean(n, by_name)}; "
-                              f"'fdd structure mso' numbers {len(by_name)} sets MSO1 to MSO{len(by_name)}", "names",
-                              FLAGS["names"])
+                              + (f"the targeted search finds {len(by_name)} sets T1 to T{len(by_name)}" if _static(s)
+                                 else f"'fdd structure mso' numbers {len(by_name)} sets MSO1 to MSO{len(by_name)}"),
+                              "names", FLAGS["names"])
     gens = []
     for n in chosen:
         d = by_name[n]
@@ -624,12 +652,9 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
 
     loaded = load_spec(spec_path(spec), expected=("plant",))
     plant = build(loaded.model, loaded.smap)
-    if plant.type not in ("ode", "state_space") or plant.dt is not None:
-        why = ("discrete" if plant.dt is not None else
-               repr(plant.type) + (" (a static network: its MSO sets are too many to enumerate for a selection, and "
-                                   "its pipe and node laws have no generator form)" if plant.type == "network" else ""))
-        raise OptionError(Named(f"structural residuals integrate a continuous 'ode' or 'state_space' plant, but "
-                                f"'{plant.name}' is {why}; use {{method}} model", "method"), "method")
+    if plant.dt is not None:
+        raise OptionError(Named(f"structural residuals need a continuous-time or static plant, but "
+                                f"'{plant.name}' is discrete; use {{method}} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
     shared: dict = {}
 

@@ -80,6 +80,10 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
     """
     from .. import expr as E
 
+    if spec.type == "network":
+        from .static import network_trees
+
+        return network_trees(plant)
     zero = E.Num(0.0, 0)
     faults = {f: zero for f in spec.faults}
     states = list(plant.states)
@@ -98,7 +102,7 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
         for n, text in spec.definitions.items():
             if n in structure.unknowns:
                 out[f"def:{n}"] = (n, E.Name(n, 0), tree(text))
-    elif spec.type == "state_space":
+    else:
         M = plant.matrices
         names = [E.Name(s, 0) for s in states]
         ins = [E.Name(signal[u], 0) for u in plant.inputs]
@@ -107,9 +111,6 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
         for r, o in enumerate(plant.outputs):
             out[f"out:{o}"] = (None if o in plant.measured else o, E.Name(o, 0),
                                _linear(M["C"][r], names, M["D"][r], ins))
-    else:
-        raise ValueError(f"structural residuals need an 'ode' or 'state_space' plant, but '{plant.name}' is "
-                         f"'{spec.type}'")
     for u, v in signal.items():
         if u != v:
             out[f"act:{u}"] = (v, E.Name(v, 0), E.Name(u, 0))
@@ -253,6 +254,10 @@ class Bank:
         """Every variable at the plant's operating point: the start of each Newton solve and the value of an
         unknown an equation names but does not depend on (an edge left out of the structure)."""
         plant = self.plant
+        if plant.type == "network":
+            from .static import network_point
+
+            return network_point(plant, self._vi)
         v = np.zeros(len(self._vi))
         for s, x in zip(plant.states, plant.x0):
             v[self._vi[s]] = x
@@ -274,10 +279,12 @@ class Bank:
         return v
 
     def _scale(self, plan: Plan) -> float:
-        """The nominal of the residual equation's output (1 without one, or for another kind of equation)."""
+        """The nominal of the residual equation's output (1 without one, or for another kind of equation;
+        a network's output: its value at the operating point)."""
         eq = plan.residual
         if eq.startswith("out:"):
-            nominal = self.plant.output_nominal.get(eq[4:])
+            nominal = (self._v0[self._vi[eq[4:]]] if self.plant.type == "network"
+                       else self.plant.output_nominal.get(eq[4:]))
             return abs(nominal) if nominal else 1.0
         return 1.0
 
@@ -470,7 +477,15 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
 
     plant = bank.plant
     window = _Window(chunks, plant, file)
-    t0 = window.begin()
+    if bank.z0.size:
+        t0 = window.begin()
+    else:  # algebraic generators only (a static plant): one row is a run
+        while not window.t.size and window.pull():
+            pass
+        if not window.t.size:
+            from ..errors import DataError
+
+            raise DataError("expected at least 1 row of data", file, 2)
     method, opts = solver_options(plant)
     peak = np.full(len(bank.names), -np.inf)
 
