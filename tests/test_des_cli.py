@@ -219,7 +219,7 @@ def test_two_tank_abstraction_matches_most_of_table_4_3(capsys):
     m = lower(load_text(text, "two_tank_des.yaml"))
     from fddcli.des.two_tank import compare_with_thesis
 
-    rows = compare_with_thesis(m.extra["abstraction"])
+    rows = compare_with_thesis(m.abstraction)
     agree = {(r["from"], r["to"]) for r in rows if r["agree"]}
     # draining tank 2 and filling tank 1 agree with the printed table
     assert {("c", "b"), ("a", "d"), ("d", "g"), ("e", "d"), ("h", "g"), ("n", "h")} <= agree
@@ -264,8 +264,8 @@ def test_qualitative_abstraction_refuses_write_and_the_method_is_checked(capsys)
 def test_shipped_two_tank_abstraction_equals_a_fresh_simulation():
     from fddcli.des.model import load_model
 
-    stored = load_model(TWO_TANK).extra["abstraction"]
-    fresh = load_model(TWO_TANK, rebuild=True).extra["abstraction"]
+    stored = load_model(TWO_TANK).abstraction
+    fresh = load_model(TWO_TANK, rebuild=True).abstraction
     assert (stored.source, stored.stale, fresh.source) == ("stored", False, "simulated")
     assert stored.key == fresh.key
     np.testing.assert_array_equal(stored.structure, fresh.structure)
@@ -286,15 +286,15 @@ def test_abstract_write_stores_the_result_changing_nothing_else(tmp_path, capsys
     p, text = coarse_two_tank(tmp_path)
     from fddcli.des.model import load_model
 
-    assert load_model(str(p)).extra["abstraction"].source == "simulated"
+    assert load_model(str(p)).abstraction.source == "simulated"
     assert main(["des", "abstract", str(p), "--write", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     written = p.read_text()
     assert written.startswith(text) and written[len(text):].startswith("  computed:  # written by")
     assert f"    key: '{doc['key']}'\n" in written
-    abst = load_model(str(p)).extra["abstraction"]
+    abst = load_model(str(p)).abstraction
     assert (abst.source, abst.key) == ("stored", doc["key"])
-    fresh = load_model(str(p), rebuild=True).extra["abstraction"]
+    fresh = load_model(str(p), rebuild=True).abstraction
     np.testing.assert_array_equal(abst.structure, fresh.structure)
     assert main(["-q", "des", "abstract", str(p), "--write"]) == 0
     assert p.read_text() == written  # idempotent: the block is replaced, not appended

@@ -143,7 +143,7 @@ def test_event_flags_and_names_as_libfaudes_writes_them(tmp_path):
     a = read_gen(str(p))
     assert a.name == "plant" and dict(zip(a.events, a.observable.tolist())) == \
         {"a": True, "u": False, "f": False, "z": True}
-    assert a.extra["gen_flags"] == {"a": "C", "z": "F"} and a.marked == ("y",)
+    assert a.gen_flags == {"a": "C", "z": "F"} and a.marked == ("y",)
     out = tmp_path / "o.gen"
     assert main(["des", "convert", str(p), "-o", str(out)]) == 0
     back = faudes.System(str(out))

@@ -63,7 +63,7 @@ def fuse_sites(model, events, sites: Mapping[str, Sequence[str]] | None = None, 
     auto = load_model(model)
     if not auto.is_crisp():
         raise UsageError("online site diagnosis needs a crisp (des) model")
-    sites = sites if sites is not None else auto.extra.get("sites")
+    sites = sites if sites is not None else auto.sites
     if not sites:
         raise UsageError(Named("no sites: give {sites} NAME=E1,E2 or declare 'sites:' in the model", "sites",
                                flags=FLAGS))

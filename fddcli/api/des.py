@@ -113,7 +113,7 @@ def abstract(model, rebuild: bool = False, method: str = "simulated", write: boo
     path = spec_path(model)
     loaded = load_spec(path, expected=("des", "fdes", "fdeds"))
     auto = lower(loaded, rebuild=rebuild)
-    abst = auto.extra.get("abstraction")
+    abst = auto.abstraction
     if abst is None:
         raise UsageError(f"'{path}' has no 'abstraction' section to build")
     from ..des.abstraction import is_plant_model
@@ -240,7 +240,7 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     """
     auto = load_model(model, faults, unobservable)
     if sites is None:
-        sites = auto.extra.get("sites")
+        sites = auto.sites
     if auto.kind in ("fdes", "fdeds"):
         if indicators:
             raise UsageError("indicator events need a crisp (des) model; a fuzzy model gets the γ → δ table")

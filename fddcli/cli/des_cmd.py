@@ -39,7 +39,7 @@ def _model(path: str, faults: Optional[str] = None, unobservable: Optional[str] 
 
 
 def _warn_stale(auto, path: str) -> None:
-    abst = auto.extra.get("abstraction")
+    abst = auto.abstraction
     if abst is not None and abst.stale:
         warn(f"the abstraction stored in '{path}' was computed for other settings, so it was simulated "
              f"again; run 'fdd des abstract --write {path}' to store the new result")
@@ -98,7 +98,7 @@ def run(
         warn(f"every place has membership 0 from step {dead} on (no transition of the model "
              "matches the events there)")
     info(f"composition: {auto.composition}" if auto.kind != "fdeds" else
-         f"fdeds: rules '{auto.extra['rules'].system}' from '{auto.extra['rules'].file}'")
+         f"fdeds: rules '{auto.rules.system}' from '{auto.rules.file}'")
     write_sidecar(output, "des-run", command="des run", spec=model, composition=auto.composition)
 
 
@@ -529,7 +529,7 @@ def _options():
 
 def _one_site(text: str, auto) -> tuple[str, tuple[str, ...]]:
     """``NAME`` (declared in the model) or ``NAME=E1,E2`` as (name, events)."""
-    declared = auto.extra.get("sites") or {}
+    declared = auto.sites or {}
     if "=" in text:
         name, events = next(iter(_sites([text]).items()))
         return name, tuple(events)

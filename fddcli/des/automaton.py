@@ -14,11 +14,16 @@ back.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..errors import DataError, did_you_mean
+
+if TYPE_CHECKING:
+    from .fdeds import BoundRules
+    from .results import Abstraction
 
 #: dense (m, n, n) matrices beyond this many entries (400 MB of float64) are refused
 MAX_DENSE_ENTRIES = 50_000_000
@@ -60,6 +65,16 @@ class Automaton:
         'max-min' or 'max-product' (eq 4-1 and Example 4.5).
     kind : str
         'des', 'fdes' or 'fdeds'.
+    dt, integrator : float, str
+        An ``fdeds`` model's step and integrator (eq 4-17 or 4-20).
+    sites : dict of str to tuple of str, or None
+        The ``sites`` section: each site's observed events.
+    abstraction : Abstraction or None
+        The plant abstraction the structure came from.
+    rules : BoundRules or None
+        An ``fdeds`` model's compiled rule base, bound to events and places.
+    gen_flags : dict of str to str
+        A libFAUDES file's state flags, written back by ``to_gen``.
     sparse : tuple of three int64 arrays, or None
         Crisp edge list ``(src, event, dst)`` without repeats, ordered by event, source, target.
     """
@@ -75,7 +90,12 @@ class Automaton:
     kind: str = "des"
     name: str = "model"
     marked: tuple[str, ...] = ()
-    extra: dict = field(default_factory=dict, compare=False)
+    dt: float = field(default=0.1, compare=False)
+    integrator: str = field(default="euler", compare=False)
+    sites: dict[str, tuple[str, ...]] | None = field(default=None, compare=False)
+    abstraction: Abstraction | None = field(default=None, compare=False)
+    rules: BoundRules | None = field(default=None, compare=False)
+    gen_flags: dict[str, str] = field(default_factory=dict, compare=False)
     sparse: tuple | None = field(default=None, compare=False)
 
     @property
@@ -146,13 +166,11 @@ class Automaton:
             fc = tuple(e if e in faults else None for e in self.events)
         if unobservable is not None:
             obs = np.array([e not in unobservable for e in self.events])
-        return Automaton(self.places, self.events, self.dense, self.initial, obs, fc,
-                         self.fault_places, self.composition, self.kind, self.name, self.marked, self.extra,
-                         self.sparse)
+        return replace(self, observable=obs, fault_class=fc)
 
 
 def from_edges(places, events, edges, initial, observable=None, faults=None, name="model",
-               marked=(), extra=None) -> Automaton:
+               marked=(), gen_flags=None) -> Automaton:
     """Build a crisp :class:`Automaton` from an edge list of names (kept sparse).
 
     Parameters
@@ -169,11 +187,11 @@ def from_edges(places, events, edges, initial, observable=None, faults=None, nam
     ei = {e: k for k, e in enumerate(events)}
     triples = np.array([(pi[a], ei[e], pi[b]) for a, e, b in edges], np.int64).reshape(-1, 3)
     return from_index_edges(places, events, (triples[:, 0], triples[:, 1], triples[:, 2]),
-                            [pi[p] for p in initial], observable, faults, name, marked, extra)
+                            [pi[p] for p in initial], observable, faults, name, marked, gen_flags)
 
 
 def from_index_edges(places, events, edges, initial, observable=None, faults=None, name="model",
-                     marked=(), extra=None) -> Automaton:
+                     marked=(), gen_flags=None) -> Automaton:
     """Build a crisp :class:`Automaton` from index arrays: ``edges`` is ``(src, ev, dst)``, one entry per
     transition, and ``initial`` holds place indices."""
     src, ev, dst = edges
@@ -186,5 +204,5 @@ def from_index_edges(places, events, edges, initial, observable=None, faults=Non
     q0[np.asarray(list(initial), np.int64)] = 1.0
     obs = np.ones(m, bool) if observable is None else np.asarray(observable, bool)
     fc = tuple([None] * m) if faults is None else tuple(faults)
-    return Automaton(places, events, None, q0, obs, fc, np.zeros(n, bool), "max-min", "des", name,
-                     tuple(marked), dict(extra or {}), sparse)
+    return Automaton(places, events, None, q0, obs, fc, np.zeros(n, bool), name=name, marked=tuple(marked),
+                     gen_flags=dict(gen_flags or {}), sparse=sparse)

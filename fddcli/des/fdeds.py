@@ -10,10 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import IssueList, did_you_mean
+from ..errors import Issue, IssueList, SpecError, did_you_mean
+
+if TYPE_CHECKING:
+    from ..compile.program import CompiledSystem
 
 
 @dataclass(frozen=True, eq=False)
@@ -24,7 +28,7 @@ class BoundRules:
     1 when it reads place ``source_index[k]``; output k changes place ``target[k]``.
     """
 
-    program: object
+    program: CompiledSystem
     source_kind: np.ndarray
     source_index: np.ndarray
     target: np.ndarray
@@ -45,69 +49,86 @@ def _pairs(binding) -> list[tuple[str, str]]:
     return [(n, n) for n in binding] if isinstance(binding, list) else list(binding.items())
 
 
-def bind_rules(loaded, auto) -> BoundRules:
-    """Load, check and compile the rule spec of an ``fdeds`` model and bind its variables."""
+def _rule_systems(loaded):
+    """The path of an ``fdeds`` model's rule spec and its checked systems (SpecError with the rule spec's issues)."""
     from ..compile.check import check_fuzzy
-    from ..compile.program import compile_system
     from ..spec.document import load_spec
 
-    spec, smap = loaded.model, loaded.smap
-    rules = spec.rules
+    file = loaded.model.rules.file
     base = Path(loaded.file).parent if loaded.file not in ("-", "<stdin>") else Path(".")
-    path = Path(rules.file) if Path(rules.file).is_absolute() else base / rules.file
-    rloaded = load_spec(path, expected=("fuzzy",), display=str(path))
-    systems = check_fuzzy(rloaded)
+    path = Path(file) if Path(file).is_absolute() else base / file
+    return path, check_fuzzy(load_spec(path, expected=("fuzzy",), display=str(path)))
+
+
+def check_rules(loaded, places: list[str], events: list[str]) -> list[Issue]:
+    """The issues of an ``fdeds`` model's rule spec (its own first), then of the system it names and of
+    the binding of that system's inputs to events and places and its outputs to places (E509, E501, E502)."""
+    smap, rules = loaded.smap, loaded.model.rules
+    try:
+        _, systems = _rule_systems(loaded)
+    except SpecError as exc:
+        return exc.issues
     issues = IssueList()
-    if rules.system is None:
-        if len(systems) != 1:
-            issues.add("E509", f"'{rules.file}' holds {len(systems)} rule systems "
-                       f"({', '.join(repr(s) for s in systems)}); name one with 'rules.system'",
-                       smap.key_span(("rules", "file")))
-            issues.raise_if_any()
-        name = next(iter(systems))
-    else:
-        name = rules.system
-        if name not in systems:
-            issues.add("E509", f"unknown rule system '{name}'{did_you_mean(name, systems)} in '{rules.file}'",
-                       smap.span(("rules", "system")))
-            issues.raise_if_any()
-    program = compile_system(systems[name])
-    inputs, outputs = list(program.input_names), list(program.output_names)
-    kind = np.full(len(inputs), -1)
-    index = np.zeros(len(inputs), np.int64)
-    for section, k, names in (("events", 0, auto.events), ("places", 1, auto.places)):
+    if rules.system is None and len(systems) != 1:
+        issues.add("E509", f"'{rules.file}' holds {len(systems)} rule systems "
+                   f"({', '.join(repr(s) for s in systems)}); name one with 'rules.system'",
+                   smap.key_span(("rules", "file")))
+        return issues.issues
+    name = next(iter(systems)) if rules.system is None else rules.system
+    if name not in systems:
+        issues.add("E509", f"unknown rule system '{name}'{did_you_mean(name, systems)} in '{rules.file}'",
+                   smap.span(("rules", "system")))
+        return issues.issues
+    inputs, outputs = [v.name for v in systems[name].system.inputs], [v.name for v in systems[name].system.outputs]
+    bound = set()
+    for section, code, names in (("events", "E502", events), ("places", "E501", places)):
         binding = getattr(rules, section)
         for var, target in _pairs(binding):
             where = smap.span(("rules", section, var) if isinstance(binding, dict) else ("rules", section))
             if var not in inputs:
                 issues.add("E509", f"rule system '{name}' has no input '{var}'{did_you_mean(var, inputs)}", where)
             elif target not in names:
-                what = "event" if k == 0 else "place"
-                issues.add("E502" if k == 0 else "E501",
-                           f"unknown {what} '{target}'{did_you_mean(target, names)}", where)
+                issues.add(code, f"unknown {section[:-1]} '{target}'{did_you_mean(target, names)}", where)
             else:
-                kind[inputs.index(var)] = k
-                index[inputs.index(var)] = names.index(target)
-    for var, k in zip(inputs, kind):
-        if k < 0:
+                bound.add(var)
+    for var in inputs:
+        if var not in bound:
             issues.add("E509", f"rule input '{var}' is bound to neither an event nor a place; "
                        "list it under 'rules.events' or 'rules.places'", smap.key_span(("rules",)))
-    target = np.zeros(len(outputs), np.int64)
     bound = set()
     for var, place in _pairs(rules.changes):
         where = smap.span(("rules", "changes", var) if isinstance(rules.changes, dict) else ("rules", "changes"))
         if var not in outputs:
             issues.add("E509", f"rule system '{name}' has no output '{var}'{did_you_mean(var, outputs)}", where)
-        elif place not in auto.places:
-            issues.add("E501", f"unknown place '{place}'{did_you_mean(place, auto.places)}", where)
+        elif place not in places:
+            issues.add("E501", f"unknown place '{place}'{did_you_mean(place, places)}", where)
         else:
-            target[outputs.index(var)] = auto.places.index(place)
             bound.add(var)
     for var in outputs:
         if var not in bound:
             issues.add("E509", f"rule output '{var}' gives the change of no place; map it under 'rules.changes'",
                        smap.key_span(("rules", "changes")))
-    issues.raise_if_any()
+    return issues.issues
+
+
+def bind_rules(loaded, places: list[str], events: list[str]) -> BoundRules:
+    """The compiled rule spec of a checked ``fdeds`` model (:func:`check_rules`), its variables bound."""
+    from ..compile.program import compile_system
+
+    rules = loaded.model.rules
+    path, systems = _rule_systems(loaded)
+    name = next(iter(systems)) if rules.system is None else rules.system
+    program = compile_system(systems[name])
+    inputs, outputs = list(program.input_names), list(program.output_names)
+    kind = np.full(len(inputs), -1)
+    index = np.zeros(len(inputs), np.int64)
+    for section, k, names in (("events", 0, events), ("places", 1, places)):
+        for var, target in _pairs(getattr(rules, section)):
+            kind[inputs.index(var)] = k
+            index[inputs.index(var)] = names.index(target)
+    target = np.zeros(len(outputs), np.int64)
+    for var, place in _pairs(rules.changes):
+        target[outputs.index(var)] = places.index(place)
     return BoundRules(program, kind, index, target, str(path), name)
 
 

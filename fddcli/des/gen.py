@@ -528,11 +528,10 @@ class _Reader:
         sorter = np.argsort(keys)
         e = np.array(self.edges, np.int64).reshape(-1, 3)
         src, dst = (sorter[np.searchsorted(keys, e[:, c], sorter=sorter)] for c in (0, 2))
-        extra_info = {"gen_flags": dict(self.flags)} if self.flags else {}
         return from_index_edges([self.label[v] for v in order], self.events, (src, e[:, 1], dst),
                                 sorted({pos[v] for v in self.init}),
                                 [ev not in self.unobservable for ev in self.events], name=gen_name,
-                                marked=[self.label[v] for v in dict.fromkeys(self.marked)], extra=extra_info)
+                                marked=[self.label[v] for v in dict.fromkeys(self.marked)], gen_flags=self.flags)
 
 
 def _index_summary(label: dict[int, str]) -> str:
@@ -586,7 +585,7 @@ def to_gen(auto: Automaton) -> str:
             if nm == "" or any(ch.isspace() or ch in '"#' or not ch.isprintable() for ch in nm):
                 raise DataError(f"{what} name '{nm}' cannot be written to a libFAUDES file (it holds a space, "
                                 "'\"' or '#'); rename it first", auto.name)
-    flags = auto.extra.get("gen_flags", {})
+    flags = auto.gen_flags
     P = [_gen_str(p) for p in auto.places]
     E = [_gen_str(e) for e in auto.events]
     opts = [flags.get(e, "") + ("" if auto.observable[k] else "o") for k, e in enumerate(auto.events)]

@@ -3,7 +3,8 @@
 An :class:`Automaton` holds the transition structure of Definitions 4.1 and
 4.2 as one matrix per event, ``structure[e, i, j]`` = degree of the
 transition from place ``i`` to place ``j`` under event ``e`` (0/1 for a crisp
-DES).  Nothing after :func:`lower` looks a name up.
+DES).  :func:`check_des` collects every issue of a spec; nothing after
+:func:`lower_des` looks a name up.
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import re
 
 import numpy as np
 
-from ..errors import IssueList, Span, did_you_mean
+from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 from .automaton import Automaton, from_edges, structure_problem  # noqa: F401  (from_edges: re-exported for callers)
 
 NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
@@ -38,9 +39,8 @@ def _names(items, what: str, path: str, smap, issues: IssueList):
     return out
 
 
-def _sites(sites: dict, events: list, observable, smap, issues: IssueList) -> dict[str, tuple[str, ...]]:
+def _check_sites(sites: dict, events: list, observable, smap, issues: IssueList) -> None:
     """The ``sites`` section: each site's events, which must be declared and observable."""
-    out = {}
     for name, evs in sites.items():
         if not NAME.match(name):
             issues.add("E511", f"site name '{name}' is not valid; expected letters, digits, '_', '.' or '-'",
@@ -52,8 +52,6 @@ def _sites(sites: dict, events: list, observable, smap, issues: IssueList) -> di
             elif not observable[events.index(e)]:
                 issues.add("E513", f"site '{name}' lists event '{e}', which is unobservable; a site observes "
                            "observable events only", span)
-        out[name] = tuple(evs)
-    return out
 
 
 def _folder(file: str):
@@ -63,59 +61,40 @@ def _folder(file: str):
     return Path(file).parent
 
 
-class _Lowering:
-    """The names of a ``des``/``fdes``/``fdeds`` spec resolved to indices, every issue collected."""
+class _Checker:
+    """The names and degrees of a ``des``/``fdes``/``fdeds`` spec checked, every issue collected."""
 
     def __init__(self, spec, smap, places: list[str], events: list[str], issues: IssueList):
         self.smap, self.issues, self.places, self.events = smap, issues, places, events
-        self.pidx = {p: k for k, p in enumerate(places)}
-        self.eidx = {e: k for k, e in enumerate(events)}
         self.crisp = spec.kind == "des"
 
-    def degree_ok(self, v: float, span: Span, what: str) -> bool:
+    def degree_ok(self, v: float, span: Span, what: str) -> None:
         if not (0.0 <= v <= 1.0) or v != v:
             self.issues.add("E504", f"{what} must be a membership in [0, 1], but found '{v:g}'", span)
-            return False
-        if self.crisp and v not in (0.0, 1.0):
+        elif self.crisp and v not in (0.0, 1.0):
             self.issues.add("E505", f"{what} of a crisp 'des' model must be 0 or 1, but found '{v:g}'; "
                             "use 'kind: fdes' for fuzzy degrees", span)
-            return False
-        return True
 
-    def place(self, name: str, path: tuple) -> int | None:
-        if name not in self.pidx:
-            self.issues.add("E501", f"unknown place '{name}'{did_you_mean(name, self.places)}", self.smap.span(path))
-            return None
-        return self.pidx[name]
+    def known(self, name: str, path: tuple, names: list[str], code: str, what: str) -> None:
+        if name not in names:
+            self.issues.add(code, f"unknown {what} '{name}'{did_you_mean(name, names)}", self.smap.span(path))
 
-    def event(self, name: str, path: tuple) -> int | None:
-        if name not in self.eidx:
-            self.issues.add("E502", f"unknown event '{name}'{did_you_mean(name, self.events)}", self.smap.span(path))
-            return None
-        return self.eidx[name]
-
-    def transitions(self, spec, structure: np.ndarray) -> None:
-        """The ``transitions`` list into ``structure`` (the largest degree of an edge given twice)."""
-        smap = self.smap
+    def transitions(self, spec) -> None:
+        """The ``transitions`` list: known places and events, degrees in [0, 1]."""
         for k, edge in enumerate(spec.transitions):
-            a = self.place(edge.from_, ("transitions", k, "from"))
-            b = self.place(edge.to, ("transitions", k, "to"))
-            evs = [edge.event] if isinstance(edge.event, str) else edge.event
-            ids = [self.event(e, ("transitions", k, "event") if isinstance(edge.event, str)
-                              else ("transitions", k, "event", j)) for j, e in enumerate(evs)]
-            ok = self.degree_ok(edge.degree, smap.span(("transitions", k, "degree")), "transition degree")
-            if a is not None and b is not None and ok:
-                for e in ids:
-                    if e is not None:
-                        structure[e, a, b] = max(structure[e, a, b], edge.degree)
+            self.known(edge.from_, ("transitions", k, "from"), self.places, "E501", "place")
+            self.known(edge.to, ("transitions", k, "to"), self.places, "E501", "place")
+            for j, e in enumerate([edge.event] if isinstance(edge.event, str) else edge.event):
+                self.known(e, ("transitions", k, "event") if isinstance(edge.event, str)
+                           else ("transitions", k, "event", j), self.events, "E502", "event")
+            self.degree_ok(edge.degree, self.smap.span(("transitions", k, "degree")), "transition degree")
 
-    def matrices(self, spec, structure: np.ndarray) -> None:
-        """The ``matrices`` section (one n x n matrix per event) into ``structure``."""
+    def matrices(self, spec) -> None:
+        """The ``matrices`` section: one n x n matrix of degrees per known event."""
         smap, n = self.smap, len(self.places)
         for ev_name, mat in spec.matrices.items():
-            e = self.event(ev_name, ("matrices", ev_name))
-            rows_ok = len(mat) == n and all(len(r) == n for r in mat)
-            if not rows_ok:
+            self.known(ev_name, ("matrices", ev_name), self.events, "E502", "event")
+            if not (len(mat) == n and all(len(r) == n for r in mat)):
                 found = f"{len(mat)}x{max((len(r) for r in mat), default=0)}" if mat else "an empty matrix"
                 bad = next((i for i, r in enumerate(mat) if len(r) != n), None)
                 path = ("matrices", ev_name) if bad is None else ("matrices", ev_name, bad)
@@ -124,41 +103,42 @@ class _Lowering:
                                 f"{found if bad is None else _entries(len(mat[bad])) + f' in row {bad + 1}'}",
                                 smap.span(path))
                 continue
-            arr = np.asarray(mat, dtype=float)
             for i in range(n):
                 for j in range(n):
-                    if not self.degree_ok(arr[i, j], smap.span(("matrices", ev_name, i, j)),
-                                          f"entry ({i + 1}, {j + 1}) of the matrix of '{ev_name}'"):
-                        arr[i, j] = 0.0
-            if e is not None:
-                structure[e] = np.maximum(structure[e], arr)
+                    self.degree_ok(float(mat[i][j]), smap.span(("matrices", ev_name, i, j)),
+                                   f"entry ({i + 1}, {j + 1}) of the matrix of '{ev_name}'")
 
-    def initial(self, init) -> np.ndarray:
-        """The initial state vector: the first place, a place's name, a vector or a map of memberships."""
-        smap, n = self.smap, len(self.places)
-        q0 = np.zeros(n)
-        if init is None:
-            q0[0] = 1.0
-        elif isinstance(init, str):
-            p = self.place(init, ("initial",))
-            if p is not None:
-                q0[p] = 1.0
+    def initial(self, init) -> None:
+        """The initial state: a known place, a vector of n memberships or a map of memberships."""
+        if isinstance(init, str):
+            self.known(init, ("initial",), self.places, "E501", "place")
         elif isinstance(init, list):
-            if len(init) != n:
-                self.issues.add("E507", f"the initial state vector must have {n} entries (one per place), "
-                                f"but found {len(init)}", smap.span(("initial",)))
-            else:
-                for k, v in enumerate(init):
-                    if self.degree_ok(float(v), smap.span(("initial", k)),
-                                      f"initial membership of '{self.places[k]}'"):
-                        q0[k] = v
-        else:
+            if len(init) != len(self.places):
+                self.issues.add("E507", f"the initial state vector must have {len(self.places)} entries (one per "
+                                f"place), but found {len(init)}", self.smap.span(("initial",)))
+                return
+            for k, v in enumerate(init):
+                self.degree_ok(float(v), self.smap.span(("initial", k)), f"initial membership of '{self.places[k]}'")
+        elif init is not None:
             for name, v in init.items():
-                p = self.place(name, ("initial", name))
-                if p is not None and self.degree_ok(float(v), smap.span(("initial", name)),
-                                                    f"initial membership of '{name}'"):
-                    q0[p] = v
-        return q0
+                self.known(name, ("initial", name), self.places, "E501", "place")
+                if name in self.places:
+                    self.degree_ok(float(v), self.smap.span(("initial", name)), f"initial membership of '{name}'")
+
+
+def _initial(init, places: list[str]) -> np.ndarray:
+    """The initial state vector: the first place, a place's name, a vector or a map of memberships."""
+    q0 = np.zeros(len(places))
+    if init is None:
+        q0[0] = 1.0
+    elif isinstance(init, str):
+        q0[places.index(init)] = 1.0
+    elif isinstance(init, list):
+        q0[:] = init
+    else:
+        for name, v in init.items():
+            q0[places.index(name)] = v
+    return q0
 
 
 def _check_sections(spec, smap, issues: IssueList) -> None:
@@ -184,49 +164,86 @@ def _fault_labels(spec):
 
 
 def lower(loaded, rebuild: bool = False) -> Automaton:
-    """Check a loaded ``des``/``fdes``/``fdeds`` spec and lower it to an :class:`Automaton`.
+    """Check a loaded ``des``/``fdes``/``fdeds`` spec (:func:`check_des`) and lower it (:func:`lower_des`).
 
-    Every issue of the file is collected before raising one ``SpecError``.  An
-    ``abstraction`` uses its stored result when current, unless ``rebuild``.
+    Raises
+    ------
+    SpecError
+        With every issue of the file.
+    """
+    issues = check_des(loaded)
+    if issues:
+        raise SpecError(issues)
+    return lower_des(loaded, rebuild)
+
+
+def check_des(loaded) -> list[Issue]:
+    """Every issue of a loaded ``des``/``fdes``/``fdeds`` spec (E501-E513), in file order.
+
+    An ``fdeds`` model with no other issue then has its rule spec checked and
+    bound (:func:`fddcli.des.fdeds.check_rules`).
     """
     spec, smap = loaded.model, loaded.smap
     issues = IssueList()
     places = _names(spec.places, "place", "places", smap, issues)
     events = _names(spec.events, "event", "events", smap, issues)
-    n, m = len(places), len(events)
-    if (why := structure_problem(n, m)) is not None:
+    if (why := structure_problem(len(places), len(events))) is not None:
         issues.add("E512", why, smap.span(("places",)))
-        issues.raise_if_any()
-    structure = np.zeros((m, n, n))
-    names = _Lowering(spec, smap, places, events, issues)
-    names.transitions(spec, structure)
-    names.matrices(spec, structure)
-    q0 = names.initial(spec.initial)
-    observable = np.array([True if isinstance(e, str) else e.observable for e in spec.events])
-    fault_class, fault_places = _fault_labels(spec)
+        return issues.issues
+    checker = _Checker(spec, smap, places, events, issues)
+    checker.transitions(spec)
+    checker.matrices(spec)
+    checker.initial(spec.initial)
     _check_sections(spec, smap, issues)
-    extra: dict = {"dt": spec.dt, "integrator": spec.integrator}
     if spec.sites:
-        extra["sites"] = _sites(spec.sites, events, observable, smap, issues)
+        _check_sites(spec.sites, events, _observable(spec), smap, issues)
     if spec.abstraction is not None:
         from .two_tank import check_abstraction
 
         check_abstraction(spec.abstraction, places, events, smap, issues, _folder(loaded.file))
-    issues.raise_if_any()
+    if issues.issues or spec.kind != "fdeds":
+        return issues.issues
+    from .fdeds import check_rules
+
+    return check_rules(loaded, places, events)
+
+
+def _observable(spec) -> np.ndarray:
+    return np.array([True if isinstance(e, str) else e.observable for e in spec.events])
+
+
+def lower_des(loaded, rebuild: bool = False) -> Automaton:
+    """The :class:`Automaton` of a checked spec (:func:`check_des` found no issue); nothing after this
+    looks a name up.  An ``abstraction`` uses its stored result when current, unless ``rebuild``."""
+    spec = loaded.model
+    places = [p if isinstance(p, str) else p.name for p in spec.places]
+    events = [e if isinstance(e, str) else e.name for e in spec.events]
+    structure = np.zeros((len(events), len(places), len(places)))
+    for edge in spec.transitions:
+        a, b = places.index(edge.from_), places.index(edge.to)
+        for e in [edge.event] if isinstance(edge.event, str) else edge.event:
+            k = events.index(e)
+            structure[k, a, b] = max(structure[k, a, b], edge.degree)
+    for ev_name, mat in spec.matrices.items():
+        k = events.index(ev_name)
+        structure[k] = np.maximum(structure[k], np.asarray(mat, dtype=float))
+    abstraction = rules = None
     if spec.abstraction is not None:
         from .two_tank import abstract
 
-        result = abstract(spec.abstraction, places, events, rebuild, _folder(loaded.file),
-                          model=spec.name or loaded.file, composition=spec.composition, loaded=loaded)
-        structure = result.structure
-        extra["abstraction"] = result
-    auto = Automaton(tuple(places), tuple(events), structure, q0, observable, fault_class,
-                     fault_places, spec.composition, spec.kind, spec.name or loaded.file, (), extra)
+        abstraction = abstract(spec.abstraction, places, events, rebuild, _folder(loaded.file),
+                               model=spec.name or loaded.file, composition=spec.composition, loaded=loaded)
+        structure = abstraction.structure
     if spec.kind == "fdeds":
         from .fdeds import bind_rules
 
-        extra["rules"] = bind_rules(loaded, auto)
-    return auto
+        rules = bind_rules(loaded, places, events)
+    fault_class, fault_places = _fault_labels(spec)
+    return Automaton(tuple(places), tuple(events), structure, _initial(spec.initial, places), _observable(spec),
+                     fault_class, fault_places, spec.composition, spec.kind, spec.name or loaded.file,
+                     dt=spec.dt, integrator=spec.integrator,
+                     sites={name: tuple(evs) for name, evs in spec.sites.items()} if spec.sites else None,
+                     abstraction=abstraction, rules=rules)
 
 
 def load_model(path: str, display: str | None = None, rebuild: bool = False) -> Automaton:

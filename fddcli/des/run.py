@@ -115,8 +115,8 @@ def simulate(auto: Automaton, q0: np.ndarray, mu: np.ndarray, integrator: str | 
     if auto.kind == "fdeds":
         from .fdeds import integrate
 
-        return integrate(auto.extra["rules"], q0, mu, dt or auto.extra.get("dt", 0.1),
-                         integrator or auto.extra.get("integrator", "euler"), first)
+        return integrate(auto.rules, q0, mu, dt or auto.dt,
+                         integrator or auto.integrator, first)
     from .evolve import evolve
 
     return evolve(auto.structure, q0, mu, auto.composition)

@@ -60,7 +60,7 @@ def linearize(model, q: np.ndarray, mu: np.ndarray) -> np.ndarray:
 
     All 2n perturbed states go through the compiled rule base in one batch.
     """
-    rules = model.extra["rules"]
+    rules = model.rules
     n = q.size
     h = 1e-6
     qs = np.concatenate([q[None, :] + h * np.eye(n), q[None, :] - h * np.eye(n)])
@@ -189,9 +189,9 @@ def run_fdeds_observer(model, data: FdedsData, gain: np.ndarray, q0: np.ndarray 
     y_hat : ndarray, shape (T, p)
         ỹ = q̃[measured]; the residual is ``data.y - y_hat``.
     """
-    rhs = CorrectedRules(model.extra["rules"], model.n_events, data.measured, np.asarray(gain, np.float64))
+    rhs = CorrectedRules(model.rules, model.n_events, data.measured, np.asarray(gain, np.float64))
     start = np.asarray(model.initial if q0 is None else q0, np.float64)
-    q_hat, _ = _observe(rhs, start, data.mu, data.y, data.dt, integrator or model.extra.get("integrator", "euler"))
+    q_hat, _ = _observe(rhs, start, data.mu, data.y, data.dt, integrator or model.integrator)
     return q_hat, q_hat[:, data.measured]
 
 
@@ -224,7 +224,7 @@ def stream_fdeds_observer(model, chunks, gain_of, write, measured: list[str] | N
     rows = 0
     t_prev = dt = rhs = q = peak = None
     columns: tuple[str, ...] = ()
-    integ = integrator or model.extra.get("integrator", "euler")
+    integ = integrator or model.integrator
     pending = None  # a first chunk of one row waits for the second row, which gives dt
     for table in chunks:
         if pending is not None:
@@ -240,7 +240,7 @@ def stream_fdeds_observer(model, chunks, gain_of, write, measured: list[str] | N
             dt = float(t[1] - t[0])
             mu, y = observer_block(model, table, measured, None, dt, 0)
             gain = np.asarray(gain_of(measured, idx, mu[0]), np.float64)
-            rhs = CorrectedRules(model.extra["rules"], model.n_events, idx, gain)
+            rhs = CorrectedRules(model.rules, model.n_events, idx, gain)
             q = np.asarray(model.initial, np.float64)
             columns = ("time", *(f"r.{m}" for m in measured)) + (
                 tuple(f"q.{p}" for p in model.places) if states else ())
@@ -295,8 +295,8 @@ def fdeds_loss_and_gradient(model, data: FdedsData, gain: np.ndarray,
     loss : float
     grad : ndarray, shape (n, p)
     """
-    rules = model.extra["rules"]
-    method = integrator or model.extra.get("integrator", "euler")
+    rules = model.rules
+    method = integrator or model.integrator
     gain = np.asarray(gain, np.float64)
     n, p = gain.shape
     nl = n * p

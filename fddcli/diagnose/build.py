@@ -22,11 +22,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..compile.check import place_of
 from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
+
+if TYPE_CHECKING:
+    from .engine import Binding, RuleProgram
 
 #: kind -> section of the diagnoser spec
 KINDS = ("fdes", "fdeds")
@@ -37,7 +41,7 @@ DEFAULT_FAULT_THRESHOLD = 0.5
 class RuleForm:
     """A lowered rule-form diagnoser (FDES or FDEDS)."""
 
-    program: object  # engine.RuleProgram
+    program: RuleProgram
     dynamic: bool
     gain: np.ndarray  # (P,)
     rules: int
@@ -69,6 +73,18 @@ class TransitionForm:
 
 
 @dataclass(frozen=True, eq=False)
+class DetectorForm:
+    """The residual detector (section 6.2.1): per watched source a threshold, persistence and hysteresis."""
+
+    index: np.ndarray  # (s,) int64 source indices
+    threshold: np.ndarray  # (s,)
+    persistence: np.ndarray  # (s,)
+    hysteresis: np.ndarray  # (s,)
+    combine: str  # "any" or "all"
+    latch: bool
+
+
+@dataclass(frozen=True, eq=False)
 class Diagnoser:
     """Everything needed to run a diagnoser; no names are looked up while running."""
 
@@ -82,13 +98,13 @@ class Diagnoser:
     event_sources: tuple[int, ...]
     event_names: tuple[str, ...]
     tnorm: str
-    detector: dict | None  # {"index", "threshold", "persistence", "hysteresis", "combine", "latch"}
+    detector: DetectorForm | None
     place_names: tuple[str, ...]
     q0: np.ndarray
     thresholds: np.ndarray  # nan = no alarm
     super_events: SuperEventForm | None = None
     super_names: tuple[str, ...] = ()
-    forms: dict = field(default_factory=dict)  # (kind, form) -> RuleForm | TransitionForm
+    forms: dict[tuple[str, str], RuleForm | TransitionForm] = field(default_factory=dict)  # (kind, form) -> form
     origin: str = "diagnoser"  # "diagnoser" or "rules" (a kind: fuzzy spec run as a diagnoser)
     #: per place, the plant faults of an ambiguity group it answers with (:func:`is_group`; its verdict
     #: is :func:`group_reading`), else (); () when no place is a group
@@ -208,7 +224,8 @@ def _reverse_labels(system, rules, names: list[str]):
 
 
 def build(loaded, binds: list[str] | None = None) -> Diagnoser:
-    """Build a :class:`Diagnoser` from a loaded ``kind: diagnoser`` or ``kind: fuzzy`` spec.
+    """Check a loaded ``kind: diagnoser`` or ``kind: fuzzy`` spec (:func:`check_diagnoser`) and lower it
+    (:func:`lower_diagnoser`).
 
     ``binds`` are ``INPUT=COLUMN[:SCALE]`` overrides of source bindings
     (:func:`fddcli.diagnose.binding.apply_binds`).
@@ -220,9 +237,63 @@ def build(loaded, binds: list[str] | None = None) -> Diagnoser:
     UsageError
         For a malformed ``--bind`` or one naming no source.
     """
+    checked, issues = _check(loaded)
+    if issues:
+        raise SpecError(issues)
+    return lower_diagnoser(checked, binds)
+
+
+def check_diagnoser(loaded) -> list[Issue]:
+    """Every issue of a loaded ``kind: diagnoser`` or ``kind: fuzzy`` spec run as a diagnoser (E801-E814,
+    and the issues of the rule specs it reads), in the order the sections are read."""
+    return _check(loaded)[1]
+
+
+def _check(loaded):
+    """The checked spec (names resolved, rule bases bound: what :func:`lower_diagnoser` takes) and its issues."""
     if loaded.kind == "fuzzy":
-        return _from_fuzzy(loaded, binds)
-    return _from_diagnoser(loaded, binds)
+        return _check_rule_spec(loaded)
+    spec, smap, file = loaded.model, loaded.smap, loaded.file
+    names, super_form = _declared(spec, smap, Path(file).parent if file not in ("-", "<stdin>") else Path("."))
+    detector = _detector(names)
+    sections = {kind: _section(names, kind, getattr(spec, kind)) for kind in KINDS if getattr(spec, kind) is not None}
+    if spec.fdes is None and spec.fdeds is None:
+        names.issues.add("E811", "the diagnoser declares neither 'fdes' nor 'fdeds'; add at least one", smap.span(()))
+    return _Checked(loaded, names, super_form, detector, sections), names.issues.issues
+
+
+def lower_diagnoser(checked, binds: list[str] | None = None) -> Diagnoser:
+    """The :class:`Diagnoser` of a checked spec: each section's rule bases merged and lowered into one
+    :class:`~fddcli.diagnose.engine.RuleProgram`, its transition form beside it; ``binds`` as in :func:`build`."""
+    if isinstance(checked, _RuleSpec):
+        return _lower_rule_spec(checked, binds)
+    from .binding import apply_binds, from_source
+    from .engine import lower_rules
+
+    loaded, names = checked.loaded, checked.names
+    spec, file = loaded.model, loaded.file
+    forms: dict = {}
+    for kind, (bindings, gain, n_rules, transitions) in checked.sections.items():
+        if bindings:
+            program = lower_rules(bindings, len(names.src_names) + len(names.event_names) + len(names.super_names),
+                                  len(names.place_names), share=kind == "fdes")
+            forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", gain, n_rules)
+        if transitions is not None:
+            forms[(kind, "transitions")] = transitions
+    src, ev = spec.sources, spec.events
+    declared = [from_source(s) for s in src]
+    bound = apply_binds(tuple(names.src_names), declared, binds)
+    return Diagnoser(
+        name=spec.name or Path(file).stem, file=file, time_column=spec.time, sample_time=spec.sample_time,
+        source_names=tuple(names.src_names),
+        source_reads=tuple((bound.get(k, b),) for k, b in enumerate(declared)),
+        labels=tuple(tuple((t.mf, list(t.params)) for t in s.labels) for s in src),
+        event_sources=tuple(names.src_names.index(n) for n in names.ev_src), event_names=tuple(names.event_names),
+        tnorm=ev.tnorm if ev else "product", detector=checked.detector, place_names=tuple(names.place_names),
+        q0=np.asarray([p.initial for p in spec.places]),
+        thresholds=np.asarray([np.nan if p.threshold is None else p.threshold for p in spec.places]),
+        super_events=checked.super_form, super_names=tuple(names.super_names), forms=forms,
+        **_groups(spec.places))
 
 
 @dataclass
@@ -250,35 +321,27 @@ class _Names:
             seen.add(n)
 
 
-def _from_diagnoser(loaded, binds: list[str] | None = None) -> Diagnoser:
-    """A ``kind: diagnoser`` spec: every check first (issues collected, E801-E811), then the build."""
-    spec, smap, file = loaded.model, loaded.smap, loaded.file
-    names, super_form = _declared(spec, smap, Path(file).parent if file not in ("-", "<stdin>") else Path("."))
-    detector = _detector(names)
-    forms = {}
-    for kind in KINDS:
-        sec = getattr(spec, kind)
-        if sec is not None:
-            forms.update(_forms(names, kind, sec))
-    if spec.fdes is None and spec.fdeds is None:
-        names.issues.add("E811", "the diagnoser declares neither 'fdes' nor 'fdeds'; add at least one", smap.span(()))
-    names.issues.raise_if_any()
-    from .binding import apply_binds, from_source
+@dataclass(frozen=True, eq=False)
+class _Checked:
+    """A checked ``kind: diagnoser`` spec: per section its bindings, gains, rule count and transition form."""
 
-    src, ev = spec.sources, spec.events
-    declared = [from_source(s) for s in src]
-    bound = apply_binds(tuple(names.src_names), declared, binds)
-    return Diagnoser(
-        name=spec.name or Path(file).stem, file=file, time_column=spec.time, sample_time=spec.sample_time,
-        source_names=tuple(names.src_names),
-        source_reads=tuple((bound.get(k, b),) for k, b in enumerate(declared)),
-        labels=tuple(tuple((t.mf, list(t.params)) for t in s.labels) for s in src),
-        event_sources=tuple(names.src_names.index(n) for n in names.ev_src), event_names=tuple(names.event_names),
-        tnorm=ev.tnorm if ev else "product", detector=detector, place_names=tuple(names.place_names),
-        q0=np.asarray([p.initial for p in spec.places]),
-        thresholds=np.asarray([np.nan if p.threshold is None else p.threshold for p in spec.places]),
-        super_events=super_form, super_names=tuple(names.super_names), forms=forms,
-        **_groups(spec.places))
+    loaded: object
+    names: _Names
+    super_form: SuperEventForm | None
+    detector: DetectorForm | None
+    sections: dict[str, tuple[list[Binding], np.ndarray, int, TransitionForm | None]]
+
+
+@dataclass(frozen=True, eq=False)
+class _RuleSpec:
+    """A checked ``kind: fuzzy`` spec run as a diagnoser: its systems, the kinds it has, the inputs
+    they read and the places they write."""
+
+    loaded: object
+    systems: dict
+    kinds: list[str]
+    inputs: tuple[str, ...]
+    places: tuple[str, ...]
 
 
 def _groups(places) -> dict:
@@ -345,7 +408,7 @@ def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
     return names, super_form
 
 
-def _detector(names: _Names) -> dict | None:
+def _detector(names: _Names) -> DetectorForm | None:
     """The residual detector (section 6.2.1): thresholds, persistence and hysteresis per source (E808, E803)."""
     spec, smap, issues, src_names = names.spec, names.smap, names.issues, names.src_names
     if spec.detector is None:
@@ -365,8 +428,8 @@ def _detector(names: _Names) -> dict | None:
         tau.append(d.threshold)
         pers.append(d.persistence)
         hyst.append(d.hysteresis)
-    return dict(index=np.asarray(idx, np.int64), threshold=np.asarray(tau), persistence=np.asarray(pers),
-                hysteresis=np.asarray(hyst), combine=spec.detector.combine, latch=spec.detector.latch)
+    return DetectorForm(np.asarray(idx, np.int64), np.asarray(tau), np.asarray(pers), np.asarray(hyst),
+                        spec.detector.combine, spec.detector.latch)
 
 
 def _bind(names: _Names, rb, path, counts: list[int]):
@@ -457,17 +520,16 @@ def _table_binding(names: _Names, tb, path, counts: list[int]):
                    (place_index[tb.place],))
 
 
-def _forms(names: _Names, kind: str, sec) -> dict:
-    """The rule form (eqs 4-8, 4-9) and the transition form (eq 4-1) of one section, 'fdes' or 'fdeds'."""
-    from .engine import lower_rules
+def _section(names: _Names, kind: str, sec):
+    """The bound rule bases (eqs 4-8, 4-9), gains, rule count and transition form (eq 4-1) of one section,
+    'fdes' or 'fdeds', checked (the rule bases must merge into one program, E810)."""
+    from .engine import merge_problem
 
     smap, issues, place_index = names.smap, names.issues, names.place_index
-    P = len(names.place_names)
-    forms = {}
     counts: list[int] = []
     bindings = [_bind(names, rb, (kind, "rules", i), counts) for i, rb in enumerate(sec.rules)]
     bindings += [_table_binding(names, tb, (kind, "tables", i), counts) for i, tb in enumerate(sec.tables)]
-    gain = np.ones(P)
+    gain = np.ones(len(names.place_names))
     if kind == "fdeds":
         if isinstance(sec.gain, dict):
             for name, g in sec.gain.items():
@@ -479,17 +541,11 @@ def _forms(names: _Names, kind: str, sec) -> dict:
         else:
             gain[:] = sec.gain
     if bindings and all(b is not None for b in bindings):
-        try:
-            program = lower_rules(bindings, len(names.src_names) + len(names.event_names) + len(names.super_names),
-                                  P, share=kind == "fdes")
-        except ValueError as exc:
-            issues.add("E810", str(exc), smap.span((kind, "rules")))
-        else:
-            forms[(kind, "rules")] = RuleForm(program, kind == "fdeds", gain, sum(counts))
+        if (why := merge_problem(bindings, share=kind == "fdes")) is not None:
+            issues.add("E810", why, smap.span((kind, "rules")))
     tr = getattr(sec, "transitions", None)
-    if tr is not None:
-        forms[(kind, "transitions")] = TransitionForm(_transition_matrices(names, kind, tr), tr.composition)
-    return forms
+    transitions = None if tr is None else TransitionForm(_transition_matrices(names, kind, tr), tr.composition)
+    return bindings, gain, sum(counts), transitions
 
 
 def _transition_matrices(names: _Names, kind: str, tr) -> np.ndarray:
@@ -553,26 +609,21 @@ def _super_events(spec, src_names: list[str], issues: IssueList, smap):
     return form, list(se.events)
 
 
-def _from_fuzzy(loaded, binds: list[str] | None = None) -> Diagnoser:
-    """A one-rule-base diagnoser around each system of a ``kind: fuzzy`` spec.
-
-    Each input that is not a place is a source: it reads its binding from
-    the spec's ``sources`` (for that system), else the column of its name as
-    is, else ``r.<name>`` as is; ``binds`` replace all of that.  When
-    'fdes' and 'fdeds' bind an input differently, each reads its own source.
-    """
+def _check_rule_spec(loaded):
+    """A ``kind: fuzzy`` spec run as a diagnoser, checked: its systems 'fdes' and/or 'fdeds', which read
+    the same inputs and write the same places (E811, E812)."""
     from ..compile.check import check_fuzzy
-    from .binding import ColumnBinding, apply_binds, from_source
-    from .engine import Binding, lower_rules
 
-    checked = check_fuzzy(loaded)
-    spec = loaded.model
-    plan = None
+    try:
+        checked = check_fuzzy(loaded)
+    except SpecError as exc:
+        return None, exc.issues
     kinds = [k for k in KINDS if k in checked]
     if not kinds:
         names = ", ".join(repr(k) for k in checked)
-        raise SpecError(Issue("E811", f"rule spec '{loaded.file}' has no system 'fdes' or 'fdeds' to run as a "
-                                      f"diagnoser; it has {names}", loaded.smap.span(("systems",))))
+        return None, [Issue("E811", f"rule spec '{loaded.file}' has no system 'fdes' or 'fdeds' to run as a "
+                                    f"diagnoser; it has {names}", loaded.smap.span(("systems",)))]
+    plan = None
     for kind in kinds:
         sysm = checked[kind].system
         places = [place_of(v.name) for v in sysm.outputs]
@@ -580,10 +631,25 @@ def _from_fuzzy(loaded, binds: list[str] | None = None) -> Diagnoser:
         if plan is None:
             plan = this
         elif plan != this:
-            raise SpecError(Issue("E812", f"systems 'fdes' and 'fdeds' of '{loaded.file}' must read the same "
-                                          "residuals and write the same places to be run as one diagnoser",
-                                  loaded.smap.span(("systems",))))
-    inputs, places = plan
+            return None, [Issue("E812", f"systems 'fdes' and 'fdeds' of '{loaded.file}' must read the same "
+                                        "residuals and write the same places to be run as one diagnoser",
+                                loaded.smap.span(("systems",)))]
+    return _RuleSpec(loaded, checked, kinds, *plan), []
+
+
+def _lower_rule_spec(c: _RuleSpec, binds: list[str] | None = None) -> Diagnoser:
+    """A one-rule-base diagnoser around each system of a checked ``kind: fuzzy`` spec.
+
+    Each input that is not a place is a source: it reads its binding from
+    the spec's ``sources`` (for that system), else the column of its name as
+    is, else ``r.<name>`` as is; ``binds`` replace all of that.  When
+    'fdes' and 'fdeds' bind an input differently, each reads its own source.
+    """
+    from .binding import ColumnBinding, apply_binds, from_source
+    from .engine import Binding, lower_rules
+
+    loaded, checked, kinds, inputs, places = c.loaded, c.systems, c.kinds, c.inputs, c.places
+    spec = loaded.model
     first = checked[kinds[0]].system
     lo = {v.name: v.range[0] for v in first.inputs}
 

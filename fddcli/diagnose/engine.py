@@ -26,8 +26,13 @@ In both forms the places change only where the detector's gate is open
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..compile.ir import RuleBaseIR
+
 
 @dataclass(frozen=True)
 class Binding:
@@ -56,7 +61,7 @@ class Binding:
 class RuleProgram:
     """The merged, lowered rule bases of one diagnoser (no names left)."""
 
-    ir: object  # fddcli.compile.ir.RuleBaseIR
+    ir: RuleBaseIR
     n_data: int
     n_places: int
     input_signal: np.ndarray  # (N,) int64: signal feeding each merged input
@@ -64,6 +69,25 @@ class RuleProgram:
 
 
 _METHODS = ("type", "and_method", "or_method", "implication", "aggregation", "defuzzification", "resolution")
+
+
+def merge_problem(bindings: list[Binding], share: bool = True) -> str | None:
+    """Why :func:`merge` cannot merge ``bindings`` (the diagnoser's E810), or None: the rule bases must
+    share type, inference methods and resolution (one compiled kernel evaluates them all) and, with
+    ``share``, outputs that write one place a range."""
+    first = bindings[0].system
+    for b in bindings[1:]:
+        for m in _METHODS:
+            if getattr(b.system, m) != getattr(first, m):
+                return (f"the rule bases of one diagnoser must share '{m}', but found "
+                        f"'{getattr(first, m)}' and '{getattr(b.system, m)}'")
+    ranges: dict[int, tuple] = {}
+    for b in bindings if share else ():
+        for v, place in zip(b.system.outputs, b.outputs):
+            if ranges.setdefault(place, tuple(v.range)) != tuple(v.range):
+                return (f"outputs writing one place must share a range, but found "
+                        f"{list(ranges[place])} and {list(v.range)}")
+    return None
 
 
 def merge(bindings: list[Binding], share: bool = True):
@@ -78,26 +102,16 @@ def merge(bindings: list[Binding], share: bool = True):
     variable: the place changes of several rule bases add (eq 4-9,
     ``dq = sum_b dq_b``).
 
+    The bindings must be mergeable (:func:`merge_problem` finds nothing).
+
     Returns
     -------
     (System, tuple of Rule, input signals, output places)
-
-    Raises
-    ------
-    ValueError
-        When the rule bases differ in type, inference methods or resolution
-        (one compiled kernel evaluates them all), or when outputs that write
-        one place have different ranges.
     """
     from ..rules.ast import Ref
     from ..spec.fuzzy import System, Variable
 
     first = bindings[0].system
-    for b in bindings[1:]:
-        for m in _METHODS:
-            if getattr(b.system, m) != getattr(first, m):
-                raise ValueError(f"the rule bases of one diagnoser must share '{m}', but found "
-                                 f"'{getattr(first, m)}' and '{getattr(b.system, m)}'")
     inputs, rules, sig = [], [], []
     out_of_place: dict[int, int] = {}  # place -> merged output index
     out_terms: list[list] = []
@@ -114,9 +128,6 @@ def merge(bindings: list[Binding], share: bool = True):
                 out_of_place[place if share else o] = o
                 out_terms.append([])
                 out_meta.append((f"b{k}_{v.name}", v.range))
-            elif tuple(out_meta[o][1]) != tuple(v.range):
-                raise ValueError(f"outputs writing one place must share a range, but found "
-                                 f"{list(out_meta[o][1])} and {list(v.range)}")
             where.append((o, len(out_terms[o])))
             out_terms[o] += list(v.terms)
         for r in b.rules:
@@ -141,7 +152,7 @@ def _unique_terms(terms: list) -> list:
 
 
 def lower_rules(bindings: list[Binding], n_data: int, n_places: int, share: bool = True) -> RuleProgram:
-    """Merge and lower a diagnoser's rule bases (see :func:`merge`; ``share``: FDES, False: FDEDS)."""
+    """Merge and lower a diagnoser's mergeable rule bases (see :func:`merge`; ``share``: FDES, False: FDEDS)."""
     from ..compile.lower import lower
 
     system, rules, sig, places = merge(bindings, share)

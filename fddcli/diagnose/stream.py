@@ -94,7 +94,7 @@ class DiagnoserStream:
         self._sub_tail = None if se is None else np.zeros((0, se.centres.shape[0]))
         d = diag.detector
         if d is not None:
-            s = len(d["index"])
+            s = len(d.index)
             self._det = (np.zeros((1, s), np.bool_), np.zeros((1, s), np.int64))
         self._latched = False
         self.gate = np.zeros(0, bool)
@@ -144,9 +144,9 @@ class DiagnoserStream:
         d = self.diag.detector
         if d is None:
             return np.ones(r.shape[0], bool)
-        a = residual_alarms(r[:, d["index"]], d["threshold"], d["persistence"], d["hysteresis"], self._det)
-        det = a.any(axis=-1) if d["combine"] == "any" else a.all(axis=-1)
-        if d["latch"]:
+        a = residual_alarms(r[:, d.index], d.threshold, d.persistence, d.hysteresis, self._det)
+        det = a.any(axis=-1) if d.combine == "any" else a.all(axis=-1)
+        if d.latch:
             det = np.logical_or.accumulate(det) | self._latched
             self._latched = bool(det[-1]) if det.size else self._latched
         return det

@@ -15,7 +15,7 @@ import re
 
 import numpy as np
 
-from ..errors import IssueList, Span, did_you_mean
+from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 from .faults import Fault
 from ..spec.loader import SourceMap
 from ..spec.plant import PlantSpec
@@ -62,14 +62,19 @@ def _names_ok(spec: PlantSpec, smap: SourceMap, issues: IssueList) -> None:
                 seen[name] = group
 
 
-def _matrix(rows, name: str, shape: tuple[int | None, int | None], smap: SourceMap, issues: IssueList):
+def _array(rows) -> np.ndarray:
+    rows = [list(r) for r in rows]
+    return np.array(rows, dtype=float).reshape(len(rows), len(rows[0]) if rows else 0)
+
+
+def _matrix_ok(rows, name: str, shape: tuple[int | None, int | None], smap: SourceMap, issues: IssueList):
+    """The shape of matrix ``name`` when its rows are even, of ``shape`` and finite, else None (E610)."""
     path = ("matrices", name)
-    arr_rows = [list(r) for r in rows]
-    widths = {len(r) for r in arr_rows}
-    if len(widths) > 1:
-        issues.add("E610", f"matrix '{name}' has rows of different lengths {sorted(widths)}", smap.span(path))
+    if len({len(r) for r in rows}) > 1:
+        issues.add("E610", f"matrix '{name}' has rows of different lengths {sorted({len(r) for r in rows})}",
+                   smap.span(path))
         return None
-    arr = np.array(arr_rows, dtype=float).reshape(len(arr_rows), widths.pop() if widths else 0)
+    arr = _array(rows)
     want_r, want_c = shape
     if (want_r is not None and arr.shape[0] != want_r) or (want_c is not None and arr.shape[1] != want_c):
         exp = f"{want_r if want_r is not None else 'any'}×{want_c if want_c is not None else 'any'}"
@@ -79,43 +84,87 @@ def _matrix(rows, name: str, shape: tuple[int | None, int | None], smap: SourceM
     if not np.all(np.isfinite(arr)):
         issues.add("E610", f"matrix '{name}' must hold finite numbers", smap.span(path))
         return None
-    return arr
+    return arr.shape
+
+
+def _param_names(spec: PlantSpec) -> tuple[str, ...]:
+    """The parameters, then the component and parameter faults (nominally 0)."""
+    return tuple(spec.parameters) + tuple(k for k, f in spec.faults.items() if f.kind in ("component", "parameter"))
 
 
 def build(spec: PlantSpec, smap: SourceMap) -> Plant:
-    """Check ``spec`` (collecting every issue) and compile it into a :class:`Plant`."""
+    """Check ``spec`` (:func:`check_plant`, every issue collected) and lower it (:func:`lower_plant`)."""
+    issues = check_plant(spec, smap)
+    if issues:
+        raise SpecError(issues)
+    return lower_plant(spec)
+
+
+def check_plant(spec: PlantSpec, smap: SourceMap) -> list[Issue]:
+    """Every issue of a validated plant spec (E6xx, E204), in the order the sections are read.
+
+    An ``initial: equilibrium`` plant is lowered once its spec has no other
+    issue, to look for the equilibrium (E613).
+    """
     issues = IssueList()
     _names_ok(spec, smap, issues)
     if spec.type == "network":
-        from .network_build import build_network
+        from .network_build import check_network
 
-        return build_network(spec, smap, issues)
+        check_network(spec, smap, issues)
+        return issues.issues
     states, inputs = tuple(spec.states), tuple(spec.inputs)
-    param_faults = [k for k, f in spec.faults.items() if f.kind in ("component", "parameter")]
-    param_names = tuple(spec.parameters) + tuple(param_faults)
-    params = np.array([*spec.parameters.values(), *([0.0] * len(param_faults))], dtype=float)
-    n, m = len(states), len(inputs)
-    if n == 0:
+    if not states:
         issues.add("E612", "a plant needs at least one state in 'states'", smap.span(()))
-    rhs = output = None
+    shapes = None
+    outputs: tuple[str, ...] = tuple(spec.outputs)
+    if spec.type == "ode":
+        _check_ode(spec, smap, issues, states, inputs, _param_names(spec))
+    else:
+        shapes, outputs = _check_ss(spec, smap, issues, len(states), len(inputs))
+    _check_faults(spec, smap, issues, inputs, outputs, shapes)
+    loops = _check_loops(spec.controllers, ("controllers",), smap, issues, inputs, outputs)
+    for sname, sc in spec.scenarios.items():
+        if sc.controllers is not None:
+            _check_loops(sc.controllers, ("scenarios", sname, "controllers"), smap, issues, inputs, outputs)
+    check_scenarios(spec, smap, issues, inputs, outputs, states, {c.input for c in loops})
+    if spec.solver.rtol <= 0 or spec.solver.atol <= 0:
+        issues.add("E204", "solver tolerances must be positive", smap.span(("solver",)))
+    if not issues.issues and spec.initial == "equilibrium" and _plant(spec).equilibrium() is None:
+        issues.add("E613", "no equilibrium found from the declared initial state at the nominal inputs; "
+                           "set 'initial: declared' or give a closer initial state", smap.span(("initial",)))
+    return issues.issues
+
+
+def lower_plant(spec: PlantSpec) -> Plant:
+    """The :class:`Plant` of a checked spec (:func:`check_plant` found no issue), started at its
+    equilibrium when it asks for one."""
+    if spec.type == "network":
+        from .network_build import lower_network
+
+        return lower_network(spec)
+    plant = _plant(spec)
+    if spec.initial == "equilibrium":
+        object.__setattr__(plant, "x0", plant.equilibrium())
+    return plant
+
+
+def _plant(spec: PlantSpec) -> Plant:
+    """The plant of a checked ode or state-space spec, at its declared initial state."""
+    states, inputs = tuple(spec.states), tuple(spec.inputs)
+    param_names = _param_names(spec)
+    params = np.array([*spec.parameters.values(), *([0.0] * (len(param_names) - len(spec.parameters)))],
+                      dtype=float)
     matrices = dmatrices = None
     outputs: tuple[str, ...] = tuple(spec.outputs)
     if spec.type == "ode":
-        rhs, output, outputs = _build_ode(spec, smap, issues, states, inputs, param_names)
+        rhs, output = _lower_ode(spec, states, inputs, param_names)
     else:
-        matrices, outputs = _build_ss(spec, smap, issues, n, m)
-    faults = _build_faults(spec, smap, issues, states, inputs, outputs, param_names, matrices)
+        matrices, outputs = _lower_ss(spec, len(states), len(inputs))
+    faults = _lower_faults(spec, states, inputs, outputs, param_names)
     if matrices is not None:
         dmatrices = _parameter_deltas(spec, faults, matrices, param_names)
         rhs, output = _ss_functions(matrices, dmatrices, param_names, faults)
-    loops = _build_loops(spec.controllers, ("controllers",), smap, issues, inputs, outputs)
-    for sname, sc in spec.scenarios.items():
-        if sc.controllers is not None:
-            _build_loops(sc.controllers, ("scenarios", sname, "controllers"), smap, issues, inputs, outputs)
-    check_scenarios(spec, smap, issues, inputs, outputs, states, loops)
-    if spec.solver.rtol <= 0 or spec.solver.atol <= 0:
-        issues.add("E204", "solver tolerances must be positive", smap.span(("solver",)))
-    issues.raise_if_any()
     measured = tuple(o for o in outputs if spec.outputs.get(o) is None or spec.outputs[o].measured)
     x0 = np.array([s.initial for s in spec.states.values()], dtype=float)
     u0 = np.array([i.nominal for i in spec.inputs.values()], dtype=float)
@@ -124,39 +173,25 @@ def build(spec: PlantSpec, smap: SourceMap) -> Plant:
     has_limits = bool(np.isfinite(xmin).any() or np.isfinite(xmax).any())
     units = {**{k: v.unit for k, v in spec.states.items()}, **{k: v.unit for k, v in spec.inputs.items()},
              **{k: v.unit for k, v in spec.outputs.items()}}
-    plant = Plant(
+    return Plant(
         name=spec.name, type=spec.type, states=states, inputs=inputs, outputs=outputs, measured=measured,
         param_names=param_names, params=params, x0=x0, u0=u0, rhs=rhs, output=output, faults=faults,
         scenarios=dict(spec.scenarios), solver=spec.solver, duration=spec.duration, dt_sample=spec.dt,
         description=spec.description, source=spec.source,
         dt=spec.matrices.dt if spec.matrices is not None else None,
-        x_min=xmin if has_limits else None, x_max=xmax if has_limits else None, loops=loops,
+        x_min=xmin if has_limits else None, x_max=xmax if has_limits else None,
+        loops=loops_from(spec.controllers, inputs, outputs),
         output_nominal={k: v.nominal for k, v in spec.outputs.items() if v.nominal is not None},
         units=units, matrices=matrices, dmatrices=dmatrices, equilibrium_start=spec.initial == "equilibrium")
-    if spec.initial == "equilibrium":
-        xe = plant.equilibrium()
-        if xe is None:
-            from ..errors import spec_error
-
-            raise spec_error("E613", "no equilibrium found from the declared initial state at the nominal inputs; "
-                                     "set 'initial: declared' or give a closer initial state", smap.span(("initial",)))
-        object.__setattr__(plant, "x0", xe)
-    return plant
 
 
-def _build_ode(spec, smap, issues, states, inputs, param_names):
-    symbols: dict[str, E.Symbol] = {"t": E.Symbol("t")}
-    symbols.update({s: E.Symbol("x", i) for i, s in enumerate(states)})
-    symbols.update({u: E.Symbol("u", i) for i, u in enumerate(inputs)})
-    symbols.update({p: E.Symbol("p", i) for i, p in enumerate(param_names)})
-    defs: list[tuple[str, E.Node]] = []
-    declared = dict(symbols)
+def _check_ode(spec, smap, issues, states, inputs, param_names) -> None:
+    """Every expression parses and names only what is declared before it (E601-E606); every state has
+    one equation and every output an ``expr`` (E612, E602)."""
+    declared = dict.fromkeys(("t", *states, *inputs, *param_names))
     for name, text in spec.definitions.items():
-        tree = _parse(text, ("definitions", name), smap, issues, declared)
+        _parse(text, ("definitions", name), smap, issues, declared)
         declared[name] = None
-        if tree is not None:
-            defs.append((name, tree))
-    eqs = []
     for s in states:
         if s not in spec.equations:
             issues.add("E612", f"state '{s}' has no equation in 'equations'", smap.key_span(("states", s)))
@@ -165,25 +200,31 @@ def _build_ode(spec, smap, issues, states, inputs, param_names):
             issues.add("E602", f"equation for undeclared state '{name}'{did_you_mean(name, states)}",
                        smap.key_span(("equations", name)))
             continue
-        tree = _parse(text, ("equations", name), smap, issues, declared)
-        eqs.append((states.index(name), tree))
-    outs = []
+        _parse(text, ("equations", name), smap, issues, declared)
     for name, decl in spec.outputs.items():
         if decl.expr is None:
             issues.add("E612", f"output '{name}' of an ode plant needs 'expr'", smap.span(("outputs", name)))
             continue
         path = ("outputs", name, "expr") if ("outputs", name, "expr") in smap.spans else ("outputs", name)
-        outs.append(_parse(decl.expr, path, smap, issues, declared))
-    if issues.issues:
-        return None, None, tuple(spec.outputs)
-    ordered = [tree for _, tree in sorted(eqs, key=lambda p: p[0])]
-    ordered, defs, outs = _with_limits(spec, states, ordered, defs, outs)
+        _parse(decl.expr, path, smap, issues, declared)
+
+
+def _lower_ode(spec, states, inputs, param_names):
+    """The compiled ``rhs`` and ``output`` of a checked ode spec, its state limits folded in."""
+    symbols: dict[str, E.Symbol] = {"t": E.Symbol("t")}
+    symbols.update({s: E.Symbol("x", i) for i, s in enumerate(states)})
+    symbols.update({u: E.Symbol("u", i) for i, u in enumerate(inputs)})
+    symbols.update({p: E.Symbol("p", i) for i, p in enumerate(param_names)})
+    defs = [(name, E.parse(text)) for name, text in spec.definitions.items()]
+    eqs = [E.parse(spec.equations[s]) for s in states]
+    outs = [E.parse(decl.expr) for decl in spec.outputs.values()]
+    eqs, defs, outs = _with_limits(spec, states, eqs, defs, outs)
     args = ("t", "x", "u", "p")
-    rhs = E.compile_vector(ordered, symbols, args, defs, shape_from="x", name=f"{spec.name}_rhs", static="p",
+    rhs = E.compile_vector(eqs, symbols, args, defs, shape_from="x", name=f"{spec.name}_rhs", static="p",
                            labels=[spec.equations[s] for s in states])
     output = E.compile_vector(outs, symbols, args, defs, shape_from="x", name=f"{spec.name}_output", static="p",
                               labels=[spec.outputs[o].expr for o in spec.outputs])
-    return rhs, output, tuple(spec.outputs)
+    return rhs, output
 
 
 def _rename(node, names_: dict):
@@ -235,20 +276,18 @@ def _with_limits(spec, states, eqs, defs, outs):
     return new_eqs, defs, outs
 
 
-def _build_ss(spec, smap, issues, n, m):
+def _check_ss(spec, smap, issues, n, m):
+    """The matrices' shapes (None unless all four are right) and the outputs of a state-space spec (E610, E612)."""
     if spec.matrices is None:
         issues.add("E612", "a 'state_space' plant needs 'matrices' with A and B", smap.span(()))
         return None, tuple(spec.outputs)
     mat = spec.matrices
-    A = _matrix(mat.A, "A", (n, n), smap, issues)
-    B = _matrix(mat.B, "B", (n, m), smap, issues)
-    if mat.C is None:
-        C = np.eye(n)
-    else:
-        C = _matrix(mat.C, "C", (None, n), smap, issues)
-    ny = C.shape[0] if C is not None else 0
-    D = np.zeros((ny, m)) if mat.D is None else _matrix(mat.D, "D", (ny, m), smap, issues)
-    outputs = tuple(spec.outputs) if spec.outputs else (tuple(spec.states) if mat.C is None else ())
+    A = _matrix_ok(mat.A, "A", (n, n), smap, issues)
+    B = _matrix_ok(mat.B, "B", (n, m), smap, issues)
+    C = (n, n) if mat.C is None else _matrix_ok(mat.C, "C", (None, n), smap, issues)
+    ny = C[0] if C is not None else 0
+    D = (ny, m) if mat.D is None else _matrix_ok(mat.D, "D", (ny, m), smap, issues)
+    outputs = _ss_outputs(spec)
     if C is not None and len(outputs) != ny:
         issues.add("E610", f"'outputs' names {len(outputs)} outputs, but matrix 'C' has {ny} rows",
                    smap.span(("outputs",)) if spec.outputs else smap.span(("matrices", "C")))
@@ -258,6 +297,18 @@ def _build_ss(spec, smap, issues, n, m):
     if any(x is None for x in (A, B, C, D)):
         return None, outputs
     return {"A": A, "B": B, "C": C, "D": D}, outputs
+
+
+def _ss_outputs(spec) -> tuple[str, ...]:
+    return tuple(spec.outputs) if spec.outputs else (tuple(spec.states) if spec.matrices.C is None else ())
+
+
+def _lower_ss(spec, n, m):
+    """The matrices A, B, C, D (C = I and D = 0 when not given) and the outputs of a checked state-space spec."""
+    mat = spec.matrices
+    C = np.eye(n) if mat.C is None else _array(mat.C)
+    D = np.zeros((C.shape[0], m)) if mat.D is None else _array(mat.D)
+    return {"A": _array(mat.A), "B": _array(mat.B), "C": C, "D": D}, _ss_outputs(spec)
 
 
 def _parameter_deltas(spec, faults, matrices, param_names):
@@ -307,62 +358,63 @@ def _ss_functions(mat, dmat, param_names, faults):
     return rhs, output
 
 
-def _build_faults(spec, smap, issues, states, inputs, outputs, param_names, matrices):
-    out: dict[str, Fault] = {}
+def _check_faults(spec, smap, issues, inputs, outputs, shapes) -> None:
+    """Every fault's bounds, kind and the inputs, outputs, states or matrix entries it names (E620)."""
     for name, f in spec.faults.items():
         path = ("faults", name)
-        common = dict(name=name, kind=f.kind, nominal=f.nominal, bounds=f.bounds, unit=f.unit,
-                      description=f.description, offset=f.offset)
         if f.bounds is not None and f.bounds[0] > f.bounds[1]:
             issues.add("E620", f"fault '{name}': bounds [{f.bounds[0]}, {f.bounds[1]}] have lower > upper",
                        smap.span(path + ("bounds",)))
         if f.kind == "leak":
             issues.add("E620", f"fault '{name}': kind 'leak' is for network plants", smap.span(path + ("kind",)))
-            continue
-        if f.kind in ("component", "parameter"):
-            if f.kind == "parameter" and spec.type != "state_space":
-                issues.add("E620", f"fault '{name}': kind 'parameter' scales state-space matrix entries; "
-                                   "in an ode plant use kind 'component' and write the fault into the equations",
-                           smap.span(path + ("kind",)))
-            if f.kind == "parameter":
-                for key, ents in (f.entries or {}).items():
-                    if key not in "ABCD" or len(key) != 1:
-                        issues.add("E620", f"fault '{name}': unknown matrix '{key}'; expected 'A', 'B', 'C' or 'D'",
-                                   smap.key_span(path + ("entries", key)))
-                        continue
-                    if matrices is None:
-                        continue
-                    shape = matrices[key].shape
-                    for j, (r, c) in enumerate(ents):
-                        if not (0 <= r < shape[0] and 0 <= c < shape[1]):
-                            issues.add("E620", f"fault '{name}': entry [{r}, {c}] is outside matrix '{key}' "
-                                               f"of shape {shape[0]}×{shape[1]} (0-based indices)",
-                                       smap.span(path + ("entries", key, j)))
-            out[name] = Fault(param_index=param_names.index(name), **common)
-        elif f.kind in ("actuator", "stuck"):
-            if f.input not in inputs:
-                issues.add("E620", f"fault '{name}' names unknown input '{f.input}'{did_you_mean(str(f.input), inputs)}",
-                           smap.span(path + ("input",)))
-                continue
-            out[name] = Fault(input_index=inputs.index(f.input), **common)
-        elif f.kind == "sensor":
-            if f.output not in outputs:
-                issues.add("E620", f"fault '{name}' names unknown output '{f.output}'"
-                                   f"{did_you_mean(str(f.output), outputs)}", smap.span(path + ("output",)))
-                continue
-            out[name] = Fault(output_index=outputs.index(f.output), **common)
-        else:  # additive
-            F = np.zeros(len(states))
-            Ev = np.zeros(len(outputs))
-            for key, names_, vec in (("states", states, F), ("outputs", outputs, Ev)):
-                for target, gain in (getattr(f, key) or {}).items():
+        elif f.kind == "parameter" and spec.type != "state_space":
+            issues.add("E620", f"fault '{name}': kind 'parameter' scales state-space matrix entries; "
+                               "in an ode plant use kind 'component' and write the fault into the equations",
+                       smap.span(path + ("kind",)))
+        if f.kind == "parameter":
+            for key, ents in (f.entries or {}).items():
+                if key not in "ABCD" or len(key) != 1:
+                    issues.add("E620", f"fault '{name}': unknown matrix '{key}'; expected 'A', 'B', 'C' or 'D'",
+                               smap.key_span(path + ("entries", key)))
+                    continue
+                for j, (r, c) in enumerate(ents if shapes is not None else ()):
+                    if not (0 <= r < shapes[key][0] and 0 <= c < shapes[key][1]):
+                        issues.add("E620", f"fault '{name}': entry [{r}, {c}] is outside matrix '{key}' "
+                                           f"of shape {shapes[key][0]}×{shapes[key][1]} (0-based indices)",
+                                   smap.span(path + ("entries", key, j)))
+        elif f.kind in ("actuator", "stuck") and f.input not in inputs:
+            issues.add("E620", f"fault '{name}' names unknown input '{f.input}'{did_you_mean(str(f.input), inputs)}",
+                       smap.span(path + ("input",)))
+        elif f.kind == "sensor" and f.output not in outputs:
+            issues.add("E620", f"fault '{name}' names unknown output '{f.output}'"
+                               f"{did_you_mean(str(f.output), outputs)}", smap.span(path + ("output",)))
+        elif f.kind == "additive":
+            for key, names_ in (("states", tuple(spec.states)), ("outputs", outputs)):
+                for target in getattr(f, key) or {}:
                     if target not in names_:
                         issues.add("E620", f"fault '{name}' names unknown {key[:-1]} '{target}'"
                                            f"{did_you_mean(target, names_)}", smap.key_span(path + (key, target)))
-                        continue
-                    vec[names_.index(target)] = gain
             if not (f.states or f.outputs):
                 issues.add("E620", f"additive fault '{name}' needs 'states' or 'outputs' with gains", smap.span(path))
+
+
+def _lower_faults(spec, states, inputs, outputs, param_names) -> dict[str, Fault]:
+    """The faults of a checked spec, their names resolved to parameter, input, output or gain positions."""
+    out: dict[str, Fault] = {}
+    for name, f in spec.faults.items():
+        common = dict(name=name, kind=f.kind, nominal=f.nominal, bounds=f.bounds, unit=f.unit,
+                      description=f.description, offset=f.offset)
+        if f.kind in ("component", "parameter"):
+            out[name] = Fault(param_index=param_names.index(name), **common)
+        elif f.kind in ("actuator", "stuck"):
+            out[name] = Fault(input_index=inputs.index(f.input), **common)
+        elif f.kind == "sensor":
+            out[name] = Fault(output_index=outputs.index(f.output), **common)
+        else:  # additive
+            F, Ev = np.zeros(len(states)), np.zeros(len(outputs))
+            for key, names_, vec in (("states", states, F), ("outputs", outputs, Ev)):
+                for target, gain in (getattr(f, key) or {}).items():
+                    vec[names_.index(target)] = gain
             out[name] = Fault(F=F, E=Ev, **common)
     return out
 
@@ -376,7 +428,8 @@ def loops_from(controllers, inputs, outputs) -> tuple[Loop, ...]:
                  for c in controllers)
 
 
-def _build_loops(controllers, base: tuple, smap, issues, inputs, outputs) -> tuple[Loop, ...]:
+def _check_loops(controllers, base: tuple, smap, issues, inputs, outputs) -> list:
+    """The controllers that name a known input and output and have positive time constants (E624)."""
     loops = []
     for i, c in enumerate(controllers):
         path = base + (i,)
@@ -394,4 +447,4 @@ def _build_loops(controllers, base: tuple, smap, issues, inputs, outputs) -> tup
             ok = False
         if ok:
             loops.append(c)
-    return loops_from(loops, inputs, outputs)
+    return loops

@@ -1,7 +1,7 @@
-"""Checks of a plant spec shared by its builders (:mod:`.build`, :mod:`.network_build`).
+"""Checks of a plant spec shared by its two checks (:mod:`.build`, :mod:`.network_build`).
 
-They only collect issues (E6xx) and build nothing, so both builders import
-them from here instead of one builder importing the other's private checks.
+They only collect issues (E6xx) and build nothing, so both checks import
+them from here instead of one importing the other's private checks.
 """
 from __future__ import annotations
 
@@ -20,13 +20,12 @@ def _sigma_ok(value, path, smap, issues, names_):
             issues.add("E623", f"noise σ must be ≥ 0, but found '{s}'", smap.span(p))
 
 
-def check_scenarios(spec, smap, issues, inputs, outputs, states, loops) -> None:
+def check_scenarios(spec, smap, issues, inputs, outputs, states, plant_driven) -> None:
     """E621-E623: every scenario names known parameters, inputs, faults and noise targets, with valid values.
 
-    Shared by the ODE/state-space builder and the network builder; ``loops``
-    are the plant's PI loops (their inputs are driven, not set).
+    Shared by the ODE/state-space check and the network check; ``plant_driven``
+    are the inputs the plant's PI loops drive (they are not set).
     """
-    plant_driven = {inputs[lp.input] for lp in loops}
     if "nominal" not in spec.scenarios:
         issues.add("E621", "every plant needs a 'nominal' scenario", smap.span(("scenarios",)))
     for sname, sc in spec.scenarios.items():

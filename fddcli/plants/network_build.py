@@ -1,4 +1,4 @@
-"""Network plants (``type: network``): checking, building and the static "simulation".
+"""Network plants (``type: network``): checking, lowering and the static "simulation".
 
 The plant's :attr:`~fddcli.plants.core.Plant.network` is the *fault model* of
 Figure 3.39 (a hypothetical node ``m_<pipe>`` in the middle of every pipe, its
@@ -37,18 +37,16 @@ class NetworkInfo:
     leak_pipe: tuple[int, ...]  # per fault: its pipe index
 
 
-def build_network(spec, smap, issues: IssueList) -> Plant:
-    """Check the ``network`` section and the leak faults; build the plant."""
-    from .faults import Fault
+def check_network(spec, smap, issues: IssueList) -> None:
+    """The ``network`` section, the leak faults and the scenarios (E612, E620-E625); a network with no
+    other issue must have a leak-free solution with positive pressures at its nominal demands (E625)."""
     from .checks import check_scenarios
 
     net = spec.network
     if net is None:
         issues.add("E612", "a 'network' plant needs a 'network' section with nodes and pipes", smap.span(()))
-        issues.raise_if_any()
-    nodes = tuple(net.nodes)
-    pipes = tuple(net.pipes)
-    src, dst = [], []
+        return
+    nodes, pipes = tuple(net.nodes), tuple(net.pipes)
     for name, pipe in net.pipes.items():
         path = ("network", "pipes", name)
         for key, node in (("from", pipe.from_), ("to", pipe.to)):
@@ -59,13 +57,9 @@ def build_network(spec, smap, issues: IssueList) -> Plant:
             issues.add("E625", f"pipe '{name}' starts and ends at node '{pipe.to}'", smap.span(path))
         if not (pipe.length > 0 and pipe.diameter > 0):
             issues.add("E625", f"pipe '{name}' needs a positive length and diameter", smap.span(path))
-        src.append(nodes.index(pipe.from_) if pipe.from_ in nodes else 0)
-        dst.append(nodes.index(pipe.to) if pipe.to in nodes else 0)
-    supplies = tuple(i for i, n in enumerate(net.nodes.values()) if n.pressure is not None)
-    if not supplies:
+    if not _supplies(net):
         issues.add("E625", "the network needs at least one supply node with a fixed 'pressure'",
                    smap.span(("network", "nodes")))
-    consumers = tuple(i for i in range(len(nodes)) if i not in supplies)
     for name, f in spec.faults.items():
         if f.kind != "leak":
             issues.add("E620", f"fault '{name}': a network plant takes faults of kind 'leak'",
@@ -73,27 +67,56 @@ def build_network(spec, smap, issues: IssueList) -> Plant:
         elif f.pipe not in net.pipes:
             issues.add("E620", f"fault '{name}' names unknown pipe '{f.pipe}'{did_you_mean(str(f.pipe), pipes)}",
                        smap.span(("faults", name, "pipe")))
-    inputs = tuple(f"Ps_{nodes[i]}" for i in supplies) + tuple(f"Q_{nodes[i]}" for i in consumers)
+    check_scenarios(spec, smap, issues, *_columns(net), ())
+    if issues.issues:
+        return
+    base, supplies, p_sup, demand = _base(net)
+    P, _, _, ok = base.solve(dict(zip(supplies, p_sup)), demand)
+    if not ok or np.any(P <= 0):
+        issues.add("E625", "the leak-free network has no solution with positive pressures at the nominal "
+                           "demands; lower the demands or raise the supply pressure", smap.span(("network",)))
+
+
+def _supplies(net) -> tuple[int, ...]:
+    return tuple(i for i, n in enumerate(net.nodes.values()) if n.pressure is not None)
+
+
+def _columns(net) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
+    """The plant's inputs, outputs and states (the module docstring names them)."""
+    nodes, pipes, supplies = tuple(net.nodes), tuple(net.pipes), _supplies(net)
+    inputs = (tuple(f"Ps_{nodes[i]}" for i in supplies)
+              + tuple(f"Q_{nodes[i]}" for i in range(len(nodes)) if i not in supplies))
     outputs = (tuple(f"P_{n}" for n in nodes) + tuple(x for p in pipes for x in (f"qin_{p}", f"qout_{p}"))
                + tuple(f"Qs_{nodes[i]}" for i in supplies))
-    states = tuple(f"Pm_{p}" for p in pipes)
-    check_scenarios(spec, smap, issues, inputs, outputs, states, ())
-    issues.raise_if_any()
+    return inputs, outputs, tuple(f"Pm_{p}" for p in pipes)
+
+
+def _base(net):
+    """The leak-free network, its supply nodes and pressures and the nominal demands."""
+    nodes = tuple(net.nodes)
     friction = [p.friction if p.friction is not None else net.friction for p in net.pipes.values()]
     a = weymouth_constant(net.coefficient, net.base_temperature, net.base_pressure,
                           [p.diameter for p in net.pipes.values()], net.gas_gravity, net.temperature,
                           friction, net.compressibility)
-    base = Network(nodes, pipes, np.array(src), np.array(dst), np.asarray(a, float),
+    base = Network(nodes, tuple(net.pipes), np.array([nodes.index(p.from_) for p in net.pipes.values()]),
+                   np.array([nodes.index(p.to) for p in net.pipes.values()]), np.asarray(a, float),
                    np.array([p.length for p in net.pipes.values()], float))
-    fault_net, mid = base.with_leak_nodes()
-    demand = np.array([n.demand for n in net.nodes.values()], float)
+    supplies = _supplies(net)
     p_sup = np.array([net.nodes[nodes[i]].pressure for i in supplies], float)
-    P, q, _, ok = base.solve(dict(zip(supplies, p_sup)), demand)
-    if not ok or np.any(P <= 0):
-        from ..errors import spec_error
+    return base, supplies, p_sup, np.array([n.demand for n in net.nodes.values()], float)
 
-        raise spec_error("E625", "the leak-free network has no solution with positive pressures at the nominal "
-                                 "demands; lower the demands or raise the supply pressure", smap.span(("network",)))
+
+def lower_network(spec) -> Plant:
+    """The plant of a checked network spec: the fault model, its nominal flows and the leak faults."""
+    from .faults import Fault
+
+    net = spec.network
+    pipes = tuple(net.pipes)
+    base, supplies, p_sup, demand = _base(net)
+    consumers = tuple(i for i in range(len(net.nodes)) if i not in supplies)
+    inputs, outputs, states = _columns(net)
+    fault_net, mid = base.with_leak_nodes()
+    _, q, _, _ = base.solve(dict(zip(supplies, p_sup)), demand)
     leak_pipe = tuple(pipes.index(f.pipe) for f in spec.faults.values())
     info = NetworkInfo(base, mid, supplies, consumers, p_sup, demand, q, leak_pipe)
     faults = {name: Fault(name=name, kind="leak", nominal=f.nominal if f.nominal is not None else 100.0,

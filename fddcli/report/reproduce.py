@@ -174,7 +174,7 @@ def _two_tank(quick: bool) -> Outcome:
     from ..spec.document import load_spec
 
     auto = load_model(_spec("two_tank_des.yaml"))
-    simulated = auto.extra["abstraction"]
+    simulated = auto.abstraction
     spec = load_spec(_spec("two_tank_des.yaml"), ("des",)).model.abstraction
     counts, rows_of, items = {}, {}, []
     for method, abst in (("qualitative", qualitative(spec, simulated.places, simulated.events)),
