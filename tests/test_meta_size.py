@@ -49,10 +49,7 @@ PENDING: dict[str, str] = {
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
     "fddcli/compile/lower.py::lower": "MATLAB-semantics lowering (compile stream), 103 lines",
-    "fddcli/estimate/identify.py::_profile_onset": "estimate stream (10)",
-    "fddcli/estimate/identify.py::identify": "estimate stream, 206 lines",
     "fddcli/estimate/invert.py::invert": "estimate stream, 150 lines",
-    "fddcli/estimate/sensitivity.py::choose_substeps": "estimate stream (10)",
     "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
     "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
     "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,

@@ -553,22 +553,58 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     the sizes. Intervals are Newey–West (:func:`~fddcli.estimate.uncertainty.hac_covariance`);
     ``adequacy`` tests the residual (:func:`~fddcli.estimate.uncertainty.adequacy`).
     """
-    from scipy.optimize import least_squares
-
-    from .uncertainty import adequacy, baseline_noise
-
-    names = model.faults
-    q = len(names)
-    if q == 0:
+    if not model.faults:
         raise UsageError("no fault to estimate")
-    window, trigger, length, baseline = options.window, options.trigger, options.length, options.baseline
-    segments, starts, seed, persistence = options.segments, options.starts, options.seed, options.persistence
-    normalize, max_nfev, fit_onset, jacobian = options.normalize, options.max_nfev, options.fit_onset, options.jacobian
+    rec = _record(plant, model, table, options)
+    window, trig = options.window, None
+    if window is None:
+        window, trig, healthy = _open_window(options, rec.t, rec.R, rec.noise, rec.base_sel, table.file)
+        if healthy:  # a healthy record: nothing to estimate, which is a result, not bad data
+            return _healthy(plant, model.faults, rec, healthy)
+    wf, mid, sel = _window_fit(plant, model, rec, window, options, table.file)
+    box = _Box.of(rec, wf, options.max_nfev)
+    seg, onset = segment_index(wf.t.size, wf.K), None
+    if options.fit_onset:
+        seg, onset = _profile_onset(wf, box, mid, trig.time if trig is not None else _trigger_bound(rec, sel, options))
+    runs = _starts(wf, box, seg, options, progress)
+    return _identification(plant, rec, wf, box, runs, seg, onset, trig, window[0])
+
+
+@dataclass(frozen=True)
+class _Record:
+    """The whole measurement record and what every window of it shares: the samples ``t``, inputs
+    ``U`` and fitted signals ``Y`` (states or outputs, ``fit``), the faults' bounds ``lo``/``hi`` and
+    ``scale``, the fault-free run's start ``x_start``, substeps and residual ``R``, the baseline's
+    samples ``base_sel`` and its ``noise`` level, and the solver's noise ``floor`` per signal."""
+
+    t: np.ndarray
+    U: np.ndarray
+    Y: np.ndarray
+    signals: tuple[str, ...]
+    fit: str
+    lo: np.ndarray
+    hi: np.ndarray
+    scale: np.ndarray
+    x_start: np.ndarray
+    base_sel: np.ndarray | None
+    substeps: int
+    R: np.ndarray
+    floor: np.ndarray
+    noise: NoiseLevel | None
+
+
+def _record(plant: Plant, model: SensitivityModel, table, options: IdentifyOptions) -> _Record:
+    """The record's checks, the faults' bounds and the fault-free run over the whole record."""
+    from .uncertainty import baseline_noise
+
+    names, baseline = model.faults, options.baseline
+    q = len(names)
     bounds = check_bounds(plant, options.bounds)
-    t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(output_only(plant, names)))
-    if fit == "states" and output_only(plant, names):
-        raise DataError(f"fault{'s' if len(output_only(plant, names)) > 1 else ''} "
-                        f"{', '.join(repr(n) for n in output_only(plant, names))} change the measured outputs "
+    only_outputs = output_only(plant, names)
+    t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(only_outputs))
+    if fit == "states" and only_outputs:
+        raise DataError(f"fault{'s' if len(only_outputs) > 1 else ''} "
+                        f"{', '.join(repr(n) for n in only_outputs)} change the measured outputs "
                         "but no state, so they are estimated from the outputs: the data need every measured "
                         f"output ({', '.join(repr(o) for o in plant.measured)})", table.file, 1)
     lo = np.empty(q)
@@ -585,122 +621,160 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
     if baseline is not None and (baseline[0] < t_all[0] or baseline[1] > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1]))):
         raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] lies outside the data, which covers "
                         f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
-    base_sel = baseline_samples(t_all, baseline, window[0] if window is not None else None)
+    base_sel = baseline_samples(t_all, baseline, options.window[0] if options.window is not None else None)
     if base_sel is not None and base_sel.sum() < 3:
         raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] holds {int(base_sel.sum())} samples; "
                         "the noise level needs at least 3", table.file)
-    seg1 = segment_index(t_all.size, 1)
-    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, rtol, atol,
-                              plant.solver.max_step)
+    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), segment_index(t_all.size, 1),
+                              plant.solver)
     R = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sub_all)
     floor = atol + rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
     noise = None
     if base_sel is not None:
         bt = t_all[base_sel]
         noise = baseline_noise(R, base_sel, floor, (float(bt[0]), float(bt[-1])), signals)
-    trig = None
-    if window is None:
-        window, trig, healthy = _open_window(options, t_all, R, noise, base_sel, table.file)
-        if healthy:  # a healthy record: nothing to estimate, which is a result, not bad data
-            return Identification(
-                plant=plant.name, fit=fit, signals=list(signals), window=[float(t_all[0]), float(t_all[-1])],
-                trigger=None, segments=[], converged=True, cost=0.0, substeps=sub_all, starts=[], faults=[],
-                adequate=None, adequacy=None, noise=noise,
-                uncertainty=Uncertainty(method=INTERVAL_METHOD, level=0.95, lags=0, input_noise={}, inflation={}),
-                onset=None, initial_state=None, fault_found=False, collinear=[], names=tuple(names),
-                values=np.zeros((q, 0)), interval=np.zeros((q, 0, 2)), spread=np.zeros((q, 0, 2)), message=healthy,
-                undetermined=())
+    return _Record(t_all, U_all, Y_all, signals, fit, lo, hi, scale_fault, x_start, base_sel, sub_all, R, floor,
+                   noise)
+
+
+def _healthy(plant: Plant, names: tuple[str, ...], rec: _Record, message: str) -> Identification:
+    """The result for a record the trigger never fires on: no fault found, nothing estimated."""
+    q = len(names)
+    return Identification(
+        plant=plant.name, fit=rec.fit, signals=list(rec.signals), window=[float(rec.t[0]), float(rec.t[-1])],
+        trigger=None, segments=[], converged=True, cost=0.0, substeps=rec.substeps, starts=[], faults=[],
+        adequate=None, adequacy=None, noise=rec.noise,
+        uncertainty=Uncertainty(method=INTERVAL_METHOD, level=0.95, lags=0, input_noise={}, inflation={}),
+        onset=None, initial_state=None, fault_found=False, collinear=[], names=tuple(names),
+        values=np.zeros((q, 0)), interval=np.zeros((q, 0, 2)), spread=np.zeros((q, 0, 2)), message=message,
+        undetermined=())
+
+
+def _window_fit(plant: Plant, model: SensitivityModel, rec: _Record, window, options: IdentifyOptions, file):
+    """The least-squares problem over ``window`` (:class:`_WindowFit`), the faults' mid-range and the
+    window's samples of the record; DataError when the window lies outside the data or is too short."""
+    t_all, q, segments = rec.t, len(model.faults), options.segments
     t_in, t_f = window
     if t_in < t_all[0] or t_f > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1])):
         raise DataError(f"the window [{t_in:g}, {t_f:g}] lies outside the data, which covers "
-                        f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
+                        f"[{t_all[0]:g}, {t_all[-1]:g}]", file)
     sel = (t_all >= t_in) & (t_all <= t_f)
-    if sel.sum() < 2 * segments + 1 or sel.sum() * len(signals) <= q * segments:
+    if sel.sum() < 2 * segments + 1 or sel.sum() * len(rec.signals) <= q * segments:
         raise DataError(f"the window [{t_in:g}, {t_f:g}] holds {int(sel.sum())} samples, too few for "
-                        f"{q * segments} unknowns", table.file)
-    t, U, Y = t_all[sel], U_all[:, sel], Y_all[:, sel]
-    n = len(plant.states)
-    if fit == "states":
+                        f"{q * segments} unknowns", file)
+    t, U, Y = t_all[sel], rec.U[:, sel], rec.Y[:, sel]
+    if rec.fit == "states":
         x0m = Y[:, 0].copy()
     else:
-        Xn, _ = integrate(model, t_all, U_all, x_start, np.zeros((q, 1)), seg1, 1, sensitivities=False)
+        Xn, _ = integrate(model, t_all, rec.U, rec.x_start, np.zeros((q, 1)), segment_index(t_all.size, 1), 1,
+                          sensitivities=False)
         x0m = Xn[:, np.flatnonzero(sel)[0]]
     # the window's initial state is estimated with the faults whenever the data determine it: every state
     # measured, or outputs that observe it. Fixing it (at a noisy sample, or at the fault-free simulation's
     # state when the fault began before the window) biases the sizes and colours the residual
-    est_x0 = fit == "states" or _observable(plant, x0m, U[:, 0])
-    sig_scale = np.ones(len(signals))
-    if normalize:
+    est_x0 = rec.fit == "states" or _observable(plant, x0m, U[:, 0])
+    sig_scale = np.ones(len(rec.signals))
+    if options.normalize:
         sig_scale = np.sqrt(np.mean(Y ** 2, axis=1))
         sig_scale[sig_scale == 0] = 1.0
-    K = 2 if fit_onset else segments
-    free = [1] if fit_onset else list(range(K))
-    nf = q * len(free)
-    off = n if est_x0 else 0
-    mid = np.clip(0.5 * (lo + np.where(np.isfinite(hi), hi, lo + scale_fault)), lo, hi)
-    seg_eq = segment_index(t.size, K)
-    sub = choose_substeps(model, t, U, x0m, np.repeat(mid[:, None], K, axis=1), seg_eq, rtol, atol,
-                          plant.solver.max_step)
-    exact = jacobian == "sensitivity"
-    wf = _WindowFit(model, fit, t, U, Y, 1.0 / sig_scale, x0m, est_x0, K, tuple(free), sub, exact)
-    w, cols, problem = wf.w, wf.cols, wf.problem
+    K = 2 if options.fit_onset else segments
+    free = [1] if options.fit_onset else list(range(K))
+    lo, hi = rec.lo, rec.hi
+    mid = np.clip(0.5 * (lo + np.where(np.isfinite(hi), hi, lo + rec.scale)), lo, hi)
+    sub = choose_substeps(model, t, U, x0m, np.repeat(mid[:, None], K, axis=1), segment_index(t.size, K),
+                          plant.solver)
+    exact = options.jacobian == "sensitivity"
+    return _WindowFit(model, rec.fit, t, U, Y, 1.0 / sig_scale, x0m, est_x0, K, tuple(free), sub, exact), mid, sel
 
-    x_noise = noise.levels if (noise is not None and fit == "states") else np.maximum(np.abs(x0m), 1.0) * 1e-3
-    lo_t = np.concatenate([np.full(off, -np.inf), np.tile(lo, len(free))])
-    hi_t = np.concatenate([np.full(off, np.inf), np.tile(hi, len(free))])
-    x_scale = np.concatenate([np.maximum(x_noise, 1e-12)[:off], np.tile(scale_fault, len(free))])
-    finite_hi = np.where(np.isfinite(hi), hi, lo + scale_fault)
 
-    def solve(seg, theta0, nfev=max_nfev):
-        fun, jac, _ = problem(seg)
-        return least_squares(fun, theta0, jac=jac if exact else "2-point", bounds=(lo_t, hi_t), method="trf",
-                             x_scale=x_scale, max_nfev=nfev, xtol=1e-10, ftol=1e-10, gtol=1e-10)
+@dataclass(frozen=True)
+class _Box:
+    """The bounds ``lo``/``hi`` and scales of the parameter vector (initial state, then the free
+    segments' faults), where the starts are drawn (``finite_hi`` for open bounds), and ``max_nfev``."""
 
-    onset = None
-    seg = seg_eq
-    trig_bound = None
-    if fit_onset and trig is None and noise is not None:
-        # the fault had started by the first time the residual crosses the default trigger in the window
-        z = np.max(np.abs(R) / noise.levels[:, None], axis=0)[sel]
-        k = first_run(z > (DEFAULT_TRIGGER if trigger is None else float(trigger)), persistence)
-        if k is not None:
-            trig_bound = float(t[k])
-    if fit_onset:
-        seg, onset, i0 = _profile_onset(solve, t, x0m[:off], mid, len(free), lambda s: problem(s)[2], cols.size,
-                                        off, q, trig.time if trig is not None else trig_bound)
-    rng = np.random.default_rng(seed)
+    lo: np.ndarray
+    hi: np.ndarray
+    x_scale: np.ndarray
+    finite_hi: np.ndarray
+    max_nfev: int
+
+    @classmethod
+    def of(cls, rec: _Record, wf: "_WindowFit", max_nfev: int) -> "_Box":
+        lo, hi, off, kf = rec.lo, rec.hi, wf.off, len(wf.free)
+        x_noise = (rec.noise.levels if (rec.noise is not None and rec.fit == "states")
+                   else np.maximum(np.abs(wf.x0m), 1.0) * 1e-3)
+        return cls(np.concatenate([np.full(off, -np.inf), np.tile(lo, kf)]),
+                   np.concatenate([np.full(off, np.inf), np.tile(hi, kf)]),
+                   np.concatenate([np.maximum(x_noise, 1e-12)[:off], np.tile(rec.scale, kf)]),
+                   np.where(np.isfinite(hi), hi, lo + rec.scale), max_nfev)
+
+    def solve(self, wf: "_WindowFit", seg, theta0, nfev: int | None = None):
+        """Bounded trust-region least squares of ``wf``'s problem for the segment index ``seg`` from ``theta0``."""
+        from scipy.optimize import least_squares
+
+        fun, jac, _ = wf.problem(seg)
+        return least_squares(fun, theta0, jac=jac if wf.exact else "2-point", bounds=(self.lo, self.hi),
+                             method="trf", x_scale=self.x_scale, max_nfev=self.max_nfev if nfev is None else nfev,
+                             xtol=1e-10, ftol=1e-10, gtol=1e-10)
+
+
+def _trigger_bound(rec: _Record, sel: np.ndarray, options: IdentifyOptions) -> float | None:
+    """For an onset fit in a given window: the first time the fault-free residual crosses the trigger
+    there (the fault had started by then), or None (no baseline, or it never crosses)."""
+    if rec.noise is None:
+        return None
+    z = np.max(np.abs(rec.R) / rec.noise.levels[:, None], axis=0)[sel]
+    k = first_run(z > (DEFAULT_TRIGGER if options.trigger is None else float(options.trigger)), options.persistence)
+    return float(rec.t[sel][k]) if k is not None else None
+
+
+def _starts(wf: "_WindowFit", box: _Box, seg, options: IdentifyOptions, progress) -> list[Start]:
+    """The optimiser run from ``options.starts`` points drawn uniformly in the bounds (``options.seed``)."""
+    q, off, kf, t = len(wf.model.faults), wf.off, len(wf.free), wf.t
+    lo = box.lo[off:off + q]  # the faults' lower bounds (the first free segment's)
+    rng = np.random.default_rng(options.seed)
     runs: list[Start] = []
     if progress:  # the window is open: the optimisation starts
-        progress(0, starts, f"window [{t[0]:g}, {t[-1]:g}]")
-    for i in range(starts):
-        f0 = np.tile(lo, len(free)) + rng.uniform(size=nf) * (np.tile(finite_hi, len(free)) - np.tile(lo, len(free)))
-        theta0 = np.concatenate([x0m[:off], f0])
-        sol = solve(seg, theta0)
+        progress(0, options.starts, f"window [{t[0]:g}, {t[-1]:g}]")
+    for i in range(options.starts):
+        f0 = np.tile(lo, kf) + rng.uniform(size=q * kf) * (np.tile(box.finite_hi, kf) - np.tile(lo, kf))
+        sol = box.solve(wf, seg, np.concatenate([wf.x0m[:off], f0]))
         runs.append(Start(start=[float(v) for v in f0], estimate=[float(v) for v in sol.x[off:]],
                           cost=float(sol.cost), converged=bool(sol.status > 0), evaluations=int(sol.nfev),
                           status=int(sol.status), message=str(sol.message),
-                          initial=sol.x[:off].copy() if est_x0 else None))
+                          initial=sol.x[:off].copy() if wf.est_x0 else None))
         if progress:
-            progress(i + 1, starts, f"cost {sol.cost:.4g}{'' if sol.status > 0 else ', not converged'}")
+            progress(i + 1, options.starts, f"cost {sol.cost:.4g}{'' if sol.status > 0 else ', not converged'}")
+    return runs
+
+
+def _identification(plant: Plant, rec: _Record, wf: "_WindowFit", box: _Box, runs: list[Start], seg,
+                    onset: Onset | None, trig: Trigger | None, t_in: float) -> Identification:
+    """The result at the best start: intervals from the covariance (bounds for the faults the data do
+    not determine), the spread of the converged starts, adequacy and collinear pairs."""
+    from .uncertainty import adequacy
+
+    names, t, off, K = wf.model.faults, wf.t, wf.off, wf.K
+    q = len(names)
     ok = [s for s in runs if s.converged]
     best = min(ok or runs, key=lambda s: s.cost)
-    x0_best = best.initial if est_x0 else None
+    x0_best = best.initial if wf.est_x0 else None
     x_best = np.array(best.estimate)
-    theta_best = np.concatenate([x0_best if est_x0 else np.empty(0), x_best])
-    _, _, evaluate = problem(seg)
+    theta_best = np.concatenate([x0_best if wf.est_x0 else np.empty(0), x_best])
+    _, _, evaluate = wf.problem(seg)
     r, Jb, run = evaluate(theta_best)
-    Tn, s = t.size, len(signals)
-    cov, iid, lags, sigma_u, method, whitened = wf.covariance(seg, r, Jb, run, floor)
+    cov, iid, lags, sigma_u, method, whitened = wf.covariance(seg, r, Jb, run, rec.floor)
     sd = np.sqrt(np.maximum(np.diag(cov), 0.0))[off:]
     sd_iid = np.sqrt(np.maximum(np.diag(iid), 0.0))[off:]
-    Kf = len(free)
+    Kf = len(wf.free)
     # a fault the fitted signals do not depend on (a zero Jacobian column: an actuator on a zero column
     # of B, a sensor fault in a states fit) is not determined by the data: its interval is its bounds
     norms = np.sqrt(np.sum(Jb[:, off:] ** 2, axis=0))
     blind = norms <= 1e-12 * max(float(norms.max(initial=0.0)), 1e-300)
-    box_hi = np.tile(finite_hi, Kf)  # the bounds, or where the starts were drawn when the bounds are open
-    interval = np.stack([np.clip(np.where(blind, lo_t[off:], x_best - 1.96 * sd), lo_t[off:], hi_t[off:]),
-                         np.clip(np.where(blind, box_hi, x_best + 1.96 * sd), lo_t[off:], hi_t[off:])], axis=-1)
+    lo_t, hi_t = box.lo[off:], box.hi[off:]
+    box_hi = np.tile(box.finite_hi, Kf)  # the bounds, or where the starts were drawn when the bounds are open
+    interval = np.stack([np.clip(np.where(blind, lo_t, x_best - 1.96 * sd), lo_t, hi_t),
+                         np.clip(np.where(blind, box_hi, x_best + 1.96 * sd), lo_t, hi_t)], axis=-1)
     undetermined = tuple(sorted({names[j % q] for j in np.flatnonzero(blind)}, key=names.index))
     interval = interval.reshape(Kf, q, 2).transpose(1, 0, 2)
     values = x_best.reshape(Kf, q).T
@@ -708,27 +782,25 @@ def identify(plant: Plant, model: SensitivityModel, table, options: IdentifyOpti
         inflation = np.where(sd_iid > 0, sd / np.where(sd_iid > 0, sd_iid, 1.0), 1.0).reshape(Kf, q)[-1]
     pool = np.array([s_.estimate for s_ in ok]) if ok else x_best[None, :]
     spread = np.stack([pool.min(axis=0), pool.max(axis=0)], axis=-1).reshape(Kf, q, 2).transpose(1, 0, 2)
-    if fit_onset:
-        seg_times = np.array([[t[i0], t[-1]]])
+    if onset is not None:
+        seg_times = np.array([[onset.time, t[-1]]])
     else:
-        bounds_t = np.flatnonzero(np.diff(seg)) + 1
-        edges = np.concatenate([[0], bounds_t, [t.size - 1]])
+        edges = np.concatenate([[0], np.flatnonzero(np.diff(seg)) + 1, [t.size - 1]])
         seg_times = np.array([[t[edges[k]], t[edges[k + 1]]] for k in range(K)])
-    E_fit = (r.reshape(Tn, s) / w[None, :]).T
-    adq = adequacy(E_fit, noise, cols.size, whitened)
+    adq = adequacy((r.reshape(t.size, len(rec.signals)) / wf.w[None, :]).T, rec.noise, wf.cols.size, whitened)
     collinear = collinear_pairs(iid[off:, off:][(Kf - 1) * q:, (Kf - 1) * q:], names)
     uncertainty = Uncertainty(method=method, level=0.95, lags=lags,
                               input_noise={u: float(v) for u, v in zip(plant.inputs, sigma_u)},
                               inflation={nm: float(inflation[j]) for j, nm in enumerate(names)})
     return Identification(
-        plant=plant.name, fit=fit, signals=list(signals), window=[float(t[0]), float(t[-1])], trigger=trig,
-        segments=[[float(a), float(b)] for a, b in seg_times], converged=bool(ok), cost=best.cost, substeps=sub,
+        plant=plant.name, fit=rec.fit, signals=list(rec.signals), window=[float(t[0]), float(t[-1])], trigger=trig,
+        segments=[[float(a), float(b)] for a, b in seg_times], converged=bool(ok), cost=best.cost, substeps=wf.sub,
         starts=runs,
-        faults=ranked(plant, names, values[:, -1], scale_fault, onset.time if onset else t_in, "identification",
+        faults=ranked(plant, names, values[:, -1], rec.scale, onset.time if onset else t_in, "identification",
                       interval[:, -1], spread=[[float(v) for v in r] for r in spread[:, -1]],
                       segments=[[float(v) for v in r] for r in values], interval_method=[method] * q),
-        adequate=adq.adequate, adequacy=adq, noise=noise, uncertainty=uncertainty, onset=onset,
-        initial_state=None if x0_best is None else dict(zip(signals, (float(v) for v in x0_best))),
+        adequate=adq.adequate, adequacy=adq, noise=rec.noise, uncertainty=uncertainty, onset=onset,
+        initial_state=None if x0_best is None else dict(zip(rec.signals, (float(v) for v in x0_best))),
         fault_found=True, collinear=[Collinear(faults=[a, b], correlation=rho) for a, b, rho in collinear],
         names=tuple(names), values=values, interval=interval, spread=spread, message=best.message,
         undetermined=undetermined)
@@ -750,7 +822,7 @@ def collinear_pairs(cov: np.ndarray, names: Sequence[str], limit: float = COLLIN
     return tuple(sorted(out, key=lambda x: -abs(x[2])))
 
 
-def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
+def _profile_onset(wf: _WindowFit, box: _Box, mid: np.ndarray, stop: float | None):
     """The onset index i₀ minimising the cost (profile over the window's sample times) and its interval.
 
     Abrupt model: the fault vector is 0 before t[i₀] and constant after. The
@@ -761,15 +833,16 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
     the Newey–West/iid variance ratio of the sizes, its edges found by
     bisection (the profile taken as unimodal). The search ends at ``stop``,
     the trigger's first sample, when there is one: the fault had started by then.
-    Returns (segment index, :class:`Onset`, onset index).
+    Returns (segment index, :class:`Onset`).
     """
     from .uncertainty import hac_covariance
 
+    t, off, p = wf.t, wf.off, wf.cols.size
     T = t.size
     last = T - 3 if stop is None else int(min(T - 3, np.searchsorted(t, stop, side="right") - 1))
     last = max(last, 0)
     costs: dict[int, tuple[float, np.ndarray]] = {}
-    theta_first = np.concatenate([x0m, np.tile(mid, kf) * 0.5])
+    theta_first = np.concatenate([wf.x0m[:off], np.tile(mid, len(wf.free)) * 0.5])
 
     def seg_of(i0):
         return (np.arange(T - 1) >= i0).astype(int)
@@ -777,7 +850,7 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
     def cost(i0):
         if i0 not in costs:
             near = min(costs, key=lambda i: abs(i - i0), default=None)  # warm start from the nearest onset
-            sol = solve(seg_of(i0), theta_first if near is None else costs[near][1], 50)
+            sol = box.solve(wf, seg_of(i0), theta_first if near is None else costs[near][1], 50)
             costs[i0] = (float(sol.cost), sol.x.copy())
         return costs[i0][0]
 
@@ -795,7 +868,7 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
                 cost(i0)
         best = min(costs, key=lambda i: costs[i][0])
     best = min(costs, key=lambda i: costs[i][0])
-    r, J, _ = evaluate_for(seg_of(best))(costs[best][1])
+    r, J, _ = wf.problem(seg_of(best))[2](costs[best][1])
     m = r.size
     cmin = costs[best][0]
     s2 = 2 * cmin / max(m - p, 1)
@@ -824,5 +897,5 @@ def _profile_onset(solve, t, x0m, mid, kf, evaluate_for, p, off, q, stop):
     b = edge(best, last) if best < last else last
     lo_t = float(t[a - 1]) if a > 0 else float(t[0])  # the onset lies after the last excluded sample
     return seg_of(best), Onset(time=float(t[best]), interval=[lo_t, float(t[b])], method="profile-likelihood",
-                               evaluated=len(costs), at_window_start=best == 0), best
+                               evaluated=len(costs), at_window_start=best == 0)
 

@@ -634,10 +634,11 @@ def _rk4(fun, fadd, t, h, x, ua, um, ub, points=None):
 
 
 def choose_substeps(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: np.ndarray, values: np.ndarray,
-                    seg: np.ndarray, rtol: float, atol: float, max_step: float | None = None,
-                    limit: int = 64) -> int:
+                    seg: np.ndarray, solver, limit: int = 64) -> int:
     """The fewest RK4 steps per sample interval (a power of 2) whose solution changes by less
-    than the spec's tolerances when the steps are halved (step doubling)."""
+    than the spec's tolerances (``solver``'s ``rtol``, ``atol``, ``max_step``: the plant's) when
+    the steps are halved (step doubling)."""
+    rtol, atol, max_step = solver.rtol, solver.atol, solver.max_step
     dt = float(np.max(np.diff(t))) if t.size > 1 else 1.0
     sub = 1
     if max_step:
