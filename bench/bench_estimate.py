@@ -25,7 +25,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares, root
 
 from fddcli.estimate.identify import IdentifyOptions, identify
-from fddcli.estimate.invert import _row_values, _start_point, _System, invert, structure
+from fddcli.estimate.invert import InvertOptions, _row_values, _start_point, _System, invert, structure
 from fddcli.estimate.sensitivity import build_model
 from fddcli.data import Table
 from fddcli.plants import load_plant
@@ -169,8 +169,8 @@ def pipeline():
         print(f"    {how:4s}  analytic {ta * 1e3:6.2f} ms ({sa.nfev} residuals, {sa.get('njev', 0)} Jacobians)   "
               f"differences {tf * 1e3:6.2f} ms ({sf.nfev} residuals)   speed-up {tf / ta:.1f}x   "
               f"leaks {np.round(sa.x[system.slices[3]], 3)} / {np.round(sf.x[system.slices[3]], 3)}")
-    t_fdd, res = best_of(lambda: invert(plant, table, measure=measure, starts=1), 20)
-    t_fdd5, res5 = best_of(lambda: invert(plant, table, measure=measure, starts=5), 10)
+    t_fdd, res = best_of(lambda: invert(plant, table, InvertOptions(measure=measure, starts=1)), 20)
+    t_fdd5, res5 = best_of(lambda: invert(plant, table, InvertOptions(measure=measure, starts=5)), 10)
     t_base, sol = best_of(baseline, 20)
     print("  end to end:")
     print(f"    fdd invert, 1 start (checks + analytic Jacobian)  {t_fdd * 1e3:6.2f} ms  leaks = "

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fddcli.errors import DataError
-from fddcli.estimate.invert import invert, structure
+from fddcli.estimate.invert import InvertOptions, invert, structure
 from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.plants.network_build import solve_leaks
@@ -41,7 +41,7 @@ def test_counts_of_the_thesis_fault_model(plant):
 
 def test_six_leaks_are_refused_with_the_counts_and_a_fix(plant):
     with pytest.raises(DataError) as err:
-        invert(plant, _table(plant, "multiple_23456"), measure=THESIS_MEASURED)
+        invert(plant, _table(plant, "multiple_23456"), InvertOptions(measure=THESIS_MEASURED))
     assert err.value.render() == (
         "multiple_23456.csv: error: the inverse model has 24 unknowns but only 23 independent equations "
         "(23 equations, 6 candidate leaks), so the leaks are not determined; measure 'qin_p3' too, or "
@@ -51,7 +51,7 @@ def test_six_leaks_are_refused_with_the_counts_and_a_fix(plant):
 @pytest.mark.parametrize("scenario", sorted(SCENARIOS))
 def test_tables_3_6_and_3_7_leaks_recovered(plant, scenario):
     """Every created leak of Tables 3.6/3.7 comes back (noise-free data: to 0.01 %), the others ~0."""
-    res = invert(plant, _table(plant, scenario), measure=THESIS_MEASURED + ["qin_p3"])
+    res = invert(plant, _table(plant, scenario), InvertOptions(measure=THESIS_MEASURED + ["qin_p3"]))
     assert (res.unknowns, res.equations, res.rank, res.solver) == (23, 23, 23, "hybr")
     assert res.converged
     got = dict(zip(res.names, res.values[0]))
@@ -63,8 +63,7 @@ def test_tables_3_6_and_3_7_leaks_recovered(plant, scenario):
 
 
 def test_five_candidates_without_the_extra_flow(plant):
-    res = invert(plant, _table(plant, "multiple_3456"), ["leak2", "leak3", "leak4", "leak5", "leak6"],
-                 measure=THESIS_MEASURED)
+    res = invert(plant, _table(plant, "multiple_3456"), InvertOptions(faults=["leak2", "leak3", "leak4", "leak5", "leak6"], measure=THESIS_MEASURED))
     np.testing.assert_allclose(res.values[0], [0, 10, 20, 10, 10], atol=1e-3)
     assert res.faults[0].name == "leak4" and res.faults[-1].name == "leak2"
     # pipes 3-6 form the even cycle n2-n3-n5-n4: singular at the leak-free start, regular with qin_p3
@@ -77,7 +76,7 @@ FIVE = ["leak2", "leak3", "leak4", "leak5", "leak6"]
 def test_table_3_7_iv_has_two_roots_and_the_least_norm_one_is_reported(plant):
     """Scenario IV with the thesis' measurements: a second exact root (leak6 ~ 99 %) is found and flagged."""
     tab = _table(plant, "multiple_23456")
-    res = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=5, seed=0)
+    res = invert(plant, tab, InvertOptions(faults=FIVE, measure=THESIS_MEASURED, starts=5, seed=0))
     assert res.converged and not res.unique
     assert len(res.roots) == 2 and {r.row for r in res.roots} == {1}
     chosen = [r for r in res.roots if r.chosen]
@@ -96,15 +95,15 @@ def test_table_3_7_iv_has_two_roots_and_the_least_norm_one_is_reported(plant):
     assert -d[0] == pytest.approx(tab.column("Qs_n1")[0], rel=1e-9)
     assert res.suggested_measurement == "qin_p3"
     # measuring the suggested flow makes the leaks unique (the same starts)
-    fixed = invert(plant, tab, FIVE, measure=THESIS_MEASURED + ["qin_p3"], starts=5, seed=0)
+    fixed = invert(plant, tab, InvertOptions(faults=FIVE, measure=THESIS_MEASURED + ["qin_p3"], starts=5, seed=0))
     assert fixed.unique and fixed.roots == []
     np.testing.assert_allclose(fixed.values[0], [10, 20, 10, 30, 40], atol=1e-6)
 
 
 def test_starts_are_seeded(plant):
     tab = _table(plant, "multiple_23456")
-    a = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=4, seed=3)
-    b = invert(plant, tab, FIVE, measure=THESIS_MEASURED, starts=4, seed=3)
+    a = invert(plant, tab, InvertOptions(faults=FIVE, measure=THESIS_MEASURED, starts=4, seed=3))
+    b = invert(plant, tab, InvertOptions(faults=FIVE, measure=THESIS_MEASURED, starts=4, seed=3))
     assert [r.leaks for r in a.roots] == [r.leaks for r in b.roots]
 
 
@@ -120,7 +119,7 @@ def test_noisy_rows_give_nonnegative_leaks_and_an_interval(plant):
     rows = np.repeat(tab.data, 4, axis=0)
     for c in ("P_n2", "P_n3", "P_n4", "P_n5"):
         rows[:, tab.columns.index(c)] += rng.normal(0, 0.05, 4)
-    res = invert(plant, Table(tab.columns, rows, "noisy.csv"), measure=THESIS_MEASURED + ["qin_p3"])
+    res = invert(plant, Table(tab.columns, rows, "noisy.csv"), InvertOptions(measure=THESIS_MEASURED + ["qin_p3"]))
     assert np.all(res.values >= 0)
     assert res.faults[0].name == "leak5"
     j = res.names.index("leak5")

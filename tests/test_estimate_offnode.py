@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fddcli.estimate.invert import invert
+from fddcli.estimate.invert import InvertOptions, invert
 from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.plants.network_build import solve_leaks, solve_leaks_at
@@ -33,7 +33,7 @@ def _at(plant, scenario: str, position: float) -> Table:
 
 
 def _estimate(plant, table, measure=None) -> dict:
-    return {f.name: f.percent for f in invert(plant, table, measure=measure).faults}
+    return {f.name: f.percent for f in invert(plant, table, InvertOptions(measure=measure)).faults}
 
 
 def test_the_finer_discretisation_at_the_mid_node_is_the_fault_model(plant):

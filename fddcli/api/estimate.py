@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Callable, Sequence
 
 from ..resources import spec_path
-from .common import as_table
+from .common import as_table, options_of
 from .plants import load_plant
 from ..estimate.results import Identification, Inversion
 
@@ -31,17 +31,23 @@ def identify(plant, data, faults: Sequence[str] = (), *, options=None, progress:
     from ..estimate.identify import IdentifyOptions
     from ..estimate.pipeline import identify_spec
 
-    if options is None:
-        options = IdentifyOptions(faults=tuple(faults), **fields)
-    elif fields or faults:
-        raise TypeError("give either options or the fields and faults of IdentifyOptions, not both")
+    options = options_of(IdentifyOptions, options, _with_faults(fields, faults))
     return identify_spec(spec_path(plant), lambda: as_table(data), options, progress=progress)[1]
 
 
-def invert(plant, data, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
-           starts: int = 5, seed: int = 0) -> Inversion:
-    """Estimate a static network plant's leaks with its inverse model (``fdd invert``, eqs 2-19 to 2-21)."""
+def invert(plant, data, faults: Sequence[str] = (), *, options=None, **fields) -> Inversion:
+    """Estimate a static network plant's leaks with its inverse model (``fdd invert``, eqs 2-19 to 2-21).
+
+    ``options`` is an :class:`~fddcli.estimate.invert.InvertOptions`, or its fields are given as
+    keywords (``measure`` columns or shell patterns, ``method`` 'hybr' or 'lm', ``starts``, ``seed``).
+    """
+    from ..estimate.invert import InvertOptions
     from ..estimate.pipeline import invert_plant
 
-    return invert_plant(lambda: load_plant(plant), lambda: as_table(data), faults, measure=measure, method=method,
-                        starts=starts, seed=seed)[2]
+    options = options_of(InvertOptions, options, _with_faults(fields, faults))
+    return invert_plant(lambda: load_plant(plant), lambda: as_table(data), options)[2]
+
+
+def _with_faults(fields: dict, faults: Sequence[str]) -> dict:
+    """The option fields with the ``faults`` argument among them (when given)."""
+    return {**fields, "faults": tuple(faults)} if faults else fields

@@ -26,7 +26,7 @@ from __future__ import annotations
 import fnmatch
 import re
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Literal, Sequence
 
 import numpy as np
 
@@ -271,13 +271,38 @@ def _start_point(plant: Plant, sys_: _System, P, d, leaks: np.ndarray, names):
 ROOT_TOL = 1e-3
 
 
-def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Sequence[str] | None = None,
-           method: str | None = None, starts: int = 5, seed: int = 0) -> Inversion:
+@dataclass(frozen=True, kw_only=True)
+class InvertOptions:
+    """How :func:`invert` estimates: ``fdd invert``'s options, checked once, where they are made.
+
+    ``faults``: the candidate leaks (default: every leak of the spec); ``measure``: column names or
+    shell patterns of the columns to use (default: every column the inverse model understands);
+    ``method``: 'hybr' or 'lm' (default: hybr when square, lm when redundant); ``starts`` Newton
+    starting points per row, the random ones seeded by ``seed``. A bad value raises UsageError
+    naming the parameter (:class:`~fddcli.errors.Named`: a command prints its flag).
+    """
+
+    faults: tuple[str, ...] = ()
+    measure: tuple[str, ...] = ()
+    method: Literal["hybr", "lm"] | None = None
+    starts: int = 5
+    seed: int = 0
+
+    def __post_init__(self):
+        if self.method not in (None, "hybr", "lm"):
+            raise UsageError(Named(f"{{method}} must be 'hybr' or 'lm', but found '{self.method}'", "method"))
+        if self.starts < 1:
+            raise UsageError(Named(f"{{starts}} must be at least 1, but found '{self.starts}'", "starts"))
+        object.__setattr__(self, "faults", tuple(self.faults or ()))
+        object.__setattr__(self, "measure", tuple(self.measure or ()))
+
+
+def invert(plant: Plant, table, options: InvertOptions = InvertOptions()) -> Inversion:
     """Estimate the leaks of a network plant from measurement rows (eq 2-21).
 
-    Every row is solved by Newton's method from ``starts`` points: the
+    Every row is solved by Newton's method from ``options.starts`` points: the
     leak-free point at the measured pressures, then leak vectors drawn
-    uniformly inside the faults' bounds (``seed``). Converged solutions whose
+    uniformly inside the faults' bounds (``options.seed``). Converged solutions whose
     leaks differ by more than :data:`ROOT_TOL` (degree) are distinct roots:
     the equations then do not determine the leaks, the result is flagged
     ``unique = False`` and the minimum-norm root (the smallest leaks that
@@ -287,11 +312,8 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
     ----------
     plant : a ``type: network`` plant.
     table : measurements, one static operating point per row.
-    leaks : candidate leak faults (default: every leak of the spec).
-    measure : column names or shell patterns of the columns to use (default:
-        every column the inverse model understands).
-    method : ``"hybr"`` or ``"lm"`` (default: hybr when square, lm when redundant).
-    starts, seed : number of Newton starting points per row and the seed of the random ones.
+    options : :class:`InvertOptions`: the candidate leaks (default: every leak of the spec), the
+        columns to measure, the Newton variant, the starts and their seed.
 
     Raises
     ------
@@ -299,24 +321,11 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
         The measurements leave more unknowns than independent equations, or a
         row is not finite.
     """
-    from scipy.optimize import least_squares, root
-
     if plant.type != "network":
         raise UsageError(f"'fdd invert' needs a static network plant, but '{plant.name}' is of type '{plant.type}'; "
                          "use 'fdd identify' for dynamic plants")
-    if starts < 1:
-        raise UsageError(Named(f"{{starts}} must be at least 1, but found '{starts}'", "starts"))
-    names = tuple(leaks) if leaks else tuple(plant.faults)
-    usable = measurement_columns(plant)
-    cols = [c for c in table.columns if c in usable]
-    if measure:
-        pats = [re.compile(fnmatch.translate(pat)) for pat in measure]
-        picked = [c for c in cols if any(p.match(c) for p in pats)]
-        for pat, p in zip(measure, pats):
-            if not any(p.match(c) for c in cols):
-                raise DataError(Named(f"{{measure}} '{pat}' matches no column of the data; it has "
-                                      f"{', '.join(repr(c) for c in table.columns)}", "measure"), table.file, 1)
-        cols = picked
+    names = options.faults or tuple(plant.faults)
+    cols = _measured_columns(plant, table, options.measure)
     st = structure(plant, cols, names)
     need_p = [f"Ps_{plant.network_spec.base.nodes[i]}" for i in plant.network_spec.supplies
               if i not in st.known_P]
@@ -324,29 +333,18 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
         raise DataError(f"missing column {', '.join(repr(c) for c in need_p)}: the inverse model needs the supply "
                         "pressure", table.file, 1)
     sys_ = _System(plant, st)
-    N, K = sys_.N, sys_.K
     square = st.n_unknowns == st.n_equations
-    how = method or ("hybr" if square else "lm")
-    options = {"xtol": 1e-12} if how == "hybr" else {"xtol": 1e-12, "ftol": 1e-14}
-    sl = sys_.slices[3]
-    lb = np.full(st.n_unknowns, -np.inf)
-    lb[sl] = 0.0
-    q = len(names)
+    how = options.method or ("hybr" if square else "lm")
+    q, starts = len(names), options.starts
     b = np.array([plant.faults[n].bounds or (0.0, 100.0) for n in names], dtype=float).reshape(q, 2)
     b_lo, b_hi = np.maximum(b[:, 0], 0.0), np.where(np.isfinite(b[:, 1]), b[:, 1], 100.0)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(options.seed)
     # a leaking point with unequal leaks (equal percentages would keep the leak-free symmetry)
     generic = b_lo + np.linspace(0.05, 0.25, q) * (b_hi - b_lo)
     trial = np.vstack([np.zeros((1, q)), b_lo + rng.uniform(size=(starts - 1, q)) * (b_hi - b_lo)])
     scale = np.array([abs(plant.faults[n].nominal or 100.0) for n in names])
     rows = table.data.shape[0]
-    values = np.zeros((rows, q))
-    ok_rows = np.zeros(rows, dtype=bool)
-    worst = 0.0
-    message = ""
-    roots: list[Root] = []
-    suggestion = None
-    measured = [_row_values(table, st, row, N, K) for row in range(rows)]
+    measured = [_row_values(table, st, row, sys_.N, sys_.K) for row in range(rows)]
     for row, (P, qm, d) in enumerate(measured):
         if not (np.all(np.isfinite(P)) and np.all(np.isfinite(qm)) and np.all(np.isfinite(d))):
             raise DataError("a measurement is not finite", table.file, row + 2)
@@ -362,37 +360,12 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
     rank_free, rank = _structural_rank(sys_, pressures[0], lambda: two()[1])
     if rank < st.n_unknowns:
         raise DataError(_unsolvable(plant, st, rank, cols, names, two()), table.file)
-    unexplained_ref = 0.0
+    values, ok_rows = np.zeros((rows, q)), np.zeros(rows, dtype=bool)
+    worst, unexplained_ref, message, roots, suggestion = 0.0, 0.0, "", [], None
     for row, (P, qm, d) in enumerate(measured):
-        found = []  # (z, cost, success, message) of every start
-        for j in range(starts):
-            Pf, qf, df = _start_point(plant, sys_, P, d, trial[j], names)
-            d0 = d.copy()
-            d0[st.unknown_d] = df[st.unknown_d]
-            guess = sys_.pack(Pf, qf, d0, trial[j])
-            if j == 0:  # the leak-free start: the misfit a leak-free network leaves
-                r0 = sys_.residual(guess, P, qm, d)
-                unexplained_ref = max(unexplained_ref, 0.5 * float(r0 @ r0))
-            sol = root(sys_.residual, guess, args=(P, qm, d), jac=sys_.jacobian, method=how, options=options)
-            z, success, msg = sol.x, bool(sol.success), sol.message
-            if np.any(z[sl] < -1e-6) or not np.all(np.isfinite(z)):
-                # a root with a negative leak: re-solve with leaks >= 0 (f_c = g2(y, u) >= 0)
-                x0 = np.where(np.isfinite(z), z, guess)
-                x0[sl] = np.maximum(x0[sl], 0.0)
-                ls = least_squares(sys_.residual, x0, jac=sys_.jacobian, bounds=(lb, np.inf), args=(P, qm, d),
-                                   method="trf", xtol=1e-12, ftol=1e-14, gtol=1e-12)
-                z, success, msg = ls.x, ls.status > 0, ls.message
-            r = sys_.residual(z, P, qm, d)
-            found.append((z, 0.5 * float(r @ r), success and bool(np.all(np.isfinite(z))), msg))
-        best_cost = min(c for _, c, _, _ in found)
-        # a root: a converged start whose cost is zero (square) or the least squares minimum (redundant)
-        tol = 1e-12 if square else best_cost + max(1e-12, 1e-6 * best_cost)
-        good = [(z, c) for z, c, s, _ in found if s and c <= tol]
-        distinct: list[tuple[np.ndarray, float, np.ndarray]] = []
-        for z, c in good:
-            leak = np.maximum(z[sl], 0.0)
-            if not any(np.max(np.abs(leak - u) / scale) <= ROOT_TOL for u, _, _ in distinct):
-                distinct.append((leak, c, z))
+        found, leak_free = _solve_row(plant, sys_, how, (P, qm, d), trial, names)
+        unexplained_ref = max(unexplained_ref, leak_free)
+        distinct = _distinct_roots(found, square, sys_.slices[3], scale)
         if distinct:
             pick = min(range(len(distinct)), key=lambda i: float(np.sum((distinct[i][0] / scale) ** 2)))
             values[row] = distinct[pick][0]
@@ -406,7 +379,7 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
                     suggestion = _separating(plant, cols, names, two(), at)
         else:
             z, c, _, msg = min(found, key=lambda f: f[1])
-            values[row] = np.maximum(z[sl], 0.0)
+            values[row] = np.maximum(z[sys_.slices[3]], 0.0)
             worst = max(worst, c)
             message = f"row {row + 2}: {msg}"
     interval = np.stack([values.min(axis=0), values.max(axis=0)], axis=-1)
@@ -421,6 +394,69 @@ def invert(plant: Plant, table, leaks: Sequence[str] | None = None, measure: Seq
                      adequate=adq.adequate, adequacy=adq,
                      names=names, values=values, interval=interval, rows_converged=ok_rows, message=message,
                      table=table)
+
+
+def _measured_columns(plant: Plant, table, measure: Sequence[str]) -> list[str]:
+    """The data columns the inverse model uses: those it understands, narrowed to the names or shell
+    patterns of ``measure`` when given; DataError for a pattern that matches no column."""
+    usable = measurement_columns(plant)
+    cols = [c for c in table.columns if c in usable]
+    if not measure:
+        return cols
+    pats = [re.compile(fnmatch.translate(pat)) for pat in measure]
+    for pat, p in zip(measure, pats):
+        if not any(p.match(c) for c in cols):
+            raise DataError(Named(f"{{measure}} '{pat}' matches no column of the data; it has "
+                                  f"{', '.join(repr(c) for c in table.columns)}", "measure"), table.file, 1)
+    return [c for c in cols if any(p.match(c) for p in pats)]
+
+
+def _solve_row(plant: Plant, sys_: _System, how: str, row, trial: np.ndarray, names):
+    """Newton's method on one row ``(P, q, d)`` from every start of ``trial``: ([(z, cost, success,
+    message)], the cost of the leak-free start: the misfit a leak-free network leaves). A root with a
+    negative leak is solved again with leaks ≥ 0 (f_c = g₂(y, u) ≥ 0, eq 2-21) by bounded least squares."""
+    from scipy.optimize import least_squares, root
+
+    P, qm, d = row
+    st, sl = sys_.st, sys_.slices[3]
+    options = {"xtol": 1e-12} if how == "hybr" else {"xtol": 1e-12, "ftol": 1e-14}
+    lb = np.full(st.n_unknowns, -np.inf)
+    lb[sl] = 0.0
+    found, leak_free = [], 0.0
+    for j in range(trial.shape[0]):
+        Pf, qf, df = _start_point(plant, sys_, P, d, trial[j], names)
+        d0 = d.copy()
+        d0[st.unknown_d] = df[st.unknown_d]
+        guess = sys_.pack(Pf, qf, d0, trial[j])
+        if j == 0:  # the leak-free start
+            r0 = sys_.residual(guess, P, qm, d)
+            leak_free = 0.5 * float(r0 @ r0)
+        sol = root(sys_.residual, guess, args=(P, qm, d), jac=sys_.jacobian, method=how, options=options)
+        z, success, msg = sol.x, bool(sol.success), sol.message
+        if np.any(z[sl] < -1e-6) or not np.all(np.isfinite(z)):
+            x0 = np.where(np.isfinite(z), z, guess)
+            x0[sl] = np.maximum(x0[sl], 0.0)
+            ls = least_squares(sys_.residual, x0, jac=sys_.jacobian, bounds=(lb, np.inf), args=(P, qm, d),
+                               method="trf", xtol=1e-12, ftol=1e-14, gtol=1e-12)
+            z, success, msg = ls.x, ls.status > 0, ls.message
+        r = sys_.residual(z, P, qm, d)
+        found.append((z, 0.5 * float(r @ r), success and bool(np.all(np.isfinite(z))), msg))
+    return found, leak_free
+
+
+def _distinct_roots(found, square: bool, sl: slice, scale: np.ndarray) -> list[tuple[np.ndarray, float, np.ndarray]]:
+    """The row's distinct roots (leaks, cost, z): converged starts whose cost is zero (square) or the
+    least-squares minimum (redundant), whose leaks differ by more than :data:`ROOT_TOL` (degree)."""
+    best_cost = min(c for _, c, _, _ in found)
+    tol = 1e-12 if square else best_cost + max(1e-12, 1e-6 * best_cost)
+    distinct: list[tuple[np.ndarray, float, np.ndarray]] = []
+    for z, c, s, _ in found:
+        if not (s and c <= tol):
+            continue
+        leak = np.maximum(z[sl], 0.0)
+        if not any(np.max(np.abs(leak - u) / scale) <= ROOT_TOL for u, _, _ in distinct):
+            distinct.append((leak, c, z))
+    return distinct
 
 
 #: the share of the leak-free misfit (cost) an adequate leak estimate may leave unexplained

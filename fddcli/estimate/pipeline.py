@@ -7,10 +7,12 @@ The one place that turns the command-line settings of ``fdd identify`` /
 """
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from dataclasses import replace
+from typing import Callable
 
-from ..errors import Named, UsageError
+from ..errors import UsageError
 from .identify import IdentifyOptions
+from .invert import InvertOptions
 
 
 def identify_spec(spec, table, options: IdentifyOptions = IdentifyOptions(), *, progress: Callable | None = None):
@@ -35,22 +37,21 @@ def identify_spec(spec, table, options: IdentifyOptions = IdentifyOptions(), *, 
     return plant, identify(plant, model, table, options, progress=progress)
 
 
-def invert_plant(plant, table, faults: Sequence[str] = (), *, measure: Sequence[str] = (), method: str | None = None,
-                 starts: int = 5, seed: int = 0):
+def invert_plant(plant, table, options: InvertOptions = InvertOptions()):
     """Inverse-model leak estimation of a network plant (eqs 2-19 to 2-21): (plant, table, Inversion).
 
-    ``plant`` and ``table`` may be zero-argument functions that load them, so
-    the option checks run first and the spec is read before the data.
+    ``plant`` and ``table`` may be zero-argument functions that load them, so the spec is read and
+    the candidate leaks checked before the data; ``options``
+    (:class:`~fddcli.estimate.invert.InvertOptions`) were checked where they were made.
     """
     from .identify import select_faults
     from .invert import invert
 
-    if method not in (None, "hybr", "lm"):
-        raise UsageError(Named(f"{{method}} must be 'hybr' or 'lm', but found '{method}'", "method"))
     plant = _value(plant)
-    names = select_faults(plant, list(faults)) if plant.type == "network" else ()
+    if plant.type == "network":
+        options = replace(options, faults=select_faults(plant, list(options.faults)))
     table = _value(table)
-    return plant, table, invert(plant, table, names, list(measure), method, starts=starts, seed=seed)
+    return plant, table, invert(plant, table, options)
 
 
 def _value(x):

@@ -589,7 +589,7 @@ def _pipeline_off_node():
     """Tables 3.6/3.7 with the leaks at :data:`OFF_NODE` of their pipes, inverted with the mid-node model."""
     import dataclasses
 
-    from ..estimate.invert import invert
+    from ..estimate.invert import InvertOptions, invert
     from ..data import Table as DataTable
     from ..plants import load_plant
     from ..simulate.run import simulate
@@ -603,7 +603,7 @@ def _pipeline_off_node():
         p = dataclasses.replace(plant, scenarios={**plant.scenarios, "off-node": moved})
         names, data = simulate(p, "off-node").columns()
         est = {f.name: f.percent for f in invert(plant, DataTable(tuple(names), data, scenario),
-                                                 measure=OFF_NODE_MEASURED).faults}
+                                                 InvertOptions(measure=OFF_NODE_MEASURED)).faults}
         created = {k: float(v.value) for k, v in sc.faults.items()}
         same_order += _rank(est)[:len(created)] == _rank(created)
         for leak in sorted(set(table) | {k for k, v in est.items() if v >= 0.5}):
