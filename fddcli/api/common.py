@@ -78,3 +78,22 @@ def open_first_block(stack, output, fmt):
             out.append(stack.enter_context(open_table(output, list(columns), fmt)))
         out[0].write(block)
     return write
+
+
+def options_of(cls, options, fields: dict):
+    """A command's option object: ``options`` (a ``cls``) or ``cls(**fields)``, not both."""
+    if options is None:
+        return cls(**fields)
+    if fields:
+        raise TypeError(f"give either options or the fields of {cls.__name__}, not both")
+    return options
+
+
+def table_chunks(data, whole: bool, chunk_rows: int = 65536, follow: bool = False):
+    """The tables a stream runs over: ``data`` as one block (``whole``, or already in memory),
+    else a path or '-' read ``chunk_rows`` rows at a time (with ``follow``, as lines arrive)."""
+    from ..data import iter_table_chunks
+
+    if whole or not isinstance(data, (str, os.PathLike)):
+        return [as_table(data)]
+    return iter_table_chunks(str(data), chunk_rows, follow=follow)
