@@ -25,7 +25,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .mso import _plus
+from .dm import matching
+from .mso import _mask, _plus, _plus_without
 
 
 def reduce_to_mso(rows: Sequence[Sequence[int]], model: Sequence[int], keep: set) -> tuple[int, ...]:
@@ -38,18 +39,24 @@ def reduce_to_mso(rows: Sequence[Sequence[int]], model: Sequence[int], keep: set
     keep : equations of which the result must hold one (a fault's equations).
 
     Each step removes the equation whose removal leaves the smallest
-    over-determined part still meeting ``keep`` (the lowest index on a tie).
+    over-determined part still meeting ``keep`` (the lowest index on a tie);
+    the parts come from one maximum matching carried from step to step
+    (:func:`fddcli.structure.mso._plus_without`: one augmenting path each).
     """
     m = sorted(model)
-    while len(m) - len({x for e in m for x in rows[e]}) > 1:
+    row_match, col_match = matching([rows[e] for e in m])
+    part = {e: _mask(rows[e]) for e in m}
+    rm = {e: row_match[i] for i, e in enumerate(m)}
+    cm = {c: m[i] for c, i in col_match.items()}
+    while sum(1 for c in rm.values() if c < 0) > 1:
         best = None
-        for e in m:
-            rest = [r for r in m if r != e]
-            part = [rest[i] for i in _plus([rows[r] for r in rest])]
-            if keep.intersection(part) and (best is None or len(part) < len(best)):
-                best = part
-        m = best
-    return tuple(m)
+        for e in sorted(part):
+            kept, rm2, cm2 = _plus_without(part, rm, cm, e)
+            if keep.intersection(kept) and (best is None or len(kept) < len(best[0])):
+                best = kept, rm2, cm2
+        kept, rm, cm = best
+        part = {r: part[r] for r in kept}
+    return tuple(sorted(part))
 
 
 def targeted_sets(s, detect: Sequence[bool], isolable: np.ndarray) -> list[tuple[int, ...]]:
