@@ -48,7 +48,6 @@ PENDING: dict[str, str] = {
     "fddcli/cli/extract_cmd.py::_options": "fdd extract's options, one by one into ExtractOptions (diagnose stream)",
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
-    "fddcli/compile/lower.py::lower": "MATLAB-semantics lowering (compile stream), 103 lines",
     "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
     "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
     "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,

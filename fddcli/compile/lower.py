@@ -15,6 +15,24 @@ def _hedge_curve(values: np.ndarray, hedges: tuple[str, ...]) -> np.ndarray:
     return out
 
 
+def _hedge_codes(hedged) -> np.ndarray:
+    """Per hedged literal slot its hedge codes, outermost first, padded with 0."""
+    codes = np.zeros((max(len(hedged), 1), max([len(k[1]) for k in hedged] + [1])), dtype=np.int64)
+    for i, (_, hs) in enumerate(hedged):
+        codes[i, : len(hs)] = [HEDGE_CODE[h] for h in hs]
+    return codes
+
+
+def _term_trap(t_shape: list[int], t_params: list[list[float]]) -> np.ndarray:
+    """Per input term (a, b, c, d, b - a, d - c) of its triangle or trapezoid (zeros for other shapes)."""
+    trap = np.zeros((max(len(t_shape), 1), 6))
+    for t, (shape, p) in enumerate(zip(t_shape, t_params)):
+        if shape in (SHAPE_CODE["trimf"], SHAPE_CODE["trapmf"]):
+            a, b, c, d = (p[0], p[1], p[1], p[2]) if shape == SHAPE_CODE["trimf"] else p[:4]
+            trap[t] = [a, b, c, d, b - a, d - c]
+    return trap
+
+
 def lower(system, rules) -> RuleBaseIR:
     """Lower ``system`` (a :class:`~fddcli.spec.fuzzy.System`) and its resolved ``rules``.
 
@@ -82,10 +100,6 @@ def lower(system, rules) -> RuleBaseIR:
         nz = np.flatnonzero(v > 0)
         lo[c], hi[c] = (nz[0], nz[-1] + 1) if nz.size else (0, 0)
 
-    max_h = max([len(k[1]) for k in hedged] + [1])
-    hedged_codes = np.zeros((max(len(hedged), 1), max_h), dtype=np.int64)
-    for i, (_, hs) in enumerate(hedged):
-        hedged_codes[i, : len(hs)] = [HEDGE_CODE[h] for h in hs]
     max_a = max([len(r) for r in rule_lits] + [1])
     lits = np.empty((max_a, len(rule_lits)), dtype=np.int64)
     for r, ids in enumerate(rule_lits):
@@ -97,12 +111,6 @@ def lower(system, rules) -> RuleBaseIR:
     first_rules = np.array(order, dtype=np.int64)
     first_ptr = np.searchsorted(lits[0, first_rules] if n_and else np.zeros(0, dtype=np.int64),
                                 np.arange(n_slots + 1), side="left").astype(np.int64)
-    trap = np.zeros((max(n_terms, 1), 6))
-    for t in range(n_terms):
-        if t_shape[t] in (SHAPE_CODE["trimf"], SHAPE_CODE["trapmf"]):
-            p = t_params[t]
-            a, b, c, d = (p[0], p[1], p[1], p[2]) if t_shape[t] == SHAPE_CODE["trimf"] else p[:4]
-            trap[t] = [a, b, c, d, b - a, d - c]
     return RuleBaseIR(
         n_inputs=n_in, n_outputs=n_out, sugeno=sugeno,
         and_code=AND_CODES[system.and_method], or_code=OR_CODES[system.or_method],
@@ -110,11 +118,11 @@ def lower(system, rules) -> RuleBaseIR:
         defuzz_code=DEFUZZ_CODES[system.defuzzification],
         term_input=np.array(t_input, dtype=np.int64), term_shape=np.array(t_shape, dtype=np.int64),
         term_params=np.array(t_params, dtype=np.float64).reshape(-1, 4),
-        hedged_term=np.array([k[0] for k in hedged], dtype=np.int64), hedged_codes=hedged_codes,
+        hedged_term=np.array([k[0] for k in hedged], dtype=np.int64), hedged_codes=_hedge_codes(hedged),
         rule_lits=lits, rule_conn=np.array(rule_conn, dtype=np.int64),
         rule_weight=np.array(rule_weight, dtype=np.float64),
         rule_cons=np.array(rule_cons, dtype=np.int64).reshape(len(rules), n_out),
         curve_output=c_out, curve_values=values, curve_lo=lo, curve_hi=hi, curve_coef=coef,
-        first_ptr=first_ptr, first_rules=first_rules, term_trap=trap,
+        first_ptr=first_ptr, first_rules=first_rules, term_trap=_term_trap(t_shape, t_params),
         universe=universe, out_default=np.array([(v.range[0] + v.range[1]) / 2 for v in system.outputs]),
     )
