@@ -75,7 +75,8 @@ def residuals(
     raw: bool = typer.Option(False, "--raw", help="Write y − ŷ in output units (no normalisation into [−1, 1])."),
     mso: Optional[List[str]] = typer.Option(None, "--mso", metavar="NAME",
                                             help="structural: an MSO set by name (MSO1, ... as 'fdd structure mso' "
-                                                 "numbers them); repeatable (default: the first minimal selection "
+                                                 "numbers them; T1, ... of a static plant as 'fdd structure resgen' "
+                                                 "prints them); repeatable (default: the first minimal selection "
                                                  "keeping the sets' isolability)."),
     as_json: bool = typer.Option(False, "--json",
                                  help="structural: print the residuals, their fault signature matrix and "

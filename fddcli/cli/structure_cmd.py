@@ -213,7 +213,9 @@ def resgen_cmd(
     spec: str = SPEC,
     mso: Optional[list[str]] = typer.Option(None, "--mso", metavar="NAME",
                                             help="An MSO set by name (MSO1, ...) as 'fdd structure mso' numbers "
-                                                 "them; repeatable (default: a minimal selection)."),
+                                                 "them, for a static plant (a network) T1, ... as the default "
+                                                 "selection names the sets it finds; repeatable (default: a "
+                                                 "minimal selection)."),
     causality: str = typer.Option("int", "--causality", help="int (integrate the states, default), der or mixed."),
     unknown: Optional[list[str]] = UNKNOWN,
     json_: bool = JSON,
