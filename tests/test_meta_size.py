@@ -35,7 +35,6 @@ PENDING: dict[str, str] = {
     "fddcli/api/detection.py::_write_fdeds_residuals": "API keyword options (10)",
     "fddcli/api/detection.py::residuals": "API keyword options (12)",
     "fddcli/api/detection.py::write_residuals": "API keyword options (15)",
-    "fddcli/api/monitoring.py::monitor": "API keyword options (10)",
     "fddcli/api/plants.py::simulate": "API keyword options (11)",
     "fddcli/api/plants.py::write_simulation": "API keyword options (14)",
     "fddcli/api/tune.py::_run": "API keyword options (10)",

@@ -1,12 +1,12 @@
 """PCA monitoring (``fdd pca fit/show``, ``fdd detect``), eqs 2-11 to 2-15."""
 from __future__ import annotations
 
-import os
-from typing import Sequence
+from dataclasses import dataclass
+from typing import Literal, Sequence
 
-from ..errors import DataError, Named, OptionError
+from ..errors import DataError, Named, OptionError, UsageError
 from ..resources import spec_path
-from .common import LoadCache, as_table, cached, input_name, is_loaded
+from .common import LoadCache, as_table, cached, input_name, is_loaded, options_of, table_chunks
 from ..detect.results import Detection, MonitorSummary
 
 
@@ -89,27 +89,51 @@ def _check_monitor_columns(header: tuple[str, ...], model, file: str, ignored: l
     return [header.index(c) for c in model.columns]
 
 
-def monitor(monitor, data, statistic: str = "either", persist: int = 1, *, chunk_rows: int = 65536,
-            out=None, output=False, fmt: str | None = None, follow: bool = False,
-            cache: LoadCache | None = None) -> Detection:
-    """Stream data through a PCA monitor (``fdd detect``, section 2.4.3.2).
+@dataclass(frozen=True, kw_only=True)
+class MonitorOptions:
+    """How :func:`monitor` runs (``fdd detect``): the alarm ``statistic`` ('t2', 'spe', 'either' or
+    'both' exceeding its limit) after ``persist`` consecutive exceedances, the output format ``fmt``
+    and, for a streamed run, ``chunk_rows`` per chunk and ``follow`` (hand each row on as it
+    arrives); a bad value raises OptionError or UsageError naming the parameter."""
 
-    ``data`` is a path or '-' (read ``chunk_rows`` rows at a time), a Table or
-    (columns, array). Per-sample Hotelling T², SPE, their limits and an alarm,
-    written chunk by chunk to ``output`` (a path, ``None`` for stdout; ``False``:
-    nothing) in ``fmt``, or to ``out`` (a text stream) as CSV. ``cache``: see :func:`load_monitor`.
+    statistic: Literal["t2", "spe", "either", "both"] = "either"
+    persist: int = 1
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def __post_init__(self):
+        from ..data import check_format
+        from ..detect.stream import STATISTICS
+
+        check_format(self.fmt)
+        if self.statistic not in STATISTICS:
+            raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{self.statistic}'", "statistic")
+        for name in ("persist", "chunk_rows"):
+            if getattr(self, name) < 1:
+                raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(self, name)}'", name))
+
+
+def monitor(monitor, data, output=None, *, options: MonitorOptions | None = None, cache: LoadCache | None = None,
+            **fields) -> Detection:
+    """Run data through a PCA monitor (``fdd detect``, section 2.4.3.2): per-sample Hotelling T²,
+    SPE, their limits and an alarm, summarised as a :class:`~fddcli.detect.results.Detection`.
+
+    ``options`` is a :class:`MonitorOptions`, or its fields are given as keywords (``statistic``,
+    ``persist``, ``fmt``, ``chunk_rows``, ``follow``). ``data`` is a path or '-', a Table or
+    (columns, array). Without ``output`` the whole table is one block and nothing is written; with
+    ``output`` (a path, '-' for stdout, ``False`` for nothing, or a text stream taking CSV) a path or
+    '-' is read ``chunk_rows`` rows at a time and the per-sample rows written as they go.
+    ``cache``: see :func:`load_monitor`.
     """
-    from ..data import iter_table_chunks
-    from ..detect.stream import STATISTICS, MonitorStream, detection, stream_detect
+    from ..detect.stream import MonitorStream, detection, stream_detect
 
-    if statistic not in STATISTICS:
-        raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{statistic}'", "statistic")
+    opts = options_of(MonitorOptions, options, fields)
     name = input_name(monitor, "<monitor>")
     model = load_monitor(monitor, cache=cache)
-    stream = MonitorStream(model, statistic, persist)
-    chunks = ([as_table(data)] if not isinstance(data, (str, os.PathLike))
-              else iter_table_chunks(str(data), chunk_rows, follow=follow))
+    stream = MonitorStream(model, opts.statistic, opts.persist)
+    whole = output is None
     ignored: list[str] = []
-    file = stream_detect(stream, chunks, out if out is not None else output, fmt, follow,
-                         lambda header, where: _check_monitor_columns(header, model, where, ignored))
+    file = stream_detect(stream, table_chunks(data, whole, opts.chunk_rows, opts.follow), False if whole else output,
+                         opts.fmt, opts.follow, lambda header, where: _check_monitor_columns(header, model, where, ignored))
     return detection(stream, file if file is not None else input_name(data, "<table>"), name, ignored)

@@ -36,16 +36,16 @@ def detect(
     from ..data.sidecar import write_sidecar
     from .output import emit_json, options
 
+    fields = {"statistic": statistic, "persist": persist, "fmt": check_format(fmt), "chunk_rows": chunk_rows,
+              "follow": follow}
     if fleet_mode(data):
         from ..runtime.tasks import DetectOptions
 
-        opts = DetectOptions(monitor, statistic, persist, exit_zero, check_format(fmt), chunk_rows, follow)
-        return run_fleet(opts, data, output, exit_zero, workers, scheduler, as_json)
-    data = data[0]
+        return run_fleet(DetectOptions(monitor, tuple(fields.items()), exit_zero), data, output, exit_zero, workers,
+                         scheduler, as_json)
     write_csv = output is not None or not as_json
     with options():
-        res = run_monitor(monitor, data, statistic, persist, chunk_rows=chunk_rows,
-                          output=output if write_csv else False, fmt=check_format(fmt), follow=follow)
+        res = run_monitor(monitor, data[0], (output or "-") if write_csv else False, **fields)
     ignored = res.ignored if isinstance(res.ignored, list) else []
     if ignored:
         warn(f"ignored {len(ignored)} column{'s' * (len(ignored) != 1)} the monitor was not fitted on: "

@@ -95,29 +95,27 @@ def _listed(values):
 
 @dataclass(frozen=True)
 class DetectOptions:
-    """``fdd detect``: the PCA monitor, the alarm statistic and persistence, and the data options."""
+    """``fdd detect``: the PCA monitor, the fields of the command's
+    :class:`~fddcli.api.monitoring.MonitorOptions` and whether an alarm still exits 0. Each asset
+    builds the option object, so a bad option is each asset's error line, as its single run gives."""
 
     command: ClassVar[str] = "detect"
     reports_rows: ClassVar[bool] = True
     bridges_options: ClassVar[bool] = True
 
     monitor: str
-    statistic: str = "either"
-    persist: int = 1
+    fields: tuple[tuple[str, object], ...] = ()  # (name, value) of MonitorOptions
     exit_zero: bool = False
-    fmt: str | None = None
-    chunk_rows: int = 65536
-    follow: bool = False
 
     def run(self, path: str, out: str | None, cache=None) -> Outcome:
         from ..api import monitor
+        from ..api.monitoring import MonitorOptions
         from ..data.sidecar import write_sidecar
 
-        res = monitor(self.monitor, path, self.statistic, self.persist, chunk_rows=self.chunk_rows,
-                      output=out if out else False, fmt=self.fmt, follow=self.follow, cache=cache)
+        res = monitor(self.monitor, path, out or False, options=MonitorOptions(**dict(self.fields)), cache=cache)
         if out:
-            write_sidecar(out, "detect", command="detect", monitor=self.monitor, statistic=self.statistic,
-                          persist=self.persist)
+            write_sidecar(out, "detect", command="detect", monitor=self.monitor, statistic=res.statistic,
+                          persist=res.persist)
         faults = ()
         if res.first_alarm is not None:
             faults = ({"name": "pca-alarm", "degree": None, "first_time": _finite(res.first_alarm.time), "rank": 1},)
