@@ -74,3 +74,18 @@ def test_dense_rewritten_cells_take_the_text_columns_way():
     data = np.round(rng.standard_normal((2000, 3)) * 4) / rng.choice([1.0, 2.0, 1e5], (2000, 3))
     for styles in (["repr"] * 3, ["number"] * 3, ["number", "repr", "number"]):
         assert rows_text(data, styles) == _cells(data, styles)
+
+
+def test_many_spliced_rows_are_written_by_polars_too():
+    # more rewritten rows than Python formats alone (_PYTHON_CELLS cells), fewer than the text columns way
+    import polars  # noqa: F401  (loaded: rows_text writes through it, as for a large output)
+
+    from fddcli.data.text import _PYTHON_CELLS, _SPLICE_MAX
+
+    rng = np.random.default_rng(5)
+    data = rng.standard_normal((20_000, 4))
+    rows = rng.choice(data.shape[0], 2_500, replace=False)
+    data[rows, rng.integers(0, 4, rows.size)] = rng.choice([1.5e-05, 3.0, -2.5e-07, np.nan], rows.size)
+    assert _PYTHON_CELLS < rows.size * 4 and rows.size < _SPLICE_MAX * data.shape[0]
+    for styles in (["repr"] * 4, ["number"] * 4):
+        assert rows_text(data, styles) == _cells(data, styles)

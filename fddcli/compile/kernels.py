@@ -21,10 +21,14 @@ slow interpreter the tests compare against).
 """
 from __future__ import annotations
 
-import numba
-import numpy as np
+from .blas import blas_without_linalg
 
-from .membership import hedge, jit_ready, membership
+blas_without_linalg()  # before numba's first compiled call
+
+import numba  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .membership import hedge, jit_ready, membership  # noqa: E402
 
 jit_ready()
 

@@ -213,15 +213,22 @@ def rows_text(data, styles, sep: str = ",") -> bytes:
         return _write_frame([column_series(data[:, j], st) for j, st in enumerate(styles)], sep)
     text = _write_frame(fast, sep)
     sub = data[rows]
-    fixed = _write_frame([column_series(sub[:, j], st) for j, st in enumerate(styles)], sep)
-    starts, ends = _line_bounds(text)
-    fstarts, fends = _line_bounds(fixed)
-    view, fview = memoryview(text), memoryview(fixed)
+    if sub.size <= _PYTHON_CELLS:  # a few cells: Python's own text (a polars call costs more)
+        lines = [(line + "\n").encode() for line in map(sep.join, zip(*(_python_column(sub[:, j], st)
+                                                                        for j, st in enumerate(styles))))]
+    else:
+        fixed = _write_frame([column_series(sub[:, j], st) for j, st in enumerate(styles)], sep)
+        fstarts, fends = _line_bounds(fixed)
+        fview = memoryview(fixed)
+        lines = [fview[lo:hi] for lo, hi in zip(fstarts.tolist(), fends.tolist())]
+    ends = np.flatnonzero(np.frombuffer(text, dtype=np.uint8) == 10) + 1  # past each line's newline
+    starts = np.where(rows > 0, ends[rows - 1], 0)
+    view = memoryview(text)
     parts = []
     prev = 0
-    for lo, hi, flo, fhi in zip(starts[rows].tolist(), ends[rows].tolist(), fstarts.tolist(), fends.tolist()):
+    for lo, hi, line in zip(starts.tolist(), ends[rows].tolist(), lines):
         parts.append(view[prev:lo])
-        parts.append(fview[flo:fhi])
+        parts.append(line)
         prev = hi
     parts.append(view[prev:])
     return b"".join(parts)
