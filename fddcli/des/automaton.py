@@ -65,16 +65,11 @@ class Automaton:
         'max-min' or 'max-product' (eq 4-1 and Example 4.5).
     kind : str
         'des', 'fdes' or 'fdeds'.
-    dt, integrator : float, str
-        An ``fdeds`` model's step and integrator (eq 4-17 or 4-20).
-    sites : dict of str to tuple of str, or None
-        The ``sites`` section: each site's observed events.
-    abstraction : Abstraction or None
-        The plant abstraction the structure came from.
-    rules : BoundRules or None
-        An ``fdeds`` model's compiled rule base, bound to events and places.
-    gen_flags : dict of str to str
-        A libFAUDES file's state flags, written back by ``to_gen``.
+    dt, integrator, rules : float, str, BoundRules or None
+        An ``fdeds`` model's step, integrator (eq 4-17 or 4-20) and bound rule base.
+    sites, abstraction, gen_flags
+        The spec's ``sites`` (site -> its events), the abstraction its structure came from, and a
+        libFAUDES file's event flags (written back by ``to_gen``).
     sparse : tuple of three int64 arrays, or None
         Crisp edge list ``(src, event, dst)`` without repeats, ordered by event, source, target.
     """

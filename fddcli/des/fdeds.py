@@ -80,35 +80,32 @@ def check_rules(loaded, places: list[str], events: list[str]) -> list[Issue]:
                    smap.span(("rules", "system")))
         return issues.issues
     inputs, outputs = [v.name for v in systems[name].system.inputs], [v.name for v in systems[name].system.outputs]
+    for var in _unbound(rules, (("events", "E502", events), ("places", "E501", places)), inputs, "input", name,
+                        smap, issues):
+        issues.add("E509", f"rule input '{var}' is bound to neither an event nor a place; "
+                   "list it under 'rules.events' or 'rules.places'", smap.key_span(("rules",)))
+    for var in _unbound(rules, (("changes", "E501", places),), outputs, "output", name, smap, issues):
+        issues.add("E509", f"rule output '{var}' gives the change of no place; map it under 'rules.changes'",
+                   smap.key_span(("rules", "changes")))
+    return issues.issues
+
+
+def _unbound(rules, sections, variables: list[str], role: str, name: str, smap, issues: IssueList) -> list[str]:
+    """The ``variables`` (the system's inputs or outputs) that no entry of ``sections`` binds, each
+    ``(section, code, names)``; every entry naming no such variable or no such event or place is an issue."""
     bound = set()
-    for section, code, names in (("events", "E502", events), ("places", "E501", places)):
+    for section, code, names in sections:
         binding = getattr(rules, section)
         for var, target in _pairs(binding):
             where = smap.span(("rules", section, var) if isinstance(binding, dict) else ("rules", section))
-            if var not in inputs:
-                issues.add("E509", f"rule system '{name}' has no input '{var}'{did_you_mean(var, inputs)}", where)
+            if var not in variables:
+                issues.add("E509", f"rule system '{name}' has no {role} '{var}'{did_you_mean(var, variables)}", where)
             elif target not in names:
-                issues.add(code, f"unknown {section[:-1]} '{target}'{did_you_mean(target, names)}", where)
+                issues.add(code, f"unknown {'event' if code == 'E502' else 'place'} '{target}'"
+                                 f"{did_you_mean(target, names)}", where)
             else:
                 bound.add(var)
-    for var in inputs:
-        if var not in bound:
-            issues.add("E509", f"rule input '{var}' is bound to neither an event nor a place; "
-                       "list it under 'rules.events' or 'rules.places'", smap.key_span(("rules",)))
-    bound = set()
-    for var, place in _pairs(rules.changes):
-        where = smap.span(("rules", "changes", var) if isinstance(rules.changes, dict) else ("rules", "changes"))
-        if var not in outputs:
-            issues.add("E509", f"rule system '{name}' has no output '{var}'{did_you_mean(var, outputs)}", where)
-        elif place not in places:
-            issues.add("E501", f"unknown place '{place}'{did_you_mean(place, places)}", where)
-        else:
-            bound.add(var)
-    for var in outputs:
-        if var not in bound:
-            issues.add("E509", f"rule output '{var}' gives the change of no place; map it under 'rules.changes'",
-                       smap.key_span(("rules", "changes")))
-    return issues.issues
+    return [v for v in variables if v not in bound]
 
 
 def bind_rules(loaded, places: list[str], events: list[str]) -> BoundRules:
