@@ -37,9 +37,6 @@ PENDING: dict[str, str] = {
     "fddcli/api/detection.py::write_residuals": "API keyword options (15)",
     "fddcli/api/plants.py::simulate": "API keyword options (11)",
     "fddcli/api/plants.py::write_simulation": "API keyword options (14)",
-    "fddcli/api/tune.py::_run": "API keyword options (10)",
-    "fddcli/api/tune.py::tune": "API keyword options (13), 106 lines",
-    "fddcli/api/tune.py::tune_diagnoser": "API keyword options (20)",
     # command-line helpers and command bodies of other streams' commands
     "fddcli/cli/consistency.py::run_consistency": "fdd diagnose's options passed on (diagnose stream)",
     "fddcli/cli/diagnose_cmd.py::register": "fdd diagnose's command (diagnose stream), 121 lines",
@@ -50,7 +47,6 @@ PENDING: dict[str, str] = {
     "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
     "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
     "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,
-    "fddcli/diagnose/tune.py::tune_extraction": "diagnose stream (10)",
     "fddcli/des/observability.py::alpha_beta": "observability's run loop (streamed observability), 11",
     "fddcli/des/observability.py::observability_stream": "observability's run loop (streamed observability), 10",
     "fddcli/simulate/run.py::integrate_segments": "simulate stream (11)",

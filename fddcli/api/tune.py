@@ -4,21 +4,11 @@ from __future__ import annotations
 import os
 from typing import Any, Callable, Literal, Sequence
 
+from ..diagnose.tune import DiagnoserTuneOptions
 from ..errors import DataError, Named, OptionError, UsageError
+from ..tune.options import FLAGS, TuneOptions, named
 from .model import Result, meta
 from .results import MODELS, result
-
-#: the command-line options whose names differ from the parameters of :func:`tune` / :func:`tune_diagnoser`
-FLAGS = {"parts": "--tune", "targets": "--target", "noise": "--train-noise"}
-
-
-def _named(text: str, *names: str) -> Named:
-    """An error message naming parameters of this module's functions (their options on the command line)."""
-    return Named(text, *names, flags=FLAGS)
-
-METHODS = ("lse", "anfis", "de", "anneal", "powell")
-#: epochs (generations, iterations, sweeps) when none are given
-DEFAULT_EPOCHS = {"lse": 1, "anfis": 10, "de": 30, "anneal": 100, "powell": 20}
 
 
 @result
@@ -100,7 +90,7 @@ def _finite(table, names: Sequence[str]):
     return A
 
 
-def _load(rules, init, table, inputs, targets, system, seed):
+def _load(rules, table, options: TuneOptions):
     from ..compile.check import check_fuzzy, load_fuzzy
     from ..resources import spec_path
     from ..source import SourceMap
@@ -108,13 +98,11 @@ def _load(rules, init, table, inputs, targets, system, seed):
     from ..tune.init import initial_system
     from .rules import pick_system
 
+    init, targets = options.init, list(options.targets)
     if init is not None:
-        if len(targets) != 1:
-            raise OptionError(_named(f"{{init}} makes a rule base with one output, but {len(targets)} targets were "
-                                     "given; give one {targets}", "init", "targets"), "targets", FLAGS["targets"])
-        names = list(inputs) if inputs else [c for c in table.columns if c not in targets and c != "time"]
+        names = list(options.inputs) if options.inputs else [c for c in table.columns if c not in targets and c != "time"]
         X = _finite(table, names)
-        tree = initial_system(init, X, _finite(table, targets)[:, 0], names, targets[0], seed)
+        tree = initial_system(init, X, _finite(table, targets)[:, 0], names, targets[0], options.seed)
         loaded = load_tree(tree, SourceMap("<init>"), ("fuzzy",))
         return loaded.model, check_fuzzy(loaded)["tuned"], f"--init {init}"
     if rules is None:
@@ -122,33 +110,27 @@ def _load(rules, init, table, inputs, targets, system, seed):
                                "data", "init"))
     path = spec_path(rules)
     loaded = load_fuzzy(path)
-    return loaded.model, pick_system(check_fuzzy(loaded), system, path), os.fspath(rules)
+    return loaded.model, pick_system(check_fuzzy(loaded), options.system, path), os.fspath(rules)
 
 
-def _check_options(method, parts, checked, kfold, validation):
+def _check_rule_base(options: TuneOptions, checked):
+    """What ``options.method`` and ``options.parts`` need of the rule base ``checked``."""
     from ..tune.init import MAX_RULES
-    from ..tune.params import PARTS
 
-    if method not in METHODS:
-        raise OptionError(f"expected one of {', '.join(METHODS)}, but found '{method}'", "method")
-    bad = [p for p in parts if p not in PARTS]
-    if bad or not parts:
-        raise OptionError(f"expected a comma-separated subset of {', '.join(PARTS)}, but found "
-                          f"'{','.join(parts)}'", "parts", FLAGS["parts"])
-    sysm = checked.system
+    method, parts, sysm = options.method, options.parts, checked.system
     if sysm.semantics != "matlab":
         raise UsageError(f"rule set '{checked.name}' has fuzzylite semantics; fdd tunes MATLAB-semantics rule "
                          "bases (YAML or .fis), and writes the result as .fll if you want one")
     if method in ("lse", "anfis"):
         if sysm.type != "sugeno":
-            raise OptionError(_named(f"{{method}} {method} tunes Sugeno rule bases, but '{checked.name}' is Mamdani; "
-                                     "use {method} de, anneal or powell", "method"), "method")
+            raise OptionError(named(f"{{method}} {method} tunes Sugeno rule bases, but '{checked.name}' is Mamdani; "
+                                    "use {method} de, anneal or powell", "method"), "method")
         if "weights" in parts:
-            raise OptionError(_named(f"{{method}} {method} does not tune rule weights; use de, anneal or powell",
-                                     "method"), "parts", FLAGS["parts"])
-        if method == "lse" and parts != ["consequents"]:
-            raise OptionError(_named("{method} lse solves the consequents only; give {parts} consequents, or use "
-                                     "{method} anfis to tune the membership functions too", "method", "parts"),
+            raise OptionError(named(f"{{method}} {method} does not tune rule weights; use de, anneal or powell",
+                                    "method"), "parts", FLAGS["parts"])
+        if method == "lse" and parts != ("consequents",):
+            raise OptionError(named("{method} lse solves the consequents only; give {parts} consequents, or use "
+                                    "{method} anfis to tune the membership functions too", "method", "parts"),
                               "parts", FLAGS["parts"])
         if "mf" in parts:
             from ..tune.gradients import DIFFERENTIABLE
@@ -156,31 +138,28 @@ def _check_options(method, parts, checked, kfold, validation):
             for var in sysm.inputs:
                 for t in var.terms:
                     if t.mf not in DIFFERENTIABLE:
-                        raise OptionError(_named(f"input '{var.name}' term '{t.name}' ('{t.mf}') has no "
-                                                 "derivative; use {method} de, anneal or powell", "method"), "method")
+                        raise OptionError(named(f"input '{var.name}' term '{t.name}' ('{t.mf}') has no "
+                                                "derivative; use {method} de, anneal or powell", "method"), "method")
     if len(checked.rules) > MAX_RULES:
-        raise UsageError(_named(f"rule set '{checked.name}' has {len(checked.rules)} rules, more than the {MAX_RULES} "
-                                "fdd tunes; tune a smaller rule base (fewer terms per input, or {init} clusters:K)",
-                                "init"))
-    if kfold is not None and validation is not None:
-        raise OptionError(_named("give {validation} FILE or {kfold} K, not both", "validation", "kfold"), "kfold")
-    if kfold is not None and kfold < 2:
-        raise OptionError(_named(f"{{kfold}} needs at least 2 folds, but found {kfold}", "kfold"), "kfold")
+        raise UsageError(named(f"rule set '{checked.name}' has {len(checked.rules)} rules, more than the {MAX_RULES} "
+                               "fdd tunes; tune a smaller rule base (fewer terms per input, or {init} clusters:K)",
+                               "init"))
 
 
-def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
-    """One tuning run: ``(system, rules, history, chosen, theta_moved)``."""
+def _run(options: TuneOptions, system, rules, X, Y, epochs, check, progress):
+    """One tuning run: ``(system, rules, history, chosen)``."""
     from ..tune import anfis, lse, search
     from ..tune.firing import Structure, sugeno_outputs
     from ..tune.params import Parametrisation
 
+    method, parts = options.method, options.parts
     if method in ("lse", "anfis"):
         structure = Structure.of(system, rules)
         n_par = sum(len(t.params) for v in system.outputs for t in v.terms)
         if n_par > X.shape[0]:
-            raise UsageError(_named(f"the least-squares step has {n_par} consequent parameters but only {X.shape[0]} "
-                                    "training rows; give more data, or a smaller rule base (fewer terms per input, "
-                                    "{init} clusters:K)", "init"))
+            raise UsageError(named(f"the least-squares step has {n_par} consequent parameters but only {X.shape[0]} "
+                                   "training rows; give more data, or a smaller rule base (fewer terms per input, "
+                                   "{init} clusters:K)", "init"))
         if method == "lse":
             tuned = anfis.with_consequents(system, lse.solve(system, structure, X, Y))
             trn = anfis.rmse(Y, sugeno_outputs(tuned, structure, X))
@@ -192,11 +171,11 @@ def _run(method, parts, system, rules, X, Y, epochs, seed, check, progress):
         hybrid = anfis.Hybrid(epochs, consequents="consequents" in parts, premises="mf" in parts)
         tuned, history, chosen, _, _ = anfis.train(system, rules, X, Y, hybrid, check=check, progress=progress)
         return tuned, tuple(rules), history, chosen
-    par = Parametrisation(system, rules, parts)
+    par = Parametrisation(system, rules, list(parts))
     if par.size == 0:
-        raise OptionError(_named(f"{{parts}} {','.join(parts)} selects no parameter of '{system}'", "parts"), "parts",
+        raise OptionError(named(f"{{parts}} {','.join(parts)} selects no parameter of '{system}'", "parts"), "parts",
                           FLAGS["parts"])
-    theta, history, chosen = search.optimise(par, X, Y, method, epochs, seed, check=check, progress=progress)
+    theta, history, chosen = search.optimise(par, X, Y, method, epochs, options.seed, check=check, progress=progress)
     tuned, new_rules = par.apply(theta)
     return tuned, new_rules, history, chosen
 
@@ -213,10 +192,26 @@ def _moved(before_sys, before_rules, after_sys, after_rules) -> list[MovedParame
             for k in np.flatnonzero(np.abs(b.x0 - a.x0) > 1e-12 * scale)]
 
 
-def tune(rules, data, targets: Sequence[str], *, inputs: Sequence[str] | None = None, method: str = "anfis",
-         parts: Sequence[str] = ("mf", "consequents"), epochs: int | None = None, validation=None,
-         kfold: int | None = None, seed: int = 0, init: str | None = None, system: str | None = None,
-         progress: Callable | None = None) -> Tuning:
+def _cross_validated(options: TuneOptions, checked, X, Y) -> list[float]:
+    """``options.kfold``: the mean validation RMSE over the folds (consecutive rows) per epoch."""
+    import numpy as np
+
+    kfold = options.kfold
+    if kfold > X.shape[0]:
+        raise OptionError(named(f"{{kfold}} {kfold} needs at least {kfold} rows, but the data has "
+                                f"{X.shape[0]}", "kfold"), "kfold")
+    curves = []
+    for held in np.array_split(np.arange(X.shape[0]), kfold):
+        keep = np.setdiff1d(np.arange(X.shape[0]), held)
+        _, _, hist, _ = _run(options, checked.system, checked.rules, X[keep], Y[keep], options.n_epochs,
+                             (X[held], Y[held]), None)
+        curves.append([e.validation for e in hist])
+    length = min(len(c) for c in curves)
+    return [float(v) for v in np.mean([c[:length] for c in curves], axis=0)]
+
+
+def tune(rules, data, targets: Sequence[str] = (), *, options: TuneOptions | None = None,
+         progress: Callable | None = None, **fields) -> Tuning:
     """Tune a rule base's parameters to data (``fdd rules tune``).
 
     Parameters
@@ -226,32 +221,10 @@ def tune(rules, data, targets: Sequence[str], *, inputs: Sequence[str] | None = 
     data : str, Path, Table or (columns, array)
         Training rows: the input columns and the ``targets``.
     targets : sequence of str
-        One column per output variable, in the system's order.
-    inputs : sequence of str, optional
-        The columns feeding the input variables, in order (default: columns
-        named as the inputs; with ``init``, every column but the targets and
-        ``time``).
-    method : {'lse', 'anfis', 'de', 'anneal', 'powell'}
-        :mod:`fddcli.tune.lse`, :mod:`fddcli.tune.anfis` or
-        :mod:`fddcli.tune.search`.
-    parts : sequence of {'mf', 'consequents', 'weights'}
-        What to tune (:mod:`fddcli.tune.params`).
-    epochs : int, optional
-        Epochs, generations, iterations or sweeps (:data:`DEFAULT_EPOCHS`).
-    validation : data, optional
-        Validation rows: the returned rule base is the epoch with the least
-        validation error (MATLAB ``anfis``'s check set).
-    kfold : int, optional
-        Choose the number of epochs by K-fold cross-validation over the
-        training rows (folds of consecutive rows), then tune on all of them
-        for that many epochs.
-    seed : int
-        Seed of ``de``/``anneal`` and of the c-means start.
-    init : str, optional
-        ``grid:N[,SHAPE]`` or ``clusters:K``: make the rule base from the data
-        (:mod:`fddcli.tune.init`).
-    system : str, optional
-        The rule set to tune when the file holds several.
+        One column per output variable, in the system's order (a field of the options).
+    options : :class:`~fddcli.tune.options.TuneOptions`, or its fields as keywords
+        (``inputs``, ``method``, ``parts``, ``epochs``, ``validation``, ``kfold``, ``seed``,
+        ``init``, ``system``).
     progress : callable, optional
         Called with each epoch (``epoch``, ``training``, ``validation``, ``step``).
 
@@ -264,58 +237,40 @@ def tune(rules, data, targets: Sequence[str], *, inputs: Sequence[str] | None = 
     """
     import numpy as np
 
-    from .common import as_table
-
-    table = as_table(data)
-    targets = list(targets)
-    spec, checked, source = _load(rules, init, table, inputs, targets, system, seed)
-    parts = list(parts)
-    _check_options(method, parts, checked, kfold, validation)
-    sysm = checked.system
-    names = list(inputs) if inputs else [v.name for v in sysm.inputs]
-    if len(names) != len(sysm.inputs):
-        raise OptionError(_named(f"rule set '{checked.name}' has {len(sysm.inputs)} inputs, but {{inputs}} names "
-                                 f"{len(names)} columns", "inputs"), "inputs")
-    if len(targets) != len(sysm.outputs):
-        raise OptionError(_named(f"rule set '{checked.name}' has {len(sysm.outputs)} outputs "
-                                 f"({', '.join(v.name for v in sysm.outputs)}), but {len(targets)} {{targets}} columns "
-                                 "were given", "targets"), "targets", FLAGS["targets"])
-    X, Y = _finite(table, names), _finite(table, targets)
-    check = None
-    if validation is not None:
-        vt = as_table(validation)
-        check = (_finite(vt, names), _finite(vt, targets))
-    n_epochs = epochs if epochs is not None else DEFAULT_EPOCHS[method]
-    if n_epochs < 1:
-        raise OptionError(_named(f"{{epochs}} must be at least 1, but found {n_epochs}", "epochs"), "epochs")
     from ..tune.anfis import rmse
     from ..tune.search import engine_outputs
+    from .common import as_table, options_of
 
-    curve: list[float] = []
-    if kfold is not None:
-        if kfold > X.shape[0]:
-            raise OptionError(_named(f"{{kfold}} {kfold} needs at least {kfold} rows, but the data has "
-                                     f"{X.shape[0]}", "kfold"), "kfold")
-        folds = np.array_split(np.arange(X.shape[0]), kfold)
-        curves = []
-        for held in folds:
-            keep = np.setdiff1d(np.arange(X.shape[0]), held)
-            _, _, hist, _ = _run(method, parts, sysm, checked.rules, X[keep], Y[keep], n_epochs, seed,
-                                 (X[held], Y[held]), None)
-            curves.append([e.validation for e in hist])
-        length = min(len(c) for c in curves)
-        curve = [float(v) for v in np.mean([c[:length] for c in curves], axis=0)]
-        n_epochs = int(np.argmin(curve)) + 1 if method != "lse" else 1
-    tuned, new_rules, history, chosen = _run(method, parts, sysm, checked.rules, X, Y, n_epochs, seed, check,
-                                             progress)
-    initial = rmse(Y, engine_outputs(sysm, checked.rules, X))
-    final = rmse(Y, engine_outputs(tuned, new_rules, X))
+    opts = options_of(TuneOptions, options, {**fields, "targets": tuple(targets)} if targets else fields)
+    table = as_table(data)
+    targets = list(opts.targets)
+    spec, checked, source = _load(rules, table, opts)
+    _check_rule_base(opts, checked)
+    sysm = checked.system
+    names = list(opts.inputs) if opts.inputs else [v.name for v in sysm.inputs]
+    if len(names) != len(sysm.inputs):
+        raise OptionError(named(f"rule set '{checked.name}' has {len(sysm.inputs)} inputs, but {{inputs}} names "
+                                f"{len(names)} columns", "inputs"), "inputs")
+    if len(targets) != len(sysm.outputs):
+        raise OptionError(named(f"rule set '{checked.name}' has {len(sysm.outputs)} outputs "
+                                f"({', '.join(v.name for v in sysm.outputs)}), but {len(targets)} {{targets}} columns "
+                                "were given", "targets"), "targets", FLAGS["targets"])
+    X, Y = _finite(table, names), _finite(table, targets)
+    check = None
+    if opts.validation is not None:
+        vt = as_table(opts.validation)
+        check = (_finite(vt, names), _finite(vt, targets))
+    curve, n_epochs = [], opts.n_epochs
+    if opts.kfold is not None:
+        curve = _cross_validated(opts, checked, X, Y)
+        n_epochs = int(np.argmin(curve)) + 1 if opts.method != "lse" else 1
+    tuned, new_rules, history, chosen = _run(opts, sysm, checked.rules, X, Y, n_epochs, check, progress)
     final_chk = rmse(check[1], engine_outputs(tuned, new_rules, check[0])) if check is not None else None
     return Tuning(
-        rules=source, system=checked.name, method=method, tuned=parts, inputs=names, targets=targets,
+        rules=source, system=checked.name, method=opts.method, tuned=list(opts.parts), inputs=names, targets=targets,
         samples=int(X.shape[0]), validation_samples=int(check[0].shape[0]) if check is not None else 0,
-        kfold=kfold or 0, seed=seed, initial_error=initial, training_error=final, validation_error=final_chk,
-        chosen_epoch=chosen,
+        kfold=opts.kfold or 0, seed=opts.seed, initial_error=rmse(Y, engine_outputs(sysm, checked.rules, X)),
+        training_error=rmse(Y, engine_outputs(tuned, new_rules, X)), validation_error=final_chk, chosen_epoch=chosen,
         epochs=[TuneEpoch(epoch=e.epoch, training=e.training, validation=e.validation) for e in history],
         cross_validation=curve, moved=_moved(sysm, checked.rules, tuned, new_rules),
         output=None, tuned_system=tuned, resolved=tuple(new_rules), spec=spec)
@@ -386,37 +341,12 @@ class DiagnoserTuningDoc(Result):
     training: Any = meta(json=False, default=None)
 
 
-def _weights(text: str | dict | None) -> dict[str, float]:
-    out = {"missed": 1.0, "wrong": 1.0, "false": 1.0}
-    if isinstance(text, dict):
-        items = text.items()
-    else:
-        items = []
-        for part in (text or "").split(","):
-            if part.strip():
-                key, sep, value = part.partition("=")
-                try:
-                    items.append((key.strip(), float(value) if sep else float("nan")))
-                except ValueError:
-                    items.append((key.strip(), float("nan")))
-    for key, value in items:
-        if key not in out or not (value >= 0):
-            raise OptionError(f"expected missed=W, wrong=W and false=W with W >= 0, but found '{key}={value}'",
-                              "weights")
-        out[key] = float(value)
-    return out
-
-
-def tune_diagnoser(plant, *, scenarios: Sequence[str] = ("single:0.5",), faults: Sequence[str] | None = None,
-                   base: str = "nominal", start: float = 0.0, centres: Sequence[int] = (4, 8, 16),
-                   sequence: Sequence[int] = (5, 10, 20), spacing: Sequence[int] = (1, 10),
-                   cut: Sequence[float] = (0.01, 0.9), threshold: Sequence[float] = (0.1, 0.25),
-                   noise: Sequence[bool] = (False, True), weights: str | dict | None = None, select: int = 2, held_out: int = 5, restarts: int = 1,
-                   seed: int = 0, rules_file: str = "", diagnoser_file: str = "",
-                   progress: Callable | None = None, default: dict | None = None) -> DiagnoserTuningDoc:
+def tune_diagnoser(plant, *, options: DiagnoserTuneOptions | None = None, progress: Callable | None = None,
+                   **fields) -> DiagnoserTuningDoc:
     """Choose extraction settings by isolation on labelled simulated runs (``fdd diagnoser tune``).
 
-    The grid's every point is extracted from the noise-free training runs of
+    ``options`` is a :class:`~fddcli.diagnose.tune.DiagnoserTuneOptions`, or its fields are given
+    as keywords. The grid's every point is extracted from the noise-free training runs of
     ``scenarios`` (as ``fdd extract kmeans``) and scored on the selection
     runs (every fault type and the healthy plant under seeds ``1..select``
     with the base scenario's noise); ``noise`` lists whether to extract from
@@ -426,7 +356,7 @@ def tune_diagnoser(plant, *, scenarios: Sequence[str] = ("single:0.5",), faults:
     ``select+1..select+held_out``), see :mod:`fddcli.diagnose.tune`.
     ``default`` holds the settings compared with (``fdd diagnoser tune``
     passes ``fdd extract kmeans``'s option defaults; else
-    :data:`fddcli.diagnose.tune.DEFAULTS`).
+    :data:`fddcli.diagnose.tune.DEFAULTS`). ``progress(done, total, what)`` follows the grid.
 
     Raises
     ------
@@ -435,38 +365,27 @@ def tune_diagnoser(plant, *, scenarios: Sequence[str] = ("single:0.5",), faults:
     """
     from ..diagnose.extract import parse_scenarios, training_set
     from ..diagnose.tune import confusion, counts, labelled_runs, noisy_training, score, tune_extraction
+    from .common import options_of
     from .plants import load_plant
 
+    opts = options_of(DiagnoserTuneOptions, options, fields)
     plant = load_plant(plant)
-    w = _weights(weights)
-    grid = {"centres": [int(k) for k in centres], "sequence": [int(n) for n in sequence],
-            "spacing": [int(s) for s in spacing], "cut": [float(c) for c in cut],
-            "threshold": [float(t) for t in threshold], "noise": [bool(z) for z in noise]}
-    for key, lo, hi in (("centres", 1, None), ("sequence", 1, None), ("spacing", 1, None), ("cut", 0, 1),
-                        ("threshold", 0, 1), ("noise", 0, 1)):
-        bad = [v for v in grid[key] if v < lo or (hi is not None and v > hi)]
-        if bad or not grid[key]:
-            rng = f"at least {lo}" if hi is None else f"in [{lo}, {hi}]"
-            raise OptionError(_named(f"every {{{key}}} value must be {rng}, but found '{bad[0] if bad else ''}'", key),
-                              key, FLAGS.get(key))
-    if select < 1 or held_out < 1:
-        raise OptionError(_named("{select} and {held_out} need at least one seed each", "select", "held_out"),
-                          "select")
-    types = parse_scenarios(plant, list(scenarios), list(faults) if faults else None)
+    types = parse_scenarios(plant, list(opts.scenarios), list(opts.faults) if opts.faults else None)
+    base, start, w = opts.base, opts.start, opts.weights
     if base not in plant.scenarios:
         from ..errors import did_you_mean
 
         raise UsageError(f"unknown base scenario '{base}'{did_you_mean(base, plant.scenarios)}")
     data = training_set(plant, types, base, start)
     places = [f for f in plant.faults if any(ft.size(f) for ft in types)]
-    sel_seeds = list(range(1, select + 1))
-    held_seeds = list(range(select + 1, select + held_out + 1))
+    sel_seeds = list(range(1, opts.select + 1))
+    held_seeds = list(range(opts.select + 1, opts.select + opts.held_out + 1))
     sel = labelled_runs(plant, types, base, start, sel_seeds, places)
     held = labelled_runs(plant, types, base, start, held_seeds, places)
     trainings = {False: data}
-    if True in grid["noise"]:
+    if True in opts.noise:
         trainings[True] = noisy_training(data, labelled_runs(plant, types, base, start, [0], places))
-    res = tune_extraction(plant, trainings, grid, w, sel, held, restarts, seed, progress, default)
+    res = tune_extraction(plant, trainings, opts, sel, held, progress)
 
     def settings(s):
         return ExtractionSettings(**s.as_dict())
@@ -481,7 +400,7 @@ def tune_diagnoser(plant, *, scenarios: Sequence[str] = ("single:0.5",), faults:
         tuned=assessed(res.held_out), untuned=assessed(res.held_out_default),
         candidates=[CandidateScore(settings=settings(c.settings), score=c.score, counts=IsolationCounts(**c.counts))
                     for c in res.candidates],
-        rules_file=rules_file, diagnoser_file=diagnoser_file, extraction=res.extraction, training=data)
+        rules_file="", diagnoser_file="", extraction=res.extraction, training=data)
 
 
 #: the --json schemas of both commands (fdd schema), registered beside their models

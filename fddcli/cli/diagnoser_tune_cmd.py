@@ -93,25 +93,24 @@ def register(app: typer.Typer) -> None:
         extract kmeans's defaults are then scored on held-out runs, whose
         confusion matrices are printed on stderr.
         """
-        from ..api.tune import tune_diagnoser
+        from ..api.diagnosers import write_extraction
+        from ..api.tune import DiagnoserTuneOptions, tune_diagnoser
         from .console import info, tracked
-        from .extract_cmd import _write
         from .output import emit_json
 
         try:
+            opts = DiagnoserTuneOptions(
+                scenarios=scenarios or ["single:0.5"],
+                faults=[f.strip() for f in faults.split(",") if f.strip()] if faults else None, base=base,
+                start=start, centres=_list(centres, int, "--centres"), sequence=_list(sequence, int, "--sequence"),
+                spacing=_list(spacing, int, "--spacing"), cut=_list(cut, float, "--cut"),
+                threshold=_list(threshold, float, "--threshold"), noise=_flags(noise), weights=weights,
+                select=select, held_out=held_out, restarts=restarts, seed=seed, default=_extract_defaults())
             with tracked("extracting the settings grid") as advance:
-                doc = tune_diagnoser(
-                    spec, scenarios=scenarios or ["single:0.5"],
-                    faults=[f.strip() for f in faults.split(",") if f.strip()] if faults else None, base=base,
-                    start=start, centres=_list(centres, int, "--centres"),
-                    sequence=_list(sequence, int, "--sequence"), spacing=_list(spacing, int, "--spacing"),
-                    cut=_list(cut, float, "--cut"), threshold=_list(threshold, float, "--threshold"),
-                    noise=_flags(noise),
-                    weights=weights, select=select, held_out=held_out, restarts=restarts, seed=seed,
-                    progress=advance, default=_extract_defaults())
+                doc = tune_diagnoser(spec, options=opts, progress=advance)
         except OptionError as exc:
             raise typer.BadParameter(command_line_text(exc.args[0]), param_hint=exc.option) from None
-        diag = _write(doc.extraction, output, diagnoser)
+        diag = write_extraction(doc.extraction, output, diagnoser)
         doc = dataclasses.replace(doc, rules_file=output, diagnoser_file=diag)
         c = doc.chosen
         info(f"chosen: centres {c.centres}, sequence {c.sequence}, spacing {c.spacing}, cut {c.cut:g}, "

@@ -65,7 +65,7 @@ def register(app: typer.Typer) -> None:
         stderr; the tuned rule base goes to -o (or stdout), in YAML, .fis or
         .fll.
         """
-        from ..api.tune import tune as run
+        from ..api.tune import TuneOptions, tune as run
         from ..data import atomic_output
         from .console import info
         from .output import emit_json
@@ -85,9 +85,10 @@ def register(app: typer.Typer) -> None:
             info(f"epoch {e.epoch}: training {e.training:.6g}{val}")
 
         try:
-            res = run(rules, data, _names(target), inputs=_names(inputs) or None, method=method,
-                      parts=_names([parts]), epochs=epochs, validation=validation, kfold=kfold, seed=seed, init=init,
-                      system=system, progress=progress)
+            opts = TuneOptions(targets=_names(target), inputs=_names(inputs) or None, method=method,
+                               parts=_names([parts]), epochs=epochs, validation=validation, kfold=kfold, seed=seed,
+                               init=init, system=system)
+            res = run(rules, data, options=opts, progress=progress)
         except OptionError as exc:
             raise typer.BadParameter(command_line_text(exc.args[0]), param_hint=exc.option) from None
         text = res.text(fmt)

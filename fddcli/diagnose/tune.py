@@ -23,16 +23,101 @@ import itertools
 import os
 import tempfile
 from dataclasses import dataclass, replace
-from typing import Callable
+from typing import Callable, Mapping
 
 import numpy as np
 
-from ..errors import Named, UsageError
+from ..errors import Named, OptionError, UsageError
 
 #: the settings a tuned diagnoser is compared with when the caller gives none (``fdd diagnoser tune``
 #: passes ``fdd extract kmeans``'s own option defaults); k-means restarts are the grid's
 DEFAULTS = {"centres": "auto", "sequence": 20, "spacing": 1, "cut": 0.01, "threshold": 0.25}
 OUTCOMES = ("isolated", "missed", "wrong", "false_alarm", "quiet")
+
+
+#: the command-line option whose name differs from its field of :class:`DiagnoserTuneOptions`
+FLAGS = {"noise": "--train-noise"}
+
+
+@dataclass(frozen=True, kw_only=True)
+class DiagnoserTuneOptions:
+    """How ``fdd diagnoser tune`` chooses (:func:`fddcli.api.tune.tune_diagnoser`), checked once.
+
+    The fault types ``scenarios`` (as ``fdd extract kmeans`` takes them; ``faults``: what the
+    single/double/triple generators combine) simulated from the ``base`` scenario with the faults
+    from ``start``; the grid: ``centres``, ``sequence``, ``spacing``, ``cut``, ``threshold`` and
+    ``noise`` (extract from the noise-free training runs, False, or from the same types with the
+    base scenario's noise under seed 0, True); the score's ``weights`` (``missed``, ``wrong``,
+    ``false``: 'missed=W,...' or a mapping, default 1 each); ``select`` seeds (1..select) the
+    settings are chosen on and ``held_out`` seeds after them; k-means ``restarts`` and ``seed``;
+    ``default``: the settings compared with (:data:`DEFAULTS`). A bad value raises OptionError
+    naming the field.
+    """
+
+    scenarios: tuple[str, ...] = ("single:0.5",)
+    faults: tuple[str, ...] | None = None
+    base: str = "nominal"
+    start: float = 0.0
+    centres: tuple[int, ...] = (4, 8, 16)
+    sequence: tuple[int, ...] = (5, 10, 20)
+    spacing: tuple[int, ...] = (1, 10)
+    cut: tuple[float, ...] = (0.01, 0.9)
+    threshold: tuple[float, ...] = (0.1, 0.25)
+    noise: tuple[bool, ...] = (False, True)
+    weights: str | Mapping[str, float] | None = None
+    select: int = 2
+    held_out: int = 5
+    restarts: int = 1
+    seed: int = 0
+    default: Mapping[str, object] | None = None
+
+    def __post_init__(self):
+        def set_(name, value):  # normalised values on a frozen dataclass
+            object.__setattr__(self, name, value)
+
+        set_("scenarios", tuple(self.scenarios))
+        set_("faults", tuple(self.faults) if self.faults else None)
+        set_("weights", _weights(self.weights))
+        for key, kind, lo, hi in (("centres", int, 1, None), ("sequence", int, 1, None), ("spacing", int, 1, None),
+                                  ("cut", float, 0, 1), ("threshold", float, 0, 1), ("noise", bool, 0, 1)):
+            values = tuple(kind(v) for v in getattr(self, key))
+            set_(key, values)
+            bad = [v for v in values if v < lo or (hi is not None and v > hi)]
+            if bad or not values:
+                rng = f"at least {lo}" if hi is None else f"in [{lo}, {hi}]"
+                raise OptionError(Named(f"every {{{key}}} value must be {rng}, but found '{bad[0] if bad else ''}'",
+                                        key, flags=FLAGS), key, FLAGS.get(key))
+        if self.select < 1 or self.held_out < 1:
+            raise OptionError(Named("{select} and {held_out} need at least one seed each", "select", "held_out"),
+                              "select")
+
+    @property
+    def grid(self) -> dict[str, list]:
+        """The settings grid: a list of values per setting."""
+        return {key: list(getattr(self, key)) for key in ("centres", "sequence", "spacing", "cut", "threshold",
+                                                           "noise")}
+
+
+def _weights(text: str | Mapping[str, float] | None) -> dict[str, float]:
+    """The score's weights from 'missed=W,wrong=W,false=W' (or a mapping); the missing ones are 1."""
+    out = {"missed": 1.0, "wrong": 1.0, "false": 1.0}
+    if isinstance(text, Mapping):
+        items = text.items()
+    else:
+        items = []
+        for part in (text or "").split(","):
+            if part.strip():
+                key, sep, value = part.partition("=")
+                try:
+                    items.append((key.strip(), float(value) if sep else float("nan")))
+                except ValueError:
+                    items.append((key.strip(), float("nan")))
+    for key, value in items:
+        if key not in out or not (value >= 0):
+            raise OptionError(f"expected missed=W, wrong=W and false=W with W >= 0, but found '{key}={value}'",
+                              "weights")
+        out[key] = float(value)
+    return out
 
 
 @dataclass(frozen=True)
@@ -197,9 +282,8 @@ def noisy_training(data, runs: list[LabelledRun]):
     return TrainingSet(data.types, tuple(by_type[t.name] for t in data.types), data.onset, data.outputs, data.dt)
 
 
-def tune_extraction(plant, trainings: dict, grid: dict, weights: dict, select_runs: list[LabelledRun],
-                    held_runs: list[LabelledRun], restarts: int = 1, seed: int = 0,
-                    progress: Callable | None = None, default: dict | None = None) -> DiagnoserTuning:
+def tune_extraction(plant, trainings: dict, options: DiagnoserTuneOptions, select_runs: list[LabelledRun],
+                    held_runs: list[LabelledRun], progress: Callable | None = None) -> DiagnoserTuning:
     """Extract every grid point, choose by the weighted selection score, score chosen and default on held-out runs.
 
     Parameters
@@ -209,23 +293,19 @@ def tune_extraction(plant, trainings: dict, grid: dict, weights: dict, select_ru
         ``{False: the noise-free training runs (fddcli.diagnose.extract.training_set),
         True: the same types with noise (noisy_training)}``; the default
         settings use the noise-free ones, as ``fdd extract kmeans`` does.
-    grid : dict
-        Lists of ``centres``, ``sequence``, ``spacing``, ``cut``, ``threshold``
-        and ``noise`` (booleans: which training runs).
-    weights : dict
-        ``missed``, ``wrong`` and ``false`` (false alarms).
+    options : DiagnoserTuneOptions
+        The grid, the weights of the score, the k-means ``restarts`` and ``seed`` of every
+        extraction, and the ``default`` settings compared with (:data:`DEFAULTS`; extracted
+        with the same restarts as the grid).
     select_runs, held_runs : list of LabelledRun
         Runs the choice is made on, and runs it is only assessed on.
-    restarts, seed : k-means restarts and seed of every extraction.
     progress : callable, optional
         ``progress(done, total, what)`` after each extraction.
-    default : dict, optional
-        The settings compared with (``centres``, ``sequence``, ``spacing``,
-        ``cut``, ``threshold``; default :data:`DEFAULTS`), extracted with the
-        same ``restarts`` as the grid.
     """
     from .extract import extract_kmeans
 
+    grid, weights, default = options.grid, options.weights, options.default
+    restarts, seed = options.restarts, options.seed
     data = trainings[False]
     T = data.residuals[0].shape[0]
     shapes = [(z, k, n, s) for z, k, n, s in itertools.product(grid["noise"], grid["centres"], grid["sequence"],
