@@ -21,7 +21,6 @@ API = (
     "load_rules", "check_rules", "evaluate", "load_plant", "describe_plant", "residuals",
     "fit_monitor", "load_monitor", "monitor_summary", "monitor", "identify", "invert", "load_model", "evolve",
     "abstract", "observability", "alpha_beta", "diagnosability", "load_diagnoser", "reproduce", "read_table",
-    "write_residuals", "write_simulation",
 )
 
 __all__ = ["__version__", *API]

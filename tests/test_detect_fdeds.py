@@ -316,7 +316,7 @@ def test_the_streamed_observer_gives_the_one_pass_bytes_in_any_chunking(tmp_path
     for folder in ("actuator_fdeds_rules.yaml",):
         (tmp_path / folder).write_text((Path(MODEL).parent / folder).read_text())
     for kw, flags in (({"measured": ["P"], "states": True}, ["--measured", "P", "--states"]), ({}, [])):
-        table = api.residuals(str(spec), WEAR, "fdeds", **kw)
+        table = api.residuals(str(spec), WEAR, method="fdeds", **kw)
         write_table(list(table.columns), table.data, str(tmp_path / "one.csv"))
         want = (tmp_path / "one.csv").read_text()
         for n in ("1", "7", "65536"):
@@ -338,7 +338,7 @@ def test_the_streamed_observer_finds_a_bad_row_in_a_later_chunk(cli, tmp_path, r
     lines[row - 1] = ",".join(edit(lines[row - 1].split(",")))
     path = _bad(tmp_path, "\n".join(lines) + "\n")
     with pytest.raises(DataError) as one_pass:
-        api.residuals(MODEL, path, "fdeds")
+        api.residuals(MODEL, path, method="fdeds")
     assert one_pass.value.render() == f"{path}:{row}: error: {message}"
     res = cli("residuals", MODEL, path, "--method", "fdeds", "--chunk-rows", "7", "-o", str(tmp_path / "out.csv"))
     assert res.code == 4 and res.err.strip() == one_pass.value.render()

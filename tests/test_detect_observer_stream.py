@@ -21,14 +21,14 @@ def _simulated(tmp_path: Path, spec: str, **kw) -> str:
 
 
 def _one_pass(tmp_path: Path, spec: str, data: str, **kw) -> str:
-    table = api.residuals(spec, data, "luenberger", **kw)
+    table = api.residuals(spec, data, method="luenberger", **kw)
     write_table(list(table.columns), table.data, str(tmp_path / "one_pass.csv"))
     return (tmp_path / "one_pass.csv").read_text()
 
 
 def _streamed(tmp_path: Path, spec: str, data: str, chunk_rows: int, **kw) -> tuple[str, object]:
     out = tmp_path / f"streamed_{chunk_rows}.csv"
-    run = api.write_residuals(spec, data, str(out), method="luenberger", chunk_rows=chunk_rows, **kw)
+    run = api.residuals(spec, data, str(out), method="luenberger", chunk_rows=chunk_rows, **kw)
     return out.read_text(), run
 
 

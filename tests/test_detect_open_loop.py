@@ -18,14 +18,22 @@ SPECS = Path(__file__).resolve().parents[1] / "specs"
 
 
 def _one_pass(spec: str, data: str, tmp_path: Path, raw: bool = False) -> str:
-    table = api.residuals(spec, data, "model", raw=raw)
-    write_table(list(table.columns), table.data, str(tmp_path / "one_pass.csv"))
+    """The residuals of the simulator's own run over the whole table (fddcli.detect.residuals.open_loop),
+    the reference the stream is held to."""
+    from fddcli.detect.residuals import normalise, open_loop as simulated, signals_from_table
+
+    plant = api.load_plant(spec)
+    sig = signals_from_table(plant, api.read_table(data))
+    r = sig.y - simulated(plant, sig)
+    write_table(["time", *(f"r.{m}" for m in plant.measured)], np.vstack([sig.t[None, :], r if raw else
+                                                                          normalise(r, plant)]).T,
+                str(tmp_path / "one_pass.csv"))
     return (tmp_path / "one_pass.csv").read_text()
 
 
 def _streamed(spec: str, data: str, tmp_path: Path, chunk_rows: int, raw: bool = False) -> tuple[str, object]:
     out = tmp_path / f"streamed_{chunk_rows}.csv"
-    run = api.write_residuals(spec, data, str(out), raw=raw, chunk_rows=chunk_rows)
+    run = api.residuals(spec, data, str(out), raw=raw, chunk_rows=chunk_rows)
     return out.read_text(), run
 
 
@@ -119,7 +127,7 @@ def test_bad_tables_get_the_one_pass_messages(tmp_path, cli):
     short.write_text("\n".join([lines[0].replace(",y2,", ",level2,")] + lines[1:]) + "\n")  # no measured y2
     for bad in (one, back, short):
         with pytest.raises(DataError) as want:
-            api.residuals(spec, str(bad), "model")
+            api.residuals(spec, str(bad), method="model")
         res = cli("residuals", spec, str(bad), "--chunk-rows", "7", "-o", str(tmp_path / "out.csv"))
         assert res.code == 4 and want.value.render() in res.err
         assert not (tmp_path / "out.csv").exists()
@@ -151,3 +159,19 @@ def test_a_file_whose_end_moved_while_it_was_read_is_a_data_error(tmp_path, cli,
     res = cli("residuals", spec, data, "-o", str(tmp_path / "out.csv"))
     assert res.code == 4 and "the file changed while it was read: its last time was 15.0" in res.err
     assert not (tmp_path / "out.csv").exists()
+
+
+def test_the_residual_options_are_checked_where_made_and_the_table_in_memory_is_the_stream(tmp_path):
+    from fddcli.detect.residuals import ResidualOptions
+    from fddcli.errors import OptionError
+
+    with pytest.raises(OptionError) as err:
+        ResidualOptions(method="kalman")
+    assert err.value.param == "method" and err.value.option == "--method"
+    assert ResidualOptions(poles=[-1, -2], q=[1.0]).poles == (-1, -2)
+    spec = str(SPECS / "two_tank.yaml")
+    data = _simulated(tmp_path, spec, duration=30.0)
+    in_memory = api.residuals(spec, api.read_table(data), raw=True)  # a table in memory: one chunk of the stream
+    assert _streamed(spec, data, tmp_path, 7, raw=True)[0] == _one_pass(spec, data, tmp_path, raw=True)
+    write_table(list(in_memory.columns), in_memory.data, str(tmp_path / "memory.csv"))
+    assert (tmp_path / "memory.csv").read_text() == _one_pass(spec, data, tmp_path, raw=True)

@@ -24,7 +24,7 @@ def heli(tmp_path_factory) -> str:
 
 
 def _one_pass(tmp_path: Path, data: str, order: int) -> str:
-    table = api.residuals(HELI, data, "parity", order=order)
+    table = api.residuals(HELI, data, method="parity", order=order)
     write_table(list(table.columns), table.data, str(tmp_path / "one.csv"))
     return (tmp_path / "one.csv").read_text()
 
@@ -74,7 +74,7 @@ def test_parity_errors_are_the_one_pass_ones(tmp_path, cli, heli):
         path = tmp_path / name
         path.write_text(text + "\n")
         with pytest.raises(DataError) as one:
-            api.residuals(HELI, str(path), "parity", order=order)
+            api.residuals(HELI, str(path), method="parity", order=order)
         assert one.value.render() == f"{path}{message}", name
         res = cli("residuals", HELI, str(path), "--method", "parity", "--chunk-rows", "7", "--order", str(order),
                   "-o", str(tmp_path / "out.csv"))

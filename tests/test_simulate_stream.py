@@ -1,4 +1,4 @@
-"""Streamed simulation (fddcli.simulate.stream): the one pass's rows, a block at a time."""
+"""Streamed simulation (fddcli.simulate.run.run_simulation): the one pass's rows, a block at a time."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fddcli import api
-from fddcli.simulate import stream as simulate_stream
+from fddcli.simulate import run as simulate_run
 from fddcli.simulate.run import resolve
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
@@ -15,7 +15,7 @@ SPECS = Path(__file__).resolve().parents[1] / "specs"
 
 def _streamed(tmp_path: Path, spec: str, scenario: str, chunk_rows: int, **kw) -> str:
     out = tmp_path / f"streamed_{chunk_rows}.csv"
-    run = api.write_simulation(spec, scenario, str(out), chunk_rows=chunk_rows, **kw)
+    run = api.simulate(spec, scenario, str(out), chunk_rows=chunk_rows, **kw)
     text = out.read_text()
     assert run.samples == len(text.splitlines()) - 1 and ",".join(run.columns) == text.splitlines()[0]
     return text
@@ -31,16 +31,16 @@ def test_the_stream_writes_the_one_pass_rows_in_any_block(tmp_path, spec, scenar
     spec = str(SPECS / spec)
     plant = api.load_plant(spec)
     run, _, _ = resolve(plant, scenario, None, duration=kw.get("duration"))
-    assert simulate_stream.streamable(plant, run)
+    assert simulate_run.streamable(plant, run)
     want = api.simulate(spec, scenario, **kw).to_csv()
     blocks = []
-    real = simulate_stream.stream_simulation
+    real = simulate_run._samples
 
     def watched(*a):
-        write = a[6]
-        return real(*a[:6], lambda b: blocks.append(b.shape[0]) or write(b), *a[7:])
+        write = a[5]
+        return real(*a[:5], lambda b: blocks.append(b.shape[0]) or write(b), *a[6:])
 
-    monkeypatch.setattr(simulate_stream, "stream_simulation", watched)
+    monkeypatch.setattr(simulate_run, "_samples", watched)
     for n in (1, 7, 65536):
         blocks.clear()
         assert _streamed(tmp_path, spec, scenario, n, **kw) == want, n
@@ -52,12 +52,12 @@ def test_the_stream_writes_the_one_pass_rows_in_any_block(tmp_path, spec, scenar
 
 def test_blocks_stay_small_but_wait_for_a_stuck_input(tmp_path, monkeypatch):
     sizes = []
-    real = simulate_stream.stream_simulation
+    real = simulate_run._samples
 
     def watched(*a):
-        return real(*a[:6], lambda b: sizes.append(b.shape[0]) or a[6](b), *a[7:])
+        return real(*a[:5], lambda b: sizes.append(b.shape[0]) or a[5](b), *a[6:])
 
-    monkeypatch.setattr(simulate_stream, "stream_simulation", watched)
+    monkeypatch.setattr(simulate_run, "_samples", watched)
     _streamed(tmp_path, str(SPECS / "quadruple_tank.yaml"), "leak_tank1", 50, duration=2000)
     assert len(sizes) >= 20 and max(sizes) <= 200  # a block and one solver step's samples, against 2,001 rows
     sizes.clear()
@@ -75,7 +75,7 @@ def test_runs_the_stream_cannot_take_are_one_pass(tmp_path):
     spec.write_text(text.replace("\nscenarios:\n  nominal:\n", "\nscenarios:\n  nominal:\n    disturbances: {u1: 0.05}\n", 1))
     plant = api.load_plant(str(spec))
     run, _, _ = resolve(plant, "nominal", None)
-    assert run.disturbance is not None and not simulate_stream.streamable(plant, run)
+    assert run.disturbance is not None and not simulate_run.streamable(plant, run)
     assert _streamed(tmp_path, str(spec), "nominal", 7) == api.simulate(str(spec), "nominal").to_csv()
     gas = str(SPECS / "gas_pipeline.yaml")
     assert _streamed(tmp_path, gas, "nominal", 7, duration=5.0) == api.simulate(gas, duration=5.0).to_csv()
@@ -84,7 +84,7 @@ def test_runs_the_stream_cannot_take_are_one_pass(tmp_path):
 def test_the_noise_of_a_signal_drawn_in_blocks_is_its_draws_in_one_call():
     rng = np.random.default_rng(11)
     run = type("R", (), {"noise_u": np.array([0.0, 2.0]), "noise_y": np.array([1.0]), "noise_x": np.zeros(2)})
-    noise = simulate_stream._Noise(rng, run, 1000)
+    noise = simulate_run._Noise(rng, run, 1000)
     whole = np.random.default_rng(11)
     u1, y0 = whole.standard_normal(1000), whole.standard_normal(1000)
     parts = [noise.add(0, np.zeros((2, n))) for n in (1, 300, 699)]
@@ -98,3 +98,20 @@ def test_a_horizon_shorter_than_the_step_is_the_initial_state(tmp_path):
     want = api.simulate(spec, duration=0.05, dt=0.1, noise=False)
     assert want.t.tolist() == [0.0] and want.x[:, 0].tolist() == [4.5, 4.5]  # h1, h2 start at 4.5 m
     assert _streamed(tmp_path, spec, "nominal", 7, duration=0.05, dt=0.1, noise=False) == want.to_csv()
+
+
+def test_the_options_name_the_parameter_and_the_command_its_flag(cli):
+    from fddcli.errors import UsageError
+    from fddcli.simulate.run import SimulateOptions
+
+    with pytest.raises(UsageError) as err:
+        SimulateOptions(max_step=-2.0)
+    assert str(err.value) == "max_step must be positive, but found '-2.0'"
+    res = cli("simulate", SPECS / "two_tank.yaml", "--max-step", "-2")
+    assert res.code == 2 and res.err.strip() == "error: --max-step must be positive, but found '-2.0'"
+    spec = str(SPECS / "two_tank.yaml")
+    with pytest.raises(TypeError):
+        api.simulate(spec, options=SimulateOptions(seed=1), seed=2)
+    by_options = api.simulate(spec, "valve1_stuck", options=SimulateOptions(seed=4, duration=20.0))
+    assert by_options.to_csv() == api.simulate(spec, "valve1_stuck", seed=4, duration=20.0).to_csv()
+    assert by_options.u_applied.shape == (1, by_options.t.size) and by_options.applied == ("u1",)

@@ -1,12 +1,14 @@
 """Residuals of a modelled plant (``fdd residuals``): open loop, Luenberger observer, parity space, FDEDS observer."""
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
+import numpy as np
+
 from ..errors import Named, OptionError
 from ..data import Table
+from ..detect.residuals import ResidualOptions
 from .common import as_table, open_first_block
 from .des import load_model
 from .plants import load_plant
@@ -22,78 +24,74 @@ class ObserverResiduals(Table):
     residuals: object  # (T, measured) r = y - ŷ
 
 
-RESIDUAL_METHODS = ("model", "luenberger", "parity", "fdeds")
-
-
-def residuals(plant, data, method: str = "model", *, observer: str | None = None, gain: str = "kalman",
-              poles: Sequence[complex] | None = None, order: int = 2, raw: bool = False,
-              measured: Sequence[str] | None = None, states: bool = False,
-              q: Sequence[float] | None = None, r: Sequence[float] | None = None):
+def residuals(plant, data, output=None, *, options=None, fmt: str | None = None, chunk_rows: int = 65536,
+              **fields):
     """Residuals r = y − ŷ of a modelled plant from measured data (``fdd residuals``, sections 2.2.1, 6.2.1).
 
-    ``method`` is 'model' (open loop), 'luenberger' (eqs 5-5/5-7), 'parity'
-    (eqs 2-2/2-3) or 'fdeds' (eq 5-11; ``plant`` is then an FDEDS model).
-    ``q``, ``r``: the diagonals of the Kalman design's Q (one per state) and R (one per measured
-    output) in the plant's units (default: scaled from the plant,
-    :func:`fddcli.detect.observers.default_gain`).
+    ``options`` is a :class:`~fddcli.detect.residuals.ResidualOptions`, or its fields are given
+    as keywords: ``method`` 'model' (open loop), 'luenberger' (eqs 5-5/5-7), 'parity'
+    (eqs 2-2/2-3), 'fdeds' (eq 5-11; ``plant`` is then an FDEDS model) or 'structural'
+    (:func:`fddcli.api.structure.write_structural_residuals`); ``q``, ``r``: the diagonals of the
+    Kalman design's Q (one per state) and R (one per measured output) in the plant's units
+    (default: scaled from the plant, :func:`fddcli.detect.observers.default_gain`).
+
+    :func:`_plan` decides how the input is read and the method's stream runs over it; a run no
+    stream takes (a scenario with faults, disturbances or breakpoints, a discrete or network
+    plant) is computed over the whole table. Without ``output`` the residual table is returned;
+    with ``output`` (a path, or ``-`` for stdout, in format ``fmt``) the rows are written as they
+    are computed and what was written is returned.
 
     Returns
     -------
-    fddcli.data.Table
-        'time' and one column per residual ('r.<output>', or 'r.parity<i>').
+    fddcli.data.Table or fddcli.detect.residuals.ResidualRun
+        'time' and one column per residual ('r.<output>', or 'r.parity<i>'); an FDEDS model's
+        :class:`ObserverResiduals`, the structural method's report. With ``output``, the columns
+        written, the number of samples, the largest |r| of each residual, the plant's name (and
+        the FDEDS observer's step).
     """
-    import numpy as np
+    import contextlib
 
-    from ..detect.observers import run_observer
-    from ..detect.residuals import normalise, open_loop, parity_residuals, signals_from_table
+    if options is None:
+        options = ResidualOptions(**fields)
+    elif fields:
+        raise TypeError("give either options or the fields of ResidualOptions, not both")
+    if options.method == "structural":
+        from .structure import write_structural_residuals
 
-    _check_residual_options(method, gain)
-    if method == "fdeds":
-        return _fdeds_residuals(plant, data, observer, gain, poles, measured, states)
-    plant = load_plant(plant)
-    _check_poles(plant, method, observer, gain, poles)
-    _check_weights(plant, method, observer, gain, q, r)
-    table = as_table(data)
-    sig = signals_from_table(plant, table)
-    if method == "parity":
-        r = parity_residuals(plant, sig, order, table.file)
-        names = [f"r.parity{i + 1}" for i in range(r.shape[0])]
-    else:
-        if method == "model":
-            y_hat = open_loop(plant, sig)
-        else:
-            _, y_hat = run_observer(plant, sig, _luenberger_gain(plant, observer, gain, poles, q, r))
-        r = sig.y - y_hat
-        if not raw:
-            r = normalise(r, plant)
-        names = [f"r.{m}" for m in plant.measured]
-    return Table(("time", *names), np.vstack([sig.t[None, :], r]).T, table.file)
-
-
-def _check_residual_options(method: str, gain: str) -> None:
-    from ..detect.observers import GAIN_METHODS
-
-    if method not in RESIDUAL_METHODS:
-        raise OptionError(f"expected 'model', 'luenberger', 'parity' or 'fdeds', but found '{method}'", "method")
-    if gain not in GAIN_METHODS:
-        raise OptionError(f"expected 'kalman' or 'place', but found '{gain}'", "gain")
+        return write_structural_residuals(plant, data, False if output is None else output, mso=list(options.mso),
+                                          raw=options.raw, fmt=fmt, chunk_rows=chunk_rows)
+    if options.method == "fdeds":
+        return _fdeds_residuals(plant, data, output, options, fmt, chunk_rows)
+    loaded = load_plant(plant)
+    _check_poles(loaded, options)
+    _check_weights(loaded, options)
+    with contextlib.ExitStack() as stack:
+        source = _plan(loaded, options, data, chunk_rows, stack)
+        if source.how is None:
+            return _whole(loaded, source.table(), output, options, fmt, chunk_rows)
+        blocks: list = []
+        write = (lambda columns, block: blocks.append(block)) if output is None else open_first_block(stack, output, fmt)
+        run = _stream(loaded, options, source, write, chunk_rows)
+    if output is None:
+        return Table(run.columns, np.vstack(blocks) if len(blocks) > 1 else blocks[0], source.file)
+    return run
 
 
-def _check_poles(plant, method, observer, gain, poles) -> None:
-    if method == "luenberger" and observer is None and gain == "place" and (
-            poles is None or len(poles) != len(plant.states)):
+def _check_poles(plant, options) -> None:
+    if options.method == "luenberger" and options.observer is None and options.gain == "place" and (
+            options.poles is None or len(options.poles) != len(plant.states)):
         raise OptionError(Named(f"{{gain}} place needs {{poles}} with {len(plant.states)} values, one per state",
                                 "gain", "poles"), "poles")
 
 
-def _check_weights(plant, method, observer, gain, q, r) -> None:
+def _check_weights(plant, options) -> None:
     """``q`` and ``r``: positive numbers, one per state and one per measured output, for a designed
     Kalman gain only."""
-    for values, name, count, what in ((q, "q", len(plant.states), "state"),
-                                      (r, "r", len(plant.measured), "measured output")):
+    for values, name, count, what in ((options.q, "q", len(plant.states), "state"),
+                                      (options.r, "r", len(plant.measured), "measured output")):
         if values is None:
             continue
-        if method != "luenberger" or observer is not None or gain != "kalman":
+        if options.method != "luenberger" or options.observer is not None or options.gain != "kalman":
             raise OptionError(Named(f"{{{name}}} weighs the Kalman gain of {{method}} luenberger {{gain}} kalman "
                                     "(without {observer})", name, "method", "gain", "observer"), name)
         if len(values) != count or not all(v > 0 for v in values):
@@ -101,221 +99,214 @@ def _check_weights(plant, method, observer, gain, q, r) -> None:
                                     f"{', '.join(f'{v:g}' for v in values)}", name), name)
 
 
-def _luenberger_gain(plant, observer, gain, poles, q=None, r=None):
+def _luenberger_gain(plant, options):
     """The observer gain L (n, q): from an observer file (``fdd observer train``), else designed."""
-    import numpy as np
-
     from ..detect.observers import design_gain
 
-    if observer is not None:
+    if options.observer is not None:
         from ..spec.observer import load_observer
 
-        return np.asarray(load_observer(observer, plant).gain, dtype=np.float64)
-    return design_gain(plant, gain, poles, q, r)
+        return np.asarray(load_observer(options.observer, plant).gain, dtype=np.float64)
+    return design_gain(plant, options.gain, options.poles, options.q, options.r)
 
 
-def write_residuals(plant, data, output=None, *, method: str = "model", observer: str | None = None,
-                    gain: str = "kalman", poles: Sequence[complex] | None = None, order: int = 2, raw: bool = False,
-                    measured: Sequence[str] | None = None, states: bool = False, fmt: str | None = None,
-                    chunk_rows: int = 65536, q: Sequence[float] | None = None, r: Sequence[float] | None = None):
-    """Residuals (``fdd residuals``) of ``data`` written to ``output`` (a path, or ``None``/``-``
-    for stdout, in format ``fmt``) as they are computed; the options are :func:`residuals`' own.
+@dataclass(frozen=True)
+class _Source:
+    """How a residual run reads its input (:func:`_plan`): the stream's settings ``how`` with
+    ``chunks()`` of ``file``, or ``how`` None and the whole ``table()``."""
 
-    Streamed in bounded memory, the one pass's numbers bit for bit:
+    how: tuple | None
+    chunks: Callable
+    file: str
+    table: Callable
 
-    * ``model`` and ``luenberger`` of a continuous plant (:mod:`fddcli.detect.open_loop`,
-      :func:`fddcli.detect.observers.stream_observer`): a CSV or TSV file directly, standard
-      input and compressed or binary tables after spooling them to disk
-      (:mod:`fddcli.data.spool`), since the solver needs the horizon's end first;
-    * ``fdeds`` (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), from any input;
-    * ``parity``, from a spool read twice: its times first (the sampling step is their median).
 
-    Computed in one pass (:func:`residuals`) and then written: the open loop of a scenario with
-    faults, disturbances or breakpoints, and the open loop or observer of a discrete or network
-    plant.
+def _plan(loaded, options, data, chunk_rows: int, stack) -> _Source:
+    """The planning step: how the method's stream gets its input and what it needs first. The
+    open loop's and the observer's solver need the horizon's end: from a table in memory, a plain
+    CSV or TSV file's tail (:func:`fddcli.detect.open_loop.plain_end`), else the last row of a
+    spool (:mod:`fddcli.data.spool`, on ``stack``). Parity needs the median time step: a spool
+    read twice. Missing columns (which the whole table's run names) take the whole table."""
+    import os
 
-    Returns
-    -------
-    fddcli.detect.residuals.ResidualRun
-        The columns written, the number of samples, the largest |r| of each residual, the
-        plant's name (and the FDEDS observer's step).
-    """
     from ..data import iter_table_chunks
     from ..data.spool import Spool
-    from ..detect.open_loop import plain_end, plain_text, plan, spoolable
-
-    _check_residual_options(method, gain)
-    if method == "fdeds":
-        return _write_fdeds_residuals(plant, data, output, observer, gain, poles, measured, states, fmt, chunk_rows)
-    loaded = load_plant(plant)
-    _check_poles(loaded, method, observer, gain, poles)
-    _check_weights(loaded, method, observer, gain, q, r)
-
-    def one_pass(d):
-        return _one_pass_residuals(loaded, d, output, method, observer, gain, poles, order, raw, fmt, chunk_rows,
-                                   q, r)
+    from ..detect.open_loop import plain_end, plain_text, spoolable
 
     if not isinstance(data, (str, os.PathLike)):
-        return one_pass(data)
-    if method == "parity":
-        return _write_parity(loaded, os.fspath(data), output, order, one_pass, fmt, chunk_rows)
-    if not spoolable(loaded):
-        return one_pass(data)
-    if method == "model":
-        def ready(columns, t_end):
-            return plan(loaded, columns, t_end)
-    else:
-        from ..detect.residuals import signal_columns
-
-        L = _luenberger_gain(loaded, observer, gain, poles, q, r)
-        need = set(signal_columns(loaded))
-
-        def ready(columns, t_end):  # missing columns: the one pass names them
-            return (L, t_end) if need <= set(columns) else None
-
-    def stream(how, chunks, file):
-        return _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows)
-
+        table = as_table(data)
+        t = table.column("time") if "time" in table.columns else np.empty(0)
+        how = _ready(loaded, options, table.columns, float(t[-1])) if (
+            options.method != "parity" and t.size >= 2 and spoolable(loaded)) else None
+        return _Source(how, lambda: iter([table]), table.file, lambda: table)
     path = os.fspath(data)
-    if plain_text(path):  # its end is read from its tail
+    if options.method != "parity" and not spoolable(loaded):
+        return _Source(None, None, path, lambda: as_table(path))
+    # the observer's gain is designed (or read) before the data, whose errors come after its own
+    gain = _luenberger_gain(loaded, options) if options.method == "luenberger" else None
+    if options.method != "parity" and plain_text(path):
         end = plain_end(path)
-        how = None if end is None else ready(*end)
-        return one_pass(path) if how is None else stream(how, iter_table_chunks(path, chunk_rows), path)
-    with Spool(path, chunk_rows) as spool:  # its last row gives the horizon's end
-        how = ready(spool.columns, float(spool.last[spool.columns.index("time")])) if (
-            "time" in spool.columns) else None
-        return one_pass(spool.table()) if how is None else stream(how, spool.chunks(chunk_rows), spool.file)
+        how = None if end is None else _ready(loaded, options, *end, gain)
+        return _Source(how, lambda: iter_table_chunks(path, chunk_rows), path, lambda: as_table(path))
+    spool = stack.enter_context(Spool(path, chunk_rows))
+    how = None
+    if options.method == "parity":
+        how = _parity_ready(loaded, options, spool, chunk_rows)
+    elif "time" in spool.columns:
+        how = _ready(loaded, options, spool.columns, float(spool.last[spool.columns.index("time")]), gain)
+    return _Source(how, lambda: spool.chunks(chunk_rows), spool.file, spool.table)
 
 
-def _write_parity(loaded, path, output, order, one_pass, fmt, chunk_rows):
-    """Parity residuals (eq. 2-3) streamed from a spool: a first pass over its times gives the
-    sampling step (their median, as in the one pass), the second computes and writes."""
-    import contextlib
+def _ready(loaded, options, columns, t_end: float, gain=None):
+    """The open loop's ``(run, plant at its operating point, t_end)`` or the observer's
+    ``(gain, t_end)`` over a table with these ``columns`` ending at ``t_end`` (``gain`` designed
+    here unless given); None for the whole table's run (a scenario the open-loop stream does not
+    take, missing columns)."""
+    from ..detect.open_loop import plan
+    from ..detect.residuals import signal_columns
 
-    import numpy as np
-
-    from ..data.spool import Spool
-    from ..detect.residuals import (ParityStream, ResidualRun, check_parity_plant, signal_columns, time_steps,
-                                    uniform_step)
-
-    with Spool(path, chunk_rows) as spool:
-        if not set(signal_columns(loaded)) <= set(spool.columns):
-            return one_pass(spool.table())  # it names what is missing
-        rows, counts = time_steps(spool.chunks(chunk_rows), spool.file)
-        check_parity_plant(loaded, spool.file)
-        if loaded.dt is None and counts is None:
-            return one_pass(spool.table())  # too many distinct steps to take their median in bounded memory
-        dt = loaded.dt if loaded.dt is not None else uniform_step(counts, spool.file)
-        stream = ParityStream(loaded, dt, order, rows, spool.file)
-        names = ("time", *(f"r.parity{i + 1}" for i in range(stream.relations)))
-        peak = np.full(stream.relations, -np.inf)
-        with contextlib.ExitStack() as stack:
-            write = open_first_block(stack, output, fmt)
-            for chunk in spool.chunks(chunk_rows):
-                r = stream.push(chunk.select(list(loaded.inputs)).T, chunk.select(list(loaded.measured)).T)
-                if np.isfinite(r).any():
-                    np.fmax(peak, np.nanmax(np.abs(r), axis=1), out=peak)
-                write(names, np.vstack([chunk.column("time")[None, :], r]).T)
-    return ResidualRun(names, rows, tuple(float(v) for v in peak), loaded.name)
+    if options.method == "model":
+        return plan(loaded, columns, t_end)
+    if not set(signal_columns(loaded)) <= set(columns):  # the whole table's run names them
+        return None
+    return (_luenberger_gain(loaded, options) if gain is None else gain), t_end
 
 
-def _one_pass_residuals(loaded, data, output, method, observer, gain, poles, order, raw, fmt, chunk_rows,
-                        q=None, r=None):
-    import numpy as np
+def _parity_ready(loaded, options, spool, chunk_rows: int):
+    """Parity's ``(dt, rows)`` from a first pass over the spool's times (the sampling step is their
+    median, as over the whole table); None for missing columns or too many distinct steps."""
+    from ..detect.residuals import check_parity_plant, signal_columns, time_steps, uniform_step
 
-    from ..data import write_table
+    if not set(signal_columns(loaded)) <= set(spool.columns):
+        return None
+    rows, counts = time_steps(spool.chunks(chunk_rows), spool.file)
+    check_parity_plant(loaded, spool.file)
+    if loaded.dt is None and counts is None:
+        return None
+    return (loaded.dt if loaded.dt is not None else uniform_step(counts, spool.file)), rows
+
+
+def _stream(loaded, options, source: _Source, write, chunk_rows: int):
+    """The method's stream over ``source``; ``write(block)`` gets the rows ``[time, r...]``."""
     from ..detect.residuals import ResidualRun
 
-    table = residuals(loaded, data, method, observer=observer, gain=gain, poles=poles, order=order, raw=raw,
-                      q=q, r=r)
-    write_table(list(table.columns), table.data, output, fmt, chunk_rows=chunk_rows)
-    r = table.data[:, 1:].T
-    peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
-    return ResidualRun(tuple(table.columns), int(table.data.shape[0]), peak, loaded.name)
-
-
-def _stream_residuals(loaded, method, how, chunks, file, output, raw, fmt, chunk_rows):
-    import contextlib
-
-    from ..detect.observers import stream_observer
-    from ..detect.open_loop import stream_open_loop
-    from ..detect.residuals import ResidualRun
-
+    if options.method == "parity":
+        return _stream_parity(loaded, options, source, write, chunk_rows)
     names = ("time", *(f"r.{m}" for m in loaded.measured))
-    with contextlib.ExitStack() as stack:
-        opened = open_first_block(stack, output, fmt)
+    chunks = iter(source.chunks())
+    if options.method == "model":
+        from ..detect.open_loop import stream_open_loop
 
-        def write(block):
-            opened(names, block)
+        run, at_point, t_end = source.how
+        samples, peak = stream_open_loop(at_point, run, t_end, chunks, source.file, options.raw,
+                                         lambda block: write(names, block), chunk_rows)
+    else:
+        from ..detect.observers import stream_observer
 
-        if method == "model":
-            run, at_point, t_end = how
-            samples, peak = stream_open_loop(at_point, run, t_end, iter(chunks), file, raw, write, chunk_rows)
-        else:
-            gain, t_end = how
-            samples, peak = stream_observer(loaded, gain, t_end, iter(chunks), file, raw, write, chunk_rows)
+        gain, t_end = source.how
+        samples, peak = stream_observer(loaded, gain, t_end, chunks, source.file, options.raw,
+                                        lambda block: write(names, block), chunk_rows)
     return ResidualRun(names, samples, peak, loaded.name)
 
 
-def _fdeds_options(spec, observer, gain, poles, measured):
-    """The FDEDS model and the ``--measured`` places, checked before any data is read."""
+def _stream_parity(loaded, options, source: _Source, write, chunk_rows: int):
+    """Parity residuals (eq. 2-3) over the spool's second pass."""
+    from ..detect.residuals import ParityStream, ResidualRun
+
+    dt, rows = source.how
+    stream = ParityStream(loaded, dt, options.order, rows, source.file)
+    names = ("time", *(f"r.parity{i + 1}" for i in range(stream.relations)))
+    peak = np.full(stream.relations, -np.inf)
+    for chunk in source.chunks():
+        r = stream.push(chunk.select(list(loaded.inputs)).T, chunk.select(list(loaded.measured)).T)
+        if np.isfinite(r).any():
+            np.fmax(peak, np.nanmax(np.abs(r), axis=1), out=peak)
+        write(names, np.vstack([chunk.column("time")[None, :], r]).T)
+    return ResidualRun(names, rows, tuple(float(v) for v in peak), loaded.name)
+
+
+def _whole(loaded, data, output, options, fmt, chunk_rows):
+    """The residuals of a run no stream takes, over the whole table: returned, or written to ``output``."""
+    from ..data import write_table
+    from ..detect.observers import run_observer
+    from ..detect.residuals import ResidualRun, normalise, open_loop, parity_residuals, signals_from_table
+
+    table = as_table(data)
+    sig = signals_from_table(loaded, table)
+    if options.method == "parity":
+        r = parity_residuals(loaded, sig, options.order, table.file)
+        names = [f"r.parity{i + 1}" for i in range(r.shape[0])]
+    else:
+        if options.method == "model":
+            y_hat = open_loop(loaded, sig)
+        else:
+            _, y_hat = run_observer(loaded, sig, _luenberger_gain(loaded, options))
+        r = sig.y - y_hat
+        if not options.raw:
+            r = normalise(r, loaded)
+        names = [f"r.{m}" for m in loaded.measured]
+    result = Table(("time", *names), np.vstack([sig.t[None, :], r]).T, table.file)
+    if output is None:
+        return result
+    write_table(list(result.columns), result.data, output, fmt, chunk_rows=chunk_rows)
+    peak = tuple(float(v) for v in np.nanmax(np.abs(r), axis=1)) if r.size else ()
+    return ResidualRun(tuple(result.columns), int(result.data.shape[0]), peak, loaded.name)
+
+
+def _fdeds_options(spec, options):
+    """The FDEDS model and the ``measured`` places, checked before any data is read."""
     model = load_model(spec, kinds=("fdeds",))
     names = None
-    if measured is not None:
+    if options.measured is not None:
         from ..detect.fdeds_observer import check_measured
 
         try:
-            names = check_measured(model, list(measured))
+            names = check_measured(model, list(options.measured))
         except ValueError as exc:
             raise OptionError(exc.args[0], "measured") from None
-    if observer is None and gain == "place" and (poles is None or len(poles) != model.n_places):
+    if options.observer is None and options.gain == "place" and (
+            options.poles is None or len(options.poles) != model.n_places):
         raise OptionError(Named(f"{{gain}} place needs {{poles}} with {model.n_places} values, one per place",
                                 "gain", "poles"), "poles")
     return model, names
 
 
-def _fdeds_gain(model, observer, gain, poles):
+def _fdeds_gain(model, options):
     """``gain_of(measured names, measured indices, mu0)``: L from an observer file, else designed
     on the linearised rule base at the first row's events."""
-    import numpy as np
-
     from ..detect.fdeds_observer import design_fdeds_gain
 
     def gain_of(meas, idx, mu0):
-        if observer is not None:
-            from types import SimpleNamespace
-
+        if options.observer is not None:
             from ..spec.observer import load_observer
 
-            target = SimpleNamespace(name=model.name, states=model.places, measured=tuple(meas))
-            return np.asarray(load_observer(observer, target).gain, dtype=np.float64)
-        return design_fdeds_gain(model, idx, mu0, gain, poles)
+            target = ObserverTarget(name=model.name, states=model.places, measured=tuple(meas))
+            return np.asarray(load_observer(options.observer, target).gain, dtype=np.float64)
+        return design_fdeds_gain(model, idx, mu0, options.gain, options.poles)
     return gain_of
 
 
-def _write_fdeds_residuals(spec, data, output, observer, gain, poles, measured, states, fmt, chunk_rows):
+def _fdeds_residuals(spec, data, output, options, fmt, chunk_rows):
+    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model
+    (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), over the file chunk by chunk,
+    or over the table in memory as one block, whose rows and observer data are returned."""
     import contextlib
+    import os
 
     from ..data import iter_table_chunks
-    from ..detect.fdeds_observer import stream_fdeds_observer
-
-    model, names = _fdeds_options(spec, observer, gain, poles, measured)
-    chunks = iter_table_chunks(str(data), chunk_rows) if isinstance(data, (str, os.PathLike)) else [as_table(data)]
-    with contextlib.ExitStack() as stack:
-        return stream_fdeds_observer(model, iter(chunks), _fdeds_gain(model, observer, gain, poles),
-                                     open_first_block(stack, output, fmt), names, states)
-
-
-def _fdeds_residuals(spec, data, observer, gain, poles, measured, states):
-    """``method='fdeds'``: the event-based Luenberger observer of eq 5-11 over an FDEDS model, the
-    stream (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`) fed the table as one block."""
     from ..detect.fdeds_observer import fdeds_data, stream_fdeds_observer
 
-    model, names = _fdeds_options(spec, observer, gain, poles, measured)
-    table = as_table(data)
-    blocks = []
-    run = stream_fdeds_observer(model, iter([table]), _fdeds_gain(model, observer, gain, poles),
-                                lambda columns, block: blocks.append(block), names, states)
+    model, names = _fdeds_options(spec, options)
+    streamed = output is not None and isinstance(data, (str, os.PathLike))
+    table = None if streamed else as_table(data)
+    blocks: list = []
+    with contextlib.ExitStack() as stack:
+        run = stream_fdeds_observer(model, iter_table_chunks(str(data), chunk_rows) if streamed else iter([table]),
+                                    _fdeds_gain(model, options),
+                                    (lambda columns, block: blocks.append(block)) if output is None else
+                                    open_first_block(stack, output, fmt), names, options.states)
+    if output is not None:
+        return run
     obs = fdeds_data(model, table, names)
     meas = [model.places[i] for i in obs.measured]
     return ObserverResiduals(run.columns, blocks[0], table.file, model=model, observer=obs, measured=meas,
@@ -346,8 +337,6 @@ def train_observer(spec, data, *, epochs: int = 50, learning_rate: float = 1.0, 
                    progress: Callable | None = None) -> ObserverTraining:
     """Train the constant gain L of the observer of eq 5-7 (eq 5-11 for an FDEDS model) by steepest
     descent on the squared output error (eqs 5-8, 5-9); ``progress(epoch, loss)`` after each epoch."""
-    import numpy as np
-
     from ..resources import spec_path
     from ..spec.document import load_spec
     from ..spec.observer import observer_yaml
@@ -380,8 +369,6 @@ def train_observer(spec, data, *, epochs: int = 50, learning_rate: float = 1.0, 
 
 def _train_fdeds(loaded, table, measured, init, learning_rate, epochs, tol, report):
     """The FDEDS branch: the observer file's target (name, places, measured places) and the training."""
-    import numpy as np
-
     from ..des.model import lower
     from ..detect.fdeds_observer import check_measured, design_fdeds_gain, fdeds_data, train_fdeds_gain
 

@@ -46,66 +46,35 @@ def describe_plant(plant) -> PlantReport:
     return PlantReport(**doc)
 
 
-SOLVERS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+def simulate(plant, scenario: str | None = None, output=None, *, options=None, fmt: str | None = None,
+             chunk_rows: int = 65536, progress: Callable | None = None, **fields):
+    """Simulate a plant under a scenario (``nominal`` by default; ``fdd simulate``).
 
-
-def simulate(plant, scenario: str | None = None, seed: int = 0, duration: float | None = None, *,
-             dt: float | None = None, noise: bool = True, method: str | None = None, rtol: float | None = None,
-             atol: float | None = None, max_step: float | None = None, progress: Callable | None = None):
-    """Simulate a plant under a scenario (``fdd simulate``).
-
-    Returns
-    -------
-    fddcli.simulate.run.Trajectory
-        Labelled arrays with time on the last axis; ``.columns()`` and ``.to_csv()``.
-    """
-    from ..simulate.run import simulate as _simulate
-
-    plant = load_plant(plant)
-    scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)
-    kw = {} if progress is None else {"progress": progress}
-    return _simulate(plant, scenario, duration=duration, dt=dt, seed=seed, noise=noise, method=method, rtol=rtol,
-                     atol=atol, max_step=max_step, **kw)
-
-
-def write_simulation(plant, scenario: str | None = None, output=None, *, seed: int = 0,
-                     duration: float | None = None, dt: float | None = None, noise: bool = True,
-                     method: str | None = None, rtol: float | None = None, atol: float | None = None,
-                     max_step: float | None = None, fmt: str | None = None, chunk_rows: int = 65536,
-                     progress: Callable | None = None):
-    """:func:`simulate`, its rows written to ``output`` (a path, or ``None``/``-`` for stdout, in
-    format ``fmt``) a block at a time (``fdd simulate``). A continuous plant is stepped and
-    written in memory bounded by the block, the one pass's rows bit for bit
-    (:mod:`fddcli.simulate.stream`); discrete and network plants and scenarios with input
-    disturbances are simulated in one pass, then written.
+    ``options`` is a :class:`~fddcli.simulate.run.SimulateOptions`, or its fields are given as
+    keywords (``seed``, ``noise``, ``duration``, ``dt``, ``method``, ``rtol``, ``atol``,
+    ``max_step``); ``progress(t_reached, t_end)`` after each segment. Without ``output`` the
+    run is returned; with ``output`` (a path, or ``-`` for stdout, in format ``fmt``) its rows
+    are written a block at a time (:func:`fddcli.simulate.run.run_simulation`: a continuous
+    plant's as it is integrated, in memory bounded by the block) and what was written is returned.
 
     Returns
     -------
-    fddcli.simulate.stream.SimulationRun
-        The columns and the number of samples written.
+    fddcli.simulate.run.Trajectory or fddcli.simulate.run.SimulationRun
+        Labelled arrays with time on the last axis (``.columns()``, ``.to_csv()``); with
+        ``output``, the columns and the number of samples written.
     """
-    import contextlib
-
-    from ..simulate.stream import BLOCK_ROWS, run_simulation
+    from ..simulate.run import BLOCK_ROWS, SimulateOptions, run_simulation, simulate as _simulate
 
     plant = load_plant(plant)
-    scenario = _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step)
-    with contextlib.ExitStack() as stack:
-        return run_simulation(plant, scenario, open_first_block(stack, output, fmt), seed=seed, duration=duration,
-                              dt=dt, noise=noise, method=method, rtol=rtol, atol=atol, max_step=max_step,
-                              progress=progress, block_rows=min(chunk_rows, BLOCK_ROWS))
-
-
-def _check_simulation(plant, scenario, method, duration, dt, rtol, atol, max_step) -> str:
-    """The scenario's name (``nominal`` by default), the options checked (exit 2)."""
+    options = SimulateOptions.of(options, fields)
     scenario = "nominal" if scenario is None else scenario
-    if method is not None and method not in SOLVERS:
-        raise UsageError(f"unknown solver '{method}'; expected one of {', '.join(SOLVERS)}")
-    for name, v in (("--duration", duration), ("--dt", dt), ("--rtol", rtol), ("--atol", atol),
-                    ("--max-step", max_step)):
-        if v is not None and not v > 0:
-            raise UsageError(f"{name} must be positive, but found '{v}'")
     if scenario not in plant.scenarios:
         raise UsageError(f"unknown scenario '{scenario}'{did_you_mean(scenario, plant.scenarios)}; "
                          f"the spec has {', '.join(repr(s) for s in plant.scenarios)}")
-    return scenario
+    if output is None:
+        return _simulate(plant, scenario, options=options, progress=progress)
+    import contextlib
+
+    with contextlib.ExitStack() as stack:
+        return run_simulation(plant, scenario, open_first_block(stack, output, fmt), options, progress,
+                              min(chunk_rows, BLOCK_ROWS))

@@ -9,9 +9,6 @@ from .console import info
 from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
-METHODS = ("model", "luenberger", "parity", "fdeds", "structural")
-
-
 def _poles(text: str | None):
     if text is None:
         return None
@@ -30,10 +27,6 @@ def _weights(text: str | None, option: str):
     except ValueError:
         raise typer.BadParameter(f"expected comma-separated numbers such as '1e-6,1e-6,1e-6', but found '{text}'",
                                  param_hint=option) from None
-
-
-def _tupled(values):
-    return tuple(values) if values is not None else None
 
 
 def residuals(
@@ -97,38 +90,36 @@ def residuals(
     alarm thresholds, from which 'fdd diagnose FILE' isolates by
     consistency.
     """
-    from ..api import write_residuals
+    from ..api.detection import ResidualOptions, residuals as residuals_of
     from ..data import check_format
     from .output import options
 
+    with options():
+        ResidualOptions(method=method)  # the method is checked first
     _check_method(method, mso, as_json, data)
     fmt = check_format(fmt)
     pole_list = _poles(poles)
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
-    if fleet_mode(data):
+    if method == "structural":  # one data file (_check_method)
+        return _structural(spec, data[0], output, mso or [], raw, fmt, chunk_rows, as_json)
+    if fleet_mode(data) and not output:
         from ..errors import UsageError
+
+        raise UsageError("a fleet's residuals go to one file per asset: give -o DIR/")
+    settings = dict(method=method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
+                    measured=names, states=states, q=_weights(q, "--q"), r=_weights(r, "--r"))
+    if fleet_mode(data):  # each asset makes the option object: a bad value is each asset's error line
         from ..runtime.tasks import ResidualsOptions
 
-        if not output:
-            raise UsageError("a fleet's residuals go to one file per asset: give -o DIR/")
-        opts = ResidualsOptions(spec, method, observer, gain, _tupled(pole_list), order, raw, _tupled(names), states,
-                                fmt, chunk_rows, _tupled(_weights(q, "--q")), _tupled(_weights(r, "--r")))
-        return run_fleet(opts, data, output, True, workers, scheduler)
-    data = data[0]
-    if method == "structural":
-        return _structural(spec, data, output, mso or [], raw, fmt, chunk_rows, as_json)
+        return run_fleet(ResidualsOptions(spec, tuple(settings.items()), fmt, chunk_rows), data, output, True,
+                         workers, scheduler)
     with options():
-        run = write_residuals(spec, data, output, method=method, observer=observer, gain=gain, poles=pole_list,
-                              order=order, raw=raw, measured=names, states=states, fmt=fmt, chunk_rows=chunk_rows,
-                              q=_weights(q, "--q"), r=_weights(r, "--r"))
+        run = residuals_of(spec, data[0], output or "-", fmt=fmt, chunk_rows=chunk_rows, **settings)
     _report(run, spec, output, method, raw)
 
 
 def _check_method(method, mso, as_json, data) -> None:
-    """--method names a method, --mso and --json go with structural only, which runs one data file."""
-    if method not in METHODS:
-        raise typer.BadParameter(f"expected 'model', 'luenberger', 'parity', 'fdeds' or 'structural', but found "
-                                 f"'{method}'", param_hint="--method")
+    """--mso and --json go with --method structural only, which runs one data file."""
     if method != "structural" and (mso or as_json):
         raise typer.BadParameter("applies to --method structural only", param_hint="--mso" if mso else "--json")
     if method == "structural" and fleet_mode(data):
@@ -156,12 +147,12 @@ def _report(run, spec, output, method, raw) -> None:
 
 def _structural(spec, data, output, mso, raw, fmt, chunk_rows, as_json) -> None:
     """--method structural: write the residuals, then the sidecar with their signatures (or --json)."""
-    from ..api.structure import write_structural_residuals
+    from ..api import residuals as residuals_of
     from ..data.sidecar import write_sidecar
     from .output import emit_json
 
-    rep = write_structural_residuals(spec, data, output if (output or not as_json) else False, mso=mso, raw=raw,
-                                     fmt=fmt, chunk_rows=chunk_rows)
+    rep = residuals_of(spec, data, output or (None if as_json else "-"), method="structural", mso=mso, raw=raw,
+                       fmt=fmt, chunk_rows=chunk_rows)
     doc = rep.to_dict()
     write_sidecar(output, "residuals", command="residuals", spec=spec, method="structural", normalised=not raw,
                   faults=doc["faults"], residuals=doc["residuals"], fsm=doc["fsm"])

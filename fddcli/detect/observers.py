@@ -21,9 +21,6 @@ import numpy as np
 from ..errors import Named, NumericalError
 from .residuals import Signals, nominal_scale, normalise
 
-#: ``--gain`` choices for a designed (untrained) observer
-GAIN_METHODS = ("kalman", "place")
-
 
 def place_gain(a: np.ndarray, c: np.ndarray, poles) -> np.ndarray:
     """Observer gain L with eig(A − L C) at ``poles`` (duality: place_poles(Aᵀ, Cᵀ)).

@@ -150,18 +150,17 @@ class SampleBuffer:
 
 
 def step_through(solver, window: Window, buffer: SampleBuffer, failed) -> None:
-    """``solve_ivp``'s loop with ``t_eval``, by hand: step ``solver`` to its end, reading the rows
-    each step reaches and handing the samples it passed to ``buffer``; ``failed(message)`` is the
-    error of a failed step."""
-    while True:
-        message = solver.step()
-        if solver.status == "failed":
-            raise failed(message)
+    """``solve_ivp``'s loop with ``t_eval`` (:func:`fddcli.simulate.run.step_solver`) over a
+    window: after each step, read the rows it reaches, hand the samples it passed to ``buffer``
+    and forget the rows behind it; ``failed(message)`` is the error of a failed step."""
+    from ..simulate.run import step_solver
+
+    def passed(solver) -> None:
         window.cover(solver.t)
         buffer.passed(solver.t, lambda ts: solver.dense_output()(ts))
         window.drop_before(solver.t)
-        if solver.status == "finished":
-            return
+
+    step_solver(solver, passed, failed)
 
 
 @dataclass(frozen=True)

@@ -12,10 +12,48 @@ Signals follow the plant layer's convention: time on the last axis, ``u``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from ..errors import DataError, Named, OptionError
+
+#: ``method`` choices of ``fdd residuals``
+METHODS = ("model", "luenberger", "parity", "fdeds", "structural")
+#: ``gain`` choices for a designed (untrained) observer
+GAINS = ("kalman", "place")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ResidualOptions:
+    """How ``fdd residuals`` generates residuals: ``method`` 'model' (open loop), 'luenberger' (eqs
+    5-5/5-7), 'parity' (eqs 2-2/2-3), 'fdeds' (eq 5-11) or 'structural' (the MSO sets ``mso``); the
+    observer's gain from an ``observer`` file, else by ``gain`` ('kalman' with the diagonals ``q``
+    of Q and ``r`` of R, or 'place' at ``poles``); parity's window ``order``; ``raw`` y − ŷ; the
+    FDEDS observer's ``measured`` places and ``states``. A bad value raises OptionError."""
+
+    method: Literal["model", "luenberger", "parity", "fdeds", "structural"] = "model"
+    observer: str | None = None
+    gain: Literal["kalman", "place"] = "kalman"
+    poles: tuple[complex, ...] | None = None
+    order: int = 2
+    raw: bool = False
+    measured: tuple[str, ...] | None = None
+    states: bool = False
+    q: tuple[float, ...] | None = None
+    r: tuple[float, ...] | None = None
+    mso: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise OptionError(f"expected 'model', 'luenberger', 'parity', 'fdeds' or 'structural', but found "
+                              f"'{self.method}'", "method")
+        if self.gain not in GAINS:
+            raise OptionError(f"expected 'kalman' or 'place', but found '{self.gain}'", "gain")
+        for name in ("poles", "measured", "q", "r"):  # normalised values on a frozen dataclass
+            value = getattr(self, name)
+            object.__setattr__(self, name, None if value is None else tuple(value))
+        object.__setattr__(self, "mso", tuple(self.mso or ()))
 
 
 @dataclass(frozen=True)

@@ -53,44 +53,32 @@ class EvalOptions:
 
 @dataclass(frozen=True)
 class ResidualsOptions:
-    """``fdd residuals``: the plant spec, the residual method and its settings."""
+    """``fdd residuals``: the plant spec, the fields of its
+    :class:`fddcli.detect.residuals.ResidualOptions` (``settings``, made into the option object per
+    asset) and how the rows are written."""
 
     command: ClassVar[str] = "residuals"
     reports_rows: ClassVar[bool] = False  # the command has no --json summary
     bridges_options: ClassVar[bool] = True
 
     spec: str
-    method: str = "model"
-    observer: str | None = None
-    gain: str = "kalman"
-    poles: tuple[complex, ...] | None = None
-    order: int = 2
-    raw: bool = False
-    measured: tuple[str, ...] | None = None
-    states: bool = False
+    settings: tuple[tuple[str, object], ...] = ()
     fmt: str | None = None
     chunk_rows: int = 65536
-    q: tuple[float, ...] | None = None
-    r: tuple[float, ...] | None = None
 
     def run(self, path: str, out: str | None, cache=None) -> Outcome:
-        from ..api import write_residuals
+        from ..api import residuals
+        from ..detect.residuals import ResidualOptions
         from ..data.sidecar import write_sidecar
 
-        write_residuals(self.spec, path, out, method=self.method, observer=self.observer, gain=self.gain,
-                        poles=list(self.poles) if self.poles is not None else None, order=self.order, raw=self.raw,
-                        measured=list(self.measured) if self.measured is not None else None, states=self.states,
-                        fmt=self.fmt, chunk_rows=self.chunk_rows, q=_listed(self.q), r=_listed(self.r))
-        if self.method == "fdeds":
+        options = ResidualOptions(**dict(self.settings))
+        residuals(self.spec, path, out or "-", options=options, fmt=self.fmt, chunk_rows=self.chunk_rows)
+        if options.method == "fdeds":
             write_sidecar(out, "residuals", command="residuals", spec=self.spec, method="fdeds")
         else:
-            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method=self.method,
-                          normalised=not self.raw)
+            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method=options.method,
+                          normalised=not options.raw)
         return Outcome(int(ExitCode.OK))
-
-
-def _listed(values):
-    return list(values) if values is not None else None
 
 
 @dataclass(frozen=True)

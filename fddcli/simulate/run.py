@@ -12,16 +12,23 @@ fault acts is one :class:`~fddcli.plants.faults.FaultInjection`, built from the
 plant's faults and read by the right-hand side, the recorded inputs and
 outputs and the discrete-time update alike. Noise is drawn after the solve from one seeded
 generator, in a fixed order, so the same seed gives the same bytes.
+
+There is one run (:func:`_samples`): each segment's solver is stepped by hand in ``solve_ivp``'s
+own loop with ``t_eval`` (:func:`step_segment`), and the samples each step passed go through
+the output stage in blocks. :func:`run_simulation` hands the blocks on as they come, in memory
+bounded by the block; :func:`simulate` takes the run as one block (the rows are the same bit for
+bit, ``tests/test_simulate_stream.py``).
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable, Literal, Mapping
 
 import numpy as np
 
-from ..errors import NumericalError, UsageError, did_you_mean
+from ..errors import Named, NumericalError, UsageError, did_you_mean
 from ..plants.faults import FaultInjection, Profile, fault_matrix, intermittent_switches
 from ..plants.core import PIBlock, Plant
 
@@ -91,8 +98,17 @@ def applied_inputs(plant: Plant) -> tuple[str, ...]:
     return tuple(name for i, name in enumerate(plant.inputs) if i in touched)
 
 
+class Signal:
+    """An input signal: its value ``at(t)`` and the times it changes form (:meth:`breakpoints`)."""
+
+    piecewise_constant = False
+
+    def breakpoints(self) -> tuple:
+        return ()
+
+
 @dataclass(frozen=True)
-class Const:
+class Const(Signal):
     """An input held at ``value``."""
 
     value: float
@@ -101,12 +117,9 @@ class Const:
     def at(self, t: np.ndarray):
         return self.value
 
-    def breakpoints(self) -> tuple:
-        return ()
-
 
 @dataclass(frozen=True)
-class Steps:
+class Steps(Signal):
     """An input stepping to ``values[k]`` at ``times[k]``; ``before`` until the first step."""
 
     times: np.ndarray
@@ -123,35 +136,27 @@ class Steps:
 
 
 @dataclass(frozen=True)
-class Sine:
+class Sine(Signal):
     """offset + amplitude · sin(2π · frequency · t + phase)."""
 
     amplitude: float
     frequency: float
     phase: float
     offset: float
-    piecewise_constant = False
 
     def at(self, t: np.ndarray) -> np.ndarray:
         return self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * t + self.phase)
 
-    def breakpoints(self) -> tuple:
-        return ()
-
 
 @dataclass(frozen=True)
-class Samples:
+class Samples(Signal):
     """Input samples ``values`` at times ``t``, linearly interpolated."""
 
     t: np.ndarray
     values: np.ndarray
-    piecewise_constant = False
 
     def at(self, t: np.ndarray) -> np.ndarray:
         return np.interp(t, self.t, self.values)
-
-    def breakpoints(self) -> tuple:
-        return ()
 
 
 @dataclass(frozen=True)
@@ -320,12 +325,50 @@ def breakpoints(run: Run, t0: float, t1: float) -> np.ndarray:
     return np.array(sorted(p for p in pts if t0 <= p <= t1))
 
 
+#: ``method`` choices: scipy's ``solve_ivp`` solvers
+SOLVERS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+#: samples formatted and written at a time (at most) by a streamed run
+BLOCK_ROWS = 4096
+
+
+@dataclass(frozen=True, kw_only=True)
+class SimulateOptions:
+    """How :func:`simulate` runs (``fdd simulate``'s options): ``seed`` of the noise and intermittent
+    faults, ``noise=False`` without the recorded noise, ``duration`` and ``dt`` over the scenario's,
+    the solver options over the spec's. A bad value raises UsageError naming the parameter."""
+
+    seed: int = 0
+    noise: bool = True
+    duration: float | None = None
+    dt: float | None = None
+    method: Literal["RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA"] | None = None
+    rtol: float | None = None
+    atol: float | None = None
+    max_step: float | None = None
+
+    def __post_init__(self):
+        if self.method is not None and self.method not in SOLVERS:
+            raise UsageError(f"unknown solver '{self.method}'; expected one of {', '.join(SOLVERS)}")
+        for name in ("duration", "dt", "rtol", "atol", "max_step"):
+            v = getattr(self, name)
+            if v is not None and not v > 0:
+                raise UsageError(Named(f"{{{name}}} must be positive, but found '{v}'", name))
+
+    @classmethod
+    def of(cls, options: "SimulateOptions | None", fields: dict) -> "SimulateOptions":
+        """``options``, or the options made of ``fields`` (a function's keywords), not both."""
+        if options is None:
+            return cls(**fields)
+        if fields:
+            raise TypeError("give either options or the fields of SimulateOptions, not both")
+        return options
+
+
 def simulate(plant: Plant, scenario=None, t_eval=None, *, x0: np.ndarray | None = None,
-             inputs: np.ndarray | None = None, seed: int = 0, noise: bool = True,
-             duration: float | None = None, dt: float | None = None, method: str | None = None,
-             rtol: float | None = None, atol: float | None = None, max_step: float | None = None,
-             progress: Callable[[float, float], None] | None = None) -> Trajectory:
-    """Simulate ``plant`` and return its labelled :class:`Trajectory`.
+             inputs: np.ndarray | None = None, options: SimulateOptions | None = None,
+             progress: Callable[[float, float], None] | None = None, **fields) -> Trajectory:
+    """Simulate ``plant`` and return its labelled :class:`Trajectory`: :func:`run_simulation`'s
+    samples in one block.
 
     Parameters
     ----------
@@ -337,8 +380,7 @@ def simulate(plant: Plant, scenario=None, t_eval=None, *, x0: np.ndarray | None 
     x0 : initial state (n,); default the plant's (declared or equilibrium).
     inputs : (m, T) input samples to apply instead of the scenario's signals
         (linearly interpolated); controllers are bypassed.
-    seed, noise : the generator seed; ``noise=False`` skips the recorded noise.
-    method, rtol, atol, max_step : override the spec's solver options.
+    options : :class:`SimulateOptions`, or its fields as keywords (``seed``, ``noise``, ...).
     progress : called as ``progress(t_reached, t_end)`` after each segment.
 
     Raises
@@ -346,29 +388,151 @@ def simulate(plant: Plant, scenario=None, t_eval=None, *, x0: np.ndarray | None 
     NumericalError
         The solver failed or produced non-finite values (with the time reached).
     """
-    run, rng, sc = resolve(plant, scenario, t_eval, duration=duration, dt=dt, seed=seed, inputs=inputs)
-    plant = operating_point(plant, sc)
-    loops = () if inputs is not None else plant.loops
-    x_init = plant.x0 if x0 is None else np.asarray(x0, dtype=float)
-    return simulate_resolved(plant, run, rng, x_init, loops, noise, method, rtol, atol, max_step, progress)
-
-
-def simulate_resolved(plant: Plant, run: Run, rng, x_init: np.ndarray, loops, noise: bool = True, method=None,
-                      rtol=None, atol=None, max_step=None, progress=None) -> Trajectory:
-    """:func:`simulate` of a run already resolved (:func:`resolve`), ``plant`` at the scenario's
-    operating point, from state ``x_init`` with the control ``loops``."""
-    if plant.type == "network":
-        return _simulate_network(plant, run, rng, noise)
-    # numpy's domain warnings are not printed: a non-finite solution is a NumericalError instead
+    options = SimulateOptions.of(options, fields)
+    point, run, rng, loops, x_init = _prepare(plant, scenario, t_eval, x0, inputs, options)
+    if point.type == "network":
+        return _simulate_network(point, run, rng, options.noise)
+    blocks: list = []
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        if plant.dt is not None:
-            Z, held = _discrete(plant, run, x_init)
-            if not np.all(np.isfinite(Z)):
-                bad = run.t_eval[np.argmax(~np.all(np.isfinite(Z), axis=0))]
-                raise NumericalError(f"the solution is not finite from t = {bad:.6g}")
-        else:
-            Z, held = _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progress)
-        return _record(plant, run, rng, Z, held, loops, noise)
+        _samples(point, run, rng, x_init, loops, blocks.append, options, progress, math.inf)
+    data = np.concatenate(blocks) if len(blocks) > 1 else blocks[0]
+    sizes = np.cumsum([1, len(point.inputs), len(applied_inputs(point)), len(point.measured), len(point.states)])
+    t, U, Ua, Y, X, F = (np.ascontiguousarray(v.T) for v in np.split(data, sizes, axis=1))
+    return Trajectory(t[0], U, Y, X, F, point.inputs, point.measured, point.states, tuple(point.faults), Ua,
+                      applied_inputs(point))
+
+
+def _prepare(plant, scenario, t_eval, x0, inputs, options: SimulateOptions):
+    """``(plant at the scenario's operating point, run, generator, control loops, initial state)``."""
+    run, rng, sc = resolve(plant, scenario, t_eval, duration=options.duration, dt=options.dt, seed=options.seed,
+                           inputs=inputs)
+    point = operating_point(plant, sc)
+    loops = () if inputs is not None else point.loops
+    return point, run, rng, loops, point.x0 if x0 is None else np.asarray(x0, dtype=float)
+
+
+@dataclass(frozen=True)
+class SimulationRun:
+    """What :func:`run_simulation` wrote: the columns and the number of samples."""
+
+    columns: tuple[str, ...]
+    samples: int
+
+
+def streamable(plant, run) -> bool:
+    """Whether :func:`run_simulation` hands a run on as it is integrated (a continuous plant
+    without input disturbances)."""
+    return plant.type != "network" and plant.dt is None and run.disturbance is None
+
+
+def run_simulation(plant, scenario, write, options: SimulateOptions, progress=None,
+                   block_rows: int = BLOCK_ROWS) -> SimulationRun:
+    """:func:`simulate`'s rows handed to ``write(columns, block)`` a block at a time: a continuous
+    plant's as integrated (:func:`_samples`), in memory bounded by the block; a network's, a
+    discrete plant's and a run with input disturbances as one block cut into ``block_rows``."""
+    point, run, rng, loops, x_init = _prepare(plant, scenario, None, None, None, options)
+    if point.type == "network":
+        names, data = _simulate_network(point, run, rng, options.noise).columns()
+        names = tuple(names)
+    else:
+        names = tuple(trajectory_columns(point.inputs, point.measured, point.states, point.faults,
+                                         applied_inputs(point)))
+        if streamable(point, run):
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # exit 5, not warnings
+                _samples(point, run, rng, x_init, loops, lambda block: write(names, block), options, progress,
+                         block_rows)
+            return SimulationRun(names, int(run.t_eval.size))
+        blocks: list = []
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            _samples(point, run, rng, x_init, loops, blocks.append, options, progress, math.inf)
+        data = blocks[0]
+    for s in range(0, data.shape[0], block_rows):
+        write(names, data[s:s + block_rows])
+    return SimulationRun(names, int(data.shape[0]))
+
+
+class _Noise:
+    """Each noisy signal's normal draws, block by block: generators copied from ``rng`` where a
+    whole run's ``rng.standard_normal(T)`` for that signal starts (inputs, outputs, states,
+    applied inputs in turn), so a signal's draws in blocks are its draws in one call."""
+
+    def __init__(self, rng, run, samples: int, applied_sigma=()):
+        self.groups = []
+        for sigma in (run.noise_u, run.noise_y, run.noise_x, np.asarray(applied_sigma, dtype=float)):
+            gens = {}
+            for i in np.flatnonzero(sigma > 0):
+                gens[int(i)] = copy.deepcopy(rng)
+                for s in range(0, samples, 1 << 16):  # move rng past this signal's draws
+                    rng.standard_normal(min(1 << 16, samples - s))
+            self.groups.append((sigma, gens))
+
+    def add(self, group: int, values: np.ndarray) -> np.ndarray:
+        """``values`` (k, n) plus the next n draws of each noisy signal of the group, scaled."""
+        sigma, gens = self.groups[group]
+        draws = np.zeros(values.shape)
+        for i, g in gens.items():
+            draws[i] = g.standard_normal(values.shape[1])
+        return values + sigma[:, None] * draws
+
+
+def _samples(plant, run, rng, x_init, loops, write, options: SimulateOptions, progress=None,
+             block_rows: float = BLOCK_ROWS) -> None:
+    """The run of a continuous or discrete plant at its operating point from ``x_init``: the
+    samples' states (:func:`step_segment`) through the output stage (:func:`sampled_outputs`)
+    and the noise (:class:`_Noise`) to ``write(block)``, rows ``[time, inputs, applied inputs,
+    measured outputs, states, faults]`` at least ``block_rows`` at a time (``math.inf``: one
+    block). Samples wait until every stuck input's held value is known: it applies to the whole
+    record (a fault value 0 before the start, but ``u + 0·(held − u)`` is not always ``u``'s bits)."""
+    inj = FaultInjection.of(plant.faults)
+    held: dict[int, float] = {}
+    awaited = {ii for ii, k in inj.stuck if k in run.profiles}  # stuck inputs whose held value is to come
+    shots = _Noise(rng, run, run.t_eval.size, applied_noise(plant, run)) if options.noise else None
+    applied = [plant.inputs.index(a) for a in applied_inputs(plant)]
+    pending: list = []  # (times, states) of samples not yet written
+    state = {"count": 0, "record": None}
+
+    def flush() -> None:
+        ts = np.concatenate([p[0] for p in pending])
+        Z = np.concatenate([p[1] for p in pending], axis=1)
+        pending.clear()
+        state["count"] = 0
+        if state["record"] is None:  # the output stage's control block: set points from the first sample's state
+            state["record"] = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, Z[:len(plant.states), 0])
+                                                          for lp in loops))
+        F = fault_matrix(run.profiles, inj.n, ts)
+        U, X, Y, Ua = sampled_outputs(plant, run, Z, ts, state["record"], F, held, inj)
+        Ym, Ua = Y[plant.measured_index], Ua[applied]
+        if shots is not None:
+            U, Ym, X, Ua = shots.add(0, U), shots.add(1, Ym), shots.add(2, X), shots.add(3, Ua)
+        write(np.vstack([ts[None, :], U, Ua, Ym, X, F]).T)
+
+    def keep(ts: np.ndarray, Z: np.ndarray) -> None:
+        pending.append((ts, Z))
+        state["count"] += ts.size
+        if state["count"] >= block_rows and not (awaited - held.keys()):
+            flush()
+
+    if plant.dt is not None:
+        Z, found = _discrete(plant, run, x_init)
+        if not np.all(np.isfinite(Z)):
+            bad = run.t_eval[np.argmax(~np.all(np.isfinite(Z), axis=0))]
+            raise NumericalError(f"the solution is not finite from t = {bad:.6g}")
+        held.update(found)
+        keep(run.t_eval, Z)
+    else:
+        start = integration_start(plant, run, x_init, loops, options)
+
+        def hold(mask, z) -> None:
+            n = int(mask.sum())
+            if n:
+                keep(run.t_eval[mask], np.repeat(z[:, None], n, axis=1))
+
+        def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
+            return step_segment(plant, fn, (lo, hi), z, ts, extra, start.method, start.opts, keep)
+
+        integrate_segments(plant, run, start, held, solve, hold, progress)
+    if pending:
+        flush()
 
 
 def loop_setpoint(plant: Plant, run: Run, lp, x_init) -> float:
@@ -381,55 +545,49 @@ def loop_setpoint(plant: Plant, run: Run, lp, x_init) -> float:
     return float(y0[lp.measurement])
 
 
-def _continuous(plant, run, x_init, loops, method, rtol, atol, max_step, progress):
-    inj, method, opts, bps, block, z = integration_start(plant, run, x_init, loops, method, rtol, atol, max_step)
-    Z = np.empty((z.size, run.t_eval.size))
-    held: dict[int, float] = {}
-
-    def hold(mask, z) -> None:
-        Z[:, mask] = z[:, None]
-
-    def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
-        parts: list = []  # the stream's step loop (step_segment), its samples kept in one record
-        end = step_segment(plant, fn, (lo, hi), z, ts, extra, method, opts, lambda times, states: parts.append(states))
-        if parts:
-            Z[:, mask] = np.concatenate(parts, axis=1)
-        return end
-
-    integrate_segments(plant, run, block, inj, held, bps, z, solve, hold, progress, method)
-    return Z, held
-
-
 def step_segment(plant, fn, span: tuple[float, float], z, ts, extra: bool, method: str, opts: dict,
                  keep) -> np.ndarray:
     """One segment, ``solve_ivp(fn, span, z, t_eval=ts)``'s loop by hand (``span = (lo, hi)``): the samples of
     ``ts`` (but the appended ``hi`` when ``extra``) go to ``keep(times, states)``; returns the
-    state at ``hi``. The one pass and the stream both integrate so (``solve_ivp``'s errors, except
-    that a non-finite state is reported at the step that reaches it, before a failure later in the
-    same segment)."""
+    state at ``hi`` (``solve_ivp``'s errors, except that a non-finite state is reported at the
+    step that reaches it, before a failure later in the same segment)."""
     lo, hi = span
     n_out = ts.size - 1 if extra else ts.size
-    done, reached = 0, lo
+    done, reached, end = 0, lo, None
+
+    def passed(solver) -> None:
+        nonlocal done, reached, end
+        upto = int(np.searchsorted(ts, solver.t, side="right"))
+        if upto > done:
+            part = ts[done:upto]
+            Z = solver.dense_output()(part)
+            check_solution(part, Z)
+            reached, end = float(part[-1]), Z[:, -1]
+            kept = min(upto, n_out) - done
+            if kept > 0:
+                keep(part[:kept].copy(), Z[:, :kept])
+            done = upto
+
     try:
         solver = solver_class(method)(fn, lo, z, hi, vectorized=False, **opts)
-        while True:
-            message = solver.step()
-            if solver.status == "failed":
-                raise solver_failed(method, reached, message)
-            upto = int(np.searchsorted(ts, solver.t, side="right"))
-            if upto > done:
-                part = ts[done:upto]
-                Z = solver.dense_output()(part)
-                check_solution(part, Z)
-                reached = float(part[-1])
-                kept = min(upto, n_out) - done
-                if kept > 0:
-                    keep(part[:kept].copy(), Z[:, :kept])
-                done = upto
-            if solver.status == "finished":
-                return Z[:, -1]  # the last step passes ts[-1] = hi
+        step_solver(solver, passed, lambda message: solver_failed(method, reached, message))
     except NotFinite as exc:
         raise not_finite(plant, "equation", exc.values, exc.t) from None
+    return end  # the last step passes ts[-1] = hi
+
+
+def step_solver(solver, passed, failed) -> None:
+    """``solve_ivp``'s loop with ``t_eval``, by hand: step ``solver`` to its end, calling
+    ``passed(solver)`` after each step (which takes the samples the step passed from its dense
+    output); ``failed(message)`` is the error of a failed step. Every solver of a simulation, an
+    open-loop residual and an observer is stepped here."""
+    while True:
+        message = solver.step()
+        if solver.status == "failed":
+            raise failed(message)
+        passed(solver)
+        if solver.status == "finished":
+            return
 
 
 #: right-hand-side evaluations a segment may take per sample interval it covers (the shipped plants'
@@ -474,9 +632,8 @@ def stalled(plant, run, method: str, exc: _Stalled) -> NumericalError:
                           "--method LSODA (stiff equations) or --max-step")
 
 
-def integrate_segments(plant, run, block: PIBlock, inj: FaultInjection, held: dict, bps, z, solve, hold,
-                       progress=None, method: str = "RK45") -> None:
-    """The run between its breakpoints ``bps``, a segment at a time from state ``z``.
+def integrate_segments(plant, run, start: Integration, held: dict, solve, hold, progress=None) -> None:
+    """The run between its breakpoints, a segment at a time from the state ``start.z0``.
 
     ``solve(rhs, lo, hi, z, times, extra, mask)`` integrates a segment (:func:`_segment`'s
     right-hand side, times and mask) and returns the state at ``hi``; ``hold(mask, z)`` records
@@ -485,7 +642,7 @@ def integrate_segments(plant, run, block: PIBlock, inj: FaultInjection, held: di
     segment that spends its evaluation budget (:func:`budgeted`) raises NumericalError (exit 5)
     naming the time reached, the state and the fault values.
     """
-    t_eval = run.t_eval
+    t_eval, bps, z = run.t_eval, start.breakpoints, start.z0
     dt = float(np.median(np.diff(t_eval))) if t_eval.size > 1 else 1.0
     if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
         hold(np.ones(t_eval.size, dtype=bool), z)
@@ -493,7 +650,7 @@ def integrate_segments(plant, run, block: PIBlock, inj: FaultInjection, held: di
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:
             continue
-        fn, mask, ts, extra = _segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
+        fn, mask, ts, extra = _segment(plant, run, start.block, start.inj, held, z, lo, hi, seg == len(bps) - 2)
         if hi - lo <= 1e-9 * max(1.0, abs(hi)):
             # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
             # step, and the state cannot move in it
@@ -502,21 +659,32 @@ def integrate_segments(plant, run, block: PIBlock, inj: FaultInjection, held: di
         try:
             z = solve(budgeted(fn, lo, dt), lo, hi, z, ts, extra, mask)
         except _Stalled as exc:
-            raise stalled(plant, run, method, exc) from None
+            raise stalled(plant, run, start.method, exc) from None
         if progress is not None:
             progress(hi, float(t_eval[-1]))
 
 
-def integration_start(plant, run, x_init, loops, method=None, rtol=None, atol=None, max_step=None):
-    """``(faults, solver, options, breakpoints, control block, z0)`` of a continuous run: the
-    state z0 is ``x_init`` and the controllers' integrators, which start at the nominal input
-    (bumpless at the initial state)."""
+@dataclass(frozen=True)
+class Integration:
+    """A continuous run's start: the faults' injection, the solver and its options, the breakpoints,
+    the control block and ``z0``, the states and the integrators (at the nominal input: bumpless)."""
+
+    inj: FaultInjection
+    method: str
+    opts: dict
+    breakpoints: np.ndarray
+    block: PIBlock
+    z0: np.ndarray
+
+
+def integration_start(plant, run, x_init, loops, options: SimulateOptions) -> Integration:
+    """The :class:`Integration` of a continuous run from state ``x_init`` with the control ``loops``."""
     inj = FaultInjection.of(plant.faults)
-    method, opts = solver_options(plant, method, rtol, atol, max_step)
+    method, opts = solver_options(plant, options.method, options.rtol, options.atol, options.max_step)
     bps = breakpoints(run, float(run.t_eval[0]), float(run.t_eval[-1]))
     block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, x_init) for lp in loops))
     z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
-    return inj, method, opts, bps, block, z
+    return Integration(inj, method, opts, bps, block, z)
 
 
 def _segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.ndarray, lo: float, hi: float,
@@ -719,26 +887,6 @@ def _discrete(plant, run, x_init):
         for k, Fv in adds:
             x = x + Fv * F[k, j]
     return X, held
-
-
-def _record(plant, run, rng, Z, held, loops, noise) -> Trajectory:
-    t = run.t_eval
-    n = len(plant.states)
-    inj = FaultInjection.of(plant.faults)
-    F = fault_matrix(run.profiles, inj.n, t)
-    block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, Z[:n, 0]) for lp in loops))
-    U, X, Y, Ua = sampled_outputs(plant, run, Z, t, block, F, held, inj)
-    Ym = Y[plant.measured_index]
-    applied = applied_inputs(plant)
-    Ua = Ua[[plant.inputs.index(a) for a in applied]]
-    if noise:
-        U = U + run.noise_u[:, None] * _normal(rng, run.noise_u, t.size)
-        Ym = Ym + run.noise_y[:, None] * _normal(rng, run.noise_y, t.size)
-        X = X + run.noise_x[:, None] * _normal(rng, run.noise_x, t.size)
-        # drawn after every other signal, so a plant without actuator faults keeps its bits
-        sa = applied_noise(plant, run)
-        Ua = Ua + sa[:, None] * _normal(rng, sa, t.size)
-    return Trajectory(t, U, Ym, X, F, plant.inputs, plant.measured, plant.states, tuple(plant.faults), Ua, applied)
 
 
 def applied_noise(plant: Plant, run: Run) -> np.ndarray:
