@@ -57,7 +57,7 @@ def _cases(tmp: Path):
     places = str(SPECS / "examples" / "motor_places.yaml")
     return [
         ("rules check", ["rules", "check", winding], lambda: fdd.check_rules([winding])),
-        ("eval", ["eval", "--rules", winding, "--system", "fdes", res], lambda: fdd.evaluate(winding, res, "fdes")),
+        ("eval", ["eval", "--rules", winding, "--system", "fdes", res], lambda: fdd.evaluate(winding, res, system="fdes")),
         ("diagnose", ["diagnose", "--rules", winding, res, "--exit-zero"], lambda: fdd.diagnose(winding, res)),
         ("observability", ["observability", str(states), "--empty", "nan"],
          lambda: fdd.observability(str(states), empty="nan")),

@@ -120,7 +120,7 @@ def test_output_to_a_device_is_written_in_place_not_replaced(cli, winding):
 
 
 def test_eval_warns_in_fuzzylite_words_when_a_fuzzylite_output_is_undefined(cli, tmp_path):
-    # fdd eval runs evaluate_stream; its result once lost the engine's semantics, so this warning never fired
+    # fdd eval streams (output given); the streamed result once lost the engine's semantics, so this warning never fired
     fll = tmp_path / "one.fll"
     fll.write_text("Engine: one\nInputVariable: x\n  enabled: true\n  range: 0.000 1.000\n"
                    "  term: low Ramp 0.500 0.000\n  term: high Ramp 0.500 1.000\n"
@@ -135,5 +135,5 @@ def test_eval_warns_in_fuzzylite_words_when_a_fuzzylite_output_is_undefined(cli,
     assert "an output is undefined (nan) in 2 of 4 samples (50.0%), as in fuzzylite" in r.err
     import fddcli.api as fdd
 
-    assert fdd.evaluate_stream(str(fll), str(data), write=False).semantics == "fuzzylite"
+    assert fdd.evaluate(str(fll), str(data), False).semantics == "fuzzylite"
     assert fdd.evaluate(str(fll), str(data)).semantics == "fuzzylite"

@@ -7,7 +7,7 @@ from hypothesis.extra.numpy import arrays
 
 from fddcli.des.evolve import collapse_layout, compose, evolve, evolve_reference, weighted_transitions
 from fddcli.des.model import lower
-from fddcli.des.observability import (alpha_beta, dissimilarity, fo_reference, fuzzy_observability)
+from fddcli.des.observability import AlphaBetaOptions, alpha_beta, dissimilarity, fo_reference, fuzzy_observability
 from fddcli.spec.document import load_spec
 
 # memberships: 0 or at least 1e-6, so that products (q_i^3 in max-product) do not underflow
@@ -114,7 +114,8 @@ def test_alpha_to_beta_is_monotone(seed, crisp):
     s = (rng.random((3, 4, 4)) < 0.4).astype(float) * (1.0 if crisp else rng.random((3, 4, 4)))
     obs = np.array([True, True, False])
     levels = [0.0, 0.3, 0.5, 0.8, 0.9, 0.99, 1.0]
-    _, bounds, admitted = zip(*alpha_beta(lambda q, mu: evolve(s, q, mu), s, obs, levels, 5, 300, seed, crisp=crisp))
+    _, bounds, admitted = zip(*alpha_beta(lambda q, mu: evolve(s, q, mu), s, obs, levels,
+                                               AlphaBetaOptions(horizon=5, samples=300, seed=seed), crisp=crisp))
     assert all(b1 >= b2 for b1, b2 in zip(bounds, bounds[1:]))
     assert all(k1 >= k2 for k1, k2 in zip(admitted, admitted[1:]))
     assert admitted[0] == 300 and 0 <= bounds[0] <= 1
@@ -123,10 +124,11 @@ def test_alpha_to_beta_is_monotone(seed, crisp):
 def test_alpha_beta_is_seeded_and_an_unobservable_model_has_beta_one():
     a = actuator()
     sim = lambda q, mu: evolve(a.structure, q, mu)  # noqa: E731
-    r1 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], 4, 500, 7)
-    r2 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], 4, 500, 7)
+    sampling = AlphaBetaOptions(horizon=4, samples=500, seed=7)
+    r1 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], sampling)
+    r2 = alpha_beta(sim, a.structure, a.observable, [0.5, 1.0], sampling)
     assert r1 == r2
-    [(level, bound, admitted)] = alpha_beta(sim, a.structure, np.zeros(3, bool), [1.0], 4, 500, 7)
+    [(level, bound, admitted)] = alpha_beta(sim, a.structure, np.zeros(3, bool), [1.0], sampling)
     assert (level, admitted) == (1.0, 500) and bound > 0.9
 
 

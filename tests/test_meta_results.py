@@ -146,7 +146,7 @@ def test_eval_streamed_and_one_pass_set_the_same_fields(engine, tmp_path):
     else:
         rules, data = "specs/motor_winding.yaml", "data/motor_residuals.csv"
     one = fdd.evaluate(str(rules), str(data))
-    streamed = fdd.evaluate_stream(str(rules), str(data), write=False)
+    streamed = fdd.evaluate(str(rules), str(data), False)
     assert one.semantics == streamed.semantics == engine
     _same_fields(one, streamed, ("X", "Y"))
 
@@ -160,6 +160,6 @@ def test_observability_streamed_and_one_pass_set_the_same_fields(tmp_path):
     q[7] = 0.0  # an undefined row
     states.write_text("time,a,b,c\n" + "".join(f"{i},{r[0]},{r[1]},{r[2]}\n" for i, r in enumerate(q)))
     one = fdd.observability(str(states), threshold=0.7, empty="nan")
-    streamed = fdd.observability_stream(str(states), write=False, threshold=0.7, empty="nan", chunk_rows=16)
+    streamed = fdd.observability(str(states), False, threshold=0.7, empty="nan", chunk_rows=16)
     assert one.undefined_rows == [9] and one.below_threshold > 0
     _same_fields(one, streamed, ("fo", "table"))

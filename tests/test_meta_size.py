@@ -29,8 +29,6 @@ NUMBA = "numba kernel: its arguments are the arrays and scalars it loops over (n
 #: "path::qualified.name" -> why it still offends
 PENDING: dict[str, str] = {
     # the API's keyword options, which move into the commands' option objects (#30 option objects)
-    "fddcli/api/des.py::diagnosability": "API keyword options (11)",
-    "fddcli/api/des.py::observability_stream": "API keyword options (10)",
     # command-line helpers and command bodies of other streams' commands
     "fddcli/cli/consistency.py::run_consistency": "fdd diagnose's options passed on (diagnose stream)",
     "fddcli/cli/diagnose_cmd.py::register": "fdd diagnose's command (diagnose stream), 121 lines",
@@ -41,8 +39,6 @@ PENDING: dict[str, str] = {
     "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
     "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
     "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,
-    "fddcli/des/observability.py::alpha_beta": "observability's run loop (streamed observability), 11",
-    "fddcli/des/observability.py::observability_stream": "observability's run loop (streamed observability), 10",
     "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,

@@ -13,8 +13,7 @@ import types
 _AREAS = {
     "codiag": ("fuse_sites", "modular_diagnosability", "site_diagnosers"),
     "common": ("LoadCache", "read_table"),
-    "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "evolve_stream", "load_model", "observability",
-            "observability_stream"),
+    "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "load_model", "observability"),
     "detection": ("residuals", "train_observer"),
     "diagnosers": ("diagnose", "diagnose_options", "diagnose_stream", "extraction", "load_diagnoser"),
     "estimate": ("identify", "invert"),
@@ -22,8 +21,7 @@ _AREAS = {
     "monitoring": ("fit_monitor", "load_monitor", "monitor", "monitor_summary"),
     "plants": ("describe_plant", "load_plant", "simulate"),
     "structure": ("diagnose_consistency", "write_structural_residuals"),
-    "rules": ("check_rules", "convert_rules", "evaluate", "evaluate_stream", "load_rules", "pick_system",
-              "plot_rules", "show_rules"),
+    "rules": ("check_rules", "convert_rules", "evaluate", "load_rules", "pick_system", "plot_rules", "show_rules"),
     "tune": ("tune", "tune_diagnoser"),
 }
 _AREA_OF = {name: area for area, names in _AREAS.items() for name in names}

@@ -6,12 +6,12 @@ from typing import Mapping, Sequence
 
 from ..errors import DataError, Named, OptionError, UsageError
 from ..data import Table
-from ..resources import spec_path
-from .common import as_table, is_loaded
+from ..des.observability import LEVELS, AlphaBetaOptions, ObservabilityOptions
 from ..des.results import Abstraction, AlphaBeta, GammaDelta, Observability, Verdict
+from ..des.run import EvolveOptions
+from ..resources import spec_path
+from .common import is_loaded, options_of, table_chunks
 
-
-COMPOSITIONS = ("max-min", "max-product")
 #: the command-line option(s) a parameter's error points at, where they differ from the parameter's name
 FLAGS = {"faults": "--faults/--unobservable"}
 
@@ -50,47 +50,22 @@ def load_model(path, faults: Sequence[str] | None = None, unobservable: Sequence
     return auto
 
 
-def evolve(model, events, integrator: str | None = None, dt: float | None = None):
+def evolve(model, events, output=None, *, options: EvolveOptions | None = None, **fields):
     """Run a model over an event sequence (``fdd des run``): the state after each event.
 
-    ``events`` is a CSV path (or '-'): an 'event' column of names, or one
-    membership column per event (and optionally 'time').
-
-    Returns
-    -------
-    fddcli.data.Table
-        'step', ('time',) and one column per place; row 0 is q0.
+    ``events`` is a CSV path (or '-'): an 'event' column of names, or one membership column per event
+    (and optionally 'time'). ``options``: an :class:`~fddcli.des.run.EvolveOptions`, or its fields as
+    keywords. Without ``output``, the whole run as one block, an :class:`Evolution` ('step', ('time',)
+    and one column per place; row 0 is q0); with ``output`` (a path, '-', ``False`` for nothing) the rows
+    are written chunk by chunk, and it returns the model and the first step from which every place is 0.
     """
-    from ..des.run import evolve_chunks, read_events
+    from ..des.run import iter_events, read_events, run_events
 
-    _check_run_options(integrator, dt)
-    auto = load_model(model)
-    (cols, data, dead), = evolve_chunks(auto, [read_events(str(events), auto)], integrator, dt)  # one block
-    return Evolution(tuple(cols), data, str(events), model=auto, dead=dead)
-
-
-def _check_run_options(integrator: str | None, dt: float | None) -> None:
-    if integrator is not None and integrator not in ("euler", "solve_ivp"):
-        raise OptionError(f"expected 'euler' or 'solve_ivp', but found '{integrator}'", "integrator")
-    if dt is not None and not dt > 0:
-        raise OptionError(f"expected a step length > 0, but found '{dt:g}'", "dt")
-
-
-def evolve_stream(model, events, output=None, integrator: str | None = None, dt: float | None = None, *,
-                  fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False):
-    """:func:`evolve` chunk by chunk, writing each chunk's rows to ``output`` (``None``: stdout).
-
-    Returns
-    -------
-    (Automaton, int or None)
-        The model, and the first step from which every place has membership 0, if any.
-    """
-    from ..des.run import run_stream
-
-    _check_run_options(integrator, dt)
-    auto = load_model(model)
-    dead = run_stream(auto, str(events), output, integrator, dt, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
-    return auto, dead
+    opts = options_of(EvolveOptions, options, fields)
+    auto, whole = load_model(model), output is None
+    chunks = [read_events(str(events), auto)] if whole else iter_events(str(events), auto, opts.chunk_rows, opts.follow)
+    cols, kept, dead = run_events(auto, chunks, False if whole else output, opts, keep=whole)
+    return Evolution(tuple(cols), kept[0], str(events), model=auto, dead=kept[1]) if whole else (auto, dead)
 
 
 def abstract(model, rebuild: bool = False, method: str = "simulated", write: bool = False) -> Abstraction:
@@ -173,64 +148,67 @@ def diagnoser_dot(diag) -> str:
     return _dot(diag)
 
 
-def observability(q, composition: str = "max-min", *, places: Sequence[str] | None = None, threshold: float = 0.5,
-                  empty: str = "error") -> Observability:
-    """Fuzzy observability degree per row (eq 4-31) of place memberships and its summary.
+def observability(q, output=None, *, options: ObservabilityOptions | None = None, **fields) -> Observability:
+    """Fuzzy observability degree per row (eq 4-31) of place memberships and its summary
+    (``fdd observability``).
 
-    ``q`` is a table (path, '-', Table) whose columns other than 'time' and
-    'step' are places, or an array (rows, places). ``empty='nan'`` lets an
-    all-zero row give NaN instead of a DataError.
+    ``q`` is a table (path, '-', Table) whose columns other than 'time' and 'step' are places, or an array
+    (rows, places). ``options``: an :class:`~fddcli.des.observability.ObservabilityOptions`, or its fields
+    as keywords (``empty='nan'`` lets an all-zero row give NaN instead of a DataError). Without ``output``
+    the table is one block and the result holds ``fo`` and ``table``; with ``output`` (a path, '-',
+    ``False``) a path is read in chunks and ``time``/``fo`` written as they go (no arrays kept).
     """
     import numpy as np
 
-    from ..des.observability import ObservabilityStream
+    from ..des.observability import run_observability
 
-    _check_fo_options(composition, empty)
+    opts = options_of(ObservabilityOptions, options, fields)
     if isinstance(q, np.ndarray):
         q = ([f"q{i + 1}" for i in range(q.shape[1])], q)
-    table = as_table(q)
-    stream = ObservabilityStream(list(places) if places else None, composition, empty, threshold)
-    fo = stream.push(table)  # observability_stream's, fed one block
-    return Observability(**stream.summary(), fo=fo, table=table)
+    whole = output is None
+    doc, fo, table = run_observability(table_chunks(q, whole, opts.chunk_rows, opts.follow),
+                                       False if whole else output, opts)
+    return Observability(**doc, fo=fo if whole else None, table=table if whole else None)
 
 
-def _check_fo_options(composition: str, empty: str) -> None:
-    if empty not in ("error", "nan"):
-        raise OptionError(f"expected 'error' or 'nan', but found '{empty}'", "empty")
-    if composition not in COMPOSITIONS:
-        raise OptionError(f"expected 'max-min' or 'max-product', but found '{composition}'", "composition")
-
-
-def observability_stream(state, output=None, write: bool = True, composition: str = "max-min", *,
-                         places: Sequence[str] | None = None, threshold: float = 0.5, empty: str = "error",
-                         fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Observability:
-    """:func:`observability` of a table path or '-' chunk by chunk, writing ``time``/``fo`` to ``output``
-    as it goes when ``write``; memory does not grow with the input (no ``fo``/``table`` arrays)."""
-    from ..des.observability import observability_stream as _stream
-
-    _check_fo_options(composition, empty)
-    doc = _stream(str(state), list(places) if places else None, composition, empty, threshold, output, write,
-                  fmt=fmt, chunk_rows=chunk_rows, follow=follow)
-    return Observability(**doc, fo=None, table=None)  # the stream keeps no arrays over time
-
-
-def alpha_beta(model, composition: str | None = None, horizon: int = 10,
-               alphas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000, seed: int = 0,
-               at_initial: bool = False) -> AlphaBeta:
-    """Estimate αβ-observability (Definition 4.7) of a model by sampling (``fdd observability --model``)."""
+def alpha_beta(model, *, options: AlphaBetaOptions | None = None, **fields) -> AlphaBeta:
+    """Estimate αβ-observability (Definition 4.7) of a model by sampling (``fdd observability --model``);
+    ``options``: an :class:`~fddcli.des.observability.AlphaBetaOptions`, or its fields as keywords."""
     from ..des.observability import alpha_beta_table
 
-    auto = load_model(model)
-    return alpha_beta_table(auto, composition or auto.composition, horizon, alphas, samples, seed, at_initial)
+    return alpha_beta_table(load_model(model), options_of(AlphaBetaOptions, options, fields))
 
 
-def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Sequence[str] | None = None, *,
-                   horizon: int = 10, gammas: Sequence[float] = (0.5, 0.8, 0.9, 0.99, 1), samples: int = 4000,
-                   seed: int = 0, sites: Mapping[str, Sequence[str]] | None = None, spec=None,
-                   indicators: Sequence[str] | None = None, delay: bool = False) -> Verdict | GammaDelta:
+@dataclass(frozen=True, kw_only=True)
+class DiagnosabilityOptions:
+    """``fdd diagnosability`` (see :func:`diagnosability`), checked where made."""
+
+    faults: Sequence[str] | None = None
+    unobservable: Sequence[str] | None = None
+    horizon: int = 10
+    gammas: tuple[float, ...] = LEVELS
+    samples: int = 4000
+    seed: int = 0
+    sites: Mapping[str, Sequence[str]] | None = None
+    spec: object = None
+    indicators: Sequence[str] | None = None
+    delay: bool = False
+
+    def __post_init__(self):
+        from ..des.evolve import at_least_one
+        from ..des.observability import levels
+
+        object.__setattr__(self, "gammas", levels(self.gammas, "gammas"))
+        at_least_one(self, "horizon", "samples")
+
+
+def diagnosability(model, *, options: DiagnosabilityOptions | None = None, **fields) -> Verdict | GammaDelta:
     """Diagnosability: the verifier verdict for a crisp model, the γ → δ table for a fuzzy one (Definition 5.5).
 
-    ``sites`` (site name -> observed events; default: the model's ``sites:`` section) asks for
+    ``options`` is a :class:`DiagnosabilityOptions`, or its fields are given as keywords.
+    ``faults``/``unobservable`` override the model's events. The γ → δ table samples ``samples``
+    state pairs seeded by ``seed`` over ``horizon`` events at the ``gammas`` levels ('G1,G2' or a
+    sequence). ``sites`` (site name -> observed events; default: the model's ``sites:`` section) asks for
     co-diagnosability (Moreira, Jesus & Basilio 2011): the verdict, each site alone, the detection
     delay and witnesses. ``spec`` (a model path or automaton) makes a failure any string that leaves
     that specification, instead of a fault event. ``indicators`` asks for I-diagnosability
@@ -238,35 +216,32 @@ def diagnosability(model, faults: Sequence[str] | None = None, unobservable: Seq
     ``delay`` adds, without sites, the detection delay of a diagnosable plant (the smallest K for which it
     is K-diagnosable) and a failure that needs it; with sites the delay is always given.
     """
-    auto = load_model(model, faults, unobservable)
-    if sites is None:
-        sites = auto.sites
+    opts = options_of(DiagnosabilityOptions, options, fields)
+    auto = load_model(model, opts.faults, opts.unobservable)
+    sites, spec, indicators = auto.sites if opts.sites is None else opts.sites, opts.spec, opts.indicators
     if auto.kind in ("fdes", "fdeds"):
         if indicators:
             raise UsageError("indicator events need a crisp (des) model; a fuzzy model gets the γ → δ table")
         from ..des.observability import gamma_delta_table
 
-        return gamma_delta_table(auto, horizon, list(gammas), samples, seed, sites)
-    if indicators:
-        if spec is not None:
-            raise UsageError("give either a specification or indicator events, not both")
-        from ..des.diagnosability import assumption_violated, check_assumptions
-
-        if not auto.fault_classes():
-            raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
-                                   "faults"))
-        if (why := check_assumptions(auto)) is not None:
-            return assumption_violated(why, indicators=list(indicators))
-        return _codiagnosability(auto, sites, None, tuple(indicators))
-    if spec is not None or sites:
-        return _codiagnosability(auto, sites, spec, delay=delay)
-    from ..des.diagnosability import diagnosability as verify
-
+        return gamma_delta_table(auto, opts, sites)
+    if indicators and spec is not None:
+        raise UsageError("give either a specification or indicator events, not both")
+    if (spec is not None or sites) and not indicators:
+        return _codiagnosability(auto, sites, spec, delay=opts.delay)
     if not auto.fault_classes():
         raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
                                "faults"))
+    if indicators:
+        from ..des.diagnosability import assumption_violated, check_assumptions
+
+        if (why := check_assumptions(auto)) is not None:
+            return assumption_violated(why, indicators=list(indicators))
+        return _codiagnosability(auto, sites, None, tuple(indicators))
+    from ..des.diagnosability import diagnosability as verify
+
     v = verify(auto)
-    if delay and v.diagnosable:     # the one-site co-verifier, whose verdict here is the same, counts the delay
+    if opts.delay and v.diagnosable:     # the one-site co-verifier, whose verdict here is the same, counts the delay
         d = _codiagnosability(auto, None, None, delay=True)
         v = replace(v, delay=d.delay, delay_witness=d.delay_witness)
     return v

@@ -4,9 +4,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
+from ..compile.stream import EvaluateOptions
 from ..errors import Issue, Named, OptionError, SpecError, UsageError, did_you_mean
 from ..resources import spec_path
-from .common import LoadCache, as_table, cached, input_name, is_loaded
+from .common import LoadCache, cached, input_name, is_loaded, options_of, table_chunks
 from .results import Evaluation, IssueDoc, OutputRange, RuleFileReport, RulesCheck, RuleSetSummary
 
 
@@ -87,8 +88,14 @@ def check_rules(paths: Sequence[str]) -> RulesCheck:
     return RulesCheck(files=[_rule_file_report(str(p)) for p in paths])
 
 
-def evaluate(rules, data, kind: str | None = None) -> Evaluation:
+def evaluate(rules, data, output=None, *, options: EvaluateOptions | None = None, cache: LoadCache | None = None,
+             **fields) -> Evaluation:
     """Evaluate a rule base over every row of a table (``fdd eval``).
+
+    ``options``: an :class:`~fddcli.compile.stream.EvaluateOptions`, or its fields as keywords. Without
+    ``output`` the table is one block and the result holds its ``X`` and ``Y``; with ``output`` (a path,
+    '-', ``False`` for nothing) a path is read in chunks and the rows written as they go (no arrays
+    kept). ``cache``: see :func:`load_rules`.
 
     When no rule fires for an output it takes the midpoint of the output's
     range (MATLAB's evalfis); ``no_rule_fired`` counts those samples.  A
@@ -96,38 +103,19 @@ def evaluate(rules, data, kind: str | None = None) -> Evaluation:
     ``no_rule_fired`` then counts samples with a NaN output, and the ranges
     are over the defined values.
     """
+    from ..compile.stream import evaluate_stream
+
+    opts = options_of(EvaluateOptions, options, fields)
     name = input_name(rules, "<rules>")
-    program = load_rules(rules, kind)
-    from ..compile.stream import EvalStream
-
-    stream = EvalStream(program)  # evaluate_stream's, fed one block
-    X, Y = stream.push(as_table(data))
-    return _evaluation(name, program, stream.summary, X=X, Y=Y)
-
-
-def evaluate_stream(rules, data, output=None, write: bool = True, *, kind: str | None = None,
-                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False,
-                    cache: LoadCache | None = None) -> Evaluation:
-    """:func:`evaluate` chunk by chunk, writing inputs and outputs to ``output`` as it goes (``fdd eval``).
-
-    Memory does not grow with the input; the result has no ``X``/``Y`` arrays. ``cache``: see
-    :func:`load_rules`.
-    """
-    from ..compile.stream import evaluate_stream as _stream
-
-    name = input_name(rules, "<rules>")
-    program = load_rules(rules, kind, cache=cache)
-    run = _stream(program, data, output, write, fmt=fmt, chunk_rows=chunk_rows, follow=follow)
-    return _evaluation(name, program, run)
-
-
-def _evaluation(name: str, program, run, X=None, Y=None) -> Evaluation:
-    """The one builder of :class:`Evaluation`, from an engine and its :class:`~fddcli.compile.stream.EvalSummary`."""
+    program = load_rules(rules, opts.system, cache=cache)
+    whole = output is None
+    run, X, Y = evaluate_stream(program, table_chunks(data, whole, opts.chunk_rows, opts.follow),
+                                False if whole else output, opts)
     return Evaluation(
         rules=name, kind=program.name, samples=run.samples, inputs=list(program.input_names),
         outputs={n: OutputRange(**v) for n, v in run.outputs(program.output_names).items()},
-        no_rule_fired=run.missing, X=X, Y=Y, output_names=tuple(program.output_names), n_rules=program.ir.n_rules,
-        semantics=program.semantics)
+        no_rule_fired=run.missing, X=X if whole else None, Y=Y if whole else None,
+        output_names=tuple(program.output_names), n_rules=program.ir.n_rules, semantics=program.semantics)
 
 
 #: the formats ``fdd rules convert`` writes

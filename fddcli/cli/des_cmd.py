@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from typing import Optional
 
 import typer
@@ -15,17 +16,6 @@ def _split(text: Optional[str]) -> Optional[list[str]]:
     if text is None:
         return None
     return [t.strip() for t in text.split(",") if t.strip()]
-
-
-def _floats(text: str, option: str) -> list[float]:
-    try:
-        vals = [float(t) for t in text.split(",") if t.strip()]
-    except ValueError:
-        raise typer.BadParameter(f"expected comma-separated numbers, but found '{text}'", param_hint=option) from None
-    bad = [v for v in vals if not 0.0 <= v <= 1.0]
-    if bad or not vals:
-        raise typer.BadParameter(f"expected levels in [0, 1], but found '{text}'", param_hint=option)
-    return vals
 
 
 def _model(path: str, faults: Optional[str] = None, unobservable: Optional[str] = None):
@@ -43,13 +33,6 @@ def _warn_stale(auto, path: str) -> None:
     if abst is not None and abst.stale:
         warn(f"the abstraction stored in '{path}' was computed for other settings, so it was simulated "
              f"again; run 'fdd des abstract --write {path}' to store the new result")
-
-
-def _composition(value: Optional[str]) -> Optional[str]:
-    if value is not None and value not in ("max-min", "max-product"):
-        raise typer.BadParameter(f"expected 'max-min' or 'max-product', but found '{value}'",
-                                 param_hint="--composition")
-    return value
 
 
 def _write_text(text: str, output: Optional[str]) -> None:
@@ -85,14 +68,13 @@ def run(
     With a 'time' column in EVENTS the output has one too: row k + 1 carries the time of the
     event row that produced it, and row 0 (the initial state) the time of the first event.
     """
-    from ..api import evolve_stream
-    from ..data import check_format
+    from ..api import evolve
     from ..data.sidecar import write_sidecar
     from .output import options
 
     with options():
-        auto, dead = evolve_stream(model, events, output, integrator, dt, fmt=check_format(fmt),
-                                   chunk_rows=chunk_rows, follow=follow)
+        auto, dead = evolve(model, events, output or "-", integrator=integrator, dt=dt, fmt=fmt,
+                            chunk_rows=chunk_rows, follow=follow)
     _warn_stale(auto, model)
     if dead is not None:
         warn(f"every place has membership 0 from step {dead} on (no transition of the model "
@@ -228,26 +210,33 @@ def observability(
     A membership outside [0, 1], a missing --places column or a row whose places
     are all 0 (FO undefined; see --empty) exits 4 naming the row.
     """
-    if empty not in ("error", "nan"):
-        raise typer.BadParameter(f"expected 'error' or 'nan', but found '{empty}'", param_hint="--empty")
-    comp = _composition(composition)
-    if model is not None:
-        if state is not None:
-            raise typer.BadParameter("give either STATE.csv or --model, not both", param_hint="--model")
-        _alpha_beta(model, comp, horizon, _floats(alphas, "--alphas"), samples, seed, at_initial, as_json)
-        return
-    if state is None:
-        raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
-    from ..api import observability_stream
-    from ..data import check_format
-    from ..data.sidecar import write_sidecar
+    from ..api.des import AlphaBetaOptions, ObservabilityOptions
     from .output import options
 
-    comp = comp or "max-min"
-    write = output is not None or not (summary or as_json)
-    with options():
-        doc = observability_stream(state, output, write, comp, places=_split(places), threshold=threshold,
-                                   empty=empty, fmt=check_format(fmt), chunk_rows=chunk_rows, follow=follow)
+    with options():  # --empty and --composition first, whichever table is asked for
+        opts = ObservabilityOptions(places=_split(places), composition=composition or "max-min",
+                                    threshold=threshold, empty=empty, chunk_rows=chunk_rows, follow=follow)
+        if model is not None:
+            if state is not None:
+                raise typer.BadParameter("give either STATE.csv or --model, not both", param_hint="--model")
+            from ..api import alpha_beta
+
+            ab = AlphaBetaOptions(composition=composition, horizon=horizon, alphas=alphas, samples=samples, seed=seed,
+                                  at_initial=at_initial)
+            doc = alpha_beta(_model(model), options=ab)
+            if as_json:
+                return _json(doc)
+            sys.stdout.write("alpha,beta,pairs\n" + "".join(f"{r.alpha:g},{r.beta:.6g},{r.pairs}\n" for r in doc.table))
+            info(f"composition: {doc.composition}; {samples} sampled pairs over {horizon} steps (seed {seed})")
+            return
+        if state is None:
+            raise typer.BadParameter("expected STATE.csv (or '-'), or --model MODEL.yaml", param_hint="STATE.csv")
+        opts = replace(opts, fmt=fmt)
+        from ..api import observability as fo
+        from ..data.sidecar import write_sidecar
+
+        write = output is not None or not (summary or as_json)
+        doc = fo(state, (output or "-") if write else False, options=opts)
     if summary or as_json:
         if as_json:
             _json(doc)
@@ -256,22 +245,8 @@ def observability(
             sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
                                                                 "below_threshold")))
     if write:
-        info(f"composition: {comp}")
-        write_sidecar(output, "observability", command="observability", composition=comp)
-
-
-def _alpha_beta(model, comp, horizon, levels, samples, seed, at_initial, as_json):
-    from ..api import alpha_beta
-
-    auto = _model(model)
-    doc = alpha_beta(auto, comp, horizon, levels, samples, seed, at_initial)
-    if as_json:
-        _json(doc)
-        return
-    sys.stdout.write("alpha,beta,pairs\n")
-    for row in doc.table:
-        sys.stdout.write(f"{row.alpha:g},{row.beta:.6g},{row.pairs}\n")
-    info(f"composition: {doc.composition}; {samples} sampled pairs over {horizon} steps (seed {seed})")
+        info(f"composition: {opts.composition}")
+        write_sidecar(output, "observability", command="observability", composition=opts.composition)
 
 
 def _sites(values: Optional[list[str]]) -> Optional[dict[str, list[str]]]:
@@ -374,21 +349,18 @@ def diagnosability(
     """
     if component:
         _check_modular(model, site, spec, indicator)
-        _modular(component, spec_component, faults, unobservable, as_json)
-        return
+        return _modular(component, spec_component, faults, unobservable, as_json)
     _check_single(model, spec_component)
     from ..api import diagnosability as decide
+    from ..api.des import DiagnosabilityOptions
 
     auto = _model(model, faults, unobservable)
-    doc = decide(auto, horizon=horizon, gammas=_floats(gammas, "--gammas") if auto.kind in ("fdes", "fdeds") else (),
-                 samples=samples, seed=seed, sites=_sites(site), spec=spec, indicators=_split(indicator),
-                 delay=delay)
-    if as_json:
-        _json(doc)
-    elif auto.kind in ("fdes", "fdeds"):
-        _print_gamma_delta(doc)
-    else:
-        _print_verdict(doc)
+    fuzzy = auto.kind in ("fdes", "fdeds")
+    with _options():  # --gammas (a crisp verdict samples nothing), then --site
+        opts = DiagnosabilityOptions(horizon=horizon, samples=samples, seed=seed, delay=delay,
+                                     **({"gammas": gammas} if fuzzy else {}))
+        doc = decide(auto, options=replace(opts, sites=_sites(site), spec=spec, indicators=_split(indicator)))
+    _json(doc) if as_json else _print_gamma_delta(doc) if fuzzy else _print_verdict(doc)
 
 
 def _check_modular(model, site, spec, indicator) -> None:
@@ -445,8 +417,7 @@ def _print_verdict(doc) -> None:
         return
     if w:
         for k in ("faulty", "normal", "observation"):
-            lasso = getattr(w, k)
-            info(f"{k:12s} {_lasso(lasso)}")
+            info(f"{k:12s} {_lasso(getattr(w, k))}")
 
 
 def _modular(components, specs, faults, unobservable, as_json) -> None:
@@ -464,8 +435,7 @@ def _modular(components, specs, faults, unobservable, as_json) -> None:
              f"({c.component_states} -> {c.abstraction_states} states), verified on {c.verification_states} states")
         if c.witness is not None:
             for k in ("faulty", "normal", "observation"):
-                lasso = getattr(c.witness, k)
-                info(f"  {k:12s} {_lasso(lasso)}")
+                info(f"  {k:12s} {_lasso(getattr(c.witness, k))}")
 
 
 def _lasso(lasso) -> str:

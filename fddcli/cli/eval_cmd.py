@@ -33,20 +33,19 @@ def register(app: typer.Typer) -> None:
         variable. When no rule fires for an output, it takes the midpoint of
         the output's range (MATLAB's evalfis) and a warning counts those samples.
         """
-        from ..api import evaluate_stream
-        from ..data import check_format
+        from ..api import evaluate
+        from ..api.rules import EvaluateOptions
         from ..data.sidecar import write_sidecar
         from .console import warn
         from .output import emit_json, emit_table
 
+        opts = EvaluateOptions(system=system_name(system, kind), fmt=fmt, chunk_rows=chunk_rows, follow=follow)
         if fleet_mode(data):
             from ..runtime.tasks import EvalOptions
 
-            opts = EvalOptions(rules, system_name(system, kind), check_format(fmt), chunk_rows, follow)
-            return run_fleet(opts, data, output, True, workers, scheduler, as_json)
+            return run_fleet(EvalOptions(rules, opts), data, output, True, workers, scheduler, as_json)
         write = bool(output) or not as_json
-        res = evaluate_stream(rules, data[0], output, write, kind=system_name(system, kind), fmt=check_format(fmt),
-                              chunk_rows=chunk_rows, follow=follow)
+        res = evaluate(rules, data[0], (output or "-") if write else False, options=opts)
         n = res.samples
         if res.no_rule_fired and res.semantics == "fuzzylite":
             warn(f"an output is undefined (nan) in {res.no_rule_fired} of {n} samples "

@@ -6,6 +6,7 @@ summary (count, min, sum, max per output, rows with no rule fired) is carried ac
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,8 +41,8 @@ class EvalSummary:
 class EvalStream:
     """Evaluate consecutive chunks of one data set: :meth:`push` a table, get its inputs and outputs.
 
-    The one evaluation of ``fdd eval``: :func:`evaluate_stream` pushes every chunk of a file, the
-    in-memory :func:`fddcli.api.evaluate` pushes its whole table once; ``summary`` is carried
+    The one evaluation of ``fdd eval``: :func:`evaluate_stream` pushes every chunk of a file, or
+    a whole table in memory once (:func:`fddcli.api.evaluate`); ``summary`` is carried
     across pushes (a fuzzylite engine carries its state too).
     """
 
@@ -59,36 +60,36 @@ class EvalStream:
         return X, Y
 
 
-def evaluate_stream(program, data: str, output: str | None, write: bool = True, *, fmt: str | None = None,
-                    chunk_rows: int = 65536, follow: bool = False) -> EvalSummary:
-    """Evaluate compiled ``program`` over every row of ``data`` and write inputs + outputs.
+@dataclass(frozen=True, kw_only=True)
+class EvaluateOptions:
+    """``fdd eval`` (see :func:`fddcli.api.evaluate`), checked where made."""
 
-    Parameters
-    ----------
-    program : fddcli.compile.program.CompiledSystem
-    data : str
-        Input table (``-`` for stdin); columns named after the input variables.
-    output : str or None
-        Output table (``None``/``-``: stdout); written only when ``write``.
-    chunk_rows, follow
-        Rows per chunk; hand each row on as soon as it arrives (live input).
+    system: str | None = None
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
 
-    Returns
-    -------
-    EvalSummary
-    """
-    import contextlib
+    def __post_init__(self):
+        from ..data import check_format
 
-    from ..data import iter_table_chunks, open_table
+        check_format(self.fmt)
+
+
+def evaluate_stream(program, chunks, output, options: EvaluateOptions):
+    """Evaluate compiled ``program`` over consecutive tables ``chunks`` (one: the in-memory run), writing
+    inputs + outputs to ``output`` (``-``: stdout; ``False``: nothing) once the first chunk is good.
+    Returns the :class:`EvalSummary` and the last chunk's inputs ``X`` and outputs ``Y``."""
+    from ..data import open_table
 
     stream = EvalStream(program)
     columns = list(program.input_names) + list(program.output_names)
+    X = Y = None
     with contextlib.ExitStack() as stack:
         out = None
-        for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
+        for chunk in chunks:
             X, Y = stream.push(chunk)
-            if write:
-                if out is None:  # opened once the first chunk is good: a bad header writes nothing
-                    out = stack.enter_context(open_table(output, columns, fmt, follow=follow))
+            if output is not False:
+                if out is None:  # a bad header writes nothing
+                    out = stack.enter_context(open_table(output, columns, options.fmt, follow=options.follow))
                 out.write(np.hstack([X, Y]))
-    return stream.summary
+    return stream.summary, X, Y

@@ -14,9 +14,30 @@ in either form), so the kernel equals :func:`evolve_reference` exactly.
 """
 from __future__ import annotations
 
+from typing import Literal, get_args
+
 import numpy as np
 
-COMPOSITION_CODES = {"max-min": 0, "max-product": 1}
+#: how places and transitions compose (eqs 4-4, 4-5)
+Composition = Literal["max-min", "max-product"]
+COMPOSITION_CODES = {c: k for k, c in enumerate(get_args(Composition))}
+
+
+def one_of(value, choices, param: str) -> None:
+    """OptionError naming ``param`` unless ``value`` is one of the Literal ``choices``."""
+    if value not in get_args(choices):
+        from ..errors import OptionError
+
+        raise OptionError(f"expected {' or '.join(map(repr, get_args(choices)))}, but found '{value}'", param)
+
+
+def at_least_one(options, *names: str) -> None:
+    """UsageError naming the first of ``names`` whose value on ``options`` is below 1."""
+    from ..errors import Named, UsageError
+
+    for name in names:
+        if getattr(options, name) < 1:
+            raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(options, name)}'", name))
 
 
 def tnorm(a: np.ndarray, b: np.ndarray, composition: str) -> np.ndarray:

@@ -11,10 +11,73 @@ Definitions 4.7 and 5.5 quantify over all state pairs and event trajectories;
 """
 from __future__ import annotations
 
+import contextlib
+import math
+from dataclasses import dataclass
+from typing import Literal
+
 import numpy as np
 
-from .evolve import compose, tnorm
+from ..errors import DataError, Named, OptionError, UsageError
+from .evolve import Composition, at_least_one, compose, one_of, tnorm
 from .results import AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, SiteGammaDelta
+
+#: what an all-zero row (FO undefined) gives: a DataError, or NaN
+Empty = Literal["error", "nan"]
+#: the α (or γ) levels of a sampled table
+LEVELS = (0.5, 0.8, 0.9, 0.99, 1)
+
+
+def levels(value, param: str) -> tuple[float, ...]:
+    """Levels in [0, 1] from a sequence or 'L1,L2' text; OptionError naming ``param`` otherwise."""
+    try:
+        vals = tuple(float(t) for t in (value.split(",") if isinstance(value, str) else value) if str(t).strip())
+    except (TypeError, ValueError):
+        raise OptionError(f"expected comma-separated numbers, but found '{value}'", param) from None
+    if not vals or any(not 0.0 <= v <= 1.0 for v in vals):
+        raise OptionError(f"expected levels in [0, 1], but found '{value}'", param)
+    return vals
+
+
+@dataclass(frozen=True, kw_only=True)
+class ObservabilityOptions:
+    """``fdd observability`` over a state table (see :func:`fddcli.api.observability`), checked where made."""
+
+    places: tuple[str, ...] | None = None
+    composition: Composition = "max-min"
+    threshold: float = 0.5
+    empty: Empty = "error"
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def __post_init__(self):
+        from ..data import check_format
+
+        one_of(self.empty, Empty, "empty")
+        one_of(self.composition, Composition, "composition")
+        if not 0.0 <= self.threshold <= 1.0:
+            raise OptionError(f"expected a level in [0, 1], but found '{self.threshold}'", "threshold")
+        check_format(self.fmt)
+        object.__setattr__(self, "places", tuple(self.places) if self.places else None)
+
+
+@dataclass(frozen=True, kw_only=True)
+class AlphaBetaOptions:
+    """How αβ-observability is sampled (see :func:`fddcli.api.alpha_beta`), checked where made."""
+
+    composition: Composition | None = None
+    horizon: int = 10
+    alphas: tuple[float, ...] = LEVELS
+    samples: int = 4000
+    seed: int = 0
+    at_initial: bool = False
+
+    def __post_init__(self):
+        if self.composition is not None:
+            one_of(self.composition, Composition, "composition")
+        object.__setattr__(self, "alphas", levels(self.alphas, "alphas"))
+        at_least_one(self, "horizon", "samples")
 
 
 def dissimilarity(q: np.ndarray) -> np.ndarray:
@@ -163,8 +226,8 @@ def sample_pairs(rng, batch: int, n: int, at: np.ndarray | None = None) -> tuple
     return q, y
 
 
-def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, horizon: int, samples: int,
-               seed: int, crisp: bool = False, composition: str = "max-min", at: np.ndarray | None = None,
+def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, sampling, *, crisp: bool = False,
+               composition: str = "max-min", at: np.ndarray | None = None,
                places: np.ndarray | None = None) -> list[tuple[float, float, int]]:
     """Smallest β for each α in Definition 4.7 (or δ for each γ in Definition 5.5), by sampling:
     (α, β, admitted pairs) per level.
@@ -181,9 +244,11 @@ def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, 
     structure : ndarray, shape (m, n, n)
     observable : ndarray of bool, shape (m,)
     levels : sequence of float in [0, 1]
+    sampling : AlphaBetaOptions or fddcli.api.des.DiagnosabilityOptions (``horizon``, ``samples``, ``seed``)
     places : ndarray of bool, shape (n,), optional
     """
-    rng = np.random.default_rng(seed)
+    horizon, samples = sampling.horizon, sampling.samples
+    rng = np.random.default_rng(sampling.seed)
     m, n, _ = structure.shape
     q, y = sample_pairs(rng, samples, n, at)
     mu = sample_events(rng, samples, horizon, m, crisp)
@@ -204,37 +269,34 @@ def alpha_beta(simulate, structure: np.ndarray, observable: np.ndarray, levels, 
     return rows
 
 
-def alpha_beta_table(auto, composition: str, horizon: int, alphas, samples: int, seed: int,
-                     at_initial: bool = False) -> AlphaBeta:
-    """αβ-observability (Definition 4.7) of a model, sampled (``fdd observability --model``): pairs of
-    states (one of them the initial state with ``at_initial``) run on ``samples`` random event
-    sequences of ``horizon`` events, seeded by ``seed``."""
+def alpha_beta_table(auto, options: AlphaBetaOptions) -> AlphaBeta:
+    """αβ-observability (Definition 4.7) of a model, sampled as ``options`` say (``fdd observability --model``)."""
     from .run import simulate
 
-    rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, auto.observable, list(alphas), horizon,
-                      samples, seed, crisp=auto.kind == "des", composition=composition,
-                      at=auto.initial if at_initial else None)
-    return AlphaBeta(model=auto.name, composition=composition, horizon=horizon, samples=samples, seed=seed,
-                     table=[AlphaBetaRow(alpha=a, beta=b, pairs=k) for a, b, k in rows])
+    composition = options.composition or auto.composition
+    rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, auto.observable, options.alphas, options,
+                      crisp=auto.kind == "des", composition=composition,
+                      at=auto.initial if options.at_initial else None)
+    return AlphaBeta(model=auto.name, composition=composition, horizon=options.horizon, samples=options.samples,
+                     seed=options.seed, table=[AlphaBetaRow(alpha=a, beta=b, pairs=k) for a, b, k in rows])
 
 
-def gamma_delta_table(auto, horizon: int, levels, samples: int, seed: int, sites=None) -> GammaDelta:
-    """A fuzzy model's sampled γ → δ table (Definition 5.5); with sites, each site's table from the same
-    samples, using the outputs of its events only.
+def gamma_delta_table(auto, options, sites=None) -> GammaDelta:
+    """A fuzzy model's γ → δ table (Definition 5.5), sampled as ``options`` (DiagnosabilityOptions) say;
+    with sites, each site's table from the same samples, using the outputs of its events only.
 
     The pairs Definition 5.5 compares share one event sequence, so "every site confused" is "confused
     on the union of the sites' events": the decentralised table is the central one of that union, not a
     per-site choice of normal strings. The degree is 1 − δ at γ = 1 (None without that level).
     """
-    from ..errors import UsageError
     from .run import simulate
 
     if not auto.fault_places.any():
         raise UsageError("the fuzzy model marks no fault place; mark places with 'fault: true'")
 
     def table(observable):
-        rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, observable, list(levels), horizon,
-                          samples, seed, crisp=False, composition=auto.composition, places=auto.fault_places)
+        rows = alpha_beta(lambda q, mu: simulate(auto, q, mu), auto.structure, observable, options.gammas, options,
+                          composition=auto.composition, places=auto.fault_places)
         at_one = [b for a, b, _ in rows if a == 1.0]
         return [GammaDeltaRow(gamma=a, delta=b, pairs=k) for a, b, k in rows], (1.0 - at_one[0] if at_one else None)
 
@@ -248,7 +310,8 @@ def gamma_delta_table(auto, horizon: int, levels, samples: int, seed: int, sites
         extra["sites"] = {name: SiteGammaDelta(events=list(events), table=r, degree=d)
                           for name, events in named.items()
                           for r, d in (table(np.array([e in events for e in auto.events])),)}
-    return GammaDelta(model=auto.name, composition=auto.composition, horizon=horizon, samples=samples, seed=seed,
+    return GammaDelta(model=auto.name, composition=auto.composition, horizon=options.horizon, samples=options.samples,
+                      seed=options.seed,
                       fault_places=[p for p, f in zip(auto.places, auto.fault_places) if f],
                       table=rows, degree=degree, **extra)
 
@@ -259,13 +322,14 @@ class ObservabilityStream:
     :meth:`push` a chunk (a :class:`fddcli.data.Table` whose columns other than ``time`` and
     ``step`` are places, or ``places``), get its FO per row; :meth:`summary` gives composition,
     rows, places, min/mean/max, the rows below ``threshold`` and the undefined rows (file rows,
-    the first 1000 of each). Eq 4-31 is row-wise, so any chunking gives the single-pass result:
-    :func:`observability_stream` pushes every chunk of a file, :func:`fddcli.api.observability`
-    a whole table once.
+    the first 1000 of each), as :class:`ObservabilityOptions` say. Eq 4-31 is row-wise, so any
+    chunking gives the single-pass result: :func:`run_observability` pushes every chunk of a file,
+    or a whole table once.
     """
 
-    def __init__(self, places: list[str] | None, composition: str, empty: str, threshold: float):
-        self.names, self.composition, self.empty, self.threshold = places, composition, empty, threshold
+    def __init__(self, options: ObservabilityOptions):
+        self.names = list(options.places) if options.places else None
+        self.composition, self.empty, self.threshold = options.composition, options.empty, options.threshold
         self.rows, self.defined, self.n_below = 0, 0, 0
         self.lo, self.hi, self.sums = np.inf, -np.inf, []
         self.below: list[int] = []
@@ -274,10 +338,6 @@ class ObservabilityStream:
     def push(self, chunk) -> np.ndarray:
         """FO of each row of ``chunk``, shape (rows,); DataError for a membership outside [0, 1]
         and, unless ``empty='nan'``, for a row of zeros."""
-        import math
-
-        from ..errors import DataError, Named
-
         if self.names is None:
             self.names = [c for c in chunk.columns if c not in ("time", "step")]
         names = self.names
@@ -307,8 +367,6 @@ class ObservabilityStream:
 
     def summary(self) -> dict:
         """The fields of :class:`fddcli.des.results.Observability` but its arrays."""
-        import math
-
         defined = self.defined
         return {"composition": self.composition, "rows": self.rows, "places": self.names,
                 "min": self.lo if defined else None, "mean": math.fsum(self.sums) / defined if defined else None,
@@ -316,28 +374,22 @@ class ObservabilityStream:
                 "rows_below": self.below, "undefined_rows": self.undefined}
 
 
-def observability_stream(state: str, places: list[str] | None, composition: str, empty: str, threshold: float,
-                         output: str | None, write: bool, *, fmt: str | None = None, chunk_rows: int = 65536,
-                         follow: bool = False) -> dict:
-    """Fuzzy observability (eq 4-31) of every row of a state table, chunk by chunk
-    (:class:`ObservabilityStream`).
+def run_observability(chunks, output, options: ObservabilityOptions):
+    """Fuzzy observability (eq 4-31) of every row of consecutive tables ``chunks`` (one: the in-memory run),
+    writing ``time`` (when the input has it) and ``fo`` to ``output`` (``-``: stdout; ``False``: nothing).
+    Returns :meth:`ObservabilityStream.summary`, the last chunk's FO per row and the chunk."""
+    from ..data import open_table
 
-    Writes ``time`` (when the input has it) and ``fo`` per row to ``output`` when ``write``.
-    Returns :meth:`ObservabilityStream.summary`.
-    """
-    import contextlib
-
-    from ..data import iter_table_chunks, open_table
-
-    stream = ObservabilityStream(places, composition, empty, threshold)
+    stream = ObservabilityStream(options)
+    fo = chunk = None
     with contextlib.ExitStack() as stack:
         out = None
-        for chunk in iter_table_chunks(state, chunk_rows, follow=follow):
+        for chunk in chunks:
             fo = stream.push(chunk)
             has_time = "time" in chunk.columns
-            if write and out is None:
-                out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"], fmt,
-                                                     follow=follow))
-            if out is not None:
+            if output is not False:
+                if out is None:
+                    out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"],
+                                                         options.fmt, follow=options.follow))
                 out.write(np.column_stack([chunk.column("time"), fo]) if has_time else fo[:, None])
-    return stream.summary()
+    return stream.summary(), fo, chunk

@@ -1,21 +1,41 @@
 """Running a model over an event file: reading event sequences and dispatching DES/FDES/FDEDS."""
 from __future__ import annotations
 
+import contextlib
 import math
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
-from ..errors import DataError, did_you_mean
+from ..errors import DataError, OptionError, did_you_mean
+from .evolve import one_of
 from .model import Automaton
 
 #: columns of an event file that are not events
 PASSIVE = ("time", "step")
+#: how an FDEDS integrates its rule base: eq 4-17 or eq 4-20
+Integrator = Literal["euler", "solve_ivp"]
 
 
-def _cells(line: str, n: int, name: str, row: int, sep: str = ",") -> list[str]:
-    from ..data.read import checked_cells
+@dataclass(frozen=True, kw_only=True)
+class EvolveOptions:
+    """``fdd des run`` (see :func:`fddcli.api.evolve`), checked where made."""
 
-    return [c.strip() for c in checked_cells(line, n, name, row, sep)]
+    integrator: Integrator | None = None
+    dt: float | None = None
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def __post_init__(self):
+        from ..data import check_format
+
+        check_format(self.fmt)
+        if self.integrator is not None:
+            one_of(self.integrator, Integrator, "integrator")
+        if self.dt is not None and not self.dt > 0:
+            raise OptionError(f"expected a step length > 0, but found '{self.dt:g}'", "dt")
 
 
 def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: bool = False):
@@ -33,6 +53,7 @@ def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: boo
         The file name used in messages.
     """
     from ..data import iter_text_lines
+    from ..data.read import checked_cells
 
     name, cols, sep, blocks = iter_text_lines(path, follow=follow)
     m = auto.n_events
@@ -56,7 +77,7 @@ def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: boo
             mu = np.zeros((len(part), m))
             time = np.zeros(len(part)) if ti is not None else None
             for r, (row, ln) in enumerate(part):
-                cells = _cells(ln, len(cols), name, row, sep)
+                cells = [c.strip() for c in checked_cells(ln, len(cols), name, row, sep)]
                 if idx is None:
                     ev = cells[ci]
                     if ev not in auto.events:
@@ -79,15 +100,7 @@ def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: boo
 
 
 def read_events(path: str, auto: Automaton) -> tuple[np.ndarray, np.ndarray | None, str]:
-    """Event memberships of shape (T, m) from a CSV file (``-`` for stdin); see :func:`iter_events`.
-
-    Returns
-    -------
-    mu : ndarray, shape (T, m)
-    time : ndarray, shape (T,) or None
-    name : str
-        The file name used in messages.
-    """
+    """:func:`iter_events` as one block: mu (T, m), time (T,) or None, the file name used in messages."""
     parts = list(iter_events(path, auto, 1 << 30))
     mu = np.concatenate([p[0] for p in parts])
     time = None if parts[0][1] is None else np.concatenate([p[1] for p in parts])
@@ -127,9 +140,8 @@ def evolve_chunks(auto: Automaton, chunks, integrator: str | None = None, dt: fl
     chunk (``fdd des run``).
 
     The state is carried from chunk to chunk (each step depends only on the state before it,
-    eqs 4-1/4-17/4-20), so any chunk size gives the single-pass trajectory: :func:`run_stream`
-    writes every chunk of a file, :func:`fddcli.api.evolve` gives the whole file as one chunk
-    (:func:`read_events`).
+    eqs 4-1/4-17/4-20), so any chunk size gives the single-pass trajectory: :func:`run_events`
+    writes every chunk of a file, or keeps the whole file read as one chunk (:func:`read_events`).
 
     Yields
     ------
@@ -159,27 +171,22 @@ def evolve_chunks(auto: Automaton, chunks, integrator: str | None = None, dt: fl
         step += mu.shape[0]
 
 
-def run_stream(auto: Automaton, events: str, output: str | None, integrator: str | None = None,
-               dt: float | None = None, *, fmt: str | None = None, chunk_rows: int = 65536,
-               follow: bool = False) -> int | None:
-    """``fdd des run``: :func:`evolve_chunks` written to ``output`` chunk by chunk.
-
-    Returns
-    -------
-    int or None
-        The first step from which every place has membership 0 (no transition matched), if any.
-    """
-    import contextlib
-
+def run_events(auto: Automaton, chunks, output, options: EvolveOptions, keep: bool = False):
+    """``fdd des run``: :func:`evolve_chunks` written to ``output`` (``-``: stdout; ``False``: nothing) chunk by
+    chunk. Returns the columns, with ``keep`` every row and all-zero step (else None), and the first step
+    from which every place has membership 0 (no transition matched), if any."""
     from ..data import open_table
 
-    dead = None
+    cols, dead, kept = [], None, []
     with contextlib.ExitStack() as stack:
         out = None
-        for cols, rows, zero in evolve_chunks(auto, iter_events(events, auto, chunk_rows, follow), integrator, dt):
-            if out is None:
-                out = stack.enter_context(open_table(output, cols, fmt, follow=follow))
+        for cols, block, zero in evolve_chunks(auto, chunks, options.integrator, options.dt):
+            if output is not False:
+                if out is None:
+                    out = stack.enter_context(open_table(output, cols, options.fmt, follow=options.follow))
+                out.write(block)
             if dead is None and len(zero):
                 dead = int(zero[0]) + 1
-            out.write(rows)
-    return dead
+            if keep:
+                kept.append((block, zero))
+    return cols, (np.vstack([b for b, _ in kept]), np.concatenate([z for _, z in kept])) if keep else None, dead

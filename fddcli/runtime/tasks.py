@@ -27,7 +27,7 @@ class Outcome:
 
 @dataclass(frozen=True)
 class EvalOptions:
-    """``fdd eval``: the rule base, the rule set and how the data is read and written."""
+    """``fdd eval``: the rule base and the command's :class:`~fddcli.compile.stream.EvaluateOptions`."""
 
     command: ClassVar[str] = "eval"
     reports_rows: ClassVar[bool] = True
@@ -35,17 +35,13 @@ class EvalOptions:
     bridges_options: ClassVar[bool] = False
 
     rules: str
-    system: str | None = None
-    fmt: str | None = None
-    chunk_rows: int = 65536
-    follow: bool = False
+    options: object = None  # a fddcli.compile.stream.EvaluateOptions (None: the defaults)
 
     def run(self, path: str, out: str | None, cache=None) -> Outcome:
-        from ..api import evaluate_stream
+        from ..api import evaluate
         from ..data.sidecar import write_sidecar
 
-        res = evaluate_stream(self.rules, path, out, bool(out), kind=self.system, fmt=self.fmt,
-                              chunk_rows=self.chunk_rows, follow=self.follow, cache=cache)
+        res = evaluate(self.rules, path, out or False, options=self.options, cache=cache)
         if out:
             write_sidecar(out, "evaluation", command="eval", spec=self.rules, system=res.kind)
         return Outcome(int(ExitCode.OK), res.samples)
