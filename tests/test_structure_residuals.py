@@ -78,8 +78,13 @@ def test_the_default_selection_keeps_the_sets_isolability():
     # calibrated on the healthy nominal runs: each residual compares a level sensor with a level the generator
     # integrates slowly from the others, so its noise is nearly its own sensor's, 6 sigma of 1 mm over the nominal
     np.testing.assert_allclose(bank.threshold, [0.006 / 0.351, 0.006 / 0.204, 0.006 / 0.204], rtol=0.05)
-    bank, _ = residual_bank("specs/dc_motor.yaml")  # {i_bias, b_fric}: MSO5 (4 equations), not MSO4 (6), which
-    assert bank.names == ("r.MSO1", "r.MSO5", "r.MSO6")  # friction reaches only through the back emf K w
+    # dc_motor: the smallest selections {MSO1, MSO5, MSO6} and {MSO3, MSO7, MSO8} give the same isolability; the
+    # second's worst calibrated threshold is the smaller (0.0126 against 0.0132), and each of its residuals sees
+    # one fault: friction, the current sensor's bias, the voltage loss
+    bank, _ = residual_bank("specs/dc_motor.yaml")
+    assert bank.names == ("r.MSO3", "r.MSO7", "r.MSO8")
+    assert [p.faults for p in bank.plans] == [("b_fric",), ("i_bias",), ("V_loss",)]
+    assert max(bank.threshold) < max(residual_bank("specs/dc_motor.yaml", ["MSO1", "MSO5", "MSO6"])[0].threshold)
 
 
 def test_the_calibrated_threshold_propagates_input_noise():
@@ -357,9 +362,11 @@ def test_a_state_space_plant_reads_its_matrices(tmp_path, fault, alarmed):
     spec = tmp_path / "ss2.yaml"
     spec.write_text(SS)
     plant = load_plant(str(spec))
+    from fddcli.spec.plant import Scenario, Signal, Sine
+
     t = np.arange(0.0, 10.0 + 1e-9, 0.05)
-    u = 1.0 + np.sin(t)[None, :]  # smooth: a step between samples is read as a ramp by the generator
-    tr = simulate(plant, {fault: 0.3} if fault else None, t, inputs=u, noise=False)
+    u = Signal(sine=Sine(amplitude=1.0, frequency=1 / (2 * np.pi), offset=1.0))  # 1 + sin(t): smooth, read as a cubic
+    tr = simulate(plant, Scenario(inputs={"u": u}, faults={fault: {"value": 0.3}} if fault else {}), t, noise=False)
     cols, data = tr.columns()
     rep = write_structural_residuals(str(spec), Table(tuple(cols), data, "ss2"), False)
     assert [(r.name, r.faults) for r in rep.residuals] == [("r.MSO2", ["b1"]), ("r.MSO3", ["act"])]
@@ -385,21 +392,37 @@ def test_the_helicopter_runs_a_small_selection_of_its_19188_sets():
             [(r.name, r.peak / r.threshold) for r in rep.residuals]
 
 
-def test_the_induction_motor_selection_avoids_a_singular_start():
-    """The motor starts from standstill: zero flux. A set that solves a stator current from the torque
-    definition (Te = np M/Lr (psi_ra isb - psi_rb isa), its Jacobian proportional to the flux) cannot start,
-    as the first default selection's MSO999 could not (exit 5 at t = 0); the default takes the next set of
-    that signature that starts, and every selected generator computes its unknowns at the operating point."""
-    from fddcli.structure.residuals import SolveFailed, stream_bank
+def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faults():
+    """The motor starts from standstill. The default selection takes, per signature, a generator that
+    computes its unknowns at the operating point and whose solve steps have a constant Jacobian
+    (MSO3290's residual is the torque sensor, not a current solved from Te = np M/Lr (psi_ra isb -
+    psi_rb isa), whose Jacobian is the flux, zero at standstill), and among the selections of equal
+    isolability the one of least worst calibrated threshold: not the earlier choice MSO1231, which
+    integrates the speed from the torque of fluxes integrated with that speed (the current-fed motor, open
+    loop) and drifts off a healthy start (its threshold 0.39 against 0.048 at most). A winding fault
+    then a bearing fault (the shipped scenario, cut 0.1 s after the bearing's onset at 2.5 s): until 2.5 s
+    exactly the winding's residuals alarm, from then all three, and no residual alarms before 1.5 s."""
+    from fddcli.api.structure import generator
+    from fddcli.structure.residuals import stream_bank, varying_unknowns
 
-    bank, _ = residual_bank("specs/induction_motor.yaml", calibrate=False)
-    assert bank.names == ("r.MSO1231", "r.MSO2401", "r.MSO3135") and bank.threshold is None
-    assert bank.starts()
-    singular, _ = residual_bank("specs/induction_motor.yaml", ["MSO999"], calibrate=False)
-    assert not singular.starts()
-    _, _, tr, table = _table("induction_motor", "nominal", rows=40)
-    with pytest.raises(SolveFailed, match="def:Te at t = 0"):
-        stream_bank(singular, float(tr.t[39]), iter([table]), "x", False, lambda b: None)
+    path, plant = _plant("induction_motor")
+    bank, s = residual_bank(path)
+    assert bank.names == ("r.MSO2401", "r.MSO3135", "r.MSO3290") and bank.starts()
+    assert [p.faults for p in bank.plans] == [("Tdamp",), ("xM", "Rs", "xLS"), ("xM",)]
+    assert [p.residual for p in bank.plans] == ["out:speed", "out:ia", "out:torque"]
+    trees = bank._shared["trees"]
+    mso3290 = [s.equations.index(e) for e in ("out:ia", "out:ib", "out:speed", "out:torque", "def:M", "def:Te",
+                                              "dyn:psi_ra", "dyn:psi_rb", "diff:psi_ra", "diff:psi_rb")]
+    first, steps = generator(s, mso3290)  # without a rank: the first residual equation, out:ia
+    assert s.equations[first] == "out:ia" and varying_unknowns(trees, set(s.unknowns) | set(s.known), steps) == 2
+    drift, _ = residual_bank(path, ["MSO1231"])
+    assert drift.threshold[0] > 5 * max(bank.threshold)
+    _, _, tr, table = _table("induction_motor", "winding_then_bearing", rows=1560)
     out = []
-    stream_bank(bank, float(tr.t[39]), iter([table]), "x", True, out.append)
-    assert np.all(np.isfinite(np.vstack(out)))
+    stream_bank(bank, float(tr.t[1559]), iter([table]), "x", False, out.append)
+    R = np.vstack(out)
+    alarm = np.abs(R[:, 1:]) > bank.threshold
+    t = R[:, 0]
+    assert not alarm[t < 1.5].any()
+    assert alarm[t < 2.5].any(axis=0).tolist() == [False, True, True]
+    assert alarm.any(axis=0).all()

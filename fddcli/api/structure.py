@@ -437,7 +437,7 @@ class ResgenReport(Result):
     generators: list[GeneratorDoc]
 
 
-def generator(s, eqs, causality: str = "int"):
+def generator(s, eqs, causality: str = "int", rank=None):
     """A residual equation and the computation order of the rest of an MSO set, or (None, []).
 
     The residual equation is the first, in the set's order with output
@@ -445,11 +445,16 @@ def generator(s, eqs, causality: str = "int"):
     unknown with the causality's edges only: integral causality never
     computes a derivative from its state in a differential constraint (the
     derivative edge), derivative causality never a state from its derivative.
+    With ``rank(steps)``, the one of least rank among those (the first of
+    equal rank): the numerical residuals rank a generator by the unknowns it
+    solves from equations whose Jacobian varies
+    (:func:`fddcli.structure.residuals.varying_unknowns`).
     """
     from ..structure.dm import dm_parts
 
     banned = {"int": 3, "der": 2}.get(_causality(causality))
     order = sorted(eqs, key=lambda e: (not s.equations[e].startswith(("out:", "sensor:")), e))
+    best = None, []
     for r in order:
         rest = [e for e in eqs if e != r]
         adj = [[x for x, k in s.rows[e].items() if k != banned] for e in rest]
@@ -465,8 +470,11 @@ def generator(s, eqs, causality: str = "int"):
             if any(n.startswith("diff:") for n in names):
                 how = "differentiate" if len(rows) == 1 and 3 in codes and causality != "int" else "integrate"
             steps.append((how, [s.unknowns[x] for x in xs], names))
-        return r, steps
-    return None, []
+        if rank is None:
+            return r, steps
+        if best[0] is None or rank(steps) < rank(best[1]):
+            best = r, steps
+    return best
 
 
 def has_generator(s, eqs, causality: str = "int", allowed=None) -> bool:
@@ -489,9 +497,9 @@ def causal_edges(s, causality: str = "int") -> list[list[int]]:
     return [[x for x, k in row.items() if k != banned] for row in s.rows]
 
 
-def default_selection(s, doc, causality: str = "int", usable=None) -> list[int]:
-    """The sets (indices into ``doc.sets``) of the first minimal selection keeping the isolability that
-    the sets with a generator under the causality give.
+def default_selection(s, doc, causality: str = "int", usable=None, cost=None) -> list[int]:
+    """The sets (indices into ``doc.sets``) of a minimal selection keeping the isolability that the sets
+    with a generator under the causality give.
 
     One set per distinct fault signature stands for its class: the hitting sets then range over at most
     2^faults tests, not every set, and any set of a class can stand for it without losing a property.
@@ -500,7 +508,12 @@ def default_selection(s, doc, causality: str = "int", usable=None) -> list[int]:
     fewest couplings through which a fault reaches it and the fewest integrations noise accumulates in.
     A selected set must also pass ``usable(k)``, when given (a numerical test); a set that fails gives
     its place to the next set of its class, and a class with none left leaves the selection, which is
-    then made again. (Helicopter: 19,188 sets, 382 signatures, 10 with a generator.)
+    then made again. Without ``cost`` the selection is the first smallest hitting set; with it, every
+    set of the smallest hitting sets is tested and ``cost(ks)`` (a dict, k -> cost) rates them, and the
+    selection is the smallest hitting set of least largest cost (then the first): the generators' worst
+    calibrated threshold, so a class whose generator drifts on healthy data is left out where classes
+    of steadier generators give the same isolability. (Helicopter: 19,188 sets, 382 signatures, 10 with
+    a generator.)
     """
     import numpy as np
 
@@ -521,10 +534,19 @@ def default_selection(s, doc, causality: str = "int", usable=None) -> list[int]:
         order = sorted(reps.values())
         S = np.array([doc.fsm[k] for k in order], dtype=bool).reshape(len(order), len(s.faults))
         picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if order else []
-        chosen = [order[t] for t in picks[0]] if picks else []
-        bad = [k for k in chosen if usable is not None and not ok.setdefault(k, usable(k))]
+        picks = [[order[t] for t in p] for p in picks if len(p) == len(picks[0])][:None if cost else 1]
+        chosen = sorted({k for p in picks for k in p})
+        for k in chosen:
+            if usable is not None and k not in ok:
+                ok[k] = usable(k)
+        bad = [k for k in chosen if not ok.get(k, True)]
         if not bad:
-            return chosen
+            if not picks:
+                return []
+            if cost is None:
+                return picks[0]
+            c = cost(chosen)
+            return min(picks, key=lambda p: max(c[k] for k in p))
         for k in bad:
             sig = tuple(doc.fsm[k])
             nxt = next(members[sig], None)
@@ -562,20 +584,22 @@ def _targeted(s) -> _Candidates:
 
 
 def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[str] = (), *,
-           usable=None) -> ResgenReport:
+           usable=None, rank=None, cost=None) -> ResgenReport:
     """Sequential residual generators for the named MSO sets, or for a minimal selection.
 
     Without names, the selection is the first minimal one (:func:`sets`) among
     the MSO sets that have a generator under the causality, keeping the
     isolability those sets give (:func:`default_selection`; ``usable(set)``, a
-    :class:`SetDoc`, a further test a selected set must pass).
+    :class:`SetDoc`, a further test a selected set must pass; ``cost(sets)``, their costs, to choose among
+    the smallest selections; ``rank``, to choose a set's generator, :func:`generator`).
     """
     s = with_unknown_inputs(structure(spec), list(unknown))
     doc = _targeted(s) if _static(s) else sets(s, "mso", None)  # a static plant's: T1, ..., not all sets
     by_name = {d.name: d for d in doc.sets}
     chosen = list(names)
     if not names:
-        picks = default_selection(s, doc, causality, None if usable is None else lambda k: usable(doc.sets[k]))
+        picks = default_selection(s, doc, causality, None if usable is None else lambda k: usable(doc.sets[k]),
+                                  None if cost is None else lambda ks: dict(zip(ks, cost([doc.sets[k] for k in ks]))))
         chosen = [doc.sets[k].name for k in picks]
     for n in chosen:
         if n not in by_name:
@@ -587,7 +611,7 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     for n in chosen:
         d = by_name[n]
         eqs = [s.equations.index(e) for e in d.equations]
-        r, steps = generator(s, eqs, causality)
+        r, steps = generator(s, eqs, causality, rank)
         gens.append(GeneratorDoc(mso=n, faults=d.faults, residual=None if r is None else s.equations[r],
                                  steps=[StepDoc(how=h, unknowns=u, equations=e) for h, u, e in steps]))
     return ResgenReport(plant=s.name, causality=causality, generators=gens)
@@ -648,7 +672,7 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
     from ..resources import spec_path
     from ..spec.document import load_spec
     from ..structure.model import structure_of
-    from ..structure.residuals import Bank, Plan, plans_from
+    from ..structure.residuals import Bank, Plan, calibrated, equation_trees, plans_from, varying_unknowns
 
     loaded = load_spec(spec_path(spec), expected=("plant",))
     plant = build(loaded.model, loaded.smap)
@@ -656,15 +680,27 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
         raise OptionError(Named(f"structural residuals need a continuous-time or static plant, but "
                                 f"'{plant.name}' is discrete; use {{method}} model", "method"), "method")
     s = structure_of(loaded.model, plant, loaded.smap)
-    shared: dict = {}
+    shared: dict = {"trees": equation_trees(loaded.model, plant, s)}
+
+    signals = set(s.unknowns) | set(s.known)
+
+    def rank(steps) -> int:  # a set's generator: the fewest unknowns solved with a varying Jacobian
+        return varying_unknowns(shared["trees"], signals, steps)
+
+    def alone(d) -> Bank:
+        r, steps = generator(s, [s.equations.index(e) for e in d.equations], "int", rank)
+        plan = Plan(d.name, tuple(d.faults), s.equations[r], tuple((h, tuple(u), tuple(e)) for h, u, e in steps))
+        return Bank(loaded.model, plant, s, [plan], calibrate=False, shared=shared)
 
     def usable(d) -> bool:  # a default set's generator computes its unknowns at the operating point
-        r, steps = generator(s, [s.equations.index(e) for e in d.equations], "int")
-        plan = Plan(d.name, tuple(d.faults), s.equations[r], tuple((h, tuple(u), tuple(e)) for h, u, e in steps))
-        return not plan.residual.startswith("diff:") and Bank(loaded.model, plant, s, [plan], calibrate=False,
-                                                                 shared=shared).starts()
+        b = alone(d)
+        return not b.plans[0].residual.startswith("diff:") and b.starts()
 
-    rep = resgen(s, list(dict.fromkeys(mso)), "int", usable=usable)  # a set named twice is one residual
+    def cost(ds) -> list[float]:  # the default sets' calibrated thresholds
+        return [float(calibrated(alone(d), loaded.text)[0]) for d in ds]
+
+    # a set named twice is one residual
+    rep = resgen(s, list(dict.fromkeys(mso)), "int", usable=usable, rank=rank, cost=cost)
     for g in rep.generators:
         if g.residual is None or g.residual.startswith("diff:"):
             raise OptionError(Named(f"MSO set '{g.mso}' of plant '{s.name}' has no residual generator under "
@@ -676,8 +712,7 @@ def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
         raise OptionError(f"plant '{s.name}' has no MSO set with a residual generator under integral causality",
                           "method")
     plans = plans_from(rep)
-    return Bank(loaded.model, plant, s, plans, key=(loaded.text, tuple(p.name for p in plans)), calibrate=calibrate,
-                shared=shared), s
+    return Bank(loaded.model, plant, s, plans, key=loaded.text, calibrate=calibrate, shared=shared), s
 
 
 def structural_report(bank, s, samples: int, peak, raw: bool) -> StructuralResiduals:

@@ -15,7 +15,7 @@ right-hand side runs the other blocks in order and returns the derivatives
 the ``dyn:x`` blocks computed; it is integrated with the plant's own solver
 and tolerances, stepped by hand as ``solve_ivp`` steps it
 (:mod:`fddcli.detect.open_loop`), so the residuals stream in bounded memory.
-Between samples the known signals are read as :func:`between_rows` says (a
+Between samples the known signals are read as :class:`Interval` says (a
 cubic where smooth, a zero-order hold at a step), and the default thresholds
 come from the model's own healthy runs (:func:`calibrated`).
 A block of one equation whose unknown is the one it defines (ẋ of ``dyn:x``,
@@ -120,6 +120,32 @@ def equation_trees(spec, plant, structure) -> dict[str, tuple[str | None, object
     return out
 
 
+def varying_unknowns(trees: dict, signals, steps) -> int:
+    """How many unknowns a generator's ``steps`` solve from equations whose Jacobian in them varies.
+
+    A step that integrates, evaluates a definition, or solves equations whose
+    Jacobian in its unknowns is constant (no name of ``signals``, the unknowns
+    and known signals, in it: linear with constant coefficients) computes them
+    wherever the model holds; any other solve has a Jacobian that depends on the
+    operating point and can be singular there, as the stator currents solved
+    from the torque Te = np M/Lr (ψ_ra i_sb − ψ_rb i_sa), linear in them with
+    the flux as coefficient, are at a standstill's zero flux.
+    """
+    from ..estimate.symbolic import diff
+    from .. import expr as E
+    from ..expr.nodes import names
+
+    signals = set(signals) | {"t"}
+    count = 0
+    for how, unknowns, eqs in steps:
+        if how != "solve" or (len(eqs) == 1 and trees[eqs[0]][0] == unknowns[0]):
+            continue
+        g = [E.Binary("-", trees[e][1], trees[e][2], 0) for e in eqs]
+        if any(n.id in signals for gi in g for u in unknowns for n in names(diff(gi, u, {}))):
+            count += len(unknowns)
+    return count
+
+
 def _substitute(node, table: dict):
     from .. import expr as E
 
@@ -142,10 +168,12 @@ def _linear(row_x, names, row_u, ins):
 
 class _Block:
     """One solve step: explicit (``fn`` gives the unknowns) or implicit (``fn`` the residual, ``jac`` its
-    Jacobian; ``linear`` when the Jacobian does not depend on the unknowns, so one Newton step is exact)."""
+    Jacobian; ``linear`` when the Jacobian does not depend on the unknowns, so one Newton step is exact;
+    ``constant`` when it depends on no variable at all, so it is evaluated once, into ``J``)."""
 
-    def __init__(self, idx, names, fn, jac=None, linear=False):
-        self.idx, self.names, self.fn, self.jac, self.linear = idx, names, fn, jac, linear
+    def __init__(self, idx, names, fn, jac=None, linear=False, constant=False):
+        self.idx, self.names, self.fn, self.jac, self.linear, self.constant = idx, names, fn, jac, linear, constant
+        self.J = None
 
 
 class Bank:
@@ -167,6 +195,7 @@ class Bank:
         # what banks of the same spec, plant and structure have in common: the equations, the operating point
         # and the compiled solve steps (the default selection builds a bank per candidate set)
         self._shared = shared = {} if shared is None else shared
+        self._args = spec, plant, structure
         if "trees" not in shared:
             shared["trees"] = equation_trees(spec, plant, structure)
         trees = shared["trees"]
@@ -211,6 +240,7 @@ class Bank:
         self._lo = np.array([lo[plant.states.index(x)] for x in names], dtype=np.float64)
         self._hi = np.array([hi[plant.states.index(x)] for x in names], dtype=np.float64)
         self.scale = np.array([self._scale(p) for p in plans], dtype=np.float64)
+        self.stepping = can_step(structure, self.known)
         self.threshold = calibrated(self, key) if calibrate else None
 
     def _blocks(self, trees, steps) -> list[_Block]:
@@ -244,8 +274,9 @@ class Bank:
                 g = [E.Binary("-", trees[e][1], trees[e][2], 0) for e in eqs]
                 jac = [diff(gi, u, {}) for gi in g for u in unknowns]
                 linear = all(is_zero(diff(j, u, {})) for j in jac for u in unknowns)
+                constant = not any(n.id in self._vi or n.id == "t" for j in jac for n in E.names(j))
                 done[key] = _Block([self._vi[u] for u in unknowns], tuple(eqs), self._compile(g, "block"),
-                                   self._compile(jac, "jacobian"), linear)
+                                   self._compile(jac, "jacobian"), linear, constant)
             out.append(done[key])
         close()
         return out
@@ -288,6 +319,10 @@ class Bank:
             return abs(nominal) if nominal else 1.0
         return 1.0
 
+    def alone(self, plan: Plan) -> "Bank":
+        """A bank of one of this bank's generators, uncalibrated, sharing what this one has compiled."""
+        return Bank(*self._args, [plan], calibrate=False, shared=self._shared)
+
     def starts(self) -> bool:
         """Whether every generator computes its unknowns at the operating point (t = 0, the states at the
         plant's initial state, the known signals at their nominal values): no singular Jacobian there,
@@ -305,15 +340,20 @@ class Bank:
 
     def _fill(self, t, v: np.ndarray, blocks) -> None:
         """Run the solve blocks in order over v, (variables,) or (variables, B), in place."""
-        for b in blocks:
-            if b.jac is None:
-                v[b.idx] = b.fn(t, v, self._p)
-                continue
-            k = len(b.idx)
-            for _ in range(NEWTON_STEPS):
-                g = b.fn(t, v, self._p).reshape(k, -1)
-                J = b.jac(t, v, self._p).reshape(k, k, -1)
-                with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"):
+            for b in blocks:
+                if b.jac is None:
+                    v[b.idx] = b.fn(t, v, self._p)
+                    continue
+                k = len(b.idx)
+                for _ in range(NEWTON_STEPS):
+                    g = b.fn(t, v, self._p).reshape(k, -1)
+                    if b.J is not None:
+                        J = b.J
+                    else:
+                        J = b.jac(t, v, self._p).reshape(k, k, -1)
+                        if b.constant:
+                            b.J = J = J[..., :1].copy()
                     if k == 1:
                         dx = g / J[0]
                     else:
@@ -321,13 +361,13 @@ class Bank:
                             dx = np.linalg.solve(np.moveaxis(J, -1, 0), np.moveaxis(g, -1, 0)[..., None])[..., 0].T
                         except np.linalg.LinAlgError:  # a singular Jacobian: the block has no unique solution here
                             raise SolveFailed(b.names, float(np.atleast_1d(t)[0])) from None
-                if not np.all(np.isfinite(dx)):
+                    if not np.all(np.isfinite(dx)):
+                        raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
+                    v[b.idx] -= dx.reshape(v[b.idx].shape)
+                    if b.linear or np.all(np.abs(dx) <= 1e-10 * (1.0 + np.abs(v[b.idx]))):
+                        break
+                else:
                     raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
-                v[b.idx] -= dx.reshape(v[b.idx].shape)
-                if b.linear or np.all(np.abs(dx) <= 1e-10 * (1.0 + np.abs(v[b.idx]))):
-                    break
-            else:
-                raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
 
     def _variables(self, known) -> np.ndarray:
         """The variables, (variables,) for known (k,) or (variables, B) for known (k, B), knowns set."""
@@ -361,6 +401,32 @@ class Bank:
         return out
 
 
+def can_step(structure, known) -> np.ndarray:
+    """Which of the ``known`` signals can step between two samples: an input (a command recorded at
+    sample times), and a measured output whose equation reaches an input or a fault through the
+    unknowns that are not states (definitions, applied inputs, fault effects): a direct feedthrough, a
+    sensor fault, a component fault in a definition it reads. Any other output is a continuous
+    function of the states."""
+    s = structure
+    ui = {u: i for i, u in enumerate(s.unknowns)}
+    defining = {}  # an algebraic unknown -> the equation that defines it
+    for e, name in enumerate(s.equations):
+        kind, _, x = name.partition(":")
+        target = {"def": x, "act": f"applied:{x}", "fault": f"effect:{x}"}.get(kind)
+        if target in ui:
+            defining[ui[target]] = e
+    inputs = {z for z, k in enumerate(s.known) if f"out:{k}" not in s.equations}
+
+    def steps(e: int, seen: set) -> bool:
+        if s.fault_rows[e] or s.known_rows[e] & inputs:
+            return True
+        seen.add(e)
+        return any(steps(defining[x], seen) for x in s.rows[e] if x in defining and defining[x] not in seen)
+
+    return np.array([f"out:{k}" not in s.equations or steps(s.equations.index(f"out:{k}"), set())
+                     for k in known], dtype=bool)
+
+
 #: the thresholds are calibrated on the first this many samples of the nominal scenario
 CALIBRATION_ROWS = 501
 #: a residual alarms past its healthy peak plus this many standard deviations of its noise
@@ -373,37 +439,51 @@ def calibrated(bank: Bank, key=None) -> np.ndarray:
 
     The plant's nominal scenario (its first :data:`CALIBRATION_ROWS` samples) is simulated
     fault-free without and with its declared noise (on the recorded inputs and sensors, and
-    disturbances on the inputs; seed 0; once when it declares none), and the generators are run on
-    both as on data. The threshold is twice the noise-free run's peak |r| (the generators'
-    numerical and interpolation error there) plus :data:`SIGMAS` times the RMS of the difference
-    of the two runs (every declared noise propagated through the generator: the sensors it reads,
-    the inputs it integrates), and at least 100 × the solver's rtol. ``key`` (the spec's text and
-    the sets) keeps a calibration for the process: a bank of the same sets of the same spec gets
-    it again.
+    disturbances on the inputs; seed 0; once when it declares none), and each generator is run
+    alone on both as on data (its threshold does not depend on the sets selected with it). The
+    threshold is twice the noise-free run's peak |r| (the generator's numerical and interpolation
+    error there) plus :data:`SIGMAS` times the RMS of the difference of the two runs (every declared
+    noise propagated through the generator: the sensors it reads, the inputs it integrates), and at
+    least 100 × the solver's rtol. ``key`` (the spec's text) keeps a generator's calibration for the
+    process: the same generator of the same spec gets it again.
     """
+    out = []
+    for plan in bank.plans:
+        k = None if key is None else (key, plan)
+        if k not in _CALIBRATED:
+            level = _calibrate(bank if len(bank.plans) == 1 else bank.alone(plan))
+            if k is None:
+                out.append(level)
+                continue
+            _CALIBRATED[k] = level
+        out.append(_CALIBRATED[k])
+    return np.array(out, dtype=np.float64)
+
+
+def _calibrate(bank: Bank) -> float:
+    """The threshold of the one generator of ``bank`` (:func:`calibrated`); the healthy runs are simulated
+    once for the banks that share theirs."""
     from ..data import Table
     from ..simulate.run import resolve, simulate
 
-    if key is not None and key in _CALIBRATED:
-        return _CALIBRATED[key]
     plant = bank.plant
-    n = int(round(plant.duration / plant.dt_sample)) + 1
-    t = np.arange(min(n, CALIBRATION_ROWS)) * plant.dt_sample
-    run = resolve(plant, None, t)[0]
-    noisy = any(np.any(a > 0) for a in (run.noise_u, run.noise_y)) or run.disturbance is not None
+    if "calibration" not in bank._shared:
+        n = int(round(plant.duration / plant.dt_sample)) + 1
+        t = np.arange(min(n, CALIBRATION_ROWS)) * plant.dt_sample
+        run = resolve(plant, None, t)[0]
+        noisy = any(np.any(a > 0) for a in (run.noise_u, run.noise_y)) or run.disturbance is not None
+        # without declared noise the noisy run is the noise-free one
+        bank._shared["calibration"] = [(float(t[-1]), simulate(plant, None, t, seed=0, noise=noise).columns())
+                                       for noise in (False, True)[:1 + noisy]]
     runs = []
-    for noise in (False, True)[:1 + noisy]:  # without declared noise the noisy run is the noise-free one
-        cols, data = simulate(plant, None, t, seed=0, noise=noise).columns()
+    for t_end, (cols, data) in bank._shared["calibration"]:
         out: list = []
-        stream_bank(bank, float(t[-1]), iter([Table(tuple(cols), data, "<calibration>")]), "<calibration>",
-                    True, out.append)
-        runs.append(np.vstack(out)[:, 1:].T / bank.scale[:, None])
+        stream_bank(bank, t_end, iter([Table(tuple(cols), data, "<calibration>")]), "<calibration>", True,
+                    out.append)
+        runs.append(np.vstack(out)[:, 1] / bank.scale[0])
     free, noisy = runs[0], runs[-1]
-    level = 2.0 * np.abs(free).max(axis=1) + SIGMAS * np.sqrt(np.mean((noisy - free) ** 2, axis=1))
-    out = np.maximum(level, 100.0 * float(plant.solver.rtol))
-    if key is not None:
-        _CALIBRATED[key] = out
-    return out
+    level = 2.0 * np.abs(free).max() + SIGMAS * np.sqrt(np.mean((noisy - free) ** 2))
+    return max(float(level), 100.0 * float(plant.solver.rtol))
 
 
 def plans_from(report) -> list[Plan]:
@@ -417,52 +497,69 @@ STEP_RATIO = 4.0
 
 
 class _Window(Window):
-    """The rows of :class:`fddcli.detect.open_loop.Window`, keeping one more row before the solver's time:
-    the step test of an interval (:func:`between_rows`) reads the increment before it."""
+    """The rows of :class:`fddcli.detect.open_loop.Window`, keeping two more rows before the solver's time:
+    the step test of an interval (:class:`Interval`) reads the two increments before it."""
 
     def drop_before(self, t: float) -> None:
-        k = int(np.searchsorted(self.t, t, side="right")) - 2
+        k = int(np.searchsorted(self.t, t, side="right")) - 3
         if k > 0:
             super().drop_before(float(self.t[k]))
 
 
-def between_rows(window, i: int, t: float) -> np.ndarray:
-    """The known signals (inputs, then measured outputs) at time t in the interval of rows i and i + 1.
+class Interval:
+    """The known signals (inputs, then measured outputs) in the interval of rows i and i + 1, at the times t
+    the solver asks (its rows read once: the solver evaluates many times in one interval).
 
-    Each signal by the increments d of its rows around the interval (the one before, its own, the
-    one after):
+    Each signal by the increments of its rows i − 2 to i + 3, an increment a *step* when it is more
+    than :data:`STEP_RATIO` times both increments next to it (none at the ends of the data) and the
+    signal can step (``stepping``, :func:`can_step`: a motor's current rising from 0 at switch-on
+    reads as a step at ten samples a period, but it is an output of the states):
 
-    - its own more than :data:`STEP_RATIO` times both others (a step between two smooth stretches:
-      a set-point or valve command, a controller's proportional kick at a sensor fault): held at
-      row i until row i + 1, the zero-order hold of a sampled piecewise-constant signal
-      (u(t) = u_k on [t_k, t_k+1), as a simulation records its input steps and fault onsets at
-      sample times). Read linearly, such a step is a ramp over one interval, and an integrated
-      state drifts from it by half the interval times the step;
-    - all three within a factor :data:`STEP_RATIO` of each other (a smooth stretch): the cubic
-      through rows i − 1 to i + 2 (Lagrange), whose error is O(h⁴) against the O(h²) of the chord:
-      a 60 Hz current sampled ten times a period is read to 0.4 % of its amplitude instead of 5 %;
-    - else (an extremum, a step next door, the first and last interval): linearly.
+    - its own increment a step (a set-point or valve command, a controller's proportional kick at a
+      sensor fault): held at row i until row i + 1, the zero-order hold of a sampled
+      piecewise-constant signal (u(t) = u_k on [t_k, t_k+1), as a simulation records its input steps
+      and fault onsets at sample times). Read linearly, such a step is a ramp over one interval, and
+      an integrated state drifts from it by half the interval times the step;
+    - a step next to it (the cubic through a step rings): linearly;
+    - else (a smooth stretch, an extremum in it): the cubic through rows i − 1 to i + 2 (the first or
+      last four rows at the ends of the data; Lagrange), whose error is O(h⁴) against the O(h²) of
+      the chord: a 60 Hz current sampled ten times a period is read to 0.4 % of its amplitude
+      instead of 5 %, at its peaks too, where the chord cuts off most.
     """
-    ts = window.t
-    lo = max(i - 1, 0)
-    rows = np.concatenate([window.u[:, lo:i + 3], window.y[:, lo:i + 3]])
-    tt = ts[lo:i + 3]
-    k = i - lo  # the column of row i
-    a, b = rows[:, k], rows[:, k + 1]
-    w = min(max((t - tt[k]) / (tt[k + 1] - tt[k]), 0.0), 1.0)
-    line = a + w * (b - a)
-    if rows.shape[1] < 4:
-        if rows.shape[1] < 3:
-            return line
+
+    def __init__(self, window, i: int, stepping: np.ndarray):
+        ts = window.t
+        lo, hi = max(i - 2, 0), min(i + 4, ts.size)
+        rows = np.concatenate([window.u[:, lo:hi], window.y[:, lo:hi]])
+        k = i - lo  # the column of row i
+        self.key = (float(ts[i]), hi - i)
+        self.a, self.b = rows[:, k], rows[:, k + 1]
+        self.ends = float(ts[i]), float(ts[i + 1])
         d = np.abs(np.diff(rows, axis=1))
-        own, other = d[:, k], d[:, 1 - k]
-        return np.where(own > STEP_RATIO * other, a, line)
-    d = np.abs(np.diff(rows, axis=1))
-    near = np.maximum(d[:, 0], d[:, 2])
-    tc = min(max(t, tt[1]), tt[2])
-    lag = np.array([np.prod([(tc - tt[m]) / (tt[j] - tt[m]) for m in range(4) if m != j]) for j in range(4)])
-    smooth = d.max(axis=1) <= STEP_RATIO * d.min(axis=1)
-    return np.where(d[:, 1] > STEP_RATIO * near, a, np.where(smooth, rows @ lag, line))
+        nxt = np.full((d.shape[0], d.shape[1] + 2), np.inf)  # the increments next to each one
+        nxt[:, 1:-1] = d
+        step = (d > STEP_RATIO * np.maximum(nxt[:, :-2], nxt[:, 2:])) & stepping[:, None]
+        self.hold = step[:, k]
+        self.cubic = None
+        if rows.shape[1] >= 4:
+            c = min(max(k - 1, 0), rows.shape[1] - 4)  # the first of the cubic's four rows
+            self.x = ts[lo + c:lo + c + 4].tolist()
+            self.rows = rows[:, c:c + 4]
+            self.cubic = step[:, c:c + 3].sum(axis=1) <= step[:, k]  # no step next to it
+
+    def __call__(self, t: float) -> np.ndarray:
+        (t0, t1), a, b = self.ends, self.a, self.b
+        tc = min(max(t, t0), t1)
+        out = a + (tc - t0) / (t1 - t0) * (b - a)
+        if self.cubic is not None:
+            x = self.x
+            e = [tc - xm for xm in x]
+            lag = np.array([e[1] * e[2] * e[3] / ((x[0] - x[1]) * (x[0] - x[2]) * (x[0] - x[3])),
+                            e[0] * e[2] * e[3] / ((x[1] - x[0]) * (x[1] - x[2]) * (x[1] - x[3])),
+                            e[0] * e[1] * e[3] / ((x[2] - x[0]) * (x[2] - x[1]) * (x[2] - x[3])),
+                            e[0] * e[1] * e[2] / ((x[3] - x[0]) * (x[3] - x[1]) * (x[3] - x[2]))])
+            out = np.where(self.cubic, self.rows @ lag, out)
+        return np.where(self.hold, a, out)
 
 
 def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, block_rows: int = 65536):
@@ -489,14 +586,18 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
     method, opts = solver_options(plant)
     peak = np.full(len(bank.names), -np.inf)
 
+    last: list = [None]  # the interval read last
+
     def known_at(t: float) -> np.ndarray:
-        """The known signals at time t (:func:`between_rows`; held past the ends)."""
+        """The known signals at time t (:class:`Interval`; held past the ends)."""
         if t > window.t[-1] and not window.done:
             window.cover(t)
         i = min(max(int(np.searchsorted(window.t, t, side="right")) - 1, 0), window.t.size - 2)
-        while window.t.size < i + 3 and window.pull():  # the row after the interval: its step test
+        while window.t.size < max(i + 4, 4) and window.pull():  # the rows after the interval: its cubic
             pass
-        return between_rows(window, i, t)
+        if last[0] is None or last[0].key != (float(window.t[i]), min(i + 4, window.t.size) - i):
+            last[0] = Interval(window, i, bank.stepping)
+        return last[0](t)
 
     def fn(t, z):
         return bank.rhs(t, z, known_at(t))
