@@ -457,32 +457,31 @@ def _bind(names: _Names, rb, path, counts: list[int]):
                 issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no {key[:-1]} variable "
                                    f"'{var}'{did_you_mean(var, declared)}", smap.key_span(p + (var,)))
                 ok = False
-    ins = []
-    for v in in_names:
-        target = rb.inputs.get(v, v)
-        if target not in signal:
-            where = smap.span(path + ("inputs", v)) if v in rb.inputs else smap.span(path + ("file",))
-            issues.add("E801", f"rule base input '{v}' reads '{target}', which is no source, event or place "
-                               f"of the diagnoser{did_you_mean(target, signal)}", where)
-            ok = False
-        else:
-            ins.append(signal[target])
-    outs = []
-    for v in out_names:
-        default = v if v in place_index else place_of(v)
-        target = rb.outputs.get(v, default)
-        if target not in place_index:
-            where = smap.span(path + ("outputs", v)) if v in rb.outputs else smap.span(path + ("file",))
-            issues.add("E802", f"rule base output '{v}' writes '{target}', which is not a place of the "
-                               f"diagnoser{did_you_mean(target, place_index)}", where)
-            ok = False
-        else:
-            outs.append(place_index[target])
-    if not ok:
+    ins = _wired(names, rb, path, "inputs", in_names, signal, lambda v: v, "E801",
+                 "reads '{}', which is no source, event or place")
+    outs = _wired(names, rb, path, "outputs", out_names, place_index,
+                  lambda v: v if v in place_index else place_of(v), "E802", "writes '{}', which is not a place")
+    if not ok or ins is None or outs is None:
         return None
     counts.append(len(checked.rules))
     rules = _reverse_labels(sysm, checked.rules, rb.reverse_labels) if rb.reverse_labels else checked.rules
-    return Binding(sysm, rules, tuple(ins), tuple(outs))
+    return Binding(sysm, rules, ins, outs)
+
+
+def _wired(names: _Names, rb, path, key: str, variables: list[str], index: dict[str, int], default, code: str,
+           what: str) -> tuple[int, ...] | None:
+    """The signal or place each of a rule base's ``variables`` (its inputs or outputs) is wired to through
+    ``rb.<key>`` (else ``default(variable)``), or None when one names none (an issue ``code`` each)."""
+    mapping, out = getattr(rb, key), []
+    for v in variables:
+        target = mapping.get(v, default(v))
+        if target in index:
+            out.append(index[target])
+            continue
+        where = names.smap.span(path + (key, v)) if v in mapping else names.smap.span(path + ("file",))
+        names.issues.add(code, f"rule base {key[:-1]} '{v}' {what.format(target)} of the diagnoser"
+                               f"{did_you_mean(target, index)}", where)
+    return tuple(out) if len(out) == len(variables) else None
 
 
 def _table_binding(names: _Names, tb, path, counts: list[int]):
