@@ -426,3 +426,29 @@ def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faul
     assert not alarm[t < 1.5].any()
     assert alarm[t < 2.5].any(axis=0).tolist() == [False, True, True]
     assert alarm.any(axis=0).all()
+
+
+def test_between_samples_only_a_signal_that_can_step_is_held():
+    """dc_motor: the voltage command V and the current sensor y_i (which carries the bias fault) can step, the
+    speed and the lagged voltage are outputs of the states alone. A jump between two flat stretches is held in
+    a signal that can step and read by the cubic in one that cannot (a current rising from rest in one sample);
+    a sampled sine is read by the cubic at its extremum too (0.35 % off at ten samples a period), where the
+    chord is off by 4.9 %."""
+    from types import SimpleNamespace
+
+    from fddcli.structure.residuals import Interval
+
+    bank, _ = residual_bank("specs/dc_motor.yaml", ["MSO3"], calibrate=False)
+    assert dict(zip(bank.known, bank.stepping.tolist())) == {"V": True, "y_w": False, "y_i": True, "y_V": False}
+    t = np.arange(6.0)
+    jump = np.array([0.0, 0.0, 0.0, 1.0, 1.0, 1.0])
+    window = SimpleNamespace(t=t, u=np.vstack([jump, jump]), y=np.zeros((0, 6)))
+    held, cubic = Interval(window, 2, np.array([True, False]))(2.5)
+    assert held == 0.0 and cubic == pytest.approx(0.5)  # the cubic through 0, 0, 1, 1 at the middle
+    assert Interval(window, 1, np.array([True, True]))(1.5)[0] == pytest.approx(0.0)  # next to a step: linear
+    h = 2 * np.pi / 10  # ten samples a period, the sine's peak at row 2 + 1/2
+    ts = np.arange(6.0) * h
+    sine = np.cos(ts - 2.5 * h)[None, :]
+    window = SimpleNamespace(t=ts, u=sine, y=np.zeros((0, 6)))
+    at = 2.5 * h
+    assert abs(Interval(window, 2, np.array([True]))(at)[0] - 1.0) < 4e-3 < 0.1 * (1 - np.cos(h / 2))
