@@ -132,8 +132,11 @@ def monitor(monitor, data, output=None, *, options: MonitorOptions | None = None
     name = input_name(monitor, "<monitor>")
     model = load_monitor(monitor, cache=cache)
     stream = MonitorStream(model, opts.statistic, opts.persist)
-    whole = output is None
-    ignored: list[str] = []
+    whole, ignored = output is None, []
+
+    def columns(header, file):
+        return _check_monitor_columns(header, model, file, ignored)
+
     file = stream_detect(stream, table_chunks(data, whole, opts.chunk_rows, opts.follow), False if whole else output,
-                         opts.fmt, opts.follow, lambda header, where: _check_monitor_columns(header, model, where, ignored))
+                         opts.fmt, opts.follow, columns)
     return detection(stream, file if file is not None else input_name(data, "<table>"), name, ignored)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 from typing import Any, Callable, Literal, Sequence
 
-from ..diagnose.tune import DiagnoserTuneOptions
+from ..diagnose.tune import CandidateScore, DiagnoserTuneOptions, ExtractionSettings, IsolationCounts
 from ..errors import DataError, Named, OptionError, UsageError
 from ..tune.options import FLAGS, TuneOptions, named
 from .model import Result, meta
@@ -100,7 +100,7 @@ def _load(rules, table, options: TuneOptions):
 
     init, targets = options.init, list(options.targets)
     if init is not None:
-        names = list(options.inputs) if options.inputs else [c for c in table.columns if c not in targets and c != "time"]
+        names = list(options.inputs or [c for c in table.columns if c not in targets and c != "time"])
         X = _finite(table, names)
         tree = initial_system(init, X, _finite(table, targets)[:, 0], names, targets[0], options.seed)
         loaded = load_tree(tree, SourceMap("<init>"), ("fuzzy",))
@@ -279,38 +279,6 @@ def tune(rules, data, targets: Sequence[str] = (), *, options: TuneOptions | Non
 # --- fdd diagnoser tune ---------------------------------------------------------------------------------
 
 @result
-class ExtractionSettings(Result):
-    """One point of the settings grid."""
-
-    centres: int | str = meta(description="k-means centres, or 'auto' (the default's knee of the cost curve)")
-    sequence: int = meta(minimum=1)
-    spacing: int = meta(minimum=1)
-    cut: float = meta(minimum=0, maximum=1)
-    threshold: float = meta(minimum=0, maximum=1)
-    noise: bool = meta(description="extracted from training runs with the base scenario's noise (seed 0)")
-
-
-@result
-class IsolationCounts(Result):
-    """Runs by verdict: isolated exactly, missed (no alarm), wrong (another place), false alarm, quiet (healthy)."""
-
-    isolated: int = meta(minimum=0)
-    missed: int = meta(minimum=0)
-    wrong: int = meta(minimum=0)
-    false_alarm: int = meta(minimum=0)
-    quiet: int = meta(minimum=0)
-
-
-@result
-class CandidateScore(Result):
-    """A grid point's weighted score and counts on the selection runs."""
-
-    settings: ExtractionSettings
-    score: float = meta(minimum=0)
-    counts: IsolationCounts
-
-
-@result
 class HeldOut(Result):
     """A diagnoser on the held-out runs: score, counts and the confusion matrix."""
 
@@ -345,18 +313,12 @@ def tune_diagnoser(plant, *, options: DiagnoserTuneOptions | None = None, progre
                    **fields) -> DiagnoserTuningDoc:
     """Choose extraction settings by isolation on labelled simulated runs (``fdd diagnoser tune``).
 
-    ``options`` is a :class:`~fddcli.diagnose.tune.DiagnoserTuneOptions`, or its fields are given
-    as keywords. The grid's every point is extracted from the noise-free training runs of
-    ``scenarios`` (as ``fdd extract kmeans``) and scored on the selection
-    runs (every fault type and the healthy plant under seeds ``1..select``
-    with the base scenario's noise); ``noise`` lists whether to extract from
-    the noise-free runs (False, as ``fdd extract kmeans``) or from the same
-    types simulated with noise under seed 0 (True); the best, and ``fdd extract kmeans``'s
-    defaults, are then scored on the held-out runs (seeds
-    ``select+1..select+held_out``), see :mod:`fddcli.diagnose.tune`.
-    ``default`` holds the settings compared with (``fdd diagnoser tune``
-    passes ``fdd extract kmeans``'s option defaults; else
-    :data:`fddcli.diagnose.tune.DEFAULTS`). ``progress(done, total, what)`` follows the grid.
+    ``options`` is a :class:`~fddcli.diagnose.tune.DiagnoserTuneOptions`, or its fields as keywords.
+    The grid's every point is extracted from the training runs of ``scenarios`` (as ``fdd extract
+    kmeans``) and scored on the selection runs (every fault type and the healthy plant under seeds
+    ``1..select`` with the base scenario's noise); the best, and the ``default`` settings, are then
+    scored on the held-out runs (seeds ``select+1..select+held_out``), see
+    :mod:`fddcli.diagnose.tune`. ``progress(done, total, what)`` follows the grid.
 
     Raises
     ------
@@ -387,19 +349,14 @@ def tune_diagnoser(plant, *, options: DiagnoserTuneOptions | None = None, progre
         trainings[True] = noisy_training(data, labelled_runs(plant, types, base, start, [0], places))
     res = tune_extraction(plant, trainings, opts, sel, held, progress)
 
-    def settings(s):
-        return ExtractionSettings(**s.as_dict())
-
     def assessed(outs):
         c = counts(list(outs))
         return HeldOut(score=score(list(outs), w), counts=IsolationCounts(**c), confusion=confusion(list(outs)))
 
     return DiagnoserTuningDoc(
         plant=plant.name, types=[t.name for t in types], weights=w, selection_seeds=sel_seeds,
-        held_out_seeds=held_seeds, chosen=settings(res.chosen), default=settings(res.default),
-        tuned=assessed(res.held_out), untuned=assessed(res.held_out_default),
-        candidates=[CandidateScore(settings=settings(c.settings), score=c.score, counts=IsolationCounts(**c.counts))
-                    for c in res.candidates],
+        held_out_seeds=held_seeds, chosen=res.chosen, default=res.default, tuned=assessed(res.held_out),
+        untuned=assessed(res.held_out_default), candidates=list(res.candidates),
         rules_file="", diagnoser_file="", extraction=res.extraction, training=data)
 
 

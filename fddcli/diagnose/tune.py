@@ -28,6 +28,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from ..errors import Named, OptionError, UsageError
+from ..result import Result, meta, result
 
 #: the settings a tuned diagnoser is compared with when the caller gives none (``fdd diagnoser tune``
 #: passes ``fdd extract kmeans``'s own option defaults); k-means restarts are the grid's
@@ -120,20 +121,36 @@ def _weights(text: str | Mapping[str, float] | None) -> dict[str, float]:
     return out
 
 
-@dataclass(frozen=True)
-class Settings:
-    """One point of the grid."""
+@result
+class ExtractionSettings(Result):
+    """One point of the settings grid."""
 
-    centres: int | str
-    sequence: int
-    spacing: int
-    cut: float
-    threshold: float
-    noise: bool = False  # trained on runs with the base scenario's noise
+    centres: int | str = meta(description="k-means centres, or 'auto' (the default's knee of the cost curve)")
+    sequence: int = meta(minimum=1)
+    spacing: int = meta(minimum=1)
+    cut: float = meta(minimum=0, maximum=1)
+    threshold: float = meta(minimum=0, maximum=1)
+    noise: bool = meta(description="extracted from training runs with the base scenario's noise (seed 0)")
 
-    def as_dict(self) -> dict:
-        return {"centres": self.centres, "sequence": self.sequence, "spacing": self.spacing, "cut": self.cut,
-                "threshold": self.threshold, "noise": self.noise}
+
+@result
+class IsolationCounts(Result):
+    """Runs by verdict: isolated exactly, missed (no alarm), wrong (another place), false alarm, quiet (healthy)."""
+
+    isolated: int = meta(minimum=0)
+    missed: int = meta(minimum=0)
+    wrong: int = meta(minimum=0)
+    false_alarm: int = meta(minimum=0)
+    quiet: int = meta(minimum=0)
+
+
+@result
+class CandidateScore(Result):
+    """A grid point's weighted score and counts on the selection runs."""
+
+    settings: ExtractionSettings
+    score: float = meta(minimum=0)
+    counts: IsolationCounts
 
 
 @dataclass(frozen=True)
@@ -253,22 +270,13 @@ class _Compiled:
 
 
 @dataclass(frozen=True)
-class Candidate:
-    """One grid point's counts on the selection runs."""
-
-    settings: Settings
-    score: float
-    counts: dict
-
-
-@dataclass(frozen=True)
 class DiagnoserTuning:
     """The chosen extraction, every candidate's selection score, and chosen vs default on held-out runs."""
 
     extraction: object
-    chosen: Settings
-    default: Settings
-    candidates: tuple[Candidate, ...]
+    chosen: ExtractionSettings
+    default: ExtractionSettings
+    candidates: tuple[CandidateScore, ...]
     held_out: tuple[Outcome, ...]
     held_out_default: tuple[Outcome, ...]
     weights: dict
@@ -314,8 +322,8 @@ def tune_extraction(plant, trainings: dict, options: DiagnoserTuneOptions, selec
         raise UsageError(Named(f"every {{sequence}} and {{spacing}} of the grid spans more than the training runs ({T} "
                                "samples)", "sequence", "spacing"))
     base = {**DEFAULTS, **(default or {})}
-    default = Settings(base["centres"], int(base["sequence"]), int(base["spacing"]), float(base["cut"]),
-                       float(base["threshold"]))
+    default = ExtractionSettings(centres=base["centres"], sequence=int(base["sequence"]), spacing=int(base["spacing"]),
+                                 cut=float(base["cut"]), threshold=float(base["threshold"]), noise=False)
     candidates, best = [], None
     with tempfile.TemporaryDirectory(prefix="fdd-tune-") as folder:
         def compiled(z, k, n, s, cut, threshold=DEFAULTS["threshold"]):
@@ -327,8 +335,10 @@ def tune_extraction(plant, trainings: dict, options: DiagnoserTuneOptions, selec
             for cut in grid["cut"]:
                 c = compiled(z, k, n, s, cut)
                 for thr, outs in c.outcomes(select_runs, grid["threshold"]).items():
-                    st = Settings(k, n, s, float(cut), thr, bool(z))
-                    cand = Candidate(st, score(outs, weights), counts(outs))
+                    st = ExtractionSettings(centres=k, sequence=n, spacing=s, cut=float(cut), threshold=thr,
+                                            noise=bool(z))
+                    cand = CandidateScore(settings=st, score=score(outs, weights),
+                                          counts=IsolationCounts(**counts(outs)))
                     candidates.append(cand)
                     if best is None or cand.score < best[0].score:
                         best = (cand, c.ex)

@@ -20,19 +20,13 @@ def named(text: str, *names: str) -> Named:
 
 @dataclass(frozen=True, kw_only=True)
 class TuneOptions:
-    """How :func:`fddcli.api.tune.tune` tunes a rule base (``fdd rules tune``).
-
-    ``targets``: one column per output variable, in the system's order; ``inputs``: the columns
-    feeding the input variables, in order (default: columns named as the inputs; with ``init``,
-    every column but the targets and ``time``); ``method``: :mod:`~fddcli.tune.lse`,
-    :mod:`~fddcli.tune.anfis` or one of :mod:`~fddcli.tune.search`'s; ``parts``: what to tune
-    (:mod:`fddcli.tune.params`); ``epochs``: epochs, generations, iterations or sweeps
-    (:data:`DEFAULT_EPOCHS`); ``validation``: validation rows (the epoch with the least validation
-    error is returned, MATLAB ``anfis``'s check set); ``kfold``: choose the number of epochs by
-    K-fold cross-validation over the training rows (folds of consecutive rows), then tune on all of
-    them; ``seed`` of ``de``/``anneal`` and of the c-means start; ``init``: ``grid:N[,SHAPE]`` or
-    ``clusters:K``, a rule base made from the data (:mod:`fddcli.tune.init`); ``system``: the rule
-    set to tune when the file holds several. A bad value raises OptionError naming the field.
+    """How :func:`fddcli.api.tune.tune` tunes a rule base (``fdd rules tune``): the ``targets`` (one
+    column per output) and ``inputs`` columns (default: named as the inputs; with ``init``, every
+    other column but ``time``), the ``method`` and the ``parts`` tuned (:mod:`fddcli.tune.params`),
+    ``epochs`` (:data:`DEFAULT_EPOCHS`), ``validation`` rows (the epoch with the least validation
+    error is returned) or ``kfold`` cross-validation of the epoch count (folds of consecutive rows),
+    the ``seed``, ``init`` (``grid:N[,SHAPE]`` or ``clusters:K``: a rule base made from the data) and
+    the rule set ``system``. A bad value raises OptionError naming the field.
     """
 
     targets: tuple[str, ...] = ()
