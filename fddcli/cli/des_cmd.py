@@ -237,13 +237,12 @@ def observability(
 
         write = output is not None or not (summary or as_json)
         doc = fo(state, (output or "-") if write else False, options=opts)
-    if summary or as_json:
-        if as_json:
-            _json(doc)
-        else:
-            d = doc.to_dict()
-            sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
-                                                                "below_threshold")))
+    if as_json:
+        _json(doc)
+    elif summary:
+        d = doc.to_dict()
+        sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
+                                                            "below_threshold")))
     if write:
         info(f"composition: {opts.composition}")
         write_sidecar(output, "observability", command="observability", composition=opts.composition)

@@ -61,10 +61,10 @@ class EvalStream:
 
 
 @dataclass(frozen=True, kw_only=True)
-class EvaluateOptions:
-    """``fdd eval`` (see :func:`fddcli.api.evaluate`), checked where made."""
+class StreamOptions:
+    """How a streamed command reads and writes its table: the output format ``fmt`` (checked where made),
+    ``chunk_rows`` per chunk, ``follow`` (hand each row on as soon as it arrives)."""
 
-    system: str | None = None
     fmt: str | None = None
     chunk_rows: int = 65536
     follow: bool = False
@@ -73,6 +73,13 @@ class EvaluateOptions:
         from ..data import check_format
 
         check_format(self.fmt)
+
+
+@dataclass(frozen=True, kw_only=True)
+class EvaluateOptions(StreamOptions):
+    """``fdd eval`` (see :func:`fddcli.api.evaluate`): the rule set ``system`` and the stream's options."""
+
+    system: str | None = None
 
 
 def evaluate_stream(program, chunks, output, options: EvaluateOptions):

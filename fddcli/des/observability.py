@@ -18,6 +18,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..compile.stream import StreamOptions
 from ..errors import DataError, Named, OptionError, UsageError
 from .evolve import Composition, at_least_one, compose, one_of, tnorm
 from .results import AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, SiteGammaDelta
@@ -40,25 +41,20 @@ def levels(value, param: str) -> tuple[float, ...]:
 
 
 @dataclass(frozen=True, kw_only=True)
-class ObservabilityOptions:
+class ObservabilityOptions(StreamOptions):
     """``fdd observability`` over a state table (see :func:`fddcli.api.observability`), checked where made."""
 
     places: tuple[str, ...] | None = None
     composition: Composition = "max-min"
     threshold: float = 0.5
     empty: Empty = "error"
-    fmt: str | None = None
-    chunk_rows: int = 65536
-    follow: bool = False
 
     def __post_init__(self):
-        from ..data import check_format
-
         one_of(self.empty, Empty, "empty")
         one_of(self.composition, Composition, "composition")
         if not 0.0 <= self.threshold <= 1.0:
             raise OptionError(f"expected a level in [0, 1], but found '{self.threshold}'", "threshold")
-        check_format(self.fmt)
+        super().__post_init__()
         object.__setattr__(self, "places", tuple(self.places) if self.places else None)
 
 

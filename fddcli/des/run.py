@@ -8,6 +8,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..compile.stream import StreamOptions
 from ..errors import DataError, OptionError, did_you_mean
 from .evolve import one_of
 from .model import Automaton
@@ -19,19 +20,14 @@ Integrator = Literal["euler", "solve_ivp"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class EvolveOptions:
+class EvolveOptions(StreamOptions):
     """``fdd des run`` (see :func:`fddcli.api.evolve`), checked where made."""
 
     integrator: Integrator | None = None
     dt: float | None = None
-    fmt: str | None = None
-    chunk_rows: int = 65536
-    follow: bool = False
 
     def __post_init__(self):
-        from ..data import check_format
-
-        check_format(self.fmt)
+        super().__post_init__()
         if self.integrator is not None:
             one_of(self.integrator, Integrator, "integrator")
         if self.dt is not None and not self.dt > 0:
