@@ -23,7 +23,6 @@ from ..errors import DataError, did_you_mean
 
 if TYPE_CHECKING:
     from .fdeds import BoundRules
-    from .results import Abstraction
 
 #: dense (m, n, n) matrices beyond this many entries (400 MB of float64) are refused
 MAX_DENSE_ENTRIES = 50_000_000
@@ -88,7 +87,8 @@ class Automaton:
     dt: float = field(default=0.1, compare=False)
     integrator: str = field(default="euler", compare=False)
     sites: dict[str, tuple[str, ...]] | None = field(default=None, compare=False)
-    abstraction: Abstraction | None = field(default=None, compare=False)
+    # a des.results.Abstraction, named and not imported: that module imports this one
+    abstraction: Abstraction | None = field(default=None, compare=False)  # noqa: F821
     rules: BoundRules | None = field(default=None, compare=False)
     gen_flags: dict[str, str] = field(default_factory=dict, compare=False)
     sparse: tuple | None = field(default=None, compare=False)
