@@ -14,11 +14,17 @@ Prints, in one run:
   (the goal: flat in the input length, under 300 MB), and the same runs against the floor of the
   same file (fdd's start-up a small share there; polars' floor holds the whole table in memory,
   and costs more per row at 10 M rows than at 1 M);
+* for ``eval``, a second line against the floor as issue 31 states it, "read+write plus the
+  in-process kernel": the read+write floor plus fdd's rule kernel run on the whole input in this
+  process, warm (numba's kernel loaded before the clock starts), CPU and wall; today's columns
+  (against read+write alone) stay as they were;
 * ``--follow`` latency: a producer writes one row at a time to ``fdd eval - --follow``; the
   time from writing a row to reading its result, median and worst of LATENCY_ROWS rows.
 
 Throughput is per CPU-second (user + system time of fdd's process, of every polars thread for the
-floor), which a loaded machine disturbs far less than wall time; wall times are printed beside.
+floor), which a loaded machine disturbs far less than wall time; wall times are printed beside
+(issue 31 states its ratios by wall time: on an idle machine both matter, on a shared one only the CPU
+ratios are reliable).
 fdd's figure includes its start-up (Python, typer, pydantic, numpy and polars: ~0.8 CPU-s; eval also
 loads numba's cached kernels). The load average at the start and the end is printed: other jobs on
 the machine inflate both figures.
@@ -120,6 +126,22 @@ def floor(path: str, out_cols: int, out: str) -> tuple[float, float]:
     return time.perf_counter() - t0, time.process_time() - c0
 
 
+def kernel_floor(path: str, rules: str) -> tuple[float, float]:
+    """(wall, CPU seconds) of fdd's rule kernel on the whole of ``path`` in this process, warm (numba's
+    kernel loaded first): what issue 31 adds to eval's read+write floor ("plus the in-process kernel")."""
+    import polars as pl
+
+    from fddcli.api.rules import load_rules
+
+    program = load_rules(rules)
+    df = pl.read_parquet(path) if path.endswith(".parquet") else pl.read_csv(path)
+    X = np.ascontiguousarray(df.select(list(program.input_names)).to_numpy(), dtype=np.float64)
+    program.evaluate_counted(X[:5000])  # > NUMPY_ROWS: loads numba and the cached kernel
+    t0, c0 = time.perf_counter(), time.process_time()
+    program.evaluate_counted(X)
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
 def inputs(tmp: str, rows: int, ext: str) -> dict:
     """The three commands' inputs (and the monitor), written once per format."""
     from fddcli.detect.pca import fit_monitor, monitor_yaml
@@ -165,6 +187,8 @@ def bench_e2e(tmp: str, rows: int, ext: str, trees: dict[str, Path]) -> None:
              ("observability", ["observability", p["fo"], "-o", out], p["fo"], 2)]
     for name, args, src, out_cols in cases:
         flo = min((floor(src, out_cols, os.path.join(tmp, f"floor{ext}")) for _ in range(2)), key=lambda r: r[1])
+        # eval's floor as issue 31 states it: the read+write floor plus fdd's kernel in this process
+        ker = min((kernel_floor(src, rules) for _ in range(2)), key=lambda r: r[1]) if name == "eval" else None
         for label, tree in trees.items():
             fdd = min((run_fdd(args, tree)[:2] for _ in range(2)), key=lambda r: r[1])
             warm = run_warm(args, tree)
@@ -173,6 +197,12 @@ def bench_e2e(tmp: str, rows: int, ext: str, trees: dict[str, Path]) -> None:
                   f"fdd/floor CPU {fdd[1] / flo[1]:.2f}x, wall {fdd[0] / flo[0]:.2f}x   without start-up "
                   f"{warm[1]:.2f} CPU-s ({warm[0]:.2f} s wall): {warm[1] / flo[1]:.2f}x CPU, "
                   f"{warm[0] / flo[0]:.2f}x wall; load {os.getloadavg()[0]:.1f}", flush=True)
+            if ker is not None:
+                both = (flo[0] + ker[0], flo[1] + ker[1])
+                print(f"{'':14s} {ext[1:]:7s} floor + in-process kernel ({ker[1]:.2f} CPU-s, {ker[0]:.2f} s wall): "
+                      f"{both[1]:.2f} CPU-s ({both[0]:.2f} s wall)   fdd/(floor+kernel) CPU {fdd[1] / both[1]:.2f}x, "
+                      f"wall {fdd[0] / both[0]:.2f}x   without start-up {warm[1] / both[1]:.2f}x CPU, "
+                      f"{warm[0] / both[0]:.2f}x wall", flush=True)
 
 
 def bench_memory(tmp: str, sizes: list[int], trees: dict[str, Path]) -> None:
@@ -181,6 +211,7 @@ def bench_memory(tmp: str, sizes: list[int], trees: dict[str, Path]) -> None:
         p = inputs(tmp, rows, ".csv")
         floors = {key: floor(p[key], out_cols, os.path.join(tmp, "floor.csv")) for key, out_cols in
                   (("detect", 6), ("eval", 6), ("fo", 2))}
+        ker = kernel_floor(p["eval"], rules)
         for label, tree in trees.items():
             t_fo, c_fo, rss_fo = run_fdd(["observability", p["fo"], "-o", os.path.join(tmp, "fo_out.csv")], tree)
             t_ev, c_ev, rss_ev = run_fdd(["eval", p["eval"], "-r", rules, "-o", os.path.join(tmp, "ev_out.csv")], tree)
@@ -195,6 +226,10 @@ def bench_memory(tmp: str, sizes: list[int], trees: dict[str, Path]) -> None:
                 print(f"  {name + label:14s} {rows:>12,} rows   fdd {rows / wall:10,.0f} rows/s wall ({cpu:6.2f} CPU-s)   "
                       f"floor {flo[1]:6.2f} CPU-s ({flo[0]:5.2f} s)   fdd/floor CPU {cpu / flo[1]:.2f}x, "
                       f"wall {wall / flo[0]:.2f}x; load {os.getloadavg()[0]:.1f}", flush=True)
+                if name == "eval":
+                    both = (flo[0] + ker[0], flo[1] + ker[1])
+                    print(f"  {'':14s} {rows:>12,} rows   floor + in-process kernel {both[1]:6.2f} CPU-s ({both[0]:5.2f} s)"
+                          f"   fdd/(floor+kernel) CPU {cpu / both[1]:.2f}x, wall {wall / both[0]:.2f}x", flush=True)
         for name in ("fo", "eval", "detect"):
             os.unlink(p[name])
 
