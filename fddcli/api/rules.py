@@ -60,7 +60,6 @@ def load_rules(path, system: str | None = None, *, cache: LoadCache | None = Non
 
 def _rule_file_report(path: str) -> RuleFileReport:
     from ..compile.check import check_fuzzy, load_fuzzy
-    from ..errors import SpecError
 
     issues, model, checked, error = [], None, {}, None
     try:

@@ -396,9 +396,8 @@ def _print_verdict(doc) -> None:
         info(f"verifier: {doc.verifier_states:,} states reached, {doc.memory_bytes / 2**20:.1f} MiB")
     w = doc.witness
     sites = doc.to_dict().get("sites")
-    if sites:
-        for name, s in sites.items():
-            info(f"site {name} ({', '.join(s['events'])}): alone {s['alone']}")
+    for name, s in (sites or {}).items():
+        info(f"site {name} ({', '.join(s['events'])}): alone {s['alone']}")
     if doc.to_dict().get("delay") is not None:
         who = "some site is" if sites else "the diagnoser is"
         info(f"detection delay: {who} certain at most {doc.delay} events after every failure")
@@ -408,13 +407,11 @@ def _print_verdict(doc) -> None:
                  f"after the failure, {'no site' if sites else 'not yet'} certain)")
             for name, t in d.sites.items():
                 info(f"{'  ' + name:12s} {' '.join(t.normal)}  (sees {' '.join(t.observation) or 'nothing'})")
-    if sites:
-        if w:
-            info(f"{'faulty':12s} {_lasso(w.faulty)}")
-            for name, t in w.sites.items():
-                info(f"{'  ' + name:12s} {_lasso(t.normal)}  sees {_lasso(t.observation)}")
-        return
-    if w:
+    if w and sites:
+        info(f"{'faulty':12s} {_lasso(w.faulty)}")
+        for name, t in w.sites.items():
+            info(f"{'  ' + name:12s} {_lasso(t.normal)}  sees {_lasso(t.observation)}")
+    elif w:
         for k in ("faulty", "normal", "observation"):
             info(f"{k:12s} {_lasso(getattr(w, k))}")
 

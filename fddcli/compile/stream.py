@@ -74,6 +74,23 @@ class StreamOptions:
 
         check_format(self.fmt)
 
+    @contextlib.contextmanager
+    def writer(self, output):
+        """``write(columns, rows)`` onto ``output`` (``-``: stdout; ``False``: nothing) in this format, opened
+        with the first block: a table failing in its first chunk writes nothing."""
+        from ..data import open_table
+
+        with contextlib.ExitStack() as stack:
+            out = []
+
+            def write(columns, rows):
+                if output is not False and not out:
+                    out.append(stack.enter_context(open_table(output, columns, self.fmt, follow=self.follow)))
+                if out:
+                    out[0].write(rows)
+
+            yield write
+
 
 @dataclass(frozen=True, kw_only=True)
 class EvaluateOptions(StreamOptions):
@@ -86,17 +103,11 @@ def evaluate_stream(program, chunks, output, options: EvaluateOptions):
     """Evaluate compiled ``program`` over consecutive tables ``chunks`` (one: the in-memory run), writing
     inputs + outputs to ``output`` (``-``: stdout; ``False``: nothing) once the first chunk is good.
     Returns the :class:`EvalSummary` and the last chunk's inputs ``X`` and outputs ``Y``."""
-    from ..data import open_table
-
     stream = EvalStream(program)
     columns = list(program.input_names) + list(program.output_names)
     X = Y = None
-    with contextlib.ExitStack() as stack:
-        out = None
+    with options.writer(output) as write:
         for chunk in chunks:
             X, Y = stream.push(chunk)
-            if output is not False:
-                if out is None:  # a bad header writes nothing
-                    out = stack.enter_context(open_table(output, columns, options.fmt, follow=options.follow))
-                out.write(np.hstack([X, Y]))
+            write(columns, np.hstack([X, Y]))
     return stream.summary, X, Y

@@ -11,7 +11,6 @@ Definitions 4.7 and 5.5 quantify over all state pairs and event trajectories;
 """
 from __future__ import annotations
 
-import contextlib
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -374,18 +373,13 @@ def run_observability(chunks, output, options: ObservabilityOptions):
     """Fuzzy observability (eq 4-31) of every row of consecutive tables ``chunks`` (one: the in-memory run),
     writing ``time`` (when the input has it) and ``fo`` to ``output`` (``-``: stdout; ``False``: nothing).
     Returns :meth:`ObservabilityStream.summary`, the last chunk's FO per row and the chunk."""
-    from ..data import open_table
-
     stream = ObservabilityStream(options)
     fo = chunk = None
-    with contextlib.ExitStack() as stack:
-        out = None
+    with options.writer(output) as write:
         for chunk in chunks:
             fo = stream.push(chunk)
-            has_time = "time" in chunk.columns
-            if output is not False:
-                if out is None:
-                    out = stack.enter_context(open_table(output, ["time", "fo"] if has_time else ["fo"],
-                                                         options.fmt, follow=options.follow))
-                out.write(np.column_stack([chunk.column("time"), fo]) if has_time else fo[:, None])
+            if "time" in chunk.columns:
+                write(["time", "fo"], np.column_stack([chunk.column("time"), fo]))
+            else:
+                write(["fo"], fo[:, None])
     return stream.summary(), fo, chunk

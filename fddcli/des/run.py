@@ -1,7 +1,6 @@
 """Running a model over an event file: reading event sequences and dispatching DES/FDES/FDEDS."""
 from __future__ import annotations
 
-import contextlib
 import math
 from dataclasses import dataclass
 from typing import Literal
@@ -171,16 +170,10 @@ def run_events(auto: Automaton, chunks, output, options: EvolveOptions, keep: bo
     """``fdd des run``: :func:`evolve_chunks` written to ``output`` (``-``: stdout; ``False``: nothing) chunk by
     chunk. Returns the columns, with ``keep`` every row and all-zero step (else None), and the first step
     from which every place has membership 0 (no transition matched), if any."""
-    from ..data import open_table
-
     cols, dead, kept = [], None, []
-    with contextlib.ExitStack() as stack:
-        out = None
+    with options.writer(output) as write:
         for cols, block, zero in evolve_chunks(auto, chunks, options.integrator, options.dt):
-            if output is not False:
-                if out is None:
-                    out = stack.enter_context(open_table(output, cols, options.fmt, follow=options.follow))
-                out.write(block)
+            write(cols, block)
             if dead is None and len(zero):
                 dead = int(zero[0]) + 1
             if keep:
