@@ -6,7 +6,8 @@ from typing import Mapping, Sequence
 
 from ..errors import DataError, Named, OptionError, UsageError
 from ..data import Table
-from ..des.observability import LEVELS, AlphaBetaOptions, ObservabilityOptions
+from ..des.evolve import at_least_one
+from ..des.observability import LEVELS, AlphaBetaOptions, ObservabilityOptions, levels
 from ..des.results import Abstraction, AlphaBeta, GammaDelta, Observability, Verdict
 from ..des.run import EvolveOptions
 from ..resources import spec_path
@@ -195,9 +196,6 @@ class DiagnosabilityOptions:
     delay: bool = False
 
     def __post_init__(self):
-        from ..des.evolve import at_least_one
-        from ..des.observability import levels
-
         object.__setattr__(self, "gammas", levels(self.gammas, "gammas"))
         at_least_one(self, "horizon", "samples")
 
