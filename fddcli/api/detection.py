@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import Named, OptionError
 from ..data import Table
 from ..detect.residuals import ResidualOptions
-from .common import as_table, open_first_block
+from .common import as_table, open_first_block, options_of, table_chunks
 from .des import load_model
 from .plants import load_plant
 
@@ -51,10 +51,7 @@ def residuals(plant, data, output=None, *, options=None, fmt: str | None = None,
     """
     import contextlib
 
-    if options is None:
-        options = ResidualOptions(**fields)
-    elif fields:
-        raise TypeError("give either options or the fields of ResidualOptions, not both")
+    options = options_of(ResidualOptions, options, fields)
     if options.method == "structural":
         from .structure import write_structural_residuals
 
@@ -291,22 +288,19 @@ def _fdeds_residuals(spec, data, output, options, fmt, chunk_rows):
     (:func:`fddcli.detect.fdeds_observer.stream_fdeds_observer`), over the file chunk by chunk,
     or over the table in memory as one block, whose rows and observer data are returned."""
     import contextlib
-    import os
 
-    from ..data import iter_table_chunks
     from ..detect.fdeds_observer import fdeds_data, stream_fdeds_observer
 
     model, names = _fdeds_options(spec, options)
-    streamed = output is not None and isinstance(data, (str, os.PathLike))
-    table = None if streamed else as_table(data)
+    chunks = table_chunks(data, output is None, chunk_rows)
     blocks: list = []
     with contextlib.ExitStack() as stack:
-        run = stream_fdeds_observer(model, iter_table_chunks(str(data), chunk_rows) if streamed else iter([table]),
-                                    _fdeds_gain(model, options),
+        run = stream_fdeds_observer(model, iter(chunks), _fdeds_gain(model, options),
                                     (lambda columns, block: blocks.append(block)) if output is None else
                                     open_first_block(stack, output, fmt), names, options.states)
     if output is not None:
         return run
+    table = chunks[0]
     obs = fdeds_data(model, table, names)
     meas = [model.places[i] for i in obs.measured]
     return ObserverResiduals(run.columns, blocks[0], table.file, model=model, observer=obs, measured=meas,
