@@ -21,7 +21,7 @@ its workers, ``RUSAGE_CHILDREN``), the load average, and the medians; the speed-
 The per-asset overhead is measured in this process on ``--tiny`` assets of the 50-row motor
 residuals: the fleet (:func:`fddcli.runtime.fleet.run_assets`, one worker, outputs to a folder)
 against the sum of the in-process per-asset work, the API call itself
-(:func:`fddcli.api.diagnose_stream` of the loaded diagnoser to the same output file) over the
+(:func:`fddcli.api.diagnose` of the loaded diagnoser to the same output file) over the
 same assets; overhead = (fleet - sum of work) / assets, the median of ``--repeat`` runs. Beside
 it, one ``python -m fddcli diagnose`` process per file (what a shell loop pays), over
 ``--processes`` files.
@@ -139,16 +139,16 @@ def _speedup(n: int, rows: int, big: Path, out: Path, repeat: int) -> None:
 def _overhead(tmp: Path, tiny: int, repeat: int) -> tuple[float, float]:
     """Medians over ``repeat`` runs of (fleet - sum of the bare API calls) / assets in ms, in this process,
     by wall time and by CPU time (every thread of this process; a loaded machine disturbs it less)."""
-    from fddcli.api import diagnose_stream, keep_loaded, load_diagnoser
+    from fddcli.api import diagnose, keep_loaded, load_diagnoser
     from fddcli.runtime.fleet import expand, run_assets
-    from fddcli.runtime.tasks import DiagnoseOptions
+    from fddcli.runtime.tasks import DiagnoseTask
 
     folder = tmp / "tiny"
     folder.mkdir()
     for k in range(tiny):
         os.link(REPO / "data" / "motor_residuals.csv", folder / f"asset{k:04d}.csv")
     assets = expand([str(folder)])
-    opts = DiagnoseOptions(RULES)
+    opts = DiagnoseTask(RULES)
     out_fleet, out_bare = tmp / "tiny-fleet", tmp / "tiny-bare"
     out_fleet.mkdir()
     out_bare.mkdir()
@@ -164,7 +164,7 @@ def _overhead(tmp: Path, tiny: int, repeat: int) -> tuple[float, float]:
         work = work_cpu = 0.0
         for a in assets:
             t0, c0 = time.perf_counter(), time.process_time()
-            diagnose_stream(diag, a.path, str(out_bare / f"{a.name}.csv"))
+            diagnose(diag, a.path, str(out_bare / f"{a.name}.csv"))
             work, work_cpu = work + time.perf_counter() - t0, work_cpu + time.process_time() - c0
         keep_loaded(False)
         per.append((fleet - work) / len(assets))

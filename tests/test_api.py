@@ -106,7 +106,7 @@ def test_a_result_is_frozen_and_its_schema_lists_its_document_keys(tmp_path):
     assert list(d.to_dict()) == schema["required"] == list(schema["properties"])
     assert schema["properties"]["kind"] == {"enum": ["fdes", "fdeds"]}
     assert schema["properties"]["detected_at"]["type"] == ["number", "null"]
-    assert [f.name for f in d.faults] == ["winding"] and d.run.places.shape == (50, 2)
+    assert [f.name for f in d.faults] == ["winding"] and d.degrees.shape == (50, 2)
 
 
 def test_a_network_plant_report_leaves_out_the_ode_keys():

@@ -134,13 +134,13 @@ def test_diagnose_super_events_detector_chunks_equal_the_single_pass_run(cli, tm
     docs = {cli("diagnose", "--rules", spec, data, "--json", "--exit-zero", "--chunk-rows", n).out for n in CHUNKS}
     assert len(docs) == 1
     from fddcli.diagnose.build import build
-    from fddcli.diagnose.run import run
+    from fddcli.diagnose.stream import run
     from fddcli.spec.document import load_spec
 
     res = run(build(load_spec(str(spec), ("diagnoser", "fuzzy"))), read_table(str(data)))
     with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
     write_table(["time", *res.place_names, *(f"alarm.{res.place_names[i]}" for i in with_thr)],
-                np.column_stack([res.time, res.places, res.alarms[:, with_thr].astype(float)]), str(tmp_path / "ref.csv"))
+                np.column_stack([res.time, res.degrees, res.alarms[:, with_thr].astype(float)]), str(tmp_path / "ref.csv"))
     assert out == (tmp_path / "ref.csv").read_text()
     assert json.loads(docs.pop())["detected_at"] == pytest.approx(res.time[np.argmax(res.gate)])
 

@@ -35,7 +35,7 @@ def diag():
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory, diag):
-    from fddcli.diagnose.run import run
+    from fddcli.diagnose.stream import run
     from fddcli.data import read_table
 
     d = tmp_path_factory.mktemp("heli")
@@ -43,7 +43,7 @@ def runs(tmp_path_factory, diag):
     for s in ("abrupt_rotor", "incipient_rotor", "abrupt_rotor_stuck"):
         path = _measured(d, s)
         res = run(diag, read_table(str(path)), "fdes")
-        out[s] = (dict(zip(res.place_names, res.places[-1])), dict(zip(res.place_names, res.places.max(axis=0))),
+        out[s] = (dict(zip(res.place_names, res.degrees[-1])), dict(zip(res.place_names, res.degrees.max(axis=0))),
                   res, path)
     return out
 
@@ -82,8 +82,8 @@ def test_what_crosses_the_threshold_on_the_way(runs):
     # the places stay 0 until 0.76 s, the first sample with a whole super event (19 x 20 samples) behind it
     share = {}
     for s, (_, _, res, _) in runs.items():
-        assert not res.places[res.time < 0.759].any()
-        on = res.places[res.time >= 0.759] >= 0.25
+        assert not res.degrees[res.time < 0.759].any()
+        on = res.degrees[res.time >= 0.759] >= 0.25
         share[s] = {p: round(float(on[:, i].mean()), 2) for i, p in enumerate(res.place_names) if on[:, i].any()}
     assert share == {"abrupt_rotor": {"param1": 0.36, "param2": 0.17, "param3": 1.0, "param4": 1.0},
                      "incipient_rotor": {"param2": 0.17, "param3": 1.0, "param4": 0.8, "act4": 0.12},
@@ -117,7 +117,7 @@ def test_a_half_stuck_actuator_is_a_percentage_loss(diag):
     # fdd's earlier reading of the "50 % stuck fault", u + 0.5 (u(t0) - u), is within 0.0007 rad of a
     # 50 % loss of act1 and is diagnosed as one
     from fddcli.diagnose.extract import FaultType, training_set
-    from fddcli.diagnose.run import run
+    from fddcli.diagnose.stream import run
     from fddcli.data import Table
     from fddcli.plants import load_plant
 
@@ -127,18 +127,19 @@ def test_a_half_stuck_actuator_is_a_percentage_loss(diag):
     r = data.residuals[1]
     res = run(diag, Table(("time", *(f"r.{m}" for m in plant.measured)),
                           np.column_stack([np.arange(r.shape[0]) * data.dt, r]), "half"), "fdes")
-    final = dict(zip(res.place_names, res.places[-1]))
+    final = dict(zip(res.place_names, res.degrees[-1]))
     assert "act1" in _isolated(final) and "stuck1" not in _isolated(final)
 
 
 def test_chunked_run_with_spaced_sub_events_equals_the_single_pass(runs, diag):
     # a super event reaches (20 - 1) x 20 samples back: the stream keeps that much history
-    from fddcli.diagnose.stream import diagnose_stream
+    import fddcli.api as fdd
 
     final, peak, res, path = runs["abrupt_rotor_stuck"]
     for rows in (7, 64):
-        s = diagnose_stream(diag, str(path), False, chunk_rows=rows)
-        assert np.array_equal(s.final, res.places[-1]) and np.array_equal(s.peak, res.places.max(axis=0))
+        s = fdd.diagnose(diag, str(path), False, chunk_rows=rows)
+        assert s.to_dict() == res.to_dict() and s.degrees is None
+        assert [p.final for p in s.places] == res.degrees[-1].tolist()
 
 
 def test_spaced_super_events_are_the_products_over_every_spacing_th_sample():

@@ -123,18 +123,19 @@ def test_fleet_output_must_be_a_folder(cli, fleet, tmp_path):
 def test_the_runtime_runs_a_fleet_from_an_option_object_without_a_command_line(fleet, tmp_path):
     import dataclasses
 
-    from fddcli.api import diagnose_stream
+    from fddcli.api import diagnose
+    from fddcli.api.diagnosers import DiagnoseOptions
     from fddcli.runtime.fleet import fleet_summary, run_assets
-    from fddcli.runtime.tasks import DiagnoseOptions
+    from fddcli.runtime.tasks import DiagnoseTask
 
-    opts = DiagnoseOptions(RULES, fail_on="winding", max_degree=0.7)
+    opts = DiagnoseTask(RULES, DiagnoseOptions(fail_on="winding", max_degree=0.7))
     with pytest.raises(dataclasses.FrozenInstanceError):
-        opts.kind = "fdeds"
+        opts.options.kind = "fdeds"
     out = tmp_path / "out"
     out.mkdir()
     results = run_assets(opts, expand([str(fleet)]), str(out), workers=1)
     for r in results:  # each asset is the API's own run of its file
-        d = diagnose_stream(RULES, fleet / f"{r.asset}.csv", str(tmp_path / "one.csv"))
+        d = diagnose(RULES, fleet / f"{r.asset}.csv", str(tmp_path / "one.csv"))
         assert r.rows == d.samples and [f["name"] for f in r.faults] == [f.name for f in d.faults]
         assert Path(r.output).read_bytes() == (tmp_path / "one.csv").read_bytes()
     # the gate: winding above 0.7 fails (exit 1), a fault within --max-degree does not

@@ -384,9 +384,10 @@ def test_a_report_grades_the_extracted_diagnoser(extracted, tmp_path):
 def test_a_place_back_at_zero_is_not_an_isolated_fault():
     from types import SimpleNamespace
 
-    from fddcli.diagnose.run import summarise
+    from fddcli.diagnose.stream import summarise
 
-    diag = SimpleNamespace(thresholds=np.array([0.25, 0.55, 0.25]), place_names=("leak", "bearing", "pump"))
+    diag = SimpleNamespace(thresholds=np.array([0.25, 0.55, 0.25]), place_names=("leak", "bearing", "pump"),
+                           name="d", detector=None, groups=())
     t = np.arange(6.0)
     q = np.array([[0, 0, 0], [0.4, 0.76, 0.1], [0.3, 0.5, 0.3], [0.1, 0.76, 0.5], [0.01, 0.76, 0.6],
                   [0.004, 0.5, 0.6]])

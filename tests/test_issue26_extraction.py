@@ -113,7 +113,7 @@ def test_the_extraction_api_gives_what_the_command_prints(cli, tmp_path):
     options = ExtractOptions(centres="4", restarts=1, sequence=5)
     out = extract_kmeans(extraction_training(spec, options), str(tmp_path / "b.yaml"))
     doc = json.loads(r.out)
-    mine = out.summary.to_dict()
+    mine = out.to_dict()
     for key in ("rules_file", "diagnoser_file"):
         doc.pop(key), mine.pop(key)
     assert mine == doc

@@ -79,7 +79,7 @@ def test_the_walk_reaches_the_results_of_every_area():
     names = {f"{m.__module__}.{m.__qualname__}" for m in _models()}
     assert {"fddcli.estimate.results.Identification", "fddcli.estimate.results.NoiseLevel",
             "fddcli.des.results.Verdict", "fddcli.des.results.DelayWitness", "fddcli.des.results.Abstraction",
-            "fddcli.api.results.Evaluation", "fddcli.api.results.Diagnosis"} <= names
+            "fddcli.api.results.Evaluation", "fddcli.diagnose.results.Diagnosis"} <= names
     assert len(names) >= 70
 
 
@@ -122,7 +122,7 @@ def _same_fields(one, streamed, arrays: tuple[str, ...]):
         if f.name in arrays:
             assert a is not None and b is None, f.name
         elif not f.metadata.get("json", True):
-            assert type(a) is type(b) and (a == b if not isinstance(a, np.ndarray) else np.array_equal(a, b)), \
+            assert type(a) is type(b) and (a == b if not isinstance(a, np.ndarray) else np.array_equal(a, b, equal_nan=True)), \
                 (f.name, a, b)
 
 
@@ -163,3 +163,14 @@ def test_observability_streamed_and_one_pass_set_the_same_fields(tmp_path):
     streamed = fdd.observability(str(states), False, threshold=0.7, empty="nan", chunk_rows=16)
     assert one.undefined_rows == [9] and one.below_threshold > 0
     _same_fields(one, streamed, ("fo", "table"))
+
+
+@pytest.mark.parametrize("kind", ["fdes", "fdeds"])
+def test_diagnose_streamed_and_one_pass_set_the_same_fields(kind, tmp_path):
+    import fddcli.api as fdd
+
+    rules, data = "specs/motor_winding.yaml", "data/motor_residuals.csv"
+    one = fdd.diagnose(rules, data, kind=kind)
+    streamed = fdd.diagnose(rules, data, str(tmp_path / "d.csv"), kind=kind, chunk_rows=7)
+    assert bool(one.faults) == (kind == "fdes") and one.degrees.shape == (50, 2)
+    _same_fields(one, streamed, ("time", "degrees", "alarms", "gate"))

@@ -29,15 +29,8 @@ NUMBA = "numba kernel: its arguments are the arrays and scalars it loops over (n
 #: "path::qualified.name" -> why it still offends
 PENDING: dict[str, str] = {
     # the API's keyword options, which move into the commands' option objects (#30 option objects)
-    # command-line helpers and command bodies of other streams' commands
-    "fddcli/cli/consistency.py::run_consistency": "fdd diagnose's options passed on (diagnose stream)",
-    "fddcli/cli/diagnose_cmd.py::register": "fdd diagnose's command (diagnose stream), 121 lines",
-    "fddcli/cli/diagnose_cmd.py::register.diagnose": "fdd diagnose's body (diagnose stream), 119 lines",
-    "fddcli/cli/extract_cmd.py::_options": "fdd extract's options, one by one into ExtractOptions (diagnose stream)",
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
-    "fddcli/diagnose/extract.py::extract_kmeans": "diagnose stream (15)",
-    "fddcli/diagnose/ga.py::genetic": "diagnose stream (10)",
     "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,

@@ -15,7 +15,7 @@ _AREAS = {
     "common": ("LoadCache", "read_table"),
     "des": ("abstract", "alpha_beta", "diagnosability", "evolve", "load_model", "observability"),
     "detection": ("residuals", "train_observer"),
-    "diagnosers": ("diagnose", "diagnose_options", "diagnose_stream", "extraction", "load_diagnoser"),
+    "diagnosers": ("diagnose", "load_diagnoser"),
     "estimate": ("identify", "invert"),
     "experiments": ("reproduce", "reproduction_document"),
     "monitoring": ("fit_monitor", "load_monitor", "monitor", "monitor_summary"),

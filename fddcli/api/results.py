@@ -4,7 +4,8 @@ Each model is frozen; its JSON fields, in order, are the document's keys
 (:mod:`fddcli.result`), and :data:`SCHEMAS` maps a command, as typed after
 ``fdd``, to the JSON Schema generated from its model(s). Arrays over time and
 loaded objects ride along as non-JSON fields (``meta(json=False)``). A result an algorithm returns
-is defined beside it (``fddcli.estimate.results``, ``fddcli.des.results``) and re-exported here.
+is defined beside it (``fddcli.estimate.results``, ``fddcli.des.results``, ``fddcli.diagnose.results``)
+and re-exported here.
 """
 from __future__ import annotations
 
@@ -14,6 +15,9 @@ from ..des.results import (  # noqa: F401  (re-exported)
     Abstraction, AlphaBeta, AlphaBetaRow, CoWitness, ComponentVerdict, DelayWitness, GammaDelta, GammaDeltaRow,
     Lasso, ModularVerdict, Observability, SampledTable, SelfLoop, SiteGammaDelta, SiteLasso, SiteTrace,
     SiteVerdict, TransitionEntry, Verdict, Witness,
+)
+from ..diagnose.results import (  # noqa: F401  (re-exported)
+    CostPoint, Diagnosis, Extraction, IsolatedFault, PlaceSummary, TrainingIsolation,
 )
 from ..detect.results import Contribution, Detection, FirstAlarm, MonitorSummary, VarianceRow  # noqa: F401
 from ..estimate.results import (  # noqa: F401  (re-exported: each result is defined beside its algorithm)
@@ -109,57 +113,6 @@ class Evaluation(Result):
     semantics: Literal["matlab", "fuzzylite"] = meta(json=False)
 
 
-# --- fdd diagnose ---------------------------------------------------------------------------------------
-
-@result
-class IsolatedFault(Result):
-    """One isolated fault, ranked by degree (section 6.4)."""
-
-    name: str
-    degree: float = unit()
-    percent: float
-    peak: float
-    first_time: float | None
-    rank: int = meta(minimum=1)
-    group: list[str] = meta(required=False, description="the plant faults the place stands for, when two or more: "
-                                                         "an ambiguity group no residual tells apart")
-    reading: str = meta(required=False, description="the verdict for a group, e.g. 'a_leak1 or pump1 (not isolable "
-                                                    "with these sensors)'")
-
-
-@result
-class PlaceSummary(Result):
-    """The final and peak degree of one place."""
-
-    name: str
-    threshold: float | None
-    final: float
-    peak: float
-
-
-@result
-class Diagnosis(Result):
-    """The isolated faults (ranked) and the final and peak degree of every place.
-
-    ``run`` (not in the document) holds the arrays over time: ``time``,
-    ``places``, ``alarms``, ``gate``.
-    """
-
-    version: Literal[1] = 1
-    diagnoser: str
-    kind: Literal["fdes", "fdeds"]
-    form: Literal["rules", "transitions"]
-    samples: int = meta(minimum=0)
-    detected_at: float | None = meta(description="time the detector first opened")
-    faults: list[IsolatedFault]
-    places: list[PlaceSummary]
-    run: Any = meta(json=False)
-
-    @property
-    def fault_found(self) -> bool:
-        return bool(self.faults)
-
-
 # --- fdd reproduce --------------------------------------------------------------------------------------
 
 @result
@@ -221,54 +174,6 @@ class PlantReport(Result):
     controllability_rank: int | None = meta(required=False)
     observability_rank: int | None = meta(required=False)
     order: int = meta(required=False)
-
-
-# --- fdd extract kmeans|ga ------------------------------------------------------------------------------
-
-@result
-class CostPoint(Result):
-    """k-means cost J at one centre count."""
-
-    centres: int = meta(minimum=1)
-    cost: float
-
-
-@result
-class TrainingIsolation(Result):
-    """What the written diagnoser isolates on one faulty training run."""
-
-    type: str
-    injected: list[str]
-    isolated: list[str]
-    hit: bool = meta(description="an injected fault is among the isolated")
-
-
-@result
-class Extraction(Result):
-    """Summary of a rule extraction: counts, the k-means cost curve, the fitness and the files written."""
-
-    version: Literal[1] = 1
-    method: Literal["kmeans", "ga"]
-    plant: str
-    types: int = meta(minimum=1, description="fault types simulated (the healthy one included)")
-    samples: int = meta(minimum=1, description="residual vectors clustered")
-    centres: int = meta(minimum=1, description="sub-events (k-means centres)")
-    sequence: int = meta(minimum=1, description="super-event length N")
-    super_events: int = meta(minimum=0)
-    rules: int = meta(minimum=0, description="one per fault type owning a super event")
-    without_rule: list[str] = meta(description="faulty types that own no super event, so no rule names them")
-    places: list[str]
-    cost: float = meta(minimum=0, description="lowest J of eq 5-14")
-    cost_curve: list[CostPoint] = meta(description="J per centre count when --centres auto swept it")
-    fitness: float = meta(minimum=0, description="eq 5-13 on the training runs")
-    rules_file: str
-    diagnoser_file: str
-    history: list[float] = meta(required=False, description="ga: best fitness per generation")
-    kmeans_fitness: float = meta(required=False, description="ga: eq 5-13 of the known (k-means) consequents")
-    training_isolation: list[TrainingIsolation] = meta(
-        required=False, description="the written diagnoser run on each faulty training run")
-    groups: list[list[str]] = meta(required=False, description="training faults the plant's structure cannot "
-                                                               "isolate, each group answered by one place")
 
 
 #: command (as typed after fdd) -> the models of its --json document (several: exactly one matches)

@@ -6,15 +6,17 @@ import typer
 from ..errors import ExitCode, UsageError
 
 
-def run_consistency(sig, data: str, output, as_json: bool, threshold, persistence: int, rule: str, fmt,
-                    chunk_rows: int, exit_zero: bool) -> None:
-    """Diagnose by consistency, print the result (a table on stderr, or --json) and exit 1 on an alarm."""
+def run_consistency(sig, data: str, output, as_json: bool, exit_zero: bool, opts, threshold, persistence: int,
+                    rule: str) -> None:
+    """Diagnose by consistency, print the result (a table on stderr, or --json) and exit 1 on an alarm;
+    ``opts`` (:class:`~fddcli.diagnose.gate.DiagnoseOptions`) gives the data options."""
     from ..api.structure import diagnose_consistency
+    from ..data import check_format
     from .output import emit_json, emit_table
 
     write = output if (output or not as_json) else False
-    d = diagnose_consistency(sig, data, write, threshold=threshold, persistence=persistence, rule=rule, fmt=fmt,
-                             chunk_rows=chunk_rows)
+    d = diagnose_consistency(sig, data, write, threshold=threshold, persistence=persistence, rule=rule,
+                             fmt=check_format(opts.fmt), chunk_rows=opts.chunk_rows)
     if as_json:
         emit_json(d)
     else:

@@ -6,20 +6,22 @@ from typing import List, Optional
 import typer
 
 
-def _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect, sub_cut,
-             cut, sweep, stride, strict, ramp, spacing, noise_runs):
-    """The extraction's option object, checked; the commanded-input note once the plant is loaded."""
+#: the command's parameters that are ExtractOptions fields of the same name
+FIELDS = ("base", "start", "centres", "sweep", "sequence", "restarts", "seed", "threshold", "detect", "sub_cut", "cut",
+          "stride", "ramp", "spacing", "strict", "noise_runs")
+
+
+def _options(args: dict):
+    """The extraction's option object from a command's parameters ``args``, checked; the
+    commanded-input note once the plant is loaded."""
     from ..api.diagnosers import DEFAULT_SCENARIOS, ExtractOptions
     from .commanded import commanded_note
 
-    options = ExtractOptions(
-        scenarios=tuple(scenarios or [DEFAULT_SCENARIOS]),
-        faults=tuple(f.strip() for f in faults.split(",") if f.strip()) if faults else None, base=base, start=start,
-        centres=centres, sweep=sweep, sequence=sequence, restarts=restarts, seed=seed, threshold=threshold,
-        detect=detect, sub_cut=sub_cut, cut=cut, stride=stride, ramp=ramp, spacing=spacing, strict=strict,
-        noise_runs=noise_runs)
-    options.check()
-    commanded_note(spec, "the training residuals")
+    faults = args["faults"]
+    options = ExtractOptions(scenarios=tuple(args["scenarios"] or [DEFAULT_SCENARIOS]),
+                             faults=tuple(f.strip() for f in faults.split(",") if f.strip()) if faults else None,
+                             **{k: args[k] for k in FIELDS})
+    commanded_note(args["spec"], "the training residuals")
     return options
 
 
@@ -55,18 +57,11 @@ def _costs(ex, restarts: int) -> None:
         info(t)
 
 
-def _write(ex, output: str, diagnoser: Optional[str]) -> str:
-    """Write the rule spec and its diagnoser spec (fddcli.api.diagnosers.write_extraction)."""
-    from ..api.diagnosers import write_extraction
-
-    return write_extraction(ex, output, diagnoser)
-
-
 def _report(outcome, restarts: int, as_json: bool) -> None:
     from .console import info, warn
     from .output import emit_json
 
-    ex, doc = outcome.extraction, outcome.summary
+    ex, doc = outcome.rule_base, outcome
     _costs(ex, restarts)
     if outcome.isolation_warning:
         warn(outcome.isolation_warning)
@@ -136,8 +131,7 @@ def register(app: typer.Typer) -> None:
         """
         from ..api.diagnosers import extract_kmeans
 
-        options = _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect,
-                           sub_cut, cut, sweep, stride, strict, ramp, spacing, noise_runs)
+        options = _options(locals())
         _report(extract_kmeans(_training(spec, options), output, diagnoser), restarts, as_json)
 
     @extract_app.command("ga")
@@ -166,9 +160,7 @@ def register(app: typer.Typer) -> None:
 
         ga = GAOptions(population=population, generations=generations, elite=elite, crossover=crossover,
                        mutation=mutation, fitness_stride=fitness_stride)
-        ga.check()
-        options = _options(spec, scenarios, faults, base, start, centres, sequence, restarts, seed, threshold, detect,
-                           sub_cut, cut, sweep, stride, strict, ramp, spacing, noise_runs)
+        options = _options(locals())
         training = _training(spec, options)
         with tracked(f"genetic algorithm, {generations} generations") as advance:
             outcome = extract_ga(training, ga, output, diagnoser, progress=advance)

@@ -11,7 +11,7 @@ type in whose runs it occurs most often; the rule of fault type ``f`` is
     IF super event s_a OR s_b OR ... (those f owns) THEN place_1 is C_1 ... place_P is C_P
 
 (eq 6-4, Appendix A), ``C_p`` the label of fault ``p``'s size in ``f``
-(known, since fdd injected it).  :class:`Extraction` holds the result;
+(known, since fdd injected it).  :class:`ExtractedRules` holds the rule base;
 :func:`rules_text` writes the ``kind: fuzzy`` rule spec in the Appendix A
 notation and :func:`diagnoser_text` the ``kind: diagnoser`` spec with the
 super-event generator that ``fdd diagnose`` runs it with.
@@ -20,11 +20,75 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
 from ..errors import Named, UsageError, did_you_mean
 from ..spec.emit import document, fixed, header, quoted
+
+
+#: the training faults without --scenarios: each fault alone at three sizes spread over its bounds
+#: (a tenth to four fifths of the way to its far bound, :func:`spread_sizes`)
+DEFAULT_SCENARIOS = "spread:3"
+#: healthy noisy runs of the base scenario whose largest residual the written detector stays above
+NOISE_RUNS = 3
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExtractOptions:
+    """How ``fdd extract kmeans|ga`` trains and extracts (the command's defaults), checked once, where they are made.
+
+    The training: fault types ``scenarios`` (:func:`parse_scenarios`) of ``faults``, also ramped
+    over ``ramp`` seconds, on the inputs of scenario ``base`` from ``start``; ``noise_runs``
+    healthy noisy runs of ``base`` (seeds ``10000 + NOISE_RUNS * seed + i``) set the floor of the
+    detector's thresholds. The extraction (:func:`extract_kmeans`): ``centres`` (a count or 'auto',
+    sweeping ``sweep``: counts or their comma-separated text), ``sequence``, ``spacing``,
+    ``stride``, ``restarts``, ``seed``, ``sub_cut``, ``cut``, the written ``threshold`` and
+    ``detect``; ``strict``: fail when the written diagnoser misses a training fault. A bad value
+    raises UsageError naming the parameter (:class:`~fddcli.errors.Named`: a command prints its flag).
+    """
+
+    scenarios: tuple[str, ...] = (DEFAULT_SCENARIOS,)
+    faults: tuple[str, ...] | None = None
+    base: str = "nominal"
+    start: float = 0.0
+    centres: int | Literal["auto"] = "auto"
+    sweep: tuple[int, ...] | None = None
+    sequence: int = 20
+    restarts: int = 10
+    seed: int = 0
+    threshold: float = 0.5
+    detect: float = 0.05
+    sub_cut: float = 0.05
+    cut: float = 0.01
+    stride: int = 1
+    ramp: float = 0.0
+    spacing: int = 1
+    strict: bool = False
+    noise_runs: int = NOISE_RUNS
+
+    def __post_init__(self):
+        if self.centres != "auto" and not (str(self.centres).isdigit() and int(self.centres) >= 1):
+            raise UsageError(Named(f"{{centres}} must be a positive whole number or 'auto', but found '{self.centres}'",
+                                   "centres"))
+        if self.sequence < 1:
+            raise UsageError(Named(f"{{sequence}} must be at least 1, but found '{self.sequence}'", "sequence"))
+        if not 0.0 <= self.threshold <= 1.0:
+            raise UsageError(Named(f"{{threshold}} must be in [0, 1], but found '{self.threshold:g}'", "threshold"))
+        try:
+            raw = self.sweep or ()
+            ks = tuple(int(k) for k in (raw.split(",") if isinstance(raw, str) else raw))
+        except ValueError:
+            raise UsageError(Named(f"{{sweep}} expects whole numbers separated by commas, but found '{self.sweep}'",
+                                   "sweep")) from None
+        if self.ramp < 0:
+            raise UsageError(Named(f"{{ramp}} must be 0 (abrupt only) or a positive number of seconds, but found "
+                                   f"'{self.ramp:g}'", "ramp"))
+        object.__setattr__(self, "centres", self.centres if self.centres == "auto" else int(self.centres))
+        object.__setattr__(self, "sweep", ks or None)
+        object.__setattr__(self, "scenarios", tuple(self.scenarios))
+        object.__setattr__(self, "faults", tuple(self.faults) if self.faults else None)
 
 
 @dataclass(frozen=True)
@@ -56,8 +120,9 @@ class TrainingSet:
 
 
 @dataclass(frozen=True, eq=False)
-class Extraction:
-    """An extracted rule base and the super-event generator that feeds it."""
+class ExtractedRules:
+    """An extracted rule base and the super-event generator that feeds it (:func:`written`: its files
+    and the :class:`~fddcli.diagnose.results.Extraction` summary)."""
 
     plant: str
     sources: tuple[str, ...]  # residual columns, e.g. 'r.y_u'
@@ -485,34 +550,20 @@ def detector_thresholds(finals: list[np.ndarray], detect: float, noise: np.ndarr
 SWEEP_SAMPLES = 2000
 
 
-def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, restarts: int, seed: int,
-                   places: list[str] | None = None, sub_cut: float = 0.05, super_cut: float = 0.01,
-                   threshold: float = 0.25, detect: float = 0.05, sweep: list[int] | None = None,
-                   plant_name: str = "", stride: int = 1, spacing: int = 1, groups=()) -> Extraction:
-    """Extract a rule base by k-means (5.2.4.3.2, 6.3.2.1).
+def extract_kmeans(plant, data: TrainingSet, options: ExtractOptions = ExtractOptions(), groups=()) -> ExtractedRules:
+    """Extract a rule base by k-means (5.2.4.3.2, 6.3.2.1) from the training set ``data`` of ``plant``.
 
-    Parameters
-    ----------
-    plant : the plant the training set came from
-    data : TrainingSet
-    centres : int or "auto"
-        Number of sub-events; "auto" sweeps ``sweep`` and takes the knee of the cost curve (of an
-        even subsample of at most :data:`SWEEP_SAMPLES` samples; ``settings['sweep_every']`` says
-        which, when it thins).
-    sequence : int
-        Super-event length ``N`` (the thesis uses 20).
-    restarts, seed : k-means restarts and seed (the lowest ``J`` of eq 5-14 is kept)
-    places : fault places (default: every fault injected by some type)
-    stride : take every ``stride``-th training window as a super event
-    spacing : samples between consecutive sub-events of a super event (the sub-event period;
-        a super event spans ``(sequence - 1) * spacing + 1`` samples)
-    groups : the plant's structural ambiguity groups; the trained faults of each become one place
-        (:func:`grouped_places`)
-
-    Returns
-    -------
-    Extraction
+    ``options`` gives ``centres`` (a count, or 'auto': sweep ``sweep`` and take the knee of the
+    cost curve of an even subsample of at most :data:`SWEEP_SAMPLES` samples,
+    ``settings['sweep_every']`` saying which when it thins), the super-event length ``sequence``
+    (the thesis uses 20), ``restarts`` and ``seed`` (the lowest ``J`` of eq 5-14 is kept), every
+    ``stride``-th training window as a super event, ``spacing`` samples between its sub-events (a
+    super event spans ``(sequence - 1) * spacing + 1`` samples), ``sub_cut``, ``cut``, the written
+    ``threshold`` and ``detect``. The places are the faults some type injects; the trained faults of
+    each of the plant's structural ambiguity ``groups`` become one place (:func:`grouped_places`).
     """
+    o = options
+    centres, sequence, restarts, seed, spacing = o.centres, o.sequence, o.restarts, o.seed, o.spacing
     from .cluster import cost_curve, elbow, kmeans, squared_distances
 
     T = data.residuals[0].shape[0]
@@ -528,7 +579,7 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
     thin = 1
     if centres == "auto":  # the cost curve of an even subsample of at most SWEEP_SAMPLES samples
         thin = -(-x.shape[0] // SWEEP_SAMPLES)
-        ks = [k for k in (sweep or [2, 4, 8, 16, 32, 64, 101, 128]) if k <= x[::thin].shape[0]]
+        ks = [k for k in (o.sweep or [2, 4, 8, 16, 32, 64, 101, 128]) if k <= x[::thin].shape[0]]
         js = cost_curve(x[::thin], ks, restarts, seed)
         curve = tuple((int(k), float(j)) for k, j in zip(ks, js))
         k = elbow(ks, js)
@@ -542,26 +593,24 @@ def extract_kmeans(plant, data: TrainingSet, centres: int | str, sequence: int, 
                                        both_signs(list(data.types)))
                   if centres == "auto" else km.centres)
     labels = [np.argmin(squared_distances(r / nominal, centre_set), axis=1) for r in data.residuals]
-    seqs, owner = super_events(labels, sequence, data.onset, stride, spacing)
+    seqs, owner = super_events(labels, sequence, data.onset, o.stride, spacing)
     types = list(data.types)
-    if places is None:
-        places = [f for f in plant.faults if any(ft.size(f) for ft in types)]
-    places, grouped = grouped_places(list(places), groups)
+    places, grouped = grouped_places([f for f in plant.faults if any(ft.size(f) for ft in types)], groups)
     stands = [g or (p,) for p, g in zip(places, grouped)]
     levels, table = consequents(types, stands, plant)
     rule_types = tuple(sorted(set(owner.tolist())))
-    return Extraction(
-        plant=plant_name or plant.name, sources=tuple(f"r.{m}" for m in data.outputs), nominal=nominal,
+    return ExtractedRules(
+        plant=plant.name, sources=tuple(f"r.{m}" for m in data.outputs), nominal=nominal,
         centres=centre_set, sequence=sequence, sequences=seqs, owner=owner, types=tuple(types),
         places=tuple(places), levels=levels,
         sizes=np.asarray([[place_degree(plant, f, ft) for f in stands] for ft in types]).reshape(len(types), -1),
         consequents=table[list(rule_types)], rule_types=rule_types,
-        cost=km.cost, costs=curve, sub_cut=sub_cut, super_cut=super_cut, threshold=threshold, detect=detect,
+        cost=km.cost, costs=curve, sub_cut=o.sub_cut, super_cut=o.cut, threshold=o.threshold, detect=o.detect,
         settings={"centres": k, **({"sweep_every": thin} if thin > 1 else {}), "sequence": sequence, **({"spacing": spacing} if spacing > 1 else {}),
-                  "stride": stride, "restarts": restarts, "seed": seed, "samples": int(x.shape[0]),
+                  "stride": o.stride, "restarts": restarts, "seed": seed, "samples": int(x.shape[0]),
                   "types": len(types)}, spacing=int(spacing),
         labels=tuple(type_label(plant, ft) for ft in types),
-        detects=detector_thresholds([r[-1] / nominal for r in data.residuals[1:]], detect,
+        detects=detector_thresholds([r[-1] / nominal for r in data.residuals[1:]], o.detect,
                                     None if data.noise is None else data.noise / nominal),
         groups=tuple(grouped) if any(grouped) else ())
 
@@ -587,7 +636,7 @@ def _terms(levels: tuple[float, ...]) -> tuple[list[tuple[str, list[float]]], tu
     return out, (lo, hi)
 
 
-def rule_lines(ex: Extraction) -> list[str]:
+def rule_lines(ex: ExtractedRules) -> list[str]:
     """The rules in Appendix A notation: ``n[bits,c1 c2 ...(1):connection``, one per fault type."""
     Z = ex.sequences.shape[0]
     lines = []
@@ -599,7 +648,7 @@ def rule_lines(ex: Extraction) -> list[str]:
     return lines
 
 
-def rules_text(ex: Extraction) -> str:
+def rules_text(ex: ExtractedRules) -> str:
     """The ``kind: fuzzy`` rule spec (system ``fdes``) of an extraction, deterministic bytes."""
     out = header("fuzzy", name=f"{ex.plant}_rules") + [
         "description: >-",
@@ -625,7 +674,7 @@ def rules_text(ex: Extraction) -> str:
     return document(out)
 
 
-def diagnoser_text(ex: Extraction, rules_file: str) -> str:
+def diagnoser_text(ex: ExtractedRules, rules_file: str) -> str:
     """The ``kind: diagnoser`` spec running the extracted rules on ``fdd residuals`` output."""
     out = header("diagnoser", name=f"{ex.plant}_diagnoser") + [
         "description: >-",
@@ -659,21 +708,9 @@ def diagnoser_text(ex: Extraction, rules_file: str) -> str:
     return document(out)
 
 
-@dataclass(frozen=True)
-class Isolation:
-    """What the written diagnoser isolates on one training run: the faults it injected and those found."""
-
-    type: str
-    injected: tuple[str, ...]
-    isolated: tuple[str, ...]
-
-    @property
-    def hit(self) -> bool:
-        return bool(set(self.injected) & set(self.isolated))
-
-
-def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -> list[Isolation]:
-    """Run the written diagnoser over every faulty training run (the residuals it was extracted from).
+def training_isolation(ex: ExtractedRules, data: TrainingSet, diagnoser_file: str) -> list:
+    """Run the written diagnoser over every faulty training run (the residuals it was extracted from): a
+    :class:`~fddcli.diagnose.results.TrainingIsolation` each.
 
     Rules that isolate none of their own training faults are no diagnoser
     (e.g. a fault that leaves the residuals at zero under the base scenario's
@@ -682,7 +719,8 @@ def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -
     from ..data import Table
     from ..spec.document import load_spec
     from .build import build
-    from .run import run
+    from .results import TrainingIsolation
+    from .stream import run
 
     diag = build(load_spec(diagnoser_file, ("diagnoser",)))
     out = []
@@ -693,9 +731,78 @@ def training_isolation(ex: Extraction, data: TrainingSet, diagnoser_file: str) -
         r = data.residuals[i]
         t = np.arange(r.shape[0]) * data.dt
         res = run(diag, Table(("time", *ex.sources), np.column_stack([t, r]), f"<training run '{ft.name}'>"))
-        out.append(Isolation(ft.name, injected, tuple(f.name for f in res.faults)))
+        isolated = [f.name for f in res.faults]
+        out.append(TrainingIsolation(type=ft.name, injected=list(injected), isolated=isolated,
+                                     hit=bool(set(injected) & set(isolated))))
     return out
 
 
-__all__ = ["NOT_ISOLABLE", "Extraction", "FaultType", "Isolation", "TrainingSet", "consequents", "degree",
-           "diagnoser_text", "extract_kmeans", "grouped_places", "parse_scenarios", "place_degree", "training_isolation", "rule_lines", "rules_text", "super_events", "training_set", "windows"]
+def write_extraction(ex: ExtractedRules, output: str, diagnoser: str | None = None) -> str:
+    """Write an extraction's rule spec to ``output`` and its diagnoser spec beside it (or to
+    ``diagnoser``; default ``RULES_diagnoser.yaml``), each atomically; the diagnoser's path."""
+    import os
+
+    from ..data import atomic_output
+
+    with atomic_output(output) as fh:
+        fh.write(rules_text(ex))
+    diag = diagnoser or os.path.join(os.path.dirname(output), os.path.splitext(os.path.basename(output))[0]
+                                     + "_diagnoser.yaml")
+    rel = os.path.relpath(output, os.path.dirname(os.path.abspath(diag)) or ".")
+    with atomic_output(diag) as fh:
+        fh.write(diagnoser_text(ex, rel))
+    return diag
+
+
+def _isolation(ex: ExtractedRules, data: TrainingSet, output: str, diag: str, strict: bool):
+    """Run the written diagnoser on its training runs: the typed isolations and the warning for every
+    training fault it does not isolate (with ``strict``: NumericalError, the written files removed)."""
+    import os
+
+    from ..errors import NumericalError
+
+    try:
+        found = training_isolation(ex, data, diag)
+        label = {t.name: ex.label(i) for i, t in enumerate(ex.types)}
+        missed = [f for f in found if not f.hit]
+        msg = None
+        if missed:
+            what = "; ".join(f"'{label[f.type]}' (isolated: " + (", ".join(repr(p) for p in f.isolated) or "none")
+                             + ")" for f in missed)
+            msg = (f"the extracted rules isolate {len(found) - len(missed)} of their {len(found)} training fault"
+                   f"{'s' if len(found) > 1 else ''}: '{diag}' run on its own training residuals misses {what}; "
+                   "try another --base scenario (one whose inputs make the fault show in the residuals), more "
+                   "--centres or a lower --threshold")
+            if strict:
+                raise NumericalError(msg)
+    except Exception:
+        if strict:
+            for path in (output, diag):
+                if os.path.exists(path):
+                    os.remove(path)
+        raise
+    return found, msg
+
+
+def written(ex: ExtractedRules, data: TrainingSet, output: str, diagnoser: str | None, fitness: float, strict: bool,
+            ambiguous=(), **extra) -> "Extraction":  # noqa: F821 (fddcli.diagnose.results.Extraction)
+    """Write the rule base ``ex`` extracted from ``data`` (:func:`write_extraction`), run the written
+    diagnoser on its training runs and return the extraction's summary: its counts, cost curve,
+    ``fitness`` (eq 5-13), files, training isolation and the ``extra`` keys of the GA."""
+    from .results import CostPoint, Extraction
+
+    diag = write_extraction(ex, output, diagnoser)
+    isolation, msg = _isolation(ex, data, output, diag, strict)
+    return Extraction(
+        method=ex.method, plant=ex.plant, types=len(ex.types), samples=ex.settings["samples"],
+        centres=int(ex.centres.shape[0]), sequence=ex.sequence, super_events=int(ex.sequences.shape[0]),
+        rules=len(ex.rule_types), without_rule=[ex.label(i) for i in ex.without_rule()], places=list(ex.places),
+        cost=ex.cost, cost_curve=[CostPoint(centres=k, cost=j) for k, j in ex.costs], fitness=fitness,
+        rules_file=output, diagnoser_file=diag, training_isolation=isolation, **extra,
+        **({"groups": [list(g) for g in ex.groups if g]} if ex.groups else {}),
+        rule_base=ex, isolation_warning=msg, ambiguous=tuple(ambiguous))
+
+
+__all__ = ["DEFAULT_SCENARIOS", "NOT_ISOLABLE", "ExtractOptions", "ExtractedRules", "FaultType",
+           "TrainingSet", "consequents", "degree", "diagnoser_text", "extract_kmeans", "grouped_places", "parse_scenarios", "place_degree", "training_isolation", "rule_lines", "rules_text", "super_events", "training_set", "windows", "write_extraction",
+           "written"]

@@ -19,6 +19,28 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import Named, UsageError
+
+
+@dataclass(frozen=True, kw_only=True)
+class GAOptions:
+    """The genetic algorithm's settings (``fdd extract ga``, eqs 5-12, 5-13): ``population`` chromosomes
+    for ``generations``, the ``elite`` best kept unchanged each generation, one-point ``crossover``
+    probability per pair and bit-flip ``mutation`` probability per bit, the fitness over every
+    ``fitness_stride``-th training sample. A bad value raises UsageError naming the parameter."""
+
+    population: int = 30
+    generations: int = 40
+    elite: int = 2
+    crossover: float = 0.8
+    mutation: float = 0.01
+    fitness_stride: int = 5
+
+    def __post_init__(self):
+        if self.elite >= self.population:
+            raise UsageError(Named(f"{{elite}} must be smaller than {{population}} ({self.population}), but found "
+                                   f"'{self.elite}'", "elite", "population"))
+
 
 @dataclass(frozen=True, eq=False)
 class FitnessData:
@@ -118,8 +140,7 @@ def _decode(pop: np.ndarray, R: int, widths: np.ndarray, labels: np.ndarray) -> 
     return out
 
 
-def genetic(fd: FitnessData, n_rules: int, labels: list[int], population: int = 30, generations: int = 40,
-            elite: int = 2, crossover: float = 0.8, mutation: float = 0.01, seed: int = 0,
+def genetic(fd: FitnessData, n_rules: int, labels: list[int], options: GAOptions = GAOptions(), seed: int = 0,
             progress=None) -> GAResult:
     """Search the rule consequents with a genetic algorithm (5.2.4.3.1 steps 1-7).
 
@@ -128,14 +149,16 @@ def genetic(fd: FitnessData, n_rules: int, labels: list[int], population: int = 
     fd : FitnessData
     n_rules : int
     labels : list of int — number of labels of each place
-    population, generations, elite : GA sizes (``elite`` best kept unchanged each generation)
-    crossover, mutation : one-point crossover probability per pair, bit-flip probability per bit
+    options : GAOptions — the sizes and probabilities
     seed : numpy ``default_rng`` seed
+    progress : ``progress(generation, generations, best fitness)`` after each generation
 
     Returns
     -------
     GAResult
     """
+    population, generations, elite = options.population, options.generations, options.elite
+    crossover, mutation = options.crossover, options.mutation
     rng = np.random.default_rng(seed)
     lab = np.asarray(labels, np.int64)
     widths = np.maximum(1, np.ceil(np.log2(np.maximum(lab, 2))).astype(np.int64))
@@ -173,4 +196,4 @@ def with_consequents(ex, consequents: np.ndarray, method: str, settings: dict):
                    settings={**ex.settings, **settings})
 
 
-__all__ = ["FitnessData", "GAResult", "calculated", "fitness", "fitness_data", "genetic", "with_consequents"]
+__all__ = ["FitnessData", "GAOptions", "GAResult", "calculated", "fitness", "fitness_data", "genetic", "with_consequents"]

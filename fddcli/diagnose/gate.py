@@ -1,4 +1,4 @@
-"""The diagnosis gate of a replay job: which isolated faults fail the run.
+"""``fdd diagnose``'s options, and the diagnosis gate of a replay job: which isolated faults fail the run.
 
 A CI job that replays recorded plant data after a rule change fails on the
 faults the team chose: ``--fail-on`` names them (or ``any``, or ``none``) and
@@ -7,6 +7,7 @@ faults the team chose: ``--fail-on`` names them (or ``any``, or ``none``) and
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from ..errors import Named, UsageError, did_you_mean
 from ..priority import FaultAssessment
@@ -49,9 +50,43 @@ def parse_gate(fail_on: str, max_degree: float | None, places: tuple[str, ...]) 
     return Gate(frozenset(names), max_degree)
 
 
+@dataclass(frozen=True, kw_only=True)
+class DiagnoseOptions:
+    """How ``fdd diagnose`` runs a diagnoser: checked once, where they are made.
+
+    ``kind`` 'fdes' (rules give the fault degree) or 'fdeds' (its change, integrated over the
+    sample time); ``form`` 'rules' or 'transitions' (None: rules when the spec has them);
+    ``bind`` ``INPUT=COLUMN[:SCALE]`` overrides of the source bindings (applied when the
+    diagnoser is loaded from a path); the gate ``fail_on`` / ``max_degree``
+    (:func:`parse_gate`, checked against the places in :meth:`gate`); the
+    output's ``fmt``, the input's ``chunk_rows`` and ``follow``. A bad value raises UsageError
+    naming the parameter (:class:`~fddcli.errors.Named`: a command prints its flag).
+    """
+
+    kind: Literal["fdes", "fdeds"] = "fdes"
+    form: Literal["rules", "transitions"] | None = None
+    bind: tuple[str, ...] | None = None
+    fail_on: str = "any"
+    max_degree: float | None = None
+    fmt: str | None = None
+    chunk_rows: int = 65536
+    follow: bool = False
+
+    def __post_init__(self):
+        if self.kind not in ("fdes", "fdeds"):
+            raise UsageError(Named(f"{{kind}} must be 'fdes' or 'fdeds', but found '{self.kind}'", "kind"))
+        if self.form not in (None, "rules", "transitions"):
+            raise UsageError(Named(f"{{form}} must be 'rules' or 'transitions', but found '{self.form}'", "form"))
+        object.__setattr__(self, "bind", tuple(self.bind) if self.bind else None)
+
+    def gate(self, places: tuple[str, ...]) -> Gate:
+        """The exit gate over ``places``; UsageError naming an unknown place or a degree outside [0, 1]."""
+        return parse_gate(self.fail_on, self.max_degree, places)
+
+
 def failing(faults: list[FaultAssessment], gate: Gate) -> list[FaultAssessment]:
     """The isolated faults that fail the run under ``gate``, in rank order."""
     return [f for f in faults if gate.fails(f)]
 
 
-__all__ = ["Gate", "failing", "parse_gate"]
+__all__ = ["DiagnoseOptions", "Gate", "failing", "parse_gate"]

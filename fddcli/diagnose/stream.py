@@ -1,7 +1,7 @@
 """A diagnoser run chunk by chunk (on-line diagnosis, section 6.2.1) with bounded memory.
 
-The one implementation of a diagnoser run: :func:`fddcli.diagnose.run.run` is this stream fed
-one block. Every stage is carried across chunk boundaries, so any chunk size gives exactly
+The one implementation of a diagnoser run: :func:`run` is this stream fed one block, and
+:func:`diagnose_stream` the stream fed a file's chunks. Every stage is carried across chunk boundaries, so any chunk size gives exactly
 the single-pass result (``tests/test_data_stream.py`` compares 1, 7 and all rows per chunk):
 
 * the sample step: the last time stamp (and the first step, which needs the second row: the
@@ -15,13 +15,13 @@ the single-pass result (``tests/test_data_stream.py`` compares 1, 7 and all rows
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..errors import DataError
-from ..priority import FaultAssessment, rank_faults
+from ..priority import rank_faults
 from .build import Diagnoser, RuleForm
+from .gate import DiagnoseOptions
+from .results import Diagnosis, IsolatedFault, PlaceSummary
 from .cluster import sub_event_memberships, super_event_memberships
 from .detector import residual_alarms
 from .engine import run_rule_program, run_transition_matrices
@@ -54,31 +54,12 @@ def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
     return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
 
 
-@dataclass(frozen=True, eq=False)
-class Summary:
-    """The outcome of a streamed run (no per-sample arrays)."""
-
-    kind: str
-    form: str
-    samples: int
-    detected_at: float | None
-    faults: list[FaultAssessment]
-    place_names: tuple[str, ...]
-    thresholds: np.ndarray
-    final: np.ndarray
-    peak: np.ndarray
-
-    @property
-    def fault_found(self) -> bool:
-        return bool(self.faults)
-
-
 class DiagnoserStream:
     """Push residual tables chunk by chunk; each call returns the rows it completed.
 
     ``push(table)`` returns ``(t, places, alarms)`` for the rows decided so far (possibly none:
     the first row waits for the second, which gives its step), and ``gate`` holds their
-    diagnoser gate (T,); ``close()`` returns the rest and :meth:`summary` the ranked faults.
+    diagnoser gate (T,); ``close()`` returns the rest and :meth:`result` the diagnosis.
     """
 
     def __init__(self, diag: Diagnoser, kind: str = "fdes", form: str | None = None):
@@ -229,42 +210,107 @@ class DiagnoserStream:
         vars(stream).update(copy.deepcopy(state))
         return stream
 
-    def summary(self) -> Summary:
-        diag = self.diag
-        # isolated: crossed its threshold and not back below half of it at the end (run.summarise)
-        thr = np.asarray(diag.thresholds, dtype=np.float64)
-        held = np.asarray(self.q, dtype=np.float64) >= 0.5 * np.where(np.isnan(thr), 0.0, thr)
-        hit = [f is not None and bool(h) for f, h in zip(self._first, held)]
-        faults = rank_faults(list(diag.place_names), self.q, self._peak, self._first, self.kind, keep=hit)
-        return Summary(self.kind, self.form_name, self.samples, self._detected_at, faults, diag.place_names,
-                       diag.thresholds, self.q, self._peak)
+    def result(self, arrays: tuple | None = None) -> Diagnosis:
+        """The diagnosis so far; ``arrays``: the run's ``(time, degrees, alarms, gate)`` (a one pass
+        keeps them; None: streamed)."""
+        return diagnosis(self.diag, self.kind, self.form_name, self.samples, self._detected_at, self.q, self._peak,
+                         self._first, arrays)
 
 
-def diagnose_stream(diag: Diagnoser, data: str, output, kind: str = "fdes", form: str | None = None, *,
-                    fmt: str | None = None, chunk_rows: int = 65536, follow: bool = False) -> Summary:
-    """``fdd diagnose``: run ``diag`` over a residual table chunk by chunk, writing each chunk's
-    ``time``, places and ``alarm.<place>`` columns (``output`` ``False``: write nothing)."""
+def diagnosis(diag: Diagnoser, kind: str, form: str, samples: int, detected_at, q, peak, first,
+              arrays: tuple | None = None) -> Diagnosis:
+    """The diagnosis of a run from its final places ``q`` (P,), their ``peak`` and the ``first`` alarm
+    time of each place (None: never): a place is an isolated fault when it crossed its threshold and
+    its degree did not fall back below half of it by the end of the run (a place back at (nearly) 0,
+    a passing match of the rules, is not, though its peak shows the crossing; one alternating about
+    its threshold, the motor's bearing base 0.76 / 0.5 against 0.55, stays isolated), ranked by
+    degree (section 6.4, :func:`fddcli.priority.rank_faults`)."""
+    thr = np.asarray(diag.thresholds, dtype=np.float64)
+    held = np.asarray(q, dtype=np.float64) >= 0.5 * np.where(np.isnan(thr), 0.0, thr)
+    hit = [f is not None and bool(h) for f, h in zip(first, held)]
+    ranked = rank_faults(list(diag.place_names), q, peak, first, kind, keep=hit)
+    t, degrees, alarms, gate = arrays or (None,) * 4
+    return Diagnosis(
+        diagnoser=diag.name, kind=kind, form=form, samples=samples,
+        # without a detector the places run from the first sample: nothing was detected
+        detected_at=detected_at if diag.detector is not None else None,
+        faults=[_isolated(diag, f) for f in ranked],
+        places=[PlaceSummary(name=n, threshold=None if np.isnan(thr[i]) else float(thr[i]), final=float(q[i]),
+                             peak=float(peak[i])) for i, n in enumerate(diag.place_names)],
+        place_names=diag.place_names, thresholds=diag.thresholds, time=t, degrees=degrees, alarms=alarms, gate=gate)
+
+
+def summarise(diag: Diagnoser, kind: str, form: str, t: np.ndarray, q: np.ndarray, g: np.ndarray) -> Diagnosis:
+    """The diagnosis of a one-pass run's places ``q`` (T, P) over ``t`` with gate ``g`` under
+    ``diag``'s thresholds (a run re-judged at other thresholds, :mod:`fddcli.diagnose.tune`)."""
+    thr = diag.thresholds
+    has = ~np.isnan(thr)
+    alarms = np.zeros(q.shape, bool)
+    alarms[:, has] = q[:, has] >= thr[has]
+    hit = alarms.any(axis=0)
+    first = [float(t[np.argmax(alarms[:, p])]) if hit[p] else None for p in range(q.shape[1])]
+    opened = np.flatnonzero(g)
+    return diagnosis(diag, kind, form, int(t.size), float(t[opened[0]]) if opened.size else None, q[-1],
+                     q.max(axis=0), first, (t, q, alarms, g))
+
+
+def _isolated(diag: Diagnoser, f) -> IsolatedFault:
+    """A ranked place as an isolated fault; a place of an ambiguity group also names its faults and
+    the verdict "f1 or f2 (...)" (:func:`fddcli.diagnose.build.group_reading`)."""
+    p = diag.place_names.index(f.name)
+    group = {"group": list(diag.groups[p]), "reading": diag.readings[p]} if diag.groups and diag.groups[p] else {}
+    return IsolatedFault(name=f.name, degree=f.degree, percent=f.percent, peak=f.peak, first_time=f.first_time,
+                         rank=f.rank, **group)
+
+
+def run(diag: Diagnoser, table, kind: str = "fdes", form: str | None = None) -> Diagnosis:
+    """Run diagnoser ``diag`` of ``kind`` over a residual :class:`~fddcli.data.Table` in memory: the
+    stream fed the table as one block, keeping the arrays over time (section 6.2.1)."""
+    stream = DiagnoserStream(diag, kind, form)
+    done = stream.push(table)
+    rest = stream.close()  # a one-row table waits for close (its step needs a second row)
+    t, q, alarms = done if rest is None else rest
+    return stream.result((t, q, alarms, stream.gate))
+
+
+def output_columns(diag: Diagnoser) -> tuple[list[str], list[int]]:
+    """The columns ``fdd diagnose`` writes (``time``, the places, ``alarm.<place>`` of each place with
+    a threshold) and the indices of those places."""
+    with_thr = [i for i, t in enumerate(diag.thresholds) if not np.isnan(t)]
+    return ["time", *diag.place_names, *(f"alarm.{diag.place_names[i]}" for i in with_thr)], with_thr
+
+
+def output_rows(done, with_thr: list[int]) -> np.ndarray:
+    """The rows written for a pushed block ``(t, places, alarms)``."""
+    t, q, alarms = done
+    return np.column_stack([t, q, alarms[:, with_thr].astype(float)])
+
+
+def diagnose_stream(diag: Diagnoser, data, output, options: DiagnoseOptions = DiagnoseOptions()) -> Diagnosis:
+    """``fdd diagnose``: run ``diag`` over a residual table (a path or '-', read chunk by chunk,
+    or a :class:`~fddcli.data.Table`) writing each chunk's ``time``, places and ``alarm.<place>``
+    columns to ``output`` (a path or '-'; ``False``: write nothing) with bounded memory."""
     import contextlib
 
-    from ..data import iter_table_chunks, open_table
+    from ..data import Table, iter_table_chunks, open_table
 
-    stream = DiagnoserStream(diag, kind, form)
-    with_thr = [i for i, t in enumerate(diag.thresholds) if not np.isnan(t)]
-    columns = ["time", *diag.place_names, *(f"alarm.{diag.place_names[i]}" for i in with_thr)]
+    o = options
+    stream = DiagnoserStream(diag, o.kind, o.form)
+    columns, with_thr = output_columns(diag)
+    chunks = [data] if isinstance(data, Table) else iter_table_chunks(str(data), o.chunk_rows, follow=o.follow)
     with contextlib.ExitStack() as stack:
         out = []  # opened at the first completed rows, so a bad first chunk writes nothing
 
         def emit(part):
             if part is not None and output is not False:
                 if not out:
-                    out.append(stack.enter_context(open_table(output, columns, fmt, follow=follow)))
-                t, q, alarms = part
-                out[0].write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
+                    out.append(stack.enter_context(open_table(output, columns, o.fmt, follow=o.follow)))
+                out[0].write(output_rows(part, with_thr))
 
-        for chunk in iter_table_chunks(data, chunk_rows, follow=follow):
+        for chunk in chunks:
             emit(stream.push(chunk))
         emit(stream.close())
-    return stream.summary()
+    return stream.result()
 
 
-__all__ = ["DiagnoserStream", "Summary", "diagnose_stream"]
+__all__ = ["DiagnoserStream", "diagnose_stream", "diagnosis", "output_columns", "output_rows", "run", "summarise"]

@@ -254,7 +254,7 @@ class _Compiled:
 
     def outcomes(self, runs: list[LabelledRun], thresholds) -> dict[float, list[Outcome]]:
         from ..data import Table
-        from .run import run, summarise
+        from .stream import run, summarise
 
         out: dict[float, list[Outcome]] = {float(t): [] for t in thresholds}
         for lr in runs:
@@ -264,7 +264,7 @@ class _Compiled:
             for thr in out:
                 # the written thresholds are the extraction's threshold times a per-place scale
                 d = replace(self.diag, thresholds=self.diag.thresholds * (thr / self.ex.threshold))
-                found = summarise(d, res.kind, res.form, res.time, res.places, res.gate).faults
+                found = summarise(d, res.kind, res.form, res.time, res.degrees, res.gate).faults
                 out[thr].append(Outcome(lr.type, lr.seed, lr.injected, tuple(sorted(f.name for f in found))))
         return out
 
@@ -310,7 +310,7 @@ def tune_extraction(plant, trainings: dict, options: DiagnoserTuneOptions, selec
     progress : callable, optional
         ``progress(done, total, what)`` after each extraction.
     """
-    from .extract import extract_kmeans
+    from .extract import ExtractOptions, extract_kmeans
 
     grid, weights, default = options.grid, options.weights, options.default
     restarts, seed = options.restarts, options.seed
@@ -327,8 +327,8 @@ def tune_extraction(plant, trainings: dict, options: DiagnoserTuneOptions, selec
     candidates, best = [], None
     with tempfile.TemporaryDirectory(prefix="fdd-tune-") as folder:
         def compiled(z, k, n, s, cut, threshold=DEFAULTS["threshold"]):
-            ex = extract_kmeans(plant, trainings[z], k, n, restarts, seed, super_cut=cut, spacing=s,
-                                threshold=threshold, plant_name=plant.name)
+            ex = extract_kmeans(plant, trainings[z], ExtractOptions(centres=k, sequence=n, restarts=restarts, seed=seed,
+                                                                    cut=cut, spacing=s, threshold=threshold))
             return _Compiled(ex, folder, data.dt)
 
         for i, (z, k, n, s) in enumerate(shapes):

@@ -354,7 +354,7 @@ DIAG_SCENARIOS = [("I", "diag_bearing", ["bearing"]), ("II", "diag_winding", ["w
 def _motor_diagnosis(quick: bool) -> Outcome:
     from ..detect.residuals import normalise, open_loop, signals_from_table
     from ..diagnose.build import build
-    from ..diagnose.run import run
+    from ..diagnose.stream import run
     from ..data import Table as DataTable
     from ..spec.document import load_spec
 
@@ -379,7 +379,7 @@ def _motor_diagnosis(quick: bool) -> Outcome:
                 names = list(res.place_names)
                 figures.append(Figure(f"motor-diagnosis-{scenario}", f"Scenario {label}: FDES diagnoser outputs "
                                                                      "(compare Figures 6.3, 6.5, 6.7)",
-                                      plots.places(res.time, res.places, names,
+                                      plots.places(res.time, res.degrees, names,
                                                    [None if np.isnan(v) else float(v) for v in res.thresholds],
                                                    res.alarms, None, f"FDES diagnoser, Scenario {label}")))
     blocks = [Table(["scenario", "diagnoser", "thesis isolates", "fdd isolates (final degree)", "same faults"], rows,
@@ -449,7 +449,7 @@ def appendix_a_conclusions() -> list[tuple[int, dict[str, float]]]:
 
 def _helicopter(quick: bool) -> Outcome:
     from ..diagnose.build import build
-    from ..diagnose.run import run
+    from ..diagnose.stream import run
     from ..spec.document import load_spec
 
     diag = build(load_spec(_spec("helicopter12_diagnoser.yaml"), ("diagnoser",)))
@@ -471,7 +471,7 @@ def _helicopter(quick: bool) -> Outcome:
                      "yes" if ok else "no"])
         figures.append(Figure(f"helicopter-{scenario}", f"Scenario {label}: FDES fault places (compare Figures "
                                                         "6.11-6.13)",
-                              plots.places(res.time, res.places, list(res.place_names),
+                              plots.places(res.time, res.degrees, list(res.place_names),
                                            [None if np.isnan(v) else float(v) for v in res.thresholds],
                                            res.alarms, None, f"helicopter FDES, scenario {label}")))
     # 6.3.3: "the small incipient parameter fault can not be detected ... It stays under a predefined threshold"

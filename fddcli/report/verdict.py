@@ -376,7 +376,7 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
 def diagnosis_document(inp: Input) -> dict:
     """The faults of a diagnosis CSV (places with an alarm column) in the ``--json`` summary's shape.
 
-    As ``fdd diagnose`` ranks them (:func:`fddcli.diagnose.run.summarise`): a place that alarmed and
+    As ``fdd diagnose`` ranks them (:func:`fddcli.diagnose.stream.diagnosis`): a place that alarmed and
     whose final degree is back below half its threshold (the sidecar's) is not an isolated fault."""
     tab = inp.table
     t = tab.column("time")

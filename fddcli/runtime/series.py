@@ -129,11 +129,9 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
     the part files so far, or the data error that stopped the chain (an error is a result, not
     an exception, so the scheduler retries lost workers and crashes, not bad data).
     """
-    import numpy as np
-
     from ..data import iter_table_chunks, open_table
     from ..data.read import iter_text_span
-    from ..diagnose.stream import DiagnoserStream
+    from ..diagnose.stream import DiagnoserStream, output_columns, output_rows
 
     if before is not None and before.get("error") is not None:
         return before
@@ -146,8 +144,7 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
         stream = (DiagnoserStream(diag, job.kind, job.form) if before is None else
                   DiagnoserStream.resume(diag, job.kind, job.form, before["state"]))
         row = 2 if before is None else before["next_row"]
-        with_thr = [i for i, t in enumerate(diag.thresholds) if not np.isnan(t)]
-        columns = ["time", *diag.place_names, *(f"alarm.{diag.place_names[i]}" for i in with_thr)]
+        columns, with_thr = output_columns(diag)
         chunks = (iter_table_chunks(job.data, job.chunk_rows) if span.start is None else
                   iter_text_span(job.data, span.start, span.end, row, job.chunk_rows))
         part = job.part(span.index) if job.output else None
@@ -156,8 +153,7 @@ def run_span(job: SeriesJob, span: Span, before: dict | None, diag=None) -> dict
             def emit(done) -> None:
                 nonlocal wrote
                 if done is not None and out is not None:
-                    t, q, alarms = done
-                    out.write(np.column_stack([t, q, alarms[:, with_thr].astype(float)]))
+                    out.write(output_rows(done, with_thr))
                     wrote = True
 
             for chunk in chunks:
@@ -253,7 +249,7 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
     """The runner of ``fdd diagnose`` for one series split into tasks (None: the ordinary run).
 
     A runner is called like :func:`fddcli.diagnose.stream.diagnose_stream` and returns its
-    :class:`Summary`: the summary of the chain's last state, which is the single-pass one.
+    :class:`~fddcli.diagnose.results.Diagnosis`: that of the chain's last state, the single-pass one.
     ``progress(title)`` is a context manager giving ``tick(done, total)``, called as tasks end.
     """
     if task_rows is None:
@@ -265,10 +261,11 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
 
     scheduler = scheduler_address(scheduler)
 
-    def run(diag, path, output, kind, form, *, fmt=None, chunk_rows=65536, follow=False):
+    def run(diag, path, output, options):
         from ..data import format_of
         from ..diagnose.stream import DiagnoserStream
 
+        kind, form, fmt = options.kind, options.form, options.fmt
         if output is None:
             raise UsageError(Named("{task_rows} writes the output in parts beside its file: give {output} FILE (or "
                                    "{as_json} without the CSV)", "task_rows", "output", "as_json",
@@ -277,7 +274,8 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
         out_fmt = format_of(out, fmt) if out else None
         if out and out_fmt not in ("csv", "tsv"):
             raise UsageError(Named(f"{{task_rows}} joins CSV or TSV outputs, but '{output}' is {out_fmt}", "task_rows"))
-        job = SeriesJob(rules, tuple(bind) if bind else None, kind, form, path, out, out_fmt, chunk_rows, run_id())
+        job = SeriesJob(rules, tuple(bind) if bind else None, kind, form, path, out, out_fmt, options.chunk_rows,
+                        run_id())
         if not Path(path).is_file():
             from ..data import iter_table_chunks
 
@@ -292,7 +290,7 @@ def series_runner(rules: str, bind, task_rows: int | None, data: list[str], work
                 _remove(job.part(s.index) for s in spans)
         if last["error"] is not None:
             raise last["error"]
-        return DiagnoserStream.resume(diag, kind, form, last["state"]).summary()
+        return DiagnoserStream.resume(diag, kind, form, last["state"]).result()
 
     return run
 

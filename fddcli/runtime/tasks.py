@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import ClassVar
 
+from ..diagnose.gate import DiagnoseOptions
 from ..errors import ExitCode
 
 
@@ -108,47 +109,43 @@ class DetectOptions:
 
 
 @dataclass(frozen=True)
-class DiagnoseOptions:
-    """``fdd diagnose``: the diagnoser, its kind and form, the bindings, the exit gate, the data options."""
+class DiagnoseTask:
+    """``fdd diagnose``: the diagnoser, the command's :class:`~fddcli.diagnose.gate.DiagnoseOptions`,
+    the exit and each asset as a chain of tasks of ``task_rows`` rows (:mod:`fddcli.runtime.series`)."""
 
     command: ClassVar[str] = "diagnose"
     reports_rows: ClassVar[bool] = True
     bridges_options: ClassVar[bool] = False
 
     rules: str
-    kind: str = "fdes"
-    form: str | None = None
-    bind: tuple[str, ...] | None = None
+    options: DiagnoseOptions = DiagnoseOptions()
     exit_zero: bool = False
-    fail_on: str = "any"
-    max_degree: float | None = None
-    fmt: str | None = None
-    chunk_rows: int = 65536
-    follow: bool = False
-    task_rows: int | None = None  # each asset a chain of tasks (fddcli.runtime.series), in its worker
+    task_rows: int | None = None
 
     def run(self, path: str, out: str | None, cache=None) -> Outcome:
-        import numpy as np
-
-        from ..api import diagnose_stream, load_diagnoser
-        from ..diagnose.gate import failing, parse_gate
-        from ..data.sidecar import write_sidecar
+        from ..api import diagnose, load_diagnoser
+        from ..diagnose.gate import failing
         from .series import series_runner
 
-        runner = series_runner(self.rules, self.bind, self.task_rows, [path], None, None, self.follow)
-        diag = load_diagnoser(self.rules, list(self.bind) if self.bind else None, cache=cache)
-        gate = parse_gate(self.fail_on, self.max_degree, tuple(diag.place_names))
-        d = diagnose_stream(diag, path, out if out else False, self.kind, self.form, fmt=self.fmt,
-                            chunk_rows=self.chunk_rows, follow=self.follow, runner=runner)
-        res = d.run
+        o = self.options
+        runner = series_runner(self.rules, o.bind, self.task_rows, [path], None, None, o.follow)
+        diag = load_diagnoser(self.rules, o.bind, cache=cache)
+        gate = o.gate(tuple(diag.place_names))
+        d = diagnose(diag, path, out if out else False, options=o, runner=runner)
         if out:
-            with_thr = [i for i, t in enumerate(res.thresholds) if not np.isnan(t)]
-            write_sidecar(out, "diagnosis", command="diagnose", spec=self.rules, diagnoser_kind=self.kind,
-                          form=res.form, thresholds={res.place_names[i]: float(res.thresholds[i]) for i in with_thr})
-        failed = failing(res.faults, gate)
+            write_diagnosis_sidecar(out, self.rules, d)
         faults = tuple({"name": f.name, "degree": _finite(f.degree), "first_time": _finite(f.first_time),
                         "rank": f.rank} for f in d.faults)
-        return Outcome(int(ExitCode.FAULT if failed and not self.exit_zero else ExitCode.OK), d.samples, faults)
+        return Outcome(int(ExitCode.FAULT if failing(d.faults, gate) and not self.exit_zero else ExitCode.OK),
+                       d.samples, faults)
+
+
+def write_diagnosis_sidecar(out: str | None, rules: str, d) -> None:
+    """The sidecar of a diagnosis CSV: the diagnoser spec, kind, form and the places' thresholds."""
+    from ..data.sidecar import write_sidecar
+
+    write_sidecar(out, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=d.kind, form=d.form,
+                  thresholds={p.name: p.threshold for p in d.places if p.threshold is not None})
 
 
 def _finite(value):
@@ -159,7 +156,7 @@ def _finite(value):
 
 
 #: the option object of each fleet command
-OPTIONS = {o.command: o for o in (EvalOptions, ResidualsOptions, DetectOptions, DiagnoseOptions)}
+OPTIONS = {o.command: o for o in (EvalOptions, ResidualsOptions, DetectOptions, DiagnoseTask)}
 
 
 def error_line(exc: BaseException, bridges_options: bool) -> tuple[int, str]:
@@ -180,5 +177,5 @@ def error_line(exc: BaseException, bridges_options: bool) -> tuple[int, str]:
                                     "(run with --debug for the traceback)")
 
 
-__all__ = ["DetectOptions", "DiagnoseOptions", "EvalOptions", "OPTIONS", "Outcome", "ResidualsOptions",
+__all__ = ["DetectOptions", "DiagnoseTask", "EvalOptions", "OPTIONS", "Outcome", "ResidualsOptions", "write_diagnosis_sidecar",
            "error_line"]
