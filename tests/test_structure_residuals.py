@@ -399,9 +399,11 @@ def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faul
     psi_rb isa), whose Jacobian is the flux, zero at standstill), and among the selections of equal
     isolability the one of least worst calibrated threshold: not the earlier choice MSO1231, which
     integrates the speed from the torque of fluxes integrated with that speed (the current-fed motor, open
-    loop) and drifts off a healthy start (its threshold 0.39 against 0.048 at most). A winding fault
-    then a bearing fault (the shipped scenario, cut 0.1 s after the bearing's onset at 2.5 s): until 2.5 s
-    exactly the winding's residuals alarm, from then all three, and no residual alarms before 1.5 s."""
+    loop) and drifts off a healthy start (its threshold 0.39 against 0.048 at most; calibrated in the
+    selection, so asking for it again costs nothing). The shipped winding_then_bearing's faults (winding
+    -3 %, friction coefficient 3) with their onsets moved to 0.9 s and 1.2 s, run to 1.3 s (780 samples, a
+    third of the shipped scenario's cost): nothing alarms before 0.9 s, exactly the winding's residuals
+    until 1.2 s (8.5x and 1.8x), then the bearing's too (210x)."""
     from fddcli.api.structure import generator
     from fddcli.structure.residuals import stream_bank, varying_unknowns
 
@@ -417,14 +419,18 @@ def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faul
     assert s.equations[first] == "out:ia" and varying_unknowns(trees, set(s.unknowns) | set(s.known), steps) == 2
     drift, _ = residual_bank(path, ["MSO1231"])
     assert drift.threshold[0] > 5 * max(bank.threshold)
-    _, _, tr, table = _table("induction_motor", "winding_then_bearing", rows=1560)
+    from fddcli.spec.plant import Scenario
+
+    winding = {"value": 3, "start": 0.9}
+    faults = {"xM": winding, "Rs": winding, "xLS": winding, "Tdamp": {"value": 30, "start": 1.2}}
+    _, _, tr, table = _table("induction_motor", Scenario(faults=faults), t_eval=np.arange(781) * plant.dt_sample)
     out = []
-    stream_bank(bank, float(tr.t[1559]), iter([table]), "x", False, out.append)
+    stream_bank(bank, float(tr.t[-1]), iter([table]), "x", False, out.append)
     R = np.vstack(out)
     alarm = np.abs(R[:, 1:]) > bank.threshold
     t = R[:, 0]
-    assert not alarm[t < 1.5].any()
-    assert alarm[t < 2.5].any(axis=0).tolist() == [False, True, True]
+    assert not alarm[t < 0.9].any()
+    assert alarm[t < 1.2].any(axis=0).tolist() == [False, True, True]
     assert alarm.any(axis=0).all()
 
 
