@@ -222,3 +222,36 @@ def test_bad_kind_is_usage_error(tmp_path, capsys):
     data = _residuals(tmp_path / "r.csv", 0.0, 0.0)
     assert main(["diagnose", "--rules", str(SPECS / "motor_bearing.yaml"), str(data), "--kind", "des"]) == 2
     assert capsys.readouterr().err.strip() == "error: --kind must be 'fdes' or 'fdeds', but found 'des'"
+
+
+def test_the_options_name_their_parameter_in_the_library_and_their_flag_on_the_command_line(cli):
+    import dataclasses
+
+    import fddcli.api as fdd
+    from fddcli.api.diagnosers import DiagnoseOptions, ExtractOptions, GAOptions
+    from fddcli.errors import UsageError
+
+    data = str(SPECS.parent / "data" / "motor_residuals.csv")
+    with pytest.raises(UsageError) as e:
+        fdd.diagnose("motor_winding", data, kind="fdis")
+    assert str(e.value) == "kind must be 'fdes' or 'fdeds', but found 'fdis'"
+    r = cli("diagnose", "--rules", str(SPECS / "motor_winding.yaml"), data, "--kind", "fdis")
+    assert r.code == 2 and r.err.strip() == "error: --kind must be 'fdes' or 'fdeds', but found 'fdis'"
+    with pytest.raises(TypeError):
+        fdd.diagnose("motor_winding", data, options=DiagnoseOptions(), kind="fdes")
+    opts = DiagnoseOptions(form="transitions", bind=["r1=r.i_sa"], fail_on="winding")
+    assert opts.bind == ("r1=r.i_sa",) and opts.gate(("winding",)).faults == {"winding"}
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        opts.kind = "fdeds"
+    # the extraction's options normalise what the command line gives as text, and check it where made
+    x = ExtractOptions(centres="4", sweep="2,8")
+    assert x.centres == 4 and x.sweep == (2, 8) and ExtractOptions(sweep="").sweep is None
+    for bad, text in (({"sweep": "2,x"}, "sweep expects whole numbers separated by commas, but found '2,x'"),
+                      ({"centres": "0"}, "centres must be a positive whole number or 'auto', but found '0'"),
+                      ({"threshold": 1.5}, "threshold must be in [0, 1], but found '1.5'")):
+        with pytest.raises(UsageError) as e:
+            ExtractOptions(**bad)
+        assert str(e.value) == text
+    with pytest.raises(UsageError) as e:
+        GAOptions(population=4, elite=4)
+    assert str(e.value) == "elite must be smaller than population (4), but found '4'"

@@ -1,8 +1,8 @@
 """A diagnoser run chunk by chunk (on-line diagnosis, section 6.2.1) with bounded memory.
 
 The one implementation of a diagnoser run: :func:`run` is this stream fed one block, and
-:func:`diagnose_stream` the stream fed a file's chunks. Every stage is carried across chunk boundaries, so any chunk size gives exactly
-the single-pass result (``tests/test_data_stream.py`` compares 1, 7 and all rows per chunk):
+:func:`diagnose_stream` the stream fed a file's chunks. Every stage is carried across chunk
+boundaries, so any chunk size gives exactly the single-pass result (``tests/test_data_stream.py`` compares 1, 7 and all rows per chunk):
 
 * the sample step: the last time stamp (and the first step, which needs the second row: the
   first chunk is held back until a second row has arrived);
