@@ -67,7 +67,8 @@ def residuals(plant, data, output=None, *, options=None, fmt: str | None = None,
         if source.how is None:
             return _whole(loaded, source.table(), output, options, fmt, chunk_rows)
         blocks: list = []
-        write = (lambda columns, block: blocks.append(block)) if output is None else open_first_block(stack, output, fmt)
+        write = (lambda columns, block: blocks.append(block)) if output is None else (
+            open_first_block(stack, output, fmt))
         run = _stream(loaded, options, source, write, chunk_rows)
     if output is None:
         return Table(run.columns, np.vstack(blocks) if len(blocks) > 1 else blocks[0], source.file)

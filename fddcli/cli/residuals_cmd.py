@@ -9,23 +9,15 @@ from .console import info
 from .dataopts import CHUNK_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
 
-def _poles(text: str | None):
+
+def _numbers(text: str | None, number, example: str, option: str):
+    """The comma-separated numbers of ``option`` (None when not given)."""
     if text is None:
         return None
     try:
-        return [complex(p.strip().replace(" ", "")) for p in text.split(",")]
+        return [number(v) for v in text.split(",")]
     except ValueError:
-        raise typer.BadParameter(f"expected comma-separated numbers such as '-2,-3,-1+2j,-1-2j', but found '{text}'",
-                                 param_hint="--poles") from None
-
-
-def _weights(text: str | None, option: str):
-    if text is None:
-        return None
-    try:
-        return [float(v) for v in text.split(",")]
-    except ValueError:
-        raise typer.BadParameter(f"expected comma-separated numbers such as '1e-6,1e-6,1e-6', but found '{text}'",
+        raise typer.BadParameter(f"expected comma-separated numbers such as '{example}', but found '{text}'",
                                  param_hint=option) from None
 
 
@@ -98,7 +90,7 @@ def residuals(
         ResidualOptions(method=method)  # the method is checked first
     _check_method(method, mso, as_json, data)
     fmt = check_format(fmt)
-    pole_list = _poles(poles)
+    pole_list = _numbers(poles, lambda p: complex(p.strip().replace(" ", "")), "-2,-3,-1+2j,-1-2j", "--poles")
     names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
     if method == "structural":  # one data file (_check_method)
         return _structural(spec, data[0], output, mso or [], raw, fmt, chunk_rows, as_json)
@@ -107,7 +99,8 @@ def residuals(
 
         raise UsageError("a fleet's residuals go to one file per asset: give -o DIR/")
     settings = dict(method=method, observer=observer, gain=gain, poles=pole_list, order=order, raw=raw,
-                    measured=names, states=states, q=_weights(q, "--q"), r=_weights(r, "--r"))
+                    measured=names, states=states, q=_numbers(q, float, "1e-6,1e-6,1e-6", "--q"),
+                    r=_numbers(r, float, "1e-6,1e-6,1e-6", "--r"))
     if fleet_mode(data):  # each asset makes the option object: a bad value is each asset's error line
         from ..runtime.tasks import ResidualsOptions
 
