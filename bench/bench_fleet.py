@@ -139,7 +139,7 @@ def _speedup(n: int, rows: int, big: Path, out: Path, repeat: int) -> None:
 def _overhead(tmp: Path, tiny: int, repeat: int) -> tuple[float, float]:
     """Medians over ``repeat`` runs of (fleet - sum of the bare API calls) / assets in ms, in this process,
     by wall time and by CPU time (every thread of this process; a loaded machine disturbs it less)."""
-    from fddcli.api import diagnose, keep_loaded, load_diagnoser
+    from fddcli.api import diagnose, load_diagnoser
     from fddcli.runtime.fleet import expand, run_assets
     from fddcli.runtime.tasks import DiagnoseTask
 
@@ -159,14 +159,12 @@ def _overhead(tmp: Path, tiny: int, repeat: int) -> tuple[float, float]:
         results = run_assets(opts, assets, str(out_fleet), workers=1)
         fleet, fleet_cpu = time.perf_counter() - t0, time.process_time() - c0
         assert all(r.status == "fault" for r in results), results[0]
-        keep_loaded(True)
-        diag = load_diagnoser(RULES)
+        diag = load_diagnoser(RULES)  # loaded once, as the warm fleet holds it
         work = work_cpu = 0.0
         for a in assets:
             t0, c0 = time.perf_counter(), time.process_time()
             diagnose(diag, a.path, str(out_bare / f"{a.name}.csv"))
             work, work_cpu = work + time.perf_counter() - t0, work_cpu + time.process_time() - c0
-        keep_loaded(False)
         per.append((fleet - work) / len(assets))
         per_cpu.append((fleet_cpu - work_cpu) / len(assets))
         print(f"  {tiny} assets: fleet {fleet:.3f} s wall ({fleet_cpu:.3f} CPU-s), sum of the API calls {work:.3f} s "
