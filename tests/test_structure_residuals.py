@@ -449,12 +449,12 @@ def test_between_samples_only_a_signal_that_can_step_is_held():
     t = np.arange(6.0)
     jump = np.array([0.0, 0.0, 0.0, 1.0, 1.0, 1.0])
     window = SimpleNamespace(t=t, u=np.vstack([jump, jump]), y=np.zeros((0, 6)))
-    held, cubic = Interval(window, 2, np.array([True, False]))(2.5)
+    held, cubic = Interval(window, 2, np.array([True, False]), np.array([True, True]))(2.5)
     assert held == 0.0 and cubic == pytest.approx(0.5)  # the cubic through 0, 0, 1, 1 at the middle
-    assert Interval(window, 1, np.array([True, True]))(1.5)[0] == pytest.approx(0.0)  # next to a step: linear
+    assert Interval(window, 1, np.array([True, True]), np.array([True, True]))(1.5)[0] == pytest.approx(0.0)  # next to a step: linear
     h = 2 * np.pi / 10  # ten samples a period, the sine's peak at row 2 + 1/2
     ts = np.arange(6.0) * h
     sine = np.cos(ts - 2.5 * h)[None, :]
     window = SimpleNamespace(t=ts, u=sine, y=np.zeros((0, 6)))
     at = 2.5 * h
-    assert abs(Interval(window, 2, np.array([True]))(at)[0] - 1.0) < 4e-3 < 0.1 * (1 - np.cos(h / 2))
+    assert abs(Interval(window, 2, np.array([True]), np.array([True]))(at)[0] - 1.0) < 4e-3 < 0.1 * (1 - np.cos(h / 2))

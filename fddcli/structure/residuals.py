@@ -240,7 +240,7 @@ class Bank:
         self._lo = np.array([lo[plant.states.index(x)] for x in names], dtype=np.float64)
         self._hi = np.array([hi[plant.states.index(x)] for x in names], dtype=np.float64)
         self.scale = np.array([self._scale(p) for p in plans], dtype=np.float64)
-        self.stepping = can_step(structure, self.known)
+        self.stepping, self.fed = can_step(structure, self.known)
         self.threshold = calibrated(self, key) if calibrate else None
 
     def _blocks(self, trees, steps) -> list[_Block]:
@@ -401,12 +401,12 @@ class Bank:
         return out
 
 
-def can_step(structure, known) -> np.ndarray:
+def can_step(structure, known) -> tuple[np.ndarray, np.ndarray]:
     """Which of the ``known`` signals can step between two samples: an input (a command recorded at
     sample times), and a measured output whose equation reaches an input or a fault through the
     unknowns that are not states (definitions, applied inputs, fault effects): a direct feedthrough, a
     sensor fault, a component fault in a definition it reads. Any other output is a continuous
-    function of the states."""
+    function of the states. Also which are inputs or reach one (steps with an input)."""
     s = structure
     ui = {u: i for i, u in enumerate(s.unknowns)}
     defining = {}  # an algebraic unknown -> the equation that defines it
@@ -417,14 +417,14 @@ def can_step(structure, known) -> np.ndarray:
             defining[ui[target]] = e
     inputs = {z for z, k in enumerate(s.known) if f"out:{k}" not in s.equations}
 
-    def steps(e: int, seen: set) -> bool:
-        if s.fault_rows[e] or s.known_rows[e] & inputs:
+    def steps(e: int, seen: set, faults: bool) -> bool:
+        if (faults and s.fault_rows[e]) or s.known_rows[e] & inputs:
             return True
         seen.add(e)
-        return any(steps(defining[x], seen) for x in s.rows[e] if x in defining and defining[x] not in seen)
+        return any(steps(defining[x], seen, faults) for x in s.rows[e] if x in defining and defining[x] not in seen)
 
-    return np.array([f"out:{k}" not in s.equations or steps(s.equations.index(f"out:{k}"), set())
-                     for k in known], dtype=bool)
+    return tuple(np.array([f"out:{k}" not in s.equations or steps(s.equations.index(f"out:{k}"), set(), faults)
+                           for k in known], dtype=bool) for faults in (True, False))
 
 
 #: the thresholds are calibrated on the first this many samples of the nominal scenario
@@ -497,11 +497,11 @@ STEP_RATIO = 4.0
 
 
 class _Window(Window):
-    """The rows of :class:`fddcli.detect.open_loop.Window`, keeping two more rows before the solver's time:
-    the step test of an interval (:class:`Interval`) reads the two increments before it."""
+    """The rows of :class:`fddcli.detect.open_loop.Window`, keeping three more rows before the solver's time:
+    an interval (:class:`Interval`) reads the three rows before it."""
 
     def drop_before(self, t: float) -> None:
-        k = int(np.searchsorted(self.t, t, side="right")) - 3
+        k = int(np.searchsorted(self.t, t, side="right")) - 4
         if k > 0:
             super().drop_before(float(self.t[k]))
 
@@ -527,11 +527,11 @@ class Interval:
       instead of 5 %, at its peaks too, where the chord cuts off most.
     """
 
-    def __init__(self, window, i: int, stepping: np.ndarray):
+    def __init__(self, window, i: int, stepping: np.ndarray, fed: np.ndarray):
         ts = window.t
-        lo, hi = max(i - 2, 0), min(i + 4, ts.size)
+        lo, hi = max(i - 3, 0), min(i + 4, ts.size)
         rows = np.concatenate([window.u[:, lo:hi], window.y[:, lo:hi]])
-        k = i - lo  # the column of row i
+        k, m = i - lo, hi - lo  # the column of row i, the rows
         self.key = (float(ts[i]), hi - i)
         self.a, self.b = rows[:, k], rows[:, k + 1]
         self.ends = float(ts[i]), float(ts[i + 1])
@@ -541,24 +541,38 @@ class Interval:
         step = (d > STEP_RATIO * np.maximum(nxt[:, :-2], nxt[:, 2:])) & stepping[:, None]
         self.hold = step[:, k]
         self.cubic = None
-        if rows.shape[1] >= 4:
-            c = min(max(k - 1, 0), rows.shape[1] - 4)  # the first of the cubic's four rows
-            self.x = ts[lo + c:lo + c + 4].tolist()
-            self.rows = rows[:, c:c + 4]
-            self.cubic = step[:, c:c + 3].sum(axis=1) <= step[:, k]  # no step next to it
+        if m >= 4:
+            c0 = min(max(k - 1, 0), m - 4)  # the first of the cubic's four rows
+            self.c = np.full(rows.shape[0], c0)
+            self.cubic = step[:, c0:c0 + 3].sum(axis=1) <= step[:, k]  # no step next to it
+            out = np.arange(rows.shape[0]) >= window.u.shape[0]  # the outputs
+            moved = step[:window.u.shape[0]].any(axis=0)  # an input steps at that increment
+            if moved[k]:  # at row i + 1: an output of the states from rows i - 2 to i + 1, its side of the kink
+                use = out & ~fed & (k >= 2)
+                self.c[use] = k - 2
+            elif k >= 1 and moved[k - 1] and k + 4 <= m:  # at row i: the outputs from row i on
+                use = out
+                self.c[use] = k
+            else:
+                use = np.zeros_like(out)
+            self.cubic[use], self.hold[use] = True, False
+            self.x = ts[lo:hi].tolist()
+            self.rows = rows
 
     def __call__(self, t: float) -> np.ndarray:
         (t0, t1), a, b = self.ends, self.a, self.b
         tc = min(max(t, t0), t1)
         out = a + (tc - t0) / (t1 - t0) * (b - a)
         if self.cubic is not None:
-            x = self.x
-            e = [tc - xm for xm in x]
-            lag = np.array([e[1] * e[2] * e[3] / ((x[0] - x[1]) * (x[0] - x[2]) * (x[0] - x[3])),
-                            e[0] * e[2] * e[3] / ((x[1] - x[0]) * (x[1] - x[2]) * (x[1] - x[3])),
-                            e[0] * e[1] * e[3] / ((x[2] - x[0]) * (x[2] - x[1]) * (x[2] - x[3])),
-                            e[0] * e[1] * e[2] / ((x[3] - x[0]) * (x[3] - x[1]) * (x[3] - x[2]))])
-            out = np.where(self.cubic, self.rows @ lag, out)
+            for c in set(self.c[self.cubic].tolist()):
+                x = self.x[c:c + 4]
+                e = [tc - xm for xm in x]
+                lag = np.array([e[1] * e[2] * e[3] / ((x[0] - x[1]) * (x[0] - x[2]) * (x[0] - x[3])),
+                                e[0] * e[2] * e[3] / ((x[1] - x[0]) * (x[1] - x[2]) * (x[1] - x[3])),
+                                e[0] * e[1] * e[3] / ((x[2] - x[0]) * (x[2] - x[1]) * (x[2] - x[3])),
+                                e[0] * e[1] * e[2] / ((x[3] - x[0]) * (x[3] - x[1]) * (x[3] - x[2]))])
+                use = self.cubic & (self.c == c)
+                out[use] = self.rows[use, c:c + 4] @ lag
         return np.where(self.hold, a, out)
 
 
@@ -596,7 +610,7 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
         while window.t.size < max(i + 4, 4) and window.pull():  # the rows after the interval: its cubic
             pass
         if last[0] is None or last[0].key != (float(window.t[i]), min(i + 4, window.t.size) - i):
-            last[0] = Interval(window, i, bank.stepping)
+            last[0] = Interval(window, i, bank.stepping, bank.fed)
         return last[0](t)
 
     def fn(t, z):
