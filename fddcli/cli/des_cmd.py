@@ -73,7 +73,7 @@ def run(
     from .output import options
 
     with options():
-        auto, dead = evolve(model, events, output or "-", integrator=integrator, dt=dt, fmt=fmt,
+        auto, dead = evolve(model, events, "-" if output is None else output, integrator=integrator, dt=dt, fmt=fmt,
                             chunk_rows=chunk_rows, follow=follow)
     _warn_stale(auto, model)
     if dead is not None:
@@ -236,7 +236,7 @@ def observability(
         from ..data.sidecar import write_sidecar
 
         write = output is not None or not (summary or as_json)
-        doc = fo(state, (output or "-") if write else False, options=opts)
+        doc = fo(state, ("-" if output is None else output) if write else False, options=opts)
     if as_json:
         _json(doc)
     elif summary:

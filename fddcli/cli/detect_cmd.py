@@ -45,7 +45,7 @@ def detect(
                          scheduler, as_json)
     write_csv = output is not None or not as_json
     with options():
-        res = run_monitor(monitor, data[0], (output or "-") if write_csv else False, **fields)
+        res = run_monitor(monitor, data[0], ("-" if output is None else output) if write_csv else False, **fields)
     ignored = res.ignored if isinstance(res.ignored, list) else []
     if ignored:
         warn(f"ignored {len(ignored)} column{'s' * (len(ignored) != 1)} the monitor was not fitted on: "

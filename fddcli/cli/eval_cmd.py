@@ -45,7 +45,7 @@ def register(app: typer.Typer) -> None:
 
             return run_fleet(EvalOptions(rules, opts), data, output, True, workers, scheduler, as_json)
         write = bool(output) or not as_json
-        res = evaluate(rules, data[0], (output or "-") if write else False, options=opts)
+        res = evaluate(rules, data[0], ("-" if output is None else output) if write else False, options=opts)
         n = res.samples
         if res.no_rule_fired and res.semantics == "fuzzylite":
             warn(f"an output is undefined (nan) in {res.no_rule_fired} of {n} samples "
