@@ -32,11 +32,6 @@ def specs_dir() -> Path:
     return _folder("specs", "_specs")
 
 
-def data_dir() -> Path:
-    """The folder of the shipped data files."""
-    return _folder("data", "_data")
-
-
 def man_dir() -> Path:
     """The man-page tree (``man1``, ``man5``, ``man7``): the checkout's ``man/`` or ``PREFIX/share/man``."""
     checkout = _CHECKOUT / "man"

@@ -116,12 +116,6 @@ def _ambiguous(training: ExtractionTraining) -> tuple[tuple[str, ...], ...]:
     return tuple(tuple(f for f in places if f in g) for g in groups if sum(f in places for f in g) > 1)
 
 
-def _kmeans(training: ExtractionTraining, groups=()):
-    from ..diagnose.extract import extract_kmeans as _extract
-
-    return _extract(training.plant, training.data, training.options, groups)
-
-
 def extract_kmeans(training: ExtractionTraining, output: str, diagnoser: str | None = None) -> Extraction:
     """Extract rules by k-means (``fdd extract kmeans``, 5.2.4.3.2, 6.3.2.1) from a simulated training,
     write the rule spec to ``output`` and the diagnoser spec beside it, and run it on its training runs.

@@ -411,8 +411,6 @@ def _sep_of(header: str, found: str, fmt: str | None) -> str:
 
 
 def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_empty_cells, follow, first_row=2):
-    import numpy as np
-
     blocks = line_blocks(stream, follow)
     header, rest = _text_header(blocks, name)
     sep = _sep_of(header, found, fmt)

@@ -119,14 +119,6 @@ def embed_parquet_metadata(path: str, text: str) -> None:
         pl.scan_parquet(path).sink_parquet(fh, metadata={PARQUET_KEY: text})
 
 
-def parquet_sidecar(path: str) -> dict | None:
-    """The sidecar stored in a Parquet file's key-value metadata, or ``None``."""
-    import polars as pl
-
-    meta = pl.read_parquet_metadata(path)
-    return json.loads(meta[PARQUET_KEY]) if PARQUET_KEY in meta else None
-
-
 def _version_tuple(text: str) -> tuple[int, ...]:
     """The leading release numbers of a version ('0.2.0rc1' -> (0, 2, 0))."""
     m = re.match(r"\d+(?:\.\d+)*", text)

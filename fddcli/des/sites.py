@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError, UsageError
+from ..errors import DataError
 from .automaton import Automaton
 from .diagnoser import explore
 from .problem import Problem

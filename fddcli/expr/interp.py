@@ -14,7 +14,7 @@ import operator
 from typing import Callable, Mapping
 
 from .functions import FUNCTIONS
-from .nodes import Binary, Call, ExprError, Name, Node, Num, Unary, children
+from .nodes import Call, ExprError, Name, Node, Num, Unary, children
 
 _CMPS = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b,
          ">=": lambda a, b: a >= b, "==": lambda a, b: a == b, "!=": lambda a, b: a != b}

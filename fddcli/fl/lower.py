@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import Issue, Span, SpecError
 from ..rules.fll import TERMS
-from ..rules.fltree import FlOp, FlProp
+from ..rules.fltree import FlProp
 from .ops import HEDGE_CODE, MONOTONIC, SNORM_CODE, TAKAGI_SUGENO, TERM_CODE, TNORM_CODE
 
 #: activation method -> code; Threshold comparators -> code

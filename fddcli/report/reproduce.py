@@ -11,7 +11,6 @@ minutes; ``--quick`` skips them (tests run the quick ones only).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable
 
 import numpy as np

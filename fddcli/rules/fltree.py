@@ -240,9 +240,3 @@ def format_fl_prop(p: FlProp) -> str:
     return " ".join(words)
 
 
-def format_fl_rule(rule: FlRule, weight_text: Callable[[float], str]) -> str:
-    """fuzzylite text of a rule (``with W`` only when the weight is not 1)."""
-    text = f"if {format_fl_node(rule.antecedent)} then " + " and ".join(format_fl_prop(q) for q in rule.consequent)
-    if rule.weight != 1.0:
-        text += f" with {weight_text(rule.weight)}"
-    return text

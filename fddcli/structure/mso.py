@@ -55,10 +55,6 @@ def _plus(cols: Sequence[Sequence[int]]) -> list[int]:
     return sorted(over)
 
 
-def _redundancy(cols: Sequence[Sequence[int]]) -> int:
-    return len(cols) - len({c for cs in cols for c in cs})
-
-
 def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS, compiled: bool | None = None
              ) -> list[tuple[int, ...]]:
     """Every MSO set of a structure, each a sorted tuple of equation indices, in sorted order.
