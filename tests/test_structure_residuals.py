@@ -392,6 +392,35 @@ def test_the_helicopter_runs_a_small_selection_of_its_19188_sets():
             [(r.name, r.peak / r.threshold) for r in rep.residuals]
 
 
+_MOTOR: list = []
+
+
+def _motor_bank():
+    """The induction motor's default bank, built once for the tests that run it."""
+    if not _MOTOR:
+        _MOTOR.append(residual_bank(_plant("induction_motor")[0]))
+    return _MOTOR[0]
+
+
+def test_a_healthy_step_of_the_motor_supply_alarms_nothing():
+    """The supply steps 200 -> 160 V and 60 -> 50 Hz at a sample (row 304, the supply angle at 0.8 pi) of a
+    healthy start-up. MSO3135 reads the phase voltages, which jump with V there: the cubic through the two
+    rows after the step read 10x its threshold into the intervals before it (the voltage_drop scenario);
+    their values as the voltages would have gone on (Bank.continued) alarm nothing (0.55 of it)."""
+    from fddcli.spec.plant import Scenario
+    from fddcli.structure.residuals import stream_bank
+
+    bank, _ = _motor_bank()
+    _, plant = _plant("induction_motor")
+    at = 304 * plant.dt_sample
+    supply = Scenario(inputs={"V": {"steps": [[0, 200], [at, 160]]}, "f": {"steps": [[0, 60], [at, 50]]}})
+    _, _, tr, table = _table("induction_motor", supply, t_eval=np.arange(345) * plant.dt_sample)
+    out = []
+    stream_bank(bank, float(tr.t[-1]), iter([table]), "x", False, out.append)
+    peak = np.abs(np.vstack(out)[:, 1:]).max(axis=0) / bank.threshold
+    assert peak.max() < 1.0 and peak[1] > 0.1  # MSO3135 sees the start-up, not the step
+
+
 def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faults():
     """The motor starts from standstill. The default selection takes, per signature, a generator that
     computes its unknowns at the operating point and whose solve steps have a constant Jacobian
@@ -408,7 +437,7 @@ def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faul
     from fddcli.structure.residuals import stream_bank, varying_unknowns
 
     path, plant = _plant("induction_motor")
-    bank, s = residual_bank(path)
+    bank, s = _motor_bank()
     assert bank.names == ("r.MSO2401", "r.MSO3135", "r.MSO3290") and bank.starts()
     assert [p.faults for p in bank.plans] == [("Tdamp",), ("xM", "Rs", "xLS"), ("xM",)]
     assert [p.residual for p in bank.plans] == ["out:speed", "out:ia", "out:torque"]

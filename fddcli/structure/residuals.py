@@ -369,6 +369,43 @@ class Bank:
                 else:
                     raise SolveFailed(b.names, float(np.atleast_1d(t)[0]))
 
+    def continued(self, before: np.ndarray, after: np.ndarray, y: np.ndarray, which: np.ndarray) -> np.ndarray:
+        """The measured outputs ``which`` as they would have gone on with the inputs ``before`` a step, at the
+        rows after it (inputs ``after`` (m, R), their values ``y`` (k, R)).
+
+        Such an output reads an input (a phase voltage V cos θ), so it jumps with it where the simulator
+        stepped the input, a sample time; the interval before the step needs its values from before the
+        step, on both sides of that sample. At each row the plant's states are fitted to the outputs by
+        least squares (Gauss-Newton from the initial state, the minimum-norm step: states the outputs do not
+        read stay), y = h(x, u), and h(x, u_before) is read; a row it does not fit keeps its values. The fit
+        is unique where the outputs determine the states they read (the three phase voltages the angle θ);
+        where they do not, the minimum-norm fit is taken as it comes (not detected).
+        """
+        plant = self.plant
+        plant_rows = plant.measured_index[which]
+        out = y.copy()
+        x = np.asarray(plant.x0, dtype=np.float64).copy()
+        h = 1e-6 * np.maximum(1.0, np.abs(x))
+        n = x.size
+        with np.errstate(all="ignore"):
+            for j in range(after.shape[1]):
+                u = after[:, j]
+                for _ in range(NEWTON_STEPS):
+                    X = np.concatenate([x[:, None], x[:, None] + np.diag(h), x[:, None] - np.diag(h)], axis=1)
+                    Y = plant.output(0.0, X, np.repeat(u[:, None], 2 * n + 1, axis=1), plant.params)[plant_rows]
+                    g = Y[:, 0] - y[:, j]
+                    J = (Y[:, 1:n + 1] - Y[:, n + 1:]) / (2 * h)
+                    dx = np.linalg.lstsq(J, g, rcond=None)[0]
+                    if not np.all(np.isfinite(dx)):
+                        break
+                    x = x - dx
+                    if np.all(np.abs(dx) <= 1e-10 * (1.0 + np.abs(x))):
+                        break
+                fit = plant.output(0.0, x[:, None], u[:, None], plant.params)[plant_rows, 0]
+                if np.all(np.abs(fit - y[:, j]) <= 1e-6 * (1.0 + np.abs(y[:, j])) + 1e-3 * np.abs(y).max()):
+                    out[:, j] = plant.output(0.0, x[:, None], before[:, None], plant.params)[plant_rows, 0]
+        return out
+
     def _variables(self, known) -> np.ndarray:
         """The variables, (variables,) for known (k,) or (variables, B) for known (k, B), knowns set."""
         v = self._v0.copy() if known.ndim == 1 else np.repeat(self._v0[:, None], known.shape[1], axis=1)
@@ -525,9 +562,15 @@ class Interval:
       last four rows at the ends of the data; Lagrange), whose error is O(h⁴) against the O(h²) of
       the chord: a 60 Hz current sampled ten times a period is read to 0.4 % of its amplitude
       instead of 5 %, at its peaks too, where the chord cuts off most.
+
+    An output that reads an input (``fed``) jumps with it, at the sample where an input steps: in the
+    two intervals before that sample its rows from the step on are those the output would have had
+    without the step (``continued``, :meth:`Bank.continued`), so its cubic reads one smooth signal (the
+    cubic through the jump of a phase voltage read part of it into the intervals before, and the motor's
+    current generator alarmed 10x on a healthy voltage step).
     """
 
-    def __init__(self, window, i: int, stepping: np.ndarray, fed: np.ndarray):
+    def __init__(self, window, i: int, stepping: np.ndarray, fed: np.ndarray, continued=None):
         ts = window.t
         lo, hi = max(i - 3, 0), min(i + 4, ts.size)
         rows = np.concatenate([window.u[:, lo:hi], window.y[:, lo:hi]])
@@ -545,8 +588,17 @@ class Interval:
             c0 = min(max(k - 1, 0), m - 4)  # the first of the cubic's four rows
             self.c = np.full(rows.shape[0], c0)
             self.cubic = step[:, c0:c0 + 3].sum(axis=1) <= step[:, k]  # no step next to it
-            out = np.arange(rows.shape[0]) >= window.u.shape[0]  # the outputs
-            moved = step[:window.u.shape[0]].any(axis=0)  # an input steps at that increment
+            nu = window.u.shape[0]
+            out = np.arange(rows.shape[0]) >= nu  # the outputs
+            moved = step[:nu].any(axis=0)  # an input steps at that increment
+            ahead = [p for p in (k + 1, k + 2) if p < m and moved[p - 1]]  # the first row after a step
+            if ahead and continued is not None and (out & fed).any():
+                # an output through the input jumps with it: its rows after the step by the model before it
+                p, jump = ahead[0], out & fed
+                rows = rows.copy()
+                rows[jump, p:] = continued(rows[:nu, p - 1], rows[:nu, p:], rows[jump, p:], jump[nu:])
+                self.a, self.b = rows[:, k], rows[:, k + 1]
+                self.cubic[jump], self.hold[jump] = True, False
             if moved[k]:  # at row i + 1: an output of the states from rows i - 2 to i + 1, its side of the kink
                 use = out & ~fed & (k >= 2)
                 self.c[use] = k - 2
@@ -610,7 +662,7 @@ def stream_bank(bank: Bank, t_end: float, chunks, file: str, raw: bool, write, b
         while window.t.size < max(i + 4, 4) and window.pull():  # the rows after the interval: its cubic
             pass
         if last[0] is None or last[0].key != (float(window.t[i]), min(i + 4, window.t.size) - i):
-            last[0] = Interval(window, i, bank.stepping, bank.fed)
+            last[0] = Interval(window, i, bank.stepping, bank.fed, bank.continued)
         return last[0](t)
 
     def fn(t, z):
