@@ -107,7 +107,7 @@ def residuals(
         return run_fleet(ResidualsOptions(spec, tuple(settings.items()), fmt, chunk_rows), data, output, True,
                          workers, scheduler)
     with options():
-        run = residuals_of(spec, data[0], output or "-", fmt=fmt, chunk_rows=chunk_rows, **settings)
+        run = residuals_of(spec, data[0], "-" if output is None else output, fmt=fmt, chunk_rows=chunk_rows, **settings)
     _report(run, spec, output, method, raw)
 
 

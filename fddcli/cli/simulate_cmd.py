@@ -53,10 +53,10 @@ def simulate_cmd(
         bar = progress()
         with bar:
             task = bar.add_task(f"simulating {plant.name}/{scenario}", total=1.0)
-            api.simulate(plant, scenario, output or "-", **kw,
+            api.simulate(plant, scenario, "-" if output is None else output, **kw,
                          progress=lambda t, end: bar.update(task, completed=t / end if end else 1.0))
     else:
-        api.simulate(plant, scenario, output or "-", **kw)  # written a block at a time
+        api.simulate(plant, scenario, "-" if output is None else output, **kw)  # written a block at a time
     write_sidecar(output, "simulation", command="simulate", spec=spec, seed=seed, scenario=scenario)
 
 
