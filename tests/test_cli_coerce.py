@@ -7,7 +7,9 @@ import pytest
 import typer
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from typer._coercion import build_runtime_param, resolve_type_descriptor
+
+pytest.importorskip("typer._coercion", reason="typer's pydantic coercion (fddcli.cli.coerce patches it) is newer")
+from typer._coercion import build_runtime_param, resolve_type_descriptor  # noqa: E402
 from typer.models import OptionInfo
 
 from fddcli.cli.coerce import UNDECIDED, PlainParam, plain_value

@@ -226,12 +226,15 @@ def _click_command():
     hundreds of times; it is rebuilt when :func:`load_commands` registered more."""
     global _CLICK, _CLICK_MODULES
     if _CLICK is None or _CLICK_MODULES != len(_LOADED):
-        from .coerce import plain_coercion
         from .examples import attach_examples
 
         _CLICK = typer.main.get_command(app)
         _CLICK_MODULES = len(_LOADED)
         attach_examples(_CLICK)
+        try:
+            from .coerce import plain_coercion
+        except ImportError:  # an older typer (the 0.12 floor) has no typer._coercion: it converts values its own way
+            return _CLICK
         plain_coercion()  # no pydantic adapter for a plain value (fddcli.cli.coerce)
     return _CLICK
 
