@@ -94,10 +94,10 @@ def _param_names(spec: PlantSpec) -> tuple[str, ...]:
 
 def build(spec: PlantSpec, smap: SourceMap) -> Plant:
     """Check ``spec`` (:func:`check_plant`, every issue collected) and lower it (:func:`lower_plant`)."""
-    issues = check_plant(spec, smap)
+    issues, plant = _check(spec, smap)
     if issues:
         raise SpecError(issues)
-    return lower_plant(spec)
+    return plant if plant is not None else lower_plant(spec)
 
 
 def check_plant(spec: PlantSpec, smap: SourceMap) -> list[Issue]:
@@ -106,13 +106,19 @@ def check_plant(spec: PlantSpec, smap: SourceMap) -> list[Issue]:
     An ``initial: equilibrium`` plant is lowered once its spec has no other
     issue, to look for the equilibrium (E613).
     """
+    return _check(spec, smap)[0]
+
+
+def _check(spec: PlantSpec, smap: SourceMap) -> tuple[list[Issue], Plant | None]:
+    """:func:`check_plant`'s issues, and the plant it lowered to find the equilibrium (else None),
+    started there: :func:`build` returns it rather than lowering and solving a second time."""
     issues = IssueList()
     _names_ok(spec, smap, issues)
     if spec.type == "network":
         from .network_build import check_network
 
         check_network(spec, smap, issues)
-        return issues.issues
+        return issues.issues, None
     states, inputs = tuple(spec.states), tuple(spec.inputs)
     if not states:
         issues.add("E612", "a plant needs at least one state in 'states'", smap.span(()))
@@ -130,10 +136,16 @@ def check_plant(spec: PlantSpec, smap: SourceMap) -> list[Issue]:
     check_scenarios(spec, smap, issues, inputs, outputs, states, {c.input for c in loops})
     if spec.solver.rtol <= 0 or spec.solver.atol <= 0:
         issues.add("E204", "solver tolerances must be positive", smap.span(("solver",)))
-    if not issues.issues and spec.initial == "equilibrium" and _plant(spec).equilibrium() is None:
+    if issues.issues or spec.initial != "equilibrium":
+        return issues.issues, None
+    plant = _plant(spec)
+    x0 = plant.equilibrium()
+    if x0 is None:
         issues.add("E613", "no equilibrium found from the declared initial state at the nominal inputs; "
                            "set 'initial: declared' or give a closer initial state", smap.span(("initial",)))
-    return issues.issues
+        return issues.issues, None
+    object.__setattr__(plant, "x0", x0)
+    return issues.issues, plant
 
 
 def lower_plant(spec: PlantSpec) -> Plant:
