@@ -10,6 +10,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from interrupt import FDD, sigint_state
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = REPO / "specs"
@@ -55,7 +56,7 @@ class _Lines:
 def _pipeline(fdd_args, header, row, out=None):
     producer = subprocess.Popen([sys.executable, "-c", PRODUCER, header, row], stdin=subprocess.PIPE,
                                 stdout=subprocess.PIPE, text=True)
-    fdd = subprocess.Popen([sys.executable, "-m", "fddcli", "-q", *fdd_args, "-", "--follow",
+    fdd = subprocess.Popen([*FDD, "-q", *fdd_args, "-", "--follow",
                             *(["-o", str(out)] if out else [])],
                            stdin=producer.stdout, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
                            cwd=REPO)
@@ -97,8 +98,12 @@ def test_each_row_is_answered_before_the_next_arrives_and_ctrl_c_exits_130(comma
         assert first.count(",") == lines[0].count(",") and all(ln.endswith("\n") for ln in lines)
         if command[0] == "diagnose":
             assert [ln.split(",")[0] for ln in lines] == ["0", "1", "2", "3", "4", "5"]
+        state = sigint_state(fdd.pid)
         fdd.send_signal(signal.SIGINT)
-        fdd.wait(timeout=60)
+        try:
+            fdd.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"fdd did not end within 60 s of its Ctrl-C; its signals then: {state}")
         rest = out.rest()
         err = fdd.stderr.read()
         assert fdd.returncode == 130, err
@@ -138,3 +143,36 @@ def test_follow_result_equals_the_batch_result(tmp_path, cli):
     rows = "\n".join(f"{k},{(k % 5) / 5},0.5" for k in range(20))
     data = f"time,G,P\n{rows}\n"
     assert cli("observability", "-", "--follow", stdin=data).out == cli("observability", "-", stdin=data).out
+
+
+# a live read of a pipe that sends its header and one row, then nothing; a thread other than the main
+# one takes the Ctrl-C (as a thread of polars, numba or BLAS may), 0.5 s into the wait
+_CTRL_C_ON_A_THREAD = textwrap.dedent("""
+    import os, signal, sys, threading, time
+    from fddcli.data.read import iter_table_chunks
+
+    r, w = os.pipe()
+    os.write(w, b"a,b\\n1,2\\n")
+    os.dup2(r, 0)
+    sys.stdin = open(0, "r", closefd=False)
+
+    def interrupt():
+        time.sleep(0.5)
+        signal.pthread_kill(threading.get_ident(), signal.SIGINT)
+    threading.Thread(target=interrupt).start()
+    start = time.monotonic()
+    try:
+        for table in iter_table_chunks("-", follow=True):
+            print("rows", table.data.shape[0], flush=True)
+    except KeyboardInterrupt:
+        print(f"interrupted after {time.monotonic() - start:.1f} s")
+""")
+
+
+def test_a_ctrl_c_taken_by_another_thread_ends_a_live_wait():
+    run = subprocess.run([sys.executable, "-c", _CTRL_C_ON_A_THREAD], capture_output=True, text=True, env=ENV,
+                         cwd=REPO, timeout=60)
+    assert run.stderr == ""
+    rows, stop = run.stdout.splitlines()
+    assert rows == "rows 1"
+    assert stop.startswith("interrupted after ") and float(stop.split()[2]) < 5.0

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
+from interrupt import with_terminal_sigint
 from test_hostile_fuzz import FLL  # the same two-rule engine the fuzzing starts from
 
 REPO = Path(__file__).resolve().parents[1]
@@ -255,7 +256,7 @@ _INTERRUPT_AT_START = textwrap.dedent("""\
 
 
 def test_ctrl_c_during_start_up_is_exit_130_without_a_traceback():
-    run = subprocess.run([sys.executable, "-c", _INTERRUPT_AT_START], capture_output=True, text=True, env=ENV,
+    run = subprocess.run([sys.executable, "-c", with_terminal_sigint(_INTERRUPT_AT_START)], capture_output=True, text=True, env=ENV,
                          cwd=REPO, timeout=300)
     assert (run.returncode, run.stdout, run.stderr) == (130, "", "interrupted\n")
 

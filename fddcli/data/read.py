@@ -335,7 +335,7 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
                     return
                 data += rest
             yield data
-    read = getattr(stream, "read1", stream.read) if follow else stream.read
+    read = _live_reader(stream) if follow else stream.read
     pending = b""
     while True:
         data = read(block)
@@ -352,6 +352,38 @@ def line_blocks(stream, follow: bool = False, block: int = BLOCK_BYTES) -> Itera
             continue
         yield pending + data[:cut + 1] if pending else data[:cut + 1]
         pending = data[cut + 1:]
+
+
+#: how long a live read waits for data before it looks at the signals that arrived (seconds)
+LIVE_WAIT = 0.2
+
+
+def _live_reader(stream):
+    """``read(n)`` for a live input (``--follow``): at most ``n`` bytes as soon as any arrive.
+
+    Waiting for a pipe's next line inside ``read()`` would hold the main thread in that system
+    call: a Ctrl-C taken by one of the threads polars, numba or BLAS started sets Python's flag
+    but never wakes it, and fdd would wait for the producer. So, once the stream's buffer is
+    empty, the wait is ``select()`` in ``LIVE_WAIT`` slices, after each of which Python runs the
+    signal handlers that are due (a Ctrl-C ends the run with exit 130 at once).
+    """
+    read = getattr(stream, "read1", stream.read)
+    if not isinstance(stream, io.BufferedReader) or sys.platform == "win32":
+        return read
+    import select
+
+    fd = stream.fileno()
+    drained = False  # the buffer may hold the bytes the format was sniffed from
+
+    def live(n: int) -> bytes:
+        nonlocal drained
+        if drained:
+            while not select.select([fd], [], [], LIVE_WAIT)[0]:
+                pass
+        data = read(n)
+        drained = len(data) < n  # read1 returned all it held: the next bytes come from the pipe
+        return data
+    return live
 
 
 def _text_header(blocks: Iterator[bytes], name: str) -> tuple[str, bytes]:
