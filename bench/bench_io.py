@@ -7,8 +7,9 @@ Prints, in one run:
   a CSV of ROWS rows, each in a subprocess (start-up, parsing, kernel, writing), in rows/s;
   beside each, the floor: polars reading the same file and writing a CSV of the same shape as
   fdd's output, in this process, and the ratio fdd / floor (the issue's goal: within 2x);
-* beside each, the same command run a second time in one process (start-up excluded: imports and
-  numba's cached kernels), against the same floor: what is left once start-up is cut;
+* beside each, the same command run again in one process (start-up excluded: imports and numba's
+  cached kernels; the best of three runs after the first), against the same floor: what is left
+  once start-up is cut;
 * the same three commands on Parquet in and out (the formats' cost beside CSV);
 * peak RSS of ``fdd observability`` (10 places), ``fdd eval`` and ``fdd detect`` at each of MEM_ROWS rows
   (the goal: flat in the input length, under 300 MB), and the same runs against the floor of the
@@ -94,13 +95,16 @@ def run_fdd(args: list[str], tree: Path = REPO) -> tuple[float, float, float]:
 
 #: runs one fdd command twice in one process and prints the second run's wall and CPU seconds (every
 #: thread): the command without start-up (imports, numba's cached kernels), what a warm worker pays
-_WARM_PROBE = ("import os, sys, time; from fddcli.cli.app import main; args = sys.argv[1:]; main(args); "
-               "w, c = time.perf_counter(), time.process_time(); main(args); "
-               "sys.stderr.write('\\nfdd-warm %r %r\\n' % (time.perf_counter() - w, time.process_time() - c))")
+_WARM_PROBE = ("import os, sys, time; from fddcli.cli.app import main; args = sys.argv[1:]; main(args); runs = []\n"
+               "for _ in range(3):\n"
+               "    w, c = time.perf_counter(), time.process_time(); main(args)\n"
+               "    runs.append((time.perf_counter() - w, time.process_time() - c))\n"
+               "sys.stderr.write('\\nfdd-warm %r %r\\n' % min(runs))")
 
 
 def run_warm(args: list[str], tree: Path = REPO) -> tuple[float, float]:
-    """(wall, CPU seconds) of an fdd command run in a process that has run it once already."""
+    """(wall, CPU seconds) of an fdd command run in a process that has run it once already: the best
+    of three such runs (a single one varies by up to 2x with what the first run left in memory)."""
     proc = subprocess.run([sys.executable, "-c", _WARM_PROBE, "-q", *args], env={**ENV, "PYTHONPATH": str(tree)},
                           cwd=tree,
                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

@@ -25,8 +25,12 @@ from ..errors import DataError, UsageError, no_such_file
 from ..files import input_problem
 from .formats import format_of, is_text, separator, sniff
 
-#: bytes of text parsed at a time (whole lines; a block is one chunk's worth of rows or more)
+#: bytes of text read at a time (whole lines; a block is one chunk's worth of rows or more)
 BLOCK_BYTES = 1 << 21
+#: bytes of text polars parses at once, blocks joined (not when following): it parses 8 MiB in 0.6x
+#: the time per byte of 2 MiB (its threads get enough lines each), so 1 M rows of 11 columns (200 MB)
+#: are read in 0.47 s instead of 0.78 s. A group it refuses is parsed block by block, as before.
+PARSE_BYTES = 1 << 23
 
 #: bytes a process reads with the exact parser while polars is not loaded (:func:`_small`): the same
 #: numbers, and a command over a small file (up to about 50,000 cells, 0.05 s) does not pay polars'
@@ -450,31 +454,40 @@ def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_em
     n = len(cols)
     row = first_row
 
-    def _all():
-        if rest:
-            yield rest
-        yield from blocks
-
-    any_rows = False
-    for block in _all():
-        if isinstance(block, Overlong):
-            raise block.error(name, row, n, sep)
+    def parsed(block: bytes, row: int):
+        """(data, file rows or None, lines) of one block of whole lines."""
         fast = None if _small(block) else parse_fast(block, n, allow_nonfinite, sep)
         if fast is not None:
-            data, rows = fast, None
-            nlines = fast.shape[0]
-        else:
-            lines = _decode(block, name, row).split("\n")
-            if lines and lines[-1] == "":
-                lines.pop()
-            nlines = len(lines)
-            data, rows = parse_plain(lines, n, allow_nonfinite, sep), None
-            if data is None:
-                data, rows = parse_rows(lines, cols, name, row, allow_nonfinite, allow_empty_cells, sep)
-                if rows.size and rows[-1] - rows[0] == rows.size - 1:
-                    rows = None if rows[0] == row else rows
-        first = row
-        row += nlines
+            return fast, None, fast.shape[0]
+        lines = _decode(block, name, row).split("\n")
+        if lines and lines[-1] == "":
+            lines.pop()
+        data, rows = parse_plain(lines, n, allow_nonfinite, sep), None
+        if data is None:
+            data, rows = parse_rows(lines, cols, name, row, allow_nonfinite, allow_empty_cells, sep)
+            if rows.size and rows[-1] - rows[0] == rows.size - 1:
+                rows = None if rows[0] == row else rows
+        return data, rows, len(lines)
+
+    def parts():
+        """(first file row, data, file rows or None) of each block, or of blocks joined for polars."""
+        nonlocal row
+        for group in _joined(itertools.chain([rest] if rest else [], blocks), 1 if follow else PARSE_BYTES):
+            if isinstance(group, Overlong):
+                raise group.error(name, row, n, sep)
+            joined = b"".join(group) if len(group) > 1 else None
+            fast = None if joined is None or _small(joined) else parse_fast(joined, n, allow_nonfinite, sep)
+            if fast is not None:
+                yield row, fast, None
+                row += fast.shape[0]
+                continue
+            for block in group:  # each block on its own: the rows before a bad one are handed on first
+                data, rows, nlines = parsed(block, row)
+                yield row, data, rows
+                row += nlines
+
+    any_rows = False
+    for first, data, rows in parts():
         if not data.shape[0]:
             continue
         any_rows = True
@@ -487,6 +500,25 @@ def _text_chunks(name, stream, found, fmt, chunk_rows, allow_nonfinite, allow_em
                 yield Table(cols, part, name, int(r[0]), r)
     if not any_rows:
         raise DataError("the file has a header but no data rows", name, 1)
+
+
+def _joined(blocks, size: int):
+    """Lists of consecutive blocks of at least ``size`` bytes in all (the last may be less); an
+    :class:`Overlong` comes alone, after the blocks before it."""
+    group, have = [], 0
+    for b in blocks:
+        if isinstance(b, Overlong):
+            if group:
+                yield group
+            yield b
+            return
+        group.append(b)
+        have += len(b)
+        if have >= size:
+            yield group
+            group, have = [], 0
+    if group:
+        yield group
 
 
 def _binary_chunks(name, stream, found, chunk_rows, allow_nonfinite, allow_empty_cells):
