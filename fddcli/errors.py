@@ -170,6 +170,13 @@ class OptionError(UsageError):
         super().__init__(message)
 
 
+def at_least_one(options, *names: str) -> None:
+    """UsageError naming the first of ``names`` whose value on ``options`` is below 1."""
+    for name in names:
+        if getattr(options, name) < 1:
+            raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(options, name)}'", name))
+
+
 class SpecError(FddError, ValueError):
     """One or more issues in a spec (exit 3); renders one line per issue."""
 

@@ -71,10 +71,11 @@ def test_des_run_streamed_in_chunks_is_the_in_memory_run(tmp_path):
     events.write_text("time,alpha,beta,sigma\n" + "".join(f"{k},{a},{b},{c}\n" for k, (a, b, c) in enumerate(mu)))
     whole = fdd.evolve(ACT, str(events))
     out = tmp_path / "st.csv"
-    auto, dead = fdd.evolve(ACT, str(events), str(out), chunk_rows=3)
+    done = fdd.evolve(ACT, str(events), str(out), chunk_rows=3)
+    auto = done.model
     assert whole.columns == ("step", "time", "G", "P") and whole.data.shape == (12, 4)
     np.testing.assert_array_equal(np.loadtxt(out, delimiter=",", skiprows=1), whole.data)
-    assert auto.name == whole.model.name and dead is None and len(whole.dead) == 0
+    assert auto.name == whole.model.name and done.dead is None and len(whole.dead) == 0
     # the state carried across chunks is eq 4-1's recurrence: row k + 1 = max-min of row k with F(e_k)
     from fddcli.des.evolve import step
 

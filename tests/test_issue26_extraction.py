@@ -110,8 +110,7 @@ def test_the_extraction_api_gives_what_the_command_prints(cli, tmp_path):
     spec = str(SPECS / "dc_motor.yaml")
     r = cli("extract", "kmeans", spec, *argv, "-o", tmp_path / "a.yaml", "--json")
     assert r.code == 0, r.err
-    options = ExtractOptions(centres="4", restarts=1, sequence=5)
-    out = extract_kmeans(extraction_training(spec, options), str(tmp_path / "b.yaml"))
+    out = extract_kmeans(spec, str(tmp_path / "b.yaml"), centres="4", restarts=1, sequence=5)
     doc = json.loads(r.out)
     mine = out.to_dict()
     for key in ("rules_file", "diagnoser_file"):
@@ -127,7 +126,7 @@ def test_the_extraction_api_gives_what_the_command_prints(cli, tmp_path):
 
     model = load_spec(str(tmp_path / "b_diagnoser.yaml"), ("diagnoser",)).model
     noise = out_noise = extraction_training(spec, ExtractOptions(centres="4", restarts=1, sequence=5,
-                                                                 scenarios=("i_bias=1",))).data.noise
+                                                                 scenarios=("i_bias=1",))).noise
     assert noise is not None and out_noise.shape == (3,)
     for src, n in zip(model.sources, noise):
         assert model.detector.residuals[src.name].threshold >= 2 * n / src.nominal * (1 - 1e-9)

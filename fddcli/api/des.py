@@ -4,12 +4,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Mapping, Sequence
 
-from ..errors import DataError, Named, OptionError, UsageError
+from ..errors import DataError, Named, OptionError, UsageError, at_least_one
 from ..data import Table
-from ..des.evolve import at_least_one
 from ..des.observability import LEVELS, AlphaBetaOptions, ObservabilityOptions, levels
 from ..des.results import Abstraction, AlphaBeta, GammaDelta, Observability, Verdict
-from ..des.run import EvolveOptions
+from ..des.run import EvolveOptions, EvolveRun
 from ..resources import spec_path
 from .common import is_loaded, options_of, table_chunks
 
@@ -51,14 +50,15 @@ def load_model(path, faults: Sequence[str] | None = None, unobservable: Sequence
     return auto
 
 
-def evolve(model, events, output=None, *, options: EvolveOptions | None = None, **fields):
+def evolve(model, events, output=None, *, options: EvolveOptions | None = None, **fields) -> Evolution | EvolveRun:
     """Run a model over an event sequence (``fdd des run``): the state after each event.
 
     ``events`` is a CSV path (or '-'): an 'event' column of names, or one membership column per event
     (and optionally 'time'). ``options``: an :class:`~fddcli.des.run.EvolveOptions`, or its fields as
     keywords. Without ``output``, the whole run as one block, an :class:`Evolution` ('step', ('time',)
     and one column per place; row 0 is q0); with ``output`` (a path, '-', ``False`` for nothing) the rows
-    are written chunk by chunk, and it returns the model and the first step from which every place is 0.
+    are written chunk by chunk, and it returns an :class:`~fddcli.des.run.EvolveRun` (the model and the first
+    step from which every place is 0).
     """
     from ..des.run import iter_events, read_events, run_events
 
@@ -66,7 +66,7 @@ def evolve(model, events, output=None, *, options: EvolveOptions | None = None, 
     auto, whole = load_model(model), output is None
     chunks = [read_events(str(events), auto)] if whole else iter_events(str(events), auto, opts.chunk_rows, opts.follow)
     cols, kept, dead = run_events(auto, chunks, False if whole else output, opts, keep=whole)
-    return Evolution(tuple(cols), kept[0], str(events), model=auto, dead=kept[1]) if whole else (auto, dead)
+    return Evolution(tuple(cols), kept[0], str(events), model=auto, dead=kept[1]) if whole else EvolveRun(auto, dead)
 
 
 def abstract(model, rebuild: bool = False, method: str = "simulated", write: bool = False) -> Abstraction:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from typing import Callable, Sequence
 
 # re-exported: fdd diagnose's options and the gate of a replay job (``--fail-on/--max-degree``), a stdlib-only leaf
@@ -53,20 +52,6 @@ def diagnose(diagnoser, data, output=None, *, options=None, cache: LoadCache | N
     return (runner or diagnose_stream)(diag, data, output, options)
 
 
-@dataclass(frozen=True, eq=False)
-class ExtractionTraining:
-    """The simulated training of an extraction: the plant, the settings and the residuals of each fault type."""
-
-    plant: "Plant"  # noqa: F821 (fddcli.plants.model.Plant)
-    options: "ExtractOptions"  # noqa: F821 (fddcli.diagnose.extract.ExtractOptions)
-    data: "TrainingSet"  # noqa: F821 (fddcli.diagnose.extract.TrainingSet)
-    spec: str | None = None  # the plant spec's path, for its structural isolability
-
-    @property
-    def types(self) -> tuple:
-        return self.data.types
-
-
 def extraction_types(plant, options) -> tuple:
     """The fault types an extraction trains on (``--scenarios``, ``--faults``, ``--ramp`` of an
     :class:`~fddcli.diagnose.extract.ExtractOptions`), the healthy one first."""
@@ -78,74 +63,95 @@ def extraction_types(plant, options) -> tuple:
                                             list(options.faults) if options.faults else None), options.ramp))
 
 
-def extraction_training(plant, options=None, progress: Callable | None = None, types: Sequence | None = None,
-                        spec: str | None = None) -> ExtractionTraining:
+def extraction_training(plant, options=None, progress: Callable | None = None):
     """Simulate the training of ``fdd extract``: the fault model vs the healthy model for each fault type
-    (Figure 6.9), and ``options.noise_runs`` healthy noisy runs of the base scenario.
+    (Figure 6.9), and ``options.noise_runs`` healthy noisy runs of the base scenario; a
+    :class:`~fddcli.diagnose.extract.TrainingSet`.
 
-    ``progress(i, n, name)`` before each training simulation; ``types``: from :func:`extraction_types`;
-    ``spec``: the plant spec's path when ``plant`` is a loaded plant (default: ``plant`` itself when a path);
-    ``options``: an :class:`~fddcli.diagnose.extract.ExtractOptions` (None: the command's defaults).
+    ``options``: an :class:`~fddcli.diagnose.extract.ExtractOptions` (None: the command's defaults);
+    ``progress(i, n, name)`` before each training simulation.
     """
     from ..diagnose.extract import ExtractOptions, training_set
     from .plants import load_plant
 
     options = options or ExtractOptions()
-    spec = spec if spec is not None else (str(plant) if isinstance(plant, (str, os.PathLike)) else None)
     plant = load_plant(plant)
-    types = list(types) if types is not None else list(extraction_types(plant, options))
     seeds = tuple(10000 + options.noise_runs * options.seed + i for i in range(options.noise_runs))
-    data = training_set(plant, types, options.base, options.start, progress=progress, noise_seeds=seeds)
-    return ExtractionTraining(plant, options, data, spec)
+    return training_set(plant, list(extraction_types(plant, options)), options.base, options.start,
+                        progress=progress, noise_seeds=seeds)
 
 
-def _ambiguous(training: ExtractionTraining) -> tuple[tuple[str, ...], ...]:
+def _ambiguous(plant, data, spec: str | None) -> tuple[tuple[str, ...], ...]:
     """The groups of two or more trained faults in one structural ambiguity group of the plant
-    (:func:`fddcli.api.structure.isolability`), in the plant's fault order; none when the spec has
-    no structural model."""
+    (:func:`fddcli.api.structure.isolability`), in the plant's fault order; none when there is no plant
+    spec ``spec`` or it has no structural model."""
     from ..errors import FddError
     from .structure import isolability
 
-    if training.spec is None:
+    if spec is None:
         return ()
-    places = [f for f in training.plant.faults if any(ft.size(f) for ft in training.types)]
+    places = [f for f in plant.faults if any(ft.size(f) for ft in data.types)]
     try:
-        groups = isolability(training.spec).ambiguity_groups
+        groups = isolability(spec).ambiguity_groups
     except (FddError, ValueError, KeyError):
         return ()
     return tuple(tuple(f for f in places if f in g) for g in groups if sum(f in places for f in g) > 1)
 
 
-def extract_kmeans(training: ExtractionTraining, output: str, diagnoser: str | None = None) -> Extraction:
-    """Extract rules by k-means (``fdd extract kmeans``, 5.2.4.3.2, 6.3.2.1) from a simulated training,
-    write the rule spec to ``output`` and the diagnoser spec beside it, and run it on its training runs.
+def _kmeans(plant, options, fields: dict, spec, progress):
+    """The k-means extraction both methods start from: the loaded plant, the options, the training set,
+    the structural ambiguity groups and the extracted rules."""
+    from ..diagnose.extract import ExtractOptions, extract_kmeans as kmeans
+    from .plants import load_plant
 
+    options = options_of(ExtractOptions, options, fields)
+    spec = spec if spec is not None else (None if is_loaded(plant) else os.fspath(plant))
+    plant = load_plant(plant)
+    data = extraction_training(plant, options, progress)
+    groups = _ambiguous(plant, data, spec)
+    return options, data, groups, kmeans(plant, data, options, groups)
+
+
+def extract_kmeans(plant, output: str, *, options=None, diagnoser: str | None = None, spec: str | None = None,
+                   progress: Callable | None = None, **fields) -> Extraction:
+    """Extract rules by k-means (``fdd extract kmeans``, 5.2.4.3.2, 6.3.2.1) from a simulated training
+    of ``plant`` (a path, a shipped spec's name or a loaded plant), write the rule spec to ``output``
+    and the diagnoser spec beside it (or to ``diagnoser``), and run it on its training runs.
+
+    ``options`` is an :class:`~fddcli.diagnose.extract.ExtractOptions`, or its fields are given as
+    keywords; ``spec``: the plant spec's path when ``plant`` is loaded (for its structural
+    isolability); ``progress(i, n, name)`` before each training simulation (:func:`extraction_training`).
     Trained faults that the plant's structure cannot isolate from each other (an ambiguity group of
     :func:`fddcli.api.structure.isolability`) get one place standing for them all, whose verdict is
     "f1 or f2" (:func:`fddcli.diagnose.extract.grouped_places`)."""
-    from ..diagnose.extract import extract_kmeans as kmeans, written
+    from ..diagnose.extract import written
     from ..diagnose.ga import fitness, fitness_data
 
-    groups = _ambiguous(training)
-    ex = kmeans(training.plant, training.data, training.options, groups)
-    return written(ex, training.data, output, diagnoser, fitness(fitness_data(ex, training.data), ex.consequents),
-                   training.options.strict, groups)
+    options, data, groups, ex = _kmeans(plant, options, fields, spec, progress)
+    return written(ex, data, output, diagnoser, fitness(fitness_data(ex, data), ex.consequents), options.strict,
+                   groups)
 
 
-def extract_ga(training: ExtractionTraining, ga, output: str, diagnoser: str | None = None,
-               progress: Callable | None = None) -> Extraction:
+def extract_ga(plant, output: str, *, options=None, ga=None, diagnoser: str | None = None, spec: str | None = None,
+               progress: Callable | None = None, **fields) -> Extraction:
     """Extract rules by a genetic algorithm over the k-means rules' consequents (``fdd extract ga``,
-    5.2.4.3.1, eqs 5-12, 5-13) with :class:`~fddcli.diagnose.ga.GAOptions` ``ga``; ``progress(done, total)``
-    after each generation."""
-    from ..diagnose.extract import extract_kmeans as kmeans, written
-    from ..diagnose.ga import fitness, fitness_data, genetic, with_consequents
+    5.2.4.3.1, eqs 5-12, 5-13), as :func:`extract_kmeans` does otherwise.
 
-    groups = _ambiguous(training)
-    ex = kmeans(training.plant, training.data, training.options, groups)
-    fd = fitness_data(ex, training.data, stride=ga.fitness_stride)
-    res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], ga, training.options.seed, progress)
+    ``ga`` is a :class:`~fddcli.diagnose.ga.GAOptions`; the keywords that are its fields make one
+    (the others are the ``options``' fields). ``progress(i, n, name)`` before each training
+    simulation, then ``progress(done, total, best fitness)`` after each generation."""
+    from dataclasses import fields as fields_of
+
+    from ..diagnose.extract import written
+    from ..diagnose.ga import GAOptions, fitness, fitness_data, genetic, with_consequents
+
+    names = {f.name for f in fields_of(GAOptions)}
+    ga = options_of(GAOptions, ga, {k: fields.pop(k) for k in list(fields) if k in names})
+    options, data, groups, ex = _kmeans(plant, options, fields, spec, progress)
+    fd = fitness_data(ex, data, stride=ga.fitness_stride)
+    res = genetic(fd, len(ex.rule_types), [len(lv) for lv in ex.levels], ga, options.seed, progress)
     out = with_consequents(ex, res.consequents, "ga", {"population": ga.population, "generations": ga.generations})
-    return written(out, training.data, output, diagnoser, res.fitness, training.options.strict, groups,
+    return written(out, data, output, diagnoser, res.fitness, options.strict, groups,
                    history=list(res.history), kmeans_fitness=fitness(fd, ex.consequents))
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Sequence
 
-from ..errors import DataError, Named, OptionError, UsageError
+from ..errors import DataError, Named, OptionError, at_least_one
 from ..resources import spec_path
 from .common import LoadCache, as_table, cached, input_name, is_loaded, options_of, table_chunks
 from ..detect.results import Detection, MonitorSummary
@@ -109,9 +109,7 @@ class MonitorOptions:
         check_format(self.fmt)
         if self.statistic not in STATISTICS:
             raise OptionError(f"expected 't2', 'spe', 'either' or 'both', but found '{self.statistic}'", "statistic")
-        for name in ("persist", "chunk_rows"):
-            if getattr(self, name) < 1:
-                raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(self, name)}'", name))
+        at_least_one(self, "persist", "chunk_rows")
 
 
 def monitor(monitor, data, output=None, *, options: MonitorOptions | None = None, cache: LoadCache | None = None,

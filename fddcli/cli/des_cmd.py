@@ -73,11 +73,12 @@ def run(
     from .output import options
 
     with options():
-        auto, dead = evolve(model, events, "-" if output is None else output, integrator=integrator, dt=dt, fmt=fmt,
-                            chunk_rows=chunk_rows, follow=follow)
+        done = evolve(model, events, "-" if output is None else output, integrator=integrator, dt=dt, fmt=fmt,
+                      chunk_rows=chunk_rows, follow=follow)
+    auto = done.model
     _warn_stale(auto, model)
-    if dead is not None:
-        warn(f"every place has membership 0 from step {dead} on (no transition of the model "
+    if done.dead is not None:
+        warn(f"every place has membership 0 from step {done.dead} on (no transition of the model "
              "matches the events there)")
     info(f"composition: {auto.composition}" if auto.kind != "fdeds" else
          f"fdeds: rules '{auto.rules.system}' from '{auto.rules.file}'")

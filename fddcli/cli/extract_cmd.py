@@ -25,21 +25,30 @@ def _options(args: dict):
     return options
 
 
-def _training(spec, options):
-    """Simulate the training runs, a line per fault type on stderr."""
-    from ..api.diagnosers import extraction_training, extraction_types
+def _extract(extract, spec, options, **extra):
+    """``extract(spec, ...)`` (the API's k-means or GA extraction) with a line per training simulation on
+    stderr and a progress bar per stage (the training runs, then the GA's generations)."""
+    import contextlib
+
+    from ..api.diagnosers import extraction_types
     from ..api.plants import load_plant
     from .console import info, tracked
 
     plant = load_plant(spec)
-    types = extraction_types(plant, options)
-    info(f"simulating {len(types)} fault types of '{plant.name}' (fault model vs healthy model)")
-    with tracked(f"simulating {len(types)} fault types") as advance:
-        def each(i, n, name):  # a line per training simulation: a long one shows which it is
-            info(f"  {i + 1}/{n}: {name}")
-            advance(i, n, name)
+    n = len(extraction_types(plant, options))
+    info(f"simulating {n} fault types of '{plant.name}' (fault model vs healthy model)")
+    with contextlib.ExitStack() as stage:
+        bar = [stage.enter_context(tracked(f"simulating {n} fault types"))]
 
-        return extraction_training(plant, options, progress=each, types=types, spec=spec)
+        def each(done, total, detail):  # a line per training simulation (its name): a long one shows which it is
+            if isinstance(detail, str):
+                info(f"  {done + 1}/{total}: {detail}")
+            elif len(bar) == 1:  # the first generation (its best fitness): the GA's bar replaces the training's
+                stage.close()
+                bar.append(stage.enter_context(tracked(f"genetic algorithm, {total} generations")))
+            bar[-1](done, total, detail)
+
+        return extract(plant, options=options, spec=spec, progress=each, **extra)
 
 
 def _costs(ex, restarts: int) -> None:
@@ -131,8 +140,8 @@ def register(app: typer.Typer) -> None:
         """
         from ..api.diagnosers import extract_kmeans
 
-        options = _options(locals())
-        _report(extract_kmeans(_training(spec, options), output, diagnoser), restarts, as_json)
+        _report(_extract(extract_kmeans, spec, _options(locals()), output=output, diagnoser=diagnoser), restarts,
+                as_json)
 
     @extract_app.command("ga")
     def ga_cmd(spec: str = spec_arg, scenarios: Optional[List[str]] = scen_opt, faults: Optional[str] = faults_opt,
@@ -156,12 +165,8 @@ def register(app: typer.Typer) -> None:
         injected and the computed fault vectors over the training runs.
         """
         from ..api.diagnosers import GAOptions, extract_ga
-        from .console import tracked
 
         ga = GAOptions(population=population, generations=generations, elite=elite, crossover=crossover,
                        mutation=mutation, fitness_stride=fitness_stride)
-        options = _options(locals())
-        training = _training(spec, options)
-        with tracked(f"genetic algorithm, {generations} generations") as advance:
-            outcome = extract_ga(training, ga, output, diagnoser, progress=advance)
-        _report(outcome, restarts, as_json)
+        _report(_extract(extract_ga, spec, _options(locals()), output=output, diagnoser=diagnoser, ga=ga), restarts,
+                as_json)

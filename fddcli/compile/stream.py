@@ -62,8 +62,8 @@ class EvalStream:
 
 @dataclass(frozen=True, kw_only=True)
 class StreamOptions:
-    """How a streamed command reads and writes its table: the output format ``fmt`` (checked where made),
-    ``chunk_rows`` per chunk, ``follow`` (hand each row on as soon as it arrives)."""
+    """How a streamed command reads and writes its table: the output format ``fmt``, ``chunk_rows`` (at
+    least 1) per chunk, ``follow`` (hand each row on as soon as it arrives); checked where made."""
 
     fmt: str | None = None
     chunk_rows: int = 65536
@@ -71,8 +71,10 @@ class StreamOptions:
 
     def __post_init__(self):
         from ..data import check_format
+        from ..errors import at_least_one
 
         check_format(self.fmt)
+        at_least_one(self, "chunk_rows")
 
     @contextlib.contextmanager
     def writer(self, output):

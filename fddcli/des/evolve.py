@@ -31,15 +31,6 @@ def one_of(value, choices, param: str) -> None:
         raise OptionError(f"expected {' or '.join(map(repr, get_args(choices)))}, but found '{value}'", param)
 
 
-def at_least_one(options, *names: str) -> None:
-    """UsageError naming the first of ``names`` whose value on ``options`` is below 1."""
-    from ..errors import Named, UsageError
-
-    for name in names:
-        if getattr(options, name) < 1:
-            raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(options, name)}'", name))
-
-
 def tnorm(a: np.ndarray, b: np.ndarray, composition: str) -> np.ndarray:
     """The t-norm of a composition: min for 'max-min', product for 'max-product' (eqs 4-4, 4-5)."""
     return np.minimum(a, b) if composition == "max-min" else a * b

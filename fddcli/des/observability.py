@@ -18,8 +18,8 @@ from typing import Literal
 import numpy as np
 
 from ..compile.stream import StreamOptions
-from ..errors import DataError, Named, OptionError, UsageError
-from .evolve import Composition, at_least_one, compose, one_of, tnorm
+from ..errors import DataError, Named, OptionError, UsageError, at_least_one
+from .evolve import Composition, compose, one_of, tnorm
 from .results import AlphaBeta, AlphaBetaRow, GammaDelta, GammaDeltaRow, SiteGammaDelta
 
 #: what an all-zero row (FO undefined) gives: a DataError, or NaN

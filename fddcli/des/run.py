@@ -33,6 +33,15 @@ class EvolveOptions(StreamOptions):
             raise OptionError(f"expected a step length > 0, but found '{self.dt:g}'", "dt")
 
 
+@dataclass(frozen=True)
+class EvolveRun:
+    """A streamed ``fdd des run``: the ``model`` run and ``dead``, the first step from which every place has
+    membership 0 (no transition of the model matches the events there; None when there is none)."""
+
+    model: Automaton
+    dead: int | None
+
+
 def iter_events(path: str, auto: Automaton, chunk_rows: int = 65536, follow: bool = False):
     """Event memberships of a CSV (``-`` for stdin) in chunks: yields ``(mu, time, name)``.
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from ..errors import Named, UsageError, did_you_mean
+from ..errors import Named, UsageError, at_least_one, did_you_mean
 from ..priority import FaultAssessment
 
 
@@ -77,6 +77,7 @@ class DiagnoseOptions:
             raise UsageError(Named(f"{{kind}} must be 'fdes' or 'fdeds', but found '{self.kind}'", "kind"))
         if self.form not in (None, "rules", "transitions"):
             raise UsageError(Named(f"{{form}} must be 'rules' or 'transitions', but found '{self.form}'", "form"))
+        at_least_one(self, "chunk_rows")
         object.__setattr__(self, "bind", tuple(self.bind) if self.bind else None)
 
     def gate(self, places: tuple[str, ...]) -> Gate:

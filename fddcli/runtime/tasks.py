@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 from ..diagnose.gate import DiagnoseOptions
-from ..errors import ExitCode
+from ..errors import ExitCode, at_least_one
 
 
 @dataclass(frozen=True)
@@ -62,6 +62,9 @@ class ResidualsOptions:
     settings: tuple[tuple[str, object], ...] = ()
     fmt: str | None = None
     chunk_rows: int = 65536
+
+    def __post_init__(self):
+        at_least_one(self, "chunk_rows")
 
     def run(self, path: str, out: str | None, cache=None) -> Outcome:
         from ..api import residuals
