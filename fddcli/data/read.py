@@ -2,8 +2,9 @@
 by polars' scanners; always in chunks of bounded size, so a file of any length streams.
 
 Text is read as blocks of whole lines (about 2 MiB, plus the rest of the last line; with
-``follow``, whatever lines have arrived); a thread parses the next block while the caller
-works on this one (:mod:`.ahead`). Each block goes to polars' CSV parser, whose float parsing is correctly rounded and
+``follow``, whatever lines have arrived), joined into groups of about 8 MiB for the parser; a
+thread parses the next group while the caller works on this one (:mod:`.ahead`). Each group
+goes to polars' CSV parser, whose float parsing is correctly rounded and
 accepts a subset of what Python's ``float()`` accepts (no ``1_0``, no padding spaces, no
 non-ASCII digits). When polars refuses a block, or the block has a blank line, an empty cell,
 a ragged row or a non-finite value that is not allowed, the exact row-by-row parser below reads
