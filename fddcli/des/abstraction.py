@@ -43,25 +43,9 @@ def is_plant_model(spec) -> bool:
     return spec.model != "two_tank"
 
 
-def load_abstracted_plant(spec, base):
-    """The plant an abstraction simulates, its parameters overridden (raises the plant's SpecError)."""
-    from ..plants import load_plant
-
-    plant = load_plant(str(plant_path(spec, base)))
-    if spec.parameters:
-        params = np.array(plant.params, dtype=np.float64)
-        for name, v in spec.parameters.items():
-            params[plant.param_names.index(name)] = float(v)
-        from dataclasses import replace
-
-        plant = replace(plant, params=params)
-    return plant
-
-
-def partitioned(spec, plant) -> list[int]:
-    """The indices of the partitioned states: ``states`` or the first ``len(bands)`` states."""
-    names = list(spec.states) if spec.states else list(plant.states[:len(spec.bands)])
-    return [plant.states.index(s) for s in names]
+def partitioned(spec, plant) -> list[str]:
+    """The names of the partitioned states: ``states`` or the first ``len(bands)`` states."""
+    return list(spec.states) if spec.states else list(plant.states[:len(spec.bands)])
 
 
 def check_inputs(inputs: dict, events, what: str, smap, issues, problem) -> None:
@@ -120,7 +104,7 @@ def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
         if p not in plant.param_names:
             issues.add("E510", f"unknown parameter '{p}' of plant '{plant.name}'{did_you_mean(p, plant.param_names)}",
                        smap.span(("abstraction", "parameters", p)))
-    names = list(spec.states) if spec.states else list(plant.states[:len(spec.bands)])
+    names = partitioned(spec, plant)
     for k, s in enumerate(names):
         if s not in plant.states:
             issues.add("E510", f"unknown state '{s}' of plant '{plant.name}'{did_you_mean(s, plant.states)}",
@@ -138,13 +122,17 @@ def check_plant_abstraction(spec, places, events, smap, issues, base) -> None:
 
 
 def simulate_plant(spec, places, events, base):
-    """The abstraction of the plant (:func:`check_plant_abstraction` passed) by simulation from a
-    grid of points in every cell under every event (:func:`simulate_cells`)."""
-    plant = load_abstracted_plant(spec, base)
-    rhs, p = plant.rhs, plant.params
+    """The abstraction of the plant (:func:`check_plant_abstraction` passed), its parameters overridden,
+    by simulation from a grid of points in every cell under every event (:func:`simulate_cells`)."""
+    from ..plants import load_plant
+
+    plant = load_plant(str(plant_path(spec, base)))
+    p = np.array(plant.params, dtype=np.float64)
+    for name, v in spec.parameters.items():
+        p[plant.param_names.index(name)] = float(v)
     inputs = {ev: np.asarray(spec.inputs[ev], dtype=np.float64) for ev in events}
-    return simulate_cells(lambda t, x, u: rhs(t, x, u, p), np.array(plant.x0, dtype=np.float64),
-                          partitioned(spec, plant), spec, inputs, places, events)
+    return simulate_cells(lambda t, x, u: plant.rhs(t, x, u, p), np.array(plant.x0, dtype=np.float64),
+                          [plant.states.index(s) for s in partitioned(spec, plant)], spec, inputs, places, events)
 
 
 def simulate_cells(rhs, x0, idx, spec, inputs, places, events) -> Cells:

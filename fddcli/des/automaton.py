@@ -136,13 +136,14 @@ class Automaton:
         degrees = {1.0} if self.sparse is not None else set(np.unique(self.dense).tolist())
         return degrees <= {0.0, 1.0} and set(np.unique(self.initial).tolist()) <= {0.0, 1.0}
 
+    def require_crisp(self, what: str) -> None:
+        """``DataError`` unless :meth:`is_crisp`: ``what`` (a file format) holds crisp automata only."""
+        if not self.is_crisp():
+            raise DataError(f"{what} holds crisp automata only, but the model has fuzzy transition degrees", self.name)
+
     def fault_classes(self) -> list[str]:
         """Fault class names in order of first appearance."""
-        out: list[str] = []
-        for c in self.fault_class:
-            if c is not None and c not in out:
-                out.append(c)
-        return out
+        return list(dict.fromkeys(c for c in self.fault_class if c is not None))
 
     def with_overrides(self, faults: list[str] | None = None,
                        unobservable: list[str] | None = None) -> Automaton:

@@ -90,14 +90,6 @@ def _size(n: int) -> str:
     return f"{n / 1024**unit:g} {('bytes', 'KiB', 'MiB', 'GiB')[unit]}"
 
 
-def _check_bound(p: Problem, k: int, what: str) -> None:
-    bound = code_bound(p, k)
-    if bound > MAX_CODES:
-        raise DataError(f"the co-diagnosability verifier of {what} has up to {bound:,} states "
-                        f"({p.nN:,}^{k} normal copies × {p.nT:,} tracker × {p.nG:,} plant states × 2), "
-                        f"more than the {MAX_CODES:,} allowed; use fewer sites or a smaller model")
-
-
 def _starts(p: Problem, k: int) -> np.ndarray:
     grids = np.meshgrid(*([p.initN] * k), np.array([p.initT]), p.initG, indexing="ij")
     codes = np.zeros(grids[0].size, np.int64)
@@ -217,19 +209,22 @@ def search_problem(p: Problem, bits: np.ndarray, k: int, m: int, what: str, want
     """One verifier search: the verdict's evidence for failure class ``p`` and the sites in ``bits``."""
     from .coverifier import CYCLE, DEADLOCK, DONE, MAX_TABLE_BYTES, TOO_BIG, best_of, search, successor_rows
 
-    _check_bound(p, k, what)
+    if (bound := code_bound(p, k)) > MAX_CODES:
+        raise DataError(f"the co-diagnosability verifier of {what} has up to {bound:,} states "
+                        f"({p.nN:,}^{k} normal copies × {p.nT:,} tracker × {p.nG:,} plant states × 2), "
+                        f"more than the {MAX_CODES:,} allowed; use fewer sites or a smaller model")
     args = _args(p, k, m, bits, what)
     starts = _starts(p, k)
     # a breadth-first path search keeps 48 bytes a slot (code, parent row, queue entry)
     max_slots = MAX_TABLE_BYTES // 48
     # 4-byte codes when they all fit (8 bytes a table slot), else 8-byte ones
-    tab = np.full(2048, -1, np.int32 if code_bound(p, k) < 2**31 else np.int64)
+    tab = np.full(2048, -1, np.int32 if bound < 2**31 else np.int64)
     (status, pcodes, pcurs, last, states, dmax, dsrc, dtgt, dcodes, dcurs, tab,
      peak) = search(args, starts, MAX_TABLE_BYTES, tab)
     if status == TOO_BIG:
         raise DataError(f"the co-diagnosability verifier of {what} reached {states:,} states, whose table and "
                         f"search path would exceed {_size(MAX_TABLE_BYTES)} (it has up to "
-                        f"{code_bound(p, k):,} states: "
+                        f"{bound:,} states: "
                         f"{p.nN:,}^{k} normal copies × {p.nT:,} × {p.nG:,} × 2); use fewer sites or a smaller model")
     if status != DONE and not want_witness:
         return _Found(status, int(states), int(peak), [], [], -1, [])

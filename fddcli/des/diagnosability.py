@@ -20,21 +20,19 @@ from __future__ import annotations
 import numpy as np
 
 from .model import Automaton
+from .problem import csr
 from .results import Lasso, Verdict, Witness
 
 
 class _Plant:
-    """Edge arrays of a crisp automaton with a CSR index keyed by (state, event)."""
+    """Edge arrays of a crisp automaton ordered by (state, event), with their CSR index (:func:`.problem.csr`)."""
 
     def __init__(self, auto: Automaton):
         src, ev, dst = auto.edges()
         self.n, self.m = auto.n_places, auto.n_events
-        key = src * self.m + ev
-        order = np.argsort(key, kind="stable")
+        order = np.lexsort((ev, src))
         self.src, self.ev, self.dst = src[order], ev[order], dst[order]
-        self.indptr = np.zeros(self.n * self.m + 1, np.int64)
-        np.add.at(self.indptr, key[order] + 1, 1)
-        self.indptr = np.cumsum(self.indptr)
+        self.indptr, _ = csr(self.n, self.m, src, ev, dst)
         self.initial = np.flatnonzero(auto.initial > 0)
 
 
@@ -122,7 +120,7 @@ def diagnose_class(auto: Automaton, plant: _Plant, fault: str) -> tuple[bool, Wi
     in_class = np.array([c == fault for c in auto.fault_class])
     obs = np.asarray(auto.observable, bool)
     kind = np.where(in_class, np.where(obs, BLOCKED, UO_FAULT), np.where(obs, OBS_NORMAL, UO_NORMAL))
-    res = search_class(plant.n, plant.m, plant.src, plant.ev, plant.dst, plant.initial, kind)
+    res = search_class(plant.n, plant.m, plant.indptr, plant.dst, plant.ev, plant.initial, kind)
     if not res.found:
         return True, None, res.states, res.memory_bytes
     pn, pf, po = _traces(res.prefix, auto.events)
@@ -157,12 +155,10 @@ def diagnosability(auto: Automaton) -> Verdict:
         per[c] = "diagnosable" if ok else "not-diagnosable"
         if not ok and witness is None:
             witness = w
-    if witness is None:
-        return Verdict(verdict="diagnosable", diagnosable=True, witness=None,
-                       reason="no cycle of the verifier confuses a faulty and a normal trace", faults=per,
-                       verifier_states=total, memory_bytes=memory)
-    return Verdict(verdict="not-diagnosable", diagnosable=False, witness=witness,
-                   reason=f"an arbitrarily long trace after fault '{witness.fault}' has the same observation as a "
+    ok = witness is None
+    return Verdict(verdict="diagnosable" if ok else "not-diagnosable", diagnosable=ok, witness=witness,
+                   reason="no cycle of the verifier confuses a faulty and a normal trace" if ok else
+                          f"an arbitrarily long trace after fault '{witness.fault}' has the same observation as a "
                           "normal trace", faults=per, verifier_states=total, memory_bytes=memory)
 
 

@@ -21,10 +21,6 @@ def _quote(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def _fmt(v: float) -> str:
-    return f"{v:g}"
-
-
 def to_dot(auto: Automaton) -> str:
     """Graphviz DOT text of an automaton; fuzzy degrees label the edges, unobservable events dashed."""
     lines = [f"digraph {_quote(auto.name)} {{", "  rankdir=LR;", "  node [shape=circle];",
@@ -37,12 +33,12 @@ def to_dot(auto: Automaton) -> str:
             attrs.append("shape=doublecircle")
         lines.append(f"  {_quote(p)}{' [' + ', '.join(attrs) + ']' if attrs else ''};")
     for k in np.flatnonzero(auto.initial > 0):
-        lab = "" if auto.initial[k] == 1 else f' [label="{_fmt(auto.initial[k])}"]'
+        lab = "" if auto.initial[k] == 1 else f' [label="{auto.initial[k]:g}"]'
         lines.append(f"  __start -> {_quote(auto.places[k])}{lab};")
     src, ev, dst = auto.edges()
     for s, e, d in zip(src, ev, dst):
         deg = auto.degree(e, s, d)
-        label = auto.events[e] + ("" if deg == 1 else f"/{_fmt(deg)}")
+        label = auto.events[e] + ("" if deg == 1 else f"/{deg:g}")
         style = [f"label={_quote(label)}"]
         if not auto.observable[e]:
             style.append("style=dashed")
@@ -66,12 +62,6 @@ def diagnoser_dot(diag) -> str:
         lines.append(f"  d{f} -> d{t} [label={_quote(a.events[e])}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-
-def _crisp_check(auto: Automaton, what: str) -> None:
-    if not auto.is_crisp():
-        raise DataError(f"{what} holds crisp automata only, but the model has fuzzy transition degrees",
-                        auto.name)
 
 
 def _row(rows, i: int, fields: int, ends: str, needs: str, name: str):
@@ -152,7 +142,7 @@ def read_fsm(path: str) -> Automaton:
 
 def to_fsm(auto: Automaton) -> str:
     """UMDES ``.fsm`` text of a crisp automaton (the first initial state is listed first)."""
-    _crisp_check(auto, "a UMDES .fsm file")
+    auto.require_crisp("a UMDES .fsm file")
     init = list(np.flatnonzero(auto.initial > 0))
     order = init[:1] + [k for k in range(auto.n_places) if k not in init[:1]]
     src, ev, dst = auto.edges()
@@ -186,11 +176,11 @@ def to_yaml(auto: Automaton) -> str:
         out.append(f"  - {{{', '.join(attrs)}}}")
     out.append("initial:")
     for k in np.flatnonzero(auto.initial > 0):
-        out.append(f"  {q(auto.places[k])}: {_fmt(auto.initial[k])}")
+        out.append(f"  {q(auto.places[k])}: {auto.initial[k]:g}")
     out.append("transitions:")
     src, ev, dst = auto.edges()
     for s, e, d in zip(src, ev, dst):
         deg = auto.degree(e, s, d)
-        extra = "" if deg == 1 else f", degree: {_fmt(deg)}"
+        extra = "" if deg == 1 else f", degree: {deg:g}"
         out.append(f"  - {{from: {q(auto.places[s])}, to: {q(auto.places[d])}, event: {q(auto.events[e])}{extra}}}")
     return "\n".join(out) + "\n"

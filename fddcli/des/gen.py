@@ -69,13 +69,7 @@ class _Tok:
         self.kind, self.value, self.line, self.col, self.attrs = kind, value, line, col, attrs or {}
 
     def show(self) -> str:
-        if self.kind == "begin":
-            return f"<{self.value}>"
-        if self.kind == "empty":
-            return f"<{self.value}/>"
-        if self.kind == "end":
-            return f"</{self.value}>"
-        return self.value
+        return {"begin": "<{}>", "empty": "<{}/>", "end": "</{}>"}.get(self.kind, "{}").format(self.value)
 
     def index(self) -> int | None:
         """The integer of an unquoted decimal or hex word, else None."""
@@ -200,7 +194,6 @@ class _Reader:
         self.marked: list[int] = []
         self.declared_states = self.declared_events = False
 
-    # -- tokens ----------------------------------------------------------------------------
     def error(self, msg: str, tok: _Tok | None):
         line, col = (tok.line, tok.col) if tok is not None else self.eof
         raise DataError(_one_line(msg), self.file, line, col)
@@ -233,7 +226,6 @@ class _Reader:
                            f"at line {begin.line})", t)
             yield t
 
-    # -- states ----------------------------------------------------------------------------
     def check_index(self, v: int, tok: _Tok) -> int:
         if not 1 <= v <= MAX_INDEX:
             self.error(f"state index '{tok.value}' is out of range; expected 1 to {MAX_INDEX}", tok)
@@ -266,8 +258,9 @@ class _Reader:
             if may_declare:
                 self.add_state(v, None, tok)
                 return v
-            self.error(f"state index {v} in <{where}> is not declared in <States> "
-                       f"({_index_summary(self.label)})", tok)
+            lab = self.label
+            have = f"{len(lab):,} states, indices {min(lab)} to {max(lab)}" if lab else "which declares no state"
+            self.error(f"state index {v} in <{where}> is not declared in <States> ({have})", tok)
         name = tok.value
         if name in self.index_of and self.index_of[name] in self.named:
             return self.index_of[name]
@@ -371,7 +364,6 @@ class _Reader:
                 else:
                     self.error(f"unexpected '{c.show()}' in <State>; expected <Initial/> or <Marked/>", c)
 
-    # -- events ----------------------------------------------------------------------------
     def add_event(self, name: str, tok: _Tok) -> None:
         if name in self.event_pos:
             self.error(f"event '{name}' is declared twice in <Alphabet> (first at line "
@@ -450,7 +442,6 @@ class _Reader:
             return len(self.events) - 1
         self.error(f"event '{tok.value}' in <{where}> is not declared in <Alphabet>", tok)
 
-    # -- transitions ------------------------------------------------------------------------
     def read_transrel(self, begin: _Tok) -> None:
         free = not self.declared_states
         triple: list[_Tok] = []
@@ -481,7 +472,6 @@ class _Reader:
                                self.state_ref(x2, "TransitionRelation")))
             list(self.section_tokens(t))
 
-    # -- the generator ----------------------------------------------------------------------
     def read(self, stem: str) -> Automaton:
         head = self.next()
         if head is None or head.kind != "begin" or head.value != "Generator":
@@ -534,15 +524,13 @@ class _Reader:
                                 marked=[self.label[v] for v in dict.fromkeys(self.marked)], gen_flags=self.flags)
 
 
-def _index_summary(label: dict[int, str]) -> str:
-    if not label:
-        return "which declares no state"
-    return f"{len(label):,} states, indices {min(label)} to {max(label)}"
+def _symbol(name: str) -> bool:
+    """libFAUDES SymbolTable::ValidSymbol: not empty, no space, '"', '#' or unprintable character."""
+    return name != "" and not any(ch.isspace() or ch in '"#' or not ch.isprintable() for ch in name)
 
 
 def _check_symbol(reader: _Reader, name: str, what: str, tok: _Tok) -> None:
-    # libFAUDES SymbolTable::ValidSymbol
-    if name == "" or any(ch.isspace() or ch == '"' or ch == "#" or not ch.isprintable() for ch in name):
+    if not _symbol(name):
         reader.error(f"{what} name '{name}' is not a libFAUDES symbol (empty, or it holds a space, '\"' or '#')",
                      tok)
 
@@ -577,12 +565,10 @@ def to_gen(auto: Automaton) -> str:
     with); states and events are written by name.  Raises ``DataError`` for a
     name libFAUDES cannot hold (a space, '"' or '#').
     """
-    if not auto.is_crisp():
-        raise DataError("a libFAUDES .gen file holds crisp automata only, but the model has fuzzy transition "
-                        "degrees", auto.name)
+    auto.require_crisp("a libFAUDES .gen file")
     for what, names in (("state", auto.places), ("event", auto.events)):
         for nm in names:
-            if nm == "" or any(ch.isspace() or ch in '"#' or not ch.isprintable() for ch in nm):
+            if not _symbol(nm):
                 raise DataError(f"{what} name '{nm}' cannot be written to a libFAUDES file (it holds a space, "
                                 "'\"' or '#'); rename it first", auto.name)
     flags = auto.gen_flags

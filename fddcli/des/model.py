@@ -9,6 +9,7 @@ DES).  :func:`check_des` collects every issue of a spec; nothing after
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 
@@ -16,7 +17,6 @@ from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 from .automaton import Automaton, from_edges, structure_problem  # noqa: F401  (from_edges: re-exported for callers)
 
 NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
-COMPOSITIONS = ("max-min", "max-product")
 
 
 def _entries(k: int) -> str:
@@ -52,13 +52,6 @@ def _check_sites(sites: dict, events: list, observable, smap, issues: IssueList)
             elif not observable[events.index(e)]:
                 issues.add("E513", f"site '{name}' lists event '{e}', which is unobservable; a site observes "
                            "observable events only", span)
-
-
-def _folder(file: str):
-    """The folder of a spec file (what an abstraction's plant path is relative to)."""
-    from pathlib import Path
-
-    return Path(file).parent
 
 
 class _Checker:
@@ -200,7 +193,7 @@ def check_des(loaded) -> list[Issue]:
     if spec.abstraction is not None:
         from .two_tank import check_abstraction
 
-        check_abstraction(spec.abstraction, places, events, smap, issues, _folder(loaded.file))
+        check_abstraction(spec.abstraction, places, events, smap, issues, Path(loaded.file).parent)
     if issues.issues or spec.kind != "fdeds":
         return issues.issues
     from .fdeds import check_rules
@@ -231,7 +224,7 @@ def lower_des(loaded, rebuild: bool = False) -> Automaton:
     if spec.abstraction is not None:
         from .two_tank import abstract
 
-        abstraction = abstract(spec.abstraction, places, events, rebuild, _folder(loaded.file),
+        abstraction = abstract(spec.abstraction, places, events, rebuild, Path(loaded.file).parent,
                                model=spec.name or loaded.file, composition=spec.composition, loaded=loaded)
         structure = abstraction.structure
     if spec.kind == "fdeds":

@@ -44,6 +44,7 @@ self-loop of another component may be abstracted away; fdd keeps it.
 """
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from itertools import combinations
 
@@ -279,11 +280,7 @@ def verifications(components: list[Automaton], specs: list[Automaton] | None = N
             raise UsageError(f"the specification of component '{name}' lists "
                              f"{', '.join(repr(e) for e in foreign)}, which the component does not declare; "
                              "a local specification speaks of its component's events only")
-    count: dict = {}
-    for c in components:
-        for e in c.events:
-            count[e] = count.get(e, 0) + 1
-    shared = {e for e, k in count.items() if k > 1}
+    shared = {e for e, k in Counter(e for c in components for e in c.events).items() if k > 1}
     abstractions = [project(c, abstraction_alphabet(c, shared & set(c.events))) for c in components]
     out = []
     for i, (name, c, k) in enumerate(zip(names, components, specs)):
@@ -322,14 +319,12 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
             component_states=v.component.n_places, abstraction_states=v.abstraction.n_places,
             verification_states=plant.n_places,
             witness=None if ok else _witness(_lasso_witness(name, found, plant.events, bits, [name]), name)))
-    if failing:
-        return ModularVerdict(verdict="not-modular-diagnosable", diagnosable=False,
-                              reason=f"the diagnoser of component{'s' if len(failing) > 1 else ''} "
-                                     f"{', '.join(repr(n) for n in failing)} cannot always tell a violation of its "
-                                     "local specification from a string that keeps it",
-                              components=rows, verifier_states=total, memory_bytes=memory)
-    return ModularVerdict(verdict="modular-diagnosable", diagnosable=True,
-                          reason="every component's diagnoser is certain of every violation of its local "
+    return ModularVerdict(verdict="not-modular-diagnosable" if failing else "modular-diagnosable",
+                          diagnosable=not failing,
+                          reason=f"the diagnoser of component{'s' if len(failing) > 1 else ''} "
+                                 f"{', '.join(repr(n) for n in failing)} cannot always tell a violation of its "
+                                 "local specification from a string that keeps it" if failing else
+                                 "every component's diagnoser is certain of every violation of its local "
                                  "specification within a bounded number of events",
                           components=rows, verifier_states=total, memory_bytes=memory)
 

@@ -66,25 +66,10 @@ class Abstraction(Result):
     spec: Loaded | None = meta(json=False)
     automaton: Automaton | None = meta(json=False)
 
-    @property
-    def structure(self):
-        return self.cells.structure
-
-    @property
-    def stays(self):
-        return self.cells.stays
-
-    @property
-    def leaves_domain(self):
-        return self.cells.leaves_domain
-
-    @property
-    def places(self) -> tuple:
-        return self.cells.places
-
-    @property
-    def events(self) -> tuple:
-        return self.cells.events
+    def __getattr__(self, name: str):
+        if name in ("structure", "stays", "leaves_domain", "places", "events"):
+            return getattr(self.cells, name)
+        raise AttributeError(name)
 
 
 @result

@@ -24,17 +24,13 @@ from .diagnoser import explore
 from .problem import Problem
 
 
-def _m(problem: Problem) -> int:
-    return len(problem.tT) // problem.nT
-
-
 class SiteObserver:
     """The estimate of one site, stepped by the events the plant executes (its own observations only)."""
 
     def __init__(self, problem: Problem, observed: np.ndarray):
         self.p = problem
         self.obs = np.asarray(observed, bool)
-        self.m = _m(problem)
+        self.m = len(problem.tT) // problem.nT
 
     def initial(self) -> frozenset:
         return frozenset((int(x), self.p.initT, 0) for x in self.p.initG)

@@ -39,8 +39,6 @@ THESIS_TABLE_4_3: list[list[str]] = [
     ["", "", "", "", "2", "2", "1,3", "", "2,4"],
     ["", "", "", "", "", "2", "", "1,3", ""],
 ]
-THESIS_PLACES = ("a", "b", "c", "d", "e", "f", "g", "h", "n")
-THESIS_EVENTS = ("e1", "e2", "e3", "e4")
 DEFAULTS = {"F": 5.0, "A": 2.0, "s": 0.3, "g": 9.8}
 #: version of :func:`simulate`; part of every key, so a change of the method invalidates stored results
 METHOD_VERSION = 1
@@ -162,11 +160,7 @@ def report(spec, cells: Cells, source: str, key: str, stale: bool, model: str, c
     (a plant spec's abstraction lists its transitions with nothing to agree with) and its self-loops."""
     from .abstraction import is_plant_model
 
-    rows = compare_with_thesis(cells) if not is_plant_model(spec) else [
-        {"from": cells.places[i], "to": cells.places[j], "thesis": [], "agree": False,
-         "fdd": [cells.events[e] for e in range(len(cells.events)) if cells.structure[e, i, j] > 0]}
-        for i in range(len(cells.places)) for j in range(len(cells.places))
-        if i != j and cells.structure[:, i, j].any()]
+    rows = compare_with_thesis(cells, () if is_plant_model(spec) else THESIS_TABLE_4_3)
     agree = sum(r["agree"] for r in rows)
     loops = [SelfLoop(place=p, events=[cells.events[e] for e in range(len(cells.events)) if cells.stays[e, k]])
              for k, p in enumerate(cells.places) if cells.stays[:, k].any()]
@@ -311,8 +305,8 @@ def qualitative(spec, places, events) -> Cells:
     return Cells(structure, stays, leaves, tuple(places), tuple(events))
 
 
-def compare_with_thesis(abst: Cells | Abstraction) -> list[dict]:
-    """Cell-by-cell comparison of the off-diagonal structure with Table 4.3.
+def compare_with_thesis(abst: Cells | Abstraction, table=THESIS_TABLE_4_3) -> list[dict]:
+    """Cell-by-cell comparison of the off-diagonal structure with Table 4.3 (or ``table``; none: ``()``).
 
     Returns one entry per (from, to) pair where either side has a transition:
     ``{"from", "to", "fdd": [events], "thesis": [events], "agree": bool}``.
@@ -325,7 +319,7 @@ def compare_with_thesis(abst: Cells | Abstraction) -> list[dict]:
             if i == j:
                 continue
             ours = [abst.events[e] for e in range(len(abst.events)) if abst.structure[e, i, j] > 0]
-            cell = THESIS_TABLE_4_3[i][j] if i < 9 and j < 9 else ""
+            cell = table[i][j] if i < len(table) and j < len(table) else ""
             theirs = [abst.events[int(x) - 1] for x in cell.split(",") if x] if cell else []
             if ours or theirs:
                 rows.append({"from": abst.places[i], "to": abst.places[j], "fdd": ours, "thesis": theirs,

@@ -199,7 +199,7 @@ def bitset_bytes(n: int) -> int:
     return 8 * ((2 * n * n + 31) // 32)
 
 
-def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarray, initial: np.ndarray,
+def search_class(n: int, m: int, sp: np.ndarray, dst: np.ndarray, ev: np.ndarray, initial: np.ndarray,
                  kind: np.ndarray) -> Search:
     """Search the verifier of one fault class (``kind[e]``: UO_NORMAL, UO_FAULT, OBS_NORMAL or BLOCKED).
 
@@ -207,8 +207,9 @@ def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarra
     ----------
     n, m : int
         Plant states and events.
-    src, ev, dst : int64 arrays
-        The plant's edges.
+    sp, dst, ev : int64 arrays
+        The plant's edges as CSR rows per (state, event): row pointers (n*m + 1), then each edge's
+        target and event, ordered by state and event.
     initial : int64 array
         Initial plant states.
 
@@ -221,11 +222,6 @@ def search_class(n: int, m: int, src: np.ndarray, ev: np.ndarray, dst: np.ndarra
         raise DataError(f"the automaton has {n:,} states: its verifier has {2 * n * n:,} possible states, whose "
                         f"marks would take {bitset_bytes(n) / 2**30:.1f} GiB (at most "
                         f"{MAX_BITSET_BYTES / 2**30:.0f} GiB); split the model or abstract it first")
-    order = np.lexsort((ev, src))
-    src, ev, dst = src[order], ev[order], dst[order]
-    sp = np.zeros(n * m + 1, np.int64)
-    np.add.at(sp, src * m + ev + 1, 1)
-    sp = np.cumsum(sp)
     a, b = np.meshgrid(initial, initial, indexing="ij")
     starts = np.unique((a.ravel() * n + b.ravel()) * 2).astype(np.int64)
     edst, eev, kind = dst.astype(np.int64), ev.astype(np.int64), kind.astype(np.int64)
