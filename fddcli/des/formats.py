@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import DataError, no_such_file
 from .automaton import Automaton, from_edges
 from .gen import read_gen, to_gen  # noqa: F401  (re-exported: formats is the one place to find a format)
 from ..files import input_problem
