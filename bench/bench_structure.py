@@ -176,7 +176,8 @@ def selections(quick: bool) -> None:
     an integral-causality generator, by one matching each (``has_generator``), against the former way, a
     generator computed for every set (``generator``: a DM decomposition per candidate residual equation), on the
     same MSO sets; CPU seconds, the MSO search itself excluded."""
-    from fddcli.api.structure import default_selection, generator, has_generator, sets, structure
+    from fddcli.api.structure import sets, structure
+    from fddcli.structure.generators import default_selection, generator, has_generator
 
     names = ["induction_motor"] + ([] if quick else ["helicopter"])
     print(f"\n{'selection':<16} {'sets':>6} {'generators':>10} {'per set s':>10} {'matching s':>10} {'ratio':>6} "

@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from fddcli.api.structure import generator, write_structural_residuals
+from fddcli.api.structure import write_structural_residuals
+from fddcli.structure.generators import generator
 from fddcli.data import Table
 from fddcli.plants import load_plant
 from fddcli.simulate.run import simulate

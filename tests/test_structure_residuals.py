@@ -433,7 +433,7 @@ def test_the_induction_motor_takes_steady_generators_and_alarms_exactly_its_faul
     -3 %, friction coefficient 3) with their onsets moved to 0.9 s and 1.2 s, run to 1.3 s (780 samples, a
     third of the shipped scenario's cost): nothing alarms before 0.9 s, exactly the winding's residuals
     until 1.2 s (8.5x and 1.8x), then the bearing's too (210x)."""
-    from fddcli.api.structure import generator
+    from fddcli.structure.generators import generator
     from fddcli.structure.residuals import stream_bank, varying_unknowns
 
     path, plant = _plant("induction_motor")

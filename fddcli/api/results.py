@@ -4,7 +4,8 @@ Each model is frozen; its JSON fields, in order, are the document's keys
 (:mod:`fddcli.result`), and :data:`SCHEMAS` maps a command, as typed after
 ``fdd``, to the JSON Schema generated from its model(s). Arrays over time and
 loaded objects ride along as non-JSON fields (``meta(json=False)``). A result an algorithm returns
-is defined beside it (``fddcli.estimate.results``, ``fddcli.des.results``, ``fddcli.diagnose.results``)
+is defined beside it (``fddcli.estimate.results``, ``fddcli.des.results``, ``fddcli.diagnose.results``,
+``fddcli.structure.results``)
 and re-exported here.
 """
 from __future__ import annotations
@@ -25,7 +26,7 @@ from ..estimate.results import (  # noqa: F401  (re-exported: each result is def
     Uncertainty,
 )
 from ..result import Result, json_schema, meta, result, unit
-from . import structure as _st  # the structural-analysis results live beside their functions
+from ..structure import results as _st
 
 # --- fdd rules check -----------------------------------------------------------------------------------
 

@@ -1,131 +1,20 @@
-"""Structural analysis of a plant spec (``fdd structure``): typed results and the functions that build them.
+"""Structural analysis of a plant spec (``fdd structure``): the functions that build its typed results.
 
 Every function takes a plant spec (a path or a shipped spec's name) or an
-already built :class:`fddcli.structure.Structure`. Isolability convention:
-``isolable[i][j]`` is true when fault i is isolable from fault j
-(:mod:`fddcli.structure.isolability`).
+already built :class:`fddcli.structure.Structure`; the results are
+:mod:`fddcli.structure.results`, the residual generators :mod:`fddcli.structure.generators`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 from ..errors import Named, OptionError, Span, SpecError, did_you_mean, spec_error
-from .model import Result, meta
-
-result = dataclass(frozen=True, kw_only=True, eq=False)
-
-Causality = Literal["mixed", "int", "der"]
-
-
-@result
-class EquationDoc(Result):
-    """One equation of the structural model and the variables in it."""
-
-    name: str = meta(description="stable name: dyn:<state>, out:<output>, diff:<state>, def:<definition>, "
-                                 "act:<input>, fault:<fault>, supply:/pipe:/node:<name> (networks), sensor:<unknown>")
-    unknowns: list[str]
-    known: list[str]
-    faults: list[str]
-    derivative: str | None = meta(description="in a differential constraint, the unknown computed by "
-                                              "differentiating (its derivative edge); else null")
-    integral: str | None = meta(description="in a differential constraint, the unknown computed by "
-                                            "integrating (its integral edge); else null")
-
-
-@result
-class BlockDoc(Result):
-    """A part of the Dulmage-Mendelsohn decomposition: its equations and unknowns."""
-
-    equations: list[str]
-    unknowns: list[str]
-
-
-@result
-class DMDoc(Result):
-    """The Dulmage-Mendelsohn decomposition: under-, just- (Hall blocks) and over-determined parts."""
-
-    under: BlockDoc
-    blocks: list[BlockDoc] = meta(description="Hall blocks of the just-determined part in computation order")
-    over: BlockDoc
-    redundancy: int = meta(minimum=0, description="structural redundancy of the over-determined part")
-
-
-@result
-class StructureReport(Result):
-    """A plant's structural model and its Dulmage-Mendelsohn decomposition (``fdd structure show``)."""
-
-    plant: str
-    equations: list[EquationDoc]
-    unknowns: list[str]
-    known: list[str]
-    faults: list[str]
-    dm: DMDoc
-
-
-@result
-class RequirementDoc(Result):
-    """One required detectability or isolability and whether the plant keeps it."""
-
-    requirement: str = meta(description="'f detectable' or 'fi isolable from fj'")
-    met: bool
-
-
-@result
-class IsolabilityReport(Result):
-    """Detectability, single-fault isolability and ambiguity groups under one causality."""
-
-    plant: str
-    causality: Causality
-    faults: list[str]
-    detectable: list[str]
-    undetectable: list[str]
-    isolable: list[list[bool]] = meta(description="[i][j] true iff fault i is isolable from fault j "
-                                                  "(faults in the order of 'faults'; the diagonal is false)")
-    ambiguity_groups: list[list[str]] = meta(description="detectable faults no residual can tell apart "
-                                                         "(neither is isolable from the other), one list per group")
-    requirements: list[RequirementDoc] = meta(required=False)
-
-
-@result
-class SetDoc(Result):
-    """One MSO set or MTES: a residual's equations and the faults it is sensitive to."""
-
-    name: str
-    equations: list[str]
-    faults: list[str]
-    redundancy: int = meta(minimum=1)
-
-
-@result
-class SetsReport(Result):
-    """MSO sets or MTES, their fault signature matrix, the isolability they give and a test selection."""
-
-    plant: str
-    kind: Literal["mso", "mtes"]
-    bound: int = meta(minimum=1, description="the search stops with exit 3 past this many sets")
-    faults: list[str]
-    sets: list[SetDoc]
-    fsm: list[list[bool]] = meta(description="fault signature matrix: [k][f] true iff fault f enters set k")
-    isolable: list[list[bool]] = meta(description="isolability with one residual per set: [i][j] true iff some "
-                                                  "set has fault i and not fault j")
-    selected: list[list[str]] = meta(required=False,
-                                     description="all minimal selections of sets that keep that isolability "
-                                                 "and detectability, smallest first")
-
-
-@result
-class SensorReport(Result):
-    """All minimal sets of new sensors for detectability or isolability (``fdd structure sensors``)."""
-
-    plant: str
-    goal: Literal["detectability", "isolability"]
-    candidates: list[str]
-    faulty: bool = meta(description="whether the new sensors can fail (each gets its own fault)")
-    sets: list[list[str]] = meta(description="every minimal sensor set, smallest first; an unknown named twice "
-                                             "is measured twice; empty when no new sensor helps or none is needed")
-    detectable: list[str] = meta(description="faults detectable with the first set (with none when there is no set)")
-
+from ..structure.generators import check_causality, default_selection, generator
+from ..structure.results import (
+    BlockDoc, ConsistencyDiagnosis, ConsistencyResidualDoc, DMDoc, EquationDoc, GeneratorDoc, IsolabilityReport,
+    RequirementDoc, ResgenReport, SensorReport, SetDoc, SetsReport, StepDoc, StructuralResidualDoc,
+    StructuralResiduals, StructureReport,
+)
 
 #: the command-line options whose names differ from the parameters of this module's functions
 FLAGS = {"candidates": "--candidate", "names": "--mso", "rule": "--match"}
@@ -197,15 +86,6 @@ def show(spec, unknown: list[str] = ()) -> StructureReport:
                            faults=list(s.faults), dm=dm)
 
 
-def _causality(causality: str) -> str:
-    from ..structure.isolability import CAUSALITIES
-
-    if causality not in CAUSALITIES:
-        raise OptionError(f"expected 'mixed', 'int' or 'der', but found '{causality}'"
-                          f"{did_you_mean(causality, CAUSALITIES)}", "causality")
-    return causality
-
-
 def isolability(spec, causality: str = "mixed", unknown: list[str] = (), require=None) -> IsolabilityReport:
     """Detectability, isolability and ambiguity groups under a causality (``fdd structure isolability``).
 
@@ -213,7 +93,7 @@ def isolability(spec, causality: str = "mixed", unknown: list[str] = (), require
     """
     from ..structure import isolability as iso
 
-    causality = _causality(causality)
+    causality = check_causality(causality)
     s = with_unknown_inputs(structure(spec), list(unknown))
     det = iso.detectable(s, causality)
     I = iso.isolability(s, causality)
@@ -406,156 +286,6 @@ def load_requirements(path: str, spec) -> Requirements:
     return Requirements(tuple(det), tuple(pairs), causality)
 
 
-@result
-class StepDoc(Result):
-    """One step of a sequential residual generator: a Hall block solved for its unknowns."""
-
-    how: Literal["integrate", "differentiate", "solve"] = meta(
-        description="integrate: a state from its derivative; differentiate: a derivative from its state; "
-                    "solve: the block's equations for its unknowns")
-    unknowns: list[str]
-    equations: list[str]
-
-
-@result
-class GeneratorDoc(Result):
-    """A sequential residual generator for one MSO set."""
-
-    mso: str
-    faults: list[str]
-    residual: str | None = meta(description="the equation evaluated as the residual; null when no computation "
-                                            "order exists under the causality")
-    steps: list[StepDoc]
-
-
-@result
-class ResgenReport(Result):
-    """Sequential residual generators for MSO sets (``fdd structure resgen``)."""
-
-    plant: str
-    causality: Causality
-    generators: list[GeneratorDoc]
-
-
-def generator(s, eqs, causality: str = "int", rank=None):
-    """A residual equation and the computation order of the rest of an MSO set, or (None, []).
-
-    The residual equation is the first, in the set's order with output
-    equations first, whose removal leaves equations that determine every
-    unknown with the causality's edges only: integral causality never
-    computes a derivative from its state in a differential constraint (the
-    derivative edge), derivative causality never a state from its derivative.
-    With ``rank(steps)``, the one of least rank among those (the first of
-    equal rank): the numerical residuals rank a generator by the unknowns it
-    solves from equations whose Jacobian varies
-    (:func:`fddcli.structure.residuals.varying_unknowns`).
-    """
-    from ..structure.dm import dm_parts
-
-    banned = {"int": 3, "der": 2}.get(_causality(causality))
-    order = sorted(eqs, key=lambda e: (not s.equations[e].startswith(("out:", "sensor:")), e))
-    best = None, []
-    for r in order:
-        rest = [e for e in eqs if e != r]
-        adj = [[x for x, k in s.rows[e].items() if k != banned] for e in rest]
-        cols = {x for e in rest for x in s.rows[e]}
-        p = dm_parts(adj, cols)
-        if p.under_vars or p.over_eqs:
-            continue
-        steps = []
-        for rows, xs in p.blocks:
-            names = [s.equations[rest[i]] for i in rows]
-            how = "solve"
-            codes = {s.rows[rest[i]].get(x) for i in rows for x in xs}
-            if any(n.startswith("diff:") for n in names):
-                how = "differentiate" if len(rows) == 1 and 3 in codes and causality != "int" else "integrate"
-            steps.append((how, [s.unknowns[x] for x in xs], names))
-        if rank is None:
-            return r, steps
-        if best[0] is None or rank(steps) < rank(best[1]):
-            best = r, steps
-    return best
-
-
-def has_generator(s, eqs, causality: str = "int", allowed=None) -> bool:
-    """Whether :func:`generator` finds a computation order for MSO set ``eqs``: one maximum matching with
-    the causality's edges covers every unknown of the set. (Then the equation it leaves unmatched is a
-    residual equation whose removal leaves a perfect matching, a just-determined rest; conversely such
-    a rest matches every unknown. Every unknown of an MSO set is in the rest whichever equation leaves.)"""
-    from ..structure.dm import matching
-
-    if allowed is None:
-        allowed = causal_edges(s, causality)
-    row_match, _ = matching([allowed[e] for e in eqs])
-    return sum(m >= 0 for m in row_match) == len({x for e in eqs for x in s.rows[e]})
-
-
-def causal_edges(s, causality: str = "int") -> list[list[int]]:
-    """Each equation's unknowns along the edges the causality allows (integral causality: no derivative
-    edge of a differential constraint; derivative causality: no integral edge)."""
-    banned = {"int": 3, "der": 2}.get(_causality(causality))
-    return [[x for x, k in row.items() if k != banned] for row in s.rows]
-
-
-def default_selection(s, doc, causality: str = "int", usable=None, cost=None) -> list[int]:
-    """The sets (indices into ``doc.sets``) of a minimal selection keeping the isolability that the sets
-    with a generator under the causality give.
-
-    One set per distinct fault signature stands for its class: the hitting sets then range over at most
-    2^faults tests, not every set, and any set of a class can stand for it without losing a property.
-    It is the class's first set, by fewest equations then number, that has a generator
-    (:func:`has_generator`): the shortest computation from the known signals to the residual, so the
-    fewest couplings through which a fault reaches it and the fewest integrations noise accumulates in.
-    A selected set must also pass ``usable(k)``, when given (a numerical test); a set that fails gives
-    its place to the next set of its class, and a class with none left leaves the selection, which is
-    then made again. Without ``cost`` the selection is the first smallest hitting set; with it, every
-    set of the smallest hitting sets is tested and ``cost(ks)`` (a dict, k -> cost) rates them, and the
-    selection is the smallest hitting set of least largest cost (then the first): the generators' worst
-    calibrated threshold, so a class whose generator drifts on healthy data is left out where classes
-    of steadier generators give the same isolability. (Helicopter: 19,188 sets, 382 signatures, 10 with
-    a generator.)
-    """
-    import numpy as np
-
-    from ..structure.isolability import isolability_of_tests
-    from ..structure.selection import select_tests
-
-    index = {e: i for i, e in enumerate(s.equations)}
-    allowed = causal_edges(s, causality)
-    classes: dict[tuple, list[int]] = {}
-    for k in range(len(doc.sets)):
-        classes.setdefault(tuple(doc.fsm[k]), []).append(k)
-    members = {sig: iter(k for k in sorted(ks, key=lambda k: (len(doc.sets[k].equations), k))
-                         if has_generator(s, [index[e] for e in doc.sets[k].equations], causality, allowed))
-               for sig, ks in classes.items()}
-    reps = {sig: k for sig, it in members.items() if (k := next(it, None)) is not None}
-    ok: dict[int, bool] = {}
-    while True:
-        order = sorted(reps.values())
-        S = np.array([doc.fsm[k] for k in order], dtype=bool).reshape(len(order), len(s.faults))
-        picks = select_tests(S, isolability_of_tests(S), S.any(axis=0)) if order else []
-        picks = [[order[t] for t in p] for p in picks if len(p) == len(picks[0])][:None if cost else 1]
-        chosen = sorted({k for p in picks for k in p})
-        for k in chosen:
-            if usable is not None and k not in ok:
-                ok[k] = usable(k)
-        bad = [k for k in chosen if not ok.get(k, True)]
-        if not bad:
-            if not picks:
-                return []
-            if cost is None:
-                return picks[0]
-            c = cost(chosen)
-            return min(picks, key=lambda p: max(c[k] for k in p))
-        for k in bad:
-            sig = tuple(doc.fsm[k])
-            nxt = next(members[sig], None)
-            if nxt is None:
-                del reps[sig]
-            else:
-                reps[sig] = nxt
-
-
 def _static(s) -> bool:
     """Whether a structure is static: no differential constraint, so every MSO set has a generator of
     solve steps under any causality (a network)."""
@@ -617,43 +347,9 @@ def resgen(spec, names: list[str] = (), causality: str = "int", unknown: list[st
     return ResgenReport(plant=s.name, causality=causality, generators=gens)
 
 
-__all__ = ["BlockDoc", "DMDoc", "EquationDoc", "IsolabilityReport", "RequirementDoc", "Requirements", "SensorReport",
-           "SetDoc", "SetsReport", "fault_summary", "StructureReport", "GeneratorDoc", "ResgenReport", "StepDoc",
-           "generator", "has_generator", "causal_edges", "default_selection", "isolability", "resgen", "load_requirements", "sensors", "sets", "show",
-           "structure", "with_unknown_inputs", "StructuralResidualDoc", "StructuralResiduals", "residual_bank",
-           "structural_report", "write_structural_residuals", "ConsistencyDiagnosis", "ConsistencyResidualDoc",
-           "diagnose_consistency", "signatures_for"]
-
-
-@result
-class StructuralResidualDoc(Result):
-    """One structural residual: the MSO set it comes from, its residual equation and its fault signature."""
-
-    name: str = meta(description="the residual's column, r.<MSO name> ('fdd structure mso' numbering)")
-    mso: str
-    equation: str = meta(description="the equation evaluated as the residual")
-    faults: list[str] = meta(description="the faults the residual is structurally sensitive to (its FSM row)")
-    scale: float = meta(description="the residual is divided by this (its output's nominal; 1 without one)")
-    threshold: float = meta(description="default alarm level of |r| normalised (of r/scale), calibrated on the "
-                                        "plant's healthy nominal scenario: twice the noise-free run's peak plus "
-                                        "6 x the RMS its declared noise adds, at least 100 x the solver's rtol")
-    peak: float | None = meta(description="largest |r| written (normalised unless --raw); null without samples")
-
-
-@result
-class StructuralResiduals(Result):
-    """Residuals of MSO-set generators (``fdd residuals --method structural``) and their fault signature matrix."""
-
-    version: Literal[1] = 1
-    plant: str
-    method: Literal["structural"] = "structural"
-    causality: Literal["int"] = meta(default="int", description="integral causality: states are integrated")
-    samples: int = meta(minimum=0)
-    normalised: bool
-    faults: list[str]
-    residuals: list[StructuralResidualDoc]
-    fsm: list[list[bool]] = meta(description="fault signature matrix: [k][f] true iff residual k is sensitive "
-                                             "to fault f")
+__all__ = ["Requirements", "diagnose_consistency", "fault_summary", "isolability", "load_requirements", "resgen",
+           "residual_bank", "sensors", "sets", "show", "signatures_for", "structural_report", "structure",
+           "with_unknown_inputs", "write_structural_residuals"]
 
 
 def residual_bank(spec, mso: list[str] = (), calibrate: bool = True):
@@ -783,38 +479,6 @@ def write_structural_residuals(spec, data, output=None, *, mso: list[str] = (), 
     with Spool(path, chunk_rows) as spool:
         last = float(spool.last[spool.columns.index("time")]) if "time" in spool.columns else 0.0
         return run(spool.columns, last, spool.chunks(chunk_rows), spool.file)
-
-
-@result
-class ConsistencyResidualDoc(Result):
-    """One structured residual in a diagnosis by consistency: its threshold and when it first alarmed."""
-
-    name: str
-    threshold: float
-    faults: list[str] = meta(description="its fault signature (the faults it is sensitive to)")
-    first_alarm: float | None = meta(description="time of its first alarm; null when it never alarmed")
-
-
-@result
-class ConsistencyDiagnosis(Result):
-    """Fault isolation by consistency with structured residuals (``fdd diagnose`` with fault signatures)."""
-
-    version: Literal[1] = 1
-    method: Literal["consistency"] = "consistency"
-    rule: Literal["consistent", "exact"] = meta(
-        description="consistent: a fault explains every alarmed residual (its signature holds each one); exact: "
-                    "the alarmed residuals are exactly its signature")
-    samples: int = meta(minimum=0)
-    residuals: list[ConsistencyResidualDoc]
-    alarmed: list[str] = meta(description="the residuals that alarmed during the run, in the signatures' order")
-    faults: list[str] = meta(description="the faults consistent with the alarmed residuals at the end of the run; "
-                                         "empty when none alarmed")
-    consistent_since: list[float] = meta(description="for each of 'faults', the time from which it has been "
-                                                     "consistent without interruption")
-
-    @property
-    def fault_found(self) -> bool:
-        return bool(self.alarmed)
 
 
 def signatures_for(data: str, signatures: str | None = None):

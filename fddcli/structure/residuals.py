@@ -524,7 +524,7 @@ def _calibrate(bank: Bank) -> float:
 
 
 def plans_from(report) -> list[Plan]:
-    """The plans of a ``fdd structure resgen`` report (:class:`fddcli.api.structure.ResgenReport`)."""
+    """The plans of a ``fdd structure resgen`` report (:class:`fddcli.structure.results.ResgenReport`)."""
     return [Plan(g.mso, tuple(g.faults), g.residual, tuple((s.how, tuple(s.unknowns), tuple(s.equations))
                                                           for s in g.steps)) for g in report.generators]
 
