@@ -8,6 +8,7 @@ import pytest
 
 from fddcli.cli import manpage
 from fddcli.cli.app import PIPELINE, hoist_global_options
+from fddcli.cli.examples import EXAMPLES
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = REPO / "specs"
@@ -56,20 +57,20 @@ def test_every_command_has_examples_taken_verbatim_from_the_docs():
     docs = _doc_commands()
     for node in manpage.command_tree():
         lines = manpage.examples(node.path)
-        assert lines, f"'{node.title}' has no example in fddcli/cli/manpage.py EXAMPLES"
+        assert lines, f"'{node.title}' has no example in fddcli/cli/examples.py EXAMPLES"
         for line in lines:
             assert line in docs, f"example of '{node.title}' is in no README/docs block: {line}"
             words = line.split("|")[0].split()
             assert words[0] == "fdd"
-    assert set(manpage.EXAMPLES) <= {" ".join(n.path) for n in manpage.command_tree()}
+    assert set(EXAMPLES) <= {" ".join(n.path) for n in manpage.command_tree()}
 
 
 def test_help_and_man_page_show_the_examples(cli):
     res = cli("diagnose", "--help")
     assert res.code == 0
-    assert res.out.split("Examples:\n", 1)[1].splitlines()[0].strip() == manpage.EXAMPLES["diagnose"][0]
+    assert res.out.split("Examples:\n", 1)[1].splitlines()[0].strip() == EXAMPLES["diagnose"][0]
     page = (REPO / "man" / "man1" / "fdd-diagnose.1").read_text()
-    assert ".SH EXAMPLES" in page and manpage.roff_escape(manpage.EXAMPLES["diagnose"][0]) in page
+    assert ".SH EXAMPLES" in page and manpage.roff_escape(EXAMPLES["diagnose"][0]) in page
     group = cli("rules", "--help")
     assert "Examples:" in group.out and "fdd rules check" in group.out.split("Examples:")[1]
 

@@ -334,11 +334,7 @@ def tune_diagnoser(plant, *, options: DiagnoserTuneOptions | None = None, progre
     plant = load_plant(plant)
     types = parse_scenarios(plant, list(opts.scenarios), list(opts.faults) if opts.faults else None)
     base, start, w = opts.base, opts.start, opts.weights
-    if base not in plant.scenarios:
-        from ..errors import did_you_mean
-
-        raise UsageError(f"unknown base scenario '{base}'{did_you_mean(base, plant.scenarios)}")
-    data = training_set(plant, types, base, start)
+    data = training_set(plant, types, base, start)  # UsageError on an unknown base scenario
     places = [f for f in plant.faults if any(ft.size(f) for ft in types)]
     sel_seeds = list(range(1, opts.select + 1))
     held_seeds = list(range(opts.select + 1, opts.select + opts.held_out + 1))

@@ -12,6 +12,11 @@ from ..errors import UsageError
 OUTPUT_FORMATS = ("text", "json", "github", "junit", "sarif")
 
 
+#: ``-o`` of ``fdd check`` and ``fdd rules check``
+REPORT_OUTPUT = typer.Option(None, "-o", "--output", help="Write the json, junit or sarif report here instead of "
+                                                          "stdout (atomically).")
+
+
 def output_format_option(default: str = "text"):
     return typer.Option(default, "--output-format",
                         help="How to report: text (issues on stderr, one line per file on stdout), json, github "
@@ -52,8 +57,7 @@ def register(app: typer.Typer) -> None:
                                                     "fdes, fdeds, diagnoser, monitor, observer), MATLAB .fis, "
                                                     "fuzzylite .fll, libFAUDES .gen, UMDES .fsm."),
         output_format: str = output_format_option(),
-        output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the json, junit or sarif report "
-                                                                          "here instead of stdout (atomically)."),
+        output: Optional[str] = REPORT_OUTPUT,
     ) -> None:
         """Validate files by their content, as the command that reads each would.
 

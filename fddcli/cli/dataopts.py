@@ -3,6 +3,14 @@ from __future__ import annotations
 
 import typer
 
+
+def comma_list(values: str | list[str] | None) -> list[str] | None:
+    """The words of a comma-separated option value, or of repeated ones (a list), stripped, empty ones
+    dropped; None when the option is not given."""
+    if values is None:
+        return None
+    return [w.strip() for v in ([values] if isinstance(values, str) else values) for w in v.split(",") if w.strip()]
+
 FORMAT_OPTION = typer.Option(
     None, "--format", metavar="FMT",
     help="Output format: 'csv', 'tsv', 'csv.gz', 'tsv.gz', 'parquet' or 'arrow' (default: from the -o "

@@ -9,23 +9,21 @@ from typing import Optional
 import typer
 
 from .console import info, warn
-from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
+from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION, comma_list
+from .output import emit_json, json_text, options
 
-
-def _split(text: Optional[str]) -> Optional[list[str]]:
-    if text is None:
-        return None
-    return [t.strip() for t in text.split(",") if t.strip()]
+MODEL = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file.")
+FAULTS = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file).")
+UNOBSERVABLE = typer.Option(None, "--unobservable", metavar="E3,E4", help="Unobservable events (override the file).")
 
 
 def _model(path: str, faults: Optional[str] = None, unobservable: Optional[str] = None):
     from ..api import load_model
-    from .output import options
 
     auto = load_model(path)
     _warn_stale(auto, path)
     with options():
-        return load_model(auto, _split(faults), _split(unobservable))
+        return load_model(auto, comma_list(faults), comma_list(unobservable))
 
 
 def _warn_stale(auto, path: str) -> None:
@@ -40,13 +38,6 @@ def _write_text(text: str, output: Optional[str]) -> None:
 
     with atomic_output(output) as fh:
         fh.write(text)
-
-
-def _json(doc) -> None:
-    """Print one result model as JSON (its schema: 'fdd schema COMMAND')."""
-    from .output import emit_json
-
-    emit_json(doc)
 
 
 def run(
@@ -70,7 +61,6 @@ def run(
     """
     from ..api import evolve
     from ..data.sidecar import write_sidecar
-    from .output import options
 
     with options():
         done = evolve(model, events, "-" if output is None else output, integrator=integrator, dt=dt, fmt=fmt,
@@ -122,7 +112,7 @@ def abstract(
     if spec_out:
         _write_text(model_text(doc.automaton, "yaml"), spec_out)
     if as_json:
-        _json(doc)
+        emit_json(doc)
         return
     sys.stdout.write("from,to,fdd,thesis,agree\n")
     for r in doc.transitions:
@@ -137,12 +127,11 @@ def abstract(
 
 
 def dot(
-    model: str = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file."),
+    model: str = MODEL,
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT.dot", help="Write the DOT text here."),
     diagnoser: bool = typer.Option(False, "--diagnoser", help="Export the Sampath diagnoser of the model instead."),
-    faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
-    unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
-                                               help="Unobservable events (override the file)."),
+    faults: Optional[str] = FAULTS,
+    unobservable: Optional[str] = UNOBSERVABLE,
 ) -> None:
     """Export an automaton (or its diagnoser) to Graphviz DOT."""
     from ..api.des import build_diagnoser, diagnoser_dot, model_text
@@ -152,15 +141,14 @@ def dot(
 
 
 def convert(
-    model: str = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file."),
+    model: str = MODEL,
     output: str = typer.Option(..., "--output", "-o", metavar="OUT",
                                help="Target file ('-' for stdout, then give --to)."),
     to: Optional[str] = typer.Option(None, "--to", metavar="FORMAT",
                                      help="Output format: gen, fsm, yaml or dot (default: from the suffix of -o), "
                                           "as in 'fdd rules convert --to'."),
-    faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
-    unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
-                                               help="Unobservable events (override the file)."),
+    faults: Optional[str] = FAULTS,
+    unobservable: Optional[str] = UNOBSERVABLE,
 ) -> None:
     """Convert an automaton between fdd YAML, libFAUDES .gen, UMDES .fsm and DOT."""
     from ..api.des import MODEL_FORMATS, model_text
@@ -212,10 +200,9 @@ def observability(
     are all 0 (FO undefined; see --empty) exits 4 naming the row.
     """
     from ..api.des import AlphaBetaOptions, ObservabilityOptions
-    from .output import options
 
     with options():  # --empty and --composition first, whichever table is asked for
-        opts = ObservabilityOptions(places=_split(places), composition=composition or "max-min",
+        opts = ObservabilityOptions(places=comma_list(places), composition=composition or "max-min",
                                     threshold=threshold, empty=empty, chunk_rows=chunk_rows, follow=follow)
         if model is not None:
             if state is not None:
@@ -226,7 +213,7 @@ def observability(
                                   at_initial=at_initial)
             doc = alpha_beta(_model(model), options=ab)
             if as_json:
-                return _json(doc)
+                return emit_json(doc)
             sys.stdout.write("alpha,beta,pairs\n" + "".join(f"{r.alpha:g},{r.beta:.6g},{r.pairs}\n" for r in doc.table))
             info(f"composition: {doc.composition}; {samples} sampled pairs over {horizon} steps (seed {seed})")
             return
@@ -239,7 +226,7 @@ def observability(
         write = output is not None or not (summary or as_json)
         doc = fo(state, ("-" if output is None else output) if write else False, options=opts)
     if as_json:
-        _json(doc)
+        emit_json(doc)
     elif summary:
         d = doc.to_dict()
         sys.stdout.write("".join(f"{k},{d[k]}\n" for k in ("composition", "rows", "min", "mean", "max",
@@ -260,7 +247,7 @@ def _sites(values: Optional[list[str]]) -> Optional[dict[str, list[str]]]:
             raise typer.BadParameter(f"expected NAME=E1,E2, but found '{v}'", param_hint="--site")
         if name.strip() in out:
             raise typer.BadParameter(f"site '{name.strip()}' is given twice", param_hint="--site")
-        out[name.strip()] = _split(events) or []
+        out[name.strip()] = comma_list(events) or []
     return out
 
 
@@ -268,9 +255,8 @@ def diagnosability(
     model: Optional[str] = typer.Argument(None, metavar="MODEL",
                                           help="A .yaml spec, libFAUDES .gen or UMDES .fsm file (omit it with "
                                                "--component)."),
-    faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
-    unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
-                                               help="Unobservable events (override the file)."),
+    faults: Optional[str] = FAULTS,
+    unobservable: Optional[str] = UNOBSERVABLE,
     as_json: bool = typer.Option(False, "--json",
                                  help="Print one JSON document: for a crisp model 'verdict', 'diagnosable' "
                                       "(true, false, or null when an assumption is violated), 'witness' (faulty "
@@ -356,11 +342,11 @@ def diagnosability(
 
     auto = _model(model, faults, unobservable)
     fuzzy = auto.kind in ("fdes", "fdeds")
-    with _options():  # --gammas (a crisp verdict samples nothing), then --site
+    with options():  # --gammas (a crisp verdict samples nothing), then --site
         opts = DiagnosabilityOptions(horizon=horizon, samples=samples, seed=seed, delay=delay,
                                      **({"gammas": gammas} if fuzzy else {}))
-        doc = decide(auto, options=replace(opts, sites=_sites(site), spec=spec, indicators=_split(indicator)))
-    _json(doc) if as_json else _print_gamma_delta(doc) if fuzzy else _print_verdict(doc)
+        doc = decide(auto, options=replace(opts, sites=_sites(site), spec=spec, indicators=comma_list(indicator)))
+    emit_json(doc) if as_json else _print_gamma_delta(doc) if fuzzy else _print_verdict(doc)
 
 
 def _check_modular(model, site, spec, indicator) -> None:
@@ -420,10 +406,10 @@ def _print_verdict(doc) -> None:
 def _modular(components, specs, faults, unobservable, as_json) -> None:
     from ..api import modular_diagnosability
 
-    with _options():
-        doc = modular_diagnosability(components, specs or None, _split(faults), _split(unobservable))
+    with options():
+        doc = modular_diagnosability(components, specs or None, comma_list(faults), comma_list(unobservable))
     if as_json:
-        _json(doc)
+        emit_json(doc)
         return
     sys.stdout.write(f"{doc.verdict}\n")
     info(doc.reason)
@@ -441,12 +427,11 @@ def _lasso(lasso) -> str:
 
 
 def diagnoser_build(
-    model: str = typer.Argument(..., metavar="MODEL", help="A .yaml spec, libFAUDES .gen or UMDES .fsm file."),
+    model: str = MODEL,
     output: Optional[str] = typer.Option(None, "--output", "-o", metavar="OUT", help="Write the diagnoser here."),
     fmt: str = typer.Option("json", "--format", metavar="FMT", help="'json' (default) or 'dot'."),
-    faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
-    unobservable: Optional[str] = typer.Option(None, "--unobservable", metavar="E3,E4",
-                                               help="Unobservable events (override the file)."),
+    faults: Optional[str] = FAULTS,
+    unobservable: Optional[str] = UNOBSERVABLE,
     max_states: int = typer.Option(100000, "--max-states", min=1, metavar="N",
                                    help="Give up beyond N diagnoser states (the construction is exponential)."),
     site: Optional[str] = typer.Option(None, "--site", metavar="NAME[=E1,E2]",
@@ -464,7 +449,6 @@ def diagnoser_build(
 
     if fmt not in ("json", "dot"):
         raise typer.BadParameter(f"expected 'json' or 'dot', but found '{fmt}'", param_hint="--format")
-    from .output import json_text
 
     auto = _model(model, faults, unobservable)
     if site is not None:
@@ -473,7 +457,7 @@ def diagnoser_build(
         from ..api import site_diagnosers
 
         name, events = _one_site(site, auto)
-        with _options():
+        with options():
             diags = site_diagnosers(auto, name, events, spec, max_states)
         _write_text(json_text({"model": auto.name, "site": name, "events": list(events),
                                "diagnosers": [d.as_dict(auto) for d in diags]}), output)
@@ -486,12 +470,6 @@ def diagnoser_build(
     text = diagnoser_dot(diag) if fmt == "dot" else json_text(diag.as_dict())
     _write_text(text, output)
     info(f"diagnoser: {len(diag.states)} states, {len(diag.transitions)} transitions")
-
-
-def _options():
-    from .output import options
-
-    return options()
 
 
 def _one_site(text: str, auto) -> tuple[str, tuple[str, ...]]:
@@ -521,7 +499,7 @@ def des_diagnose(
                                                   "model's 'sites:' section)."),
     spec: Optional[str] = typer.Option(None, "--spec", metavar="K.gen|K.yaml",
                                        help="A failure is a string leaving this specification."),
-    faults: Optional[str] = typer.Option(None, "--faults", metavar="E1,E2", help="Fault events (override the file)."),
+    faults: Optional[str] = FAULTS,
     exit_zero: bool = typer.Option(False, "--exit-zero", help="Exit 0 even when a site becomes certain of a failure."),
 ) -> None:
     """Decentralised diagnosis online: each site's diagnoser follows its events; the alarm is the first certain site.
@@ -532,7 +510,7 @@ def des_diagnose(
     from ..api import fuse_sites
 
     auto = _model(model, faults)
-    with _options():
+    with options():
         fusion = fuse_sites(auto, events, _sites(site), spec)
     from ..data import atomic_output
 

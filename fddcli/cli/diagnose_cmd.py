@@ -8,6 +8,7 @@ import typer
 from ..errors import ExitCode, UsageError
 from .dataopts import CHUNK_OPTION, FOLLOW_OPTION, FORMAT_OPTION
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
+from .output import emit_json, emit_table
 
 
 def diagnose(
@@ -99,7 +100,6 @@ def _diagnose_one(rules: str, data: str, output, as_json: bool, output_format, e
     from ..data import check_format
     from ..runtime.tasks import write_diagnosis_sidecar
     from .commanded import residuals_note
-    from .output import emit_json
 
     residuals_note(data, "the diagnosed")
     diag = load_diagnoser(rules, opts.bind)
@@ -131,8 +131,6 @@ def _diagnose_one(rules: str, data: str, output, as_json: bool, output_format, e
 
 def _table(d, diag) -> None:
     """The isolated faults, ranked, as a table on stderr."""
-    from .output import emit_table
-
     title = (f"{d.diagnoser} [{d.kind} {d.form}]: {d.samples} samples, "
              + ("no detector" if diag.detector is None else
                 f"detector fired at t = {d.detected_at:g}" if d.detected_at is not None else "no detection"))

@@ -7,6 +7,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import OptionError, command_line_text
+from .dataopts import comma_list
 
 
 def _list(text: str, kind, option: str) -> list:
@@ -101,7 +102,7 @@ def register(app: typer.Typer) -> None:
         try:
             opts = DiagnoserTuneOptions(
                 scenarios=scenarios or ["single:0.5"],
-                faults=[f.strip() for f in faults.split(",") if f.strip()] if faults else None, base=base,
+                faults=comma_list(faults) if faults else None, base=base,
                 start=start, centres=_list(centres, int, "--centres"), sequence=_list(sequence, int, "--sequence"),
                 spacing=_list(spacing, int, "--spacing"), cut=_list(cut, float, "--cut"),
                 threshold=_list(threshold, float, "--threshold"), noise=_flags(noise), weights=weights,

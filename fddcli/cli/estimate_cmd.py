@@ -7,6 +7,7 @@ import typer
 
 from ..data.sidecar import write_sidecar
 from .console import tracked, warn
+from .dataopts import comma_list
 from .output import emit_json, emit_table
 
 
@@ -17,10 +18,6 @@ def register(app: typer.Typer) -> None:
     app.command("invert", help="Estimate the leaks of a static network plant from measurements with its inverse "
                                "model (thesis eqs 2-19 to 2-21, section 3.6), after checking that the unknowns "
                                "are determined.")(invert_cmd)
-
-
-def _split(text: Optional[str]) -> list[str]:
-    return [s.strip() for s in text.split(",") if s.strip()] if text else []
 
 
 def identify_cmd(
@@ -61,21 +58,21 @@ def identify_cmd(
     from .commanded import commanded_note
     from .console import info
 
-    plant = api.load_plant(spec)
+    plant, names = api.load_plant(spec), comma_list(faults) or []
     commanded_note(plant, "identification")
-    if not _split(faults):
+    if not names:
         for line in not_estimated(plant):
             info(f"note: {line}")
-    with tracked(f"identifying {', '.join(_split(faults)) or 'the faults'} from {starts} starts") as advance:
+    with tracked(f"identifying {', '.join(names) or 'the faults'} from {starts} starts") as advance:
         def each(done, total, detail=""):  # a line as the optimisation begins, then one per start
             if done == 0:
-                info(f"identify: estimating {', '.join(_split(faults)) or 'the faults'} of '{plant.name}' over "
+                info(f"identify: estimating {', '.join(names) or 'the faults'} of '{plant.name}' over "
                      f"the {detail} from {total} start{'s' if total != 1 else ''}")
             else:
                 info(f"  start {done}/{total}: {detail}")
             advance(done, total)
 
-        doc = api.identify(spec, data, _split(faults), window=window, trigger=trigger, length=length,
+        doc = api.identify(spec, data, names, window=window, trigger=trigger, length=length,
                            segments=segments, starts=starts, seed=seed, bounds=bounds or [], normalize=normalize,
                            max_nfev=max_nfev, progress=each, baseline=baseline, persistence=persistence,
                            fit_onset=fit_onset)
@@ -147,7 +144,7 @@ def invert_cmd(
     from .. import api
     from ..errors import NumericalError
 
-    doc = api.invert(spec, data, _split(faults), measure=_split(measure), method=method, starts=starts, seed=seed)
+    doc = api.invert(spec, data, comma_list(faults) or [], measure=comma_list(measure) or [], method=method, starts=starts, seed=seed)
     if output is not None:
         import numpy as np
 

@@ -16,10 +16,11 @@ def _options(args: dict):
     commanded-input note once the plant is loaded."""
     from ..api.diagnosers import DEFAULT_SCENARIOS, ExtractOptions
     from .commanded import commanded_note
+    from .dataopts import comma_list
 
     faults = args["faults"]
     options = ExtractOptions(scenarios=tuple(args["scenarios"] or [DEFAULT_SCENARIOS]),
-                             faults=tuple(f.strip() for f in faults.split(",") if f.strip()) if faults else None,
+                             faults=tuple(comma_list(faults)) if faults else None,
                              **{k: args[k] for k in FIELDS})
     commanded_note(args["spec"], "the training residuals")
     return options

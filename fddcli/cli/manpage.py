@@ -19,7 +19,7 @@ from pathlib import Path
 from .. import RELEASE_DATE, __version__
 from ..errors import EXIT_CODE_MEANINGS, ExitCode
 from ..resources import man_dir
-from .examples import EXAMPLES, examples  # noqa: F401 (EXAMPLES re-exported for the tests)
+from .examples import examples
 
 #: the repository's man/ directory (the package is installed editable from the source tree)
 MAN_DIR = man_dir()

@@ -6,6 +6,7 @@ from typing import Optional
 import typer
 
 from .console import info, warn
+from .output import emit_json, emit_table, options
 
 
 def _parse_columns(text: str | None) -> list[str] | None:
@@ -45,7 +46,6 @@ def fit(
     from ..api.monitoring import monitor_text
     from ..data import atomic_output
     from ..data.sidecar import write_sidecar
-    from .output import options
 
     with options():
         model = fit_monitor(train, _parse_columns(columns), lags, components, variance, confidence, spe_limit)
@@ -70,7 +70,6 @@ def show(
 ) -> None:
     """Print a monitor's variance table (PC, eigenvalue, variance %, cumulative %) like the thesis' Table 3.1."""
     from ..api import monitor_summary
-    from .output import emit_json, emit_table
 
     doc = monitor_summary(monitor)
     if as_json:

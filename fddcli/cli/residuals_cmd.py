@@ -6,8 +6,9 @@ from typing import List, Optional
 import typer
 
 from .console import info
-from .dataopts import CHUNK_OPTION, FORMAT_OPTION
+from .dataopts import CHUNK_OPTION, FORMAT_OPTION, comma_list
 from .fleet import fleet_mode, run_fleet, scheduler_option, workers_option
+from .output import emit_json, options
 
 
 def _numbers(text: str | None, number, example: str, option: str):
@@ -84,14 +85,13 @@ def residuals(
     """
     from ..api.detection import ResidualOptions, residuals as residuals_of
     from ..data import check_format
-    from .output import options
 
     with options():
         ResidualOptions(method=method)  # the method is checked first
     _check_method(method, mso, as_json, data)
     fmt = check_format(fmt)
     pole_list = _numbers(poles, lambda p: complex(p.strip().replace(" ", "")), "-2,-3,-1+2j,-1-2j", "--poles")
-    names = [m.strip() for m in measured.split(",") if m.strip()] if measured is not None else None
+    names = comma_list(measured)
     if method == "structural":  # one data file (_check_method)
         return _structural(spec, data[0], output, mso or [], raw, fmt, chunk_rows, as_json)
     if fleet_mode(data) and not output:
@@ -142,7 +142,6 @@ def _structural(spec, data, output, mso, raw, fmt, chunk_rows, as_json) -> None:
     """--method structural: write the residuals, then the sidecar with their signatures (or --json)."""
     from ..api import residuals as residuals_of
     from ..data.sidecar import write_sidecar
-    from .output import emit_json
 
     rep = residuals_of(spec, data, output or (None if as_json else "-"), method="structural", mso=mso, raw=raw,
                        fmt=fmt, chunk_rows=chunk_rows)

@@ -7,7 +7,8 @@ from typing import List, Optional
 import typer
 
 from ..errors import UsageError
-from .check_cmd import emit_issues, output_format_option
+from .check_cmd import REPORT_OUTPUT, emit_issues, output_format_option
+from .output import emit_json, emit_table, options
 
 
 #: the rule-set selector, one name in every command that picks a system of a rule spec
@@ -51,8 +52,7 @@ def check(
     files: List[str] = typer.Argument(..., help="Rule files to validate: YAML specs (kind: fuzzy), .fis or .fll."),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON report of every file on stdout."),
     output_format: str = output_format_option(),
-    output: Optional[str] = typer.Option(None, "-o", "--output", help="Write the json, junit or sarif report "
-                                                                      "here instead of stdout (atomically)."),
+    output: Optional[str] = REPORT_OUTPUT,
 ) -> None:
     """Validate rule files; exit 0 when every file is valid, 3 otherwise.
 
@@ -61,7 +61,6 @@ def check(
     junit or sarif prints a CI report on stdout instead.
     """
     from ..api import check_rules
-    from .output import emit_json, emit_table
 
     doc = check_rules(files)
     found = [(r.path, r.error.issues if r.error is not None else []) for r in doc.files]
@@ -138,7 +137,6 @@ def plot(
     """
     from ..api import plot_rules
     from ..data import atomic_output
-    from .output import options
 
     fmt = to.rsplit(".", 1)[-1].lower() if "." in to else ""
     if fmt not in ("svg", "png"):

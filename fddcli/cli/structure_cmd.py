@@ -6,6 +6,7 @@ from typing import Optional
 import typer
 
 from .console import show as _show
+from .output import emit_json
 
 SPEC = typer.Argument(..., help="Plant spec file (kind: plant) or a shipped plant's name.")
 JSON = typer.Option(False, "--json", help="Print one JSON document on stdout instead of tables.")
@@ -58,7 +59,6 @@ def show_cmd(spec: str = SPEC, unknown: Optional[list[str]] = UNKNOWN, json_: bo
     edges of a differential constraint.
     """
     from ..api import structure as api
-    from .output import emit_json
 
     rep = api.show(spec, unknown or [])
     if json_:
@@ -111,7 +111,6 @@ def isolability_cmd(
     """
     from ..api import structure as api
     from .console import info
-    from .output import emit_json
 
     req = api.load_requirements(require, spec) if require else None
     cz = causality or (req.causality if req is not None else "mixed")
@@ -159,7 +158,6 @@ def mso_cmd(
     the residuals to build.
     """
     from ..api import structure as api
-    from .output import emit_json
 
     rep = api.sets(spec, "mtes" if mtes else "mso", max_sets, select, unknown or [])
     if json_:
@@ -195,7 +193,6 @@ def sensors_cmd(
     under-determined part (exit 3 otherwise).
     """
     from ..api import structure as api
-    from .output import emit_json
 
     cands = [c for item in (candidate or []) for c in item.split(",") if c]
     rep = api.sensors(spec, goal, cands or None, faulty, unknown or [])
@@ -229,7 +226,6 @@ def resgen_cmd(
     causality is reported so.
     """
     from ..api import structure as api
-    from .output import emit_json
 
     rep = api.resgen(spec, mso or [], causality, unknown or [])
     if json_:

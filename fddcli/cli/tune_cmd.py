@@ -7,11 +7,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import OptionError, UsageError, command_line_text
-
-
-def _names(values: list[str] | None) -> list[str]:
-    """Repeated and comma-separated option values as one list."""
-    return [n.strip() for v in values or [] for n in v.split(",") if n.strip()]
+from .dataopts import comma_list
 
 
 def register(app: typer.Typer) -> None:
@@ -85,8 +81,8 @@ def register(app: typer.Typer) -> None:
             info(f"epoch {e.epoch}: training {e.training:.6g}{val}")
 
         try:
-            opts = TuneOptions(targets=_names(target), inputs=_names(inputs) or None, method=method,
-                               parts=_names([parts]), epochs=epochs, validation=validation, kfold=kfold, seed=seed,
+            opts = TuneOptions(targets=comma_list(target) or [], inputs=comma_list(inputs) or None, method=method,
+                               parts=comma_list(parts), epochs=epochs, validation=validation, kfold=kfold, seed=seed,
                                init=init, system=system)
             res = run(rules, data, options=opts, progress=progress)
         except OptionError as exc:
