@@ -127,9 +127,7 @@ class Automaton:
 
     def degree(self, e: int, i: int, j: int) -> float:
         """Degree of the transition from place ``i`` to ``j`` under event ``e``."""
-        if self.sparse is not None:
-            return 1.0
-        return float(self.dense[e, i, j])
+        return 1.0 if self.sparse is not None else float(self.dense[e, i, j])
 
     def is_crisp(self) -> bool:
         """True when every transition degree and initial membership is 0 or 1."""

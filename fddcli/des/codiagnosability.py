@@ -335,9 +335,7 @@ def codiagnosability(auto: Automaton, sites: dict[str, tuple[str, ...]], problem
                else "an arbitrarily long string after failure '{f}' leaves every site with a normal string of the "
                     "same observation").format(f=witness.fault)
         if central:
-            site = witness.sites[names[0]]
-            witness = Witness(fault=witness.fault, faulty=witness.faulty, normal=site.normal,
-                              observation=site.observation)
+            witness = one_site_witness(witness)
     return Verdict(verdict=rename.get(verdict, verdict), diagnosable=witness is None, witness=witness, reason=how,
                    faults={c: rename.get(x, x) for c, x in per.items()}, verifier_states=total, memory_bytes=memory,
                    **extra)
@@ -349,6 +347,12 @@ def _alone(problems: list[Problem], bits: np.ndarray, i: int, m: int, name: str)
     ok = all(search_problem(p, one, 1, m, f"failure '{p.name}' at site '{name}'", False, False).status == 0
              for p in problems)
     return "diagnosable" if ok else "not-diagnosable"
+
+
+def one_site_witness(w: CoWitness) -> Witness:
+    """The faulty lasso of a one-site co-witness and the normal lasso that site confuses it with."""
+    (s,) = w.sites.values()
+    return Witness(fault=w.fault, faulty=w.faulty, normal=s.normal, observation=s.observation)
 
 
 def _lasso_witness(name: str, f: _Found, events: tuple, bits: np.ndarray, names: list) -> CoWitness:

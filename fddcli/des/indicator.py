@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import Named, UsageError, did_you_mean
+from ..errors import UsageError, did_you_mean
 from .automaton import Automaton
 from .problem import Problem, fault_parts
 
@@ -53,11 +53,6 @@ def indicator_problem(auto: Automaton, fault: str, indicators: tuple[str, ...]) 
 
 
 def indicator_problems(auto: Automaton, indicators: tuple[str, ...]) -> list[Problem]:
-    """One :func:`indicator_problem` per fault class of ``auto`` (the same indicators for each)."""
-    classes = auto.fault_classes()
-    if not classes:
-        raise UsageError(Named("the model marks no fault event; mark events with 'fault: true' or pass {faults}",
-                               "faults"))
-    if not indicators:
-        raise UsageError("expected at least one indicator event")
-    return [indicator_problem(auto, c, tuple(indicators)) for c in classes]
+    """One :func:`indicator_problem` per fault class of ``auto`` (the same indicators for each); a model
+    without fault classes and an empty ``indicators`` are refused by the caller (:func:`fddcli.api.diagnosability`)."""
+    return [indicator_problem(auto, c, tuple(indicators)) for c in auto.fault_classes()]

@@ -1,10 +1,6 @@
-"""Discrete-event models as index arrays, and the lowering of a spec to them.
-
-An :class:`Automaton` holds the transition structure of Definitions 4.1 and
-4.2 as one matrix per event, ``structure[e, i, j]`` = degree of the
-transition from place ``i`` to place ``j`` under event ``e`` (0/1 for a crisp
-DES).  :func:`check_des` collects every issue of a spec; nothing after
-:func:`lower_des` looks a name up.
+"""The lowering of a spec to a discrete-event model, the :class:`~.automaton.Automaton` of Definitions
+4.1 and 4.2.  :func:`check_des` collects every issue of a spec; nothing after :func:`lower_des` looks a
+name up.
 """
 from __future__ import annotations
 
@@ -17,10 +13,6 @@ from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
 from .automaton import Automaton, from_edges, structure_problem  # noqa: F401  (from_edges: re-exported for callers)
 
 NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
-
-
-def _entries(k: int) -> str:
-    return f"{k} entry" if k == 1 else f"{k} entries"
 
 
 def _names(items, what: str, path: str, smap, issues: IssueList):
@@ -90,11 +82,11 @@ class _Checker:
             if not (len(mat) == n and all(len(r) == n for r in mat)):
                 found = f"{len(mat)}x{max((len(r) for r in mat), default=0)}" if mat else "an empty matrix"
                 bad = next((i for i, r in enumerate(mat) if len(r) != n), None)
+                if bad is not None:
+                    found = f"{len(mat[bad])} entr{'y' if len(mat[bad]) == 1 else 'ies'} in row {bad + 1}"
                 path = ("matrices", ev_name) if bad is None else ("matrices", ev_name, bad)
                 self.issues.add("E503", f"transition matrix of event '{ev_name}' must be {n}x{n} (one row and column "
-                                f"per place), but found "
-                                f"{found if bad is None else _entries(len(mat[bad])) + f' in row {bad + 1}'}",
-                                smap.span(path))
+                                f"per place), but found {found}", smap.span(path))
                 continue
             for i in range(n):
                 for j in range(n):

@@ -53,7 +53,7 @@ import numpy as np
 from ..errors import DataError, UsageError
 from .automaton import Automaton, from_edges
 from .problem import Problem
-from .results import ComponentVerdict, CoWitness, ModularVerdict, Witness
+from .results import ComponentVerdict, ModularVerdict
 
 #: candidate abstraction alphabets tried per component before the whole alphabet is kept
 MAX_TRIES = 256
@@ -302,7 +302,7 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
     -------
     ModularVerdict
     """
-    from .codiagnosability import _lasso_witness, search_problem, site_bits
+    from .codiagnosability import _lasso_witness, one_site_witness, search_problem, site_bits
 
     rows, total, memory, failing = [], 0, 0, []
     for v in verifications(components, specs, names):
@@ -318,7 +318,7 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
             name=name, verdict="diagnosable" if ok else "not-diagnosable", abstraction=list(v.abstraction.events),
             component_states=v.component.n_places, abstraction_states=v.abstraction.n_places,
             verification_states=plant.n_places,
-            witness=None if ok else _witness(_lasso_witness(name, found, plant.events, bits, [name]), name)))
+            witness=None if ok else one_site_witness(_lasso_witness(name, found, plant.events, bits, [name]))))
     return ModularVerdict(verdict="not-modular-diagnosable" if failing else "modular-diagnosable",
                           diagnosable=not failing,
                           reason=f"the diagnoser of component{'s' if len(failing) > 1 else ''} "
@@ -327,12 +327,6 @@ def modular_diagnosability(components: list[Automaton], specs: list[Automaton] |
                                  "every component's diagnoser is certain of every violation of its local "
                                  "specification within a bounded number of events",
                           components=rows, verifier_states=total, memory_bytes=memory)
-
-
-def _witness(w: CoWitness, name: str) -> Witness:
-    """The faulty lasso on the component's verification plant and the normal lasso its diagnoser confuses it with."""
-    s = w.sites[name]
-    return Witness(fault=name, faulty=w.faulty, normal=s.normal, observation=s.observation)
 
 
 def component_diagnosers(components: list[Automaton], specs: list[Automaton] | None = None,
