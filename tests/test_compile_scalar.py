@@ -52,7 +52,7 @@ def _recurrent_agree(ir, rng, ranges, dynamic: bool):
     q0 = rng.uniform(0, 1, O)
     gain = rng.uniform(0.5, 2, O)
     args = (data, gate, dt, q0, dynamic, gain, signal, places)
-    want = run_rules(*args, ir.workspace(), ir.arrays())
+    want = run_rules(*args, (ir.workspace(), ir.arrays()))
     np.testing.assert_array_equal(scalar.run_rules(*args, ir), want)
 
 

@@ -31,7 +31,6 @@ PENDING: dict[str, str] = {
     # the API's keyword options, which move into the commands' option objects (#30 option objects)
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
-    "fddcli/diagnose/loops.py::run_rules": "diagnose stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,
     "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,

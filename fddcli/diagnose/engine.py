@@ -205,7 +205,7 @@ def run_rule_program(program: RuleProgram, data, gate, dt, q0, dynamic: bool, ga
     if scalar.affordable(program.ir, args[0].shape[0] * args[0].shape[1]):  # a short run: no numba, same bits
         hist = scalar.run_rules(*args, program.ir)
     else:
-        hist = _kernel("run_rules")(*args, program.ir.workspace(), program.ir.arrays())
+        hist = _kernel("run_rules")(*args, (program.ir.workspace(), program.ir.arrays()))
     return hist[0] if single else hist
 
 

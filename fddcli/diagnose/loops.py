@@ -14,11 +14,12 @@ from ..compile.kernels import infer_one
 
 
 @numba.njit(cache=True, nogil=True)
-def run_rules(data, gate, dt, q0, dynamic, gain, input_signal, output_place, ws, rb):
+def run_rules(data, gate, dt, q0, dynamic, gain, input_signal, output_place, base):
     """Rule-form diagnoser over a batch: data (B, T, D), gate (B, T), dt (B, T) -> (B, T, P).
 
-    ``ws`` and ``rb`` are ``RuleBaseIR.workspace()`` and ``RuleBaseIR.arrays()``.
+    ``base`` is the rule base as ``(RuleBaseIR.workspace(), RuleBaseIR.arrays())``.
     """
+    ws, rb = base
     B, T, D = data.shape
     P = q0.shape[0]
     N = input_signal.shape[0]
