@@ -31,10 +31,6 @@ PENDING: dict[str, str] = {
     # the API's keyword options, which move into the commands' option objects (#30 option objects)
     # engines of other streams
     "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
-    "fddcli/structure/mso_kernel.py::_child": "structure stream: " + NUMBA,
-    "fddcli/structure/mso_kernel.py::_lump": "structure stream: " + NUMBA,
-    "fddcli/structure/mso_kernel.py::_plus_without": "structure stream: " + NUMBA,
-    "fddcli/structure/mso_kernel.py::search": "structure stream: MSO search loop, 115 lines",
     # compiled loops whose split needs a benchmark on an idle machine (a helper per row or per state
     # passes every array it reads, a reference count each, per call)
     "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "

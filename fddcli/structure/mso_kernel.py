@@ -37,18 +37,22 @@ def _low(x):
 
 
 @numba.njit(**_JIT)
-def _plus_without(rows, nrows, mask, rm, cm, rep, colptr, colrows, drop, keep, gen, parent, front, front2,
-                  undo, layer, seen):
+def _plus_without(frame, nrows, graph, drop, gen, bfs):
     """(M \\ {drop})⁺ of a PSO model, in place: its rows get ``keep[r] == gen`` and ``rm``/``cm`` its matching.
 
-    ``rows[:nrows]`` are the model's rows, ``mask[r]`` row r's unknowns,
-    ``rm``/``cm`` a maximum matching of the model matching every unknown,
-    ``rep[o]`` the row that equation o is part of (-1: none) and
-    ``colrows[colptr[c]:colptr[c + 1]]`` the equations with unknown c.
-    Returns the number of (array, index, old value) entries written to
-    ``undo`` (0: rm, 1: cm) to restore the matching, or -1 when no
+    ``frame`` holds the model (:func:`_frame`): ``rows[:nrows]`` are its
+    rows, ``mask[r]`` row r's unknowns, ``rm``/``cm`` a maximum matching of
+    the model matching every unknown and ``rep[o]`` the row that equation o
+    is part of (-1: none); ``graph`` is ``(colptr, colrows)``, with
+    ``colrows[colptr[c]:colptr[c + 1]]`` the equations with unknown c;
+    ``bfs`` the scratch arrays ``(keep, parent, front, front2, undo, layer,
+    seen)``. Returns the number of (array, index, old value) entries written
+    to ``undo`` (0: rm, 1: cm) to restore the matching, or -1 when no
     augmenting path exists (not a PSO model; nothing changed).
     """
+    rows, mask, _, rm, cm, rep, _ = frame
+    colptr, colrows = graph
+    keep, parent, front, front2, undo, layer, seen = bfs
     W = mask.shape[1]
     one = np.uint64(1)
     nu = 0
@@ -145,15 +149,20 @@ def _restore(rm, cm, undo, nu):
 
 
 @numba.njit(**_JIT)
-def _lump(rl, nrows, nok, red, mask, eqm, rm, cm, rep, okl, colptr, colrows, keep, gen, parent, front, front2,
-          undo, layer, seen, free, intodo, todo, inside, outside, em, tot, msos):
+def _lump(frame, nrows, nok, red, graph, gen, bfs, lumping):
     """Lump the equivalence class of every removable row of a frame: M \\ (M \\ {e})⁺ becomes the one row e.
 
-    ``okl[:nok]`` holds the frame's removable rows on entry and, on return,
-    the lumped rows that may be removed (a class holding a row that may not
-    be removed may not be). With redundancy 2, ``msos[k]`` gets the MSO set
-    that removing the k-th of them leaves. Returns (rows, removable, gen).
+    ``okl[:nok]`` (of ``frame``) holds the frame's removable rows on entry
+    and, on return, the lumped rows that may be removed (a class holding a
+    row that may not be removed may not be). With redundancy 2, ``msos[k]``
+    gets the MSO set that removing the k-th of them leaves. ``graph`` and
+    ``bfs`` as for :func:`_plus_without`; ``lumping`` the scratch arrays
+    ``(free, intodo, todo, inside, outside, em, tot, msos)``. Returns (rows,
+    removable, gen).
     """
+    rl, mask, eqm, rm, cm, rep, okl = frame
+    keep = bfs[0]
+    free, intodo, todo, inside, outside, em, tot, msos = lumping
     W = mask.shape[1]
     WE = eqm.shape[1]
     one = np.uint64(1)
@@ -178,8 +187,7 @@ def _lump(rl, nrows, nok, red, mask, eqm, rm, cm, rep, okl, colptr, colrows, kee
         if not intodo[e]:
             continue
         gen += 1
-        _plus_without(rl, nrows, mask, rm, cm, rep, colptr, colrows, e, keep, gen, parent, front, front2, undo,
-                      layer, seen)
+        _plus_without(frame, nrows, graph, e, gen, bfs)
         for w in range(W):
             inside[w] = 0
             outside[w] = 0
@@ -223,8 +231,10 @@ def _lump(rl, nrows, nok, red, mask, eqm, rm, cm, rep, okl, colptr, colrows, kee
 
 
 @numba.njit(**_JIT)
-def _child(rl, nrows, mask, eqm, rm, cm, rep, okl, start, nok, keep, gen, rlc, maskc, eqmc, rmc, cmc, repc, oklc):
-    """Copy the rows with ``keep[r] == gen`` of a frame into the next; returns (rows, removable rows)."""
+def _child(frame, nrows, start, nok, keep, gen, child):
+    """Copy the rows with ``keep[r] == gen`` of a frame into the next (``child``); returns (rows, removable rows)."""
+    rl, mask, eqm, rm, cm, rep, okl = frame
+    rlc, maskc, eqmc, rmc, cmc, repc, oklc = child
     W = mask.shape[1]
     WE = eqm.shape[1]
     nn = 0
@@ -253,6 +263,67 @@ def _child(rl, nrows, mask, eqm, rm, cm, rep, okl, start, nok, keep, gen, rlc, m
 
 
 @numba.njit(**_JIT)
+def _levels(nlevels, n, W, WE, C):
+    """Every level's frame arrays, empty: (rows, masks, equation sets, rm, cm, rep, removable rows)."""
+    return (np.zeros((nlevels, n), dtype=np.int64), np.zeros((nlevels, n, W), dtype=np.uint64),
+            np.zeros((nlevels, n, WE), dtype=np.uint64), np.full((nlevels, n), -1, dtype=np.int64),
+            np.full((nlevels, C), -1, dtype=np.int64), np.full((nlevels, n), -1, dtype=np.int64),
+            np.zeros((nlevels, n), dtype=np.int64))
+
+
+@numba.njit(inline="always", **_JIT)
+def _frame(levels, d):
+    """Level d's frame ``(rows, mask, eqm, rm, cm, rep, okl)``: views of :func:`_levels`' arrays."""
+    rl, mask, eqm, rm, cm, rep, okl = levels
+    return rl[d], mask[d], eqm[d], rm[d], cm[d], rep[d], okl[d]
+
+
+@numba.njit(**_JIT)
+def _scratch(n, C, W, WE):
+    """The search's scratch arrays: ``bfs`` of :func:`_plus_without` and ``lumping`` of :func:`_lump`."""
+    bfs = (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(max(n, C), dtype=np.int64),
+           np.zeros(max(n, C), dtype=np.int64), np.zeros((4 * (n + C) + 4, 3), dtype=np.int64),
+           np.zeros(W, dtype=np.uint64), np.zeros(W, dtype=np.uint64))
+    lumping = (np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.uint8), np.zeros(n, dtype=np.int64),
+               np.zeros(W, dtype=np.uint64), np.zeros(W, dtype=np.uint64), np.zeros(WE, dtype=np.uint64),
+               np.zeros(WE, dtype=np.uint64),
+               np.zeros((n, WE), dtype=np.uint64))  # the children of the one frame of redundancy 2
+    return bfs, lumping
+
+
+@numba.njit(**_JIT)
+def _root(levels, mask0, rows0, rm0, cm0):
+    """Level 0's frame: the model M⁺ (``rows0``) with its matching; returns its redundancy."""
+    rl, mask, eqm, rm, cm, rep, okl = levels
+    one = np.uint64(1)
+    red = 0
+    for i in range(rows0.shape[0]):
+        r = rows0[i]
+        rl[0, i] = r
+        mask[0, r] = mask0[r]
+        eqm[0, r, r >> 6] = one << np.uint64(r & 63)
+        rm[0, r] = rm0[r]
+        rep[0, r] = r
+        okl[0, i] = r
+        if rm0[r] < 0:
+            red += 1
+    cm[0] = cm0
+    return red
+
+
+@numba.njit(inline="always", **_JIT)
+def _append(out, nout, row):
+    """``out`` with ``row`` written as its row ``nout`` (twice the rows when full)."""
+    if nout == out.shape[0]:
+        grown = np.zeros((2 * nout, out.shape[1]), dtype=np.uint64)
+        grown[:nout] = out
+        out = grown
+    for w in range(out.shape[1]):
+        out[nout, w] = row[w]
+    return out
+
+
+@numba.njit(**_JIT)
 def search(mask0, rows0, rm0, cm0, colptr, colrows, nlevels, max_sets, budget):
     """Every MSO set below the PSO model ``rows0`` (equation bit sets, one row per set).
 
@@ -271,65 +342,34 @@ def search(mask0, rows0, rm0, cm0, colptr, colrows, nlevels, max_sets, budget):
     """
     n, W = mask0.shape
     WE = (n + 63) // 64
-    C = cm0.shape[0]
-    one = np.uint64(1)
-    rl = np.zeros((nlevels, n), dtype=np.int64)
+    levels = _levels(nlevels, n, W, WE, cm0.shape[0])
+    okl = levels[6]
+    graph = (colptr, colrows)
+    bfs, lumping = _scratch(n, cm0.shape[0], W, WE)
+    keep, undo, msos = bfs[0], bfs[4], lumping[7]
     nr = np.zeros(nlevels, dtype=np.int64)
     red = np.zeros(nlevels, dtype=np.int64)
-    mask = np.zeros((nlevels, n, W), dtype=np.uint64)
-    eqm = np.zeros((nlevels, n, WE), dtype=np.uint64)
-    rm = np.full((nlevels, n), -1, dtype=np.int64)
-    rep = np.full((nlevels, n), -1, dtype=np.int64)
-    cm = np.full((nlevels, C), -1, dtype=np.int64)
-    okl = np.zeros((nlevels, n), dtype=np.int64)
     nok = np.zeros(nlevels, dtype=np.int64)
     pos = np.zeros(nlevels, dtype=np.int64)
-    keep = np.zeros(n, dtype=np.int64)
-    parent = np.zeros(n, dtype=np.int64)
-    front = np.zeros(max(n, C), dtype=np.int64)
-    front2 = np.zeros(max(n, C), dtype=np.int64)
-    undo = np.zeros((4 * (n + C) + 4, 3), dtype=np.int64)
-    layer = np.zeros(W, dtype=np.uint64)
-    seen = np.zeros(W, dtype=np.uint64)
-    free = np.zeros(n, dtype=np.uint8)
-    intodo = np.zeros(n, dtype=np.uint8)
-    todo = np.zeros(n, dtype=np.int64)
-    inside = np.zeros(W, dtype=np.uint64)
-    outside = np.zeros(W, dtype=np.uint64)
-    em = np.zeros(WE, dtype=np.uint64)
-    tot = np.zeros(WE, dtype=np.uint64)
-    msos = np.zeros((n, WE), dtype=np.uint64)  # the children of the one frame of redundancy 2
     out = np.zeros((1024, WE), dtype=np.uint64)
     nout = 0
     gen = 0
 
     k = rows0.shape[0]
-    for i in range(k):
-        r = rows0[i]
-        rl[0, i] = r
-        mask[0, r] = mask0[r]
-        eqm[0, r, r >> 6] = one << np.uint64(r & 63)
-        rm[0, r] = rm0[r]
-        rep[0, r] = r
-        okl[0, i] = r
-        if rm0[r] < 0:
-            red[0] += 1
+    red[0] = _root(levels, mask0, rows0, rm0, cm0)
     nr[0] = k
     nok[0] = k
-    cm[0] = cm0
     nodes = 1
     if nodes > budget:
         return TOO_MANY_NODES, out[:nout], nodes
     if red[0] == 1:  # M+ is itself an MSO set
         for i in range(k):
-            out[0] |= eqm[0, rl[0, i]]
+            out[0] |= levels[2][0, levels[0][0, i]]
         return (TOO_MANY_SETS if 1 > max_sets else DONE), out[:1], nodes
     d = 0
     while True:
         # frame d is a model of redundancy > 1 entered now; okl[d, :nok[d]] holds its removable rows
-        nr[d], nok[d], gen = _lump(rl[d], nr[d], nok[d], red[d], mask[d], eqm[d], rm[d], cm[d], rep[d], okl[d],
-                                   colptr, colrows, keep, gen, parent, front, front2, undo, layer, seen, free,
-                                   intodo, todo, inside, outside, em, tot, msos)
+        nr[d], nok[d], gen = _lump(_frame(levels, d), nr[d], nok[d], red[d], graph, gen, bfs, lumping)
         pos[d] = 0
         # the next child of the deepest frame with one left
         while d >= 0:
@@ -340,29 +380,23 @@ def search(mask0, rows0, rm0, cm0, colptr, colrows, nlevels, max_sets, budget):
                     nodes += 1
                     if nodes > budget:
                         return TOO_MANY_NODES, out[:nout], nodes
-                    if nout == out.shape[0]:
-                        grown = np.zeros((2 * nout, WE), dtype=np.uint64)
-                        grown[:nout] = out
-                        out = grown
-                    for w in range(WE):
-                        out[nout, w] = msos[pos[d] - 1, w]
+                    out = _append(out, nout, msos[pos[d] - 1])
                     nout += 1
                     if nout > max_sets:
                         return TOO_MANY_SETS, out[:nout], nodes
                     continue
                 gen += 1
-                nu = _plus_without(rl[d], nr[d], mask[d], rm[d], cm[d], rep[d], colptr, colrows, e, keep, gen,
-                                   parent, front, front2, undo, layer, seen)
+                frame = _frame(levels, d)
+                nu = _plus_without(frame, nr[d], graph, e, gen, bfs)
                 if nu < 0:
                     continue
                 nodes += 1
                 if nodes > budget:
                     return TOO_MANY_NODES, out[:nout], nodes
                 c = d + 1
-                nr[c], nok[c] = _child(rl[d], nr[d], mask[d], eqm[d], rm[d], cm[d], rep[d], okl[d], pos[d], nok[d],
-                                       keep, gen, rl[c], mask[c], eqm[c], rm[c], cm[c], rep[c], okl[c])
+                nr[c], nok[c] = _child(frame, nr[d], pos[d], nok[d], keep, gen, _frame(levels, c))
                 red[c] = red[d] - 1
-                _restore(rm[d], cm[d], undo, nu)
+                _restore(frame[3], frame[4], undo, nu)
                 d = c
                 break
             d -= 1
