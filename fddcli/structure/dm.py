@@ -154,6 +154,23 @@ def _tarjan(nodes: list[int], succ: Mapping[int, list[int]]) -> list[list[int]]:
     return out
 
 
+def alternating(start: Iterable[int], neighbours, match) -> tuple[set[int], set[int]]:
+    """What alternating paths reach from the unmatched nodes ``start`` of one side of the graph: (the nodes of
+    that side, those of the other); ``neighbours(a)`` are the other side's nodes next to a, ``match(b)`` the
+    node b is matched to."""
+    same, other = set(start), set()
+    todo = list(same)
+    while todo:
+        for b in neighbours(todo.pop()):
+            if b not in other:
+                other.add(b)
+                m = match(b)
+                if m not in same:
+                    same.add(m)
+                    todo.append(m)
+    return same, other
+
+
 def dm_parts(adj: Sequence[Sequence[int]], cols: Iterable[int] | None = None) -> DMParts:
     """The Dulmage–Mendelsohn decomposition of a structure given row-wise (indices are the caller's).
 
@@ -166,32 +183,13 @@ def dm_parts(adj: Sequence[Sequence[int]], cols: Iterable[int] | None = None) ->
         for c in cs:
             col_rows.setdefault(c, []).append(r)
     all_cols = set(col_rows) if cols is None else set(cols) | set(col_rows)
-    # M+: alternating paths from unmatched rows (row -> its columns -> their matched rows)
-    over_r = {r for r in range(len(adj)) if row_match[r] == -1}
-    over_c: set[int] = set()
-    todo = list(over_r)
-    while todo:
-        r = todo.pop()
-        for c in adj[r]:
-            if c not in over_c:
-                over_c.add(c)
-                m = col_match[c]  # matched: a maximum matching has no augmenting path
-                if m not in over_r:
-                    over_r.add(m)
-                    todo.append(m)
+    # M+: alternating paths from unmatched rows (row -> its columns -> their matched rows; a maximum matching
+    # has no augmenting path, so every column reached is matched)
+    over_r, over_c = alternating([r for r in range(len(adj)) if row_match[r] == -1], adj.__getitem__,
+                                 col_match.__getitem__)
     # M-: alternating paths from unmatched columns (column -> its rows -> their matched columns)
-    under_c = {c for c in all_cols if c not in col_match}
-    under_r: set[int] = set()
-    todo = list(under_c)
-    while todo:
-        c = todo.pop()
-        for r in col_rows.get(c, ()):
-            if r not in under_r:
-                under_r.add(r)
-                m = row_match[r]
-                if m not in under_c:
-                    under_c.add(m)
-                    todo.append(m)
+    under_c, under_r = alternating([c for c in all_cols if c not in col_match], lambda c: col_rows.get(c, ()),
+                                   row_match.__getitem__)
     just = [r for r in range(len(adj)) if r not in over_r and r not in under_r]
     just_set = set(just)
     succ = {r: [col_match[c] for c in adj[r] if c != row_match[r] and col_match.get(c) in just_set] for r in just}

@@ -45,13 +45,8 @@ def isolability(s: Structure, causality: str = "mixed") -> np.ndarray:
 
 def fsm(s: Structure, sets: Sequence[Sequence[int]]) -> np.ndarray:
     """The fault signature matrix of equation sets, bool (sets, faults): [k, f] iff f enters set k."""
-    F = np.zeros((len(s.equations), len(s.faults)), dtype=bool)  # the faults of each equation
-    for e, fs in enumerate(s.fault_rows):
-        F[e, list(fs)] = True
-    out = np.zeros((len(sets), len(s.faults)), dtype=bool)
-    for k, eqs in enumerate(sets):
-        out[k] = F[list(eqs)].any(axis=0)
-    return out
+    F = s.F.astype(bool)  # the faults of each equation
+    return np.array([F[list(eqs)].any(axis=0) for eqs in sets], dtype=bool).reshape(len(sets), len(s.faults))
 
 
 def isolability_of_tests(signatures: np.ndarray) -> np.ndarray:
@@ -70,22 +65,12 @@ def ambiguity_groups(isol: np.ndarray, det: Sequence[bool]) -> list[list[int]]:
     Singletons are included (a fully isolable fault is its own group); the
     undetectable faults are left out (they form no group: nothing sees them).
     """
-    nf = len(det)
+    from scipy.sparse.csgraph import connected_components
+
+    seen = np.flatnonzero(det)
     both = ~isol & ~isol.T
-    seen: set[int] = set()
-    groups = []
-    for f in range(nf):
-        if f in seen or not det[f]:
-            continue
-        comp, todo = [], [f]
-        seen.add(f)
-        while todo:
-            g = todo.pop()
-            comp.append(g)
-            for h in np.flatnonzero(both[g]):
-                h = int(h)
-                if h not in seen and det[h]:
-                    seen.add(h)
-                    todo.append(h)
-        groups.append(sorted(comp))
-    return groups
+    labels = connected_components(both[np.ix_(seen, seen)], directed=False)[1]
+    groups: dict[int, list[int]] = {}
+    for label, f in zip(labels.tolist(), seen.tolist()):
+        groups.setdefault(label, []).append(f)
+    return list(groups.values())

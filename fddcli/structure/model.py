@@ -248,10 +248,7 @@ def _ode(spec, plant, smap, b: _Builder, dname, signal, measured) -> list[str]:
     def edges(tree) -> tuple[dict, set, set]:
         unknown, known, faults = {}, set(), set()
         for name in sorted({m.id for m in E.names(tree)}):
-            if not (name in signals or name in varset):
-                continue
-            d = diff(tree, name, {})
-            if not _nonzero(d, envs):
+            if not (name in signals or name in varset) or not _nonzero(diff(tree, name, {}), envs):
                 continue
             if name in component:
                 faults.add(name)
@@ -304,21 +301,21 @@ def _state_space(spec, plant, smap, b: _Builder, dname, signal, measured) -> lis
     M, dM = plant.matrices, plant.dmatrices
     pf = [f for f, d in spec.faults.items() if d.kind == "parameter"]
     states, inputs = plant.states, plant.inputs
+
+    def row(x, u, r, first):  # the edges of row r of the matrices x (states) and u (inputs)
+        unknown = {**first, **{states[c]: 1 for c in np.flatnonzero(M[x][r])}}
+        unknown.update({signal[inputs[c]]: 1 for c in np.flatnonzero(M[u][r]) if signal[inputs[c]] != inputs[c]})
+        known = {inputs[c] for c in np.flatnonzero(M[u][r]) if signal[inputs[c]] == inputs[c]}
+        return unknown, known, {pf[i] for i in range(len(pf)) if np.any(dM[x][i, r]) or np.any(dM[u][i, r])}
+
     for r, s in enumerate(states):
-        u = {dname[s]: 1, **{states[c]: 1 for c in np.flatnonzero(M["A"][r])}}
-        u.update({signal[inputs[c]]: 1 for c in np.flatnonzero(M["B"][r]) if signal[inputs[c]] != inputs[c]})
-        k = {inputs[c] for c in np.flatnonzero(M["B"][r]) if signal[inputs[c]] == inputs[c]}
-        f = {pf[i] for i in range(len(pf)) if np.any(dM["A"][i, r]) or np.any(dM["B"][i, r])}
-        b.add(f"dyn:{s}", u, k, f, smap.span(("matrices", "A")))
+        b.add(f"dyn:{s}", *row("A", "B", r, {dname[s]: 1}), smap.span(("matrices", "A")))
     for r, o in enumerate(plant.outputs):
-        u = {states[c]: 1 for c in np.flatnonzero(M["C"][r])}
-        u.update({signal[inputs[c]]: 1 for c in np.flatnonzero(M["D"][r]) if signal[inputs[c]] != inputs[c]})
-        k = {inputs[c] for c in np.flatnonzero(M["D"][r]) if signal[inputs[c]] == inputs[c]}
+        u, k, f = row("C", "D", r, {})
         if o in measured:
             k.add(o)
         else:
             u[o] = 1
-        f = {pf[i] for i in range(len(pf)) if np.any(dM["C"][i, r]) or np.any(dM["D"][i, r])}
         span = smap.key_span(("outputs", o)) if o in spec.outputs else smap.span(("matrices", "C"))
         b.add(f"out:{o}", u, k, f, span)
     return []
@@ -326,26 +323,18 @@ def _state_space(spec, plant, smap, b: _Builder, dname, signal, measured) -> lis
 
 def _network(spec, plant, smap, fault_spans) -> Structure:
     """Equations of the fault model of a gas network (Figure 3.39): pipe segments, node balances, sensors."""
+    from .static import measures
+
     info = plant.network_spec
     net = plant.network
     base = info.base
     supplies = set(info.supplies)
     b = _Builder()
-
-    def pressure(i):
-        return f"P:{net.nodes[i]}", None
-
     unknowns = [f"P:{n}" for n in net.nodes]
     unknowns += [f"q:{p}" for p in net.pipes] + [f"Qs:{base.nodes[i]}" for i in info.supplies]
     for k, p in enumerate(net.pipes):
-        u, kn = {f"q:{p}": 1}, set()
-        for i in (net.src[k], net.dst[k]):
-            x, z = pressure(int(i))
-            if x:
-                u[x] = 1
-            else:
-                kn.add(z)
-        b.add(f"pipe:{p}", u, kn, (), smap.span(("network", "pipes", base.pipes[k // 2])))
+        b.add(f"pipe:{p}", {f"q:{p}": 1, f"P:{net.nodes[net.src[k]]}": 1, f"P:{net.nodes[net.dst[k]]}": 1}, (), (),
+              smap.span(("network", "pipes", base.pipes[k // 2])))
     for i in info.supplies:  # a supply holds its node at the supply pressure, an input
         n = net.nodes[i]
         b.add(f"supply:{n}", {f"P:{n}": 1}, {f"Ps_{n}"}, (), smap.span(("network", "nodes", n)))
@@ -363,15 +352,7 @@ def _network(spec, plant, smap, fault_spans) -> Structure:
             smap.span(("network", "pipes", base.pipes[i - len(base.nodes)]))
         b.add(f"node:{n}", u, kn, leaks.get(i, ()), span)
     for o in plant.outputs:
-        kind, _, what = o.partition("_")
-        if kind == "P":
-            x, z = pressure(base.nodes.index(what))
-            u, kn = ({x: 1}, set()) if x else ({}, {z})
-        elif kind == "Qs":
-            u, kn = {f"Qs:{what}": 1}, set()
-        else:
-            u, kn = {f"q:{what}_{'a' if kind == 'qin' else 'b'}": 1}, set()
-        b.add(f"out:{o}", u, kn | {o}, (), smap.span(("network",)))
+        b.add(f"out:{o}", {measures(o): 1}, {o}, (), smap.span(("network",)))
     candidates = [u for u in unknowns if u.startswith(("P:", "q:"))]
     return b.build(plant.name, unknowns, list(plant.inputs) + list(plant.outputs), list(spec.faults), candidates,
                    smap.file, fault_spans)

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from .dm import matching
+from .dm import alternating, matching
 
 #: default bound on the number of MSO sets an enumeration may return
 MAX_SETS = 20_000
@@ -39,20 +39,8 @@ class SearchLimit(Exception):
 def _plus(cols: Sequence[Sequence[int]]) -> list[int]:
     """Indices of the rows of the over-determined part of a structure given row-wise."""
     row_match, col_match = matching(cols)
-    over = [r for r in range(len(cols)) if row_match[r] == -1]
-    seen = set(over)
-    seen_c: set[int] = set()
-    i = 0
-    while i < len(over):
-        for c in cols[over[i]]:
-            if c not in seen_c:
-                seen_c.add(c)
-                m = col_match[c]
-                if m not in seen:
-                    seen.add(m)
-                    over.append(m)
-        i += 1
-    return sorted(over)
+    return sorted(alternating([r for r in range(len(cols)) if row_match[r] == -1], cols.__getitem__,
+                              col_match.__getitem__)[0])
 
 
 def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS, compiled: bool | None = None
@@ -82,55 +70,48 @@ def mso_sets(rows: Sequence[Sequence[int]], max_sets: int = MAX_SETS, compiled: 
     out: list[tuple[int, ...]] = []
     if not start:
         return out
-    row_match, col_match = matching([rows[e] for e in start])
+    model, rm, cm = _matched(rows, start)
     budget = max_sets * 2 + 1000
-    redundancy = sum(1 for c in row_match if c < 0)
+    redundancy = sum(1 for c in rm.values() if c < 0)
     if compiled is None:
         compiled = len(start) ** (redundancy - 1) > COMPILED_FROM
     if compiled:
-        return _mso_compiled(rows, start, row_match, col_match, redundancy, max_sets, budget)
-    model = {e: _mask(rows[e]) for e in start}
-    rm = {e: row_match[i] for i, e in enumerate(start)}
-    cm = {c: start[i] for c, i in col_match.items()}
-    eqs = {e: 1 << e for e in start}
-    _find(model, eqs, rm, cm, list(start), out, max_sets, [budget])
+        return _mso_compiled(rows, start, rm, cm, redundancy, max_sets, budget)
+    _find(model, {e: 1 << e for e in start}, rm, cm, list(start), out, max_sets, [budget])
     return sorted(out)
+
+
+def _matched(rows, eqs: list[int]) -> tuple[dict, dict, dict]:
+    """The search's state of the equations ``eqs``: each one's unknowns as a bit mask, and a maximum
+    matching (equation -> unknown or -1, unknown -> equation)."""
+    row_match, col_match = matching([rows[e] for e in eqs])
+    return ({e: sum(1 << c for c in set(rows[e])) for e in eqs}, {e: row_match[i] for i, e in enumerate(eqs)},
+            {c: eqs[i] for c, i in col_match.items()})
 
 
 #: the estimate |M⁺|^(φ−1) of sub-models above which :func:`mso_sets` runs compiled by default
 COMPILED_FROM = 2000
 
 
-def _mso_compiled(rows, start, row_match, col_match, redundancy, max_sets, budget) -> list[tuple[int, ...]]:
+def _mso_compiled(rows, start, rm, cm, redundancy, max_sets, budget) -> list[tuple[int, ...]]:
     """:func:`mso_sets` by :func:`fddcli.structure.mso_kernel.search` (bit sets in uint64 words)."""
     import numpy as np
 
     from . import mso_kernel
 
     n = len(rows)
-    ncols = 1 + max((c for r in rows for c in r), default=0)
-    W = (ncols + 63) // 64
+    W = (1 + max((c for r in rows for c in r), default=0) + 63) // 64
+    eq = np.array([e for e, r in enumerate(rows) for _ in r], dtype=np.int64)  # the edges, by equation
+    col = np.array([c for r in rows for c in r], dtype=np.int64)
     mask = np.zeros((n, W), dtype=np.uint64)
-    for e, r in enumerate(rows):
-        for c in r:
-            mask[e, c >> 6] |= np.uint64(1 << (c & 63))
-    rm = np.full(n, -1, dtype=np.int64)
-    rm[start] = row_match
-    cm = np.full(64 * W, -1, dtype=np.int64)
-    for c, i in col_match.items():
-        cm[c] = start[i]
-    degree = np.zeros(64 * W + 1, dtype=np.int64)
-    for r in rows:
-        for c in r:
-            degree[c + 1] += 1
-    colptr = np.cumsum(degree)
-    colrows = np.zeros(colptr[-1], dtype=np.int64)
-    fill = colptr[:-1].copy()
-    for e, r in enumerate(rows):
-        for c in r:
-            colrows[fill[c]] = e
-            fill[c] += 1
-    status, sets, _ = mso_kernel.search(mask, np.asarray(start, dtype=np.int64), rm, cm, colptr, colrows,
+    np.bitwise_or.at(mask, (eq, col >> 6), np.left_shift(np.uint64(1), (col & 63).astype(np.uint64)))
+    rm_a = np.full(n, -1, dtype=np.int64)
+    rm_a[list(rm)] = list(rm.values())
+    cm_a = np.full(64 * W, -1, dtype=np.int64)
+    cm_a[list(cm)] = list(cm.values())
+    colptr = np.concatenate([[0], np.cumsum(np.bincount(col, minlength=64 * W))])
+    colrows = eq[np.argsort(col, kind="stable")]  # the equations of each unknown, in order
+    status, sets, _ = mso_kernel.search(mask, np.asarray(start, dtype=np.int64), rm_a, cm_a, colptr, colrows,
                                         redundancy + 1, max_sets, budget)
     if status != mso_kernel.DONE:
         raise SearchLimit("MSO", len(sets), max_sets)
@@ -145,13 +126,6 @@ def _mso_compiled(rows, start, row_match, col_match, redundancy, max_sets, budge
             i += k
     out.sort()
     return out
-
-
-def _mask(cols) -> int:
-    m = 0
-    for c in cols:
-        m |= 1 << c
-    return m
 
 
 def _members(mask: int) -> tuple[int, ...]:
@@ -229,10 +203,7 @@ def _find(model: dict, eqs: dict, rm: dict, cm: dict, removable: list, out: list
     if budget[0] < 0:
         raise SearchLimit("MSO", len(out), max_sets)
     if sum(1 for c in rm.values() if c < 0) == 1:  # redundancy 1: an MSO set
-        m = 0
-        for v in eqs.values():
-            m |= v
-        out.append(_members(m))
+        out.append(_members(sum(eqs.values())))  # the classes' equations are disjoint
         if len(out) > max_sets:
             raise SearchLimit("MSO", len(out), max_sets)
         return
@@ -287,9 +258,7 @@ def mtes_sets(rows: Sequence[Sequence[int]], fault_rows: Sequence[frozenset], ma
     seen: set[tuple[int, ...]] = set()
     asked: dict[frozenset, tuple[int, ...]] = {}
     budget = [max_sets * 20 + 1000]
-    row_match, col_match = matching([rows[e] for e in start])
-    state = {tuple(start): ({e: _mask(rows[e]) for e in start}, {e: row_match[i] for i, e in enumerate(start)},
-                            {c: start[i] for c, i in col_match.items()})}
+    state = {tuple(start): _matched(rows, start)}
 
     def faults(eqs) -> set:
         return {f for e in eqs for f in fault_rows[e]}

@@ -69,10 +69,12 @@ def detectability_sets(s: Structure, eqs: Sequence[int], faults: Sequence[int], 
     return out
 
 
-def _check(s: Structure) -> None:
+def _parts(s: Structure):
+    """The DM parts of ``s``; UnderDetermined when it has an under-determined part."""
     parts = dm_parts([list(r) for r in s.rows], range(len(s.unknowns)))
     if parts.under_vars:
         raise UnderDetermined([s.unknowns[x] for x in parts.under_vars])
+    return parts
 
 
 def _minimal(sets: list[tuple[int, ...]]) -> list[tuple[int, ...]]:
@@ -90,9 +92,7 @@ def _minimal(sets: list[tuple[int, ...]]) -> list[tuple[int, ...]]:
 
 def sensors_for_detectability(s: Structure, positions: Sequence[int]) -> list[tuple[int, ...]]:
     """All minimal sets of new sensors (unknown indices) making every fault detectable that can be."""
-    _check(s)
-    parts = dm_parts([list(r) for r in s.rows], range(len(s.unknowns)))
-    over = set(parts.over_eqs)
+    over = set(_parts(s).over_eqs)
     undetected = [f for f in range(len(s.faults)) if not any(e in over for e in s.fault_equations(f))]
     sets = detectability_sets(s, range(len(s.equations)), undetected, set(positions))
     if not sets:
@@ -108,7 +108,7 @@ def sensors_for_isolability(s: Structure, positions: Sequence[int], required: np
     structural isolability by sensors is decided pairwise); ``faulty`` lists
     the positions whose new sensors can fail.
     """
-    _check(s)
+    _parts(s)
     nf = len(s.faults)
     req = ~np.eye(nf, dtype=bool) if required is None else np.asarray(required, dtype=bool)
     req = req & req.T
@@ -125,10 +125,8 @@ def sensors_for_isolability(s: Structure, positions: Sequence[int], required: np
         n2 = len(t.faults)
         req2 = np.zeros((n2, n2), dtype=bool)
         req2[:nf, :nf] = req
-        for f in new_faults:  # a new sensor's fault must be isolable from every other fault
-            req2[f, :] = True
-            req2[:, f] = True
-            req2[f, f] = False
+        req2[new_faults, :] = req2[:, new_faults] = True  # a new sensor's fault: isolable from every other fault
+        req2[new_faults, new_faults] = False
         sets: list[list[int]] = []
         for fi in range(n2):
             rest = [e for e in range(len(t.equations)) if fi not in t.fault_rows[e]]

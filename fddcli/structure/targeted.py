@@ -25,8 +25,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .dm import matching
-from .mso import _mask, _plus, _plus_without
+from .mso import _matched, _plus, _plus_without
 
 
 def reduce_to_mso(rows: Sequence[Sequence[int]], model: Sequence[int], keep: set) -> tuple[int, ...]:
@@ -43,11 +42,7 @@ def reduce_to_mso(rows: Sequence[Sequence[int]], model: Sequence[int], keep: set
     the parts come from one maximum matching carried from step to step
     (:func:`fddcli.structure.mso._plus_without`: one augmenting path each).
     """
-    m = sorted(model)
-    row_match, col_match = matching([rows[e] for e in m])
-    part = {e: _mask(rows[e]) for e in m}
-    rm = {e: row_match[i] for i, e in enumerate(m)}
-    cm = {c: m[i] for c, i in col_match.items()}
+    part, rm, cm = _matched(rows, sorted(model))
     while sum(1 for c in rm.values() if c < 0) > 1:
         best = None
         for e in sorted(part):
