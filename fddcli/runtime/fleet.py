@@ -140,10 +140,6 @@ class Job:
     out_dir: str | None
     run: str = ""  # unique per fleet invocation: a worker reloads the specs for every new run
 
-    @property
-    def command(self) -> str:
-        return self.options.command
-
 
 def run_asset(job: Job, asset: Asset) -> AssetResult:
     """Run one asset in this process: the command's task with its own output.
@@ -167,52 +163,32 @@ def run_asset(job: Job, asset: Asset) -> AssetResult:
                        rows=rows, faults=list(done.faults), output=out)
 
 
-_JOB: Job | None = None
-
-def _init_worker(job: Job) -> None:
-    global _JOB
-    _JOB = job
-
-
-def _pooled(asset: Asset) -> AssetResult:
-    from .signals import run_terminable
-
-    return run_terminable(run_asset, _JOB, asset)  # terminated mid-task: its temporary output goes first
-
-
 def _run_local(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetResult]:
-    if workers == 1 or len(assets) == 1:
-        results = []
-        try:
-            for k, a in enumerate(assets):
-                results.append(run_asset(job, a))
-                tick(k + 1, len(assets))
-        finally:
-            cool()  # this process goes on: later single commands load afresh
-        return results
-    return _run_shared(job, assets, min(workers, len(assets)), tick)
-
-
-def _run_shared(job: Job, assets: list[Asset], workers: int, tick) -> list[AssetResult]:
-    """``workers`` processes share the assets: this one and ``workers - 1`` spawned workers.
+    """``workers`` processes share the assets: this one and ``workers - 1`` spawned workers (none: the
+    assets run here, one after the other).
 
     This process is ready at once, while a spawned worker first spends about 2 CPU-s importing
     fdd and loading numba's kernels, so running assets here too saves one worker's start-up and
     keeps as many processes busy as there are workers. Each worker imports fdd once and keeps
-    its compiled kernels and loaded specs for every asset it gets; one asset per task, and each
-    worker has a second task queued so that it never waits for this process to hand it one.
-    This process takes the next asset whenever no task has finished.
+    its compiled kernels and loaded specs for every asset it gets (the job is the same for each
+    of its tasks, :func:`fddcli.runtime.workers.warm`); one asset per task, and each worker has a
+    second task queued so that it never waits for this process to hand it one. This process
+    takes the next asset whenever no task has finished.
     """
     from concurrent.futures import FIRST_COMPLETED, wait
 
+    from .signals import run_terminable
+
+    workers = min(workers, len(assets))
     results: list[AssetResult | None] = [None] * len(assets)
     pending: dict = {}
     nxt = done = 0
-    with worker_pool(workers - 1, _init_worker, (job,), share=workers) as pool:
+    with worker_pool(workers - 1, share=workers) if workers > 1 else contextlib.nullcontext() as pool:
         try:
             while nxt < len(assets) or pending:
                 while nxt < len(assets) and len(pending) < 2 * (workers - 1):
-                    pending[pool.submit(_pooled, assets[nxt])] = nxt
+                    # terminated mid-task, a worker removes its temporary output first
+                    pending[pool.submit(run_terminable, run_asset, job, assets[nxt])] = nxt
                     nxt += 1
                 finished = [f for f in pending if f.done()]
                 if not finished and nxt < len(assets):
@@ -237,7 +213,7 @@ def _run_dask(job: Job, assets: list[Asset], scheduler: str, tick) -> list[Asset
 
     with dask_client(scheduler) as client:
         futures = client.map(run_asset, [job] * len(assets), assets, pure=False, retries=2,
-                             key=[f"fdd-{job.command}-{a.name}-{job.run}" for a in assets])
+                             key=[f"fdd-{job.options.command}-{a.name}-{job.run}" for a in assets])
         index = {f.key: k for k, f in enumerate(futures)}
         results: list[AssetResult | None] = [None] * len(assets)
         for done, fut in enumerate(as_completed(futures), start=1):

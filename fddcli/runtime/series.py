@@ -210,10 +210,7 @@ def _chain_local(job: SeriesJob, spans: list[Span], diag, workers: int, tick) ->
     from .workers import worker_pool
     from .signals import run_terminable
 
-    # one spawned worker runs the tasks one after another: the state is pickled from task to task,
-    # as between the workers of a cluster
-
-    with worker_pool(1) as pool:
+    with worker_pool(1) as pool:  # one spawned worker, the state pickled from task to task as on a cluster
         for k, span in enumerate(spans):
             result = pool.submit(run_terminable, run_span, job, span, result).result()
             tick(k + 1, len(spans))

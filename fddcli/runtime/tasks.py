@@ -15,6 +15,7 @@ from typing import ClassVar
 
 from ..diagnose.gate import DiagnoseOptions
 from ..errors import ExitCode, at_least_one
+from ..result import finite  # JSON values as the --json documents hold them (NaN as null)
 
 
 @dataclass(frozen=True)
@@ -73,11 +74,8 @@ class ResidualsOptions:
 
         options = ResidualOptions(**dict(self.settings))
         residuals(self.spec, path, out or "-", options=options, fmt=self.fmt, chunk_rows=self.chunk_rows)
-        if options.method == "fdeds":
-            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method="fdeds")
-        else:
-            write_sidecar(out, "residuals", command="residuals", spec=self.spec, method=options.method,
-                          normalised=not options.raw)
+        extra = {} if options.method == "fdeds" else {"normalised": not options.raw}
+        write_sidecar(out, "residuals", command="residuals", spec=self.spec, method=options.method, **extra)
         return Outcome(int(ExitCode.OK))
 
 
@@ -106,7 +104,7 @@ class DetectOptions:
                           persist=res.persist)
         faults = ()
         if res.first_alarm is not None:
-            faults = ({"name": "pca-alarm", "degree": None, "first_time": _finite(res.first_alarm.time), "rank": 1},)
+            faults = ({"name": "pca-alarm", "degree": None, "first_time": finite(res.first_alarm.time), "rank": 1},)
         code = ExitCode.FAULT if res.first_alarm is not None and not self.exit_zero else ExitCode.OK
         return Outcome(int(code), res.samples, faults)
 
@@ -137,7 +135,7 @@ class DiagnoseTask:
         d = diagnose(diag, path, out if out else False, options=o, runner=runner)
         if out:
             write_diagnosis_sidecar(out, self.rules, d)
-        faults = tuple({"name": f.name, "degree": _finite(f.degree), "first_time": _finite(f.first_time),
+        faults = tuple({"name": f.name, "degree": finite(f.degree), "first_time": finite(f.first_time),
                         "rank": f.rank} for f in d.faults)
         return Outcome(int(ExitCode.FAULT if failing(d.faults, gate) and not self.exit_zero else ExitCode.OK),
                        d.samples, faults)
@@ -149,13 +147,6 @@ def write_diagnosis_sidecar(out: str | None, rules: str, d) -> None:
 
     write_sidecar(out, "diagnosis", command="diagnose", spec=rules, diagnoser_kind=d.kind, form=d.form,
                   thresholds={p.name: p.threshold for p in d.places if p.threshold is not None})
-
-
-def _finite(value):
-    """A JSON value as the command's ``--json`` document holds it (NaN and infinities as null)."""
-    from ..api.model import finite
-
-    return finite(value)
 
 
 #: the option object of each fleet command

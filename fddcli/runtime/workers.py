@@ -51,7 +51,7 @@ THREAD_VARIABLES = ("POLARS_MAX_THREADS", "NUMBA_NUM_THREADS", "OMP_NUM_THREADS"
 
 
 @contextlib.contextmanager
-def worker_pool(workers: int, initializer=None, initargs=(), share: int | None = None):
+def worker_pool(workers: int, share: int | None = None):
     """``workers`` local worker processes (a :class:`concurrent.futures.ProcessPoolExecutor`), started by spawn.
 
     Spawn, not fork: polars' reader threads in this process would deadlock a forked child. A
@@ -71,8 +71,7 @@ def worker_pool(workers: int, initializer=None, initargs=(), share: int | None =
     saved = {k: os.environ.get(k) for k in THREAD_VARIABLES}
     for k in THREAD_VARIABLES:
         os.environ.setdefault(k, threads)
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=initializer, initargs=initargs)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
     try:
         yield pool
     finally:
