@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError, did_you_mean
+from ..errors import DataError, NumericalError, did_you_mean
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,14 +58,9 @@ def known_events(model) -> np.ndarray:
 def linearize(model, q: np.ndarray, mu: np.ndarray) -> np.ndarray:
     """∂f̃/∂q (n, n) of the rule base at one state ``q`` (n,) and events ``mu`` (m,), central differences.
 
-    All 2n perturbed states go through the compiled rule base in one batch.
+    All 2n perturbed states go through the compiled rule base in one batch (:func:`_rate_and_jacobian`).
     """
-    rules = model.rules
-    n = q.size
-    h = 1e-6
-    qs = np.concatenate([q[None, :] + h * np.eye(n), q[None, :] - h * np.eye(n)])
-    f = rules.rate(qs, np.repeat(mu[None, :], 2 * n, axis=0))
-    return ((f[:n] - f[n:]) / (2 * h)).T
+    return _rate_and_jacobian(model.rules, q, mu)[1]
 
 
 def design_fdeds_gain(model, measured: np.ndarray, mu0: np.ndarray, method: str = "kalman",
@@ -235,12 +230,10 @@ def stream_fdeds_observer(model, chunks, gain_of, write, measured: list[str] | N
             if table.data.shape[0] < 2:
                 pending = table
                 continue
-            idx = np.array([list(model.places).index(p) for p in measured], np.int64)
-            t = table.column("time")
-            dt = float(t[1] - t[0])
-            mu, y = observer_block(model, table, measured, None, dt, 0)
-            gain = np.asarray(gain_of(measured, idx, mu[0]), np.float64)
-            rhs = CorrectedRules(model.rules, model.n_events, idx, gain)
+            first = fdeds_data(model, table, measured)
+            t, mu, y, dt = first.t, first.mu, first.y, first.dt
+            gain = np.asarray(gain_of(measured, first.measured, mu[0]), np.float64)
+            rhs = CorrectedRules(model.rules, model.n_events, first.measured, gain)
             q = np.asarray(model.initial, np.float64)
             columns = ("time", *(f"r.{m}" for m in measured)) + (
                 tuple(f"q.{p}" for p in model.places) if states else ())
@@ -316,8 +309,6 @@ def fdeds_loss_and_gradient(model, data: FdedsData, gain: np.ndarray,
     loss, grad = 0.0, np.zeros(nl)
     if method != "euler":
         from scipy.integrate import solve_ivp
-
-        from ..errors import NumericalError
     for k in range(big_t):
         e = data.y[k] - q[meas]
         loss += float(e @ e)

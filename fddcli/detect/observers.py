@@ -65,8 +65,6 @@ def state_scale(plant, c: np.ndarray | None = None) -> np.ndarray:
     equilibrium), else the larger end of its declared ``min``/``max``, else the smallest change
     that moves a measured output by its nominal value (``nominal_j / |C_ji|``, with ``c`` the
     measured rows of C), else 1 (the state's unit)."""
-    from .residuals import nominal_scale
-
     x0 = np.abs(np.asarray(plant.x0, dtype=np.float64))
     ends = [np.abs(np.asarray(v, dtype=np.float64)) for v in (plant.x_min, plant.x_max) if v is not None]
     bound = np.max(np.where(np.isfinite(ends), ends, 0.0), axis=0) if ends else np.zeros_like(x0)
@@ -105,8 +103,6 @@ def kalman_weights(plant, a: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.
     ``Q = ω² diag(x_scale²)`` and ``R = diag(nominal²)``, so the gain does not depend on the
     units a spec is written in.
     """
-    from .residuals import nominal_scale
-
     sx, sy = state_scale(plant, c), nominal_scale(plant)
     omega = plant_rate(a, plant.dt, plant.duration)
     if plant.dt is not None:
@@ -155,8 +151,6 @@ def default_gain(plant, a: np.ndarray, c: np.ndarray) -> np.ndarray:
     ``ρ² Q``, ρ in [1e-6, 1]) until a constant fault entering any state keeps at least 1/√2 of its
     open-loop residual (:func:`retained_fraction`); a strongly coupled plant (a reactor whose
     temperature and concentration drive each other) needs a smaller Q than a diagonal one."""
-    from .residuals import nominal_scale
-
     qm, rm = kalman_weights(plant, a, c)
     sy, discrete = nominal_scale(plant), plant.dt is not None
     gain = _kalman(plant, a, c, qm, rm)
@@ -200,15 +194,11 @@ def design_gain(plant, method: str = "kalman", poles=None, q=None, r=None) -> np
     return _kalman(plant, a, c, qm, rm)
 
 
-def _interpolator(t: np.ndarray, v: np.ndarray) -> Callable[[float], np.ndarray]:
-    """Linear interpolation of the rows of ``v`` (k, T) at a time (held outside [t0, tN])."""
-    last = t.size - 2
-
-    def at(tt: float) -> np.ndarray:
-        i = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), last)
-        w = min(max((tt - t[i]) / (t[i + 1] - t[i]), 0.0), 1.0)
-        return v[:, i] * (1.0 - w) + v[:, i + 1] * w
-    return at
+def _lerp(t: np.ndarray, v: np.ndarray, tt: float) -> np.ndarray:
+    """Linear interpolation of the rows of ``v`` (k, T) at the time ``tt`` (held outside [t0, tN])."""
+    i = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), t.size - 2)
+    w = min(max((tt - t[i]) / (t[i + 1] - t[i]), 0.0), 1.0)
+    return v[:, i] * (1.0 - w) + v[:, i + 1] * w
 
 
 def run_observer(plant, sig: Signals, gain: np.ndarray, x0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -249,32 +239,17 @@ def output_estimate(plant, t, x_hat, u) -> np.ndarray:
     return plant.output(t, x_hat, u, plant.params)[plant.measured_index]
 
 
-def observer_failed(reached: float, message: str) -> NumericalError:
-    """The error of an observer whose solver stopped at sample time ``reached``."""
-    return NumericalError(f"the observer diverged or its solver failed at t = {reached:.6g}: {message}")
-
-
-def check_estimate(t: np.ndarray, x_hat: np.ndarray) -> None:
-    """Exit 5 naming the first sample time whose state estimate (by column) is not finite."""
-    if not np.all(np.isfinite(x_hat)):
-        bad = t[np.argmax(~np.all(np.isfinite(x_hat), axis=0))]
-        raise NumericalError(f"the observer diverged: its state estimate is not finite from t = {bad:.6g}")
-
-
 def _window_interpolator(window, rows: str) -> Callable[[float], np.ndarray]:
-    """:func:`_interpolator` over the rows of a :class:`fddcli.detect.open_loop.Window` (``'u'`` or
+    """:func:`_lerp` over the rows of a :class:`fddcli.detect.open_loop.Window` (``'u'`` or
     ``'y'``): rows are read until the window passes the time, so the interval and the weights are
     those of the whole table."""
     def at(tt: float) -> np.ndarray:
         w = window
         while not w.done and w.t[-1] <= tt:
             w.pull()
-        t, v = w.t, getattr(w, rows)
-        if tt < t[0] and w.start:
+        if tt < w.t[0] and w.start:
             raise RuntimeError("the solver asked for a row already dropped")
-        i = min(max(int(np.searchsorted(t, tt, side="right")) - 1, 0), t.size - 2)
-        wt = min(max((tt - t[i]) / (t[i + 1] - t[i]), 0.0), 1.0)
-        return v[:, i] * (1.0 - wt) + v[:, i + 1] * wt
+        return _lerp(w.t, getattr(w, rows), tt)
     return at
 
 
@@ -311,13 +286,18 @@ def _observe(plant, gain: np.ndarray, t_end: float, chunks, file: str, x0, emit,
     fn = _observer_rhs(plant, gain, _window_interpolator(window, "u"), _window_interpolator(window, "y"))
 
     def checked(ts, x_hat, u, y) -> None:
-        check_estimate(ts, x_hat)
+        if not np.all(np.isfinite(x_hat)):  # exit 5 naming the first sample whose estimate is not finite
+            bad = ts[np.argmax(~np.all(np.isfinite(x_hat), axis=0))]
+            raise NumericalError(f"the observer diverged: its state estimate is not finite from t = {bad:.6g}")
         emit(ts, x_hat, u, y)
+
+    def failed(message: str) -> NumericalError:  # the solver stopped at the sample time buffer.reached
+        return NumericalError(f"the observer diverged or its solver failed at t = {buffer.reached:.6g}: {message}")
 
     buffer = SampleBuffer(window, block_rows, checked)
     method, opts = solver_options(plant)
     solver = solver_class(method)(fn, t0, x0, float(t_end), vectorized=False, **opts)
-    step_through(solver, window, buffer, lambda message: observer_failed(buffer.reached, message))
+    step_through(solver, window, buffer, failed)
     buffer.flush()
     window.check_end(t_end, buffer.emitted)
     return buffer.emitted
@@ -385,7 +365,6 @@ def _loss_and_gradient(plant, sig: Signals, gain: np.ndarray) -> tuple[float, np
     p, meas = plant.params, plant.measured_index
     n, q = gain.shape
     nl = n * q
-    u_at, y_at = _interpolator(sig.t, sig.u), _interpolator(sig.t, sig.y)
     rhs, output = plant.rhs, plant.output
     rows = np.repeat(np.arange(n), q)  # entry (i, j) of L, row-major
     cols = np.tile(np.arange(q), n)
@@ -395,8 +374,8 @@ def _loss_and_gradient(plant, sig: Signals, gain: np.ndarray) -> tuple[float, np
 
     def fn(tt, z):
         x, s = z[:n], z[n:].reshape(n, nl)
-        u = u_at(tt)
-        e = y_at(tt) - output(tt, x, u, p)[meas]
+        u = _lerp(sig.t, sig.u, tt)
+        e = _lerp(sig.t, sig.y, tt) - output(tt, x, u, p)[meas]
         jac = _jacobians(full, tt, x, u, p, n + q)
         fx, hx = jac[:n], jac[n:]
         ds = (fx - gain @ hx) @ s

@@ -124,11 +124,6 @@ def eig_covariance(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return lam, vec * signs
 
 
-def numerical_rank(eigenvalues: np.ndarray) -> int:
-    """Number of eigenvalues above ``RANK_TOLERANCE`` times the largest."""
-    return int(np.count_nonzero(eigenvalues > RANK_TOLERANCE * eigenvalues[0])) if eigenvalues[0] > 0 else 0
-
-
 def components_for_variance(eigenvalues: np.ndarray, fraction: float) -> int:
     """Fewest leading components whose cumulative variance reaches ``fraction`` (Table 3.1's 80 % rule)."""
     cum = np.cumsum(eigenvalues) / np.sum(eigenvalues)
@@ -374,7 +369,7 @@ def fit_monitor(y: np.ndarray, columns: list[str], lags: int, components: int | 
     mean = x.mean(axis=0)
     scale = x.std(axis=0, ddof=1)
     lam, vec = eig_covariance((x - mean) / scale)
-    rank = numerical_rank(lam)
+    rank = int(np.count_nonzero(lam > RANK_TOLERANCE * lam[0])) if lam[0] > 0 else 0  # numerical rank
     if components is None and variance is None:
         a = max(1, min(components_for_variance(lam, DEFAULT_VARIANCE), rank - 1))
     else:
@@ -385,9 +380,8 @@ def fit_monitor(y: np.ndarray, columns: list[str], lags: int, components: int | 
         raise DataError(f"{how} leaves no residual subspace for SPE: the data matrix has rank {rank}; "
                         f"expected at most {rank - 1} components", file)
     residual = lam[a:]
-    spe_lim = float("nan")
-    if spe_limit_method == "jackson-mudholkar":
-        spe_lim = spe_limit_jackson_mudholkar(residual, confidence)
+    jm = spe_limit_method == "jackson-mudholkar"
+    spe_lim = spe_limit_jackson_mudholkar(residual, confidence) if jm else float("nan")
     if not np.isfinite(spe_lim):  # Box's approximation asked for, or Jackson-Mudholkar undefined
         spe_limit_method, spe_lim = "box", spe_limit_box(residual, confidence)
     return PcaModel(tuple(columns), lags, n, a, rank, confidence, spe_limit_method, mean, scale, lam, vec,
@@ -400,13 +394,10 @@ def leaders(rows) -> list[str]:
     to within :data:`TIE_TOLERANCE`, in alphabetical order (round-off orders them otherwise). Three
     variables and two PCs always tie for SPE: reconstructing any one of them removes the single
     residual direction's whole share, so no variable stands out."""
-    rbc = [r.rbc for r in rows]
-    name = [r.variable for r in rows]
-    if not rbc:
+    if not rows:
         return []
-    top = rbc[0]
-    tied = [n for n, v in zip(name, rbc) if abs(top - v) <= TIE_TOLERANCE * abs(top)]
-    return tied if len(tied) == 1 else sorted(tied)
+    top = rows[0].rbc
+    return sorted(r.variable for r in rows if abs(top - r.rbc) <= TIE_TOLERANCE * abs(top))
 
 
 def variance_table(eigenvalues: np.ndarray) -> np.ndarray:

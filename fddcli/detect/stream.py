@@ -78,9 +78,7 @@ class MonitorStream:
         n = y.shape[0]
         buf = np.concatenate([self._tail, y]) if lags > 1 else y
         complete = buf.shape[0] - lags + 1
-        t2 = np.full(n, np.nan)
-        spe = np.full(n, np.nan)
-        scaled = np.full(n, np.nan)
+        t2, spe, scaled = (np.full(n, np.nan) for _ in range(3))
         alarm = np.zeros(n, dtype=np.int8)
         if complete > 0:
             x = lagged_matrix(buf, lags)
@@ -160,8 +158,7 @@ def stream_detect(stream: MonitorStream, chunks, output, fmt: str | None = None,
                 time_col = chunk.columns.index("time") if "time" in chunk.columns else None
                 if output is not False:
                     cols = (("time",) if time_col is not None else ()) + OUTPUT_COLUMNS
-                    styles = ["repr"] * len(cols)
-                    styles[cols.index("alarm")] = "number"
+                    styles = ["number" if c == "alarm" else "repr" for c in cols]
                     out = (_TextSink(output, cols, styles) if hasattr(output, "write") else
                            stack.enter_context(open_table(output, cols, fmt, styles, follow)))
             res = stream.push(chunk.data[:, idx], None if time_col is None else chunk.data[:, time_col])

@@ -16,6 +16,7 @@ spread of their estimates, the convergence problem section 3.2.2 warns of.
 """
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import Literal, Mapping, Sequence
 
@@ -23,7 +24,7 @@ import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 from ..plants.core import Plant
-from .sensitivity import (ESTIMABLE, NOT_ESTIMABLE, SensitivityModel, choose_substeps, input_noise_gain, integrate,
+from .sensitivity import (ESTIMABLE, NOT_ESTIMABLE, SensitivityModel, choose_substeps, input_noise_gain,
                           integrate_states, segment_index, state_sensitivities)
 from .results import Collinear, Identification, NoiseLevel, Onset, Start, Trigger, Uncertainty, ranked
 
@@ -124,9 +125,7 @@ class IdentifyOptions:
             raise UsageError(Named("{length} goes with the trigger, not with {window}", "length", "window"))
         if self.length is not None and not self.length > 0:
             raise UsageError(Named(f"{{length}} must be positive, but found '{self.length}'", "length"))
-        if self.max_nfev < 1:
-            raise UsageError(Named(f"{{max_nfev}} must be at least 1, but found '{self.max_nfev}'", "max_nfev"))
-        for name in ("segments", "starts", "persistence"):
+        for name in ("max_nfev", "segments", "starts", "persistence"):
             if getattr(self, name) < 1:
                 raise UsageError(Named(f"{{{name}}} must be at least 1, but found '{getattr(self, name)}'", name))
         if self.fit_onset and self.segments > 1:
@@ -180,17 +179,6 @@ def fault_scale(plant: Plant, name: str, bounds: tuple[float, float]) -> float:
     if np.isfinite(bounds[1] - bounds[0]) and bounds[1] > bounds[0]:
         return float(bounds[1] - bounds[0])
     return 1.0
-
-
-def output_only(plant: Plant, names: Sequence[str]) -> list[str]:
-    """The faults of ``names`` that change the measured outputs but no state: sensor faults and
-    additive faults without a state direction (a states fit cannot see them)."""
-    out = []
-    for n in names:
-        f = plant.faults[n]
-        if f.kind == "sensor" or (f.kind == "additive" and (f.F is None or not np.any(f.F))):
-            out.append(n)
-    return out
 
 
 def _data(plant: Plant, table, outputs_first: bool = False):
@@ -263,22 +251,6 @@ def _outputs(model: SensitivityModel, t, U, X, values, seg, S=None, off: int = 0
     return Y, J
 
 
-def _predict(model: SensitivityModel, fit, t, U, x0, values, seg, sub, sens):
-    """The fitted signals (states or outputs) and, with ``sens``, their Jacobian (T, r, q·K)."""
-    X, S = integrate(model, t, U, x0, values, seg, sub, sensitivities=sens)
-    if fit == "states":
-        return X, S
-    return _outputs(model, t, U, X, values, seg, S)
-
-
-def nominal_residual(model: SensitivityModel, fit, t, U, Y, x0, substeps) -> np.ndarray:
-    """measured − fault-free simulation, per signal and sample (r, T)."""
-    q = len(model.faults)
-    seg = segment_index(t.size, 1)
-    Yh, _ = _predict(model, fit, t, U, x0, np.zeros((q, 1)), seg, substeps, False)
-    return Y - Yh
-
-
 def parse_baseline(text: str) -> tuple[float, float]:
     """``T0:T1`` → (t0, t1) for ``--baseline``; UsageError on anything else."""
     try:
@@ -294,8 +266,7 @@ def baseline_samples(t: np.ndarray, baseline: tuple[float, float] | None,
     :data:`BASELINE_FRACTION` of the record (ending before ``before``, a given
     window's start); None when that leaves fewer than :data:`MIN_BASELINE` samples."""
     if baseline is not None:
-        sel = (t >= baseline[0]) & (t <= baseline[1])
-        return sel
+        return (t >= baseline[0]) & (t <= baseline[1])
     n = max(MIN_BASELINE, int(np.ceil(BASELINE_FRACTION * t.size)))
     sel = np.zeros(t.size, dtype=bool)
     sel[:n] = True
@@ -600,24 +571,23 @@ def _record(plant: Plant, model: SensitivityModel, table, options: IdentifyOptio
     names, baseline = model.faults, options.baseline
     q = len(names)
     bounds = check_bounds(plant, options.bounds)
-    only_outputs = output_only(plant, names)
+    # sensor faults and additive faults without a state direction change the measured outputs but no
+    # state: a states fit cannot see them
+    only_outputs = [n for n, f in ((n, plant.faults[n]) for n in names)
+                    if f.kind == "sensor" or (f.kind == "additive" and (f.F is None or not np.any(f.F)))]
     t_all, U_all, Y_all, signals, fit = _data(plant, table, bool(only_outputs))
     if fit == "states" and only_outputs:
         raise DataError(f"fault{'s' if len(only_outputs) > 1 else ''} "
                         f"{', '.join(repr(n) for n in only_outputs)} change the measured outputs "
                         "but no state, so they are estimated from the outputs: the data need every measured "
                         f"output ({', '.join(repr(o) for o in plant.measured)})", table.file, 1)
-    lo = np.empty(q)
-    hi = np.empty(q)
-    for j, n in enumerate(names):
-        b = (bounds or {}).get(n) or plant.faults[n].bounds or (0.0, np.inf)
-        lo[j], hi[j] = b
+    lo, hi = np.array([bounds.get(n) or plant.faults[n].bounds or (0.0, np.inf) for n in names],
+                      dtype=float).reshape(q, 2).T.copy()
     scale_fault = np.array([fault_scale(plant, n, (lo[j], hi[j])) for j, n in enumerate(names)])
     # the fault-free run of the trigger (and of output fits) starts from the plant's initial state when
     # the data start at t = 0: a noisy measured x(0) would leave a slowly decaying residual of its own;
     # data that start later (a running plant) start it from their first measured state
     x_start = Y_all[:, 0].copy() if fit == "states" and t_all[0] > 0 else plant.x0
-    rtol, atol = plant.solver.rtol, plant.solver.atol
     if baseline is not None and (baseline[0] < t_all[0] or baseline[1] > t_all[-1] + 1e-9 * max(1.0, abs(t_all[-1]))):
         raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] lies outside the data, which covers "
                         f"[{t_all[0]:g}, {t_all[-1]:g}]", table.file)
@@ -625,10 +595,11 @@ def _record(plant: Plant, model: SensitivityModel, table, options: IdentifyOptio
     if base_sel is not None and base_sel.sum() < 3:
         raise DataError(f"the baseline [{baseline[0]:g}, {baseline[1]:g}] holds {int(base_sel.sum())} samples; "
                         "the noise level needs at least 3", table.file)
-    sub_all = choose_substeps(model, t_all, U_all, x_start, np.zeros((q, 1)), segment_index(t_all.size, 1),
-                              plant.solver)
-    R = nominal_residual(model, fit, t_all, U_all, Y_all, x_start, sub_all)
-    floor = atol + rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
+    zero, seg = np.zeros((q, 1)), segment_index(t_all.size, 1)
+    sub_all = choose_substeps(model, t_all, U_all, x_start, zero, seg, plant.solver)
+    X, _ = integrate_states(model, t_all, U_all, x_start, zero, seg, sub_all)
+    R = Y_all - (X if fit == "states" else _outputs(model, t_all, U_all, X, zero, seg)[0])  # the fault-free residual
+    floor = plant.solver.atol + plant.solver.rtol * np.sqrt(np.mean(Y_all ** 2, axis=1))
     noise = None
     if base_sel is not None:
         bt = t_all[base_sel]
@@ -666,8 +637,7 @@ def _window_fit(plant: Plant, model: SensitivityModel, rec: _Record, window, opt
     if rec.fit == "states":
         x0m = Y[:, 0].copy()
     else:
-        Xn, _ = integrate(model, t_all, rec.U, rec.x_start, np.zeros((q, 1)), segment_index(t_all.size, 1), 1,
-                          sensitivities=False)
+        Xn, _ = integrate_states(model, t_all, rec.U, rec.x_start, np.zeros((q, 1)), segment_index(t_all.size, 1))
         x0m = Xn[:, np.flatnonzero(sel)[0]]
     # the window's initial state is estimated with the faults whenever the data determine it: every state
     # measured, or outputs that observe it. Fixing it (at a noisy sample, or at the fault-free simulation's
@@ -812,14 +782,9 @@ def collinear_pairs(cov: np.ndarray, names: Sequence[str], limit: float = COLLIN
     tell them apart and the fit trades one size for the other (segment estimates flip between them).
     Returns ((a, b, ρ), ...), the most correlated first; a fault with no sensitivity is in no pair."""
     d = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    out = []
-    for a in range(len(names)):
-        for b in range(a + 1, len(names)):
-            if d[a] > 0 and d[b] > 0:
-                rho = float(cov[a, b] / (d[a] * d[b]))
-                if abs(rho) > limit:
-                    out.append((names[a], names[b], rho))
-    return tuple(sorted(out, key=lambda x: -abs(x[2])))
+    pairs = [(names[a], names[b], float(cov[a, b] / (d[a] * d[b])))
+             for a, b in itertools.combinations(range(len(names)), 2) if d[a] > 0 and d[b] > 0]
+    return tuple(sorted((p for p in pairs if abs(p[2]) > limit), key=lambda x: -abs(x[2])))
 
 
 def _profile_onset(wf: _WindowFit, box: _Box, mid: np.ndarray, stop: float | None):
@@ -855,10 +820,7 @@ def _profile_onset(wf: _WindowFit, box: _Box, mid: np.ndarray, stop: float | Non
         return costs[i0][0]
 
     step = max(1, (last + 1) // 8)
-    grid = list(range(0, last + 1, step))
-    if grid[-1] != last:
-        grid.append(last)
-    for i0 in grid:
+    for i0 in sorted({*range(0, last + 1, step), last}):  # a coarse grid of onsets, the last one included
         cost(i0)
     best = min(costs, key=lambda i: costs[i][0])
     while step > 1:  # coarse to fine around the best onset so far
@@ -867,11 +829,9 @@ def _profile_onset(wf: _WindowFit, box: _Box, mid: np.ndarray, stop: float | Non
             if 0 <= i0 <= last:
                 cost(i0)
         best = min(costs, key=lambda i: costs[i][0])
-    best = min(costs, key=lambda i: costs[i][0])
     r, J, _ = wf.problem(seg_of(best))[2](costs[best][1])
-    m = r.size
     cmin = costs[best][0]
-    s2 = 2 * cmin / max(m - p, 1)
+    s2 = 2 * cmin / max(r.size - p, 1)
     s_n = J.shape[0] // T
     cov, iid, _ = hac_covariance(r.reshape(T, s_n), J.reshape(T, s_n, p))
     d, di = np.diag(cov)[off:], np.diag(iid)[off:]
@@ -887,10 +847,7 @@ def _profile_onset(wf: _WindowFit, box: _Box, mid: np.ndarray, stop: float | Non
             return outer
         while abs(outer - inner) > 1:
             mid_i = (inner + outer) // 2
-            if inside(mid_i):
-                inner = mid_i
-            else:
-                outer = mid_i
+            inner, outer = (mid_i, outer) if inside(mid_i) else (inner, mid_i)
         return inner
 
     a = edge(best, 0) if best > 0 else 0

@@ -51,11 +51,6 @@ class Structure:
     n_equations: int
 
 
-def measurement_columns(plant: Plant) -> tuple[str, ...]:
-    """The data columns the inverse model can use as measurements."""
-    return tuple(c for c in plant.inputs + plant.outputs)
-
-
 def structure(plant: Plant, columns: Sequence[str], leaks: Sequence[str]) -> Structure:
     """Which variables the measured ``columns`` fix, with ``leaks`` the candidate faults."""
     info = plant.network_spec
@@ -81,8 +76,7 @@ def structure(plant: Plant, columns: Sequence[str], leaks: Sequence[str]) -> Str
     leak_nodes = np.array([info.mid[plant.faults[f].pipe_index] for f in leaks], dtype=int)
     unknown_P = np.array([i for i in range(N) if i not in known_P], dtype=int)
     unknown_q = np.array([k for k in range(K) if k not in known_q], dtype=int)
-    real_free = [i for i in range(len(base.nodes)) if i not in known_d]
-    unknown_d = np.array(real_free, dtype=int)
+    unknown_d = np.array([i for i in range(len(base.nodes)) if i not in known_d], dtype=int)
     n_unk = unknown_P.size + unknown_q.size + unknown_d.size + leak_nodes.size
     return Structure(known_P, known_q, known_d, leak_nodes, unknown_P, unknown_q, unknown_d, n_unk, K + N)
 
@@ -125,9 +119,7 @@ class _System:
     def unpack(self, z, P, q, d):
         """The full (P, q, d) of the fault model at the unknowns z and the measured values P, q, d."""
         sP, sq, sd, sl = self.slices
-        P = P.copy()
-        q = q.copy()
-        d = d.copy()
+        P, q, d = P.copy(), q.copy(), d.copy()
         P[self.st.unknown_P] = z[sP] * self.p_scale
         q[self.st.unknown_q] = z[sq] * self.q_scale
         d[self.st.unknown_d] = z[sd] * self.q_scale
@@ -229,9 +221,8 @@ def _mid_nodes(plant: Plant, P_real: np.ndarray, leak_flow: np.ndarray):
     with np.errstate(divide="ignore", invalid="ignore"):
         u = np.where(through, 0.5 * (e + np.sqrt(np.maximum(2.0 * D - e * e, 0.0))), 0.5 * (e + D / e))
     s = np.clip(hi - u * u, 1e-6 * hi, None)
-    net = plant.network
     P = np.concatenate([P_real, np.sqrt(s)])
-    return P[len(base.nodes):], net.flows(P)
+    return P[len(base.nodes):], plant.network.flows(P)
 
 
 def _start_point(plant: Plant, sys_: _System, P, d, leaks: np.ndarray, names):
@@ -263,8 +254,7 @@ def _start_point(plant: Plant, sys_: _System, P, d, leaks: np.ndarray, names):
             Pf, qf, _ = solve_leaks(plant, ps, dem, pct)
         except NumericalError:  # more leak than the supply delivers: start from the leak-free flows
             Pf, qf, _ = solve_leaks(plant, ps, dem, np.zeros(len(plant.faults)))
-    df = sys_.inc @ qf
-    return Pf, qf, df
+    return Pf, qf, sys_.inc @ qf
 
 
 #: converged leak vectors closer than this (in degrees, leak / nominal) are the same root
@@ -399,8 +389,7 @@ def invert(plant: Plant, table, options: InvertOptions = InvertOptions()) -> Inv
 def _measured_columns(plant: Plant, table, measure: Sequence[str]) -> list[str]:
     """The data columns the inverse model uses: those it understands, narrowed to the names or shell
     patterns of ``measure`` when given; DataError for a pattern that matches no column."""
-    usable = measurement_columns(plant)
-    cols = [c for c in table.columns if c in usable]
+    cols = [c for c in table.columns if c in plant.inputs + plant.outputs]
     if not measure:
         return cols
     pats = [re.compile(fnmatch.translate(pat)) for pat in measure]

@@ -69,7 +69,6 @@ class SensitivityModel:
     blocks: Callable
     rhs: Callable
     out_blocks: Callable
-    symbolic: bool
     input_blocks: Callable | None = None
     actuators: tuple[tuple[int, int, float], ...] = ()   # (fault column j, input i, ū): u_f = u + f_j (ū − u)
     sensors: tuple[tuple[int, int, float], ...] = ()     # (fault column j, row of out_rows, ȳ): y + f_j (ȳ − y)
@@ -91,17 +90,6 @@ class SensitivityModel:
         for j, i, off in self.actuators:
             Ua[i] = Ua[i] + V[j] * (off - Ua[i])
         return Ua
-
-
-def estimable_faults(plant: Plant, names: Sequence[str]) -> None:
-    """Raise UsageError for faults identification cannot estimate, saying why."""
-    for name in names:
-        kind = plant.faults[name].kind
-        if kind not in ESTIMABLE:
-            why = NOT_ESTIMABLE.get(kind, "")
-            raise UsageError(f"fault '{name}' is of kind '{kind}', which identification cannot estimate"
-                             f"{': ' + why if why else ''}; it estimates faults of kind "
-                             f"{', '.join(repr(k) for k in ESTIMABLE)}")
 
 
 def _feedthrough(plant: Plant, spec, outputs: Sequence[str], inputs: Sequence[int]) -> str | None:
@@ -146,8 +134,13 @@ def build_model(plant: Plant, faults: Sequence[str], spec=None, outputs: Sequenc
         derivatives are symbolic, otherwise central differences.
     outputs : the output names whose sensitivities are needed (may be empty).
     """
-    estimable_faults(plant, faults)
     fl = [plant.faults[f] for f in faults]
+    for name, f in zip(faults, fl):  # UsageError for faults identification cannot estimate, saying why
+        if f.kind not in ESTIMABLE:
+            why = NOT_ESTIMABLE.get(f.kind, "")
+            raise UsageError(f"fault '{name}' is of kind '{f.kind}', which identification cannot estimate"
+                             f"{': ' + why if why else ''}; it estimates faults of kind "
+                             f"{', '.join(repr(k) for k in ESTIMABLE)}")
     n = len(plant.states)
     rows = np.array([f.param_index if f.param_index is not None else -1 for f in fl], dtype=int)
     F = np.column_stack([f.F if (f.kind == "additive" and f.F is not None) else np.zeros(n) for f in fl]) \
@@ -163,16 +156,12 @@ def build_model(plant: Plant, faults: Sequence[str], spec=None, outputs: Sequenc
     sensors = tuple((j, out_index[f.output_index], float(f.offset)) for j, f in enumerate(fl)
                     if f.kind == "sensor" and f.output_index in out_index)
     if spec is not None and getattr(spec, "type", None) == "ode":
-        blocks, rhs, out_blocks, input_blocks = _symbolic(plant, spec, faults, rows, outputs)
-        symbolic = True
+        funs = _symbolic(plant, spec, faults, rows, outputs)
     elif plant.matrices is not None and plant.dmatrices is not None:
-        blocks, rhs, out_blocks, input_blocks = _linear(plant, rows, out_rows)
-        symbolic = True
+        funs = _linear(plant, rows, out_rows)
     else:
-        blocks, rhs, out_blocks, input_blocks = _differences(plant, rows, out_rows)
-        symbolic = False
-    return SensitivityModel(plant, tuple(faults), rows, F, E, out_rows, blocks, rhs, out_blocks, symbolic,
-                            input_blocks, actuators, sensors)
+        funs = _differences(plant, rows, out_rows)
+    return SensitivityModel(plant, tuple(faults), rows, F, E, out_rows, *funs, actuators, sensors)
 
 
 def _symbolic(plant: Plant, spec, faults, rows, outputs):
@@ -226,8 +215,7 @@ def _symbolic(plant: Plant, spec, faults, rows, outputs):
                     np.moveaxis(v[n + n * n:].reshape(n, q, M), -1, 0))
         return at
 
-    def rhs(p):
-        return fr.bind(p)
+    rhs = fr.bind
 
     def out_blocks(p):
         if gb is None:
@@ -409,14 +397,12 @@ def integrate_states(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: 
     for i in range(T - 1):
         k = int(seg[i])
         if k not in funs:
-            p = model.params(values[:, k])
-            funs[k] = (model.rhs(p), F @ values[:, k] if has_F else None)
-        fun, fadd = funs[k]
+            rhs = model.rhs(model.params(values[:, k]))
+            funs[k] = (lambda t_, x_, u_, f=rhs, a=F @ values[:, k]: f(t_, x_, u_) + a) if has_F else rhs
+        fun = funs[k]
         t0, dt = float(t[i]), float(t[i + 1] - t[i])
-        if model.actuators:  # the applied inputs; u_f is affine in u, so interpolating it is interpolating u
-            u0, u1 = model.applied(U[:, i], values[:, k]), model.applied(U[:, i + 1], values[:, k])
-        else:
-            u0, u1 = U[:, i], U[:, i + 1]
+        # the applied inputs; u_f is affine in u, so interpolating it is interpolating u
+        u0, u1 = model.applied(U[:, i], values[:, k]), model.applied(U[:, i + 1], values[:, k])
         du = u1 - u0
         h = dt / substeps
         for j in range(substeps):
@@ -424,7 +410,7 @@ def integrate_states(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: 
             ua = u0 + du * (j / substeps)
             um = u0 + du * ((j + 0.5) / substeps)
             ub = u0 + du * ((j + 1.0) / substeps)
-            x = _rk4(fun, fadd, ta, h, x, ua, um, ub, points)
+            x = _rk4(fun, ta, h, x, ua, um, ub, points)
         X[:, i + 1] = x
     return X, points
 
@@ -519,8 +505,6 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
     q, K = values.shape
     T = t.size
     n = points[0].size
-    F = model.F
-    has_F = bool(F.size and np.any(F))
     st = _stages(t, U, seg, substeps, points, model, values)
     A = np.empty((4, st.steps, n, n))
     B = np.empty((4, st.steps, n, q))
@@ -533,7 +517,7 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
             for j, i, off in model.actuators:
                 ff[:, :, j] += fu[:, :, i] * (off - UC[i])[:, None]
         A[:, idx] = fx.reshape(4, idx.size, n, n)
-        B[:, idx] = ff.reshape(4, idx.size, n, q) + (F if has_F else 0.0)
+        B[:, idx] = ff.reshape(4, idx.size, n, q) + model.F  # zeros without additive faults
     h = st.h[:, None, None]
     eye = np.eye(n)
     Phi = _transition(A, h)
@@ -588,7 +572,6 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     eye = np.eye(n)
     Phi = _transition(A, h)
     # the stage inputs interpolate u[i] and u[i + 1] with weights 1 − w and w
-    # the stage inputs interpolate u[i] and u[i + 1] with weights 1 − w and w
     G0 = _forcing(A, Bu * (1.0 - wgt)[:, :, None, None], h)
     G1 = _forcing(A, Bu * wgt[:, :, None, None], h)
     Z = np.zeros((n, T * m))
@@ -611,23 +594,15 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     return (H, (Pb, Gb0, Gb1)) if keep else H
 
 
-def _rk4(fun, fadd, t, h, x, ua, um, ub, points=None):
-    """One RK4 step of x' = f + F f_c; appends its four stage states to ``points`` when given."""
+def _rk4(fun, t, h, x, ua, um, ub, points=None):
+    """One RK4 step of x' = f + F f_c (``fun``); appends its four stage states to ``points`` when given."""
     k1 = fun(t, x, ua)
-    if fadd is not None:
-        k1 = k1 + fadd
     x2 = x + 0.5 * h * k1
     k2 = fun(t + 0.5 * h, x2, um)
-    if fadd is not None:
-        k2 = k2 + fadd
     x3 = x + 0.5 * h * k2
     k3 = fun(t + 0.5 * h, x3, um)
-    if fadd is not None:
-        k3 = k3 + fadd
     x4 = x + h * k3
     k4 = fun(t + h, x4, ub)
-    if fadd is not None:
-        k4 = k4 + fadd
     if points is not None:
         points.extend((x, x2, x3, x4))
     return x + (k1 + 2.0 * (k2 + k3) + k4) * (h / 6.0)
@@ -648,11 +623,7 @@ def choose_substeps(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: n
     while sub < limit:
         nxt, _ = integrate(model, t, U, x0, values, seg, 2 * sub, sensitivities=False)
         err = np.abs(nxt - prev)
-        if not np.all(np.isfinite(nxt)):
-            sub *= 2
-            prev = nxt
-            continue
-        if np.all(err <= atol + rtol * np.abs(nxt)):
+        if np.all(np.isfinite(nxt)) and np.all(err <= atol + rtol * np.abs(nxt)):
             return sub
         sub *= 2
         prev = nxt

@@ -64,12 +64,6 @@ def diff(node, var: str, known: Mapping[str, str | None]):
             return mul(mul(b, power(a, sub(b, ONE))), da)
         return mul(node, add(mul(db, call("log", a)), div(mul(b, da), a)))
     if isinstance(node, E.Call):
-        return _diff_call(node, var, known)
+        ds = [diff(a, var, known) for a in node.args]
+        return ZERO if all(is_zero(d) for d in ds) else E.FUNCTIONS[node.fn].derivative(node.args, ds, node)
     raise TypeError(f"unexpected node {node!r}")
-
-
-def _diff_call(node, var, known):
-    ds = [diff(a, var, known) for a in node.args]
-    if all(is_zero(d) for d in ds):
-        return ZERO
-    return E.FUNCTIONS[node.fn].derivative(node.args, ds, node)

@@ -103,10 +103,7 @@ def premise_gradient(system, structure: Structure, X: np.ndarray, Y: np.ndarray,
         yhat = (wbar * f).sum(axis=1)
         e = np.where(fired, 2.0 * (yhat - Y[:, o]), 0.0)
         uses = np.array([row.cons[o] >= 0 for row in structure.rules])
-        if structure.wtsum:
-            dydw = f
-        else:
-            dydw = (f - yhat[:, None]) / np.where(fired, den, 1.0)[:, None]
+        dydw = f if structure.wtsum else (f - yhat[:, None]) / np.where(fired, den, 1.0)[:, None]
         dEdw += np.where(uses[None, :], e[:, None] * dydw, 0.0)
     G = np.zeros_like(mu)
     for r, own in enumerate(parts):
@@ -165,8 +162,7 @@ def train(system, rules, X: np.ndarray, Y: np.ndarray, hybrid: Hybrid, *, check:
     history: list[Epoch] = []
     rule = StepSize(hybrid.step)
     best = (np.inf, 0, system, theta)
-    epochs = hybrid.epochs
-    for k in range(1, epochs + 1):
+    for k in range(1, hybrid.epochs + 1):
         current, _ = par.apply(theta)
         mu, dmu = memberships(current, structure, X, grad=True)  # layers 1-2 once per epoch
         w, parts = firing(structure, mu, grad=True)
@@ -181,7 +177,7 @@ def train(system, rules, X: np.ndarray, Y: np.ndarray, hybrid: Hybrid, *, check:
         history.append(epoch)
         if progress is not None:
             progress(epoch)
-        if hybrid.premises and par.size and k < epochs:
+        if hybrid.premises and par.size and k < hybrid.epochs:
             g = premise_gradient(current, structure, X, Y, (mu, dmu, w, parts))
             norm = float(np.linalg.norm(g))
             if norm > 0.0 and np.isfinite(norm):

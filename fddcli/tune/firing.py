@@ -72,8 +72,7 @@ def memberships(system, structure: Structure, X: np.ndarray, grad: bool = False)
     grads = []
     for t, (i, j) in enumerate(structure.slots):
         term = system.inputs[i].terms[j]
-        m, g = mf_grad(term.mf, term.params, X[:, i])
-        mu[:, t] = m
+        mu[:, t], g = mf_grad(term.mf, term.params, X[:, i])
         grads.append(g)
     return (mu, grads) if grad else mu
 
@@ -160,10 +159,8 @@ def normalised(structure: Structure, w: np.ndarray, o: int):
     wo = np.where(uses[None, :], w, 0.0)
     den = wo.sum(axis=1)
     fired = den != 0.0
-    safe = np.where(fired, den, 1.0)
-    wbar = wo if structure.wtsum else wo / safe[:, None]
-    wbar = np.where(fired[:, None], wbar, 0.0)
-    return wbar, den, fired
+    wbar = wo if structure.wtsum else wo / np.where(fired, den, 1.0)[:, None]
+    return np.where(fired[:, None], wbar, 0.0), den, fired
 
 
 def sugeno_outputs(system, structure: Structure, X: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:

@@ -71,12 +71,6 @@ def _grid_terms(shape: str, n: int, lo: float, hi: float) -> list[dict]:
     return out
 
 
-def _system_tree(inputs: list[dict], output: dict, rules: list[str]) -> dict:
-    return {"type": "sugeno", "and": "prod", "or": "probor", "implication": "prod", "aggregation": "sum",
-            "defuzzification": "wtaver", "notation": "native", "inputs": inputs, "outputs": [output],
-            "rules": rules}
-
-
 def initial_system(spec: str, X: np.ndarray, y: np.ndarray, input_names, output_name: str, seed: int = 0) -> dict:
     """The plain tree of a ``kind: fuzzy`` spec holding the initial system ``tuned``.
 
@@ -119,7 +113,9 @@ def initial_system(spec: str, X: np.ndarray, y: np.ndarray, input_names, output_
     terms = [{"name": f"rule{k + 1}", "mf": "linear", "params": [0.0] * (N + 1)} for k in range(len(combos))]
     rules = [" ".join(str(j) for j in combo) + f", {k + 1} (1) : 1" for k, combo in enumerate(combos)]
     output = {"name": output_name, "range": list(out_range), "terms": terms}
-    return {"fdd": 1, "kind": "fuzzy", "name": "tuned", "systems": {"tuned": _system_tree(inputs, output, rules)}}
+    system = {"type": "sugeno", "and": "prod", "or": "probor", "implication": "prod", "aggregation": "sum",
+              "defuzzification": "wtaver", "notation": "native", "inputs": inputs, "outputs": [output], "rules": rules}
+    return {"fdd": 1, "kind": "fuzzy", "name": "tuned", "systems": {"tuned": system}}
 
 
 def _clusters(X, y, k, seed, names, ranges, out_range):

@@ -44,18 +44,13 @@ def design_matrix(system, structure: Structure, X: np.ndarray, w: np.ndarray, o:
     wbar, _, fired = normalised(structure, w, o)
     ones = np.concatenate([X, np.ones((X.shape[0], 1))], axis=1)
     blocks, columns = [], []
-    terms = system.outputs[o].terms
-    for c, term in enumerate(terms):
+    for c, term in enumerate(system.outputs[o].terms):
         rules = [r for r, row in enumerate(structure.rules) if row.cons[o] == c]
         if not rules:
             continue
-        s = wbar[:, rules].sum(axis=1)
-        if term.mf == "constant":
-            blocks.append(s[:, None])
-            columns.append((c, 1))
-        else:
-            blocks.append(s[:, None] * ones)
-            columns.append((c, ones.shape[1]))
+        s = wbar[:, rules].sum(axis=1)[:, None]
+        blocks.append(s if term.mf == "constant" else s * ones)
+        columns.append((c, blocks[-1].shape[1]))
     A = np.concatenate(blocks, axis=1) if blocks else np.zeros((X.shape[0], 0))
     return A[fired], columns, fired
 

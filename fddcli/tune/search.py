@@ -24,12 +24,13 @@ from .params import Parametrisation
 METHODS = ("de", "anneal", "powell")
 
 
-def engine_outputs(system, rules, X: np.ndarray) -> np.ndarray:
-    """Outputs (n, O) of ``system`` with ``rules`` by the compiled engine (MATLAB semantics)."""
+def engine_outputs(system, rules, X: np.ndarray, ir=None) -> np.ndarray:
+    """Outputs (n, O) of ``system`` with ``rules`` (or of their lowered arrays ``ir``) by the compiled
+    engine (MATLAB semantics)."""
     from ..compile.kernels import kernel
     from ..compile.lower import lower
 
-    ir = lower(system, rules)
+    ir = lower(system, rules) if ir is None else ir
     Y = np.empty((X.shape[0], ir.n_outputs))
     kernel("infer_batch")(np.ascontiguousarray(X, dtype=np.float64), Y, ir.workspace(), ir.arrays())
     return Y
@@ -57,7 +58,6 @@ class Evaluator:
     def __call__(self, theta: np.ndarray, X: np.ndarray) -> np.ndarray:
         from dataclasses import replace
 
-        from ..compile.kernels import kernel
         from ..compile.membership import SHAPE_CODE
 
         if not self.fast:
@@ -79,10 +79,7 @@ class Evaluator:
         abcd = np.where(tri[:, None], params[:, [0, 1, 1, 2]], params[:, :4])
         ramps = np.stack([abcd[:, 1] - abcd[:, 0], abcd[:, 3] - abcd[:, 2]], axis=1)
         trap[tri | tra] = np.concatenate([abcd, ramps], axis=1)[tri | tra]
-        ir = replace(self.ir, term_params=params, term_trap=trap, rule_weight=weights)
-        Y = np.empty((X.shape[0], ir.n_outputs))
-        kernel("infer_batch")(np.ascontiguousarray(X, dtype=np.float64), Y, ir.workspace(), ir.arrays())
-        return Y
+        return engine_outputs(None, None, X, replace(self.ir, term_params=params, term_trap=trap, rule_weight=weights))
 
 
 @dataclass
@@ -98,9 +95,7 @@ class _Track:
 
     def record(self, x: np.ndarray, f: float) -> None:
         x = self.par.project(x)
-        chk = None
-        if self.check is not None:
-            chk = rmse(self.check[1], self.outputs(x, self.check[0]))
+        chk = rmse(self.check[1], self.outputs(x, self.check[0])) if self.check is not None else None
         epoch = Epoch(len(self.history) + 1, float(f), chk, float("nan"))
         self.history.append(epoch)
         self.snapshots.append(x.copy())
@@ -147,12 +142,13 @@ def optimise(par: Parametrisation, X: np.ndarray, Y: np.ndarray, method: str, it
     track = _Track(par, outputs, check, progress, [], [])
     bounds = optimize.Bounds(par.lower, par.upper)
     x0 = par.project(par.x0)
-    if method == "de":
-        def on_generation(intermediate_result):
-            track.record(intermediate_result.x, intermediate_result.fun)
 
+    def on_step(intermediate_result):  # a generation of de, a sweep of Powell
+        track.record(intermediate_result.x, intermediate_result.fun)
+
+    if method == "de":
         res = optimize.differential_evolution(loss, bounds, maxiter=iterations, seed=seed, x0=x0, polish=True,
-                                              tol=0.0, callback=on_generation, updating="deferred", workers=1)
+                                              tol=0.0, callback=on_step, updating="deferred", workers=1)
         if not track.history or res.fun < track.history[-1].training:  # the polishing step (L-BFGS-B) helped
             track.record(res.x, res.fun)
     elif method == "anneal":
@@ -165,10 +161,7 @@ def optimise(par: Parametrisation, X: np.ndarray, Y: np.ndarray, method: str, it
 
         optimize.dual_annealing(loss, bounds, maxiter=iterations, seed=seed, x0=x0, callback=on_anneal)
     elif method == "powell":
-        def on_sweep(intermediate_result):
-            track.record(intermediate_result.x, intermediate_result.fun)
-
-        optimize.minimize(loss, x0, method="Powell", bounds=bounds, callback=on_sweep,
+        optimize.minimize(loss, x0, method="Powell", bounds=bounds, callback=on_step,
                           options={"maxiter": iterations, "xtol": 1e-10, "ftol": 1e-12})
     else:
         raise ValueError(f"unknown method '{method}'; expected one of {', '.join(METHODS)}")
