@@ -142,11 +142,7 @@ def input_toeplitz(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, s
     for _ in range(s - 1):
         markov.append(c @ ak @ b)
         ak = ak @ a
-    h = np.zeros((s * q, s * m))
-    for i in range(s):
-        for j in range(i + 1):
-            h[i * q:(i + 1) * q, j * m:(j + 1) * m] = markov[i - j]
-    return h
+    return np.block([[markov[i - j] if j <= i else np.zeros((q, m)) for j in range(s)] for i in range(s)]).astype(float)
 
 
 def parity_matrices(a, b, c, d, s: int) -> tuple[np.ndarray, np.ndarray]:

@@ -69,10 +69,9 @@ def structure(plant: Plant, columns: Sequence[str], leaks: Sequence[str]) -> Str
         if f"Qs_{node}" in cols and i in info.supplies:
             known_d[i] = (f"Qs_{node}", -1.0)
     for k, pipe in enumerate(base.pipes):
-        if f"qin_{pipe}" in cols:
-            known_q[2 * k] = f"qin_{pipe}"
-        if f"qout_{pipe}" in cols:
-            known_q[2 * k + 1] = f"qout_{pipe}"
+        for j, c in enumerate((f"qin_{pipe}", f"qout_{pipe}")):  # the flow leaving, arriving at a real node
+            if c in cols:
+                known_q[2 * k + j] = c
     leak_nodes = np.array([info.mid[plant.faults[f].pipe_index] for f in leaks], dtype=int)
     unknown_P = np.array([i for i in range(N) if i not in known_P], dtype=int)
     unknown_q = np.array([k for k in range(K) if k not in known_q], dtype=int)

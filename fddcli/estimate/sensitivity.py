@@ -384,7 +384,6 @@ def integrate_states(model: SensitivityModel, t: np.ndarray, U: np.ndarray, x0: 
     step ((T − 1)·substeps·4 arrays of shape (n,), in order) for
     :func:`state_sensitivities`; else None.
     """
-    q, K = values.shape
     n = x0.size
     T = t.size
     X = np.empty((n, T))
@@ -519,18 +518,16 @@ def state_sensitivities(model: SensitivityModel, t: np.ndarray, U: np.ndarray, v
         A[:, idx] = fx.reshape(4, idx.size, n, n)
         B[:, idx] = ff.reshape(4, idx.size, n, q) + model.F  # zeros without additive faults
     h = st.h[:, None, None]
-    eye = np.eye(n)
     Phi = _transition(A, h)
     Gam = _forcing(A, B, h)
     off = n if initial else 0
     S_all = np.zeros((T, n, off + q * K))
     S = np.zeros((n, off + q * K))
     if initial:
-        S[:, :n] = eye
+        S[:, :n] = np.eye(n)
         S_all[0] = S
-    step_seg = st.step_seg
     for s in range(st.steps):
-        k = int(step_seg[s])
+        k = int(st.step_seg[s])
         S = Phi[s] @ S
         S[:, off + k * q:off + (k + 1) * q] += Gam[s]
         if (s + 1) % substeps == 0:
@@ -569,7 +566,6 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
             bu[:, :, i] = bu[:, :, i] * (1.0 - values[j, k])
         Bu[:, idx] = bu.reshape(4, idx.size, n, m)
     h = st.h[:, None, None]
-    eye = np.eye(n)
     Phi = _transition(A, h)
     # the stage inputs interpolate u[i] and u[i + 1] with weights 1 − w and w
     G0 = _forcing(A, Bu * (1.0 - wgt)[:, :, None, None], h)
@@ -577,7 +573,7 @@ def input_noise_gain(model: SensitivityModel, t: np.ndarray, U: np.ndarray, valu
     Z = np.zeros((n, T * m))
     H = np.zeros((readout.shape[1], T * m))
     if keep:
-        Pb = np.repeat(eye[None], T - 1, axis=0)
+        Pb = np.repeat(np.eye(n)[None], T - 1, axis=0)
         Gb0 = np.zeros((T - 1, n, m))
         Gb1 = np.zeros((T - 1, n, m))
     for s in range(steps):
