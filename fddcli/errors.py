@@ -52,10 +52,7 @@ CODE_GROUPS: dict[str, str] = {
 
 def code_help(code: str) -> str:
     """What an error code's group covers (the longest matching prefix of :data:`CODE_GROUPS`)."""
-    for n in range(len(code), 0, -1):
-        if code[:n] in CODE_GROUPS:
-            return CODE_GROUPS[code[:n]]
-    return "fdd issue"
+    return next((CODE_GROUPS[code[:n]] for n in range(len(code), 0, -1) if code[:n] in CODE_GROUPS), "fdd issue")
 
 
 @dataclass(frozen=True)
@@ -210,12 +207,10 @@ class DataError(FddError, ValueError):
         super().__init__(message)
 
     def render(self) -> str:
-        where = ""
-        if self.file is not None:
-            where = f"{self.file}: "
-            if self.row is not None:
-                where = f"{self.file}:{self.row}:{self.col}: " if self.col is not None else f"{self.file}:{self.row}: "
-        return f"{where}error: {self.message}"
+        if self.file is None:
+            return f"error: {self.message}"
+        pos = "" if self.row is None else f":{self.row}" + ("" if self.col is None else f":{self.col}")
+        return f"{self.file}{pos}: error: {self.message}"
 
 
 def no_such_file(path: str) -> DataError:

@@ -46,11 +46,7 @@ class FaultAssessment:
 
     def as_dict(self) -> dict:
         """A JSON-safe mapping (no NaN: non-finite numbers become None)."""
-        d = asdict(self)
-        for k, v in d.items():
-            if isinstance(v, float) and not math.isfinite(v):
-                d[k] = None
-        return d
+        return {k: None if isinstance(v, float) and not math.isfinite(v) else v for k, v in asdict(self).items()}
 
 
 def rank_faults(names: Sequence[str], degrees: Sequence[float], peaks: Sequence[float],

@@ -13,23 +13,17 @@ import os
 import sys
 from pathlib import Path
 
-_PACKAGE = Path(__file__).resolve().parent
-_CHECKOUT = _PACKAGE.parent
-
-
-def _folder(checkout: str, packaged: str) -> Path:
-    """The shipped folder: the installed package data's (``_specs``) or the checkout's (``specs``)."""
-    from importlib.resources import files
-
-    inside = files("fddcli") / packaged
-    if inside.is_dir():
-        return Path(str(inside))  # a wheel installs real files, so the resource is a path
-    return _CHECKOUT / checkout
+_CHECKOUT = Path(__file__).resolve().parent.parent
 
 
 def specs_dir() -> Path:
-    """The folder of the shipped specs."""
-    return _folder("specs", "_specs")
+    """The folder of the shipped specs: the installed package data's (``_specs``) or the checkout's (``specs``)."""
+    from importlib.resources import files
+
+    inside = files("fddcli") / "_specs"
+    if inside.is_dir():
+        return Path(str(inside))  # a wheel installs real files, so the resource is a path
+    return _CHECKOUT / "specs"
 
 
 def man_dir() -> Path:

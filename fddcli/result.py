@@ -31,7 +31,6 @@ DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
 #: keyword arguments of :func:`meta` that are copied into the field's schema
 _SCHEMA_KEYS = ("description", "minimum", "maximum", "pattern", "schema")
-_FIELD_KEYS = ("json", "required", "key")
 
 
 class _Absent:
@@ -175,17 +174,14 @@ def json_schema(*models: type, title: str | None = None, description: str | None
     head: dict = {"$schema": DIALECT}
     if title is not None:
         head["title"] = title
-    doc = description if description is not None else _summary(models[0])
+    doc = description
+    if doc is None:
+        doc = " ".join((models[0].__doc__ or "").strip().split("\n\n", 1)[0].split())
     if doc:
         head["description"] = doc
     if len(models) == 1:
         return head | _model_schema(models[0])
     return head | {"type": "object", "oneOf": [_model_schema(m) for m in models]}
-
-
-def _summary(cls) -> str:
-    text = (cls.__doc__ or "").strip()
-    return " ".join(text.split("\n\n", 1)[0].split())
 
 
 # --- a validator for the subset of JSON Schema the generated schemas use (tests run it on real output) ---

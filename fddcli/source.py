@@ -41,10 +41,8 @@ class SourceMap:
         base = self.span(path)
         style = self.styles.get(tuple(path), "")
         if style in ("|", ">"):
-            return Span(base.file, base.line + 1 + line, self._block_indent(path) + 1 + offset)
+            indent = self.styles.get(("__indent__",) + tuple(path), 0)
+            return Span(base.file, base.line + 1 + line, indent + 1 + offset)
         if line:
             return Span(base.file, base.line + line, 1 + offset)
         return Span(base.file, base.line, base.col + (1 if style in ("'", '"') else 0) + offset)
-
-    def _block_indent(self, path: tuple) -> int:
-        return self.styles.get(("__indent__",) + tuple(path), 0)
