@@ -23,9 +23,6 @@ import numpy as np
 
 from ..errors import DataError, Named, UsageError, did_you_mean
 
-COMBINE = ("rms", "mean", "max_abs")
-
-
 @dataclass(frozen=True)
 class ColumnBinding:
     """Columns, their combination, the nominal value and the magnitude flag of one source."""
@@ -88,25 +85,14 @@ def parse_bind(text: str) -> tuple[str, tuple[str, ...], float | None]:
     return name, cols, value
 
 
-def override(base: ColumnBinding | None, columns: tuple[str, ...], scale: float | None,
-             magnitude: bool) -> ColumnBinding:
-    """A ``--bind`` binding: its columns and scale over ``base`` (combine and magnitude kept from it).
-
-    ``magnitude`` is used when there is no ``base`` (the caller decides it from
-    the input's range).
-    """
-    combine = None if len(columns) == 1 else (base.combine if base and base.combine else "rms")
-    nominal = scale if scale is not None else (base.nominal if base else 1.0)
-    return ColumnBinding(columns, combine, nominal, base.magnitude if base else magnitude)
-
-
 def apply_binds(names: tuple[str, ...], declared: list[ColumnBinding | None], binds: list[str] | None,
                 magnitude_default=lambda name: False) -> dict[int, ColumnBinding]:
     """The ``--bind`` bindings by source index (each replaces every binding of its source).
 
     ``declared`` is each source's binding from the spec (None: none declared);
     a ``--bind`` keeps its combine and magnitude flag and replaces the columns
-    (and the nominal value when a scale is given).
+    (and the nominal value when a scale is given); without a declared binding, several columns
+    combine by ``rms`` and ``magnitude_default(name)`` decides the magnitude flag.
 
     Raises
     ------
@@ -119,8 +105,10 @@ def apply_binds(names: tuple[str, ...], declared: list[ColumnBinding | None], bi
         if name not in names:
             raise UsageError(_named(f"{{binds}} '{text}': no input or source '{name}'{did_you_mean(name, names)}; "
                                     f"expected one of {', '.join(repr(n) for n in names)}"))
-        k = names.index(name)
-        out[k] = override(declared[k], cols, scale, magnitude_default(name))
+        k, base = names.index(name), declared[names.index(name)]
+        out[k] = ColumnBinding(cols, None if len(cols) == 1 else (base.combine if base and base.combine else "rms"),
+                               scale if scale is not None else (base.nominal if base else 1.0),
+                               base.magnitude if base else magnitude_default(name))
     return out
 
 
@@ -174,9 +162,7 @@ def mapping_diagnosers(rule_file: str) -> list[str]:
     if rule_file in ("-", "<stdin>") or not path.parent.is_dir():
         return []
     found = []
-    for p in sorted(path.parent.glob("*.y*ml")):
-        if p.name == path.name:
-            continue
+    for p in (p for p in sorted(path.parent.glob("*.y*ml")) if p.name != path.name):
         try:
             text = p.read_text(encoding="utf-8", errors="replace")[:200_000]
         except OSError:
@@ -197,5 +183,5 @@ def rule_hint(rule_file: str, inputs: list[str]) -> str:
     return text
 
 
-__all__ = ["COMBINE", "ColumnBinding", "apply_binds", "from_source", "mapping_diagnosers", "override",
-           "parse_bind", "read_sources", "rule_hint"]
+__all__ = ["ColumnBinding", "apply_binds", "from_source", "mapping_diagnosers", "parse_bind", "read_sources",
+           "rule_hint"]

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..compile.check import place_of
-from ..errors import Issue, IssueList, Span, SpecError, did_you_mean
+from ..errors import Issue, IssueList, SpecError, did_you_mean
 
 if TYPE_CHECKING:
     from .engine import Binding, RuleProgram
@@ -125,12 +125,9 @@ class Diagnoser:
 
     def form(self, kind: str, form: str | None = None):
         """The runnable form for ``kind`` (``form``: "rules" or "transitions", default rules first)."""
-        if form is None:
-            for f in ("rules", "transitions"):
-                if (kind, f) in self.forms:
-                    return f, self.forms[(kind, f)]
-        elif (kind, form) in self.forms:
-            return form, self.forms[(kind, form)]
+        for f in ("rules", "transitions") if form is None else (form,):
+            if (kind, f) in self.forms:
+                return f, self.forms[(kind, f)]
         have = ", ".join(f"'{k} {f}'" for k, f in self.forms) or "none"
         want = f"'{kind}'" if form is None else f"'{kind} {form}'"
         from ..errors import UsageError
@@ -153,23 +150,6 @@ def group_reading(name: str, faults, description: str | None = None) -> str:
     if not is_group(name, faults):
         return ""
     return " or ".join(faults) + (f" ({description})" if description else "")
-
-
-def _checked_rule_file(path: Path, display: str, system: str, span: Span, issues: IssueList):
-    from ..compile.check import check_fuzzy
-    from ..spec.document import load_spec
-
-    try:
-        loaded = load_spec(path, expected=("fuzzy",), display=display)
-        checked = check_fuzzy(loaded)
-    except SpecError as exc:
-        issues.extend(exc.issues)
-        return None
-    if system not in checked:
-        issues.add("E804", f"rule spec '{display}' has no system '{system}'{did_you_mean(system, checked)}; "
-                           f"expected one of {', '.join(repr(k) for k in checked)}", span)
-        return None
-    return checked[system]
 
 
 def _table_system(table, events_used: list[str]):
@@ -381,16 +361,14 @@ def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
     ev_src = [n for n in ev_src if n in src_names and spec.sources[src_names.index(n)].labels]
     label_names = [[t.name for t in spec.sources[src_names.index(n)].labels] for n in ev_src]
     n_events = int(np.prod([len(x) for x in label_names])) if ev_src else 0
+    event_names = alphabet_names(label_names) if ev_src else []
     if ev and ev.names is not None:
         if len(ev.names) != n_events:
             issues.add("E807", f"events list {len(ev.names)} names, but the product alphabet of "
                                f"{', '.join(repr(n) for n in ev_src)} has {n_events} events",
                        smap.span(("events", "names")))
-            event_names = alphabet_names(label_names) if ev_src else []
         else:
             event_names = list(ev.names)
-    else:
-        event_names = alphabet_names(label_names) if ev_src else []
     names.dup_check(event_names, ("events", "names"), "event")
     super_form, super_names = _super_events(spec, src_names, issues, smap)
     groups = (set(src_names), set(event_names), set(place_names), set(super_names))
@@ -398,11 +376,7 @@ def _declared(spec, smap, base: Path) -> tuple[_Names, object]:
         if sum(n in g for g in groups) > 1:
             issues.add("E809", f"name '{n}' is used by more than one source, event, super event or place",
                        smap.span(("places",)))
-    S, E, Z = len(src_names), len(event_names), len(super_names)
-    signal = {n: i for i, n in enumerate(src_names)}
-    signal.update({n: S + i for i, n in enumerate(event_names)})
-    signal.update({n: S + E + i for i, n in enumerate(super_names)})
-    signal.update({n: S + E + Z + i for i, n in enumerate(place_names)})
+    signal = {n: i for i, n in enumerate([*src_names, *event_names, *super_names, *place_names])}  # the signal order
     names.ev_src, names.event_names, names.super_names = ev_src, event_names, super_names
     names.signal, names.place_index = signal, {n: i for i, n in enumerate(place_names)}
     return names, super_form
@@ -433,35 +407,42 @@ def _detector(names: _Names) -> DetectorForm | None:
 
 
 def _bind(names: _Names, rb, path, counts: list[int]):
-    """The Binding of a rule-base file wired to the diagnoser's signals and places, or None (E801, E802)."""
+    """The Binding of a rule-base file wired to the diagnoser's signals and places, or None (E801, E802, E804)."""
+    from ..compile.check import check_fuzzy
+    from ..spec.document import load_spec
     from .engine import Binding
 
     smap, issues, signal, place_index = names.smap, names.issues, names.signal, names.place_index
-    checked = _checked_rule_file(names.base / rb.file, str(names.base / rb.file), rb.system,
-                                 smap.span(path + ("system",)), issues)
-    if checked is None:
+    file = names.base / rb.file
+    try:
+        systems = check_fuzzy(load_spec(file, expected=("fuzzy",), display=str(file)))
+    except SpecError as exc:
+        issues.extend(exc.issues)
         return None
+    if rb.system not in systems:
+        issues.add("E804", f"rule spec '{file}' has no system '{rb.system}'{did_you_mean(rb.system, systems)}; "
+                           f"expected one of {', '.join(repr(k) for k in systems)}", smap.span(path + ("system",)))
+        return None
+    checked = systems[rb.system]
     sysm = checked.system
     in_names = [v.name for v in sysm.inputs]
     out_names = [v.name for v in sysm.outputs]
-    ok = True
+    found = len(issues.issues)  # any issue from here on leaves the rule base unbound
     for k, var in enumerate(rb.reverse_labels):
         if var not in in_names + out_names:
             issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no variable '{var}' to reverse the "
                                f"labels of{did_you_mean(var, in_names + out_names)}",
                        smap.span(path + ("reverse_labels", k)))
-            ok = False
     for key, declared, p in (("inputs", in_names, path + ("inputs",)), ("outputs", out_names, path + ("outputs",))):
         for var in getattr(rb, key):
             if var not in declared:
                 issues.add("E801", f"rule base '{rb.system}' of '{rb.file}' has no {key[:-1]} variable "
                                    f"'{var}'{did_you_mean(var, declared)}", smap.key_span(p + (var,)))
-                ok = False
     ins = _wired(names, rb, path, "inputs", in_names, signal, lambda v: v, "E801",
                  "reads '{}', which is no source, event or place")
     outs = _wired(names, rb, path, "outputs", out_names, place_index,
                   lambda v: v if v in place_index else place_of(v), "E802", "writes '{}', which is not a place")
-    if not ok or ins is None or outs is None:
+    if len(issues.issues) > found:
         return None
     counts.append(len(checked.rules))
     rules = _reverse_labels(sysm, checked.rules, rb.reverse_labels) if rb.reverse_labels else checked.rules
@@ -489,28 +470,24 @@ def _table_binding(names: _Names, tb, path, counts: list[int]):
     from .engine import Binding
 
     smap, issues, place_index, event_names = names.smap, names.issues, names.place_index, names.event_names
-    ok = True
+    found = len(issues.issues)  # any issue from here on leaves the table unbound
     if tb.place not in place_index:
         issues.add("E802", f"event table writes '{tb.place}', which is not a place of the diagnoser"
                            f"{did_you_mean(tb.place, place_index)}", smap.span(path + ("place",)))
-        ok = False
     for k, p in enumerate(tb.when):
         if p not in place_index:
             issues.add("E802", f"event table holds in '{p}', which is not a place of the diagnoser"
                                f"{did_you_mean(p, place_index)}", smap.span(path + ("when", k)))
-            ok = False
     tnames = [t.name for t in tb.terms]
     for e, term in tb.rules.items():
         if e not in event_names:
             issues.add("E805", f"event table names unknown event '{e}'{did_you_mean(e, event_names)}",
                        smap.key_span(path + ("rules", e)))
-            ok = False
         if term not in tnames:
             issues.add("E805", f"event table: unknown term '{term}' for place '{tb.place}'"
                                f"{did_you_mean(term, tnames)}; expected one of "
                                f"{', '.join(repr(t) for t in tnames)}", smap.span(path + ("rules", e)))
-            ok = False
-    if not ok:
+    if len(issues.issues) > found:
         return None
     used = list(tb.rules)
     system, rules = _table_system(tb, used)
@@ -658,14 +635,13 @@ def _lower_rule_spec(c: _RuleSpec, binds: list[str] | None = None) -> Diagnoser:
 
     # the --bind overrides, checked once against the inputs; an input on a range
     # starting at 0 or above reads the magnitude (the motor rule bases' 'labels are magnitudes')
-    over = {}
-    for kind in kinds:
-        over[kind] = apply_binds(inputs, [declared(kind, n) for n in inputs], binds, lambda n: lo[n] >= 0)
+    over = {kind: apply_binds(inputs, [declared(kind, n) for n in inputs], binds, lambda n: lo[n] >= 0)
+            for kind in kinds}
     src_names: list[str] = []
     src_reads: list[tuple] = []
-    per_kind: dict[str, list[int]] = {}
+    seen: dict[tuple, int] = {}  # (input, its bindings) -> source index: a kind reading an input alike shares it
+    per_kind: dict[str, list[int]] = {kind: [] for kind in kinds}
     for kind in kinds:
-        idx = []
         for k, name in enumerate(inputs):
             d = declared(kind, name)
             if k in over[kind]:
@@ -673,15 +649,11 @@ def _lower_rule_spec(c: _RuleSpec, binds: list[str] | None = None) -> Diagnoser:
             else:
                 reads = (d, ColumnBinding((name,))) if d is not None else \
                     (ColumnBinding((name,)), ColumnBinding((f"r.{name}",)))
-            key = [j for j, (n, r) in enumerate(zip(src_names, src_reads)) if n.split("@")[0] == name and r == reads]
-            if key:
-                idx.append(key[0])
-            else:
-                taken = any(n.split("@")[0] == name for n in src_names)
-                src_names.append(f"{name}@{kind}" if taken else name)
+            if (name, reads) not in seen:
+                seen[(name, reads)] = len(src_names)
+                src_names.append(f"{name}@{kind}" if any(n.split("@")[0] == name for n in src_names) else name)
                 src_reads.append(reads)
-                idx.append(len(src_names) - 1)
-        per_kind[kind] = idx
+            per_kind[kind].append(seen[(name, reads)])
     S, P = len(src_names), len(places)
     forms = {}
     for kind in kinds:

@@ -30,14 +30,12 @@ class KMeansResult:
     labels : (m,) int64 — nearest centre of each sample
     cost : float — ``J`` of eq 5-14
     costs : (restarts,) float64 — ``J`` of every run, in run order
-    iterations : int — Lloyd iterations of the kept run
     """
 
     centres: np.ndarray
     labels: np.ndarray
     cost: float
     costs: np.ndarray
-    iterations: int
 
 
 def squared_distances(x: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -50,11 +48,11 @@ def squared_distances(x: np.ndarray, c: np.ndarray) -> np.ndarray:
     return np.maximum(d, 0.0, out=d).T
 
 
-def _lloyd(x: np.ndarray, centres: np.ndarray, max_iter: int) -> tuple[np.ndarray, np.ndarray, float, int]:
+def _lloyd(x: np.ndarray, centres: np.ndarray, max_iter: int) -> tuple[np.ndarray, np.ndarray, float]:
     """One k-means run (5.2.4.3.2 steps 2-4) from the given centres."""
     k = centres.shape[0]
     labels = np.full(x.shape[0], -1)
-    for it in range(1, max_iter + 1):
+    for _ in range(max_iter):
         new = np.argmin(squared_distances(x, centres), axis=1)
         if np.array_equal(new, labels):
             break
@@ -66,7 +64,7 @@ def _lloyd(x: np.ndarray, centres: np.ndarray, max_iter: int) -> tuple[np.ndarra
         centres = centres.copy()
         centres[keep] = sums[keep] / counts[keep, None]
     cost = float(((x - centres[labels]) ** 2).sum())
-    return centres, labels, cost, it
+    return centres, labels, cost
 
 
 def kmeans(x: np.ndarray, k: int, restarts: int = 10, seed: int = 0, max_iter: int = 300) -> KMeansResult:
@@ -94,16 +92,9 @@ def kmeans(x: np.ndarray, k: int, restarts: int = 10, seed: int = 0, max_iter: i
     if not 1 <= k <= m:
         raise ValueError(f"k-means needs 1 <= k <= {m} (the number of samples), but found k = {k}")
     rng = np.random.default_rng(seed)
-    best = None
-    costs = []
-    for _ in range(restarts):
-        start = x[rng.choice(m, size=k, replace=False)]
-        centres, labels, cost, it = _lloyd(x, start, max_iter)
-        costs.append(cost)
-        if best is None or cost < best[2]:
-            best = (centres, labels, cost, it)
-    centres, labels, cost, it = best
-    return KMeansResult(centres, labels.astype(np.int64), cost, np.asarray(costs), it)
+    runs = [_lloyd(x, x[rng.choice(m, size=k, replace=False)], max_iter) for _ in range(restarts)]
+    centres, labels, cost = min(runs, key=lambda run: run[2])  # the first of equal costs, as before
+    return KMeansResult(centres, labels.astype(np.int64), cost, np.asarray([run[2] for run in runs]))
 
 
 def cost_curve(x: np.ndarray, ks, restarts: int = 10, seed: int = 0) -> np.ndarray:

@@ -88,10 +88,8 @@ def product_alphabet(memberships: list[np.ndarray], tnorm: str = "product") -> n
     return out
 
 
-def alphabet_names(label_names: list[list[str]], names: list[str] | None = None) -> list[str]:
-    """Event names of the product alphabet: given ``names`` or ``l1_l2_...`` (first source fastest)."""
-    if names is not None:
-        return list(names)
+def alphabet_names(label_names: list[list[str]]) -> list[str]:
+    """Event names of the product alphabet: ``l1_l2_...`` (first source fastest)."""
     combos = itertools.product(*reversed(label_names))
     return ["_".join(reversed(c)) for c in combos]
 

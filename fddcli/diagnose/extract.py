@@ -339,8 +339,6 @@ def spread_sizes(fault, n: int) -> tuple[float, ...]:
     (its place's degree is the size's magnitude, :func:`place_degree`). Without bounds, the span is
     the fault's reference (its ``nominal``).
     """
-    from ..errors import UsageError
-
     if fault.bounds is not None and fault.bounds[1] > fault.bounds[0]:
         lo, hi = fault.bounds
         if lo < 0.0 < hi:
@@ -407,9 +405,8 @@ def training_set(plant, types: list[FaultType], base: str = "nominal", start: fl
                                FaultEvent(value=v, start=start, profile="incipient", end=start + ft.ramp)
                                for f, v in ft.faults})
         tr = simulate(plant, run, healthy.t, noise=False)
-        ref = healthy.y
-        if closed:  # the healthy model driven by the run's commanded inputs, as fdd residuals computes it
-            ref = simulate(plant, open_run, healthy.t, inputs=tr.u, noise=False).y
+        # closed loop: the healthy model driven by the run's commanded inputs, as fdd residuals computes it
+        ref = simulate(plant, open_run, healthy.t, inputs=tr.u, noise=False).y if closed else healthy.y
         res.append(normalise(tr.y - ref, plant).T.copy())
     floor = None
     if noise_seeds:  # the healthy residual as fdd residuals computes it of a noisy healthy run
@@ -638,11 +635,9 @@ def _terms(levels: tuple[float, ...]) -> tuple[list[tuple[str, list[float]]], tu
 
 def rule_lines(ex: ExtractedRules) -> list[str]:
     """The rules in Appendix A notation: ``n[bits,c1 c2 ...(1):connection``, one per fault type."""
-    Z = ex.sequences.shape[0]
     lines = []
     for n, (ti, cons) in enumerate(zip(ex.rule_types, ex.consequents), start=1):
-        bits = np.zeros(Z, np.int8)
-        bits[ex.owner == ti] = 1
+        bits = (ex.owner == ti).astype(np.int8)
         conn = 2 if bits.sum() > 1 else 1
         lines.append(f"{n}[{''.join(map(str, bits.tolist()))},{' '.join(map(str, cons.tolist()))}(1):{conn}")
     return lines
@@ -746,8 +741,7 @@ def write_extraction(ex: ExtractedRules, output: str, diagnoser: str | None = No
 
     with atomic_output(output) as fh:
         fh.write(rules_text(ex))
-    diag = diagnoser or os.path.join(os.path.dirname(output), os.path.splitext(os.path.basename(output))[0]
-                                     + "_diagnoser.yaml")
+    diag = diagnoser or os.path.splitext(output)[0] + "_diagnoser.yaml"
     rel = os.path.relpath(output, os.path.dirname(os.path.abspath(diag)) or ".")
     with atomic_output(diag) as fh:
         fh.write(diagnoser_text(ex, rel))

@@ -157,16 +157,15 @@ def genetic(fd: FitnessData, n_rules: int, labels: list[int], options: GAOptions
     -------
     GAResult
     """
-    population, generations, elite = options.population, options.generations, options.elite
-    crossover, mutation = options.crossover, options.mutation
+    o = options
     rng = np.random.default_rng(seed)
     lab = np.asarray(labels, np.int64)
     widths = np.maximum(1, np.ceil(np.log2(np.maximum(lab, 2))).astype(np.int64))
     bits = int(widths.sum()) * n_rules
-    pop = rng.integers(0, 2, size=(population, bits), dtype=np.int64)  # step 1
+    pop = rng.integers(0, 2, size=(o.population, bits), dtype=np.int64)  # step 1
     history = []
     best = (np.inf, None)
-    for g in range(generations):
+    for g in range(o.generations):
         cons = _decode(pop, n_rules, widths, lab)
         fit = np.asarray([fitness(fd, c) for c in cons])  # step 2
         order = np.argsort(fit, kind="stable")
@@ -174,17 +173,17 @@ def genetic(fd: FitnessData, n_rules: int, labels: list[int], options: GAOptions
             best = (float(fit[order[0]]), cons[order[0]].copy())
         history.append(best[0])
         if progress:
-            progress(g, generations, best[0])
-        stock = pop[order[:elite]].copy()  # step 3
+            progress(g, o.generations, best[0])
+        stock = pop[order[:o.elite]].copy()  # step 3
         weights = 1.0 / (1.0 + fit)
-        parents = pop[rng.choice(population, size=population - elite, p=weights / weights.sum())]  # step 4
+        parents = pop[rng.choice(o.population, size=o.population - o.elite, p=weights / weights.sum())]  # step 4
         for a in range(0, parents.shape[0] - 1, 2):  # step 5
-            if rng.random() < crossover:
+            if rng.random() < o.crossover:
                 cut = int(rng.integers(1, bits)) if bits > 1 else 0
                 tail = parents[a, cut:].copy()
                 parents[a, cut:] = parents[a + 1, cut:]
                 parents[a + 1, cut:] = tail
-        flips = rng.random(parents.shape) < mutation
+        flips = rng.random(parents.shape) < o.mutation
         parents = np.where(flips, 1 - parents, parents)
         pop = np.concatenate([stock, parents])
     return GAResult(best[1], best[0], tuple(history))

@@ -28,32 +28,6 @@ from .engine import run_rule_program, run_transition_matrices
 from .events import fuzzify, product_alphabet
 
 
-def source_values(diag: Diagnoser, table) -> np.ndarray:
-    """Normalised source values (T, S) from a table; exit 4 naming every missing column."""
-    from .binding import read_sources
-
-    owner = f"the {'rule base' if diag.origin == 'rules' else 'diagnoser'} '{diag.name}'"
-    return read_sources(diag.source_names, diag.source_reads, table, owner, diag.missing_hint)
-
-
-def event_memberships(diag: Diagnoser, r: np.ndarray) -> np.ndarray:
-    """Product-alphabet event memberships (T, E) of the normalised sources (T, S) (Table 6.1)."""
-    if not diag.event_names:
-        return np.zeros((r.shape[0], 0))
-    mus = fuzzify(r[:, list(diag.event_sources)], [diag.labels[i] for i in diag.event_sources])
-    return product_alphabet(mus, diag.tnorm)
-
-
-def too_short(diag: Diagnoser, rows: int, file: str) -> DataError:
-    """The error for data of ``rows`` rows, shorter than a super event's span (6.3.2.2)."""
-    se = diag.super_events
-    n = se.sequences.shape[1]
-    what = f"the super events of '{diag.name}' are sequences of {n} sub-events"
-    if se.spacing != 1:
-        what += f" {se.spacing} samples apart ({se.span} rows)"
-    return DataError(f"{what}, but the data has only {rows} row{'s' if rows != 1 else ''}", file, rows + 1)
-
-
 class DiagnoserStream:
     """Push residual tables chunk by chunk; each call returns the rows it completed.
 
@@ -110,7 +84,10 @@ class DiagnoserStream:
 
     def _signals(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         diag = self.diag  # r: the sources as their bindings read them (scaled, magnitudes; binding.read_sources)
-        blocks = [r, event_memberships(diag, r)]
+        # the product-alphabet event memberships (T, E) of the sources (Table 6.1)
+        ev = list(diag.event_sources)
+        blocks = [r, product_alphabet(fuzzify(r[:, ev], [diag.labels[i] for i in ev]), diag.tnorm)
+                  if diag.event_names else np.zeros((r.shape[0], 0))]
         se = diag.super_events
         if se is not None:
             keep = se.span - 1  # the history a super event reaches back
@@ -162,8 +139,11 @@ class DiagnoserStream:
     # -- public -----------------------------------------------------------------------------
     def push(self, table):
         """Rows of ``table`` (a :class:`fddcli.data.Table` chunk) -> ``(t, places, alarms)`` completed."""
+        from .binding import read_sources
+
         self.file = table.file
-        raw = source_values(self.diag, table)
+        owner = f"the {'rule base' if self.diag.origin == 'rules' else 'diagnoser'} '{self.diag.name}'"
+        raw = read_sources(self.diag.source_names, self.diag.source_reads, table, owner, self.diag.missing_hint)
         tc = self.diag.time_column
         time = np.ascontiguousarray(table.column(tc)) if tc in table.columns else None
         needs_second = time is not None and self.diag.sample_time is None and self._last_time is None
@@ -184,9 +164,12 @@ class DiagnoserStream:
     def close(self):
         """The held-back rows (a one-row input), and the end-of-data checks."""
         out = self._flush_pending() if self._pending else None
-        se = self.diag.super_events
-        if se is not None and self.samples < se.span:
-            raise too_short(self.diag, self.samples, self.file)
+        se, n = self.diag.super_events, self.samples
+        if se is not None and n < se.span:  # data shorter than a super event's span (6.3.2.2)
+            what = f"the super events of '{self.diag.name}' are sequences of {se.sequences.shape[1]} sub-events"
+            if se.spacing != 1:
+                what += f" {se.spacing} samples apart ({se.span} rows)"
+            raise DataError(f"{what}, but the data has only {n} row{'s' if n != 1 else ''}", self.file, n + 1)
         return out
 
     #: what :meth:`state` leaves out: the diagnoser and its form, which :meth:`resume` is given again,

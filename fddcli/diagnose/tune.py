@@ -241,14 +241,9 @@ class _Compiled:
     def __init__(self, ex, folder: str, dt: float):
         from ..spec.document import load_spec
         from .build import build
-        from .extract import diagnoser_text, rules_text
+        from .extract import write_extraction
 
-        rules = os.path.join(folder, "rules.yaml")
-        diag = os.path.join(folder, "diagnoser.yaml")
-        with open(rules, "w") as fh:
-            fh.write(rules_text(ex))
-        with open(diag, "w") as fh:
-            fh.write(diagnoser_text(ex, "rules.yaml"))
+        diag = write_extraction(ex, os.path.join(folder, "rules.yaml"), os.path.join(folder, "diagnoser.yaml"))
         self.diag = build(load_spec(diag, ("diagnoser",)))
         self.ex, self.dt = ex, dt
 

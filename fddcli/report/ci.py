@@ -79,12 +79,10 @@ def junit(suite: str, cases: Sequence[tuple[str, str, Sequence[Annotation]]]) ->
 
     Warnings go to the case's ``system-out`` and do not fail it.
     """
-    root = ET.Element("testsuites", name="fdd")
     failed_cases = sum(1 for _, _, anns in cases if any(a.level == "error" for a in anns))
+    root = ET.Element("testsuites", name="fdd", tests=str(len(cases)), failures=str(failed_cases))
     ts = ET.SubElement(root, "testsuite", name=suite, tests=str(len(cases)), failures=str(failed_cases),
                        errors="0", skipped="0")
-    root.set("tests", str(len(cases)))
-    root.set("failures", str(failed_cases))
     for classname, name, anns in cases:
         tc = ET.SubElement(ts, "testcase", classname=classname, name=name)
         errors = [a for a in anns if a.level == "error"]

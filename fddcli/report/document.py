@@ -99,10 +99,8 @@ def slug(text: str) -> str:
 
 def _figures(report: Report):
     for section in report.sections:
-        yield from (b for b in section.blocks if isinstance(b, Figure))
-        if section.columns:
-            for col in section.columns:
-                yield from (b for b in col if isinstance(b, Figure))
+        for blocks in (section.blocks, *(section.columns or ())):
+            yield from (b for b in blocks if isinstance(b, Figure))
 
 
 def encode_figures(report: Report, fmt: str = "png") -> dict[int, tuple[str, bytes]]:
@@ -142,24 +140,14 @@ def _html_table(t: Table) -> str:
     return out
 
 
-def _links_html(block: "Links") -> str:
-    links = ", ".join(f'<a href="#{html.escape(a)}">{html.escape(label)}</a>' for label, a in block.targets)
-    return f"<p>{html.escape(block.text)} {links}</p>"
-
-
-def _inline_svg(data: bytes) -> str:
-    text = data.decode("utf-8")
-    start = text.find("<svg")
-    return text[start:] if start >= 0 else text
-
-
 def _html_block(block, figs, fmt: str) -> str:
     if isinstance(block, Table):
         return _html_table(block)
     if isinstance(block, Figure):
         name, data = figs[id(block)]
         if fmt == "svg":
-            img = _inline_svg(data)
+            text = data.decode("utf-8")
+            img = text[max(text.find("<svg"), 0):]
         else:
             img = (f'<img alt="{html.escape(block.caption)}" '
                    f'src="data:image/png;base64,{base64.b64encode(data).decode("ascii")}"/>')
@@ -167,7 +155,8 @@ def _html_block(block, figs, fmt: str) -> str:
     if isinstance(block, Caveat):
         return f'<p class="warning">warning: {html.escape(block.text)}</p>'
     if isinstance(block, Links):
-        return _links_html(block)
+        links = ", ".join(f'<a href="#{html.escape(a)}">{html.escape(label)}</a>' for label, a in block.targets)
+        return f"<p>{html.escape(block.text)} {links}</p>"
     return f"<p>{html.escape(str(block))}</p>"
 
 

@@ -94,10 +94,6 @@ def kind_of_document(doc) -> str | None:
     return None
 
 
-def _expected() -> str:
-    return "an output of fdd simulate, residuals, detect, diagnose, des run, observability, pca fit/show, eval, identify or invert"
-
-
 def load(path: str) -> Input:
     """Read one report input and tell its kind.
 
@@ -118,7 +114,8 @@ def load(path: str) -> Input:
         doc = _read_json(path)
         kind = kind or kind_of_document(doc)
         if kind is None:
-            raise DataError(f"unknown kind of JSON document; expected {_expected()} (--json)", path)
+            raise DataError("unknown kind of JSON document; expected an output of fdd simulate, residuals, detect, "
+                            "diagnose, des run, observability, pca fit/show, eval, identify or invert (--json)", path)
         return Input(path, kind, document=doc, sidecar=meta)
     if kind == "monitor" or (kind is None and suffix in (".yaml", ".yml")):
         return _yaml(path, meta)
@@ -148,9 +145,7 @@ def plant_units(meta: dict | None, columns: tuple[str, ...]) -> dict[str, str]:
     units.update({n: f.unit for n, f in plant.faults.items() if f.unit})
     out = {}
     normalised = bool((meta or {}).get("normalised"))
-    for c in columns:
-        if normalised and c.startswith("r."):
-            continue
+    for c in (c for c in columns if not (normalised and c.startswith("r."))):
         base = c.split(".", 1)[1] if c.startswith(("r.", "fault.")) else c
         if units.get(base):
             out[c] = units[base]

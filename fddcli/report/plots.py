@@ -85,9 +85,7 @@ def _envelope(ax, t: np.ndarray, x: np.ndarray, bins: int = 300) -> None:
     n = t.size
     edges = np.linspace(0, n, min(bins, n) + 1).astype(int)
     tc, lo, hi, rms = [], [], [], []
-    for a, b in zip(edges[:-1], edges[1:]):
-        if b <= a:
-            continue
+    for a, b in zip(edges[:-1], edges[1:]):  # never empty: at most one bin per sample
         seg = x[a:b]
         seg = seg[np.isfinite(seg)]
         if not seg.size:

@@ -15,7 +15,9 @@ from typing import Callable
 
 import numpy as np
 
+from ..data import Table as DataTable
 from ..errors import FddError
+from ..plants import load_plant
 from ..resources import specs_dir
 from . import plots
 from .document import Figure, Section, Table
@@ -87,8 +89,6 @@ def _spec(name: str) -> str:
 
 
 def _simulate(spec: str, scenario: str, duration: float | None = None, seed: int = 0, noise: bool = True):
-    from ..data import Table as DataTable
-    from ..plants import load_plant
     from ..simulate.run import simulate
 
     plant = load_plant(_spec(spec))
@@ -131,7 +131,6 @@ def _examples(quick: bool) -> Outcome:
 
 
 def _examples_5(quick: bool) -> Outcome:
-    from ..plants import load_plant
     from ..plants.inspect import describe
 
     rows, items = [], []
@@ -247,7 +246,6 @@ def _ratio(stat: np.ndarray, t: np.ndarray, onset: float) -> float:
 def _motor_pca(quick: bool) -> Outcome:
     from ..detect.pca import fit_monitor
     from ..detect.stream import MonitorStream
-    from ..data import Table as DataTable
 
     duration = 5.0
     _, normal = _simulate("induction_motor.yaml", "nominal", duration)
@@ -354,7 +352,6 @@ def _motor_diagnosis(quick: bool) -> Outcome:
     from ..detect.residuals import normalise, open_loop, signals_from_table
     from ..diagnose.build import build
     from ..diagnose.stream import run
-    from ..data import Table as DataTable
     from ..spec.document import load_spec
 
     diag = build(load_spec(_spec("motor_diagnoser.yaml"), ("diagnoser",)))
@@ -408,7 +405,6 @@ def heli_residuals(scenario: str):
     fault-free run's input columns beside the faulty run's outputs).
     """
     from ..detect.residuals import normalise, open_loop, signals_from_table
-    from ..data import Table as DataTable
     from ..simulate.run import simulate
     from ..spec.plant import Scenario
 
@@ -549,10 +545,9 @@ def _pipeline(quick: bool) -> Outcome:
         for leak in sorted(set(table) | {k for k, v in created.items() if v > 0}):
             c, th = table.get(leak, (created.get(leak, 0.0), None))
             worst_fdd = max(worst_fdd, abs(est[leak] - created[leak]))
-            if th is not None:
-                worst_thesis = max(worst_thesis, abs(th - c))
             rows.append([scenario, leak, fmt(created[leak]), "" if th is None else fmt(th), fmt(est[leak], 3)])
             if th is not None:
+                worst_thesis = max(worst_thesis, abs(th - c))
                 items.append(_estimate_item(f"{scenario} {leak} %", c, th, est[leak]))
         same_order += _rank(est) == _rank(created)
         if scenario == "multiple_23456":
@@ -589,8 +584,6 @@ def _pipeline_off_node():
     import dataclasses
 
     from ..estimate.invert import InvertOptions, invert
-    from ..data import Table as DataTable
-    from ..plants import load_plant
     from ..simulate.run import simulate
 
     plant = load_plant(_spec("gas_pipeline.yaml"))
@@ -670,9 +663,7 @@ def _pca_items() -> list:
         for shape in ("static", "dynamic"):
             out += [(f"Table {tname} {shape} eigenvalue {k + 1}", v) for k, v in enumerate(table[shape][:6])]
     for case, train in PCA_MONITORS:
-        for label, scenario, onset in PCA_SCENARIOS:
-            if onset is None and scenario != FEASIBLE:
-                continue
+        for label, scenario, onset in (s for s in PCA_SCENARIOS if s[2] is not None or s[1] == FEASIBLE):
             claim = (f"robust: feasible input change (Figure {PCA_FIGURES[scenario]})" if onset is None else
                      f"residual rises after the fault (Figure {PCA_FIGURES[scenario]})")
             out.append((f"{label} {scenario}: SPE after/before, dynamic {case}, trained on the {train}", claim))

@@ -340,9 +340,8 @@ def system_section(base: RuleBase, name: str) -> tuple[Section, SystemView]:
 
     system = base.loaded.model.systems[name]
     checked = base.checked.get(name)
-    n_rules = None
-    if checked is not None:
-        n_rules = len(checked.rules) if system.semantics == "matlab" else sum(len(b) for b in checked.blocks)
+    n_rules = None if checked is None else (len(checked.rules) if system.semantics == "matlab"
+                                            else sum(len(b) for b in checked.blocks))
     view = SystemView(base.file, base.name, name, anchor(base.file, name), system.type, system.semantics,
                       [_var_label(v) for v in system.inputs], [_var_label(v) for v in system.outputs], n_rules,
                       list(base.uses.get(name, [])), [], [v.name for v in system.inputs],
@@ -365,8 +364,7 @@ def system_section(base: RuleBase, name: str) -> tuple[Section, SystemView]:
                             "variables and their terms (parameters in the spec's order)", RULES_SHOWN * 2))
     sec.blocks += _membership(base.file, checked if checked is not None else CheckedSystem(name, system, ()))
     if checked is None:
-        sec.blocks.append(_written_rules(system))
-        sec.blocks.append("No surfaces: the rules do not resolve (see the warnings above).")
+        sec.blocks += [_written_rules(system), "No surfaces: the rules do not resolve (see the warnings above)."]
         return sec, view
     sec.blocks.append(_rule_table(checked))
     program = compile_any(checked, base.loaded.smap.span)

@@ -50,8 +50,6 @@ def fault_onset(t: np.ndarray, faults: np.ndarray) -> float | None:
 
 
 def _stem(inp: Input) -> str:
-    from pathlib import Path
-
     return Path(inp.file).stem if inp.file not in ("-", "<stdin>") else "stdin"
 
 
@@ -66,13 +64,10 @@ def _about(inp: Input) -> str:
     return "; ".join(bits) + "."
 
 
-def _listing(names: list[str], units: dict[str, str]) -> str:
-    return ", ".join(plots.label(n, units.get(n)) for n in names)
-
-
 def _caption(what: str, inp: Input, names: list[str], onset: float | None, t: np.ndarray) -> str:
     """A figure caption (and alt text) naming every signal with its unit, the onset and the zoom."""
-    text = f"{what} of '{inp.file}': {_listing(names, inp.units)} over {plots.label('time', inp.units.get('time'))}"
+    listing = ", ".join(plots.label(n, inp.units.get(n)) for n in names)
+    text = f"{what} of '{inp.file}': {listing} over {plots.label('time', inp.units.get('time'))}"
     if onset is not None:
         text += f"; dashed line: fault onset at t = {fmt(onset)}"
         if plots.zoom_window(t, onset):
@@ -293,17 +288,14 @@ def des_run(inp: Input, options: dict) -> Section:
     if len(names) >= 2 and np.all((q >= 0) & (q <= 1)):
         fo = fuzzy_observability(q, options.get("composition", "max-min"))
     sec = Section(f"discrete-event state evolution: {inp.file}", [_about(inp)])
+    shown = range(q.shape[0]) if q.shape[0] <= 9 else [*range(6), *range(q.shape[0] - 3, q.shape[0])]  # first, last
     sec.blocks.append(Table(["step", *names, *(["FO"] if fo is not None else [])],
                             [[fmt(step[k]), *(fmt(v, 3) for v in q[k]), *([fmt(fo[k], 3)] if fo is not None else [])]
-                             for k in _some_rows(q.shape[0])], "states (first and last steps)"))
+                             for k in shown], "states (first and last steps)"))
     sec.blocks.append(Figure(f"{_stem(inp)}-states", "membership of every place per step"
                              + (" and the fuzzy observability (eq. 4-31)" if fo is not None else ""),
                              plots.state_evolution(step, q, names, fo)))
     return sec
-
-
-def _some_rows(n: int, head: int = 6, tail: int = 3) -> list[int]:
-    return list(range(n)) if n <= head + tail else [*range(head), *range(n - tail, n)]
 
 
 def observability(inp: Input, options: dict) -> Section:
@@ -312,9 +304,8 @@ def observability(inp: Input, options: dict) -> Section:
     ok = np.isfinite(fo)
     sec = Section(f"fuzzy observability: {inp.file}", [_about(inp)])
     sec.blocks.append(Table(["rows", "min", "mean", "max", "undefined"],
-                            [[str(fo.size), fmt(float(fo[ok].min()) if ok.any() else None),
-                              fmt(float(fo[ok].mean()) if ok.any() else None),
-                              fmt(float(fo[ok].max()) if ok.any() else None), str(int((~ok).sum()))]]))
+                            [[str(fo.size), *(fmt(float(f(fo[ok])) if ok.any() else None)
+                                              for f in (np.min, np.mean, np.max)), str(int((~ok).sum()))]]))
     sec.blocks.append(Figure(f"{_stem(inp)}-fo", "fuzzy observability degree over time (eq. 4-31)",
                              plots.signals(t, fo[:, None], ["FO"], None, "fuzzy observability")))
     return sec
@@ -386,11 +377,7 @@ def verdict_section(v) -> Section:
             last = r.file
         sec.blocks.append(Table(["rule base", "system", *([] if same else ["type, semantics"]), "inputs", "outputs",
                                  "rules"], rows, "rule bases (units and ranges in their sections)"))
-    for w in v.warnings:
-        sec.blocks.append(Caveat(w))
-    sec.blocks += v.notes
-    for text, targets in v.links:
-        sec.blocks.append(Links(text + ":", targets))
+    sec.blocks += [Caveat(w) for w in v.warnings] + v.notes + [Links(text + ":", to) for text, to in v.links]
     if v.rule_bases and not v.links:
         sec.blocks.append(Links("their sections:", [(f"{r.system} ({Path(r.file).name})", r.anchor)
                                                     for r in v.rule_bases]))
@@ -408,10 +395,9 @@ def _place_faults(inputs: list[Input]) -> tuple[dict[str, list[str]], dict[str, 
     """Diagnoser place -> the plant faults it stands for, and place -> the verdict of a place that answers
     with an ambiguity group (:func:`fddcli.diagnose.build.group_reading`), from the diagnoser spec a
     diagnosis sidecar names."""
-    from pathlib import Path
-
     from ..diagnose.build import group_reading
     from ..errors import FddError
+    from ..spec.document import load_spec
 
     out: dict[str, list[str]] = {}
     readings: dict[str, str] = {}
@@ -419,8 +405,6 @@ def _place_faults(inputs: list[Input]) -> tuple[dict[str, list[str]], dict[str, 
         spec = (inp.sidecar or {}).get("spec") if inp.kind == "diagnosis" else None
         if not spec or not Path(spec).is_file():
             continue
-        from ..spec.document import load_spec
-
         try:
             loaded = load_spec(spec, ("diagnoser",))
         except FddError:

@@ -61,14 +61,10 @@ def _g(v: float) -> str:
 def simulated_faults(inputs: list[Input]) -> dict[str, Truth]:
     """The faults of the simulations among the inputs: ``fault.<name>`` columns that leave zero."""
     out: dict[str, Truth] = {}
-    for inp in inputs:
-        if inp.kind != "simulation":
-            continue
+    for inp in (i for i in inputs if i.kind == "simulation"):
         tab = inp.table
         t = tab.column("time") if "time" in tab.columns else np.arange(tab.data.shape[0], dtype=np.float64)
-        for c in tab.columns:
-            if not c.startswith("fault."):
-                continue
+        for c in (c for c in tab.columns if c.startswith("fault.")):
             v = tab.column(c)
             moved = np.flatnonzero(v != v[0])
             final = float(v[-1])
@@ -161,12 +157,8 @@ def _estimation(inp: Input, truth: dict[str, Truth], v: "_Builder") -> None:
                            f"value {_g(tr.value)}")
             elif reported:
                 status = "false"
-        if not reported and status is None:
-            continue
-        if not reported and status == "missed":
-            v.findings.append(Finding(name, "missed", detail, status, tdetail))
-            continue
-        v.findings.append(Finding(name, "estimated", detail, status, tdetail))
+        if reported or status is not None:  # an unreported estimate is a finding only as a missed fault
+            v.findings.append(Finding(name, "estimated" if reported else "missed", detail, status, tdetail))
     if d.get("converged") is False:
         v.warn(f"the fit of '{inp.file}' did not converge: its estimates are not reliable")
     if d.get("adequate") is False:
@@ -192,8 +184,6 @@ def _detection(inp: Input, truth: dict[str, Truth], v: "_Builder") -> None:
                        f"{_g(onset)} s (first at t = {_g(first)} s): false alarms"
                        + (f"; the first alarm after the onset is at t = {_g(float(t[after[0]]))} s"
                           if after.size else "; none after it"))
-            v.findings.append(Finding("PCA", "detected", f"first alarm at t = {_g(first)} s", None))
-            return
     if first is None:
         v.findings.append(Finding("PCA", "detected", "no alarm", "missed" if onset is not None else None))
         return
@@ -222,9 +212,8 @@ class _Builder:
 def _headline(v: _Builder, truth: dict[str, Truth]) -> str:
     faults = [f for f in v.findings if f.what in ("isolated", "estimated")]
     if not v.findings:
-        if truth:
-            return "no diagnosis, estimate or detection among the inputs; the simulated faults are listed below"
-        return "no diagnosis, estimate or detection among the inputs"
+        return "no diagnosis, estimate or detection among the inputs" + (
+            "; the simulated faults are listed below" if truth else "")
     if not faults:
         detected = [f for f in v.findings if f.what == "detected" and "no alarm" not in f.detail]
         return ("fault detected, not isolated: " + detected[0].detail) if detected else "no fault found"
@@ -264,17 +253,11 @@ def rules_used(inp: Input, views: list) -> list:
     else:
         d = inp.document or {}
         name, kind = d.get("diagnoser"), d.get("kind") or "fdes"
-    used = []
-    for view in views:
-        if view.uses:
-            hit = any(u.kind == kind and (_same_file(u.diagnoser, spec, sha) or (name is not None and u.name == name))
-                      for u in view.uses)
-        else:
-            hit = view.system == kind and (_same_file(view.file, spec, sha)
-                                           or (name is not None and view.name == name))
-        if hit:
-            used.append(view)
-    return used
+    def ran(kind_: str, file: str, name_: str) -> bool:  # a system of this kind, from this spec or diagnoser
+        return kind_ == kind and (_same_file(file, spec, sha) or (name is not None and name_ == name))
+
+    return [view for view in views if (any(ran(u.kind, u.diagnoser, u.name) for u in view.uses) if view.uses
+                                       else ran(view.system, view.file, view.name))]
 
 
 def _count(n: int, what: str) -> str:
@@ -318,9 +301,7 @@ def _rule_bases(inputs: list[Input], views: list, v: "_Builder") -> None:
         for view in views:
             for w in view.warnings:
                 v.warn(f"'{view.system}' of '{view.file}': {w}")
-    for inp in inputs:
-        if inp.kind not in ("diagnosis", "diagnosis-summary"):
-            continue
+    for inp in (i for i in inputs if i.kind in ("diagnosis", "diagnosis-summary")):
         used = rules_used(inp, views)
         if used:
             v.links.append((f"the diagnosis '{inp.file}' ran the rule base{'s' * (len(used) != 1)}",
@@ -358,11 +339,10 @@ def assess(inputs: list[Input], place_faults: dict[str, list[str]] | None = None
             _estimation(inp, truth, v)
         elif inp.kind in ("detect", "detect-summary"):
             _detection(inp, truth, v)
-    if any(i.kind == "diagnosis" for i in inputs) and not any(i.kind == "diagnosis-summary" for i in inputs):
-        for inp in inputs:
-            if inp.kind == "diagnosis":
-                _diagnosis(Input(inp.file, "diagnosis-summary", document=diagnosis_document(inp)), truth,
-                           place_faults or {}, v, readings)
+    if not any(i.kind == "diagnosis-summary" for i in inputs):
+        for inp in (i for i in inputs if i.kind == "diagnosis"):
+            _diagnosis(Input(inp.file, "diagnosis-summary", document=diagnosis_document(inp)), truth,
+                       place_faults or {}, v, readings)
     if truth:
         v.note("simulated: " + ", ".join(
             f"'{n}' = {_g(tr.value)} {tr.unit}".rstrip() + (f" from {_g(tr.onset)} s" if tr.onset is not None else "")
@@ -382,9 +362,7 @@ def diagnosis_document(inp: Input) -> dict:
     t = tab.column("time")
     thresholds = (inp.sidecar or {}).get("thresholds") or {}
     faults = []
-    for c in tab.columns:
-        if not c.startswith("alarm."):
-            continue
+    for c in (c for c in tab.columns if c.startswith("alarm.")):
         name = c[len("alarm."):]
         on = np.flatnonzero(tab.column(c) > 0.5)
         if on.size and name in tab.columns:
