@@ -40,10 +40,7 @@ def detectability_sets(s: Structure, eqs: Sequence[int], faults: Sequence[int], 
     adj = [list(s.rows[e]) for e in eqs]
     parts = dm_parts(adj)
     blocks = parts.blocks
-    where = {}
-    for b, (rs, _) in enumerate(blocks):
-        for r in rs:
-            where[eqs[r]] = b
+    where = {eqs[r]: b for b, (rs, _) in enumerate(blocks) for r in rs}  # equation -> its block
     var_block = {x: b for b, (_, xs) in enumerate(blocks) for x in xs}
     users: dict[int, set[int]] = {b: set() for b in range(len(blocks))}  # block -> blocks that use its unknowns
     for b, (rs, _) in enumerate(blocks):
