@@ -136,7 +136,9 @@ def merge(bindings: list[Binding], share: bool = True):
                                     Ref(p.term.name, p.term.index + where[p.variable.index - 1][1]), p.hedges)
                         for p in r.consequent)
             rules.append(r.with_(antecedent=ant, consequent=con))
-    outputs = [Variable(name=n, range=rg, terms=_unique_terms(ts)) for (n, rg), ts in zip(out_meta, out_terms)]
+    # terms renamed t<k>_<name>, so that terms of merged outputs never clash by name
+    outputs = [Variable(name=n, range=rg, terms=[t.model_copy(update={"name": f"t{k}_{t.name}"})
+                                                 for k, t in enumerate(ts)]) for (n, rg), ts in zip(out_meta, out_terms)]
     places = [place for b in bindings for place in b.outputs] if not share else \
         sorted(out_of_place, key=out_of_place.get)
     merged = System(type=first.type, and_method=first.and_method, or_method=first.or_method,
@@ -144,11 +146,6 @@ def merge(bindings: list[Binding], share: bool = True):
                     defuzzification=first.defuzzification, resolution=first.resolution,
                     inputs=inputs, outputs=outputs, rules=[])
     return merged, tuple(rules), np.asarray(sig, np.int64), np.asarray(places, np.int64)
-
-
-def _unique_terms(terms: list) -> list:
-    """Terms renamed ``t<k>_<name>`` so that terms of merged outputs never clash by name."""
-    return [t.model_copy(update={"name": f"t{k}_{t.name}"}) for k, t in enumerate(terms)]
 
 
 def lower_rules(bindings: list[Binding], n_data: int, n_places: int, share: bool = True) -> RuleProgram:

@@ -444,26 +444,22 @@ def super_events(labels: list[np.ndarray], n: int, onset: int, stride: int = 1,
     -------
     sequences (Z, n) int64, owner (Z,) int64 — ordered by owner, then first occurrence
     """
-    counts: dict[bytes, np.ndarray] = {}
-    first: dict[bytes, np.ndarray] = {}
-    rows: dict[bytes, np.ndarray] = {}
+    seen: dict[bytes, tuple] = {}  # window -> (its count in each type's runs, its first index in each, the window)
     big = np.iinfo(np.int64).max
     for i, lab in enumerate(labels):
         w = windows(lab, n, 0 if i == 0 else onset, stride, spacing)
         uniq, idx, cnt = np.unique(w, axis=0, return_index=True, return_counts=True)
         for row, k, c in zip(uniq, idx, cnt):
-            key = row.tobytes()
-            if key not in counts:
-                counts[key] = np.zeros(len(labels), np.int64)
-                first[key] = np.full(len(labels), big)
-                rows[key] = row
-            counts[key][i] += c
-            first[key][i] = min(first[key][i], int(k))
-    owner = {key: int(np.argmax(c)) for key, c in counts.items()}
-    keys = sorted(counts, key=lambda k: (owner[k], first[k][owner[k]]))
+            if row.tobytes() not in seen:
+                seen[row.tobytes()] = (np.zeros(len(labels), np.int64), np.full(len(labels), big), row)
+            counts, first, _ = seen[row.tobytes()]
+            counts[i] += c
+            first[i] = min(first[i], int(k))
+    owner = {key: int(np.argmax(c)) for key, (c, _, _) in seen.items()}
+    keys = sorted(seen, key=lambda k: (owner[k], seen[k][1][owner[k]]))
     if not keys:
         return np.zeros((0, n), np.int64), np.zeros(0, np.int64)
-    return np.stack([rows[k] for k in keys]).astype(np.int64), np.asarray([owner[k] for k in keys], np.int64)
+    return np.stack([seen[k][2] for k in keys]).astype(np.int64), np.asarray([owner[k] for k in keys], np.int64)
 
 
 def consequents(types: list[FaultType], places: list[tuple[str, ...]], plant) -> tuple[tuple[tuple[float, ...], ...],
