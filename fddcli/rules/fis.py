@@ -35,6 +35,7 @@ evaluates on 101 points, fdd's default).
 from __future__ import annotations
 
 import re
+from collections import namedtuple
 from typing import Sequence
 
 from ..errors import Issue, Span, SpecError
@@ -54,11 +55,8 @@ _SYSTEM_KEYS = {"Type": "type", "AndMethod": "and", "OrMethod": "or", "ImpMethod
 _COUNT_KEYS = {"Version", "NumInputs", "NumOutputs", "NumRules", "NumMFs"}
 
 
-class _Line:
-    __slots__ = ("no", "col", "text")
-
-    def __init__(self, no: int, col: int, text: str):
-        self.no, self.col, self.text = no, col, text
+#: a line of a section: its 1-based number and column and its stripped text
+_Line = namedtuple("_Line", "no col text")
 
 
 def _numbers(text: str) -> list[float] | None:
@@ -102,8 +100,7 @@ def read_fis(text: str, file: str) -> tuple[dict, SourceMap]:
             sections[-1][3].append(line)
     if issues:
         raise SpecError(issues)
-    for p in (("fdd",), ("kind",), ()):
-        smap.spans[p] = Span(file, 1, 1)
+    smap.spans.update(dict.fromkeys((("fdd",), ("kind",), ()), Span(file, 1, 1)))
     by_kind: dict[str, list] = {}
     for sec in sections:
         by_kind.setdefault(sec[0], []).append(sec)
@@ -122,13 +119,11 @@ def read_fis(text: str, file: str) -> tuple[dict, SourceMap]:
         if name_v is None:
             issues.append(Issue("E331", "missing key 'Name' in section [System]", Span(file, sys_head.no, sys_head.col)))
     spath = ("systems", name)
-    smap.spans[("systems",)] = Span(file, sys_head.no, sys_head.col)
-    smap.spans[spath] = Span(file, sys_head.no, sys_head.col)
-    smap.key_spans[spath] = Span(file, sys_head.no, sys_head.col)
+    smap.spans[("systems",)] = smap.spans[spath] = smap.key_spans[spath] = Span(file, sys_head.no, sys_head.col)
     system: dict = {}
     tree = {"fdd": 1, "kind": "fuzzy", "name": name, "systems": {name: system}}
     if name_v:
-        smap.spans[("name",)] = _vspan(file, name_v)
+        smap.spans[("name",)] = Span(file, *name_v[:2])
     for key, (line, vcol, raw) in values.items():
         if key in _SYSTEM_KEYS:
             skey = _SYSTEM_KEYS[key]
@@ -151,8 +146,7 @@ def read_fis(text: str, file: str) -> tuple[dict, SourceMap]:
     rpath = spath + ("rules",)
     if "Rules" in by_kind:
         _, _, rhead, rlines = by_kind["Rules"][0]
-        smap.spans[rpath] = Span(file, rhead.no, rhead.col)
-        smap.key_spans[rpath] = Span(file, rhead.no, rhead.col)
+        smap.spans[rpath] = smap.key_spans[rpath] = Span(file, rhead.no, rhead.col)
         for k, line in enumerate(rlines):
             rules.append(line.text)
             smap.spans[rpath + (k,)] = Span(file, line.no, line.col)
@@ -183,10 +177,6 @@ def _keyvals(lines: Sequence[_Line], section: str, file: str,
             continue
         out[key] = (line.no, line.col + m.start(2), m.group(2).strip())
     return out
-
-
-def _vspan(file: str, v: tuple[int, int, str]) -> Span:
-    return Span(file, v[0], v[1])
 
 
 def _string(v: tuple[int, int, str], file: str, issues: list[Issue]) -> str | None:
@@ -226,7 +216,7 @@ def _variables(secs: list, kind: str, path: tuple, smap: SourceMap, file: str, i
             vname = _string(values["Name"], file, issues)
             if vname is not None:
                 var["name"] = vname
-                smap.spans[vpath + ("name",)] = _vspan(file, values["Name"])
+                smap.spans[vpath + ("name",)] = Span(file, *values["Name"][:2])
         else:
             issues.append(Issue("E331", f"missing key 'Name' in section [{kind}{num}]", Span(file, head.no, head.col)))
         if "Range" in values:

@@ -42,6 +42,7 @@ represent.
 from __future__ import annotations
 
 import re
+from collections import namedtuple
 from typing import Sequence
 
 from ..errors import Issue, Span, SpecError
@@ -98,11 +99,8 @@ def _inverse(d: dict[str, str]) -> dict[str, str]:
     return {v: k for k, v in d.items()}
 
 
-class _Entry:
-    __slots__ = ("key", "value", "line", "col", "vcol")
-
-    def __init__(self, key: str, value: str, line: int, col: int, vcol: int):
-        self.key, self.value, self.line, self.col, self.vcol = key, value, line, col, vcol
+#: ``key: value`` of a line: the key lower case, the value stripped, 1-based line, key and value columns
+_Entry = namedtuple("_Entry", "key value line col vcol")
 
 
 def _entries(text: str, file: str, issues: list[Issue]) -> list[tuple[_Entry, list[_Entry]]]:
@@ -141,8 +139,7 @@ def read_fll(text: str, file: str) -> tuple[dict, SourceMap]:
     """
     issues: list[Issue] = []
     smap = SourceMap(file)
-    for p in (("fdd",), ("kind",), ()):
-        smap.spans[p] = Span(file, 1, 1)
+    smap.spans.update(dict.fromkeys((("fdd",), ("kind",), ()), Span(file, 1, 1)))
     sections = _entries(text, file, issues)
     engines = [s for s in sections if s[0].key == "engine"]
     name = engines[0][0].value if engines and engines[0][0].value else "fll"
@@ -361,11 +358,8 @@ def _term(entry: _Entry, span: Span, file: str, issues: list[Issue]) -> dict | N
         return None
     params = [float(p) for p in raw]
     term: dict = {"name": name, "mf": shape}
-    if cls == "Linear":
-        term["params"] = params
-        return term
-    if cls == "Discrete":
-        if len(params) % 2:
+    if perm is None:  # Linear and Discrete as written; a Discrete's odd last number is its height
+        if cls == "Discrete" and len(params) % 2:
             term["height"] = params.pop()
         term["params"] = params
         return term
@@ -434,6 +428,14 @@ def _join(tokens: list[str]) -> str:
     return out
 
 
+def _call(name: str, args: list[list[str]]) -> list[str]:
+    """The tokens of ``name(arg, ...)``."""
+    out = [name, "("]
+    for k, a in enumerate(args):
+        out += ([","] if k else []) + a
+    return out + [")"]
+
+
 def _fl_to_fdd(tokens: list[str], depth: int = 0) -> list[str]:
     if depth > MAX_NESTING:
         raise ValueError(f"the formula's function calls are nested too deeply: expected at most {MAX_NESTING} levels")
@@ -450,10 +452,7 @@ def _fl_to_fdd(tokens: list[str], depth: int = 0) -> list[str]:
                     raise ValueError(f"'{t}' takes 2 arguments, but found {len(conv)}")
                 out += ["(", *conv[0], _FL_CMP[t], *conv[1], ")"]
             elif t in _FL_FUNCS:
-                out += [_FL_FUNCS[t], "("]
-                for k, a in enumerate(conv):
-                    out += ([","] if k else []) + a
-                out.append(")")
+                out += _call(_FL_FUNCS[t], conv)
             else:
                 raise ValueError(f"the function '{t}' is not in fdd's expression language (it has "
                                  f"{', '.join(sorted(set(_FL_FUNCS) | set(_FL_CMP)))})")
@@ -484,7 +483,7 @@ def _fdd_to_fl(tokens: list[str]) -> list[str]:
     # a comparison is the loosest operator of fdd's grammar: it splits its whole group
     k = _split_cmp(tokens)
     if k is not None:
-        return [_CMP_FL[tokens[k]], "(", *_fdd_to_fl(tokens[:k]), ",", *_fdd_to_fl(tokens[k + 1:]), ")"]
+        return _call(_CMP_FL[tokens[k]], [_fdd_to_fl(tokens[:k]), _fdd_to_fl(tokens[k + 1:])])
     out, i = [], 0
     while i < len(tokens):
         t = tokens[i]
@@ -498,15 +497,12 @@ def _fdd_to_fl(tokens: list[str]) -> list[str]:
         elif re.match(r"[A-Za-z_]", t) and i + 1 < len(tokens) and tokens[i + 1] == "(":
             args, i = _groups(tokens, i + 1)
             conv = [_fdd_to_fl(a) for a in args]
-            if t == "clip":
-                out += ["min", "(", "max", "(", *conv[0], ",", *conv[1], ")", ",", *conv[2], ")"]
-                continue
             if t == "where":
                 raise ValueError("fuzzylite's formulas have no 'where'")
-            out += ["fabs" if t == "abs" else t, "("]
-            for k2, a in enumerate(conv):
-                out += ([","] if k2 else []) + a
-            out.append(")")
+            if t == "clip":
+                out += _call("min", [_call("max", conv[:2]), conv[2]])
+            else:
+                out += _call("fabs" if t == "abs" else t, conv)
         else:
             out.append(t)
             i += 1
@@ -518,7 +514,8 @@ def fdd_to_fl_formula(expression: str) -> str:
     return _join(_fdd_to_fl(_ftokens(expression)))
 
 
-def _fll_params(shape: str, params: Sequence[float]) -> tuple[str, list[float]]:
+def fl_params(shape: str, params: Sequence[float]) -> tuple[str, list[float]]:
+    """The fuzzylite class of fdd shape ``shape`` and ``params`` in that class's order (see :data:`TERMS`)."""
     cls, perm = _SHAPES[shape]
     if perm is None:
         return cls, list(params)
@@ -538,7 +535,7 @@ def _term_line(t) -> str:
             return f"  term: {t.name} Function {fdd_to_fl_formula(t.expression)}"
         except ValueError as exc:
             raise SpecError(Issue("E333", f"term '{t.name}': {exc}")) from None
-    cls, params = _fll_params(t.mf, t.params)
+    cls, params = fl_params(t.mf, t.params)
     if t.height != 1.0:
         params = list(params) + [t.height]
     return f"  term: {t.name} {cls} {' '.join(format_number(v) for v in params)}".rstrip()
@@ -561,37 +558,7 @@ def write_fll(name: str, system, rules: Sequence[Rule]) -> str:
         Its resolved rules (written in readable notation, hedges included);
         a ``semantics: fuzzylite`` system writes its rule blocks' texts.
     """
-    if system.semantics == "fuzzylite":
-        return _write_fuzzylite(name, system)
-    readable = format_rules(rules, "readable", len(system.inputs), len(system.outputs))
-    snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
-    lines = _heading("Engine", name, system.description)
-    for kind, variables in (("InputVariable", system.inputs), ("OutputVariable", system.outputs)):
-        for var in variables:
-            lines += _heading(kind, var.name, var.description)
-            lines += ["  enabled: true", f"  range: {' '.join(format_number(v) for v in var.range)}",
-                      "  lock-range: false"]
-            if kind == "OutputVariable":
-                sugeno = system.type == "sugeno"
-                agg = "none" if sugeno else snorm[system.aggregation]
-                arg = "TakagiSugeno" if sugeno else str(system.resolution)
-                lines += [f"  aggregation: {agg}", f"  defuzzifier: {defuzz[system.defuzzification]} {arg}",
-                          "  default: nan", "  lock-previous: false"]
-            lines += [_term_line(t) for t in var.terms]
-    lines += [f"RuleBlock: {system.type}", "  enabled: true",
-              f"  conjunction: {tnorm[system.and_method]}",
-              f"  disjunction: {snorm[system.or_method]}",
-              f"  implication: {tnorm[system.implication]}", "  activation: General"]
-    lines += [f"  rule: {r}" for r in readable]
-    return "\n".join(lines) + "\n"
-
-
-def _heading(kind: str, name: str, description: str | None) -> list[str]:
-    """``Kind: name`` and its ``description:`` line when it has one (an engine's or a variable's)."""
-    return [f"{kind}: {name}"] + ([f"  description: {_line(description)}"] if description else [])
-
-
-def _write_fuzzylite(name: str, system) -> str:
+    fl = system.semantics == "fuzzylite"
     snorm, tnorm, defuzz = _inverse(SNORM_CLASSES), _inverse(TNORM_CLASSES), _inverse(DEFUZZ_CLASSES)
     snorm["none"] = tnorm["none"] = "none"
     weighted = _inverse(_WEIGHTED)
@@ -603,24 +570,39 @@ def _write_fuzzylite(name: str, system) -> str:
                       f"  range: {' '.join(format_number(v) for v in var.range)}",
                       f"  lock-range: {_flag_text(var.lock_range)}"]
             if kind == "OutputVariable":
-                agg, method, resolution, kind_w = system.fl_output(var)
-                d = defuzz[method]
-                if method in ("wtaver", "wtsum"):
-                    d += "" if kind_w == "automatic" else f" {weighted[kind_w]}"
-                elif resolution != FL_RESOLUTION:
-                    d += f" {resolution}"
+                if fl:
+                    agg, method, resolution, kind_w = system.fl_output(var)
+                    d = defuzz[method]
+                    if method in ("wtaver", "wtsum"):
+                        d += "" if kind_w == "automatic" else f" {weighted[kind_w]}"
+                    elif resolution != FL_RESOLUTION:
+                        d += f" {resolution}"
+                else:  # MATLAB's settings are the system's, the resolution always written
+                    sugeno = system.type == "sugeno"
+                    agg = "none" if sugeno else system.aggregation
+                    d = f"{defuzz[system.defuzzification]} {'TakagiSugeno' if sugeno else system.resolution}"
                 default = "nan" if var.default is None else format_number(var.default)
                 lines += [f"  aggregation: {snorm[agg]}", f"  defuzzifier: {d}", f"  default: {default}",
                           f"  lock-previous: {_flag_text(var.lock_previous)}"]
             lines += [_term_line(t) for t in var.terms]
-    for block, _ in system.fl_blocks():
-        lines.append(f"RuleBlock: {block.name}".rstrip())
-        if block.description:
-            lines.append(f"  description: {_line(block.description)}")
-        words = block.activation.split()
+    if fl:
+        blocks = [(b.name, b.description, b.enabled, b.and_method, b.or_method, b.implication, b.activation,
+                   [_line(r) for r in b.rules]) for b, _ in system.fl_blocks()]
+    else:
+        blocks = [(system.type, None, True, system.and_method, system.or_method, system.implication, "general",
+                   format_rules(rules, "readable", len(system.inputs), len(system.outputs)))]
+    for block, description, enabled, conj, disj, imp, activation, texts in blocks:
+        lines.append(f"RuleBlock: {block}".rstrip())
+        if description:
+            lines.append(f"  description: {_line(description)}")
+        words = activation.split()
         activation = " ".join([next(a for a in _ACTIVATIONS if a.lower() == words[0])] + words[1:])
-        lines += [f"  enabled: {_flag_text(block.enabled)}", f"  conjunction: {tnorm[block.and_method]}",
-                  f"  disjunction: {snorm[block.or_method]}", f"  implication: {tnorm[block.implication]}",
-                  f"  activation: {activation}"]
-        lines += [f"  rule: {_line(r)}" for r in block.rules]
+        lines += [f"  enabled: {_flag_text(enabled)}", f"  conjunction: {tnorm[conj]}",
+                  f"  disjunction: {snorm[disj]}", f"  implication: {tnorm[imp]}", f"  activation: {activation}"]
+        lines += [f"  rule: {r}" for r in texts]
     return "\n".join(lines) + "\n"
+
+
+def _heading(kind: str, name: str, description: str | None) -> list[str]:
+    """``Kind: name`` and its ``description:`` line when it has one (an engine's or a variable's)."""
+    return [f"{kind}: {name}"] + ([f"  description: {_line(description)}"] if description else [])

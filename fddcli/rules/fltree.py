@@ -225,7 +225,7 @@ def format_fl_node(node: FlNode, parent: str | None = None) -> str:
     """fuzzylite text of an antecedent (parentheses only where ``or`` sits under ``and``, and
     around an operand after the first with the node's own operator: left associativity)."""
     if isinstance(node, FlProp):
-        return format_fl_prop(node)
+        return " ".join([node.variable, "is", *node.hedges] + ([node.term] if node.term is not None else []))
     first, *rest = node.operands
     parts = [format_fl_node(first, node.op)]
     for x in rest:
@@ -233,10 +233,5 @@ def format_fl_node(node: FlNode, parent: str | None = None) -> str:
         parts.append(f"({text})" if isinstance(x, FlOp) and x.op == node.op else text)
     text = f" {node.op} ".join(parts)
     return f"({text})" if (parent == "and" and node.op == "or") else text
-
-
-def format_fl_prop(p: FlProp) -> str:
-    words = [p.variable, "is", *p.hedges] + ([p.term] if p.term is not None else [])
-    return " ".join(words)
 
 

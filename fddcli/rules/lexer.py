@@ -40,16 +40,7 @@ class Token:
         return self.kind == NUM and self.text.isdigit()
 
 
-@dataclass(frozen=True)
-class LexError:
-    """A character no token starts with, at 0-based (line, column)."""
-
-    char: str
-    line: int
-    col: int
-
-
-def tokenize_line(text: str, line: int = 0) -> tuple[list[Token], LexError | None]:
+def tokenize_line(text: str, line: int = 0) -> tuple[list[Token], int | None]:
     """Tokens of one line of rule text and the first bad character, if any.
 
     Parameters
@@ -61,16 +52,16 @@ def tokenize_line(text: str, line: int = 0) -> tuple[list[Token], LexError | Non
 
     Returns
     -------
-    tokens, error
+    tokens, bad
         The tokens before the first character that starts no token, and that
-        character's position (``None`` when the whole line was read).
+        character's 0-based column (``None`` when the whole line was read).
     """
     tokens: list[Token] = []
     pos = 0
     while pos < len(text):
         m = _TOKEN.match(text, pos)
         if m is None:
-            return tokens, LexError(text[pos], line, pos)
+            return tokens, pos
         kind = m.lastgroup
         if kind in (NUM, WORD, PUNCT):
             tokens.append(Token(kind, m.group(), line, pos))

@@ -60,11 +60,6 @@ class _Fail(Exception):
         self.issues = issues
 
 
-def default_span_of(file: str = "<rules>") -> SpanOf:
-    """A :data:`SpanOf` for rules not read from a file: item + line -> line."""
-    return lambda item, line, col: Span(file, item + line + 1, col + 1)
-
-
 def parse_rules(source: str | Sequence[str], span_of: SpanOf | None = None, notation: str = "auto",
                 n_inputs: int | None = None, n_outputs: int | None = None) -> tuple[list[Rule], list[Issue]]:
     """Parse a rule base in any notation, collecting every issue.
@@ -92,7 +87,7 @@ def parse_rules(source: str | Sequence[str], span_of: SpanOf | None = None, nota
     """
     if notation not in NOTATIONS:
         raise ValueError(f"unknown notation '{notation}'")
-    span_of = span_of or default_span_of()
+    span_of = span_of or (lambda item, line, col: Span("<rules>", item + line + 1, col + 1))
     items = [source] if isinstance(source, str) else list(source)
     rules: list[Rule] = []
     issues: list[Issue] = []
@@ -101,8 +96,7 @@ def parse_rules(source: str | Sequence[str], span_of: SpanOf | None = None, nota
         for line_no, line in enumerate(text.splitlines() or [""]):
             tokens, bad = tokenize_line(line, line_no)
             if bad is not None:
-                issues.append(Issue("E301", f"unexpected character '{bad.char}' in a rule",
-                                    where(bad.line, bad.col)))
+                issues.append(Issue("E301", f"unexpected character '{line[bad]}' in a rule", where(line_no, bad)))
                 continue
             if not tokens:
                 continue
@@ -144,24 +138,12 @@ class _Where:
 
 def _split_native(tokens: list[Token]) -> list[list[Token]]:
     """Cut a line after each ``: <connection>``; the rest is one more chunk."""
-    chunks, cur = [], []
-    i = 0
-    while i < len(tokens):
-        cur.append(tokens[i])
-        if tokens[i].text == ":" and i + 1 < len(tokens) and tokens[i + 1].kind == NUM:
-            cur.append(tokens[i + 1])
-            chunks.append(cur)
-            cur = []
-            i += 2
-            continue
-        i += 1
-    if cur:
-        chunks.append(cur)
-    return chunks
-
-
-def _number(tok: Token) -> float:
-    return float(tok.text)
+    chunks, start = [], 0
+    for i in range(1, len(tokens)):
+        if tokens[i - 1].text == ":" and tokens[i].kind == NUM:
+            chunks.append(tokens[start:i + 1])
+            start = i + 1
+    return chunks + [tokens[start:]] if start < len(tokens) else chunks
 
 
 def _fail(code: str, message: str, span: Span) -> _Fail:
@@ -180,6 +162,11 @@ def _parse_native(tokens: list[Token], where: _Where, notation: str,
     def at(i: int) -> Span:
         return where.tok(tokens[i]) if i < len(tokens) else end_span
 
+    def expect(i: int, text: str | None, what: str) -> None:
+        """E302 unless token ``i`` is ``text`` (``None``: a number)."""
+        if i >= len(tokens) or (tokens[i].kind != NUM if text is None else tokens[i].text != text):
+            raise _fail("E302", f"expected {what}, but found {_found(tokens, i)}", at(i))
+
     i, number = 0, None
     if len(tokens) >= 2 and tokens[0].kind == NUM and tokens[1].text == "[":
         if not tokens[0].is_unsigned_digits or int(tokens[0].text) < 1:
@@ -190,9 +177,7 @@ def _parse_native(tokens: list[Token], where: _Where, notation: str,
     while i < len(tokens) and tokens[i].kind == NUM:
         ante.append(tokens[i])
         i += 1
-    if i >= len(tokens) or tokens[i].text != ",":
-        what = "a term index or ','" if ante else "a term index"
-        raise _fail("E302", f"expected {what}, but found {_found(tokens, i)}", at(i))
+    expect(i, ",", "a term index or ','" if ante else "a term index")
     comma = i
     i += 1
     cons: list[Token] = []
@@ -201,18 +186,12 @@ def _parse_native(tokens: list[Token], where: _Where, notation: str,
         i += 1
     if not cons:
         raise _fail("E302", f"expected the output indices after ',', but found {_found(tokens, i)}", at(i))
-    if i >= len(tokens) or tokens[i].text != "(":
-        raise _fail("E302", f"expected '(' and the rule weight after the output indices, but found "
-                            f"{_found(tokens, i)}", at(i))
-    if i + 1 >= len(tokens) or tokens[i + 1].kind != NUM:
-        raise _fail("E302", f"expected the rule weight after '(', but found {_found(tokens, i + 1)}", at(i + 1))
+    expect(i, "(", "'(' and the rule weight after the output indices")
+    expect(i + 1, None, "the rule weight after '('")
     wtok = tokens[i + 1]
-    if i + 2 >= len(tokens) or tokens[i + 2].text != ")":
-        raise _fail("E302", f"expected ')' after the rule weight, but found {_found(tokens, i + 2)}", at(i + 2))
+    expect(i + 2, ")", "')' after the rule weight")
     i += 3
-    if i >= len(tokens) or tokens[i].text != ":":
-        raise _fail("E302", f"expected ':' and the connection (1 = and, 2 = or), but found {_found(tokens, i)}",
-                    at(i))
+    expect(i, ":", "':' and the connection (1 = and, 2 = or)")
     if i + 1 >= len(tokens):
         raise _fail("E302", "expected the connection (1 = and, 2 = or) after ':', but found the end of the rule",
                     end_span)
@@ -250,7 +229,7 @@ def _parse_native(tokens: list[Token], where: _Where, notation: str,
 
 
 def _weight(tok: Token, where: _Where, issues: list[Issue]) -> float:
-    w = _number(tok)
+    w = float(tok.text)
     if not (math.isfinite(w) and 0.0 <= w <= 1.0):
         issues.append(Issue("E305", f"expected a rule weight from 0 to 1, but found {tok.describe()}",
                             where.tok(tok)))
@@ -304,7 +283,7 @@ def _indices(toks: list[Token], arity: int | None, what: str, code: str, where: 
         return []
     out: list[tuple[int, Span]] = []
     for tok in toks:
-        v = _number(tok)
+        v = float(tok.text)
         if not (math.isfinite(v) and v == int(v)):
             issues.append(Issue("E313", f"expected a whole term index, but found {tok.describe()}", where.tok(tok)))
             continue
@@ -341,11 +320,12 @@ def _parse_readable(tokens: list[Token], where: _Where) -> Rule:
     def peek() -> Token | None:
         return tokens[pos[0]] if pos[0] < len(tokens) else None
 
-    def span(tok: Token | None) -> Span:
-        return where.tok(tok) if tok is not None else end
+    def here() -> Span:
+        return where.tok(peek()) if peek() is not None else end
 
-    def found(tok: Token | None) -> str:
-        return tok.describe() if tok is not None else "the end of the rule"
+    def expected(what: str) -> _Fail:
+        """E307 at the current token: ``expected <what>, but found <it>``."""
+        return _fail("E307", f"expected {what}, but found {_found(tokens, pos[0])}", here())
 
     def proposition() -> Proposition:
         start = peek()
@@ -355,10 +335,10 @@ def _parse_readable(tokens: list[Token], where: _Where) -> Rule:
             pos[0] += 1
         var = peek()
         if var is None or var.kind != WORD or _kw(var) in KEYWORDS:
-            raise _fail("E307", f"expected a variable name, but found {found(var)}", span(var))
+            raise expected("a variable name")
         pos[0] += 1
         if _kw(peek()) != "is":
-            raise _fail("E307", f"expected 'is' after '{var.text}', but found {found(peek())}", span(peek()))
+            raise expected(f"'is' after '{var.text}'")
         pos[0] += 1
         hedges = prefix
         while (_kw(peek()) in HEDGES and pos[0] + 1 < len(tokens) and tokens[pos[0] + 1].kind == WORD
@@ -367,7 +347,7 @@ def _parse_readable(tokens: list[Token], where: _Where) -> Rule:
             pos[0] += 1
         term = peek()
         if term is None or term.kind != WORD or _kw(term) in _STOP:
-            raise _fail("E307", f"expected a term after '{var.text} is', but found {found(term)}", span(term))
+            raise expected(f"a term after '{var.text} is'")
         pos[0] += 1
         nxt = peek()
         if (nxt is not None and nxt.kind == WORD and _kw(nxt) not in KEYWORDS
@@ -381,18 +361,18 @@ def _parse_readable(tokens: list[Token], where: _Where) -> Rule:
     while _kw(peek()) in ("and", "or"):
         conn = _kw(peek())
         if connection is not None and conn != connection:
-            raise _fail("E308", f"this rule mixes 'and' and 'or', which MATLAB rule lists cannot express; "
-                                f"split it into rules that each use one connection", span(peek()))
+            raise _fail("E308", "this rule mixes 'and' and 'or', which MATLAB rule lists cannot express; "
+                                "split it into rules that each use one connection", here())
         connection = conn
         pos[0] += 1
         antecedent.append(proposition())
     if _kw(peek()) != "then":
-        raise _fail("E307", f"expected 'and', 'or' or 'then', but found {found(peek())}", span(peek()))
+        raise expected("'and', 'or' or 'then'")
     pos[0] += 1
     consequent = [proposition()]
     while _kw(peek()) in ("and", "or"):
         if _kw(peek()) == "or":
-            raise _fail("E307", "the propositions after 'then' are joined with 'and', but found 'or'", span(peek()))
+            raise _fail("E307", "the propositions after 'then' are joined with 'and', but found 'or'", here())
         pos[0] += 1
         consequent.append(proposition())
     weight = 1.0
@@ -400,13 +380,13 @@ def _parse_readable(tokens: list[Token], where: _Where) -> Rule:
         pos[0] += 1
         wtok = peek()
         if wtok is None or wtok.kind != NUM:
-            raise _fail("E307", f"expected a rule weight after 'with', but found {found(wtok)}", span(wtok))
+            raise expected("a rule weight after 'with'")
         issues: list[Issue] = []
         weight = _weight(wtok, where, issues)
         if issues:
             raise _Fail(issues)
         pos[0] += 1
     if peek() is not None:
-        raise _fail("E307", f"expected the end of the rule, but found {found(peek())}", span(peek()))
+        raise expected("the end of the rule")
     return Rule(tuple(antecedent), tuple(consequent), connection or "and", weight,
                 notation="readable", span=where.tok(tokens[0]))
