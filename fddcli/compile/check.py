@@ -8,6 +8,7 @@ with its position inside the rule strings, and raised as one ``SpecError``.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..errors import Issue, SpecError, did_you_mean
@@ -141,14 +142,12 @@ def check_fuzzy(loaded: Loaded) -> dict[str, CheckedSystem]:
             out[name] = checked
     issues += check_rule_sources(spec, loaded.smap)
     if issues:
-        raise SpecError(sorted(issues, key=_order))
+        raise SpecError(sorted(issues, key=lambda i: (i.span.file, i.span.line, i.span.col) if i.span else ("", 0, 0)))
     return out
 
 
 def source_issues(src, path: tuple, smap: SourceMap) -> list[Issue]:
     """Issues of one source binding (a diagnoser's or a rule spec's ``sources`` entry; E803)."""
-    import math
-
     out = []
     if src.column and src.columns:
         out.append(Issue("E803", f"source '{src.name}': give 'column' or 'columns', not both",
@@ -181,8 +180,6 @@ def check_rule_sources(spec: FuzzySpec, smap: SourceMap) -> list[Issue]:
     per system; each place is one a system writes (an output without its
     ``_next``/``_change`` suffix).
     """
-    from ..errors import did_you_mean
-
     issues: list[Issue] = []
     places = {place_of(v.name) for s in spec.systems.values() for v in s.outputs}
     for i, p in enumerate(spec.places):
@@ -214,11 +211,6 @@ def check_rule_sources(spec: FuzzySpec, smap: SourceMap) -> list[Issue]:
                                     smap.span(path + ("name",))))
             seen.setdefault((n, src.name), i)
     return issues
-
-
-def _order(issue: Issue) -> tuple:
-    s = issue.span
-    return (s.file, s.line, s.col) if s is not None else ("", 0, 0)
 
 
 def load_fuzzy(path: str, display: str | None = None, fmt: str | None = None) -> Loaded:

@@ -7,6 +7,7 @@ shape codes index :data:`SHAPES`; parameters follow MATLAB's order.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 #: the scalar functions numba compiles into the kernels; :func:`jit_ready` registers them, so that
@@ -206,14 +207,9 @@ def _evaluate_into(code, xs, p0, p1, p2, p3, out):
         out[i] = membership(code, xs[i], p0, p1, p2, p3)
 
 
+@functools.cache
 def _jit_evaluate():
     import numba
 
-    global _evaluate_jit
-    if _evaluate_jit is None:
-        jit_ready()
-        _evaluate_jit = numba.njit(cache=True)(_evaluate_into)
-    return _evaluate_jit
-
-
-_evaluate_jit = None
+    jit_ready()
+    return numba.njit(cache=True)(_evaluate_into)

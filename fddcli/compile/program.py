@@ -10,14 +10,25 @@ from .ir import RuleBaseIR
 from .lower import lower
 
 
+@dataclass(frozen=True, eq=False)
 class RuleEngine:
-    """What every compiled engine shares (MATLAB's here, fuzzylite's in :mod:`fddcli.fl.program`).
-
-    A subclass has ``ir`` (with ``n_inputs``) and ``evaluate_counted``.
+    """What every compiled engine shares (MATLAB's here, fuzzylite's in :mod:`fddcli.fl.program`): its name,
+    lowered ``ir`` (with ``n_inputs``) and variable names; a subclass has ``evaluate_counted``.
     """
 
     #: whose inference the engine follows: 'matlab' here, 'fuzzylite' for :class:`fddcli.fl.program.FlSystem`
     semantics = "matlab"
+
+    name: str
+    ir: object
+    input_names: tuple[str, ...]
+    output_names: tuple[str, ...]
+
+    @classmethod
+    def of(cls, checked, ir):
+        """The engine of a checked system (``fddcli.compile.check.CheckedSystem``) running ``ir``."""
+        system = checked.system
+        return cls(checked.name, ir, tuple(v.name for v in system.inputs), tuple(v.name for v in system.outputs))
 
     def as_inputs(self, X) -> np.ndarray:
         """``X`` as C-contiguous float64 of shape (n, n_inputs); ValueError for any other shape."""
@@ -43,10 +54,7 @@ class CompiledSystem(RuleEngine):
     of ``input_names``, to outputs of shape (n, n_outputs).
     """
 
-    name: str
     ir: RuleBaseIR
-    input_names: tuple[str, ...]
-    output_names: tuple[str, ...]
 
     def evaluate_counted(self, X) -> tuple[np.ndarray, int]:
         """Outputs and the number of samples with an output for which no rule fired.
@@ -73,10 +81,4 @@ NUMPY_ROWS = 4096
 
 def compile_system(checked) -> CompiledSystem:
     """Compile a checked system (``fddcli.compile.check.CheckedSystem``: name, system, resolved rules)."""
-    system = checked.system
-    return CompiledSystem(
-        name=checked.name,
-        ir=lower(system, checked.rules),
-        input_names=tuple(v.name for v in system.inputs),
-        output_names=tuple(v.name for v in system.outputs),
-    )
+    return CompiledSystem.of(checked, lower(checked.system, checked.rules))

@@ -15,6 +15,8 @@ diagnosers' event generator) runs numba kernels anyway, and there they are faste
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
@@ -29,10 +31,8 @@ def matmul_columns(at: np.ndarray, b: np.ndarray) -> np.ndarray:
     return acc
 
 
-_CACHE: dict = {}
-
-
-def _build():
+@functools.cache
+def _kernels() -> dict:
     import numba
 
     @numba.njit(cache=True, nogil=True)
@@ -60,23 +60,17 @@ def _build():
             out[i] = acc
         return out
 
-    _CACHE.update(sqdist_rows=sqdist_rows, sum_rows=sum_rows)
-
-
-def _kernel(name: str):
-    if not _CACHE:
-        _build()
-    return _CACHE[name]
+    return {"sqdist_rows": sqdist_rows, "sum_rows": sum_rows}
 
 
 def sqdist_rows(x: np.ndarray, c: np.ndarray) -> np.ndarray:
     """``||x_i - c_r||^2`` for x (n, m) and c (k, m) -> (n, k), summed left to right."""
-    return _kernel("sqdist_rows")(np.ascontiguousarray(x, np.float64), np.ascontiguousarray(c, np.float64))
+    return _kernels()["sqdist_rows"](np.ascontiguousarray(x, np.float64), np.ascontiguousarray(c, np.float64))
 
 
 def sum_rows(a: np.ndarray) -> np.ndarray:
     """The sum of each row of a (n, m), left to right."""
-    return _kernel("sum_rows")(np.ascontiguousarray(a, np.float64))
+    return _kernels()["sum_rows"](np.ascontiguousarray(a, np.float64))
 
 
 __all__ = ["matmul_columns", "sqdist_rows", "sum_rows"]

@@ -1,8 +1,9 @@
 """``fdd eval`` over a table of any length: chunk by chunk, each chunk written when done.
 
 Rule evaluation is row-wise (no state but a fuzzylite engine's), so the chunked result is
-the single-pass result, which is this stream fed one block (:class:`EvalStream`); only the
-summary (count, min, sum, max per output, rows with no rule fired) is carried across chunks.
+the single-pass result, which is this stream fed one block (:func:`evaluate_stream`); only the
+summary (count, min, sum, max per output, rows with no rule fired) and a fuzzylite engine's
+state are carried across chunks.
 """
 from __future__ import annotations
 
@@ -36,28 +37,6 @@ class EvalSummary:
     def outputs(self, names) -> dict:
         return {n: {"min": float(self.mins[j]), "mean": float(self.sums[j] / self.samples),
                     "max": float(self.maxs[j])} for j, n in enumerate(names)}
-
-
-class EvalStream:
-    """Evaluate consecutive chunks of one data set: :meth:`push` a table, get its inputs and outputs.
-
-    The one evaluation of ``fdd eval``: :func:`evaluate_stream` pushes every chunk of a file, or
-    a whole table in memory once (:func:`fddcli.api.evaluate`); ``summary`` is carried
-    across pushes (a fuzzylite engine carries its state too).
-    """
-
-    def __init__(self, program):
-        self.program = program
-        self.summary = EvalSummary()
-        self._evaluate = program.run()
-
-    def push(self, table) -> tuple[np.ndarray, np.ndarray]:
-        """Inputs ``X`` (n, n_inputs) selected from ``table`` and their outputs ``Y`` (n, n_outputs)."""
-        self.summary.file = table.file
-        X = table.select(self.program.input_names)
-        Y, missing = self._evaluate(X)
-        self.summary.add(Y, missing)
-        return X, Y
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -105,11 +84,14 @@ def evaluate_stream(program, chunks, output, options: EvaluateOptions):
     """Evaluate compiled ``program`` over consecutive tables ``chunks`` (one: the in-memory run), writing
     inputs + outputs to ``output`` (``-``: stdout; ``False``: nothing) once the first chunk is good.
     Returns the :class:`EvalSummary` and the last chunk's inputs ``X`` and outputs ``Y``."""
-    stream = EvalStream(program)
+    summary, evaluate = EvalSummary(), program.run()
     columns = list(program.input_names) + list(program.output_names)
     X = Y = None
     with options.writer(output) as write:
         for chunk in chunks:
-            X, Y = stream.push(chunk)
+            summary.file = chunk.file
+            X = chunk.select(program.input_names)
+            Y, missing = evaluate(X)
+            summary.add(Y, missing)
             write(columns, np.hstack([X, Y]))
-    return stream.summary, X, Y
+    return summary, X, Y
