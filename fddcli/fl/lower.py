@@ -13,13 +13,13 @@ executed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, fields
+from functools import cached_property, partial
 
 import numpy as np
 
 from ..errors import Issue, Span, SpecError
-from ..rules.fll import TERMS
+from ..rules.fll import fl_params
 from ..rules.fltree import FlProp
 from .ops import HEDGE_CODE, MONOTONIC, SNORM_CODE, TAKAGI_SUGENO, TERM_CODE, TNORM_CODE
 
@@ -37,8 +37,6 @@ OP_CONST, OP_VAR, OP_X, OP_NEG = 0, 1, 2, 3
 _BIN = {"+": 10, "-": 11, "*": 12, "/": 13, "**": 14, "<": 20, "<=": 21, ">": 22, ">=": 23, "==": 24, "!=": 25}
 _CALL = {"sqrt": 30, "exp": 31, "log": 32, "sin": 33, "cos": 34, "tanh": 35, "abs": 36, "min": 37, "max": 38,
          "clip": 39, "where": 40, "sign": 41}
-#: fdd shape -> fuzzylite class (inverse of the .fll table)
-FL_CLASS = {shape: cls for cls, (shape, _) in TERMS.items()}
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,16 +125,8 @@ class FlIR:
     out_read: np.ndarray
 
     def arrays(self) -> tuple:
-        """The arrays as one tuple, the ``ir`` argument of the kernel."""
-        return (self.var_lo, self.var_hi, self.var_lock, self.var_enabled, self.term_code, self.term_height,
-                self.term_p0, self.term_plen, self.params, self.fn_ops, self.fn_arg, self.prop_var, self.prop_term,
-                self.prop_h0, self.prop_hlen, self.hedges, self.ant_ops, self.rule_a0, self.rule_alen,
-                self.rule_weight, self.rule_c0, self.rule_clen, self.conc_out, self.conc_term, self.conc_h0,
-                self.conc_hlen, self.block_enabled, self.block_and, self.block_or, self.block_imp, self.block_act,
-                self.block_act_n, self.block_act_thr, self.block_act_cmp, self.block_r0, self.block_rlen,
-                self.out_agg, self.out_defuzz, self.out_res, self.out_tsukamoto, self.out_default,
-                self.out_lock_prev, self.out_a0, self.term_var, self.term_curve, self.out_imp,
-                self.rule_chain, self.out_read)
+        """The arrays (every field after the three counts, in order) as one tuple, the ``ir`` argument of the kernel."""
+        return tuple(getattr(self, f.name) for f in fields(self)[3:])
 
     @cached_property
     def derived(self) -> tuple:
@@ -184,38 +174,32 @@ def _activation(text: str) -> tuple[int, int, float, int]:
 def _bytecode(node, slots: dict[str, int], ops: list[int], args: list[float]) -> None:
     from .. import expr as E
 
+    def emit(op: int, arg: float = 0.0) -> None:
+        ops.append(op)
+        args.append(arg)
+
     if isinstance(node, E.Num):
-        ops.append(OP_CONST)
-        args.append(float(node.value))
+        emit(OP_CONST, float(node.value))
+    elif isinstance(node, E.Name) and node.id == "x":
+        emit(OP_X)
     elif isinstance(node, E.Name):
-        if node.id == "x":
-            ops.append(OP_X)
-            args.append(0.0)
-        else:
-            ops.append(OP_VAR)
-            args.append(float(slots[node.id]))
+        emit(OP_VAR, float(slots[node.id]))
     elif isinstance(node, E.Unary):
         _bytecode(node.operand, slots, ops, args)
         if node.op == "-":
-            ops.append(OP_NEG)
-            args.append(0.0)
+            emit(OP_NEG)
     elif isinstance(node, E.Binary):
         _bytecode(node.left, slots, ops, args)
         _bytecode(node.right, slots, ops, args)
-        ops.append(_BIN[node.op])
-        args.append(0.0)
+        emit(_BIN[node.op])
     elif isinstance(node, E.Call):
-        if node.fn in ("min", "max"):  # variadic: fold left
-            _bytecode(node.args[0], slots, ops, args)
-            for a in node.args[1:]:
-                _bytecode(a, slots, ops, args)
-                ops.append(_CALL[node.fn])
-                args.append(0.0)
-            return
-        for a in node.args:
+        variadic = node.fn in ("min", "max")  # folded left: a b min c min
+        for k, a in enumerate(node.args):
             _bytecode(a, slots, ops, args)
-        ops.append(_CALL[node.fn])
-        args.append(0.0)
+            if variadic and k:
+                emit(_CALL[node.fn])
+        if not variadic:
+            emit(_CALL[node.fn])
     else:
         raise TypeError(f"unexpected expression node {node!r}")
 
@@ -256,7 +240,7 @@ def _lower_terms(variables, slots, where, n_in, issues) -> _Terms:
     for k, var in enumerate(variables):
         part = ("inputs", k) if k < n_in else ("outputs", k - n_in)
         for j, t in enumerate(var.terms):
-            cls = FL_CLASS[t.mf]
+            cls, row = fl_params(t.mf, t.params)
             terms.index[(k, t.name)] = len(terms.codes)  # a later term of the same name wins (fuzzylite)
             terms.codes.append(TERM_CODE[cls])
             terms.classes.append(cls)
@@ -272,12 +256,6 @@ def _lower_terms(variables, slots, where, n_in, issues) -> _Terms:
                     _bytecode(tree, slots, terms.fn_ops, terms.fn_arg)
                 terms.plen.append(len(terms.fn_ops) - terms.p0[-1])
                 continue
-            perm = TERMS[cls][1]
-            row = list(t.params)
-            if perm is not None:  # fdd (MATLAB) order -> fuzzylite order
-                row = [0.0] * len(perm)
-                for i, q in enumerate(perm):
-                    row[q] = t.params[i]
             terms.p0.append(len(terms.params))
             terms.params.extend(row)
             terms.plen.append(len(row))
@@ -368,9 +346,9 @@ def _weighted_kind(var, wtype, uses, term_cls, vpath, where, issues) -> int:
 
 
 def _lower_outputs(system, uses, term_cls, term_var, n_in, where, issues) -> dict:
-    """Each output's aggregation, defuzzifier, resolution and default; which terms are sampled in advance."""
-    out = {k: [] for k in ("agg", "defuzz", "res", "tsu", "default", "lock", "imp")}
-    out["a0"], term_curve, curve_terms = [0], [-1] * len(term_cls), []
+    """Each output's aggregation, defuzzifier, resolution and default; which terms are sampled in advance
+    (the ``out_*`` and ``term_curve`` arrays of :class:`FlIR`)."""
+    rows, a0, term_curve, curve_terms = [], [0], [-1] * len(term_cls), []
     blocks = system.fl_blocks()
     for o, var in enumerate(system.outputs):
         agg, method, res, wtype = system.fl_output(var)
@@ -390,31 +368,21 @@ def _lower_outputs(system, uses, term_cls, term_var, n_in, where, issues) -> dic
                     break
         if method in WEIGHTED:
             tsukamoto = _weighted_kind(var, wtype, mine_uses, term_cls, vpath, where, issues)
-        out["agg"].append(SNORM_CODE[agg])
-        out["defuzz"].append(INTEGRAL.get(method, WEIGHTED.get(method, 0)))
-        out["res"].append(res)
-        out["tsu"].append(tsukamoto)
-        out["default"].append(np.nan if var.default is None else var.default)
-        out["lock"].append(int(var.lock_previous))
-        out["a0"].append(out["a0"][-1] + len(mine_uses))
         imps = {TNORM_CODE[blocks[b][0].implication] for _, b, _ in mine_uses}
-        out["imp"].append(imps.pop() if len(imps) == 1 else 0)
+        rows.append((SNORM_CODE[agg], INTEGRAL.get(method, WEIGHTED.get(method, 0)), res, tsukamoto,
+                     np.nan if var.default is None else var.default, int(var.lock_previous),
+                     imps.pop() if len(imps) == 1 else 0))
+        a0.append(a0[-1] + len(mine_uses))
         if method in INTEGRAL:  # its fixed terms are sampled once at the midpoints (Linear/Function read values)
             mine = [t for t, cls in enumerate(term_cls) if term_var[t] == n_in + o and cls not in DYNAMIC]
             curve_terms += [(t, res) for t in mine]
     if len(curve_terms) * max((res for _, res in curve_terms), default=0) <= MAX_SAMPLES:  # a (C, K) array
         for row, (t, _) in enumerate(curve_terms):
             term_curve[t] = row
-    out["curve"] = term_curve
-    return out
-
-
-def _i64(v):
-    return np.array(v, dtype=np.int64) if len(v) else np.zeros(0, dtype=np.int64)
-
-
-def _f64(v):
-    return np.array(v, dtype=np.float64) if len(v) else np.zeros(0)
+    names = ("agg", "defuzz", "res", "tsukamoto", "default", "lock_prev", "imp")
+    out = {f"out_{k}": np.array(col, dtype=np.float64 if k == "default" else np.int64)
+           for k, col in zip(names, zip(*rows))}
+    return out | {"out_a0": np.array(a0, dtype=np.int64), "term_curve": np.array(term_curve, dtype=np.int64)}
 
 
 def lower_fl(checked, span_of=None) -> FlIR:
@@ -446,27 +414,20 @@ def lower_fl(checked, span_of=None) -> FlIR:
         raise SpecError(issues)
     props_a = np.array(rules.props, dtype=np.int64).reshape(-1, 4)
     concs_a = np.array(rules.concs, dtype=np.int64).reshape(-1, 4)
-    blocks_a = list(zip(*rules.blocks))
-    i64, f64 = _i64, _f64
+    i64, f64 = partial(np.array, dtype=np.int64), partial(np.array, dtype=np.float64)
     return FlIR(
         n_inputs=n_in, n_outputs=n_out, n_rules=len(rules.weights),
         var_lo=f64([v.range[0] for v in variables]), var_hi=f64([v.range[1] for v in variables]),
         var_lock=i64([int(v.lock_range) for v in variables]), var_enabled=i64([int(v.enabled) for v in variables]),
         term_code=i64(terms.codes), term_height=f64(terms.heights), term_p0=i64(terms.p0),
         term_plen=i64(terms.plen), params=f64(terms.params), fn_ops=i64(terms.fn_ops), fn_arg=f64(terms.fn_arg),
-        prop_var=props_a[:, 0].copy(), prop_term=props_a[:, 1].copy(), prop_h0=props_a[:, 2].copy(),
-        prop_hlen=props_a[:, 3].copy(), hedges=i64(rules.hedges), ant_ops=i64(rules.ant_ops),
+        **{f"prop_{k}": props_a[:, j].copy() for j, k in enumerate(("var", "term", "h0", "hlen"))},
+        hedges=i64(rules.hedges), ant_ops=i64(rules.ant_ops),
         rule_a0=i64(rules.a0), rule_alen=i64(rules.alen), rule_weight=f64(rules.weights), rule_c0=i64(rules.c0),
         rule_clen=i64(rules.clen),
-        conc_out=concs_a[:, 0].copy(), conc_term=concs_a[:, 1].copy(), conc_h0=concs_a[:, 2].copy(),
-        conc_hlen=concs_a[:, 3].copy(),
-        block_enabled=i64(blocks_a[0]), block_and=i64(blocks_a[1]), block_or=i64(blocks_a[2]),
-        block_imp=i64(blocks_a[3]), block_act=i64(blocks_a[4]), block_act_n=i64(blocks_a[5]),
-        block_act_thr=f64(blocks_a[6]), block_act_cmp=i64(blocks_a[7]), block_r0=i64(blocks_a[8]),
-        block_rlen=i64(blocks_a[9]),
-        out_agg=i64(out["agg"]), out_defuzz=i64(out["defuzz"]), out_res=i64(out["res"]),
-        out_tsukamoto=i64(out["tsu"]), out_default=f64(out["default"]), out_lock_prev=i64(out["lock"]),
-        out_a0=i64(out["a0"]), term_var=i64(term_var), term_curve=i64(out["curve"]), out_imp=i64(out["imp"]),
-        rule_chain=i64(rules.chain),
+        **{f"conc_{k}": concs_a[:, j].copy() for j, k in enumerate(("out", "term", "h0", "hlen"))},
+        **{f"block_{k}": (f64 if k == "act_thr" else i64)(col) for k, col in zip(
+            ("enabled", "and", "or", "imp", "act", "act_n", "act_thr", "act_cmp", "r0", "rlen"), zip(*rules.blocks))},
+        **out, term_var=i64(term_var), rule_chain=i64(rules.chain),
         out_read=i64([int(any(p[0] == n_in + o for p in rules.props)) for o in range(n_out)]),
     )

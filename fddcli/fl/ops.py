@@ -146,11 +146,6 @@ def degree(d):
 
 
 @register_jitable
-def _nanfactor(x):
-    return NAN if x != x else 1.0
-
-
-@register_jitable
 def sigmoid(x, inflection, slope):
     return _div(1.0, 1.0 + _exp(-slope * (x - inflection)))
 
@@ -209,7 +204,7 @@ def shape(code, x, p, o, n, h):
     Constant, Linear and Function are evaluated by the callers (they read
     the engine's variables).
     """
-    nf = _nanfactor(x)
+    nf = NAN if x != x else 1.0
     if code == 0:  # Triangle left top right: fuzzylite's formula is the trapezoid's with b == c
         return h * nf * trapezoid(x, p[o + 0], p[o + 1], p[o + 1], p[o + 2])
     if code == 1:  # Trapezoid

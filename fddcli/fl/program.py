@@ -22,11 +22,7 @@ class FlSystem(RuleEngine):
     """
 
     semantics = "fuzzylite"
-
-    name: str
     ir: FlIR
-    input_names: tuple[str, ...]
-    output_names: tuple[str, ...]
 
     def evaluate_counted(self, X) -> tuple[np.ndarray, int]:
         """Outputs and the number of samples with an undefined (NaN) output."""
@@ -50,9 +46,7 @@ def compile_fl(checked, span_of=None) -> FlSystem:
     """Compile a checked ``semantics: fuzzylite`` system; ``span_of(path)`` locates messages."""
     from .lower import lower_fl  # numba (fl.ops): only a fuzzylite engine needs it
 
-    system = checked.system
-    return FlSystem(checked.name, lower_fl(checked, span_of), tuple(v.name for v in system.inputs),
-                    tuple(v.name for v in system.outputs))
+    return FlSystem.of(checked, lower_fl(checked, span_of))
 
 
 def compile_any(checked, span_of=None):

@@ -12,25 +12,18 @@ from __future__ import annotations
 
 import math
 
-from ..rules.fll import TERMS
+from ..rules.fll import fl_params
 from ..rules.fltree import FlProp
 from . import ops
-from .lower import FL_CLASS, parse_function
+from .lower import parse_function
 
 
 class _Term:
     def __init__(self, term, names):
         self.name = term.name
-        self.cls = FL_CLASS[term.mf]
+        self.cls, self.p = fl_params(term.mf, term.params)
         self.code = ops.TERM_CODE[self.cls]
         self.height = term.height
-        perm = TERMS[self.cls][1]
-        if perm is None:
-            self.p = list(term.params)
-        else:
-            self.p = [0.0] * len(perm)
-            for i, q in enumerate(perm):
-                self.p[q] = term.params[i]
         self.tree = parse_function(term.expression, names, None) if self.cls == "Function" else None
 
 
