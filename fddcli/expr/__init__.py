@@ -16,11 +16,10 @@ This module re-exports the names the rest of fdd uses.
 from __future__ import annotations
 
 from .codegen import Symbol, compile_vector
-from .functions import FUNCTIONS, Function
+from .functions import FUNCTIONS
 from .interp import constant_errors, evaluate
-from .nodes import Binary, Call, Const, ExprError, Name, Node, Num, Unary, map_children, names, walk
-from .syntax import MAX_DEPTH, MAX_HEIGHT, MAX_LENGTH, Token, check_names, parse, tokenize
+from .nodes import Binary, Call, ExprError, Name, Node, Num, Unary, map_children, names
+from .syntax import MAX_HEIGHT, check_names, parse
 
-__all__ = ["FUNCTIONS", "MAX_DEPTH", "MAX_HEIGHT", "MAX_LENGTH", "Binary", "Call", "Const", "ExprError",
-           "Function", "Name", "Node", "Num", "Symbol", "Token", "Unary", "check_names", "compile_vector",
-           "constant_errors", "evaluate", "map_children", "names", "parse", "tokenize", "walk"]
+__all__ = ["FUNCTIONS", "MAX_HEIGHT", "Binary", "Call", "ExprError", "Name", "Node", "Num", "Symbol", "Unary",
+           "check_names", "compile_vector", "constant_errors", "evaluate", "map_children", "names", "parse"]

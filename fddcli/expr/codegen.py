@@ -132,7 +132,6 @@ def compile_vector(exprs: Sequence[Node], symbols: Mapping[str, Symbol], args: S
     fn.__name__ = name
     fn.labels = tuple(labels)
     fn.vectorized = vec
-    fn.point = fast
     if static is not None:
         k = list(args).index(static)
 
@@ -241,7 +240,7 @@ def _compile_hoisted(exprs, symbols, args, definitions, name, static):
     used = set()
     for tree in [t for _, t in dyn_defs] + dyn_exprs:
         used.update(n.id for n in names(tree))
-        used.update(f"_c{c.index}" for c in _consts(tree))
+        used.update(f"_c{c.index}" for c in walk(tree) if isinstance(c, Const))
     for j in range(len(consts)):
         if f"_c{j}" in used:
             core_body.append(ast.Assign(targets=[ast.Name(id=f"_c{j}", ctx=ast.Store())],
@@ -250,10 +249,6 @@ def _compile_hoisted(exprs, symbols, args, definitions, name, static):
     inner = _compile(dyn_exprs, dyn_symbols, rest, dyn_defs, None, name + "_core", scalar=True, body=core_body)
     core = _finish(inner, rest + ["_consts"], name + "_core", _scalar_globals())
     return fast, prepare, core
-
-
-def _consts(node) -> list[Const]:
-    return [n for n in walk(node) if isinstance(n, Const)]
 
 
 def _compile(exprs, symbols, args, definitions, shape_from, name, scalar: bool, body: list | None = None):

@@ -41,10 +41,6 @@ class Function:
     vector: Callable
     derivative: Callable
 
-    @property
-    def arity(self) -> tuple[int, int | None]:
-        return self.min_args, self.max_args
-
 
 def _clip(x, lo, hi):
     return min(max(x, lo), hi)

@@ -16,21 +16,17 @@ from typing import Callable, Mapping
 from .functions import FUNCTIONS
 from .nodes import Call, ExprError, Name, Node, Num, Unary, children
 
-_CMPS = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b,
-         ">=": lambda a, b: a >= b, "==": lambda a, b: a == b, "!=": lambda a, b: a != b}
+_ARITH = {"+": operator.add, "-": operator.sub, "*": operator.mul}
+_CMPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge, "==": operator.eq, "!=": operator.ne}
 
 
 def _binary(op: str, a: float, b: float, div: Callable = operator.truediv, power: Callable = operator.pow) -> float:
-    if op == "+":
-        return a + b
-    if op == "-":
-        return a - b
-    if op == "*":
-        return a * b
     if op == "/":
         return div(a, b)
     if op == "**":
         return power(a, b)
+    if op in _ARITH:
+        return _ARITH[op](a, b)
     return float(_CMPS[op](a, b))
 
 

@@ -231,7 +231,7 @@ class _Parser:
         if close.kind != ")":
             raise ExprError("E601", f"expected ',' or ')', but found {_describe(close)}", close.pos)
         self.depth -= 1
-        lo, hi = FUNCTIONS[name.text].arity
+        lo, hi = FUNCTIONS[name.text].min_args, FUNCTIONS[name.text].max_args
         if len(args) < lo or (hi is not None and len(args) > hi):
             want = f"{lo}" if lo == hi else (f"at least {lo}" if hi is None else f"{lo} to {hi}")
             raise ExprError("E603", f"function '{name.text}' takes {want} argument{'s' if want != '1' else ''}, "

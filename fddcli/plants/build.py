@@ -139,12 +139,10 @@ def _check(spec: PlantSpec, smap: SourceMap) -> tuple[list[Issue], Plant | None]
     if issues.issues or spec.initial != "equilibrium":
         return issues.issues, None
     plant = _plant(spec)
-    x0 = plant.equilibrium()
-    if x0 is None:
+    if plant.x0 is None:
         issues.add("E613", "no equilibrium found from the declared initial state at the nominal inputs; "
                            "set 'initial: declared' or give a closer initial state", smap.span(("initial",)))
         return issues.issues, None
-    object.__setattr__(plant, "x0", x0)
     return issues.issues, plant
 
 
@@ -155,14 +153,12 @@ def lower_plant(spec: PlantSpec) -> Plant:
         from .network_build import lower_network
 
         return lower_network(spec)
-    plant = _plant(spec)
-    if spec.initial == "equilibrium":
-        object.__setattr__(plant, "x0", plant.equilibrium())
-    return plant
+    return _plant(spec)
 
 
 def _plant(spec: PlantSpec) -> Plant:
-    """The plant of a checked ode or state-space spec, at its declared initial state."""
+    """The plant of a checked ode or state-space spec, at its declared initial state or at its
+    equilibrium (None where none is found) when it asks for one."""
     states, inputs = tuple(spec.states), tuple(spec.inputs)
     param_names = _param_names(spec)
     params = np.array([*spec.parameters.values(), *([0.0] * (len(param_names) - len(spec.parameters)))],
@@ -175,8 +171,8 @@ def _plant(spec: PlantSpec) -> Plant:
         matrices, outputs = _lower_ss(spec, len(states), len(inputs))
     faults = _lower_faults(spec, states, inputs, outputs, param_names)
     if matrices is not None:
-        dmatrices = _parameter_deltas(spec, faults, matrices, param_names)
-        rhs, output = _ss_functions(matrices, dmatrices, param_names, faults)
+        dmatrices = _parameter_deltas(spec, faults, matrices)
+        rhs, output = _ss_functions(matrices, dmatrices, faults)
     measured = tuple(o for o in outputs if spec.outputs.get(o) is None or spec.outputs[o].measured)
     x0 = np.array([s.initial for s in spec.states.values()], dtype=float)
     u0 = np.array([i.nominal for i in spec.inputs.values()], dtype=float)
@@ -185,7 +181,7 @@ def _plant(spec: PlantSpec) -> Plant:
     has_limits = bool(np.isfinite(xmin).any() or np.isfinite(xmax).any())
     units = {**{k: v.unit for k, v in spec.states.items()}, **{k: v.unit for k, v in spec.inputs.items()},
              **{k: v.unit for k, v in spec.outputs.items()}}
-    return Plant(
+    plant = Plant(
         name=spec.name, type=spec.type, states=states, inputs=inputs, outputs=outputs, measured=measured,
         param_names=param_names, params=params, x0=x0, u0=u0, rhs=rhs, output=output, faults=faults,
         scenarios=dict(spec.scenarios), solver=spec.solver, duration=spec.duration, dt_sample=spec.dt,
@@ -195,6 +191,9 @@ def _plant(spec: PlantSpec) -> Plant:
         loops=loops_from(spec.controllers, inputs, outputs),
         output_nominal={k: v.nominal for k, v in spec.outputs.items() if v.nominal is not None},
         units=units, matrices=matrices, dmatrices=dmatrices, equilibrium_start=spec.initial == "equilibrium")
+    if plant.equilibrium_start:
+        object.__setattr__(plant, "x0", plant.equilibrium())
+    return plant
 
 
 def _check_ode(spec, smap, issues, states, inputs, param_names) -> None:
@@ -323,7 +322,7 @@ def _lower_ss(spec, n, m):
     return {"A": _array(mat.A), "B": _array(mat.B), "C": C, "D": D}, _ss_outputs(spec)
 
 
-def _parameter_deltas(spec, faults, matrices, param_names):
+def _parameter_deltas(spec, faults, matrices):
     """∂M/∂f for each parameter fault: −M on its listed entries (M(f) = M∘(1 − f·mask))."""
     out = {}
     pf = [f for f in faults.values() if f.kind == "parameter"]
@@ -337,7 +336,7 @@ def _parameter_deltas(spec, faults, matrices, param_names):
     return out
 
 
-def _ss_functions(mat, dmat, param_names, faults):
+def _ss_functions(mat, dmat, faults):
     A, B, C, D = mat["A"], mat["B"], mat["C"], mat["D"]
     idx = np.array([f.param_index for f in faults.values() if f.kind == "parameter"], dtype=int)
     dA, dB, dC, dD = dmat["A"], dmat["B"], dmat["C"], dmat["D"]

@@ -115,9 +115,6 @@ class Plant:
         """Rows of ``output`` that are measured."""
         return np.array([self.outputs.index(m) for m in self.measured], dtype=int)
 
-    def fault_names(self) -> tuple[str, ...]:
-        return tuple(self.faults)
-
     def linearize(self, x: np.ndarray | None = None, u: np.ndarray | None = None,
                   p: np.ndarray | None = None, t: float = 0.0, eps: float = 1e-6):
         """(A, B, C, D) at (x, u) by central differences (exact for linear plants)."""

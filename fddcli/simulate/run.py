@@ -194,6 +194,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
 
     Returns (run, generator, scenario model).
     """
+    from ..plants.build import loops_from
     from ..spec.plant import Scenario
 
     rng = np.random.default_rng(seed)
@@ -259,12 +260,7 @@ def resolve(plant: Plant, scenario=None, t_eval=None, *, duration: float | None 
         else:
             sig.append(Sine(s.sine.amplitude, s.sine.frequency, s.sine.phase, s.sine.offset))
     setpoints = {}
-    if sc.controllers is None:
-        run_loops = plant.loops
-    else:
-        from ..plants.build import loops_from
-
-        run_loops = loops_from(sc.controllers, plant.inputs, plant.outputs)
+    run_loops = plant.loops if sc.controllers is None else loops_from(sc.controllers, plant.inputs, plant.outputs)
     for lp in run_loops:
         name = plant.inputs[lp.input]
         s = sc.setpoints.get(name)
@@ -486,8 +482,9 @@ def _samples(plant, run, rng, x_init, loops, write, options: SimulateOptions, pr
     inj = FaultInjection.of(plant.faults)
     held: dict[int, float] = {}
     awaited = {ii for ii, k in inj.stuck if k in run.profiles}  # stuck inputs whose held value is to come
-    shots = _Noise(rng, run, run.t_eval.size, applied_noise(plant, run)) if options.noise else None
     applied = [plant.inputs.index(a) for a in applied_inputs(plant)]
+    # the applied.<input> columns are recorded with their inputs' σ
+    shots = _Noise(rng, run, run.t_eval.size, run.noise_u[applied]) if options.noise else None
     pending: list = []  # (times, states) of samples not yet written
     state = {"count": 0, "record": None}
 
@@ -520,17 +517,7 @@ def _samples(plant, run, rng, x_init, loops, write, options: SimulateOptions, pr
         held.update(found)
         keep(run.t_eval, Z)
     else:
-        start = integration_start(plant, run, x_init, loops, options)
-
-        def hold(mask, z) -> None:
-            n = int(mask.sum())
-            if n:
-                keep(run.t_eval[mask], np.repeat(z[:, None], n, axis=1))
-
-        def solve(fn, lo, hi, z, ts, extra, mask) -> np.ndarray:
-            return step_segment(plant, fn, (lo, hi), z, ts, extra, start.method, start.opts, keep)
-
-        integrate_segments(plant, run, start, held, solve, hold, progress)
+        _integrate(plant, run, x_init, loops, options, inj, held, keep, progress)
     if pending:
         flush()
 
@@ -632,59 +619,46 @@ def stalled(plant, run, method: str, exc: _Stalled) -> NumericalError:
                           "--method LSODA (stiff equations) or --max-step")
 
 
-def integrate_segments(plant, run, start: Integration, held: dict, solve, hold, progress=None) -> None:
-    """The run between its breakpoints, a segment at a time from the state ``start.z0``.
-
-    ``solve(rhs, lo, hi, z, times, extra, mask)`` integrates a segment (:func:`_segment`'s
-    right-hand side, times and mask) and returns the state at ``hi``; ``hold(mask, z)`` records
-    state ``z`` at the samples where it cannot move: a one-sample run, and segments between
-    breakpoints a rounding error apart. ``progress(t_reached, t_end)`` after each segment. A
-    segment that spends its evaluation budget (:func:`budgeted`) raises NumericalError (exit 5)
-    naming the time reached, the state and the fault values.
+def _integrate(plant, run, x_init, loops, options: SimulateOptions, inj: FaultInjection, held: dict, keep,
+               progress=None) -> None:
+    """A continuous run between its breakpoints, a segment at a time from ``x_init`` and the control
+    ``loops``' integrators at the nominal input (bumpless), each segment's samples to
+    ``keep(times, states)`` (:func:`step_segment`). Where the state cannot move, a one-sample run
+    and segments between breakpoints a rounding error apart, their samples keep the state they
+    start from. ``progress(t_reached, t_end)`` after each segment. A segment that spends its
+    evaluation budget (:func:`budgeted`) raises NumericalError (exit 5) naming the time reached,
+    the state and the fault values.
     """
-    t_eval, bps, z = run.t_eval, start.breakpoints, start.z0
+    t_eval = run.t_eval
+    method, opts = solver_options(plant, options.method, options.rtol, options.atol, options.max_step)
+    bps = breakpoints(run, float(t_eval[0]), float(t_eval[-1]))
+    block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, x_init) for lp in loops))
+    z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
     dt = float(np.median(np.diff(t_eval))) if t_eval.size > 1 else 1.0
+
+    def hold(mask, z) -> None:
+        n = int(mask.sum())
+        if n:
+            keep(t_eval[mask], np.repeat(z[:, None], n, axis=1))
+
     if len(bps) < 2:  # one sample (a horizon shorter than the sampling step): the initial state
         hold(np.ones(t_eval.size, dtype=bool), z)
     for seg in range(len(bps) - 1):
         lo, hi = float(bps[seg]), float(bps[seg + 1])
         if hi <= lo:
             continue
-        fn, mask, ts, extra = _segment(plant, run, start.block, start.inj, held, z, lo, hi, seg == len(bps) - 2)
+        fn, mask, ts, extra = _segment(plant, run, block, inj, held, z, lo, hi, seg == len(bps) - 2)
         if hi - lo <= 1e-9 * max(1.0, abs(hi)):
             # breakpoints a rounding error apart (a fault ending at the last sample): LSODA refuses so short a
             # step, and the state cannot move in it
             hold(mask, z)
             continue
         try:
-            z = solve(budgeted(fn, lo, dt), lo, hi, z, ts, extra, mask)
+            z = step_segment(plant, budgeted(fn, lo, dt), (lo, hi), z, ts, extra, method, opts, keep)
         except _Stalled as exc:
-            raise stalled(plant, run, start.method, exc) from None
+            raise stalled(plant, run, method, exc) from None
         if progress is not None:
             progress(hi, float(t_eval[-1]))
-
-
-@dataclass(frozen=True)
-class Integration:
-    """A continuous run's start: the faults' injection, the solver and its options, the breakpoints,
-    the control block and ``z0``, the states and the integrators (at the nominal input: bumpless)."""
-
-    inj: FaultInjection
-    method: str
-    opts: dict
-    breakpoints: np.ndarray
-    block: PIBlock
-    z0: np.ndarray
-
-
-def integration_start(plant, run, x_init, loops, options: SimulateOptions) -> Integration:
-    """The :class:`Integration` of a continuous run from state ``x_init`` with the control ``loops``."""
-    inj = FaultInjection.of(plant.faults)
-    method, opts = solver_options(plant, options.method, options.rtol, options.atol, options.max_step)
-    bps = breakpoints(run, float(run.t_eval[0]), float(run.t_eval[-1]))
-    block = PIBlock(tuple(loops), tuple(loop_setpoint(plant, run, lp, x_init) for lp in loops))
-    z = np.concatenate([x_init, [plant.u0[lp.input] for lp in loops]])
-    return Integration(inj, method, opts, bps, block, z)
 
 
 def _segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.ndarray, lo: float, hi: float,
@@ -702,8 +676,8 @@ def _segment(plant, run, block: PIBlock, inj: FaultInjection, held: dict, z: np.
     u_seg = _input_matrix(run, np.array([0.5 * (lo + hi)]))[:, 0] if u_const else None
     for ii, k in inj.stuck:
         if k in run.profiles and run.profiles[k].start <= lo and ii not in held:
-            held[ii] = float(_applied_inputs(plant, run, z[None, :].T, np.array([lo]), block,
-                                             np.zeros((nf, 1)), {}, inj)[ii, 0])
+            U = _commanded_inputs(plant, run, z[None, :].T, np.array([lo]), block, np.zeros((nf, 1)), inj)
+            held[ii] = float(inj.actuate(U, np.zeros((nf, 1)), {})[ii, 0])
     fn = segment_rhs(plant, run, block, inj, held, u_seg, fa, fb)
     t_eval = run.t_eval
     mask = (t_eval >= lo) & ((t_eval < hi) | (last & (t_eval <= hi)))
@@ -797,16 +771,7 @@ def segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_s
             p[pf_rows] = f_const[pf_cols]
     p_fixed = not (active and f_const is None and pf_rows.size)
     # with p fixed over the segment, the parameter-only subexpressions are computed once (bind)
-    if p_fixed and hasattr(rhs, "bind"):
-        rhs3 = rhs.bind(p)
-    else:
-        def rhs3(t, x, u):
-            return rhs(t, x, u, p)
-    if p_fixed and hasattr(output, "bind"):
-        out3 = output.bind(p)
-    else:
-        def out3(t, x, u):
-            return output(t, x, u, p)
+    rhs3, out3 = (g.bind(p) if p_fixed and hasattr(g, "bind") else _at(g, p) for g in (rhs, output))
     step = PIBlock.step
 
     def fn(t, z):
@@ -847,6 +812,11 @@ def segment_rhs(plant, run, block: PIBlock, inj: FaultInjection, held: dict, u_s
     return fn
 
 
+def _at(g, p):
+    """``g(t, x, u, p)`` as a function of (t, x, u) at the parameter vector ``p`` (written in place)."""
+    return lambda t, x, u: g(t, x, u, p)
+
+
 def _commanded_inputs(plant, run, Z, t, block: PIBlock, F, inj: FaultInjection):
     """Inputs commanded at times t, shape (m, T), from states Z (n + loops, T): the scenario's signals
     and the controllers' commands, before the actuator faults."""
@@ -857,11 +827,6 @@ def _commanded_inputs(plant, run, Z, t, block: PIBlock, F, inj: FaultInjection):
         measurement = [lp.measurement for lp in block.loops]
         block.control(U, lambda j: inj.sense(Y[measurement[j]], F, measurement[j]), Z[n:])
     return U
-
-
-def _applied_inputs(plant, run, Z, t, block: PIBlock, F, held, inj: FaultInjection):
-    """Inputs applied to the plant at times t, shape (m, T), from states Z (n + loops, T)."""
-    return inj.actuate(_commanded_inputs(plant, run, Z, t, block, F, inj), F, held)
 
 
 def _discrete(plant, run, x_init):
@@ -876,7 +841,7 @@ def _discrete(plant, run, x_init):
         if k in run.profiles:
             i0 = int(np.searchsorted(t, run.profiles[k].start))
             held[ii] = float(U[ii, min(i0, t.size - 1)])
-    Ua = _applied_inputs(plant, run, np.zeros((len(plant.states), t.size)), t, PIBlock((), ()), F, held, inj)
+    Ua = inj.actuate(U, F, held)
     P = inj.parameters(plant.params, F)
     X = np.empty((len(plant.states), t.size))
     x = x_init.copy()
@@ -887,11 +852,6 @@ def _discrete(plant, run, x_init):
         for k, Fv in adds:
             x = x + Fv * F[k, j]
     return X, held
-
-
-def applied_noise(plant: Plant, run: Run) -> np.ndarray:
-    """The recorded noise σ of the ``applied.<input>`` columns: their inputs' σ."""
-    return np.array([run.noise_u[plant.inputs.index(a)] for a in applied_inputs(plant)], dtype=float)
 
 
 def sampled_outputs(plant, run, Z, t, block: PIBlock, F, held, inj: FaultInjection):
@@ -906,24 +866,13 @@ def sampled_outputs(plant, run, Z, t, block: PIBlock, F, held, inj: FaultInjecti
     if plant.x_min is not None:
         X = np.minimum(np.maximum(X, plant.x_min[:, None]), plant.x_max[:, None])
     P = inj.parameters(plant.params, F)
-    Y = _batched_output(plant, t, X, Ua, P)
+    Y = plant.output(t, X, Ua, P)
     if not np.isfinite(Y).all():
         j = int(np.argmax(~np.isfinite(Y).all(axis=0)))
         raise not_finite(plant, "output", Y[:, j], t[j])
     # additive output faults belong to y = Cx + Du + Ef (eq 1-9); multiplicative sensor
     # faults (eq 1-5) then act on the whole signal the sensor sees
     return U, X, inj.outputs(Y, F), Ua
-
-
-def _normal(rng, sigma, T):
-    out = np.zeros((sigma.size, T))
-    for i in np.flatnonzero(sigma > 0):
-        out[i] = rng.standard_normal(T)
-    return out
-
-
-def _batched_output(plant: Plant, t, X, U, P):
-    return plant.output(t, X, U, P)
 
 
 def _simulate_network(plant: Plant, run, rng, noise: bool) -> Trajectory:
@@ -951,7 +900,6 @@ def _simulate_network(plant: Plant, run, rng, noise: bool) -> Trajectory:
         Y[n_real + 2 * len(info.base.pipes):, j] = -d[list(info.supplies)]
         X[:, j] = P[info.mid]
     if noise:
-        U = U + run.noise_u[:, None] * _normal(rng, run.noise_u, t.size)
-        Y = Y + run.noise_y[:, None] * _normal(rng, run.noise_y, t.size)
-        X = X + run.noise_x[:, None] * _normal(rng, run.noise_x, t.size)
+        shots = _Noise(rng, run, t.size)
+        U, Y, X = shots.add(0, U), shots.add(1, Y), shots.add(2, X)
     return Trajectory(t, U, Y, X, F, plant.inputs, plant.outputs, plant.states, tuple(plant.faults))

@@ -105,7 +105,6 @@ def model_for(kind: str) -> type[SpecModel]:
 
 
 def _header(tree, smap: SourceMap, expected: tuple[str, ...] | None) -> str:
-    file = smap.file
     if not isinstance(tree, dict):
         raise SpecError(Issue("E110", "a spec must be a mapping starting with 'fdd: 1'", smap.span(())))
     if "fdd" not in tree:
@@ -125,7 +124,6 @@ def _header(tree, smap: SourceMap, expected: tuple[str, ...] | None) -> str:
         raise SpecError(Issue(
             "E112", f"spec kind '{kind}' is not accepted here{hint}; expected '{exp}'",
             smap.span(("kind",))))
-    del file
     return kind
 
 

@@ -77,53 +77,43 @@ def _variable(var: Variable, pad: str, fl: bool = False) -> list[str]:
     return lines
 
 
-def _fl_system(name: str, system: System) -> list[str]:
-    """A ``semantics: fuzzylite`` system: every setting written, rules as their fuzzylite text."""
-    p = "    "
-    lines = [f"  {_str(name)}:", f"{p}semantics: fuzzylite"]
-    if system.description is not None:
-        lines.append(f"{p}description: {_str(system.description)}")
-    for key, variables in (("inputs", system.inputs), ("outputs", system.outputs)):
-        lines.append(f"{p}{key}:")
-        for var in variables:
-            lines += _variable(var, p + "  ", fl=True)
-    lines.append(f"{p}blocks:")
-    for block, _ in system.fl_blocks():
-        lines.append(f"{p}  - name: {_str(block.name)}")
-        if block.description is not None:
-            lines.append(f"{p}    description: {_str(block.description)}")
-        if not block.enabled:
-            lines.append(f"{p}    enabled: false")
-        lines += [f"{p}    and: {block.and_method}", f"{p}    or: {block.or_method}",
-                  f"{p}    implication: {block.implication}", f"{p}    activation: {_str(block.activation)}",
-                  f"{p}    rules:" if block.rules else f"{p}    rules: []"]
-        lines += [f"{p}      - {quoted(r)}" for r in block.rules]
-    if system.notes is not None:
-        lines.append(f"{p}notes: {_str(system.notes)}")
-    return lines
-
-
 def _system(name: str, system: System) -> list[str]:
-    if system.semantics == "fuzzylite":
-        return _fl_system(name, system)
-    notation, rules = system_rules_text(system)
-    p = "    "
-    lines = [f"  {_str(name)}:", f"{p}type: {system.type}", f"{p}and: {system.and_method}",
-             f"{p}or: {system.or_method}", f"{p}implication: {system.implication}",
-             f"{p}aggregation: {system.aggregation}", f"{p}defuzzification: {system.defuzzification}",
-             f"{p}resolution: {system.resolution}"]
-    if system.notation != "auto":
-        lines.append(f"{p}notation: {notation}")
+    """One system's lines; a ``semantics: fuzzylite`` system has every setting written and its rules
+    as their fuzzylite text, in blocks."""
+    p, fl = "    ", system.semantics == "fuzzylite"
+    lines = [f"  {_str(name)}:"]
+    if fl:
+        lines.append(f"{p}semantics: fuzzylite")
+    else:
+        notation, rules = system_rules_text(system)
+        lines += [f"{p}type: {system.type}", f"{p}and: {system.and_method}", f"{p}or: {system.or_method}",
+                  f"{p}implication: {system.implication}", f"{p}aggregation: {system.aggregation}",
+                  f"{p}defuzzification: {system.defuzzification}", f"{p}resolution: {system.resolution}"]
+        if system.notation != "auto":
+            lines.append(f"{p}notation: {notation}")
     if system.description is not None:
         lines.append(f"{p}description: {_str(system.description)}")
     for key, variables in (("inputs", system.inputs), ("outputs", system.outputs)):
         lines.append(f"{p}{key}:")
         for var in variables:
-            lines += _variable(var, p + "  ")
-    lines.append(f"{p}rules:")
-    lines += [f"{p}  - {quoted(r)}" for r in rules]
-    if system.missing_rules:
-        lines.append(f"{p}missing_rules: [{', '.join(str(n) for n in system.missing_rules)}]")
+            lines += _variable(var, p + "  ", fl)
+    if fl:
+        lines.append(f"{p}blocks:")
+        for block, _ in system.fl_blocks():
+            lines.append(f"{p}  - name: {_str(block.name)}")
+            if block.description is not None:
+                lines.append(f"{p}    description: {_str(block.description)}")
+            if not block.enabled:
+                lines.append(f"{p}    enabled: false")
+            lines += [f"{p}    and: {block.and_method}", f"{p}    or: {block.or_method}",
+                      f"{p}    implication: {block.implication}", f"{p}    activation: {_str(block.activation)}",
+                      f"{p}    rules:" if block.rules else f"{p}    rules: []"]
+            lines += [f"{p}      - {quoted(r)}" for r in block.rules]
+    else:
+        lines.append(f"{p}rules:")
+        lines += [f"{p}  - {quoted(r)}" for r in rules]
+        if system.missing_rules:
+            lines.append(f"{p}missing_rules: [{', '.join(str(n) for n in system.missing_rules)}]")
     if system.notes is not None:
         lines.append(f"{p}notes: {_str(system.notes)}")
     return lines

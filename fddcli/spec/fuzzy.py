@@ -62,8 +62,17 @@ def _ident(v: str, what: str) -> str:
     return v
 
 
-def _nondecreasing(p: list[float], names: str) -> bool:
-    return all(a <= b for a, b in zip(p, p[1:]))
+#: what each shape's parameters must satisfy, and how a message says it
+_SHAPE_RULES = {
+    "trimf": (lambda p: p[0] <= p[1] <= p[2], "a <= b <= c"),
+    "trapmf": (lambda p: p[0] <= p[1] <= p[2] <= p[3], "a <= b <= c <= d"),
+    "pimf": (lambda p: p[0] <= p[1] and p[2] <= p[3] and p[0] < p[3], "a <= b, c <= d and a < d"),
+    "gaussmf": (lambda p: p[0] > 0, "sigma > 0"),
+    "gauss2mf": (lambda p: p[0] > 0 and p[2] > 0, "sigma1 > 0 and sigma2 > 0"),
+    "gbellmf": (lambda p: p[0] != 0, "a != 0"),
+    "zmf": (lambda p: p[0] < p[1], "a < b"),
+    "smf": (lambda p: p[0] < p[1], "a < b"),
+}
 
 
 class Term(SpecModel):
@@ -100,21 +109,9 @@ class Term(SpecModel):
                              f"but found {len(p)}")
         if self.mf == "linear" and not p:
             raise ValueError(f"term '{self.name}': linear takes one coefficient per input and a constant")
-        shape, name = self.mf, self.name
-        if shape == "trimf" and not _nondecreasing(p, "a b c"):
-            raise ValueError(f"term '{name}': trimf needs a <= b <= c, but found {_fmt(p)}")
-        if shape == "trapmf" and not _nondecreasing(p, "a b c d"):
-            raise ValueError(f"term '{name}': trapmf needs a <= b <= c <= d, but found {_fmt(p)}")
-        if shape == "pimf" and not (p[0] <= p[1] and p[2] <= p[3] and p[0] < p[3]):
-            raise ValueError(f"term '{name}': pimf needs a <= b, c <= d and a < d, but found {_fmt(p)}")
-        if shape == "gaussmf" and not p[0] > 0:
-            raise ValueError(f"term '{name}': gaussmf needs sigma > 0, but found {_fmt(p)}")
-        if shape == "gauss2mf" and not (p[0] > 0 and p[2] > 0):
-            raise ValueError(f"term '{name}': gauss2mf needs sigma1 > 0 and sigma2 > 0, but found {_fmt(p)}")
-        if shape == "gbellmf" and p[0] == 0:
-            raise ValueError(f"term '{name}': gbellmf needs a != 0, but found {_fmt(p)}")
-        if shape in ("zmf", "smf") and not p[0] < p[1]:
-            raise ValueError(f"term '{name}': {shape} needs a < b, but found {_fmt(p)}")
+        ok, needs = _SHAPE_RULES.get(self.mf, (None, ""))
+        if ok is not None and not ok(p):
+            raise ValueError(f"term '{self.name}': {self.mf} needs {needs}, but found {_fmt(p)}")
         return self
 
 

@@ -86,11 +86,8 @@ class _Budget:
     """What the tree built from a YAML node graph may still cost (aliases share nodes)."""
 
     limit: int
-    left: int = 0
+    left: int
     ancestors: set = field(default_factory=set)
-
-    def __post_init__(self):
-        self.left = self.limit
 
 
 def _build(node, file: str, path: tuple, smap: SourceMap, text_lines: list[str], budget: _Budget):
@@ -234,8 +231,8 @@ def load_yaml(text: str, file: str) -> tuple[object, SourceMap]:
         raise SpecError(Issue("E100", f"invalid YAML: {first}", Span(file, 1, 1))) from None
     if node is None:
         raise SpecError(Issue("E107", "the file is empty; expected a mapping starting with 'fdd: 1'", Span(file, 1, 1)))
-    budget = _Budget(ALIAS_ALLOWANCE + ALIAS_FACTOR * len(text))
-    return _build(node, file, (), smap, text.splitlines(), budget), smap
+    limit = ALIAS_ALLOWANCE + ALIAS_FACTOR * len(text)
+    return _build(node, file, (), smap, text.splitlines(), _Budget(limit, limit)), smap
 
 
 def load_file(path: str | Path, display: str | None = None) -> tuple[object, SourceMap]:
