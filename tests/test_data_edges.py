@@ -104,3 +104,28 @@ def test_a_missing_input_file_is_one_message_file_first_with_a_suggestion(comman
         command, [*READS_STDIN.get(command, []), missing])
     assert main(argv) == 4
     assert capsys.readouterr().err == f"{missing}: error: no such file (did you mean '{near}'?)\n"
+
+
+def test_a_run_that_fails_part_way_prints_every_row_handed_over_before_it(cli, tmp_path, monkeypatch):
+    """stdout holds the rows of every chunk computed before the failing one, however far the
+    write-behind thread had got (a slow writer here): the same bytes on every run."""
+    import time
+
+    from fddcli.data.write import TableWriter
+
+    write = TableWriter._write_text
+
+    def slow(self, data):
+        time.sleep(0.002)
+        write(self, data)
+    monkeypatch.setattr(TableWriter, "_write_text", slow)
+    good = [f"{k},{0.2 + 0.0001 * k},0.5" for k in range(3000)]
+    path = tmp_path / "fo.csv"
+    path.write_text("\n".join(["time,G,P", *good, "3000,0,0", "3001,0.3,0.5"]) + "\n")
+    res = cli("-q", "observability", "--chunk-rows", 7, path)
+    assert res.code == 4 and res.err.startswith(f"{path}:3002: error: every place has membership 0")
+    handed = 7 * (3000 // 7)  # the chunk holding row 3002 fails as a whole
+    whole = tmp_path / "good.csv"
+    whole.write_text("\n".join(["time,G,P", *good[:handed]]) + "\n")
+    ok = cli("-q", "observability", "--chunk-rows", 7, whole)
+    assert ok.code == 0 and res.out == ok.out and res.out.count("\n") == handed + 1

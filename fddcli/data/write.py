@@ -211,6 +211,14 @@ class TableWriter:
         finally:
             self.cleanup()
 
+    def settle(self) -> None:
+        """Write the rows handed over before a failure: a run that fails part-way prints the same
+        rows on stdout, however far the write-behind thread had got (a failure of this writing
+        gives way to the run's own)."""
+        if self._behind is not None:
+            with contextlib.suppress(Exception):
+                self._behind.close()
+
     def cleanup(self) -> None:
         if self._behind is not None:
             self._behind.abort()
@@ -259,6 +267,10 @@ def open_table(out: str | None, columns: Sequence[str], fmt: str | None = None,
         try:
             yield writer
             writer.finish()
+        except Exception:
+            if where == "<stdout>":
+                writer.settle()
+            raise
         finally:
             writer.cleanup()
         if gz is not None:
