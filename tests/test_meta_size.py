@@ -35,8 +35,6 @@ PENDING: dict[str, str] = {
     # passes every array it reads, a reference count each, per call)
     "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "
                                         "(a step per call would pass them all back and forth), 161 lines",
-    "fddcli/fl/kernel.py::_mu": "numba membership inlined in the row loop: the term arrays one by one (its comment: "
-                                "a call copying the ir tuple cost ~30x), 12",
     "fddcli/fl/kernel.py::process_rows": "numba row loop binding every array once before the loop (its docstring: "
                                          "helpers taking arrays cost most of the time per row), 207 lines",
 }

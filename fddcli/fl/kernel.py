@@ -142,9 +142,13 @@ def fn_value(ops, args, p0, plen, x, vals, stack):
 
 
 @numba.njit(inline="always", **_JIT)
-def _mu(t, x, term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg, vals, fstack, n_in):
-    """Membership of ``x`` in term ``t`` (Constant, Linear and Function read the engine's values)."""
-    # the term arrays are passed one by one: a call that copies the whole ``ir`` tuple costs ~30x more
+def _mu(t, x, terms, vals, fstack, n_in):
+    """Membership of ``x`` in term ``t`` (Constant, Linear and Function read the engine's values).
+
+    ``terms`` is ``ir[4:11]``, the term arrays, bound once outside the loops
+    that call it: a call that copies the whole ``ir`` tuple costs ~30x more.
+    """
+    term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg = terms
     code = term_code[t]
     p0 = term_p0[t]
     if code == 11:
@@ -201,7 +205,8 @@ def _zero_safe(code):
 def _weighted(o, code, ir, ws, n_in):
     """Weighted average / sum over the activated terms grouped by term (Takagi-Sugeno or Tsukamoto)."""
     out_agg, out_tsukamoto, out_a0 = ir[36], ir[39], ir[42]
-    term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg = ir[4:11]
+    terms = ir[4:11]
+    term_code, term_height, term_p0, params = ir[4], ir[5], ir[6], ir[8]
     vals, act_term, act_deg, act_imp, act_n = ws[:5]
     fstack = ws[8]
     a0 = out_a0[o]
@@ -227,7 +232,7 @@ def _weighted(o, code, ir, ws, n_in):
         if out_tsukamoto[o] == 1:
             z = tsukamoto(term_code[t], w, params, term_p0[t], term_height[t])
         else:
-            z = _mu(t, w, term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg, vals, fstack, n_in)
+            z = _mu(t, w, terms, vals, fstack, n_in)
         ws_ = ws_ + w * z
         wsum = wsum + w
     y = _div(ws_, wsum)
@@ -293,6 +298,7 @@ def process_rows(X, Y, ws, ir, derived):
      out_tsukamoto, out_default, out_lock_prev, out_a0, term_var, term_curve, out_imp, rule_chain, out_read) = ir
     vals, act_term, act_deg, act_imp, act_n, rule_deg, picked, stack, fstack, tmu, ybuf, cbuf, strength, visit = ws
     xs_all, curves, curve_lo, curve_hi, out_fast, skip_ptr, skip_rules, rest_ptr, rest_rules = derived
+    terms = ir[4:11]
     n_in = X.shape[1]
     n_out = Y.shape[1]
     n_in_terms = 0  # the inputs' terms come first
@@ -310,8 +316,7 @@ def process_rows(X, Y, ws, ir, derived):
         for t in range(n_in_terms):
             code = term_code[t]
             if code == 11 or code == 12 or code == 22:
-                mu = _mu(t, vals[term_var[t]], term_code, term_height, term_p0, term_plen, params, fn_ops,
-                         fn_arg, vals, fstack, n_in)
+                mu = _mu(t, vals[term_var[t]], terms, vals, fstack, n_in)
             else:
                 mu = shape(code, vals[term_var[t]], params, term_p0[t], term_plen[t], term_height[t])
             tmu[t] = mu
@@ -463,8 +468,7 @@ def process_rows(X, Y, ws, ir, derived):
                         c = term_curve[t]
                         if c < 0:
                             for i in range(N):
-                                cbuf[i] = _mu(t, xs_all[o, i], term_code, term_height, term_p0, term_plen, params,
-                                              fn_ops, fn_arg, vals, fstack, n_in)
+                                cbuf[i] = _mu(t, xs_all[o, i], terms, vals, fstack, n_in)
                             for i in range(N):
                                 ybuf[i] = snorm(agg, ybuf[i], tnorm(ik, dk, cbuf[i]))
                         else:
@@ -492,7 +496,7 @@ def process_rows(X, Y, ws, ir, derived):
 def _sample(xs, curves, ir, vals, fstack, n_in):
     """Each output's midpoints into ``xs`` and the sampled terms (``term_curve >= 0``) at them into ``curves``."""
     var_lo, var_hi = ir[0], ir[1]
-    term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg = ir[4:11]
+    terms = ir[4:11]
     out_res, term_var, term_curve = ir[38], ir[43], ir[44]
     for o in range(out_res.shape[0]):
         lo = var_lo[n_in + o]
@@ -504,8 +508,7 @@ def _sample(xs, curves, ir, vals, fstack, n_in):
         if c >= 0:
             o = term_var[t] - n_in
             for i in range(out_res[o]):
-                curves[c, i] = _mu(t, xs[o, i], term_code, term_height, term_p0, term_plen, params, fn_ops, fn_arg,
-                                   vals, fstack, n_in)
+                curves[c, i] = _mu(t, xs[o, i], terms, vals, fstack, n_in)
 
 
 def derive(ir) -> tuple:
