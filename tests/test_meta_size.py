@@ -30,11 +30,15 @@ NUMBA = "numba kernel: its arguments are the arrays and scalars it loops over (n
 PENDING: dict[str, str] = {
     # the API's keyword options, which move into the commands' option objects (#30 option objects)
     # engines of other streams
-    "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel (compile stream), 160 lines",
+    "fddcli/compile/kernels.py::infer_one": "MATLAB-semantics kernel, 160 lines: split into inline='always' steps "
+                                           "(literals, firing, Sugeno sum, aggregation, each unpacking its slice of "
+                                           "rb) it ran 1.23x slower, as plain njit calls 1.6x (bearing, 50,000 rows)",
     # compiled loops whose split needs a benchmark on an idle machine (a helper per row or per state
     # passes every array it reads, a reference count each, per call)
     "fddcli/des/coverifier.py::search": "numba Tarjan search, one loop over levels, table and arena held in locals "
-                                        "(a step per call would pass them all back and forth), 161 lines",
+                                        "(a step per call would pass them all back and forth), 161 lines: split "
+                                        "into growth/push/lift/close/result helpers (99 lines) it ran 1.10-1.25x "
+                                        "slower on a 28,713-state search",
     "fddcli/fl/kernel.py::process_rows": "numba row loop binding every array once before the loop (its docstring: "
                                          "helpers taking arrays cost most of the time per row), 207 lines",
 }
