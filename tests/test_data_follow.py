@@ -10,7 +10,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from interrupt import FDD, sigint_state
+from interrupt import FDD, sigint_state, with_terminal_sigint
 
 REPO = Path(__file__).resolve().parents[1]
 SPECS = REPO / "specs"
@@ -170,7 +170,8 @@ _CTRL_C_ON_A_THREAD = textwrap.dedent("""
 
 
 def test_a_ctrl_c_taken_by_another_thread_ends_a_live_wait():
-    run = subprocess.run([sys.executable, "-c", _CTRL_C_ON_A_THREAD], capture_output=True, text=True, env=ENV,
+    run = subprocess.run([sys.executable, "-c", with_terminal_sigint(_CTRL_C_ON_A_THREAD)], capture_output=True,
+                         text=True, env=ENV,
                          cwd=REPO, timeout=60)
     assert run.stderr == ""
     rows, stop = run.stdout.splitlines()
